@@ -1,0 +1,286 @@
+//! Step 5b, ring assembly: the kept directed edges (result on their left) are linked
+//! into closed rings, rings are split where they touch themselves, holes are nested in
+//! their shells, and redundant vertices are removed.
+//!
+//! At a vertex with several outgoing edges, an edge arriving from `u` continues with
+//! the first outgoing edge clockwise from the direction back to `u`: the edge that
+//! bounds the same wedge of the result. Around a vertex of a region's boundary incoming
+//! and outgoing edges alternate, so this pairs them one to one and every edge is used
+//! once. The traced cycle of a face can still visit a vertex twice (a hole touching the
+//! shell); cutting it there gives simple rings, which is the OGC form: rings simple,
+//! holes touching their shell or each other only at points. Shells (positive area) are
+//! counter-clockwise and holes clockwise, RFC 7946's right-hand rule.
+
+use crate::error::{GeomError, Result};
+use crate::grid::Point;
+use crate::predicates::{angle_cmp, doubled_area, orient};
+use ethnum::I256;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+
+/// A multi-polygon on the grid: polygons of rings (shell first), open rings.
+pub(crate) type GridPolygons = Vec<Vec<Vec<Point>>>;
+
+/// Links the directed edges `(from, to)` into rings and nests them into polygons.
+pub(crate) fn assemble(mut edges: Vec<(Point, Point)>) -> Result<GridPolygons> {
+    edges.sort_unstable();
+    let n = edges.len();
+    // For each edge, the index of the edge that follows it.
+    let mut next = vec![u32::MAX; n];
+    let mut pinch: Vec<bool> = vec![false; n];
+    // Outgoing edges of one vertex are contiguous in `edges` (sorted by `from`).
+    let mut i = 0;
+    let mut fan: Vec<u32> = Vec::new();
+    let mut incoming: Vec<u32> = Vec::new();
+    let mut by_to: Vec<u32> = (0..n as u32).collect();
+    by_to.sort_unstable_by_key(|&e| edges[e as usize].1);
+    let mut t = 0;
+    while i < n {
+        let v = edges[i].0;
+        let mut j = i;
+        while j < n && edges[j].0 == v {
+            j += 1;
+        }
+        while t < n && edges[by_to[t] as usize].1 < v {
+            t += 1;
+        }
+        incoming.clear();
+        while t < n && edges[by_to[t] as usize].1 == v {
+            incoming.push(by_to[t]);
+            t += 1;
+        }
+        if incoming.len() != j - i {
+            return Err(GeomError::Internal(format!(
+                "ring assembly: vertex ({}, {}) has {} incoming and {} outgoing edges",
+                v.x,
+                v.y,
+                incoming.len(),
+                j - i
+            )));
+        }
+        if j - i == 1 {
+            next[incoming[0] as usize] = i as u32;
+        } else {
+            let dir = |e: u32| {
+                let (p, q) = edges[e as usize];
+                (q.x - p.x, q.y - p.y)
+            };
+            fan.clear();
+            fan.extend(i as u32..j as u32);
+            fan.sort_unstable_by(|&a, &b| angle_cmp(dir(a), dir(b)));
+            for &e in &incoming {
+                let (u, _) = edges[e as usize];
+                let back = (u.x - v.x, u.y - v.y);
+                // The first outgoing edge clockwise from `back`: the last one before it in
+                // counter-clockwise order, wrapping around.
+                let pos = fan.partition_point(|&o| angle_cmp(dir(o), back) == Ordering::Less);
+                let chosen = if pos == 0 {
+                    fan[fan.len() - 1]
+                } else {
+                    fan[pos - 1]
+                };
+                next[e as usize] = chosen;
+            }
+            for e in i..j {
+                pinch[e] = true;
+            }
+        }
+        i = j;
+    }
+
+    let mut used = vec![false; n];
+    let mut shells: Vec<(Vec<Point>, I256)> = Vec::new();
+    let mut holes: Vec<(Vec<Point>, I256)> = Vec::new();
+    let mut stack: Vec<Point> = Vec::new();
+    let mut seen: HashMap<Point, usize> = HashMap::new();
+    let mut emit = |ring: Vec<Point>| {
+        let ring = drop_collinear(ring);
+        if ring.len() < 3 {
+            return;
+        }
+        let area = doubled_area(&ring);
+        match area.cmp(&I256::ZERO) {
+            Ordering::Greater => shells.push((ring, area)),
+            Ordering::Less => holes.push((ring, area)),
+            Ordering::Equal => {}
+        }
+    };
+    for start in 0..n {
+        if used[start] {
+            continue;
+        }
+        stack.clear();
+        seen.clear();
+        let mut e = start;
+        loop {
+            if used[e] || next[e] == u32::MAX {
+                return Err(GeomError::Internal(
+                    "ring assembly: broken edge cycle".into(),
+                ));
+            }
+            used[e] = true;
+            let v = edges[e].0;
+            if pinch[e] {
+                if let Some(&at) = seen.get(&v) {
+                    // The cycle came back to v: the loop since then is a ring of its own.
+                    let ring: Vec<Point> = stack.drain(at..).collect();
+                    for p in &ring {
+                        seen.remove(p);
+                    }
+                    emit(ring);
+                }
+                seen.insert(v, stack.len());
+            }
+            stack.push(v);
+            e = next[e] as usize;
+            if e == start {
+                break;
+            }
+        }
+        emit(std::mem::take(&mut stack));
+    }
+    Ok(nest(shells, holes))
+}
+
+/// Removes vertices where the ring goes straight on. Rings from assembly are simple, so
+/// a collinear vertex is never a turn back.
+fn drop_collinear(ring: Vec<Point>) -> Vec<Point> {
+    let n = ring.len();
+    if n < 3 {
+        return ring;
+    }
+    let keep: Vec<bool> = (0..n)
+        .map(|i| orient(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]) != Ordering::Equal)
+        .collect();
+    let mut out: Vec<Point> = ring
+        .into_iter()
+        .zip(keep)
+        .filter(|&(_, k)| k)
+        .map(|(p, _)| p)
+        .collect();
+    // Start at the smallest vertex, so equal results print equally.
+    if let Some(m) = out
+        .iter()
+        .enumerate()
+        .min_by_key(|&(_, p)| *p)
+        .map(|(i, _)| i)
+    {
+        out.rotate_left(m);
+    }
+    out
+}
+
+/// Puts each hole in the smallest shell that contains it.
+///
+/// The probe is the midpoint of a hole edge: it is on no shell's boundary, since in a
+/// noded arrangement no shell edge shares a segment with a hole edge, crosses it or has
+/// a vertex inside it. Shells that contain a hole are nested, so the smallest is the one
+/// it belongs to.
+fn nest(mut shells: Vec<(Vec<Point>, I256)>, holes: Vec<(Vec<Point>, I256)>) -> GridPolygons {
+    shells.sort_by(|a, b| a.1.cmp(&b.1).then_with(|| a.0.cmp(&b.0)));
+    let boxes: Vec<[i64; 4]> = shells.iter().map(|(r, _)| bbox(r)).collect();
+    let mut polygons: GridPolygons = shells.iter().map(|(r, _)| vec![r.clone()]).collect();
+    for (hole, _) in holes {
+        let hb = bbox(&hole);
+        let probe = (hole[0].x + hole[1].x, hole[0].y + hole[1].y);
+        let owner = (0..shells.len()).find(|&s| {
+            let b = boxes[s];
+            b[0] <= hb[0]
+                && b[1] <= hb[1]
+                && b[2] >= hb[2]
+                && b[3] >= hb[3]
+                && contains_doubled(&shells[s].0, probe)
+        });
+        // Every hole lies in some shell: the unbounded face is outside the result.
+        if let Some(s) = owner {
+            polygons[s].push(hole);
+        }
+    }
+    polygons.sort_by(|a, b| a[0][0].cmp(&b[0][0]));
+    polygons
+}
+
+fn bbox(ring: &[Point]) -> [i64; 4] {
+    ring.iter()
+        .fold([i64::MAX, i64::MAX, i64::MIN, i64::MIN], |b, p| {
+            [b[0].min(p.x), b[1].min(p.y), b[2].max(p.x), b[3].max(p.y)]
+        })
+}
+
+/// Whether the point `(qx / 2, qy / 2)` is inside `ring` (not on it): the winding-number
+/// test of Sunday with exact orientations on doubled coordinates.
+fn contains_doubled(ring: &[Point], (qx, qy): (i64, i64)) -> bool {
+    let q = Point { x: qx, y: qy };
+    let mut wn = 0i32;
+    let n = ring.len();
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let (a, b) = (
+            Point {
+                x: 2 * a.x,
+                y: 2 * a.y,
+            },
+            Point {
+                x: 2 * b.x,
+                y: 2 * b.y,
+            },
+        );
+        if a.y <= q.y {
+            if b.y > q.y && orient(a, b, q) == Ordering::Greater {
+                wn += 1;
+            }
+        } else if b.y <= q.y && orient(a, b, q) == Ordering::Less {
+            wn -= 1;
+        }
+    }
+    wn != 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: i64, y: i64) -> Point {
+        Point { x, y }
+    }
+
+    fn cycle(pts: &[(i64, i64)]) -> Vec<(Point, Point)> {
+        (0..pts.len())
+            .map(|i| {
+                let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+                (p(a.0, a.1), p(b.0, b.1))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn square_with_hole() {
+        let mut edges = cycle(&[(0, 0), (5, 0), (10, 0), (10, 10), (0, 10)]);
+        edges.extend(cycle(&[(2, 2), (2, 4), (4, 4), (4, 2)]));
+        let polys = assemble(edges).unwrap();
+        assert_eq!(polys.len(), 1);
+        assert_eq!(polys[0][0], vec![p(0, 0), p(10, 0), p(10, 10), p(0, 10)]);
+        assert_eq!(polys[0][1].len(), 4);
+    }
+
+    #[test]
+    fn touching_squares_split_at_the_pinch() {
+        let mut edges = cycle(&[(0, 0), (2, 0), (2, 2), (0, 2)]);
+        edges.extend(cycle(&[(2, 2), (4, 2), (4, 4), (2, 4)]));
+        let polys = assemble(edges).unwrap();
+        assert_eq!(polys.len(), 2);
+        assert!(polys.iter().all(|p| p.len() == 1 && p[0].len() == 4));
+    }
+
+    #[test]
+    fn hole_touching_shell_becomes_a_separate_ring() {
+        // Shell 0..8 square; a triangular hole whose apex touches the bottom edge at (4, 0).
+        let mut edges = cycle(&[(0, 0), (4, 0), (8, 0), (8, 8), (0, 8)]);
+        edges.extend(cycle(&[(4, 0), (2, 4), (6, 4)]));
+        let polys = assemble(edges).unwrap();
+        assert_eq!(polys.len(), 1);
+        assert_eq!(polys[0].len(), 2, "{polys:?}");
+        // The touch point is inside a shell edge: straight on, so no shell vertex.
+        assert_eq!(polys[0][0], vec![p(0, 0), p(8, 0), p(8, 8), p(0, 8)]);
+    }
+}

@@ -1,0 +1,158 @@
+//! The integer grid every decision of the kernel is made on.
+//!
+//! Coordinates are mapped to integers `round(x / unit)`. By default `unit` is a power of
+//! two fitted to the largest absolute coordinate `M` of all operands, the smallest with
+//! `M / unit < 2^53`: division by a power of two is exact, every grid point converts back
+//! to exactly one `f64`, and an input coordinate converts exactly whenever its own ulp is
+//! at least `unit` (always for the coordinates near `M`; for a coordinate `c` far smaller
+//! than `M` the move is at most `unit / 2 ≈ 2^-54 M`). With a caller's `grid_size` the
+//! unit is that size and the answer is snapped to it.
+
+use crate::error::{GeomError, Location, Result};
+
+/// A point on the grid. Ordered lexicographically by `(x, y)`: the sweep order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Point {
+    pub x: i64,
+    pub y: i64,
+}
+
+/// The bound on grid coordinates: `|x|, |y| <= MAX_COORD` keeps cross products of
+/// coordinate differences inside 109 bits (see [`crate::predicates`]) and makes every
+/// grid coordinate an exact `f64` integer.
+pub const MAX_COORD: i64 = 1 << 53;
+
+/// The grid: coordinates are `(unit_x * i, unit_y * j)` for integers `i`, `j`.
+///
+/// The two axes have their own power-of-two units, each fitted to its own largest
+/// coordinate: scaling one axis is an affine map, which keeps every orientation sign,
+/// collinearity and crossing parameter, so nothing in the kernel needs a square grid,
+/// and latitude-longitude data (|x| up to 180, |y| up to 90) keeps its full `f64`
+/// precision on both axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    unit_x: f64,
+    unit_y: f64,
+}
+
+/// The smallest power of two `u` with `max_abs / u < 2^53` (1 for no coordinates).
+fn fitted_unit(max_abs: f64) -> f64 {
+    if !(max_abs.is_finite() && max_abs > 0.0) {
+        return 1.0;
+    }
+    // max_abs < 2^e with e = (binary exponent of max_abs) + 1.
+    let bits = max_abs.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let e = if biased == 0 {
+        -1021
+    } else {
+        biased - 1023 + 1
+    };
+    let unit_exp = (e - 53).max(-1074);
+    if unit_exp >= -1022 {
+        f64::from_bits(((unit_exp + 1023) as u64) << 52)
+    } else {
+        f64::from_bits(1u64 << (unit_exp + 1074))
+    }
+}
+
+#[inline]
+fn snap(v: f64, unit: f64) -> Option<i64> {
+    let g = (v / unit).round();
+    // Also rejects NaN, for which every comparison is false.
+    (g.abs() <= MAX_COORD as f64).then_some(g as i64)
+}
+
+impl Grid {
+    /// The finest power-of-two grid that holds every coordinate with `|x| <= max_x` and
+    /// `|y| <= max_y`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::Grid;
+    /// let grid = Grid::fitted(1.0, 100.0);
+    /// assert_eq!(grid.units(), (2f64.powi(-52), 2f64.powi(-46)));
+    /// let p = grid.to_grid(0.75, 99.5).unwrap();
+    /// assert_eq!(grid.to_xy(p), [0.75, 99.5]);
+    /// ```
+    pub fn fitted(max_x: f64, max_y: f64) -> Grid {
+        Grid {
+            unit_x: fitted_unit(max_x),
+            unit_y: fitted_unit(max_y),
+        }
+    }
+
+    /// A square grid of the caller's spacing `size` (> 0, finite).
+    pub fn with_size(size: f64) -> Result<Grid> {
+        if size.is_finite() && size > 0.0 {
+            Ok(Grid {
+                unit_x: size,
+                unit_y: size,
+            })
+        } else {
+            Err(GeomError::invalid(
+                Location::default(),
+                format!("grid_size must be a positive finite number, got {size}"),
+            ))
+        }
+    }
+
+    /// The coarser of the two axis spacings: the bound on how far rounding moves a point
+    /// along either axis is half of it.
+    pub fn unit(&self) -> f64 {
+        self.unit_x.max(self.unit_y)
+    }
+
+    /// The spacings of the x and y axes.
+    pub fn units(&self) -> (f64, f64) {
+        (self.unit_x, self.unit_y)
+    }
+
+    /// The grid point of `(x, y)`, or `None` when it is beyond the grid's capacity.
+    #[inline]
+    pub fn to_grid(&self, x: f64, y: f64) -> Option<Point> {
+        Some(Point {
+            x: snap(x, self.unit_x)?,
+            y: snap(y, self.unit_y)?,
+        })
+    }
+
+    /// The `f64` coordinates of grid point `p` (exact for power-of-two units).
+    #[inline]
+    pub fn to_xy(&self, p: Point) -> [f64; 2] {
+        [p.x as f64 * self.unit_x, p.y as f64 * self.unit_y]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fitted_grid_holds_the_largest_coordinate_exactly() {
+        for m in [
+            1.0,
+            3.5,
+            1e7,
+            1e15,
+            1e-12,
+            123456.789,
+            f64::MAX / 4.0,
+            5e-324,
+        ] {
+            let grid = Grid::fitted(m, m / 3.0);
+            let p = grid.to_grid(m, -m / 3.0).unwrap();
+            assert!(p.x.abs() <= MAX_COORD && p.y.abs() <= MAX_COORD, "{m}");
+            assert_eq!(grid.to_xy(p), [m, -m / 3.0], "{m} round trip");
+        }
+    }
+
+    #[test]
+    fn coordinates_beyond_capacity_are_refused() {
+        let grid = Grid::with_size(1e-10).unwrap();
+        assert!(grid.to_grid(1e7, 0.0).is_none());
+        assert!(grid.to_grid(0.0, f64::NAN).is_none());
+        assert!(Grid::with_size(0.0).is_err());
+        assert!(Grid::with_size(f64::INFINITY).is_err());
+    }
+}

@@ -1,0 +1,280 @@
+//! # geom-kernel
+//!
+//! Robust boolean operations — union, intersection, difference, xor — on polygons with
+//! holes and many parts, any winding, under polygon structure or an explicit fill rule.
+//!
+//! The algorithm is the classic coplanar polygon boolean, on an integer grid:
+//!
+//! 1. [`orient`]: orientation fixing (shells counter-clockwise, holes clockwise);
+//! 2. [`split`]: parametric split of crossing edges, repeated on rounded fragments
+//!    until the arrangement is noded;
+//! 3. [`overlap`]: collinear overlaps resolved with [`intervals`] booleans into shared
+//!    pieces carrying both operands' windings;
+//! 4. [`classify`]: every fragment classified inside/outside each operand in one sweep;
+//! 5. selection per operation ([`BoolOp::keeps`]) and [`assemble`]: closed, simple,
+//!    nested rings — a valid OGC multi-polygon with RFC 7946 winding.
+//!
+//! Every decision takes the sign of an exact integer determinant ([`predicates`]); the
+//! [`grid`] maps `f64` input to integers and back.
+//!
+//! # Examples
+//! ```
+//! use geom_kernel::{boolean, BoolOp, Operand, Options, RingsView};
+//! let square = |x0: f64| vec![[x0, 0.0], [x0 + 2.0, 0.0], [x0 + 2.0, 2.0], [x0, 2.0]];
+//! let (a, b) = (square(0.0), square(1.0));
+//! let view = |c: &'static [[f64; 2]]| RingsView { coords: c, ring_offsets: &[0, 4], polygon_offsets: &[0, 1] };
+//! let (a, b): (&'static [[f64; 2]], &'static [[f64; 2]]) = (a.leak(), b.leak());
+//! let out = boolean(BoolOp::Intersection, &Operand::new(view(a)), &Operand::new(view(b)), &Options::default()).unwrap();
+//! assert_eq!(out.polygons.area(), 2.0);
+//! assert_eq!(out.polygons.polygon(0)[0], &[[1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0]]);
+//! ```
+//!
+//! # Validity
+//! Output rings are simple and closed implicitly (open in the buffers), shells
+//! counter-clockwise and holes clockwise, holes inside their shells touching them at
+//! points at most, polygons with disjoint interiors, no repeated or collinear vertices.
+//! Vertices are grid points: the input's, and crossings rounded to the nearest grid point
+//! (half a grid unit at most per coordinate; `2^-54` of the largest coordinate by default).
+//!
+//! # Performance
+//! Crossings are found by a sweep over x with an active list; classification is one
+//! `O(n log n)` sweep; assembly sorts the kept edges once.
+
+pub mod assemble;
+pub mod classify;
+pub mod error;
+pub mod grid;
+pub mod intervals;
+pub mod orient;
+pub mod overlap;
+pub mod overlay;
+pub mod predicates;
+pub mod shape;
+pub mod split;
+
+pub use error::{GeomError, Location, Result};
+pub use grid::{Grid, Point};
+pub use intervals::IntervalList;
+pub use shape::{MultiPolygon, RingsView};
+
+use overlay::{max_abs, overlay_grid, to_grid, to_multipolygon, union_all_grid, GridOperand};
+use std::str::FromStr;
+
+/// The four boolean operations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BoolOp {
+    Union,
+    Intersection,
+    /// Subject minus clip.
+    Difference,
+    /// Symmetric difference.
+    Xor,
+}
+
+impl BoolOp {
+    /// Whether a point inside the subject (`in_a`) and/or the clip (`in_b`) is in the
+    /// result: the one place where the operations differ.
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::BoolOp;
+    /// assert!(BoolOp::Difference.keeps(true, false));
+    /// assert!(!BoolOp::Difference.keeps(true, true));
+    /// ```
+    pub fn keeps(self, in_a: bool, in_b: bool) -> bool {
+        match self {
+            BoolOp::Union => in_a || in_b,
+            BoolOp::Intersection => in_a && in_b,
+            BoolOp::Difference => in_a && !in_b,
+            BoolOp::Xor => in_a != in_b,
+        }
+    }
+}
+
+impl FromStr for BoolOp {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        Ok(match s {
+            "union" => BoolOp::Union,
+            "intersection" => BoolOp::Intersection,
+            "difference" => BoolOp::Difference,
+            "xor" | "symmetric_difference" => BoolOp::Xor,
+            _ => {
+                return Err(format!(
+                    "unknown operation {s:?}: expected union, intersection, difference or xor"
+                ))
+            }
+        })
+    }
+}
+
+/// How a set of closed paths fills the plane: a point's winding number `w` (each
+/// counter-clockwise loop around it counts +1) decides whether it is inside.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FillRule {
+    /// `w` odd.
+    EvenOdd,
+    /// `w != 0`.
+    NonZero,
+    /// `w > 0`.
+    Positive,
+    /// `w < 0`.
+    Negative,
+}
+
+impl FillRule {
+    /// Whether winding number `w` is inside under this rule.
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::FillRule;
+    /// assert!(FillRule::EvenOdd.is_inside(-1));
+    /// assert!(!FillRule::EvenOdd.is_inside(2));
+    /// assert!(FillRule::Negative.is_inside(-2));
+    /// ```
+    #[inline]
+    pub fn is_inside(self, w: i32) -> bool {
+        match self {
+            FillRule::EvenOdd => w % 2 != 0,
+            FillRule::NonZero => w != 0,
+            FillRule::Positive => w > 0,
+            FillRule::Negative => w < 0,
+        }
+    }
+}
+
+impl FromStr for FillRule {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        Ok(match s {
+            "evenodd" => FillRule::EvenOdd,
+            "nonzero" => FillRule::NonZero,
+            "positive" => FillRule::Positive,
+            "negative" => FillRule::Negative,
+            _ => {
+                return Err(format!(
+                    "unknown fill rule {s:?}: expected evenodd, nonzero, positive or negative"
+                ))
+            }
+        })
+    }
+}
+
+/// One operand: its rings and how they fill the plane (`None`: polygon structure —
+/// exterior minus holes, parts unioned, any winding).
+#[derive(Debug, Clone, Copy)]
+pub struct Operand<'a> {
+    pub rings: RingsView<'a>,
+    pub fill: Option<FillRule>,
+}
+
+impl<'a> Operand<'a> {
+    /// An operand of polygon structure.
+    pub fn new(rings: RingsView<'a>) -> Self {
+        Operand { rings, fill: None }
+    }
+
+    /// The same rings under an explicit fill rule.
+    pub fn with_fill(self, fill: Option<FillRule>) -> Self {
+        Operand { fill, ..self }
+    }
+}
+
+/// Options of an operation.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Options {
+    /// Compute on (and snap the result to) this grid spacing instead of the fitted one.
+    pub grid_size: Option<f64>,
+}
+
+/// The answer of an operation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    pub polygons: MultiPolygon,
+    /// The grid spacing the answer was computed on.
+    pub grid_unit: f64,
+    /// Input rings with fewer than three distinct grid points, which bound nothing.
+    pub degenerate: Vec<Location>,
+}
+
+fn grid_for(operands: &[Operand<'_>], options: &Options) -> Result<Grid> {
+    match options.grid_size {
+        Some(size) => Grid::with_size(size),
+        None => {
+            let (mx, my) = operands
+                .iter()
+                .map(|o| max_abs(&o.rings))
+                .fold((0.0, 0.0), |(ax, ay), (x, y)| {
+                    (f64::max(ax, x), f64::max(ay, y))
+                });
+            Ok(Grid::fitted(mx, my))
+        }
+    }
+}
+
+fn on_grid(operands: &[Operand<'_>], grid: &Grid) -> Result<(Vec<GridOperand>, Vec<Location>)> {
+    let mut degenerate = Vec::new();
+    let mut ops = Vec::with_capacity(operands.len());
+    for (k, o) in operands.iter().enumerate() {
+        let (g, d) = to_grid(&o.rings, k, o.fill, grid)?;
+        ops.push(g);
+        degenerate.extend(d);
+    }
+    Ok((ops, degenerate))
+}
+
+/// `op(subject, clip)`.
+///
+/// # Examples
+/// ```
+/// use geom_kernel::{boolean, BoolOp, Operand, Options, RingsView};
+/// const A: [[f64; 2]; 4] = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
+/// const B: [[f64; 2]; 4] = [[1.0, 1.0], [1.0, 2.0], [2.0, 2.0], [2.0, 1.0]];
+/// let ring = |c: &'static [[f64; 2]]| Operand::new(RingsView { coords: c, ring_offsets: &[0, 4], polygon_offsets: &[0, 1] });
+/// let out = boolean(BoolOp::Difference, &ring(&A), &ring(&B), &Options::default()).unwrap();
+/// assert_eq!(out.polygons.area(), 15.0);
+/// assert_eq!(out.polygons.polygon(0).len(), 2, "a shell and a hole");
+/// ```
+pub fn boolean(
+    op: BoolOp,
+    subject: &Operand<'_>,
+    clip: &Operand<'_>,
+    options: &Options,
+) -> Result<Output> {
+    let operands = [*subject, *clip];
+    let grid = grid_for(&operands, options)?;
+    let (ops, degenerate) = on_grid(&operands, &grid)?;
+    let [a, b]: [GridOperand; 2] = ops
+        .try_into()
+        .map_err(|_| GeomError::Internal("two operands expected".into()))?;
+    let polys = overlay_grid(op, [a, b])?;
+    Ok(Output {
+        polygons: to_multipolygon(&polys, &grid),
+        grid_unit: grid.unit(),
+        degenerate,
+    })
+}
+
+/// The union of any number of operands, by a balanced pairwise reduction.
+///
+/// # Examples
+/// ```
+/// use geom_kernel::{union_all, Operand, Options, RingsView};
+/// const C: [[f64; 2]; 12] = [[0., 0.], [2., 0.], [2., 1.], [0., 1.],
+///                            [1., 0.], [3., 0.], [3., 1.], [1., 1.],
+///                            [2., 0.], [4., 0.], [4., 1.], [2., 1.]];
+/// let op = |i: usize| Operand::new(RingsView { coords: &C[4 * i..4 * i + 4], ring_offsets: &[0, 4], polygon_offsets: &[0, 1] });
+/// let out = union_all(&[op(0), op(1), op(2)], &Options::default()).unwrap();
+/// assert_eq!(out.polygons.area(), 4.0);
+/// assert_eq!(out.polygons.len(), 1);
+/// ```
+pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> {
+    let grid = grid_for(operands, options)?;
+    let (ops, degenerate) = on_grid(operands, &grid)?;
+    let polys = union_all_grid(ops)?;
+    Ok(Output {
+        polygons: to_multipolygon(&polys, &grid),
+        grid_unit: grid.unit(),
+        degenerate,
+    })
+}

@@ -1,0 +1,333 @@
+//! The pipeline: grid conversion, orientation fixing, split, overlap, classification,
+//! selection per operation and ring assembly.
+
+use crate::assemble::{assemble, GridPolygons};
+use crate::classify::{classify, EdgeClass};
+use crate::error::{GeomError, Location, Result};
+use crate::grid::{Grid, Point, MAX_COORD};
+use crate::orient::{fix_orientation, has_repeated_vertex, Role};
+use crate::shape::{MultiPolygon, RingsView, Segment, NO_RING};
+use crate::split::node;
+use crate::{BoolOp, FillRule};
+
+/// One ring on the grid, with where it came from.
+#[derive(Debug, Clone)]
+pub(crate) struct GridRing {
+    pub pts: Vec<Point>,
+    pub polygon: usize,
+    pub ring: usize,
+    /// Already in the orientation convention and simple (from the kernel itself).
+    pub oriented: bool,
+}
+
+/// An operand on the grid.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GridOperand {
+    pub rings: Vec<GridRing>,
+    pub fill: Option<FillRule>,
+    /// Produced by the kernel: simple rings, fixed orientation, polygon structure.
+    pub valid: bool,
+}
+
+impl GridOperand {
+    /// A kernel result as an operand of a further operation.
+    pub fn from_polygons(polys: GridPolygons) -> GridOperand {
+        let rings = polys
+            .into_iter()
+            .enumerate()
+            .flat_map(|(p, rings)| {
+                rings.into_iter().enumerate().map(move |(r, pts)| GridRing {
+                    pts,
+                    polygon: p,
+                    ring: r,
+                    oriented: true,
+                })
+            })
+            .collect();
+        GridOperand {
+            rings,
+            fill: None,
+            valid: true,
+        }
+    }
+}
+
+/// The largest finite absolute x and y coordinates of an operand (what the grid must hold).
+pub(crate) fn max_abs(view: &RingsView<'_>) -> (f64, f64) {
+    let big = |m: f64, v: f64| if v.is_finite() { m.max(v.abs()) } else { m };
+    view.coords
+        .iter()
+        .fold((0.0f64, 0.0f64), |(mx, my), &[x, y]| {
+            (big(mx, x), big(my, y))
+        })
+}
+
+/// Converts an operand to the grid. Consecutive repeated points (and the closing point)
+/// are removed; rings with fewer than three distinct points bound nothing and are left
+/// out, and their locations returned so the caller can say so.
+pub(crate) fn to_grid(
+    view: &RingsView<'_>,
+    operand: usize,
+    fill: Option<FillRule>,
+    grid: &Grid,
+) -> Result<(GridOperand, Vec<Location>)> {
+    let mut rings = Vec::new();
+    let mut degenerate = Vec::new();
+    for (polygon, ring, coords) in view.rings(operand)? {
+        let here = Location::ring(operand, polygon, ring);
+        let mut pts: Vec<Point> = Vec::with_capacity(coords.len());
+        for (v, &[x, y]) in coords.iter().enumerate() {
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(GeomError::invalid(
+                    here.with_vertex(v),
+                    format!("non-finite coordinate ({x}, {y})"),
+                ));
+            }
+            let Some(p) = grid.to_grid(x, y) else {
+                return Err(GeomError::invalid(
+                    here.with_vertex(v),
+                    format!(
+                        "coordinate ({x}, {y}) is too large for the grid: at most {} units of {} from the origin",
+                        MAX_COORD,
+                        grid.unit()
+                    ),
+                ));
+            };
+            if pts.last() != Some(&p) {
+                pts.push(p);
+            }
+        }
+        while pts.len() > 1 && pts.first() == pts.last() {
+            pts.pop();
+        }
+        if distinct_at_least_three(&pts) {
+            rings.push(GridRing {
+                pts,
+                polygon,
+                ring,
+                oriented: false,
+            });
+        } else {
+            degenerate.push(here);
+        }
+    }
+    Ok((
+        GridOperand {
+            rings,
+            fill,
+            valid: false,
+        },
+        degenerate,
+    ))
+}
+
+fn distinct_at_least_three(pts: &[Point]) -> bool {
+    match pts.len() {
+        0..=2 => false,
+        // Without consecutive repeats, four or more points can still alternate between two.
+        n if n <= 8 => {
+            let mut v = pts.to_vec();
+            v.sort_unstable();
+            v.dedup();
+            v.len() >= 3
+        }
+        _ => true,
+    }
+}
+
+/// The segments of both operands, orientation fixed where the fill rule asks for it.
+fn segments(ops: &[GridOperand; 2]) -> Vec<Segment> {
+    let total: usize = ops.iter().flat_map(|o| &o.rings).map(|r| r.pts.len()).sum();
+    let mut segs = Vec::with_capacity(total);
+    let mut tag = 0u32;
+    let mut fixed: Vec<Point> = Vec::new();
+    for (k, op) in ops.iter().enumerate() {
+        for ring in &op.rings {
+            let pts: &[Point] = if op.fill.is_none() && !ring.oriented {
+                fixed.clear();
+                fixed.extend_from_slice(&ring.pts);
+                let role = if ring.ring == 0 {
+                    Role::Shell
+                } else {
+                    Role::Hole
+                };
+                fix_orientation(&mut fixed, role);
+                &fixed
+            } else {
+                &ring.pts
+            };
+            // Only rings of polygon structure that may meet themselves are watched.
+            let watch = if needs_tracking(op) && !ring.oriented {
+                tag
+            } else {
+                NO_RING
+            };
+            let n = pts.len();
+            for i in 0..n {
+                segs.push(Segment::directed(pts[i], pts[(i + 1) % n], k, watch));
+            }
+            tag += 1;
+        }
+    }
+    segs
+}
+
+/// Replaces the rings of polygon structure that cross or touch themselves with the
+/// rings of their own non-zero region (reversed for a hole), which are simple and
+/// oriented. `tags` number the rings of both operands in order.
+fn normalize_rings(ops: &mut [GridOperand; 2], tags: &[u32]) -> Result<()> {
+    let first_b = ops[0].rings.len() as u32;
+    for (k, op) in ops.iter_mut().enumerate() {
+        let base = if k == 0 { 0 } else { first_b };
+        let mine: Vec<usize> = tags
+            .iter()
+            .filter(|&&t| t >= base && (t - base) < op.rings.len() as u32)
+            .map(|&t| (t - base) as usize)
+            .collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let mut replaced = vec![false; op.rings.len()];
+        let mut extra = Vec::new();
+        for i in mine {
+            let ring = &op.rings[i];
+            let alone = GridOperand {
+                rings: vec![GridRing {
+                    oriented: true,
+                    ..ring.clone()
+                }],
+                fill: Some(FillRule::NonZero),
+                valid: false,
+            };
+            let region = overlay_grid(BoolOp::Union, [alone, GridOperand::default()])?;
+            let hole = ring.ring != 0;
+            for mut pts in region.into_iter().flatten() {
+                if hole {
+                    pts.reverse();
+                }
+                extra.push(GridRing {
+                    pts,
+                    polygon: ring.polygon,
+                    ring: ring.ring,
+                    oriented: true,
+                });
+            }
+            replaced[i] = true;
+        }
+        let mut keep = replaced.iter().map(|r| !r);
+        op.rings.retain(|_| keep.next().unwrap_or(true));
+        op.rings.extend(extra);
+    }
+    Ok(())
+}
+
+/// Whether a ring of polygon structure needs its own non-zero region before the overlay.
+fn needs_tracking(op: &GridOperand) -> bool {
+    op.fill.is_none() && !op.valid
+}
+
+/// The overlay of two operands on the grid: the polygons of `op(a, b)`.
+pub(crate) fn overlay_grid(op: BoolOp, mut ops: [GridOperand; 2]) -> Result<GridPolygons> {
+    // Self-touching rings (a vertex visited twice) are found here; self-crossing ones by
+    // the split step, which sees every pair of edges that meet.
+    let mut pre: Vec<u32> = Vec::new();
+    let mut tag = 0u32;
+    for o in &ops {
+        for r in &o.rings {
+            if needs_tracking(o) && !r.oriented && has_repeated_vertex(&r.pts) {
+                pre.push(tag);
+            }
+            tag += 1;
+        }
+    }
+    if !pre.is_empty() {
+        normalize_rings(&mut ops, &pre)?;
+    }
+    let track = ops.iter().any(needs_tracking);
+    let mut noded = node(segments(&ops), track)?;
+    if !noded.nonsimple_rings.is_empty() {
+        normalize_rings(&mut ops, &noded.nonsimple_rings)?;
+        noded = node(segments(&ops), false)?;
+    }
+    let classes = classify(&noded.segments, [ops[0].fill, ops[1].fill])?;
+    let edges = noded
+        .segments
+        .iter()
+        .zip(classes)
+        .filter_map(|(s, c)| select(op, c).map(|left| if left { (s.a, s.b) } else { (s.b, s.a) }))
+        .collect();
+    assemble(edges)
+}
+
+/// Step 5a, selection: whether the result lies on the left (`Some(true)`) or the right
+/// (`Some(false)`) of a segment of class `c`, or on neither or both (`None`: not kept).
+///
+/// This one rule is the table of design.md: for a fragment of A (A's bits differ across
+/// it) that B leaves uniform, union keeps it when B is outside, intersection when B is
+/// inside, difference when B is outside, xor always — reversed where B is inside, since
+/// the result then lies on A's outer side; for a shared fragment the bits of both
+/// change and the same rule keeps shared-same for union and intersection and
+/// shared-opposite for difference.
+pub(crate) fn select(op: BoolOp, c: EdgeClass) -> Option<bool> {
+    let (la, lb) = c.left();
+    let (ra, rb) = c.right();
+    let (left, right) = (op.keeps(la, lb), op.keeps(ra, rb));
+    (left != right).then_some(left)
+}
+
+/// Converts grid polygons to the flat `f64` layout.
+pub(crate) fn to_multipolygon(polys: &GridPolygons, grid: &Grid) -> MultiPolygon {
+    let mut out = MultiPolygon {
+        coords: Vec::new(),
+        ring_offsets: vec![0],
+        polygon_offsets: vec![0],
+    };
+    for poly in polys {
+        for ring in poly {
+            out.coords.extend(ring.iter().map(|&p| grid.to_xy(p)));
+            out.ring_offsets.push(out.coords.len() as i64);
+        }
+        out.polygon_offsets.push(out.ring_offsets.len() as i64 - 1);
+    }
+    out
+}
+
+/// Unions operands on the grid by a balanced pairwise reduction: `O(log k)` levels, each
+/// one overlay of disjoint pairs, instead of a fold that re-reads the growing result.
+pub(crate) fn union_all_grid(mut level: Vec<GridOperand>) -> Result<GridPolygons> {
+    if level.is_empty() {
+        return Ok(Vec::new());
+    }
+    while level.len() > 1 {
+        let mut next = Vec::with_capacity(level.len().div_ceil(2));
+        let mut it = level.into_iter();
+        while let Some(a) = it.next() {
+            match it.next() {
+                Some(b) => next.push(GridOperand::from_polygons(overlay_grid(
+                    BoolOp::Union,
+                    [a, b],
+                )?)),
+                None => next.push(a),
+            }
+        }
+        level = next;
+    }
+    let last = level.pop().unwrap_or_default();
+    if last.valid {
+        // Already a kernel result.
+        return Ok(polygons_of(last));
+    }
+    overlay_grid(BoolOp::Union, [last, GridOperand::default()])
+}
+
+fn polygons_of(op: GridOperand) -> GridPolygons {
+    let mut polys: GridPolygons = Vec::new();
+    for r in op.rings {
+        if r.ring == 0 {
+            polys.push(vec![r.pts]);
+        } else if let Some(p) = polys.last_mut() {
+            p.push(r.pts);
+        }
+    }
+    polys
+}

@@ -1,0 +1,291 @@
+//! Step 2, parametric split: every crossing of two edges is stored on both edges and each
+//! edge is split into fragments between consecutive parameters.
+//!
+//! On the grid a crossing's parameter `alpha = num / den` is exact, but the point it
+//! names must be rounded to the grid, which moves it by up to half a unit. The rounded
+//! fragments can then cross other edges, or pass through other vertices, where the exact
+//! ones did not; so the split is repeated on the new fragments until the arrangement is
+//! *noded*: any two segments meet only at common endpoints or coincide. Those are the
+//! consistency conditions of snap rounding (Hobby, "Practical segment intersection with
+//! finite precision output", 1999): no vertex lies inside a segment (every edge through
+//! a rounded point's cell that touches it is split there too) and no two segments cross.
+//! In practice the repetition ends after one extra pass over the few new fragments.
+//!
+//! Candidate pairs come from a sweep over x; in repeated passes only pairs with a new
+//! fragment are tested, since an old pair was found apart before.
+
+use crate::error::{GeomError, Result};
+use crate::grid::Point;
+use crate::overlap::{collinear_cuts, combine_sorted};
+use crate::predicates::{crossing_point, dot, orient};
+use crate::shape::{Segment, NO_RING};
+use std::cmp::Ordering::Equal;
+
+/// How many passes of splitting may pass before the kernel reports a fault.
+const MAX_PASSES: usize = 64;
+
+/// A noded arrangement.
+pub(crate) struct Noded {
+    pub segments: Vec<Segment>,
+    /// Input rings found to cross or touch themselves (only when tracked).
+    pub nonsimple_rings: Vec<u32>,
+}
+
+/// Splits `segments` until no two cross or touch except at common endpoints, merging
+/// coincident pieces. With `track_rings`, also reports the rings that meet themselves
+/// other than at the common vertex of consecutive edges.
+pub(crate) fn node(segments: Vec<Segment>, track_rings: bool) -> Result<Noded> {
+    // The first pass runs on the segments as given, unmerged, so that every segment still
+    // knows its ring: a ring crossing itself along an edge it shares with another ring
+    // is still seen.
+    // Kept sorted by (a, b) throughout: by `a.x` for the sweep, and coincident segments
+    // side by side for merging.
+    let mut segs: Vec<Segment> = segments.into_iter().filter(|s| s.a != s.b).collect();
+    segs.sort_unstable_by_key(|s| (s.a, s.b));
+    let mut dirty = vec![true; segs.len()];
+    let mut nonsimple = Vec::new();
+    for pass in 0..MAX_PASSES {
+        let track = track_rings && pass == 0;
+        let cuts = find_cuts(&segs, &dirty, track, &mut nonsimple);
+        if cuts.is_empty() {
+            nonsimple.sort_unstable();
+            nonsimple.dedup();
+            let (segments, _) = combine_sorted(segs.into_iter().map(|s| (s, false)).collect());
+            return Ok(Noded {
+                segments,
+                nonsimple_rings: nonsimple,
+            });
+        }
+        let (uncut, mut pieces) = apply_cuts(segs, cuts);
+        pieces.sort_unstable_by_key(|(s, _)| (s.a, s.b));
+        (segs, dirty) = combine_sorted(merge_sorted(uncut, pieces));
+    }
+    Err(GeomError::Internal(format!(
+        "noding did not settle after {MAX_PASSES} passes"
+    )))
+}
+
+/// Up to two cut points for each of two segments.
+type Cuts = ([Option<Point>; 2], [Option<Point>; 2]);
+
+/// Where `s` and `t` must be cut so that they meet only at common endpoints; `None` when
+/// they already do.
+fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
+    let o1 = orient(s.a, s.b, t.a);
+    let o2 = orient(s.a, s.b, t.b);
+    if o1 == Equal && o2 == Equal {
+        let cuts = collinear_cuts(s, t);
+        return (cuts != ([None; 2], [None; 2])).then_some(cuts);
+    }
+    if o1 == o2 {
+        return None;
+    }
+    let o3 = orient(t.a, t.b, s.a);
+    let o4 = orient(t.a, t.b, s.b);
+    if o3 == o4 {
+        return None;
+    }
+    let on = |p: Point, seg: &Segment| (p != seg.a && p != seg.b).then_some(p);
+    let cuts = if o1 != Equal && o2 != Equal && o3 != Equal && o4 != Equal {
+        // A proper crossing: the rounded crossing point cuts both.
+        let x = crossing_point(s.a, s.b, t.a, t.b);
+        ([on(x, s), None], [on(x, t), None])
+    } else {
+        // An endpoint of one lies on the other (the lines meet there, and the other
+        // segment reaches it because its ends are not strictly on one side).
+        let in_s = [(o1, t.a), (o2, t.b)].map(|(o, p)| if o == Equal { on(p, s) } else { None });
+        let in_t = [(o3, s.a), (o4, s.b)].map(|(o, p)| if o == Equal { on(p, t) } else { None });
+        (in_s, in_t)
+    };
+    (cuts != ([None; 2], [None; 2])).then_some(cuts)
+}
+
+fn find_cuts(
+    segs: &[Segment],
+    dirty: &[bool],
+    track: bool,
+    nonsimple: &mut Vec<u32>,
+) -> Vec<(u32, Point)> {
+    let mut active: Vec<u32> = Vec::new();
+    let mut cuts = Vec::new();
+    let any_dirty = dirty.iter().any(|&d| d);
+    if !any_dirty {
+        return cuts;
+    }
+    for (i, s) in segs.iter().enumerate() {
+        let i = i as u32;
+        let (sy0, sy1) = if s.a.y <= s.b.y {
+            (s.a.y, s.b.y)
+        } else {
+            (s.b.y, s.a.y)
+        };
+        let mut k = 0;
+        while k < active.len() {
+            let j = active[k];
+            let t = &segs[j as usize];
+            if t.b.x < s.a.x {
+                active.swap_remove(k);
+                continue;
+            }
+            k += 1;
+            if !(dirty[i as usize] || dirty[j as usize]) {
+                continue;
+            }
+            let (ty0, ty1) = if t.a.y <= t.b.y {
+                (t.a.y, t.b.y)
+            } else {
+                (t.b.y, t.a.y)
+            };
+            if ty1 < sy0 || sy1 < ty0 {
+                continue;
+            }
+            if let Some((cs, ct)) = pair_cuts(s, t) {
+                cuts.extend(cs.into_iter().flatten().map(|p| (i, p)));
+                cuts.extend(ct.into_iter().flatten().map(|p| (j, p)));
+                if track && s.ring == t.ring && s.ring != NO_RING {
+                    nonsimple.push(s.ring);
+                }
+            }
+        }
+        active.push(i);
+    }
+    cuts
+}
+
+/// Two lists sorted by `(a, b)` as one sorted list, in linear time.
+fn merge_sorted(a: Vec<(Segment, bool)>, b: Vec<(Segment, bool)>) -> Vec<(Segment, bool)> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let mut b = b.into_iter().peekable();
+    for x in a {
+        while let Some(y) = b.next_if(|y| (y.0.a, y.0.b) < (x.0.a, x.0.b)) {
+            out.push(y);
+        }
+        out.push(x);
+    }
+    out.extend(b);
+    out
+}
+
+/// Cuts every segment at its cut points (sorted by their parameter along it). Returns
+/// the uncut segments (clean, in their order) and the new fragments (dirty, unsorted).
+type Split = (Vec<(Segment, bool)>, Vec<(Segment, bool)>);
+
+fn apply_cuts(segs: Vec<Segment>, mut cuts: Vec<(u32, Point)>) -> Split {
+    cuts.sort_unstable();
+    cuts.dedup();
+    let mut out = Vec::with_capacity(segs.len());
+    let mut pieces = Vec::with_capacity(3 * cuts.len());
+    let mut c = 0;
+    for (i, s) in segs.into_iter().enumerate() {
+        let start = c;
+        while c < cuts.len() && cuts[c].0 as usize == i {
+            c += 1;
+        }
+        if start == c {
+            out.push((s, false));
+            continue;
+        }
+        let mut points: Vec<Point> = cuts[start..c].iter().map(|&(_, p)| p).collect();
+        points.sort_by_key(|&p| dot(s.a, s.b, p));
+        let mut prev = s.a;
+        for p in points.into_iter().chain(std::iter::once(s.b)) {
+            if p == prev {
+                continue;
+            }
+            let piece = if prev < p {
+                Segment { a: prev, b: p, ..s }
+            } else {
+                Segment {
+                    a: p,
+                    b: prev,
+                    wind: [-s.wind[0], -s.wind[1]],
+                    ring: s.ring,
+                }
+            };
+            pieces.push((piece, true));
+            prev = p;
+        }
+    }
+    (out, pieces)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: i64, y: i64) -> Point {
+        Point { x, y }
+    }
+
+    fn ring(points: &[(i64, i64)], operand: usize, tag: u32) -> Vec<Segment> {
+        let pts: Vec<Point> = points.iter().map(|&(x, y)| p(x, y)).collect();
+        (0..pts.len())
+            .map(|i| Segment::directed(pts[i], pts[(i + 1) % pts.len()], operand, tag))
+            .collect()
+    }
+
+    fn assert_noded(segs: &[Segment]) {
+        for (i, s) in segs.iter().enumerate() {
+            for t in &segs[i + 1..] {
+                assert!(pair_cuts(s, t).is_none(), "{s:?} and {t:?} still meet");
+                assert!((s.a, s.b) != (t.a, t.b), "duplicate {s:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn two_crossing_squares() {
+        let mut segs = ring(&[(0, 0), (4, 0), (4, 4), (0, 4)], 0, 0);
+        segs.extend(ring(&[(2, 2), (6, 2), (6, 6), (2, 6)], 1, 1));
+        let noded = node(segs, true).unwrap();
+        assert_eq!(noded.segments.len(), 12);
+        assert!(noded.nonsimple_rings.is_empty());
+        assert_noded(&noded.segments);
+    }
+
+    #[test]
+    fn shared_edges_merge_with_both_windings() {
+        let mut segs = ring(&[(0, 0), (4, 0), (4, 4), (0, 4)], 0, 0);
+        segs.extend(ring(&[(4, 1), (8, 1), (8, 3), (4, 3)], 1, 1));
+        let noded = node(segs, false).unwrap();
+        assert_noded(&noded.segments);
+        let shared = noded
+            .segments
+            .iter()
+            .find(|s| s.a == p(4, 1) && s.b == p(4, 3))
+            .unwrap();
+        // A runs up the shared piece, B runs down it: shared, opposite direction.
+        assert_eq!(shared.wind, [1, -1]);
+    }
+
+    #[test]
+    fn bowtie_is_reported_non_simple() {
+        let segs = ring(&[(0, 0), (4, 4), (4, 0), (0, 4)], 0, 7);
+        let noded = node(segs, true).unwrap();
+        assert_eq!(noded.nonsimple_rings, vec![7]);
+        assert_noded(&noded.segments);
+    }
+
+    #[test]
+    fn rounded_crossings_are_renoded() {
+        // Many nearly parallel segments through one region: crossings round to grid points
+        // that may lie off the exact lines; the result must still be noded.
+        let mut segs = Vec::new();
+        for k in 0..12i64 {
+            segs.push(Segment::directed(
+                p(-1000 + 7 * k, -999 + k * k),
+                p(1000 - 3 * k, 1001 - 5 * k),
+                0,
+                NO_RING,
+            ));
+            segs.push(Segment::directed(
+                p(-1000 + k, 1000 - 13 * k),
+                p(1000 + 2 * k, -1000 + k),
+                1,
+                NO_RING,
+            ));
+        }
+        let noded = node(segs, false).unwrap();
+        assert_noded(&noded.segments);
+    }
+}

@@ -1,0 +1,308 @@
+//! PyO3 glue for `geom._kernel`: numpy buffers in and out, the GIL released while the
+//! kernel computes, kernel errors turned into `geom.errors` exceptions, and panics caught
+//! so none crosses the FFI. No geometry is decided here.
+
+use geom_kernel::{
+    boolean as kernel_boolean, union_all as kernel_union_all, BoolOp, FillRule, GeomError,
+    IntervalList, Location, Operand, Options, Output, RingsView,
+};
+use numpy::ndarray::Array2;
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// An operand as it crosses the boundary: coords (n, 2), ring_offsets, polygon_offsets.
+type PyOperand<'py> = (
+    PyReadonlyArray2<'py, f64>,
+    PyReadonlyArray1<'py, i64>,
+    PyReadonlyArray1<'py, i64>,
+);
+
+/// Borrowed, GIL-free views of one operand's buffers.
+struct Buffers<'a> {
+    coords: &'a [[f64; 2]],
+    ring_offsets: &'a [i64],
+    polygon_offsets: &'a [i64],
+}
+
+fn buffers<'a>(op: &'a PyOperand<'_>, name: &str) -> PyResult<Buffers<'a>> {
+    let (coords, rings, polys) = op;
+    let shape = coords.shape();
+    if shape[1] != 2 {
+        return Err(PyValueError::new_err(format!(
+            "operand {name}: coordinates must have shape (n, 2), got {shape:?}"
+        )));
+    }
+    let contiguous =
+        |what: &str| PyValueError::new_err(format!("operand {name}: {what} must be C-contiguous"));
+    let flat = coords.as_slice().map_err(|_| contiguous("coordinates"))?;
+    let (pairs, _) = flat.as_chunks::<2>();
+    Ok(Buffers {
+        coords: pairs,
+        ring_offsets: rings.as_slice().map_err(|_| contiguous("ring_offsets"))?,
+        polygon_offsets: polys
+            .as_slice()
+            .map_err(|_| contiguous("polygon_offsets"))?,
+    })
+}
+
+impl Buffers<'_> {
+    fn view(&self) -> RingsView<'_> {
+        RingsView {
+            coords: self.coords,
+            ring_offsets: self.ring_offsets,
+            polygon_offsets: self.polygon_offsets,
+        }
+    }
+}
+
+fn parse<T: std::str::FromStr<Err = String>>(s: &str) -> PyResult<T> {
+    s.parse().map_err(PyValueError::new_err)
+}
+
+fn fill(rule: Option<&str>) -> PyResult<Option<FillRule>> {
+    rule.map(parse).transpose()
+}
+
+/// The operand's name in messages: `a`/`b` for the binary operations, the position for
+/// `union_all`.
+#[derive(Clone, Copy)]
+enum Naming {
+    Binary,
+    Positional,
+}
+
+fn to_py_err(py: Python<'_>, err: GeomError, naming: Naming) -> PyErr {
+    let errors = match py.import("geom.errors") {
+        Ok(m) => m,
+        Err(e) => return e,
+    };
+    let build = || -> PyResult<PyErr> {
+        match err {
+            GeomError::InvalidInput { location, reason } => {
+                let Location {
+                    operand,
+                    polygon,
+                    ring,
+                    vertex,
+                } = location;
+                let kwargs = PyDict::new(py);
+                let mut msg = match naming {
+                    Naming::Binary => {
+                        let name = if operand == 0 { "a" } else { "b" };
+                        kwargs.set_item("operand", name)?;
+                        format!("operand {name}")
+                    }
+                    Naming::Positional => {
+                        kwargs.set_item("operand", operand)?;
+                        format!("shapes[{operand}]")
+                    }
+                };
+                for (key, value) in [("polygon", polygon), ("ring", ring), ("vertex", vertex)] {
+                    kwargs.set_item(key, value)?;
+                    if let Some(v) = value {
+                        msg.push_str(&format!(", {key} {v}"));
+                    }
+                }
+                // A grid_size problem has no operand.
+                let whole_call = polygon.is_none() && reason.starts_with("grid_size");
+                let text = if whole_call {
+                    reason
+                } else {
+                    format!("{msg}: {reason}")
+                };
+                let cls = errors.getattr("InvalidGeometryError")?;
+                Ok(PyErr::from_value(cls.call((text,), Some(&kwargs))?))
+            }
+            GeomError::Internal(msg) => {
+                let cls = errors.getattr("KernelError")?;
+                Ok(PyErr::from_value(
+                    cls.call1((format!("internal kernel error: {msg}"),))?,
+                ))
+            }
+        }
+    };
+    build().unwrap_or_else(|e| e)
+}
+
+type PyResultTuple<'py> = Bound<'py, PyTuple>;
+
+fn to_py(py: Python<'_>, out: Output) -> PyResult<PyResultTuple<'_>> {
+    let n = out.polygons.coords.len();
+    let flat: Vec<f64> = out.polygons.coords.into_iter().flatten().collect();
+    let coords: Bound<'_, PyArray2<f64>> = Array2::from_shape_vec((n, 2), flat)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?
+        .into_pyarray(py);
+    let rings: Bound<'_, PyArray1<i64>> = out.polygons.ring_offsets.into_pyarray(py);
+    let polys: Bound<'_, PyArray1<i64>> = out.polygons.polygon_offsets.into_pyarray(py);
+    let degenerate: Vec<(usize, usize, usize)> = out
+        .degenerate
+        .iter()
+        .map(|l| (l.operand, l.polygon.unwrap_or(0), l.ring.unwrap_or(0)))
+        .collect();
+    PyTuple::new(
+        py,
+        [
+            coords.into_any(),
+            rings.into_any(),
+            polys.into_any(),
+            out.grid_unit.into_pyobject(py)?.into_any(),
+            degenerate.into_pyobject(py)?.into_any(),
+        ],
+    )
+}
+
+/// Runs `f` without the GIL; a panic becomes an internal error instead of unwinding
+/// into Python.
+fn compute<F>(py: Python<'_>, f: F) -> Result<Output, GeomError>
+where
+    F: FnOnce() -> Result<Output, GeomError> + Send,
+{
+    py.detach(|| {
+        catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|panic| {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "panic".into());
+            Err(GeomError::Internal(what))
+        })
+    })
+}
+
+/// `op(a, b)` on flat numpy buffers; see docs/kernel-ffi.md.
+#[pyfunction]
+#[pyo3(signature = (op, a, b, fill_a=None, fill_b=None, grid_size=None))]
+fn boolean<'py>(
+    py: Python<'py>,
+    op: &str,
+    a: PyOperand<'py>,
+    b: PyOperand<'py>,
+    fill_a: Option<&str>,
+    fill_b: Option<&str>,
+    grid_size: Option<f64>,
+) -> PyResult<PyResultTuple<'py>> {
+    let op: BoolOp = parse(op)?;
+    let (fa, fb) = (fill(fill_a)?, fill(fill_b)?);
+    let (ba, bb) = (buffers(&a, "a")?, buffers(&b, "b")?);
+    let options = Options { grid_size };
+    let result = compute(py, || {
+        let subject = Operand::new(ba.view()).with_fill(fa);
+        let clip = Operand::new(bb.view()).with_fill(fb);
+        kernel_boolean(op, &subject, &clip, &options)
+    });
+    match result {
+        Ok(out) => to_py(py, out),
+        Err(e) => Err(to_py_err(py, e, Naming::Binary)),
+    }
+}
+
+/// The union of all operands on flat numpy buffers; see docs/kernel-ffi.md.
+#[pyfunction]
+#[pyo3(signature = (operands, fill_rules, grid_size=None))]
+fn union_all<'py>(
+    py: Python<'py>,
+    operands: Vec<PyOperand<'py>>,
+    fill_rules: Vec<Option<String>>,
+    grid_size: Option<f64>,
+) -> PyResult<PyResultTuple<'py>> {
+    if fill_rules.len() != operands.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} operands but {} fill rules",
+            operands.len(),
+            fill_rules.len()
+        )));
+    }
+    let fills = fill_rules
+        .iter()
+        .map(|f| fill(f.as_deref()))
+        .collect::<PyResult<Vec<_>>>()?;
+    let bufs = operands
+        .iter()
+        .enumerate()
+        .map(|(i, o)| buffers(o, &format!("shapes[{i}]")))
+        .collect::<PyResult<Vec<_>>>()?;
+    let options = Options { grid_size };
+    let result = compute(py, || {
+        let ops: Vec<Operand<'_>> = bufs
+            .iter()
+            .zip(&fills)
+            .map(|(b, &f)| Operand::new(b.view()).with_fill(f))
+            .collect();
+        kernel_union_all(&ops, &options)
+    });
+    match result {
+        Ok(out) => to_py(py, out),
+        Err(e) => Err(to_py_err(py, e, Naming::Positional)),
+    }
+}
+
+/// Interval-list booleans on half-open `[start, end)` intervals; see docs/kernel-ffi.md.
+#[pyfunction]
+#[pyo3(signature = (op, a, b=None, bounds=None))]
+fn intervals<'py>(
+    py: Python<'py>,
+    op: &str,
+    a: PyReadonlyArray2<'py, f64>,
+    b: Option<PyReadonlyArray2<'py, f64>>,
+    bounds: Option<(f64, f64)>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let list = |arr: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<IntervalList<f64>> {
+        let view = arr.as_array();
+        if view.ncols() != 2 {
+            return Err(PyValueError::new_err(format!(
+                "{name} must have shape (k, 2)"
+            )));
+        }
+        if view.iter().any(|v| v.is_nan()) {
+            return Err(PyValueError::new_err(format!("{name} contains NaN")));
+        }
+        Ok(IntervalList::new(
+            view.rows().into_iter().map(|r| (r[0], r[1])),
+        ))
+    };
+    let a = list(&a, "a")?;
+    let need_b = || -> PyResult<IntervalList<f64>> {
+        match &b {
+            Some(b) => list(b, "b"),
+            None => Err(PyValueError::new_err(format!(
+                "{op} needs a second interval list"
+            ))),
+        }
+    };
+    let out = match op {
+        "negation" => {
+            let (lo, hi) = bounds.ok_or_else(|| PyValueError::new_err("negation needs bounds"))?;
+            if lo.is_nan() || hi.is_nan() {
+                return Err(PyValueError::new_err("bounds must not be NaN"));
+            }
+            a.negation((lo, hi))
+        }
+        "intersection" => a.intersection(&need_b()?),
+        "union" => a.union(&need_b()?),
+        "difference" => a.difference(&need_b()?),
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "unknown interval operation {op:?}: expected negation, intersection, union or difference"
+            )))
+        }
+    };
+    let spans = out.spans();
+    let flat: Vec<f64> = spans.iter().flat_map(|&(s, e)| [s, e]).collect();
+    Ok(Array2::from_shape_vec((spans.len(), 2), flat)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?
+        .into_pyarray(py))
+}
+
+#[pymodule]
+fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(boolean, m)?)?;
+    m.add_function(wrap_pyfunction!(union_all, m)?)?;
+    m.add_function(wrap_pyfunction!(intervals, m)?)?;
+    m.add("GRID_BITS", 53)?;
+    Ok(())
+}
