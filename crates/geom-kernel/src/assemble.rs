@@ -81,9 +81,7 @@ pub(crate) fn assemble(mut edges: Vec<(Point, Point)>) -> Result<GridPolygons> {
                 };
                 next[e as usize] = chosen;
             }
-            for e in i..j {
-                pinch[e] = true;
-            }
+            pinch[i..j].fill(true);
         }
         i = j;
     }
@@ -139,7 +137,7 @@ pub(crate) fn assemble(mut edges: Vec<(Point, Point)>) -> Result<GridPolygons> {
         }
         emit(std::mem::take(&mut stack));
     }
-    Ok(nest(shells, holes))
+    nest(shells, holes)
 }
 
 /// Removes vertices where the ring goes straight on. Rings from assembly are simple, so
@@ -176,7 +174,10 @@ fn drop_collinear(ring: Vec<Point>) -> Vec<Point> {
 /// noded arrangement no shell edge shares a segment with a hole edge, crosses it or has
 /// a vertex inside it. Shells that contain a hole are nested, so the smallest is the one
 /// it belongs to.
-fn nest(mut shells: Vec<(Vec<Point>, I256)>, holes: Vec<(Vec<Point>, I256)>) -> GridPolygons {
+fn nest(
+    mut shells: Vec<(Vec<Point>, I256)>,
+    holes: Vec<(Vec<Point>, I256)>,
+) -> Result<GridPolygons> {
     shells.sort_by(|a, b| a.1.cmp(&b.1).then_with(|| a.0.cmp(&b.0)));
     let boxes: Vec<[i64; 4]> = shells.iter().map(|(r, _)| bbox(r)).collect();
     let mut polygons: GridPolygons = shells.iter().map(|(r, _)| vec![r.clone()]).collect();
@@ -192,12 +193,17 @@ fn nest(mut shells: Vec<(Vec<Point>, I256)>, holes: Vec<(Vec<Point>, I256)>) -> 
                 && contains_doubled(&shells[s].0, probe)
         });
         // Every hole lies in some shell: the unbounded face is outside the result.
-        if let Some(s) = owner {
-            polygons[s].push(hole);
-        }
+        let Some(s) = owner else {
+            let p = hole[0];
+            return Err(GeomError::Internal(format!(
+                "ring assembly: hole at ({}, {}) lies in no shell",
+                p.x, p.y
+            )));
+        };
+        polygons[s].push(hole);
     }
     polygons.sort_by(|a, b| a[0][0].cmp(&b[0][0]));
-    polygons
+    Ok(polygons)
 }
 
 fn bbox(ring: &[Point]) -> [i64; 4] {

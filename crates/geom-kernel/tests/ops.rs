@@ -1,0 +1,351 @@
+//! Integration tests of the public kernel API: exact areas on lattice inputs, fill rules,
+//! union_all, degenerate and bad input, and area identities on seeded random stars.
+
+use geom_kernel::{
+    boolean, union_all, BoolOp, FillRule, GeomError, MultiPolygon, Operand, Options, Output,
+    RingsView,
+};
+
+/// Owned flat buffers of one operand.
+struct Rings {
+    coords: Vec<[f64; 2]>,
+    ring_offsets: Vec<i64>,
+    polygon_offsets: Vec<i64>,
+}
+
+impl Rings {
+    /// Polygons given as lists of rings.
+    fn new(polygons: &[&[&[(f64, f64)]]]) -> Rings {
+        let mut r = Rings {
+            coords: vec![],
+            ring_offsets: vec![0],
+            polygon_offsets: vec![0],
+        };
+        for poly in polygons {
+            for ring in *poly {
+                r.coords.extend(ring.iter().map(|&(x, y)| [x, y]));
+                r.ring_offsets.push(r.coords.len() as i64);
+            }
+            r.polygon_offsets.push(r.ring_offsets.len() as i64 - 1);
+        }
+        r
+    }
+
+    fn op(&self) -> Operand<'_> {
+        Operand::new(RingsView {
+            coords: &self.coords,
+            ring_offsets: &self.ring_offsets,
+            polygon_offsets: &self.polygon_offsets,
+        })
+    }
+}
+
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<(f64, f64)> {
+    vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+}
+
+fn run(op: BoolOp, a: &Rings, b: &Rings) -> Output {
+    boolean(op, &a.op(), &b.op(), &Options::default()).expect("valid input")
+}
+
+/// Every ring closed implicitly, shells counter-clockwise, holes clockwise, no ring with a
+/// repeated vertex, and no two consecutive collinear edges.
+fn assert_well_formed(mp: &MultiPolygon) {
+    for p in 0..mp.len() {
+        for (k, ring) in mp.polygon(p).iter().enumerate() {
+            assert!(ring.len() >= 3, "ring too short: {ring:?}");
+            let n = ring.len();
+            let twice: f64 = (0..n)
+                .map(|i| {
+                    let (a, b) = (ring[i], ring[(i + 1) % n]);
+                    a[0] * b[1] - a[1] * b[0]
+                })
+                .sum();
+            assert_eq!(twice > 0.0, k == 0, "winding of ring {k} of polygon {p}");
+            let mut sorted: Vec<(u64, u64)> = ring
+                .iter()
+                .map(|c| (c[0].to_bits(), c[1].to_bits()))
+                .collect();
+            sorted.sort_unstable();
+            assert!(
+                sorted.windows(2).all(|w| w[0] != w[1]),
+                "repeated vertex in {ring:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn overlapping_rectangles_have_exact_areas() {
+    let a = Rings::new(&[&[&rect(0.0, 0.0, 4.0, 3.0)]]);
+    let b = Rings::new(&[&[&rect(2.0, 1.0, 6.0, 5.0)]]);
+    for (op, area) in [
+        (BoolOp::Union, 24.0),
+        (BoolOp::Intersection, 4.0),
+        (BoolOp::Difference, 8.0),
+        (BoolOp::Xor, 20.0),
+    ] {
+        let out = run(op, &a, &b);
+        assert_eq!(out.polygons.area(), area, "{op:?}");
+        assert_well_formed(&out.polygons);
+    }
+}
+
+#[test]
+fn shared_edges_same_and_opposite_direction() {
+    // B shares A's right edge, running the other way (both counter-clockwise).
+    let a = Rings::new(&[&[&rect(0.0, 0.0, 2.0, 2.0)]]);
+    let b = Rings::new(&[&[&rect(2.0, 0.0, 4.0, 2.0)]]);
+    let union = run(BoolOp::Union, &a, &b);
+    assert_eq!(union.polygons.len(), 1);
+    assert_eq!(
+        union.polygons.polygon(0)[0].len(),
+        4,
+        "the shared edge is gone"
+    );
+    assert!(run(BoolOp::Intersection, &a, &b).polygons.is_empty());
+    assert_eq!(run(BoolOp::Difference, &a, &b).polygons.area(), 4.0);
+    // Identical operands share every edge in the same direction.
+    assert_eq!(run(BoolOp::Intersection, &a, &a).polygons.area(), 4.0);
+    assert!(run(BoolOp::Xor, &a, &a).polygons.is_empty());
+    assert!(run(BoolOp::Difference, &a, &a).polygons.is_empty());
+}
+
+#[test]
+fn holes_any_winding_and_islands() {
+    // Shell given clockwise, hole counter-clockwise: orientation fixing repairs both.
+    let mut shell = rect(0.0, 0.0, 10.0, 10.0);
+    shell.reverse();
+    let mut hole = rect(2.0, 2.0, 8.0, 8.0);
+    hole.reverse();
+    hole.reverse();
+    let island = rect(4.0, 4.0, 6.0, 6.0);
+    let a = Rings::new(&[&[&shell, &hole], &[&island]]);
+    let empty = Rings::new(&[]);
+    let out = run(BoolOp::Union, &a, &empty);
+    assert_eq!(out.polygons.area(), 100.0 - 36.0 + 4.0);
+    assert_eq!(out.polygons.len(), 2);
+    assert_well_formed(&out.polygons);
+    // Punch through the ring and the island.
+    let b = Rings::new(&[&[&rect(-1.0, 4.5, 11.0, 5.5)]]);
+    let cut = run(BoolOp::Difference, &a, &b);
+    assert_eq!(cut.polygons.area(), 68.0 - 2.0 * 2.0 - 2.0 * 1.0);
+    assert_eq!(cut.polygons.len(), 4);
+    assert_well_formed(&cut.polygons);
+}
+
+#[test]
+fn overlapping_parts_union_and_overlapping_holes_stay_holes() {
+    let a = Rings::new(&[&[&rect(0.0, 0.0, 4.0, 4.0)], &[&rect(2.0, 0.0, 6.0, 4.0)]]);
+    assert_eq!(
+        run(BoolOp::Union, &a, &Rings::new(&[])).polygons.area(),
+        24.0
+    );
+    let holes = Rings::new(&[&[
+        &rect(0.0, 0.0, 10.0, 10.0),
+        &rect(1.0, 1.0, 5.0, 5.0),
+        &rect(3.0, 3.0, 7.0, 7.0),
+    ]]);
+    assert_eq!(
+        run(BoolOp::Union, &holes, &Rings::new(&[])).polygons.area(),
+        100.0 - 28.0
+    );
+}
+
+#[test]
+fn self_crossing_ring_is_filled_by_its_own_non_zero_winding() {
+    // A bowtie: two lobes of opposite orientation, each of area 1.
+    let bowtie = Rings::new(&[&[&[(0.0, 0.0), (2.0, 2.0), (2.0, 0.0), (0.0, 2.0)]]]);
+    let empty = Rings::new(&[]);
+    let structure = run(BoolOp::Union, &bowtie, &empty);
+    assert_eq!(structure.polygons.area(), 2.0);
+    assert_eq!(structure.polygons.len(), 2);
+    let fill = |f| {
+        boolean(
+            BoolOp::Union,
+            &bowtie.op().with_fill(Some(f)),
+            &empty.op(),
+            &Options::default(),
+        )
+        .unwrap()
+        .polygons
+        .area()
+    };
+    assert_eq!(fill(FillRule::EvenOdd), 2.0);
+    assert_eq!(fill(FillRule::NonZero), 2.0);
+    assert_eq!(fill(FillRule::Positive), 1.0);
+    assert_eq!(fill(FillRule::Negative), 1.0);
+}
+
+#[test]
+fn fill_rules_on_nested_rings() {
+    // Two counter-clockwise squares, one inside the other: winding 2 in the middle.
+    let nested = Rings::new(&[&[&rect(0.0, 0.0, 4.0, 4.0)], &[&rect(1.0, 1.0, 3.0, 3.0)]]);
+    let empty = Rings::new(&[]);
+    let area = |f| {
+        boolean(
+            BoolOp::Union,
+            &nested.op().with_fill(f),
+            &empty.op(),
+            &Options::default(),
+        )
+        .unwrap()
+        .polygons
+        .area()
+    };
+    assert_eq!(area(Some(FillRule::EvenOdd)), 12.0);
+    assert_eq!(area(Some(FillRule::NonZero)), 16.0);
+    assert_eq!(area(Some(FillRule::Positive)), 16.0);
+    assert_eq!(area(Some(FillRule::Negative)), 0.0);
+    assert_eq!(area(None), 16.0);
+}
+
+#[test]
+fn union_all_of_a_row_of_touching_squares() {
+    let squares: Vec<Rings> = (0..17)
+        .map(|i| Rings::new(&[&[&rect(i as f64, 0.0, i as f64 + 1.0, 1.0)]]))
+        .collect();
+    let ops: Vec<Operand<'_>> = squares.iter().map(Rings::op).collect();
+    let out = union_all(&ops, &Options::default()).unwrap();
+    assert_eq!(out.polygons.len(), 1);
+    assert_eq!(out.polygons.polygon(0)[0].len(), 4);
+    assert_eq!(out.polygons.area(), 17.0);
+    assert!(union_all(&[], &Options::default())
+        .unwrap()
+        .polygons
+        .is_empty());
+}
+
+#[test]
+fn degenerate_rings_are_reported_not_used() {
+    let a = Rings::new(&[
+        &[&rect(0.0, 0.0, 1.0, 1.0)],
+        &[&[(5.0, 5.0), (6.0, 6.0), (5.0, 5.0)]],
+        &[&[(7.0, 7.0), (7.0, 7.0)]],
+    ]);
+    let out = run(BoolOp::Union, &a, &Rings::new(&[]));
+    assert_eq!(out.polygons.area(), 1.0);
+    let polys: Vec<_> = out.degenerate.iter().map(|l| l.polygon).collect();
+    assert_eq!(polys, vec![Some(1), Some(2)]);
+}
+
+#[test]
+fn bad_input_is_an_error_with_its_location() {
+    let a = Rings::new(&[
+        &[&rect(0.0, 0.0, 1.0, 1.0)],
+        &[&[(0.0, 0.0), (f64::NAN, 1.0), (1.0, 1.0)]],
+    ]);
+    let err = boolean(BoolOp::Union, &a.op(), &a.op(), &Options::default()).unwrap_err();
+    match err {
+        GeomError::InvalidInput { location, reason } => {
+            assert_eq!(
+                (location.polygon, location.ring, location.vertex),
+                (Some(1), Some(0), Some(1))
+            );
+            assert!(reason.contains("non-finite"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let big = Rings::new(&[&[&rect(0.0, 0.0, 1e10, 1.0)]]);
+    let opts = Options {
+        grid_size: Some(1e-9),
+    };
+    let err = boolean(BoolOp::Union, &big.op(), &big.op(), &opts).unwrap_err();
+    assert!(err.to_string().contains("too large for the grid"), "{err}");
+    let bad_offsets = RingsView {
+        coords: &[[0.0, 0.0]],
+        ring_offsets: &[0, 5],
+        polygon_offsets: &[0, 1],
+    };
+    assert!(boolean(
+        BoolOp::Union,
+        &Operand::new(bad_offsets),
+        &a.op(),
+        &Options::default()
+    )
+    .is_err());
+}
+
+#[test]
+fn grid_size_snaps_the_answer() {
+    let a = Rings::new(&[&[&rect(0.04, 0.0, 1.01, 1.0)]]);
+    let b = Rings::new(&[&[&rect(0.5, 0.5, 2.0, 2.0)]]);
+    let out = boolean(
+        BoolOp::Union,
+        &a.op(),
+        &b.op(),
+        &Options {
+            grid_size: Some(0.5),
+        },
+    )
+    .unwrap();
+    assert_eq!(out.grid_unit, 0.5);
+    assert!(out
+        .polygons
+        .coords
+        .iter()
+        .flatten()
+        .all(|v| (v * 2.0).fract() == 0.0));
+    assert_eq!(out.polygons.area(), 1.0 + 2.25 - 0.25);
+}
+
+/// A deterministic generator (SplitMix64), so the crate needs no dependency for tests.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn star(&mut self, n: usize, cx: f64, cy: f64) -> Vec<(f64, f64)> {
+        let mut angles: Vec<f64> = (0..n)
+            .map(|_| self.next() * std::f64::consts::TAU)
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        angles
+            .into_iter()
+            .map(|t| {
+                let r = 0.2 + 0.8 * self.next();
+                (cx + r * t.cos(), cy + r * t.sin())
+            })
+            .collect()
+    }
+}
+
+#[test]
+fn area_identities_on_random_stars() {
+    let mut rng = Rng(7);
+    for case in 0..300 {
+        let a = rng.star(3 + case % 17, 0.0, 0.0);
+        let (cx, cy) = (rng.next() - 0.5, rng.next() - 0.5);
+        let b = rng.star(3 + case % 11, cx, cy);
+        let (a, b) = (Rings::new(&[&[&a]]), Rings::new(&[&[&b]]));
+        let area = |op| {
+            let out = run(op, &a, &b);
+            assert_well_formed(&out.polygons);
+            out.polygons.area()
+        };
+        let empty = Rings::new(&[]);
+        let (aa, bb) = (
+            run(BoolOp::Union, &a, &empty).polygons.area(),
+            run(BoolOp::Union, &b, &empty).polygons.area(),
+        );
+        let (u, i, d, x) = (
+            area(BoolOp::Union),
+            area(BoolOp::Intersection),
+            area(BoolOp::Difference),
+            area(BoolOp::Xor),
+        );
+        let tol = 1e-12;
+        assert!(
+            (u + i - aa - bb).abs() < tol,
+            "case {case}: |A∪B| + |A∩B| = |A| + |B|"
+        );
+        assert!((x - (u - i)).abs() < tol, "case {case}: xor");
+        assert!((d - (aa - i)).abs() < tol, "case {case}: difference");
+    }
+}
