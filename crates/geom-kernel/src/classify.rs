@@ -49,15 +49,31 @@ impl EdgeClass {
 pub(crate) fn windings_below(segs: &[Segment]) -> Result<Vec<[i32; 2]>> {
     let n = segs.len();
     // Starts in sweep order; segments starting at one point from bottom to top, which
-    // for directions in the right half plane is clockwise-first order.
+    // for directions in the right half plane is clockwise-first order. The noded segments
+    // come sorted by `(a, b)`, so only runs with a common start need reordering.
+    debug_assert!(segs
+        .windows(2)
+        .all(|w| (w[0].a, w[0].b) <= (w[1].a, w[1].b)));
     let mut starts: Vec<u32> = (0..n as u32).collect();
-    starts.sort_unstable_by(|&i, &j| {
-        let (s, t) = (&segs[i as usize], &segs[j as usize]);
-        s.a.cmp(&t.a).then_with(|| {
-            let c = cross(s.b.x - s.a.x, s.b.y - s.a.y, t.b.x - t.a.x, t.b.y - t.a.y);
-            0.cmp(&c)
-        })
-    });
+    let mut run = 0;
+    while run < n {
+        let mut end = run + 1;
+        while end < n && segs[end].a == segs[run].a {
+            end += 1;
+        }
+        if end - run > 1 {
+            starts[run..end].sort_unstable_by(|&i, &j| {
+                let (s, t) = (&segs[i as usize], &segs[j as usize]);
+                0.cmp(&cross(
+                    s.b.x - s.a.x,
+                    s.b.y - s.a.y,
+                    t.b.x - t.a.x,
+                    t.b.y - t.a.y,
+                ))
+            });
+        }
+        run = end;
+    }
     let mut ends: Vec<u32> = (0..n as u32).collect();
     ends.sort_unstable_by_key(|&i| segs[i as usize].b);
 
@@ -162,6 +178,7 @@ mod tests {
         };
         let mut segs = square(0, 10);
         segs.extend(square(2, 4));
+        segs.sort_unstable_by_key(|s| (s.a, s.b));
         let below = windings_below(&segs).unwrap();
         for (s, w) in segs.iter().zip(&below) {
             let inner = s.a.x >= 2 && s.b.x <= 4 && s.a.y >= 2 && s.b.y <= 4;
