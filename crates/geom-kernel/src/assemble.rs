@@ -215,7 +215,7 @@ fn bbox(ring: &[Point]) -> [i64; 4] {
 
 /// Whether the point `(qx / 2, qy / 2)` is inside `ring` (not on it): the winding-number
 /// test of Sunday with exact orientations on doubled coordinates.
-fn contains_doubled(ring: &[Point], (qx, qy): (i64, i64)) -> bool {
+pub(crate) fn contains_doubled(ring: &[Point], (qx, qy): (i64, i64)) -> bool {
     let q = Point { x: qx, y: qy };
     let mut wn = 0i32;
     let n = ring.len();

@@ -51,11 +51,13 @@ pub mod overlay;
 pub mod predicates;
 pub mod shape;
 pub mod split;
+pub mod validate;
 
 pub use error::{GeomError, Location, Result};
 pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
 pub use shape::{MultiPolygon, RingsView};
+pub use validate::{validate, Problem};
 
 use overlay::{max_abs, overlay_grid, to_grid, to_multipolygon, union_all_grid, GridOperand};
 use std::str::FromStr;

@@ -66,7 +66,7 @@ pub(crate) fn node(segments: Vec<Segment>, track_rings: bool) -> Result<Noded> {
 }
 
 /// Up to two cut points for each of two segments.
-type Cuts = ([Option<Point>; 2], [Option<Point>; 2]);
+pub(crate) type Cuts = ([Option<Point>; 2], [Option<Point>; 2]);
 
 /// Where `s` and `t` must be cut so that they meet only at common endpoints; `None` when
 /// they already do.
@@ -106,19 +106,42 @@ fn find_cuts(
     track: bool,
     nonsimple: &mut Vec<u32>,
 ) -> Vec<(u32, Point)> {
-    let mut active: Vec<u32> = Vec::new();
     let mut cuts = Vec::new();
-    let any_dirty = dirty.iter().any(|&d| d);
-    if !any_dirty {
+    if !dirty.iter().any(|&d| d) {
         return cuts;
     }
-    for (i, s) in segs.iter().enumerate() {
-        let i = i as u32;
-        let (sy0, sy1) = if s.a.y <= s.b.y {
+    for_each_meeting(segs, Some(dirty), |i, j, (cs, ct)| {
+        cuts.extend(cs.into_iter().flatten().map(|p| (i, p)));
+        cuts.extend(ct.into_iter().flatten().map(|p| (j, p)));
+        let (s, t) = (&segs[i as usize], &segs[j as usize]);
+        if track && s.ring == t.ring && s.ring != NO_RING {
+            nonsimple.push(s.ring);
+        }
+    });
+    cuts
+}
+
+/// Calls `f(i, j, cuts)` for every pair of segments that meet other than at common
+/// endpoints (a crossing, an endpoint inside the other, a partial collinear overlap),
+/// found by a sweep over x; `segs` must be sorted by `a.x`. With `dirty`, pairs of two
+/// clean segments are skipped.
+pub(crate) fn for_each_meeting(
+    segs: &[Segment],
+    dirty: Option<&[bool]>,
+    mut f: impl FnMut(u32, u32, Cuts),
+) {
+    let mut active: Vec<u32> = Vec::new();
+    let is_dirty = |i: u32| dirty.is_none_or(|d| d[i as usize]);
+    let y_range = |s: &Segment| {
+        if s.a.y <= s.b.y {
             (s.a.y, s.b.y)
         } else {
             (s.b.y, s.a.y)
-        };
+        }
+    };
+    for (i, s) in segs.iter().enumerate() {
+        let i = i as u32;
+        let (sy0, sy1) = y_range(s);
         let mut k = 0;
         while k < active.len() {
             let j = active[k];
@@ -128,28 +151,19 @@ fn find_cuts(
                 continue;
             }
             k += 1;
-            if !(dirty[i as usize] || dirty[j as usize]) {
+            if !(is_dirty(i) || is_dirty(j)) {
                 continue;
             }
-            let (ty0, ty1) = if t.a.y <= t.b.y {
-                (t.a.y, t.b.y)
-            } else {
-                (t.b.y, t.a.y)
-            };
+            let (ty0, ty1) = y_range(t);
             if ty1 < sy0 || sy1 < ty0 {
                 continue;
             }
-            if let Some((cs, ct)) = pair_cuts(s, t) {
-                cuts.extend(cs.into_iter().flatten().map(|p| (i, p)));
-                cuts.extend(ct.into_iter().flatten().map(|p| (j, p)));
-                if track && s.ring == t.ring && s.ring != NO_RING {
-                    nonsimple.push(s.ring);
-                }
+            if let Some(cuts) = pair_cuts(s, t) {
+                f(i, j, cuts);
             }
         }
         active.push(i);
     }
-    cuts
 }
 
 /// Two lists sorted by `(a, b)` as one sorted list, in linear time.

@@ -2,8 +2,8 @@
 //! union_all, degenerate and bad input, and area identities on seeded random stars.
 
 use geom_kernel::{
-    boolean, union_all, BoolOp, FillRule, GeomError, MultiPolygon, Operand, Options, Output,
-    RingsView,
+    boolean, union_all, validate, BoolOp, FillRule, GeomError, MultiPolygon, Operand, Options,
+    Output, RingsView,
 };
 
 /// Owned flat buffers of one operand.
@@ -48,9 +48,15 @@ fn run(op: BoolOp, a: &Rings, b: &Rings) -> Output {
     boolean(op, &a.op(), &b.op(), &Options::default()).expect("valid input")
 }
 
-/// Every ring closed implicitly, shells counter-clockwise, holes clockwise, no ring with a
-/// repeated vertex, and no two consecutive collinear edges.
+/// Valid by the kernel's own exact validator (OGC + RFC 7946), and checked here once more
+/// in plain floating point: shells counter-clockwise, holes clockwise, no repeated vertex.
 fn assert_well_formed(mp: &MultiPolygon) {
+    let view = RingsView {
+        coords: &mp.coords,
+        ring_offsets: &mp.ring_offsets,
+        polygon_offsets: &mp.polygon_offsets,
+    };
+    assert_eq!(validate(&view, true).unwrap(), vec![], "{mp:?}");
     for p in 0..mp.len() {
         for (k, ring) in mp.polygon(p).iter().enumerate() {
             assert!(ring.len() >= 3, "ring too short: {ring:?}");

@@ -3,8 +3,8 @@
 //! so none crosses the FFI. No geometry is decided here.
 
 use geom_kernel::{
-    boolean as kernel_boolean, union_all as kernel_union_all, BoolOp, FillRule, GeomError,
-    IntervalList, Location, Operand, Options, Output, RingsView,
+    boolean as kernel_boolean, union_all as kernel_union_all, validate as kernel_validate, BoolOp,
+    FillRule, GeomError, IntervalList, Location, Operand, Options, Output, RingsView,
 };
 use numpy::ndarray::Array2;
 use numpy::{
@@ -298,11 +298,35 @@ fn intervals<'py>(
         .into_pyarray(py))
 }
 
+/// One validity problem as it crosses back: (polygon, ring, vertex, reason).
+type PyProblem = (usize, Option<usize>, Option<usize>, String);
+
+/// Every reason an operand is not a valid multi-polygon: (polygon, ring, vertex, reason).
+#[pyfunction]
+#[pyo3(signature = (a, rfc7946=false))]
+fn validate<'py>(py: Python<'py>, a: PyOperand<'py>, rfc7946: bool) -> PyResult<Vec<PyProblem>> {
+    let buffers = buffers(&a, "a")?;
+    let result = py.detach(|| {
+        catch_unwind(AssertUnwindSafe(|| {
+            kernel_validate(&buffers.view(), rfc7946)
+        }))
+        .unwrap_or_else(|_| Err(GeomError::Internal("validation panicked".into())))
+    });
+    match result {
+        Ok(problems) => Ok(problems
+            .into_iter()
+            .map(|p| (p.polygon, p.ring, p.vertex, p.reason))
+            .collect()),
+        Err(e) => Err(to_py_err(py, e, Naming::Binary)),
+    }
+}
+
 #[pymodule]
 fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boolean, m)?)?;
     m.add_function(wrap_pyfunction!(union_all, m)?)?;
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add("GRID_BITS", 53)?;
     Ok(())
 }
