@@ -67,7 +67,8 @@ fuzz_target!(|data: &[u8]| {
     let area_of = |o: &Operand<'_>| boolean(BoolOp::Union, o, &empty, &opts).unwrap().polygons.area();
     let (aa, ab) = (area_of(&oa), area_of(&ob));
     let [u, i, d, x] = areas;
-    let tol = 1e-9 * (aa + ab + 1e-300) + 64.0 * scale * scale;
+    // Rounding moves areas by ~1e-13 scale²; any missing or extra face is far larger.
+    let tol = 1e-9 * (aa + ab) + 1e-9 * scale * scale;
     assert!((u + i - aa - ab).abs() <= tol, "|A∪B| + |A∩B| = |A| + |B|: {u} + {i} vs {aa} + {ab}");
     assert!((x - (u - i)).abs() <= tol, "xor = union - intersection: {x} vs {u} - {i}");
     assert!((d - (aa - i)).abs() <= tol, "difference = |A| - |A∩B|: {d} vs {aa} - {i}");
