@@ -7,9 +7,11 @@
 //! ones did not; so the split is repeated on the new fragments until the arrangement is
 //! *noded*: any two segments meet only at common endpoints or coincide. Those are the
 //! consistency conditions of snap rounding (Hobby, "Practical segment intersection with
-//! finite precision output", 1999): no vertex lies inside a segment (every edge through
-//! a rounded point's cell that touches it is split there too) and no two segments cross.
-//! In practice the repetition ends after one extra pass over the few new fragments.
+//! finite precision output", 1999): every segment through a rounded crossing's unit cell
+//! (a hot pixel) is cut at that point too, no vertex lies inside a segment, and no two
+//! segments cross. Hot pixels keep nearly parallel segments from walking: without them a
+//! rounded crossing can make a new crossing one unit along, pass after pass. In practice
+//! the repetition ends after one extra pass over the few new fragments.
 //!
 //! Candidate pairs come from a sweep over x; in repeated passes only pairs with a new
 //! fragment are tested, since an old pair was found apart before.
@@ -110,15 +112,77 @@ fn find_cuts(
     if !dirty.iter().any(|&d| d) {
         return cuts;
     }
+    let mut hot = Vec::new();
     for_each_meeting(segs, Some(dirty), |i, j, (cs, ct)| {
+        let (s, t) = (&segs[i as usize], &segs[j as usize]);
+        for p in cs.into_iter().chain(ct).flatten() {
+            // A point that is no endpoint of the pair is a rounded crossing.
+            if ![s.a, s.b, t.a, t.b].contains(&p) {
+                hot.push(p);
+            }
+        }
         cuts.extend(cs.into_iter().flatten().map(|p| (i, p)));
         cuts.extend(ct.into_iter().flatten().map(|p| (j, p)));
-        let (s, t) = (&segs[i as usize], &segs[j as usize]);
         if track && s.ring == t.ring && s.ring != NO_RING {
             nonsimple.push(s.ring);
         }
     });
+    snap_to_hot_pixels(segs, hot, &mut cuts);
     cuts
+}
+
+/// Snap rounding's hot pixels: every segment that passes through the unit cell around a
+/// rounded crossing point is cut there too, so that segments which the rounding brought
+/// together meet at that point instead of crossing again one cell further on. Without
+/// this, nearly parallel segments crossing a third one can make every pass produce a
+/// new crossing one grid unit along from the last, a walk that never settles.
+fn snap_to_hot_pixels(segs: &[Segment], mut hot: Vec<Point>, cuts: &mut Vec<(u32, Point)>) {
+    if hot.is_empty() {
+        return;
+    }
+    hot.sort_unstable();
+    hot.dedup();
+    for (i, s) in segs.iter().enumerate() {
+        let (y0, y1) = if s.a.y <= s.b.y {
+            (s.a.y, s.b.y)
+        } else {
+            (s.b.y, s.a.y)
+        };
+        // The cell [h - 1/2, h + 1/2]² meets the segment's box iff h is inside the box.
+        let first = hot.partition_point(|h| h.x < s.a.x);
+        for &h in hot[first..].iter().take_while(|h| h.x <= s.b.x) {
+            if h.y < y0 || h.y > y1 || h == s.a || h == s.b {
+                continue;
+            }
+            if passes_through_cell(s, h) {
+                cuts.push((i as u32, h));
+            }
+        }
+    }
+}
+
+/// Whether the segment's line passes through the closed unit cell centred on `h` (the
+/// boxes are known to overlap): not all four corners strictly on one side. Exact, on
+/// doubled coordinates.
+fn passes_through_cell(s: &Segment, h: Point) -> bool {
+    let double = |p: Point| Point {
+        x: 2 * p.x,
+        y: 2 * p.y,
+    };
+    let (a, b) = (double(s.a), double(s.b));
+    let mut sides = [false; 2];
+    for (dx, dy) in [(-1, -1), (1, -1), (1, 1), (-1, 1)] {
+        let corner = Point {
+            x: 2 * h.x + dx,
+            y: 2 * h.y + dy,
+        };
+        match orient(a, b, corner) {
+            std::cmp::Ordering::Greater => sides[0] = true,
+            std::cmp::Ordering::Less => sides[1] = true,
+            Equal => return true,
+        }
+    }
+    sides[0] && sides[1]
 }
 
 /// Calls `f(i, j, cuts)` for every pair of segments that meet other than at common

@@ -13,11 +13,11 @@ use crate::classify::windings_below;
 use crate::error::Result;
 use crate::grid::{Grid, Point};
 use crate::orient::{fix_orientation, Role};
-use crate::overlap::combine_sorted;
-use crate::predicates::doubled_area;
-use crate::shape::{RingsView, Segment};
-use crate::split::for_each_meeting;
+use crate::predicates::{doubled_area, orient};
+use crate::shape::{RingsView, Segment, NO_RING};
+use crate::split::{for_each_meeting, node};
 use ethnum::I256;
+use std::cmp::Ordering::Equal;
 
 /// One reason a multi-polygon is not valid, and where.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -165,10 +165,18 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
         let point = cs.into_iter().chain(ct).flatten().next().unwrap_or(s.a);
         let at = grid.to_xy(point);
         let ((p0, r0), (p1, r1)) = (name(s.ring), name(t.ring));
-        let reason = if s.ring == t.ring {
-            format!("ring crosses itself near {at:?}")
-        } else {
-            format!("ring crosses or touches polygon {p1}, ring {r1} inside an edge near {at:?}")
+        let collinear = orient(s.a, s.b, t.a) == Equal && orient(s.a, s.b, t.b) == Equal;
+        // A cut point that is an endpoint of the other segment is a touch, not a crossing.
+        let touch = !collinear && [s.a, s.b, t.a, t.b].contains(&point);
+        let reason = match (s.ring == t.ring, collinear, touch) {
+            (true, _, true) => format!("ring touches itself inside an edge at {at:?}"),
+            (true, _, false) => format!("ring crosses itself near {at:?}"),
+            // Rings of a polygon, or polygons, may touch at points (OGC).
+            (false, false, true) => return,
+            (false, true, _) => {
+                format!("an edge overlaps an edge of polygon {p1}, ring {r1} near {at:?}")
+            }
+            (false, false, false) => format!("ring crosses polygon {p1}, ring {r1} near {at:?}"),
         };
         problems.push(Problem {
             polygon: p0,
@@ -181,16 +189,25 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
         return Ok(problems);
     }
 
-    // A noded boundary: every edge must have winding 0 on one side and 1 on the other.
-    let tagged: Vec<(Segment, bool)> = segs.iter().map(|&s| (s, false)).collect();
-    let (merged, _) = combine_sorted(tagged);
+    // The boundary, cut where rings touch, is noded: every edge must have winding 0 on one
+    // side and 1 on the other.
+    let merged = node(segs.clone(), false)?.segments;
     let below = windings_below(&merged)?;
+    // Merged pieces may have lost their ring tag; find one by position for messages.
+    let owner = |s: &Segment| {
+        if s.ring != NO_RING {
+            return s.ring;
+        }
+        segs.iter()
+            .find(|t| t.a == s.a || t.b == s.b)
+            .map_or(0, |t| t.ring)
+    };
     for (s, w) in merged.iter().zip(&below) {
         let (lo, hi) = (w[0], w[0] + s.wind[0]);
         if (lo, hi) == (0, 1) || (lo, hi) == (1, 0) {
             continue;
         }
-        let (p, r) = name(s.ring);
+        let (p, r) = name(owner(s));
         let at = grid.to_xy(s.a);
         let reason = if lo.max(hi) > 1 {
             format!("polygons overlap along the edge from {at:?}")
@@ -250,13 +267,21 @@ mod tests {
     }
 
     #[test]
+    fn rings_may_touch_at_a_point_inside_an_edge() {
+        let hole = [[2.0, 0.0], [1.0, 1.0], [3.0, 1.0]];
+        assert_eq!(check(&[&SQUARE, &hole], &[0, 2]), vec![]);
+        let neighbour = [[4.0, 2.0], [6.0, 1.0], [6.0, 3.0]];
+        assert_eq!(check(&[&SQUARE, &neighbour], &[0, 1, 2]), vec![]);
+    }
+
+    #[test]
     fn overlapping_polygons() {
         let shifted = SQUARE.map(|[x, y]| [x + 2.0, y]);
         let problems = check(&[&SQUARE, &shifted], &[0, 1, 2]);
         assert!(
             problems
                 .iter()
-                .any(|p| p.reason.contains("crosses or touches")),
+                .any(|p| p.reason.contains("overlaps an edge")),
             "{problems:?}"
         );
         let inner = SQUARE.map(|[x, y]| [x / 4.0 + 1.0, y / 4.0 + 1.0]);

@@ -37,6 +37,10 @@ fn decode(bytes: &[u8], scale: f64) -> Decoded {
     d
 }
 
+fn view(d: &Decoded) -> RingsView<'_> {
+    RingsView { coords: &d.coords, ring_offsets: &d.rings, polygon_offsets: &d.polygons }
+}
+
 fn fill(b: u8) -> Option<FillRule> {
     [None, Some(FillRule::EvenOdd), Some(FillRule::NonZero), Some(FillRule::Positive), Some(FillRule::Negative)]
         [(b % 5) as usize]
@@ -50,7 +54,6 @@ fuzz_target!(|data: &[u8]| {
     let split = (head[0] as usize * rest.len()) / 256;
     let scale = [1.0, 0.1, 1e-9, 3.7e12][(head[1] % 4) as usize];
     let (a, b) = (decode(&rest[..split], scale), decode(&rest[split..], scale));
-    let view = |d: &Decoded| RingsView { coords: &d.coords, ring_offsets: &d.rings, polygon_offsets: &d.polygons };
     let (fa, fb) = (fill(head[2]), fill(head[3]));
     let (oa, ob) = (Operand::new(view(&a)).with_fill(fa), Operand::new(view(&b)).with_fill(fb));
     let opts = Options::default();

@@ -1,0 +1,82 @@
+//! Regression cases found by the fuzzer (`fuzz/fuzz_targets/boolean.rs`), named after
+//! what broke. Each must give a valid answer.
+
+use geom_kernel::{boolean, validate, BoolOp, FillRule, Operand, Options, RingsView};
+
+fn assert_valid_for_every_op(
+    a: RingsView<'_>,
+    fa: Option<FillRule>,
+    b: RingsView<'_>,
+    fb: Option<FillRule>,
+) {
+    for op in [
+        BoolOp::Union,
+        BoolOp::Intersection,
+        BoolOp::Difference,
+        BoolOp::Xor,
+    ] {
+        let out = boolean(
+            op,
+            &Operand::new(a).with_fill(fa),
+            &Operand::new(b).with_fill(fb),
+            &Options::default(),
+        )
+        .unwrap_or_else(|e| panic!("{op:?}: {e}"));
+        let mp = &out.polygons;
+        let view = RingsView {
+            coords: &mp.coords,
+            ring_offsets: &mp.ring_offsets,
+            polygon_offsets: &mp.polygon_offsets,
+        };
+        assert_eq!(validate(&view, true).unwrap(), vec![], "{op:?}");
+    }
+}
+
+/// Two nearly coincident edges crossing a horizontal one: without hot pixels, each pass
+/// of the split rounded a new crossing one grid unit further along, and noding never
+/// settled (fuzz crash-1eb03c86).
+#[test]
+fn nearly_parallel_crossings_walking_along_an_edge() {
+    let a = [
+        [1.1e-08, 1.2e-08],
+        [9e-09, 1.1e-08],
+        [1.2e-08, 1.1e-08],
+        [0.0, 8e-09],
+        [0.0, 4e-09],
+    ];
+    let b = [
+        [1.1e-08, 1.2e-08],
+        [9e-09, 1.1e-08],
+        [1.2e-08, 1.1e-08],
+        [0.0, 8e-09],
+        [8e-09, 0.0],
+    ];
+    let va = RingsView {
+        coords: &a,
+        ring_offsets: &[0, 5],
+        polygon_offsets: &[0, 1],
+    };
+    let vb = RingsView {
+        coords: &b,
+        ring_offsets: &[0, 5, 5],
+        polygon_offsets: &[0, 1, 2],
+    };
+    assert_valid_for_every_op(va, None, vb, Some(FillRule::Negative));
+}
+
+/// A ring touching another ring inside an edge is valid (OGC allows rings to touch at
+/// points); the validator once called it a crossing (fuzz crash-67340f3f: one
+/// self-crossing ring against nothing, union).
+#[test]
+fn touch_inside_an_edge_after_collinear_vertex_removal() {
+    let b: Vec<[f64; 2]> = [(0, 1), (1, 5), (0, 0), (1, 15), (3, 5), (0, 5)]
+        .iter()
+        .map(|&(x, y)| [x as f64 * 1e-9, y as f64 * 1e-9])
+        .collect();
+    let vb = RingsView {
+        coords: &b,
+        ring_offsets: &[0, 6],
+        polygon_offsets: &[0, 1],
+    };
+    assert_valid_for_every_op(RingsView::EMPTY, None, vb, None);
+}
