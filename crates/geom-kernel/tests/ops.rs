@@ -355,3 +355,21 @@ fn area_identities_on_random_stars() {
         assert!((d - (aa - i)).abs() < tol, "case {case}: difference");
     }
 }
+
+#[test]
+fn a_hole_outside_its_shell_removes_nothing_from_other_parts() {
+    // Found by tests/test_exact.py (stray_holes): polygon 1's hole lies in polygon 0.
+    let square = rect(0.0, 0.0, 10.0, 10.0);
+    let small = rect(20.0, 0.0, 21.0, 1.0);
+    let stray = rect(4.0, 4.0, 6.0, 6.0);
+    let a = Rings::new(&[&[&square], &[&small, &stray]]);
+    let out = run(BoolOp::Union, &a, &Rings::new(&[]));
+    assert_eq!(out.polygons.area(), 101.0);
+    // A hole nested in another hole of its polygon, under another part, likewise.
+    let lake = rect(1.0, 1.0, 9.0, 9.0);
+    let inner = rect(3.0, 3.0, 5.0, 5.0);
+    let island = rect(2.0, 2.0, 6.0, 6.0);
+    let b = Rings::new(&[&[&square, &lake, &inner], &[&island]]);
+    let out = run(BoolOp::Union, &b, &Rings::new(&[]));
+    assert_eq!(out.polygons.area(), 100.0 - 64.0 + 16.0);
+}
