@@ -195,7 +195,8 @@ pub struct Output {
     pub polygons: MultiPolygon,
     /// The grid spacing the answer was computed on.
     pub grid_unit: f64,
-    /// Input rings with fewer than three distinct grid points, which bound nothing.
+    /// Input rings with fewer than three distinct grid points, or all on one line, which
+    /// bound nothing.
     pub degenerate: Vec<Location>,
 }
 

@@ -63,8 +63,8 @@ pub(crate) fn max_abs(view: &RingsView<'_>) -> (f64, f64) {
 }
 
 /// Converts an operand to the grid. Consecutive repeated points (and the closing point)
-/// are removed; rings with fewer than three distinct points bound nothing and are left
-/// out, and their locations returned so the caller can say so.
+/// are removed; rings with fewer than three distinct points, or all on one line, bound
+/// nothing and are left out, and their locations returned so the caller can say so.
 pub(crate) fn to_grid(
     view: &RingsView<'_>,
     operand: usize,
@@ -87,7 +87,7 @@ pub(crate) fn to_grid(
                 return Err(GeomError::invalid(
                     here.with_vertex(v),
                     format!(
-                        "coordinate ({x}, {y}) is too large for the grid: at most {} units of {} from the origin",
+                        "coordinate ({x}, {y}) is too large for the grid: at most {} units of {:e} from the origin",
                         MAX_COORD,
                         grid.unit()
                     ),
@@ -121,18 +121,19 @@ pub(crate) fn to_grid(
     ))
 }
 
+/// Whether a ring (consecutive repeats removed) bounds anything: at least three distinct
+/// points, not all on one line. A ring that fails bounds no area under any fill rule.
 fn distinct_at_least_three(pts: &[Point]) -> bool {
-    match pts.len() {
-        0..=2 => false,
-        // Without consecutive repeats, four or more points can still alternate between two.
-        n if n <= 8 => {
-            let mut v = pts.to_vec();
-            v.sort_unstable();
-            v.dedup();
-            v.len() >= 3
-        }
-        _ => true,
+    if pts.len() < 3 {
+        return false;
     }
+    let p0 = pts[0];
+    // Two distinct points only (they may alternate) or all on one line: degenerate.
+    let Some(&p1) = pts.iter().find(|&&p| p != p0) else {
+        return false;
+    };
+    pts.iter()
+        .any(|&p| crate::predicates::orient(p0, p1, p) != std::cmp::Ordering::Equal)
 }
 
 /// The segments of both operands, orientation fixed where the fill rule asks for it.

@@ -373,3 +373,15 @@ fn a_hole_outside_its_shell_removes_nothing_from_other_parts() {
     let out = run(BoolOp::Union, &b, &Rings::new(&[]));
     assert_eq!(out.polygons.area(), 100.0 - 64.0 + 16.0);
 }
+
+#[test]
+fn collinear_rings_are_degenerate_too() {
+    let a = Rings::new(&[
+        &[&rect(0.0, 0.0, 1.0, 1.0)],
+        &[&[(0.0, 5.0), (1.0, 5.0), (3.0, 5.0), (2.0, 5.0)]],
+    ]);
+    let out = run(BoolOp::Union, &a, &Rings::new(&[]));
+    assert_eq!(out.polygons.area(), 1.0);
+    assert_eq!(out.degenerate.len(), 1);
+    assert_eq!(out.degenerate[0].polygon, Some(1));
+}

@@ -1,0 +1,43 @@
+"""Type stub of the Rust extension ``geom._kernel`` (see docs/kernel-ffi.md).
+
+``tests/test_api.py`` checks it against the built module.
+"""
+
+import numpy as np
+from numpy.typing import NDArray
+
+Operand = tuple[
+    NDArray[np.float64],  # coords (n, 2), C-contiguous, ring after ring
+    NDArray[np.int64],  # ring_offsets (R + 1,)
+    NDArray[np.int64],  # polygon_offsets (P + 1,), shell first
+]
+Result = tuple[
+    NDArray[np.float64],  # coords (m, 2), open rings
+    NDArray[np.int64],  # ring_offsets
+    NDArray[np.int64],  # polygon_offsets (shell first, then holes)
+    float,  # grid_unit
+    list[tuple[int, int, int]],  # degenerate input rings (operand, polygon, ring)
+]
+
+GRID_BITS: int
+
+def boolean(
+    op: str,
+    a: Operand,
+    b: Operand,
+    fill_a: str | None = None,
+    fill_b: str | None = None,
+    grid_size: float | None = None,
+) -> Result: ...
+def union_all(
+    operands: list[Operand], fill_rules: list[str | None], grid_size: float | None = None
+) -> Result: ...
+def intervals(
+    op: str,
+    a: NDArray[np.float64],
+    b: NDArray[np.float64] | None = None,
+    bounds: tuple[float, float] | None = None,
+) -> NDArray[np.float64]: ...
+def validate(
+    a: Operand, rfc7946: bool = False
+) -> list[tuple[int, int | None, int | None, str]]: ...

@@ -1,0 +1,1 @@
+"""The geom HTTP service: FastAPI app in :mod:`service.main` (``service.main:app``)."""
