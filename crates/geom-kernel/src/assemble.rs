@@ -21,69 +21,94 @@ use std::collections::HashMap;
 /// A multi-polygon on the grid: polygons of rings (shell first), open rings.
 pub(crate) type GridPolygons = Vec<Vec<Vec<Point>>>;
 
-/// Links the directed edges `(from, to)` into rings and nests them into polygons.
-pub(crate) fn assemble(mut edges: Vec<(Point, Point)>) -> Result<GridPolygons> {
-    edges.sort_unstable();
+/// A kept edge, directed with the result on its left, and the sweep's ids of its ends.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Edge {
+    pub from: Point,
+    pub to: Point,
+    pub from_id: u32,
+    pub to_id: u32,
+}
+
+/// Links the directed edges into rings and nests them into polygons. Vertex ids are
+/// dense (below `vertices`) and name equal points equally, so edges are grouped by
+/// vertex with two counting sorts instead of comparison sorts.
+pub(crate) fn assemble(edges: Vec<Edge>, vertices: u32) -> Result<GridPolygons> {
     let n = edges.len();
+    let group = |key: &dyn Fn(&Edge) -> u32| -> (Vec<u32>, Vec<u32>) {
+        let mut start = vec![0u32; vertices as usize + 1];
+        for e in &edges {
+            start[key(e) as usize + 1] += 1;
+        }
+        for v in 0..vertices as usize {
+            start[v + 1] += start[v];
+        }
+        let mut fill = start.clone();
+        let mut order = vec![0u32; n];
+        for (i, e) in edges.iter().enumerate() {
+            let slot = &mut fill[key(e) as usize];
+            order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        (start, order)
+    };
+    let (out_start, outgoing) = group(&|e| e.from_id);
+    let (in_start, incoming) = group(&|e| e.to_id);
     // For each edge, the index of the edge that follows it.
     let mut next = vec![u32::MAX; n];
     let mut pinch: Vec<bool> = vec![false; n];
-    // Outgoing edges of one vertex are contiguous in `edges` (sorted by `from`).
-    let mut i = 0;
     let mut fan: Vec<u32> = Vec::new();
-    let mut incoming: Vec<u32> = Vec::new();
-    let mut by_to: Vec<u32> = (0..n as u32).collect();
-    by_to.sort_unstable_by_key(|&e| edges[e as usize].1);
-    let mut t = 0;
-    while i < n {
-        let v = edges[i].0;
-        let mut j = i;
-        while j < n && edges[j].0 == v {
-            j += 1;
-        }
-        while t < n && edges[by_to[t] as usize].1 < v {
-            t += 1;
-        }
-        incoming.clear();
-        while t < n && edges[by_to[t] as usize].1 == v {
-            incoming.push(by_to[t]);
-            t += 1;
-        }
-        if incoming.len() != j - i {
+    for v in 0..vertices as usize {
+        let outs = &outgoing[out_start[v] as usize..out_start[v + 1] as usize];
+        let ins = &incoming[in_start[v] as usize..in_start[v + 1] as usize];
+        if ins.len() != outs.len() {
+            let p = outs.first().or(ins.first()).map_or(Point::default(), |&e| {
+                let e = edges[e as usize];
+                if e.from_id as usize == v {
+                    e.from
+                } else {
+                    e.to
+                }
+            });
             return Err(GeomError::Internal(format!(
                 "ring assembly: vertex ({}, {}) has {} incoming and {} outgoing edges",
-                v.x,
-                v.y,
-                incoming.len(),
-                j - i
+                p.x,
+                p.y,
+                ins.len(),
+                outs.len()
             )));
         }
-        if j - i == 1 {
-            next[incoming[0] as usize] = i as u32;
-        } else {
-            let dir = |e: u32| {
-                let (p, q) = edges[e as usize];
-                (q.x - p.x, q.y - p.y)
-            };
-            fan.clear();
-            fan.extend(i as u32..j as u32);
-            fan.sort_unstable_by(|&a, &b| angle_cmp(dir(a), dir(b)));
-            for &e in &incoming {
-                let (u, _) = edges[e as usize];
-                let back = (u.x - v.x, u.y - v.y);
-                // The first outgoing edge clockwise from `back`: the last one before it in
-                // counter-clockwise order, wrapping around.
-                let pos = fan.partition_point(|&o| angle_cmp(dir(o), back) == Ordering::Less);
-                let chosen = if pos == 0 {
-                    fan[fan.len() - 1]
-                } else {
-                    fan[pos - 1]
+        match outs.len() {
+            0 => {}
+            1 => next[ins[0] as usize] = outs[0],
+            _ => {
+                let dir = |e: u32| {
+                    let e = edges[e as usize];
+                    (e.to.x - e.from.x, e.to.y - e.from.y)
                 };
-                next[e as usize] = chosen;
+                fan.clear();
+                fan.extend_from_slice(outs);
+                fan.sort_unstable_by(|&a, &b| angle_cmp(dir(a), dir(b)));
+                for &e in ins {
+                    let Edge {
+                        from: u, to: at, ..
+                    } = edges[e as usize];
+                    let back = (u.x - at.x, u.y - at.y);
+                    // The first outgoing edge clockwise from `back`: the last one before it
+                    // in counter-clockwise order, wrapping around.
+                    let pos = fan.partition_point(|&o| angle_cmp(dir(o), back) == Ordering::Less);
+                    let chosen = if pos == 0 {
+                        fan[fan.len() - 1]
+                    } else {
+                        fan[pos - 1]
+                    };
+                    next[e as usize] = chosen;
+                }
+                for &o in outs {
+                    pinch[o as usize] = true;
+                }
             }
-            pinch[i..j].fill(true);
         }
-        i = j;
     }
 
     let mut used = vec![false; n];
@@ -117,7 +142,7 @@ pub(crate) fn assemble(mut edges: Vec<(Point, Point)>) -> Result<GridPolygons> {
                 ));
             }
             used[e] = true;
-            let v = edges[e].0;
+            let v = edges[e].from;
             if pinch[e] {
                 if let Some(&at) = seen.get(&v) {
                     // The cycle came back to v: the loop since then is a ring of its own.
@@ -259,11 +284,29 @@ mod tests {
             .collect()
     }
 
+    /// Assembles edges given as point pairs, numbering their vertices.
+    fn assemble_pairs(pairs: Vec<(Point, Point)>) -> Result<GridPolygons> {
+        let mut points: Vec<Point> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
+        points.sort_unstable();
+        points.dedup();
+        let id = |q: Point| points.binary_search(&q).unwrap() as u32;
+        let edges = pairs
+            .iter()
+            .map(|&(from, to)| Edge {
+                from,
+                to,
+                from_id: id(from),
+                to_id: id(to),
+            })
+            .collect();
+        assemble(edges, points.len() as u32)
+    }
+
     #[test]
     fn square_with_hole() {
         let mut edges = cycle(&[(0, 0), (5, 0), (10, 0), (10, 10), (0, 10)]);
         edges.extend(cycle(&[(2, 2), (2, 4), (4, 4), (4, 2)]));
-        let polys = assemble(edges).unwrap();
+        let polys = assemble_pairs(edges).unwrap();
         assert_eq!(polys.len(), 1);
         assert_eq!(polys[0][0], vec![p(0, 0), p(10, 0), p(10, 10), p(0, 10)]);
         assert_eq!(polys[0][1].len(), 4);
@@ -273,7 +316,7 @@ mod tests {
     fn touching_squares_split_at_the_pinch() {
         let mut edges = cycle(&[(0, 0), (2, 0), (2, 2), (0, 2)]);
         edges.extend(cycle(&[(2, 2), (4, 2), (4, 4), (2, 4)]));
-        let polys = assemble(edges).unwrap();
+        let polys = assemble_pairs(edges).unwrap();
         assert_eq!(polys.len(), 2);
         assert!(polys.iter().all(|p| p.len() == 1 && p[0].len() == 4));
     }
@@ -283,7 +326,7 @@ mod tests {
         // Shell 0..8 square; a triangular hole whose apex touches the bottom edge at (4, 0).
         let mut edges = cycle(&[(0, 0), (4, 0), (8, 0), (8, 8), (0, 8)]);
         edges.extend(cycle(&[(4, 0), (2, 4), (6, 4)]));
-        let polys = assemble(edges).unwrap();
+        let polys = assemble_pairs(edges).unwrap();
         assert_eq!(polys.len(), 1);
         assert_eq!(polys[0].len(), 2, "{polys:?}");
         // The touch point is inside a shell edge: straight on, so no shell vertex.

@@ -15,6 +15,7 @@
 //! fragment of A is its B bits, and its own A bits say which side A fills.
 
 use crate::error::{GeomError, Result};
+use crate::grid::Point;
 use crate::predicates::{cross, orient};
 use crate::shape::Segment;
 use crate::FillRule;
@@ -45,15 +46,28 @@ impl EdgeClass {
     }
 }
 
+/// What the sweep learns: winding numbers of both operands on the right ("below") side of
+/// every segment, and the vertex ids of its ends (vertices numbered in sweep order), which
+/// let assembly link edges without sorting them again.
+pub(crate) struct Sweep {
+    pub below: Vec<[i32; 2]>,
+    pub ends: Vec<[u32; 2]>,
+    pub vertices: u32,
+}
+
 /// Winding numbers of both operands on the right ("below") side of every segment.
-pub(crate) fn windings_below(segs: &[Segment]) -> Result<Vec<[i32; 2]>> {
+///
+/// `segs` must be noded and sorted by `(a, b)`. Events are the start points (in that
+/// order) and the few points where segments only end (local maxima in sweep order),
+/// found by galloping forward from each segment to where its end would start another:
+/// in ring order that is a few places on, so no sort of all ends is needed.
+pub(crate) fn windings_below(segs: &[Segment]) -> Result<Sweep> {
     let n = segs.len();
-    // Starts in sweep order; segments starting at one point from bottom to top, which
-    // for directions in the right half plane is clockwise-first order. The noded segments
-    // come sorted by `(a, b)`, so only runs with a common start need reordering.
     debug_assert!(segs
         .windows(2)
         .all(|w| (w[0].a, w[0].b) <= (w[1].a, w[1].b)));
+    // Segments starting at one point, from bottom to top: for directions in the right
+    // half plane, clockwise first. Only runs with a common start need reordering.
     let mut starts: Vec<u32> = (0..n as u32).collect();
     let mut run = 0;
     while run < n {
@@ -74,47 +88,56 @@ pub(crate) fn windings_below(segs: &[Segment]) -> Result<Vec<[i32; 2]>> {
         }
         run = end;
     }
-    let mut ends: Vec<u32> = (0..n as u32).collect();
-    ends.sort_unstable_by_key(|&i| segs[i as usize].b);
+    let mut end_only: Vec<Point> = segs
+        .iter()
+        .enumerate()
+        .filter(|&(i, s)| !starts_somewhere(segs, i, s.b))
+        .map(|(_, s)| s.b)
+        .collect();
+    end_only.sort_unstable();
+    end_only.dedup();
 
+    let mut ids = vec![[u32::MAX; 2]; n];
+    let mut vertex = 0u32;
     let mut below = vec![[0i32; 2]; n];
     let mut active: Vec<u32> = Vec::new();
     let (mut si, mut ei) = (0usize, 0usize);
     let mut inserting: Vec<u32> = Vec::new();
-    while si < n || ei < n {
-        // The next event point: the smallest of the next start and the next end.
-        let p = match (starts.get(si), ends.get(ei)) {
-            (Some(&s), Some(&e)) => segs[s as usize].a.min(segs[e as usize].b),
+    loop {
+        // The next event point: the smaller of the next start and the next end-only point.
+        let p = match (starts.get(si), end_only.get(ei)) {
+            (Some(&s), Some(&e)) => segs[s as usize].a.min(e),
             (Some(&s), None) => segs[s as usize].a,
-            (None, Some(&e)) => segs[e as usize].b,
-            (None, None) => unreachable!("loop condition"),
+            (None, Some(&e)) => e,
+            (None, None) => break,
         };
-        // Segments strictly below p come first in the active list.
+        if end_only.get(ei) == Some(&p) {
+            ei += 1;
+        }
+        // Segments strictly below p come first in the active list; those through p end
+        // there (the arrangement is noded).
         let k = active.partition_point(|&j| {
             let s = &segs[j as usize];
             orient(s.a, s.b, p) == Ordering::Greater
         });
         let mut m = 0;
         while k + m < active.len() {
-            let s = &segs[active[k + m] as usize];
-            if orient(s.a, s.b, p) != Ordering::Equal {
+            let j = active[k + m] as usize;
+            if orient(segs[j].a, segs[j].b, p) != Ordering::Equal {
                 break;
             }
+            if segs[j].b != p {
+                return Err(GeomError::Internal(format!(
+                    "classification sweep: ({}, {}) lies inside an active segment",
+                    p.x, p.y
+                )));
+            }
+            ids[j][1] = vertex;
             m += 1;
-        }
-        let mut ending = 0;
-        while ei < n && segs[ends[ei] as usize].b == p {
-            ending += 1;
-            ei += 1;
-        }
-        if ending != m || active[k..k + m].iter().any(|&j| segs[j as usize].b != p) {
-            return Err(GeomError::Internal(format!(
-                "classification sweep: {m} active segments through ({}, {}) but {ending} end there",
-                p.x, p.y
-            )));
         }
         inserting.clear();
         while si < n && segs[starts[si] as usize].a == p {
+            ids[starts[si] as usize][0] = vertex;
             inserting.push(starts[si]);
             si += 1;
         }
@@ -130,18 +153,47 @@ pub(crate) fn windings_below(segs: &[Segment]) -> Result<Vec<[i32; 2]>> {
             w = [w[0] + s.wind[0], w[1] + s.wind[1]];
         }
         active.splice(k..k + m, inserting.iter().copied());
+        vertex += 1;
     }
-    Ok(below)
+    if !active.is_empty() || ids.iter().any(|e| e[1] == u32::MAX) {
+        return Err(GeomError::Internal(
+            "classification sweep: a segment never ended".into(),
+        ));
+    }
+    Ok(Sweep {
+        below,
+        ends: ids,
+        vertices: vertex,
+    })
+}
+
+/// Whether some segment starts at `p`, the end of segment `i`: galloping forward from `i`
+/// (every start at `p > segs[i].a` comes after `i` in `(a, b)` order).
+fn starts_somewhere(segs: &[Segment], i: usize, p: Point) -> bool {
+    let (mut lo, mut step) = (i + 1, 1);
+    // Find a bound `hi` with segs[hi].a >= p, doubling the step.
+    let mut hi = lo;
+    while hi < segs.len() && segs[hi].a < p {
+        lo = hi + 1;
+        hi += step;
+        step *= 2;
+    }
+    let hi = hi.min(segs.len());
+    let at = lo + segs[lo..hi].partition_point(|s| s.a < p);
+    at < segs.len() && segs[at].a == p
 }
 
 /// The class of every segment under each operand's fill rule (`None`: winding > 0, the
 /// rule of polygon structure once orientations are fixed).
-pub(crate) fn classify(segs: &[Segment], fills: [Option<FillRule>; 2]) -> Result<Vec<EdgeClass>> {
-    let below = windings_below(segs)?;
+pub(crate) fn classify(
+    segs: &[Segment],
+    fills: [Option<FillRule>; 2],
+) -> Result<(Vec<EdgeClass>, Sweep)> {
+    let sweep = windings_below(segs)?;
     let fills = fills.map(|f| f.unwrap_or(FillRule::Positive));
-    Ok(segs
+    let classes = segs
         .iter()
-        .zip(&below)
+        .zip(&sweep.below)
         .map(|(s, w)| {
             let mut bits = 0;
             for k in 0..2 {
@@ -155,13 +207,13 @@ pub(crate) fn classify(segs: &[Segment], fills: [Option<FillRule>; 2]) -> Result
             }
             EdgeClass(bits)
         })
-        .collect())
+        .collect();
+    Ok((classes, sweep))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::Point;
 
     fn seg(p: (i64, i64), q: (i64, i64), op: usize) -> Segment {
         Segment::directed(Point { x: p.0, y: p.1 }, Point { x: q.0, y: q.1 }, op, 0)
@@ -179,7 +231,7 @@ mod tests {
         let mut segs = square(0, 10);
         segs.extend(square(2, 4));
         segs.sort_unstable_by_key(|s| (s.a, s.b));
-        let below = windings_below(&segs).unwrap();
+        let below = windings_below(&segs).unwrap().below;
         for (s, w) in segs.iter().zip(&below) {
             let inner = s.a.x >= 2 && s.b.x <= 4 && s.a.y >= 2 && s.b.y <= 4;
             let horizontal = s.a.y == s.b.y;

@@ -1,7 +1,7 @@
 //! The pipeline: grid conversion, orientation fixing, split, overlap, classification,
 //! selection per operation and ring assembly.
 
-use crate::assemble::{assemble, GridPolygons};
+use crate::assemble::{assemble, Edge, GridPolygons};
 use crate::classify::{classify, EdgeClass};
 use crate::error::{GeomError, Location, Result};
 use crate::grid::{Grid, Point, MAX_COORD};
@@ -355,14 +355,29 @@ pub(crate) fn overlay_grid(op: BoolOp, mut ops: [GridOperand; 2]) -> Result<Grid
         normalize_rings(&mut ops, &noded.nonsimple_rings)?;
         noded = node(segments(&ops), false)?;
     }
-    let classes = classify(&noded.segments, [ops[0].fill, ops[1].fill])?;
+    let (classes, sweep) = classify(&noded.segments, [ops[0].fill, ops[1].fill])?;
     let edges = noded
         .segments
         .iter()
         .zip(classes)
-        .filter_map(|(s, c)| select(op, c).map(|left| if left { (s.a, s.b) } else { (s.b, s.a) }))
+        .zip(&sweep.ends)
+        .filter_map(|((s, c), &[ia, ib])| {
+            select(op, c).map(|left| {
+                let (from, to, from_id, to_id) = if left {
+                    (s.a, s.b, ia, ib)
+                } else {
+                    (s.b, s.a, ib, ia)
+                };
+                Edge {
+                    from,
+                    to,
+                    from_id,
+                    to_id,
+                }
+            })
+        })
         .collect();
-    assemble(edges)
+    assemble(edges, sweep.vertices)
 }
 
 /// Step 5a, selection: whether the result lies on the left (`Some(true)`) or the right

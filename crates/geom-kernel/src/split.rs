@@ -43,7 +43,7 @@ pub(crate) fn node(segments: Vec<Segment>, track_rings: bool) -> Result<Noded> {
     // Kept sorted by (a, b) throughout: by `a.x` for the sweep, and coincident segments
     // side by side for merging.
     let mut segs: Vec<Segment> = segments.into_iter().filter(|s| s.a != s.b).collect();
-    segs.sort_unstable_by_key(|s| (s.a, s.b));
+    segs.sort_by_key(|s| (s.a, s.b));
     let mut dirty = vec![true; segs.len()];
     let mut nonsimple = Vec::new();
     for pass in 0..MAX_PASSES {
@@ -194,8 +194,6 @@ pub(crate) fn for_each_meeting(
     dirty: Option<&[bool]>,
     mut f: impl FnMut(u32, u32, Cuts),
 ) {
-    let mut active: Vec<u32> = Vec::new();
-    let is_dirty = |i: u32| dirty.is_none_or(|d| d[i as usize]);
     let y_range = |s: &Segment| {
         if s.a.y <= s.b.y {
             (s.a.y, s.b.y)
@@ -203,6 +201,13 @@ pub(crate) fn for_each_meeting(
             (s.b.y, s.a.y)
         }
     };
+    if let Some(d) = dirty {
+        if few_dirty_meetings(segs, d, &y_range, &mut f) {
+            return;
+        }
+    }
+    let mut active: Vec<u32> = Vec::new();
+    let is_dirty = |i: u32| dirty.is_none_or(|d| d[i as usize]);
     for (i, s) in segs.iter().enumerate() {
         let i = i as u32;
         let (sy0, sy1) = y_range(s);
@@ -228,6 +233,56 @@ pub(crate) fn for_each_meeting(
         }
         active.push(i);
     }
+}
+
+/// The meetings of the few dirty segments of a later pass, without sweeping the rest:
+/// a segment that meets dirty segment `d` starts at most the widest segment's x-extent
+/// before `d` does, so its candidates are one binary-searched range of the `a.x` order.
+/// Returns false, doing nothing, when those ranges would cover more than the whole list
+/// (long segments), where the sweep is cheaper.
+fn few_dirty_meetings(
+    segs: &[Segment],
+    dirty: &[bool],
+    y_range: &dyn Fn(&Segment) -> (i64, i64),
+    f: &mut impl FnMut(u32, u32, Cuts),
+) -> bool {
+    let wanted: Vec<usize> = (0..segs.len()).filter(|&i| dirty[i]).collect();
+    if wanted.len() * 8 > segs.len() {
+        return false;
+    }
+    let widest = segs.iter().map(|s| s.b.x - s.a.x).max().unwrap_or(0);
+    let ranges: Vec<(usize, usize)> = wanted
+        .iter()
+        .map(|&d| {
+            let s = &segs[d];
+            let lo = segs.partition_point(|t| t.a.x < s.a.x.saturating_sub(widest));
+            let hi = segs.partition_point(|t| t.a.x <= s.b.x);
+            (lo, hi)
+        })
+        .collect();
+    if ranges.iter().map(|(lo, hi)| hi - lo).sum::<usize>() > segs.len() {
+        return false;
+    }
+    for (&d, &(lo, hi)) in wanted.iter().zip(&ranges) {
+        let s = &segs[d];
+        let (sy0, sy1) = y_range(s);
+        for (j, t) in segs.iter().enumerate().take(hi).skip(lo) {
+            // A pair of two dirty segments is met from the smaller index only.
+            if j == d || (dirty[j] && j < d) || t.b.x < s.a.x {
+                continue;
+            }
+            let (ty0, ty1) = y_range(t);
+            if ty1 < sy0 || sy1 < ty0 {
+                continue;
+            }
+            // Keep the sweep's convention: the first segment is the later-starting one.
+            let (i, j) = if j < d { (d, j) } else { (j, d) };
+            if let Some(cuts) = pair_cuts(&segs[i], &segs[j]) {
+                f(i as u32, j as u32, cuts);
+            }
+        }
+    }
+    true
 }
 
 /// Two lists sorted by `(a, b)` as one sorted list, in linear time.

@@ -192,7 +192,7 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
     // The boundary, cut where rings touch, is noded: every edge must have winding 0 on one
     // side and 1 on the other.
     let merged = node(segs.clone(), false)?.segments;
-    let below = windings_below(&merged)?;
+    let below = windings_below(&merged)?.below;
     // Merged pieces may have lost their ring tag; find one by position for messages.
     let owner = |s: &Segment| {
         if s.ring != NO_RING {
