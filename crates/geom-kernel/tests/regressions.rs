@@ -80,3 +80,33 @@ fn touch_inside_an_edge_after_collinear_vertex_removal() {
     };
     assert_valid_for_every_op(RingsView::EMPTY, None, vb, None);
 }
+
+/// A nearly collinear spike shell (exactly collinear at integer scale, not after
+/// snapping 1e-9 multiples), a hole and a self-crossing part: the self-crossing part was
+/// resolved alone and came back with repeated vertices (fuzz crash-0a3533c0).
+#[test]
+fn snapped_spike_shell_with_hole_and_self_crossing_part() {
+    let b: Vec<[f64; 2]> = [
+        (12, 12),
+        (4, 4),
+        (11, 11),
+        (11, 11),
+        (11, 11),
+        (11, 11),
+        (11, 15),
+        (5, 4),
+        (4, 4),
+        (4, 14),
+        (11, 11),
+        (0, 15),
+    ]
+    .iter()
+    .map(|&(x, y)| [x as f64 * 1e-9, y as f64 * 1e-9])
+    .collect();
+    let vb = RingsView {
+        coords: &b,
+        ring_offsets: &[0, 3, 9, 12],
+        polygon_offsets: &[0, 2, 3],
+    };
+    assert_valid_for_every_op(vb, None, RingsView::EMPTY, None);
+}

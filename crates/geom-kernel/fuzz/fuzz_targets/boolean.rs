@@ -41,6 +41,14 @@ fn view(d: &Decoded) -> RingsView<'_> {
     RingsView { coords: &d.coords, ring_offsets: &d.rings, polygon_offsets: &d.polygons }
 }
 
+/// The area of `o` computed with a degenerate ring at `other`'s largest coordinates.
+fn area_beside(o: &Operand<'_>, other: &Decoded, opts: &Options) -> f64 {
+    let m = other.coords.iter().fold([0.0f64; 2], |m, c| [m[0].max(c[0].abs()), m[1].max(c[1].abs())]);
+    let anchor = [m, m];
+    let view = RingsView { coords: &anchor, ring_offsets: &[0, 2], polygon_offsets: &[0, 1] };
+    boolean(BoolOp::Union, o, &Operand::new(view), opts).expect("finite input").polygons.area()
+}
+
 fn fill(b: u8) -> Option<FillRule> {
     [None, Some(FillRule::EvenOdd), Some(FillRule::NonZero), Some(FillRule::Positive), Some(FillRule::Negative)]
         [(b % 5) as usize]
@@ -66,9 +74,10 @@ fuzz_target!(|data: &[u8]| {
         assert!(problems.is_empty(), "{op:?} output invalid: {problems:?}");
         areas[k] = mp.area();
     }
-    let empty = Operand::new(RingsView::EMPTY);
-    let area_of = |o: &Operand<'_>| boolean(BoolOp::Union, o, &empty, &opts).unwrap().polygons.area();
-    let (aa, ab) = (area_of(&oa), area_of(&ob));
+    // |A| and |B| on the grid of the pair: the grid is fitted to the largest coordinates of
+    // the operands of a call, so each is measured beside a degenerate ring (which bounds
+    // nothing) at the other's largest coordinates.
+    let (aa, ab) = (area_beside(&oa, &b, &opts), area_beside(&ob, &a, &opts));
     let [u, i, d, x] = areas;
     // Rounding moves areas by ~1e-13 scale²; any missing or extra face is far larger.
     let tol = 1e-9 * (aa + ab) + 1e-9 * scale * scale;
