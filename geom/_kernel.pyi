@@ -29,6 +29,14 @@ def boolean(
     fill_b: str | None = None,
     grid_size: float | None = None,
 ) -> Result: ...
+def boolean_many(
+    ops: list[str],
+    a: Operand,
+    b: Operand,
+    fill_a: str | None = None,
+    fill_b: str | None = None,
+    grid_size: float | None = None,
+) -> list[Result]: ...
 def union_all(
     operands: list[Operand], fill_rules: list[str | None], grid_size: float | None = None
 ) -> Result: ...

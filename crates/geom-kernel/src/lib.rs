@@ -59,7 +59,7 @@ pub use intervals::IntervalList;
 pub use shape::{MultiPolygon, RingsView};
 pub use validate::{validate, Problem};
 
-use overlay::{max_abs, overlay_grid, to_grid, to_multipolygon, union_all_grid, GridOperand};
+use overlay::{max_abs, overlay_grid_many, to_grid, to_multipolygon, union_all_grid, GridOperand};
 use std::str::FromStr;
 
 /// The four boolean operations.
@@ -244,18 +244,47 @@ pub fn boolean(
     clip: &Operand<'_>,
     options: &Options,
 ) -> Result<Output> {
+    let mut outs = boolean_many(&[op], subject, clip, options)?;
+    outs.pop()
+        .ok_or_else(|| GeomError::Internal("one result expected".into()))
+}
+
+/// Several operations on one pair of operands, sharing the work they have in common:
+/// grid conversion, orientation fixing, split, overlap and classification run once,
+/// selection and assembly once per operation asked for.
+///
+/// # Examples
+/// ```
+/// use geom_kernel::{boolean_many, BoolOp, Operand, Options, RingsView};
+/// const A: [[f64; 2]; 4] = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+/// const B: [[f64; 2]; 4] = [[1.0, 0.0], [3.0, 0.0], [3.0, 2.0], [1.0, 2.0]];
+/// let ring = |c: &'static [[f64; 2]]| Operand::new(RingsView { coords: c, ring_offsets: &[0, 4], polygon_offsets: &[0, 1] });
+/// let ops = [BoolOp::Union, BoolOp::Intersection, BoolOp::Xor];
+/// let outs = boolean_many(&ops, &ring(&A), &ring(&B), &Options::default()).unwrap();
+/// let areas: Vec<f64> = outs.iter().map(|o| o.polygons.area()).collect();
+/// assert_eq!(areas, vec![6.0, 2.0, 4.0]);
+/// ```
+pub fn boolean_many(
+    ops: &[BoolOp],
+    subject: &Operand<'_>,
+    clip: &Operand<'_>,
+    options: &Options,
+) -> Result<Vec<Output>> {
     let operands = [*subject, *clip];
     let grid = grid_for(&operands, options)?;
-    let (ops, degenerate) = on_grid(&operands, &grid)?;
-    let [a, b]: [GridOperand; 2] = ops
+    let (grid_ops, degenerate) = on_grid(&operands, &grid)?;
+    let [a, b]: [GridOperand; 2] = grid_ops
         .try_into()
         .map_err(|_| GeomError::Internal("two operands expected".into()))?;
-    let polys = overlay_grid(op, [a, b])?;
-    Ok(Output {
-        polygons: to_multipolygon(&polys, &grid),
-        grid_unit: grid.unit(),
-        degenerate,
-    })
+    let results = overlay_grid_many(ops, [a, b])?;
+    Ok(results
+        .iter()
+        .map(|polys| Output {
+            polygons: to_multipolygon(polys, &grid),
+            grid_unit: grid.unit(),
+            degenerate: degenerate.clone(),
+        })
+        .collect())
 }
 
 /// The union of any number of operands, by a balanced pairwise reduction.

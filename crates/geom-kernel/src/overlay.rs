@@ -330,7 +330,18 @@ fn needs_tracking(op: &GridOperand) -> bool {
 }
 
 /// The overlay of two operands on the grid: the polygons of `op(a, b)`.
-pub(crate) fn overlay_grid(op: BoolOp, mut ops: [GridOperand; 2]) -> Result<GridPolygons> {
+pub(crate) fn overlay_grid(op: BoolOp, ops: [GridOperand; 2]) -> Result<GridPolygons> {
+    let mut out = overlay_grid_many(&[op], ops)?;
+    out.pop()
+        .ok_or_else(|| GeomError::Internal("one result expected".into()))
+}
+
+/// Several operations on one pair of operands: orientation, split, overlap and
+/// classification are done once, selection and assembly once per operation.
+pub(crate) fn overlay_grid_many(
+    wanted: &[BoolOp],
+    mut ops: [GridOperand; 2],
+) -> Result<Vec<GridPolygons>> {
     for o in ops.iter_mut().filter(|o| needs_tracking(o)) {
         normalize_entangled_polygons(o)?;
     }
@@ -356,28 +367,33 @@ pub(crate) fn overlay_grid(op: BoolOp, mut ops: [GridOperand; 2]) -> Result<Grid
         noded = node(segments(&ops), false)?;
     }
     let (classes, sweep) = classify(&noded.segments, [ops[0].fill, ops[1].fill])?;
-    let edges = noded
-        .segments
+    wanted
         .iter()
-        .zip(classes)
-        .zip(&sweep.ends)
-        .filter_map(|((s, c), &[ia, ib])| {
-            select(op, c).map(|left| {
-                let (from, to, from_id, to_id) = if left {
-                    (s.a, s.b, ia, ib)
-                } else {
-                    (s.b, s.a, ib, ia)
-                };
-                Edge {
-                    from,
-                    to,
-                    from_id,
-                    to_id,
-                }
-            })
+        .map(|&op| {
+            let edges = noded
+                .segments
+                .iter()
+                .zip(&classes)
+                .zip(&sweep.ends)
+                .filter_map(|((s, &c), &[ia, ib])| {
+                    select(op, c).map(|left| {
+                        let (from, to, from_id, to_id) = if left {
+                            (s.a, s.b, ia, ib)
+                        } else {
+                            (s.b, s.a, ib, ia)
+                        };
+                        Edge {
+                            from,
+                            to,
+                            from_id,
+                            to_id,
+                        }
+                    })
+                })
+                .collect();
+            assemble(edges, sweep.vertices)
         })
-        .collect();
-    assemble(edges, sweep.vertices)
+        .collect()
 }
 
 /// Step 5a, selection: whether the result lies on the left (`Some(true)`) or the right

@@ -3,8 +3,9 @@
 //! so none crosses the FFI. No geometry is decided here.
 
 use geom_kernel::{
-    boolean as kernel_boolean, union_all as kernel_union_all, validate as kernel_validate, BoolOp,
-    FillRule, GeomError, IntervalList, Location, Operand, Options, Output, RingsView,
+    boolean as kernel_boolean, boolean_many as kernel_boolean_many, union_all as kernel_union_all,
+    validate as kernel_validate, BoolOp, FillRule, GeomError, IntervalList, Location, Operand,
+    Options, Output, RingsView,
 };
 use numpy::ndarray::Array2;
 use numpy::{
@@ -158,9 +159,10 @@ fn to_py(py: Python<'_>, out: Output) -> PyResult<PyResultTuple<'_>> {
 
 /// Runs `f` without the GIL; a panic becomes an internal error instead of unwinding
 /// into Python.
-fn compute<F>(py: Python<'_>, f: F) -> Result<Output, GeomError>
+fn compute<T, F>(py: Python<'_>, f: F) -> Result<T, GeomError>
 where
-    F: FnOnce() -> Result<Output, GeomError> + Send,
+    T: Send,
+    F: FnOnce() -> Result<T, GeomError> + Send,
 {
     py.detach(|| {
         catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|panic| {
@@ -197,6 +199,34 @@ fn boolean<'py>(
     });
     match result {
         Ok(out) => to_py(py, out),
+        Err(e) => Err(to_py_err(py, e, Naming::Binary)),
+    }
+}
+
+/// Several operations on one pair of operands, sharing their common work; see
+/// docs/kernel-ffi.md.
+#[pyfunction]
+#[pyo3(signature = (ops, a, b, fill_a=None, fill_b=None, grid_size=None))]
+fn boolean_many<'py>(
+    py: Python<'py>,
+    ops: Vec<String>,
+    a: PyOperand<'py>,
+    b: PyOperand<'py>,
+    fill_a: Option<&str>,
+    fill_b: Option<&str>,
+    grid_size: Option<f64>,
+) -> PyResult<Vec<PyResultTuple<'py>>> {
+    let ops: Vec<BoolOp> = ops.iter().map(|s| parse(s)).collect::<PyResult<_>>()?;
+    let (fa, fb) = (fill(fill_a)?, fill(fill_b)?);
+    let (ba, bb) = (buffers(&a, "a")?, buffers(&b, "b")?);
+    let options = Options { grid_size };
+    let result = compute(py, || {
+        let subject = Operand::new(ba.view()).with_fill(fa);
+        let clip = Operand::new(bb.view()).with_fill(fb);
+        kernel_boolean_many(&ops, &subject, &clip, &options)
+    });
+    match result {
+        Ok(outs) => outs.into_iter().map(|out| to_py(py, out)).collect(),
         Err(e) => Err(to_py_err(py, e, Naming::Binary)),
     }
 }
@@ -306,12 +336,7 @@ type PyProblem = (usize, Option<usize>, Option<usize>, String);
 #[pyo3(signature = (a, rfc7946=false))]
 fn validate<'py>(py: Python<'py>, a: PyOperand<'py>, rfc7946: bool) -> PyResult<Vec<PyProblem>> {
     let buffers = buffers(&a, "a")?;
-    let result = py.detach(|| {
-        catch_unwind(AssertUnwindSafe(|| {
-            kernel_validate(&buffers.view(), rfc7946)
-        }))
-        .unwrap_or_else(|_| Err(GeomError::Internal("validation panicked".into())))
-    });
+    let result = compute(py, || kernel_validate(&buffers.view(), rfc7946));
     match result {
         Ok(problems) => Ok(problems
             .into_iter()
@@ -324,6 +349,7 @@ fn validate<'py>(py: Python<'py>, a: PyOperand<'py>, rfc7946: bool) -> PyResult<
 #[pymodule]
 fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boolean, m)?)?;
+    m.add_function(wrap_pyfunction!(boolean_many, m)?)?;
     m.add_function(wrap_pyfunction!(union_all, m)?)?;
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
