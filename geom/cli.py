@@ -23,7 +23,10 @@ failure.
 
 from __future__ import annotations
 
+import contextlib
+import os
 import sys
+import tempfile
 import warnings
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn, TypeVar
@@ -220,14 +223,44 @@ def union_all_command(
 
 
 @cli.command()
-@click.option("--host", default="127.0.0.1", show_default=True, help="Address to bind.")
-@click.option("--port", type=click.IntRange(0, 65535), default=8000, show_default=True)
-@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True)
+@click.option(
+    "--host", default="127.0.0.1", show_default=True, envvar="GEOM_HOST", help="Address to bind."
+)
+@click.option(
+    "--port", type=click.IntRange(0, 65535), default=8000, show_default=True, envvar="GEOM_PORT"
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    envvar="GEOM_WORKERS",
+    help="Server processes (each with its own kernel processes).",
+)
 def serve(host: str, port: int, workers: int) -> None:
-    """Run the HTTP service (FastAPI app service.main:app under uvicorn)."""
+    """Run the HTTP service (FastAPI app service.main:app under uvicorn).
+
+    Limits and options come from GEOM_* environment variables (see
+    docs/service.md); options default to GEOM_HOST, GEOM_PORT and GEOM_WORKERS.
+    """
     import uvicorn  # only this command needs it
 
-    uvicorn.run("service.main:app", host=host, port=port, workers=workers)
+    from service.pool import default_processes
+    from service.settings import Settings
+
+    try:
+        Settings.from_environment()  # a bad GEOM_* value fails here, not per request
+    except ValueError as error:
+        _fail(str(error), 2)
+    if workers > 1 and "GEOM_KERNEL_PROCESSES" not in os.environ:
+        # the CPUs are shared by the server processes
+        os.environ["GEOM_KERNEL_PROCESSES"] = str(max(1, default_processes() // workers))
+    with contextlib.ExitStack() as stack:
+        if workers > 1 and not os.environ.get("PROMETHEUS_MULTIPROC_DIR"):
+            # /metrics sums over the server processes (prometheus_client multiprocess mode)
+            directory = stack.enter_context(tempfile.TemporaryDirectory(prefix="geom-metrics-"))
+            os.environ["PROMETHEUS_MULTIPROC_DIR"] = directory
+        uvicorn.run("service.main:app", host=host, port=port, workers=workers)
 
 
 def main(argv: Sequence[str] | None = None) -> None:

@@ -191,14 +191,66 @@ def test_degenerate_warning_goes_to_stderr(
     assert feature(result.stdout)["properties"]["area"] == 1.5
 
 
+@pytest.fixture
+def serve_env(monkeypatch: pytest.MonkeyPatch) -> None:
+    """No GEOM_* / multiprocess variables from outside; whatever serve sets is undone."""
+    for name in ("GEOM_HOST", "GEOM_PORT", "GEOM_WORKERS", "GEOM_KERNEL_PROCESSES"):
+        monkeypatch.setenv(name, "")
+        monkeypatch.delenv(name)
+    monkeypatch.setenv("PROMETHEUS_MULTIPROC_DIR", "")
+    monkeypatch.delenv("PROMETHEUS_MULTIPROC_DIR")
+
+
+@pytest.mark.usefixtures("serve_env")
 def test_serve_runs_uvicorn(runner: CliRunner, monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
     import uvicorn
 
     calls: list[tuple[Any, ...]] = []
-    monkeypatch.setattr(uvicorn, "run", lambda *args, **kwargs: calls.append((args, kwargs)))
+
+    def run(*args: Any, **kwargs: Any) -> None:
+        directory = os.environ["PROMETHEUS_MULTIPROC_DIR"]
+        assert Path(directory).is_dir()
+        calls.append((args, kwargs, directory, os.environ["GEOM_KERNEL_PROCESSES"]))
+
+    monkeypatch.setattr(uvicorn, "run", run)
     result = runner.invoke(cli, ["serve", "--host", "0.0.0.0", "--port", "9000", "--workers", "2"])
     assert result.exit_code == 0, result.output
-    assert calls == [(("service.main:app",), {"host": "0.0.0.0", "port": 9000, "workers": 2})]
+    ((args, kwargs, directory, processes),) = calls
+    assert args == ("service.main:app",)
+    assert kwargs == {"host": "0.0.0.0", "port": 9000, "workers": 2}
+    assert not Path(directory).exists()  # a fresh metrics directory per run, removed after
+    assert int(processes) >= 1  # the CPUs shared among the 2 server processes
+
+
+@pytest.mark.usefixtures("serve_env")
+def test_serve_options_from_the_environment(
+    runner: CliRunner, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import os
+
+    import uvicorn
+
+    calls: list[dict[str, Any]] = []
+    monkeypatch.setattr(uvicorn, "run", lambda *args, **kwargs: calls.append(kwargs))
+    monkeypatch.setenv("GEOM_HOST", "0.0.0.0")
+    monkeypatch.setenv("GEOM_PORT", "8080")
+    result = runner.invoke(cli, ["serve"])
+    assert result.exit_code == 0, result.output
+    assert calls == [{"host": "0.0.0.0", "port": 8080, "workers": 1}]
+    assert "PROMETHEUS_MULTIPROC_DIR" not in os.environ  # one process: plain metrics
+
+
+@pytest.mark.usefixtures("serve_env")
+def test_serve_refuses_a_bad_setting(runner: CliRunner, monkeypatch: pytest.MonkeyPatch) -> None:
+    import uvicorn
+
+    monkeypatch.setattr(uvicorn, "run", lambda *args, **kwargs: pytest.fail("started"))
+    monkeypatch.setenv("GEOM_TIMEOUT_SECONDS", "soon")
+    result = runner.invoke(cli, ["serve"])
+    assert result.exit_code == 2
+    assert result.stderr == "geom: error: GEOM_TIMEOUT_SECONDS must be a number, got 'soon'\n"
 
 
 def test_version_and_help(runner: CliRunner) -> None:
