@@ -1,62 +1,128 @@
-"""Map geom's exceptions to HTTP responses.
+"""Every error of the service, in one shape: FastAPI's validation-error body.
 
-Bad input is a 422 in the same shape as FastAPI's own validation errors,
-``{"detail": [{"loc": ["body", "a", "coordinates", 0, 3], "msg": ..., "type": ...}]}``,
-so clients handle one format; a broken kernel invariant is a 500.
+``{"detail": [{"loc": ["body", "a", "coordinates", 0, 3], "msg": ..., "type": ...}]}``
+(``ctx`` added where there is more to say), so that clients handle one format:
+
+=====  ====================================================================
+422    the request does not validate, the GeoJSON is malformed
+       (``invalid_geojson``) or the geometry is unusable
+       (``invalid_geometry``); ``loc`` is the JSON location in the body
+413    the body is over the byte limit (``body_too_large``), the operands over
+       the vertex limit (``too_many_vertices``), the batch over the item limit
+       (``too_many_items``)
+415    a ``Content-Encoding`` other than gzip or deflate
+       (``unsupported_encoding``)
+400    a gzip or deflate body that does not decode (``bad_encoding``)
+504    the operation ran past the time limit and was stopped (``timeout``)
+503    the service is shutting down (``unavailable``)
+500    the kernel broke one of its invariants, or its process died
+       (``kernel_error``): a bug in geom
+=====  ====================================================================
+
+This module has no web framework in it: it also runs in the kernel worker
+processes (:mod:`service.operations`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
-from fastapi import FastAPI, Request
-from fastapi.responses import JSONResponse
+import orjson
+from pydantic import ValidationError
 
-from geom.errors import GeoJSONError, InvalidGeometryError, KernelError, operand_name
+from geom.errors import GeoJSONError, InvalidGeometryError
+
+__all__ = [
+    "ServiceError",
+    "detail_body",
+    "geometry_detail",
+    "item",
+    "validation_detail",
+]
+
+Loc = list[str | int]
 
 
-def _location(error: GeoJSONError | InvalidGeometryError) -> list[str | int]:
-    loc: list[str | int] = ["body"]
-    name = operand_name(error.operand)
-    if name in ("a", "b"):
-        loc.append(name)
-        if error.path:
-            loc.extend(error.path)
+def item(loc: Sequence[str | int], msg: str, kind: str, **context: Any) -> dict[str, Any]:
+    """One entry of ``detail``."""
+    entry: dict[str, Any] = {"loc": list(loc), "msg": msg, "type": kind}
+    if context:
+        entry["ctx"] = context
+    return entry
+
+
+def detail_body(detail: list[dict[str, Any]]) -> bytes:
+    """The JSON body of an error response."""
+    return orjson.dumps({"detail": detail})
+
+
+class ServiceError(Exception):
+    """An error response: HTTP ``status`` and the ``detail`` list."""
+
+    def __init__(self, status: int, detail: list[dict[str, Any]]) -> None:
+        super().__init__(detail[0]["msg"] if detail else str(status))
+        self.status = status
+        self.detail = detail
+
+    @property
+    def kind(self) -> str:
+        """The ``type`` of the first detail entry (metrics count errors by it)."""
+        return str(self.detail[0]["type"]) if self.detail else "error"
+
+    @classmethod
+    def one(
+        cls, status: int, loc: Sequence[str | int], msg: str, kind: str, **context: Any
+    ) -> ServiceError:
+        return cls(status, [item(loc, msg, kind, **context)])
+
+
+def operand_loc(
+    prefix: Sequence[str | int], names: Sequence[str | int], operand: int | None
+) -> Loc:
+    """``prefix`` + the operand's name in the body, when ``operand`` is one of ``names``."""
+    loc: Loc = list(prefix)
+    if operand is not None and 0 <= operand < len(names):
+        loc.append(names[operand])
     return loc
 
 
-def _unprocessable(error: GeoJSONError | InvalidGeometryError, kind: str) -> JSONResponse:
-    item: dict[str, Any] = {"loc": _location(error), "msg": str(error), "type": kind}
+def geometry_detail(
+    error: GeoJSONError | InvalidGeometryError,
+    prefix: Sequence[str | int],
+    names: Sequence[str | int],
+) -> list[dict[str, Any]]:
+    """The 422 detail for a geom input error.
+
+    ``prefix`` is where the operands are (``["body"]``, ``["body", "shapes"]``,
+    ``["body", "items", 3]``) and ``names`` their keys there (``["a", "b"]``,
+    or list positions). The error's JSON ``path`` inside the operand follows.
+    """
+    loc = operand_loc(prefix, names, error.operand)
+    if len(loc) > len(prefix) and error.path:
+        loc.extend(error.path)
+    kind = "invalid_geometry" if isinstance(error, InvalidGeometryError) else "invalid_geojson"
+    context: dict[str, Any] = {}
     if isinstance(error, InvalidGeometryError):
         context = {
             key: value
             for key in ("polygon", "ring", "vertex")
             if (value := getattr(error, key)) is not None
         }
+    return [item(loc, str(error), kind, **context)]
+
+
+def validation_detail(error: ValidationError, prefix: Sequence[str | int]) -> list[dict[str, Any]]:
+    """pydantic's errors as FastAPI reports them (without echoing the input)."""
+    detail = []
+    for entry in error.errors(include_url=False, include_input=False):
+        found = item([*prefix, *entry["loc"]], entry["msg"], entry["type"])
+        context = entry.get("ctx")
         if context:
-            item["ctx"] = context
-    return JSONResponse({"detail": [item]}, status_code=422)
-
-
-async def _invalid_geometry(request: Request, error: Exception) -> JSONResponse:
-    assert isinstance(error, InvalidGeometryError)
-    return _unprocessable(error, "invalid_geometry")
-
-
-async def _invalid_geojson(request: Request, error: Exception) -> JSONResponse:
-    assert isinstance(error, GeoJSONError)
-    return _unprocessable(error, "invalid_geojson")
-
-
-async def _kernel_error(request: Request, error: Exception) -> JSONResponse:
-    return JSONResponse(
-        {"detail": f"internal error in the geometry kernel (a bug in geom): {error}"},
-        status_code=500,
-    )
-
-
-def install(app: FastAPI) -> None:
-    """Register the handlers on ``app``."""
-    app.add_exception_handler(InvalidGeometryError, _invalid_geometry)
-    app.add_exception_handler(GeoJSONError, _invalid_geojson)
-    app.add_exception_handler(KernelError, _kernel_error)
+            # ctx values can be exceptions or other objects; keep them JSON-safe
+            found["ctx"] = {
+                key: value if isinstance(value, str | int | float | bool) else str(value)
+                for key, value in context.items()
+            }
+        detail.append(found)
+    return detail

@@ -1,23 +1,106 @@
-"""The FastAPI application: ``uvicorn service.main:app`` or ``geom serve``."""
+"""The FastAPI application: ``geom serve`` or ``uvicorn service.main:app``.
+
+:func:`create_app` builds it from :class:`~service.settings.Settings` (by default
+read from the ``GEOM_*`` environment variables). Middleware, outermost first:
+request metrics, CORS (when ``GEOM_CORS_ORIGINS`` is set), gzip responses, and
+the body limit with gzip request decoding. The kernel worker processes start
+with the app (lifespan) and stop with it.
+"""
 
 from __future__ import annotations
 
-from fastapi import FastAPI
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from typing import Any
+
+import anyio
+from fastapi import FastAPI, Request
+from fastapi.middleware.cors import CORSMiddleware
+from fastapi.middleware.gzip import GZipMiddleware
+from fastapi.openapi.utils import get_openapi
+from fastapi.responses import JSONResponse
+from fastapi.staticfiles import StaticFiles
 
 import geom
-from service import errors, routes
+from service import routes
+from service.errors import item
+from service.metrics import Metrics
+from service.middleware import BodyLimit, RequestMetrics
+from service.pool import KernelPool
+from service.settings import Settings
+
+__all__ = ["app", "create_app"]
 
 
-def create_app() -> FastAPI:
-    """Build the app: routes and error handlers."""
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """Build the app: routes, middleware, error handlers, kernel processes."""
+    settings = Settings.from_environment() if settings is None else settings
+    metrics = Metrics()
+    pool = KernelPool(
+        settings.kernel_processes, on_restart=lambda reason: metrics.restarts.labels(reason).inc()
+    )
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        await anyio.to_thread.run_sync(pool.start)
+        try:
+            yield
+        finally:
+            pool.close()
+
     app = FastAPI(
         title="geom",
         version=geom.__version__,
         summary="Polygon boolean operations on GeoJSON: union, intersection, difference, xor.",
+        lifespan=lifespan,
     )
+    app.state.settings = settings
+    app.state.pool = pool
+    app.state.metrics = metrics
     app.include_router(routes.router)
-    errors.install(app)
+    app.mount("/static", StaticFiles(directory=routes.STATIC), name="static")
+    _install_error_handlers(app)
+
+    # add_middleware wraps: the last added is the outermost
+    app.add_middleware(BodyLimit, limit=settings.max_body_bytes, on_error=metrics.error)
+    app.add_middleware(GZipMiddleware, minimum_size=settings.gzip_min_bytes)
+    if settings.cors_origins:
+        app.add_middleware(
+            CORSMiddleware,
+            allow_origins=list(settings.cors_origins),
+            allow_methods=["GET", "POST"],
+            allow_headers=["Content-Type", "Content-Encoding", "Accept"],
+            max_age=600,
+        )
+    app.add_middleware(RequestMetrics, metrics=metrics)
+
+    def openapi() -> dict[str, Any]:
+        # The geometry routes take their bodies raw (they are parsed in the kernel
+        # processes): add the request models they reference to the components.
+        if app.openapi_schema is None:
+            schema = get_openapi(
+                title=app.title, version=app.version, summary=app.summary, routes=app.routes
+            )
+            components = schema.setdefault("components", {}).setdefault("schemas", {})
+            for model in routes.REQUEST_MODELS:
+                found = model.model_json_schema(ref_template="#/components/schemas/{model}")
+                components.update(found.pop("$defs", {}))
+                components[model.__name__] = found
+            app.openapi_schema = schema
+        return app.openapi_schema
+
+    app.openapi = openapi  # type: ignore[method-assign]
     return app
+
+
+def _install_error_handlers(app: FastAPI) -> None:
+    """A bug in the service itself is a 500 in the service's error shape, not plain text."""
+
+    async def unexpected(request: Request, error: Exception) -> JSONResponse:
+        msg = f"internal error in the service (a bug in geom): {type(error).__name__}: {error}"
+        return JSONResponse({"detail": [item([], msg, "internal_error")]}, 500)
+
+    app.add_exception_handler(Exception, unexpected)
 
 
 app = create_app()

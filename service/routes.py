@@ -1,81 +1,317 @@
-"""HTTP routes. Handlers are plain ``def``: FastAPI runs them in its thread pool,
-and the kernel releases the GIL while it computes."""
+"""HTTP routes.
+
+Handlers are plain ``def`` (FastAPI runs them in its thread pool). The geometry
+routes hand the raw body to a kernel worker process (:mod:`service.pool`) that
+runs :mod:`service.operations` and answers with the response bytes; the handler
+waits for it until the time limit and turns what comes back into a response.
+The request models in :mod:`service.schemas` document the bodies (OpenAPI) and
+validate them, in the worker.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
+from pathlib import Path
+from typing import Annotated, Any
 
-from fastapi import APIRouter
-from fastapi.responses import Response
+from fastapi import APIRouter, Depends, Request
+from fastapi.responses import FileResponse, JSONResponse, Response, StreamingResponse
+from pydantic import ValidationError
 
 import geom
-from geom import _overlay
-from geom.errors import format_path, operand_name
-from geom.io import dumps, to_geojson
-from service.schemas import BooleanRequest, BooleanResponse, ErrorResponse, Health
+from geom.errors import KernelError
+from service import operations
+from service.errors import ServiceError, detail_body, item, validation_detail
+from service.metrics import CONTENT_TYPE as METRICS_CONTENT_TYPE
+from service.metrics import Metrics
+from service.operations import Reply
+from service.pool import KernelPool, KernelTimeout, PoolClosed
+from service.schemas import (
+    BatchRequest,
+    BatchResponse,
+    BooleanRequest,
+    BooleanResponse,
+    ErrorResponse,
+    Health,
+    Readiness,
+    UnionAllRequest,
+)
+from service.settings import Settings
 
 router = APIRouter()
 
 GEOJSON = "application/geo+json"
+NDJSON = "application/x-ndjson"
+STATIC = Path(__file__).parent / "static"
 
 
 class GeoJSONResponse(Response):
     media_type = GEOJSON
 
 
+async def _body(request: Request) -> bytes:
+    """The raw request body (already size-checked and decoded by the middleware)."""
+    return await request.body()
+
+
+Body = Annotated[bytes, Depends(_body)]
+
+
+def _request_body(model: type[Any]) -> dict[str, Any]:
+    """OpenAPI for a body that the handler does not let FastAPI parse."""
+    return {
+        "requestBody": {
+            "required": True,
+            "content": {
+                "application/json": {"schema": {"$ref": f"#/components/schemas/{model.__name__}"}}
+            },
+        }
+    }
+
+
+_ERRORS: dict[int | str, dict[str, Any]] = {
+    413: {"model": ErrorResponse, "description": "Body or operands over the limits"},
+    422: {"model": ErrorResponse, "description": "Invalid request, GeoJSON or geometry"},
+    500: {"model": ErrorResponse, "description": "Internal kernel error (a bug in geom)"},
+    503: {"model": ErrorResponse, "description": "The service is shutting down"},
+    504: {"model": ErrorResponse, "description": "Past the time limit (the work was stopped)"},
+}
+REQUEST_MODELS = (BooleanRequest, UnionAllRequest, BatchRequest)
+
+
+def _state(request: Request) -> tuple[Settings, KernelPool, Metrics]:
+    state = request.app.state
+    return state.settings, state.pool, state.metrics
+
+
+def _call(
+    pool: KernelPool,
+    function: Callable[..., Reply],
+    args: tuple[Any, ...],
+    deadline: float,
+    limit: float,
+) -> Reply:
+    """Run ``function`` in a kernel worker; failures of the call itself as ServiceError."""
+    try:
+        reply: Reply = pool.call(function, args, deadline)
+    except KernelTimeout as timeout:
+        what = "was stopped" if timeout.started else "could not start (all kernel processes busy)"
+        raise ServiceError.one(
+            504,
+            [],
+            f"the operation did not finish within the time limit of {limit:g} s and {what}",
+            "timeout",
+            limit_seconds=limit,
+        ) from None
+    except KernelError as fault:
+        raise ServiceError.one(
+            500,
+            [],
+            f"internal error in the geometry kernel (a bug in geom): {fault}",
+            "kernel_error",
+        ) from None
+    except PoolClosed:
+        raise ServiceError.one(503, [], "the service is shutting down", "unavailable") from None
+    return reply
+
+
+def _respond(reply: Reply, route: str, metrics: Metrics) -> Response:
+    if reply.error is not None:
+        metrics.error(route, reply.error)
+        return Response(reply.body, status_code=reply.status, media_type="application/json")
+    metrics.computed(reply.vertices, reply.result_vertices)
+    return GeoJSONResponse(reply.body, status_code=reply.status)
+
+
+def _operation(
+    request: Request, body: bytes, function: Callable[[bytes, int], Reply], route: str
+) -> Response:
+    settings, pool, metrics = _state(request)
+    deadline = time.monotonic() + settings.timeout_seconds
+    try:
+        reply = _call(
+            pool, function, (body, settings.max_vertices), deadline, settings.timeout_seconds
+        )
+    except ServiceError as error:
+        reply = Reply(error.status, detail_body(error.detail), error.kind)
+    return _respond(reply, route, metrics)
+
+
 @router.post(
     "/v1/boolean",
     response_class=GeoJSONResponse,
     summary="Boolean operation on two polygonal GeoJSON operands",
+    openapi_extra=_request_body(BooleanRequest),
+    responses={200: {"model": BooleanResponse, "content": {GEOJSON: {}}}, **_ERRORS},
+)
+def boolean(request: Request, body: Body) -> Response:
+    """Union, intersection, difference or xor of ``a`` and ``b``, as a GeoJSON Feature.
+
+    The geometry is a MultiPolygon; the properties are ``op``, ``area``,
+    ``vertices`` and ``grid_unit``, plus ``warnings`` and ``degenerate_rings``
+    when input rings bounded nothing and were dropped.
+    """
+    return _operation(request, body, operations.boolean, "/v1/boolean")
+
+
+@router.post(
+    "/v1/union_all",
+    response_class=GeoJSONResponse,
+    summary="Union of any number of polygonal GeoJSON operands",
+    openapi_extra=_request_body(UnionAllRequest),
+    responses={200: {"model": BooleanResponse, "content": {GEOJSON: {}}}, **_ERRORS},
+)
+def union_all(request: Request, body: Body) -> Response:
+    """The union of every shape in ``shapes``, in one pass, as a GeoJSON Feature.
+
+    Errors locate the operand by its position: ``["body", "shapes", 2, ...]``.
+    """
+    return _operation(request, body, operations.union_all, "/v1/union_all")
+
+
+@router.post(
+    "/v1/batch",
+    summary="One operation on many pairs of operands",
+    openapi_extra=_request_body(BatchRequest),
     responses={
-        200: {"model": BooleanResponse, "content": {GEOJSON: {}}},
-        422: {"model": ErrorResponse, "description": "Invalid request, GeoJSON or geometry"},
-        500: {"description": "Internal kernel error (a bug in geom)"},
+        200: {
+            "model": BatchResponse,
+            "content": {NDJSON: {"schema": {"type": "string", "description": "one result a line"}}},
+            "description": "Results aligned with the items; NDJSON lines when the request "
+            "says `Accept: application/x-ndjson`",
+        },
+        **_ERRORS,
     },
 )
-def boolean(request: BooleanRequest) -> Response:
-    """Union, intersection, difference or xor of ``a`` and ``b``, as a GeoJSON Feature."""
-    outcome = _overlay.boolean(
-        request.op, request.a, request.b, request.fill_rule, request.grid_size
-    )
-    result = outcome.shape
-    properties: dict[str, Any] = {
-        "op": _overlay.check_operation(request.op),
-        "area": result.area,
-        "vertices": result.vertex_count,
-        "grid_unit": result.grid_unit,
-    }
-    if outcome.degenerate:
-        properties["warnings"] = [str(outcome.degenerate_warning())]
-        properties["degenerate_rings"] = [
-            _ring_report(outcome, operand, polygon, ring)
-            for operand, polygon, ring in outcome.degenerate
-        ]
-    # numpy rings: orjson writes them several times faster than nested lists
-    geometry = to_geojson(
-        result.coords,
-        result.ring_offsets,
-        result.polygon_offsets,
-        precision=request.precision,
-        arrays=True,
-    )
-    feature = {"type": "Feature", "geometry": geometry, "properties": properties}
-    return GeoJSONResponse(dumps(feature))
+def batch(request: Request, body: Body) -> Response:
+    """Apply ``op`` to every item's ``a`` and ``b``.
+
+    ``results[i]`` is item ``i``'s Feature (as ``/v1/boolean`` returns it) or
+    ``{"index": i, "error": {"status": ..., "detail": [...]}}``: a bad item does
+    not fail the batch. With ``Accept: application/x-ndjson`` the results are
+    streamed, one JSON object a line, in item order, each as soon as it and
+    those before it are done. Items run in parallel on the kernel processes;
+    each has the time limit of one operation, and the batch as a whole
+    ``GEOM_BATCH_TIMEOUT_SECONDS``.
+    """
+    settings, pool, metrics = _state(request)
+    route = "/v1/batch"
+    try:
+        envelope = BatchRequest.model_validate_json(body)
+    except ValidationError as invalid:
+        error = ServiceError(422, validation_detail(invalid, ["body"]))
+        metrics.error(route, error.kind)
+        return JSONResponse({"detail": error.detail}, status_code=422)
+    if len(envelope.items) > settings.max_batch_items:
+        error = ServiceError(
+            413,
+            [
+                item(
+                    ["body", "items"],
+                    f"the batch has {len(envelope.items):,} items; "
+                    f"the limit is {settings.max_batch_items:,}",
+                    "too_many_items",
+                    limit=settings.max_batch_items,
+                    items=len(envelope.items),
+                )
+            ],
+        )
+        metrics.error(route, error.kind)
+        return JSONResponse({"detail": error.detail}, status_code=413)
+    results = _batch_results(envelope, settings, pool, metrics)
+    if NDJSON in request.headers.get("accept", ""):
+        return StreamingResponse((line + b"\n" for line in results), media_type=NDJSON)
+    return Response(b'{"results":[' + b",".join(results) + b"]}", media_type="application/json")
 
 
-def _ring_report(
-    outcome: _overlay.Outcome, operand: int, polygon: int, ring: int
-) -> dict[str, Any]:
-    name = operand_name(operand) or str(operand)
-    path = outcome.operands[operand]._path_of(polygon, ring) if operand < 2 else None
-    report: dict[str, Any] = {"operand": name, "polygon": polygon, "ring": ring}
-    if path is not None:
-        report["loc"] = ["body", name, *path]
-        report["path"] = format_path(path)
-    return report
+def _batch_results(
+    envelope: BatchRequest, settings: Settings, pool: KernelPool, metrics: Metrics
+) -> Iterator[bytes]:
+    """Every item's result entry, in order; items run on up to ``processes`` workers."""
+    options = envelope.model_dump(include={"fill_rule", "grid_size", "precision"})
+    started = time.monotonic()
+    batch_deadline = started + settings.batch_timeout_seconds
+    limit = settings.timeout_seconds
+
+    def run(index: int, entry: Any) -> Reply:
+        now = time.monotonic()
+        if now >= batch_deadline:
+            late = ServiceError.one(
+                504,
+                [],
+                f"not started: the batch reached its time limit of "
+                f"{settings.batch_timeout_seconds:g} s",
+                "timeout",
+                limit_seconds=settings.batch_timeout_seconds,
+            )
+            return operations.error_entry(late, index)
+        args = (envelope.op, options, entry, index, settings.max_vertices)
+        try:
+            return _call(pool, operations.batch_item, args, min(now + limit, batch_deadline), limit)
+        except ServiceError as error:  # the call itself failed (timeout, crash)
+            return operations.error_entry(error, index)
+
+    width = max(1, pool.processes)
+    items = iter(enumerate(envelope.items))
+    executor = ThreadPoolExecutor(width, thread_name_prefix="geom-batch")
+    pending: deque[Future[Reply]] = deque()
+    try:
+        for index, entry in items:
+            pending.append(executor.submit(run, index, entry))
+            if len(pending) >= 2 * width:
+                break
+        while pending:
+            reply = pending.popleft().result()
+            for index, entry in items:
+                pending.append(executor.submit(run, index, entry))
+                break
+            metrics.batch_items.labels(str(reply.status)).inc()
+            if reply.error is not None:
+                metrics.error("/v1/batch", reply.error)
+            else:
+                metrics.computed(reply.vertices, reply.result_vertices)
+            yield reply.body
+    finally:
+        # a client that went away: drop what has not started
+        executor.shutdown(wait=False, cancel_futures=True)
 
 
 @router.get("/healthz", response_model=Health, summary="Liveness check")
 def healthz() -> Health:
-    """``{"status": "ok"}`` when the service (and its kernel) is up."""
+    """``{"status": "ok"}`` while the server process is up."""
     return Health(status="ok", version=geom.__version__)
+
+
+@router.get(
+    "/readyz",
+    response_model=Readiness,
+    summary="Readiness check",
+    responses={503: {"model": Readiness, "description": "Not ready"}},
+)
+def readyz(request: Request) -> JSONResponse:
+    """``ready`` when a kernel worker process is up to take work; 503 otherwise."""
+    pool: KernelPool = request.app.state.pool
+    ready = pool.ready
+    body = Readiness(status="ready" if ready else "not ready", kernel_processes=len(pool.pids()))
+    return JSONResponse(body.model_dump(), status_code=200 if ready else 503)
+
+
+@router.get(
+    "/metrics",
+    summary="Prometheus metrics",
+    response_class=Response,
+    responses={200: {"content": {METRICS_CONTENT_TYPE: {}}, "description": "Text format"}},
+)
+def metrics(request: Request) -> Response:
+    """Requests by route and status, latency, vertices, errors, timeouts, restarts."""
+    registry: Metrics = request.app.state.metrics
+    return Response(registry.exposition(), media_type=METRICS_CONTENT_TYPE)
+
+
+@router.get("/", include_in_schema=False)
+def viewer() -> FileResponse:
+    """The viewer page: draw or paste two shapes, run an operation, see the result."""
+    return FileResponse(STATIC / "index.html", media_type="text/html")

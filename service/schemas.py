@@ -1,10 +1,15 @@
-"""Request and response models of the HTTP API (they also drive the OpenAPI docs)."""
+"""Request and response models of the HTTP API (they also drive the OpenAPI docs).
+
+Request bodies are validated with these models by :mod:`service.operations`, in
+the kernel worker processes, straight from the JSON bytes
+(``model_validate_json``): the server process never parses GeoJSON itself.
+"""
 
 from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, SkipValidation
 
 Operation = Literal["union", "intersection", "difference", "xor", "symmetric_difference"]
 FillRule = Literal["evenodd", "nonzero", "positive", "negative"]
@@ -13,33 +18,16 @@ _OPERAND = (
     "A GeoJSON Polygon, MultiPolygon, GeometryCollection of those, Feature or "
     "FeatureCollection (2D, or coplanar 3D positions). Rings may be open or closed."
 )
+# the examples of the OpenAPI docs
+_A: Any = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]]}
+_B: Any = {"type": "Polygon", "coordinates": [[[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]]}
 
 
-class BooleanRequest(BaseModel):
-    """``POST /v1/boolean``: apply ``op`` to ``a`` and ``b``."""
+class Options(BaseModel):
+    """Options shared by every operation."""
 
-    model_config = ConfigDict(
-        extra="forbid",
-        json_schema_extra={
-            "examples": [
-                {
-                    "op": "intersection",
-                    "a": {
-                        "type": "Polygon",
-                        "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]],
-                    },
-                    "b": {
-                        "type": "Polygon",
-                        "coordinates": [[[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]],
-                    },
-                }
-            ]
-        },
-    )
+    model_config = ConfigDict(extra="forbid")
 
-    op: Operation
-    a: dict[str, Any] = Field(description=_OPERAND)
-    b: dict[str, Any] = Field(description=_OPERAND)
     fill_rule: FillRule | None = Field(
         default=None,
         description="How the operands' rings define their regions; null = polygon structure "
@@ -56,15 +44,97 @@ class BooleanRequest(BaseModel):
     )
 
 
+class BooleanRequest(Options):
+    """``POST /v1/boolean``: apply ``op`` to ``a`` and ``b``."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "examples": [
+                {
+                    "op": "intersection",
+                    "a": _A,
+                    "b": _B,
+                }
+            ]
+        },
+    )
+
+    op: Operation
+    a: dict[str, Any] = Field(description=_OPERAND)
+    b: dict[str, Any] = Field(description=_OPERAND)
+
+
+class UnionAllRequest(Options):
+    """``POST /v1/union_all``: the union of every shape, in one pass."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "examples": [
+                {
+                    "shapes": [
+                        _A,
+                        _B,
+                    ]
+                }
+            ]
+        },
+    )
+
+    shapes: list[dict[str, Any]] = Field(description=f"The operands. {_OPERAND}")
+
+
+class BatchItem(BaseModel):
+    """One pair of operands of a batch."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    a: dict[str, Any] = Field(description=_OPERAND)
+    b: dict[str, Any] = Field(description=_OPERAND)
+
+
+class BatchRequest(Options):
+    """``POST /v1/batch``: apply ``op`` to every item's ``a`` and ``b``.
+
+    The items are validated one by one (``SkipValidation`` here), so that a bad
+    item is reported in its own result and does not fail the batch.
+    """
+
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "examples": [
+                {
+                    "op": "union",
+                    "items": [
+                        {
+                            "a": _A,
+                            "b": _B,
+                        }
+                    ],
+                }
+            ]
+        },
+    )
+
+    op: Operation
+    items: list[SkipValidation[BatchItem]]
+
+
 class ResultProperties(BaseModel):
     """Properties of the result Feature."""
 
-    op: Literal["union", "intersection", "difference", "xor"]
+    op: Literal["union", "intersection", "difference", "xor", "union_all"]
     area: float = Field(description="Area of the result (in its plane for 3D input).")
     vertices: int = Field(description="Number of vertices of the result (rings open).")
     grid_unit: float = Field(description="Spacing of the grid the result was computed on.")
     warnings: list[str] | None = Field(
         default=None, description="Present when input rings were dropped as degenerate."
+    )
+    degenerate_rings: list[dict[str, Any]] | None = Field(
+        default=None,
+        description="The dropped rings: operand, polygon, ring, and their JSON location.",
     )
 
 
@@ -74,7 +144,11 @@ class MultiPolygon(BaseModel):
 
 
 class BooleanResponse(BaseModel):
-    """The result: a GeoJSON Feature (media type ``application/geo+json``)."""
+    """The result: a GeoJSON Feature (media type ``application/geo+json``).
+
+    The geometry is always a MultiPolygon (one part or none included), shells
+    counter-clockwise and holes clockwise (RFC 7946).
+    """
 
     type: Literal["Feature"]
     geometry: MultiPolygon
@@ -89,11 +163,37 @@ class ErrorItem(BaseModel):
 
 
 class ErrorResponse(BaseModel):
-    """422: where and what is wrong, in FastAPI's validation-error shape."""
+    """Every error: where and what, in FastAPI's validation-error shape."""
 
     detail: list[ErrorItem]
+
+
+class BatchError(BaseModel):
+    status: int = Field(description="The HTTP status the item alone would have had.")
+    detail: list[ErrorItem]
+
+
+class BatchResult(BaseModel):
+    """One item's result: a Feature as ``/v1/boolean`` returns it, or an error."""
+
+    index: int
+    type: Literal["Feature"] | None = None
+    geometry: MultiPolygon | None = None
+    properties: ResultProperties | None = None
+    error: BatchError | None = None
+
+
+class BatchResponse(BaseModel):
+    """Results aligned with the items (as NDJSON lines with ``Accept: application/x-ndjson``)."""
+
+    results: list[BatchResult]
 
 
 class Health(BaseModel):
     status: Literal["ok"]
     version: str
+
+
+class Readiness(BaseModel):
+    status: Literal["ready", "not ready"]
+    kernel_processes: int = Field(description="Live kernel worker processes (0: in-process).")

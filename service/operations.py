@@ -1,0 +1,212 @@
+"""What one request computes: from its JSON body to the response bytes.
+
+These functions are what the kernel worker processes run (:mod:`service.pool`):
+the server process hands over the raw body and gets back a :class:`Reply`, so
+JSON parsing, validation, GeoJSON reading, the kernel and serialization all
+happen in a process that can be killed past the time limit, and on as many
+cores as there are workers. They are plain functions of picklable arguments
+and import no web framework.
+
+The geometry itself is :mod:`geom._overlay`, the same code the Python API and
+the CLI call; degenerate input rings are reported in the result's properties.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import ValidationError
+
+from geom import _overlay
+from geom.errors import GeoJSONError, InvalidGeometryError, KernelError, format_path
+from geom.io import dumps, to_geojson
+from geom.shape import Shape
+from service.errors import ServiceError, detail_body, geometry_detail, validation_detail
+from service.schemas import BatchItem, BooleanRequest, Options, UnionAllRequest
+
+__all__ = ["Reply", "batch_item", "boolean", "union_all"]
+
+_OPERANDS = ("a", "b")
+
+
+@dataclass(frozen=True, slots=True)
+class Reply:
+    """A response, and what the metrics count about it."""
+
+    status: int
+    body: bytes
+    error: str | None = None  # the detail ``type`` of an error
+    vertices: int = 0  # input vertices of a computed result
+    result_vertices: int = 0
+
+
+def boolean(body: bytes, max_vertices: int) -> Reply:
+    """``POST /v1/boolean``."""
+    try:
+        request = _validate(BooleanRequest, body)
+        return _binary(request.op, request.a, request.b, request, ["body"], max_vertices)
+    except ServiceError as error:
+        return _error_reply(error)
+
+
+def union_all(body: bytes, max_vertices: int) -> Reply:
+    """``POST /v1/union_all``."""
+    try:
+        request = _validate(UnionAllRequest, body)
+        prefix: list[str | int] = ["body", "shapes"]
+        names = range(len(request.shapes))
+        try:
+            shapes = [
+                _overlay.as_shape(obj, request.fill_rule, i, f"shapes[{i}]")
+                for i, obj in enumerate(request.shapes)
+            ]
+            vertices = _count(shapes, max_vertices)
+            outcome = _overlay.union_all(shapes, request.fill_rule, request.grid_size)
+        except (GeoJSONError, InvalidGeometryError) as error:
+            raise ServiceError(422, geometry_detail(error, prefix, names)) from None
+        except KernelError as error:
+            raise _kernel_fault(error) from None
+        return _feature(outcome, "union_all", request, prefix, names, vertices)
+    except ServiceError as error:
+        return _error_reply(error)
+
+
+def batch_item(op: str, options: dict[str, Any], item: Any, index: int, max_vertices: int) -> Reply:
+    """One item of ``POST /v1/batch`` (``options``: the batch's fill rule, grid, precision).
+
+    The reply body is the item's entry of the results, with its ``index``: the
+    Feature, or ``{"index": i, "error": {"status": ..., "detail": [...]}}``.
+    """
+    prefix: list[str | int] = ["body", "items", index]
+    try:
+        try:
+            pair = BatchItem.model_validate(item)
+        except ValidationError as error:
+            raise ServiceError(422, validation_detail(error, prefix)) from None
+        settings = Options.model_validate(options)
+        return _binary(op, pair.a, pair.b, settings, prefix, max_vertices, index=index)
+    except ServiceError as error:
+        return error_entry(error, index)
+
+
+def error_entry(error: ServiceError, index: int) -> Reply:
+    """A batch result that is an error (also made by the server for timeouts)."""
+    entry = {"index": index, "error": {"status": error.status, "detail": error.detail}}
+    return Reply(error.status, dumps(entry), error.kind)
+
+
+def _validate(model: type[BooleanRequest] | type[UnionAllRequest], body: bytes) -> Any:
+    try:
+        return model.model_validate_json(body)
+    except ValidationError as error:
+        raise ServiceError(422, validation_detail(error, ["body"])) from None
+
+
+def _binary(
+    op: str,
+    a: dict[str, Any],
+    b: dict[str, Any],
+    options: Options,
+    prefix: list[str | int],
+    max_vertices: int,
+    *,
+    index: int | None = None,
+) -> Reply:
+    try:
+        shapes = [
+            _overlay.as_shape(a, options.fill_rule, 0),
+            _overlay.as_shape(b, options.fill_rule, 1),
+        ]
+        vertices = _count(shapes, max_vertices)
+        outcome = _overlay.boolean(op, shapes[0], shapes[1], options.fill_rule, options.grid_size)
+    except (GeoJSONError, InvalidGeometryError) as error:
+        raise ServiceError(422, geometry_detail(error, prefix, _OPERANDS)) from None
+    except KernelError as error:
+        raise _kernel_fault(error) from None
+    name = _overlay.check_operation(op)
+    return _feature(outcome, name, options, prefix, _OPERANDS, vertices, index=index)
+
+
+def _count(shapes: Sequence[Shape], limit: int) -> int:
+    """Input vertices of the operands; 413 over the limit (before any kernel work)."""
+    total = sum(len(shape._layout()[0]) for shape in shapes)
+    if total > limit:
+        raise ServiceError.one(
+            413,
+            ["body"],
+            f"the operands have {total:,} vertices; the limit is {limit:,}",
+            "too_many_vertices",
+            limit=limit,
+            vertices=total,
+        )
+    return total
+
+
+def _kernel_fault(error: KernelError) -> ServiceError:
+    return ServiceError.one(
+        500, [], f"internal error in the geometry kernel (a bug in geom): {error}", "kernel_error"
+    )
+
+
+def _feature(
+    outcome: _overlay.Outcome,
+    name: str,
+    options: Options,
+    prefix: list[str | int],
+    names: Sequence[str | int],
+    vertices: int,
+    *,
+    index: int | None = None,
+) -> Reply:
+    result = outcome.shape
+    properties: dict[str, Any] = {
+        "op": name,
+        "area": result.area,
+        "vertices": result.vertex_count,
+        "grid_unit": result.grid_unit,
+    }
+    if outcome.degenerate:
+        properties["warnings"] = [str(outcome.degenerate_warning())]
+        properties["degenerate_rings"] = [
+            _ring_report(outcome, operand, polygon, ring, prefix, names)
+            for operand, polygon, ring in outcome.degenerate
+        ]
+    # numpy rings: orjson writes them several times faster than nested lists
+    geometry = to_geojson(
+        result.coords,
+        result.ring_offsets,
+        result.polygon_offsets,
+        precision=options.precision,
+        arrays=True,
+    )
+    feature: dict[str, Any] = {"type": "Feature", "geometry": geometry, "properties": properties}
+    if index is not None:
+        feature = {"index": index, **feature}
+    return Reply(200, dumps(feature), None, vertices, result.vertex_count)
+
+
+def _ring_report(
+    outcome: _overlay.Outcome,
+    operand: int,
+    polygon: int,
+    ring: int,
+    prefix: list[str | int],
+    names: Sequence[str | int],
+) -> dict[str, Any]:
+    name = names[operand] if 0 <= operand < len(names) else operand
+    report: dict[str, Any] = {"operand": name, "polygon": polygon, "ring": ring}
+    path = (
+        outcome.operands[operand]._path_of(polygon, ring)
+        if 0 <= operand < len(outcome.operands)
+        else None
+    )
+    if path is not None:
+        report["loc"] = [*prefix, name, *path]
+        report["path"] = format_path(path)
+    return report
+
+
+def _error_reply(error: ServiceError) -> Reply:
+    return Reply(error.status, detail_body(error.detail), error.kind)

@@ -1,0 +1,471 @@
+// geom viewer: two operands (paste, upload or draw), an operation and a fill rule; A, B and
+// the result drawn in SVG. A and B are drawn as the kernel reads them under the fill rule
+// (their union with nothing, POST /v1/union_all), so what is filled is what the operation
+// sees; the rings as given are drawn dashed on top.
+"use strict";
+
+const SIZE = 600; // the SVG's user units
+const PAD = 24;
+const SVG_NS = "http://www.w3.org/2000/svg";
+
+const EXAMPLE_A = {
+  type: "Polygon",
+  coordinates: [
+    [[0, 0], [4, 0], [4, 4], [0, 4], [0, 0]],
+    [[1, 1], [1, 3], [3, 3], [3, 1], [1, 1]],
+  ],
+};
+const EXAMPLE_B = {
+  type: "Polygon",
+  coordinates: [[[2, -1], [6, -1], [6, 5], [2, 5], [2, -1]]],
+};
+
+const $ = (id) => document.getElementById(id);
+const state = {
+  view: null, // {minX, minY, scale, offsetX, offsetY}
+  result: null, // the last result Feature
+  drawing: null, // {operand, points: [[x, y], ...]}
+  runId: 0,
+};
+
+// ------------------------------------------------------------------ GeoJSON
+
+/** Every polygon (a list of rings, each a list of [x, y]) of a polygonal GeoJSON object. */
+function polygonsOf(obj, out = []) {
+  if (obj === null || typeof obj !== "object") return out;
+  switch (obj.type) {
+    case "Polygon":
+      out.push(obj.coordinates || []);
+      break;
+    case "MultiPolygon":
+      for (const polygon of obj.coordinates || []) out.push(polygon);
+      break;
+    case "GeometryCollection":
+      for (const geometry of obj.geometries || []) polygonsOf(geometry, out);
+      break;
+    case "Feature":
+      polygonsOf(obj.geometry, out);
+      break;
+    case "FeatureCollection":
+      for (const feature of obj.features || []) polygonsOf(feature, out);
+      break;
+    default:
+      break;
+  }
+  return out;
+}
+
+/** Vertices of the rings as given, a repeated closing vertex not counted. */
+function vertexCount(polygons) {
+  let count = 0;
+  for (const polygon of polygons) {
+    for (const ring of polygon) {
+      const n = ring.length;
+      const closed = n > 1 && ring[0][0] === ring[n - 1][0] && ring[0][1] === ring[n - 1][1];
+      count += closed ? n - 1 : n;
+    }
+  }
+  return count;
+}
+
+/** The operand's text as GeoJSON: null when empty, an Error when it does not parse. */
+function readOperand(name) {
+  const text = $(`${name}-input`).value.trim();
+  if (!text) return null;
+  try {
+    return JSON.parse(text);
+  } catch (error) {
+    return new Error(`${name.toUpperCase()} is not valid JSON: ${error.message}`);
+  }
+}
+
+function writeOperand(name, obj) {
+  $(`${name}-input`).value = obj === null ? "" : JSON.stringify(obj);
+}
+
+// ------------------------------------------------------------------ view
+
+function boundsOf(polygonLists) {
+  let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
+  for (const polygons of polygonLists) {
+    for (const polygon of polygons) {
+      for (const ring of polygon) {
+        for (const p of ring) {
+          const x = Number(p[0]), y = Number(p[1]);
+          if (!Number.isFinite(x) || !Number.isFinite(y)) continue;
+          if (x < minX) minX = x;
+          if (x > maxX) maxX = x;
+          if (y < minY) minY = y;
+          if (y > maxY) maxY = y;
+        }
+      }
+    }
+  }
+  if (minX > maxX) return { minX: 0, minY: 0, maxX: 10, maxY: 10 };
+  if (minX === maxX) { minX -= 0.5; maxX += 0.5; }
+  if (minY === maxY) { minY -= 0.5; maxY += 0.5; }
+  return { minX, minY, maxX, maxY };
+}
+
+function fit(bounds) {
+  const width = bounds.maxX - bounds.minX, height = bounds.maxY - bounds.minY;
+  const scale = (SIZE - 2 * PAD) / Math.max(width, height);
+  return {
+    minX: bounds.minX,
+    minY: bounds.minY,
+    scale,
+    offsetX: (SIZE - width * scale) / 2,
+    offsetY: (SIZE - height * scale) / 2,
+  };
+}
+
+const toScreen = (v, p) => [
+  (p[0] - v.minX) * v.scale + v.offsetX,
+  SIZE - ((p[1] - v.minY) * v.scale + v.offsetY), // y up
+];
+const toData = (v, q) => [
+  (q[0] - v.offsetX) / v.scale + v.minX,
+  (SIZE - q[1] - v.offsetY) / v.scale + v.minY,
+];
+
+/** SVG path data: one subpath per ring, so that holes show through under evenodd. */
+function pathData(polygons, view) {
+  const parts = [];
+  for (const polygon of polygons) {
+    for (const ring of polygon) {
+      if (ring.length === 0) continue;
+      const points = ring.map((p) => toScreen(view, p).map((c) => c.toFixed(2)).join(" "));
+      parts.push(`M${points.join("L")}Z`);
+    }
+  }
+  return parts.join("");
+}
+
+function niceStep(span) {
+  const raw = span / 8;
+  const power = 10 ** Math.floor(Math.log10(raw));
+  for (const m of [1, 2, 5, 10]) if (m * power >= raw) return m * power;
+  return 10 * power;
+}
+
+function drawGrid(view) {
+  const grid = $("grid");
+  grid.replaceChildren();
+  const [x0, y0] = toData(view, [0, SIZE]);
+  const [x1, y1] = toData(view, [SIZE, 0]);
+  const step = niceStep(Math.max(x1 - x0, y1 - y0));
+  const label = (value) => String(Number(value.toPrecision(6)));
+  for (let x = Math.ceil(x0 / step) * step; x <= x1; x += step) {
+    const [sx] = toScreen(view, [x, 0]);
+    grid.append(svg("line", { x1: sx, y1: 0, x2: sx, y2: SIZE }));
+    grid.append(svg("text", { x: sx + 2, y: SIZE - 3 }, label(x)));
+  }
+  for (let y = Math.ceil(y0 / step) * step; y <= y1; y += step) {
+    const [, sy] = toScreen(view, [0, y]);
+    grid.append(svg("line", { x1: 0, y1: sy, x2: SIZE, y2: sy }));
+    grid.append(svg("text", { x: 3, y: sy - 2 }, label(y)));
+  }
+}
+
+function svg(tag, attributes, text) {
+  const element = document.createElementNS(SVG_NS, tag);
+  for (const [key, value] of Object.entries(attributes)) element.setAttribute(key, value);
+  if (text !== undefined) element.textContent = text;
+  return element;
+}
+
+/** Redraw the rings as given (and refit the view unless drawing). */
+function drawInputs({ refit = true } = {}) {
+  const a = readOperand("a"), b = readOperand("b");
+  const polygonsA = a instanceof Error || a === null ? [] : polygonsOf(a);
+  const polygonsB = b instanceof Error || b === null ? [] : polygonsOf(b);
+  const resultPolygons = state.result ? polygonsOf(state.result) : [];
+  if (refit || state.view === null) {
+    state.view = fit(boundsOf([polygonsA, polygonsB, resultPolygons]));
+  }
+  drawGrid(state.view);
+  $("a-rings").setAttribute("d", pathData(polygonsA, state.view));
+  $("b-rings").setAttribute("d", pathData(polygonsB, state.view));
+  $("a-vertices").textContent = a instanceof Error || a === null ? "–" : vertexCount(polygonsA);
+  $("b-vertices").textContent = b instanceof Error || b === null ? "–" : vertexCount(polygonsB);
+  return { a, b };
+}
+
+// ------------------------------------------------------------------ running
+
+function formatNumber(value) {
+  if (typeof value !== "number") return "–";
+  if (Number.isInteger(value)) return String(value);
+  return String(Number(value.toPrecision(10)));
+}
+
+function describeError(detail) {
+  if (!Array.isArray(detail)) return String(detail);
+  return detail.map((item) => `${item.msg}${item.loc ? ` (at ${item.loc.join(".")})` : ""}`).join("\n");
+}
+
+async function post(path, body) {
+  const response = await fetch(path, {
+    method: "POST",
+    headers: { "Content-Type": "application/json", Accept: "application/geo+json" },
+    body: JSON.stringify(body),
+  });
+  const payload = await response.json();
+  if (!response.ok) {
+    throw new Error(`${response.status}: ${describeError(payload.detail)}`);
+  }
+  return payload;
+}
+
+function setStatus(stateName, text) {
+  const status = $("status");
+  status.dataset.state = stateName;
+  status.textContent = text;
+}
+
+function clearRegions() {
+  for (const id of ["a-path", "b-path", "result-path"]) $(id).setAttribute("d", "");
+  for (const id of ["a-area", "b-area", "result-area", "result-vertices"]) $(id).textContent = "–";
+}
+
+async function run() {
+  const runId = ++state.runId;
+  const { a, b } = drawInputs({ refit: false });
+  for (const operand of [a, b]) {
+    if (operand instanceof Error) {
+      setStatus("error", operand.message);
+      return;
+    }
+  }
+  if (a === null || b === null) {
+    setStatus("error", "Give both A and B (paste, upload or draw them).");
+    return;
+  }
+  const op = $("op").value;
+  const fillRule = $("fill-rule").value || null;
+  setStatus("running", `${op}…`);
+  $("run").disabled = true;
+  const started = performance.now();
+  try {
+    const [result, regionA, regionB] = (
+      await Promise.allSettled([
+        post("/v1/boolean", { op, a, b, fill_rule: fillRule }),
+        post("/v1/union_all", { shapes: [a], fill_rule: fillRule }),
+        post("/v1/union_all", { shapes: [b], fill_rule: fillRule }),
+      ])
+    ).map((outcome) => {
+      // the operation's own error names the operand ("body.b..."): it is the one to show
+      if (outcome.status === "rejected") throw outcome.reason;
+      return outcome.value;
+    });
+    if (runId !== state.runId) return; // a newer run started meanwhile
+    state.result = result;
+    drawInputs({ refit: state.drawing === null });
+    const view = state.view;
+    $("a-path").setAttribute("d", pathData(polygonsOf(regionA), view));
+    $("b-path").setAttribute("d", pathData(polygonsOf(regionB), view));
+    $("result-path").setAttribute("d", pathData(polygonsOf(result), view));
+    $("a-area").textContent = formatNumber(regionA.properties.area);
+    $("b-area").textContent = formatNumber(regionB.properties.area);
+    $("result-area").textContent = formatNumber(result.properties.area);
+    $("result-vertices").textContent = String(result.properties.vertices);
+    $("download").disabled = false;
+    const polygons = polygonsOf(result);
+    const holes = polygons.reduce((n, polygon) => n + Math.max(0, polygon.length - 1), 0);
+    const warnings = result.properties.warnings ? `\n${result.properties.warnings.join("\n")}` : "";
+    const ms = Math.round(performance.now() - started);
+    setStatus(
+      "done",
+      `${result.properties.op}: ${polygons.length} polygon${polygons.length === 1 ? "" : "s"}, ` +
+        `${holes} hole${holes === 1 ? "" : "s"}, grid unit ${result.properties.grid_unit.toPrecision(3)}` +
+        ` (${ms} ms)${warnings}`,
+    );
+  } catch (error) {
+    if (runId !== state.runId) return;
+    state.result = null;
+    clearRegions();
+    $("download").disabled = true;
+    setStatus("error", error.message);
+  } finally {
+    if (runId === state.runId) $("run").disabled = false;
+  }
+}
+
+function download() {
+  if (!state.result) return;
+  const blob = new Blob([JSON.stringify(state.result)], { type: "application/geo+json" });
+  const link = document.createElement("a");
+  link.href = URL.createObjectURL(blob);
+  link.download = `geom-${state.result.properties.op}.geojson`;
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(link.href), 1000);
+}
+
+// ------------------------------------------------------------------ upload
+
+function upload(name, input) {
+  const file = input.files && input.files[0];
+  if (!file) return;
+  const reader = new FileReader();
+  reader.onload = () => {
+    $(`${name}-input`).value = String(reader.result);
+    input.value = "";
+    state.result = null;
+    drawInputs();
+    run();
+  };
+  reader.onerror = () => setStatus("error", `cannot read ${file.name}`);
+  reader.readAsText(file);
+}
+
+// ------------------------------------------------------------------ drawing
+
+function svgPoint(event) {
+  const canvas = $("canvas");
+  const point = canvas.createSVGPoint();
+  point.x = event.clientX;
+  point.y = event.clientY;
+  const local = point.matrixTransform(canvas.getScreenCTM().inverse());
+  return [local.x, local.y];
+}
+
+function startDrawing(name) {
+  if (state.drawing && state.drawing.operand === name) {
+    stopDrawing();
+    return;
+  }
+  if (state.view === null) drawInputs();
+  state.drawing = { operand: name, points: [] };
+  $("canvas").classList.add("drawing");
+  $("drawing-help").hidden = false;
+  $("drawing-operand").textContent = name.toUpperCase();
+  for (const other of ["a", "b"]) $(`${other}-draw`).classList.toggle("active", other === name);
+  renderDrawing();
+}
+
+function stopDrawing() {
+  state.drawing = null;
+  $("canvas").classList.remove("drawing");
+  $("drawing-help").hidden = true;
+  for (const name of ["a", "b"]) $(`${name}-draw`).classList.remove("active");
+  $("drawing").replaceChildren();
+}
+
+function renderDrawing() {
+  const layer = $("drawing");
+  layer.replaceChildren();
+  if (!state.drawing) return;
+  const screen = state.drawing.points.map((p) => toScreen(state.view, p));
+  if (screen.length > 1) {
+    layer.append(svg("polyline", { points: screen.map((q) => q.join(",")).join(" ") }));
+  }
+  screen.forEach((q, i) => {
+    layer.append(svg("circle", { cx: q[0], cy: q[1], r: i === 0 ? 5 : 3, class: i === 0 ? "first" : "" }));
+  });
+}
+
+function addPoint(event) {
+  if (!state.drawing) return;
+  const q = svgPoint(event);
+  const points = state.drawing.points;
+  if (points.length >= 3) {
+    const first = toScreen(state.view, points[0]);
+    if (Math.hypot(first[0] - q[0], first[1] - q[1]) <= 8) {
+      closeRing();
+      return;
+    }
+  }
+  const p = toData(state.view, q);
+  const last = points[points.length - 1];
+  if (last) {
+    const l = toScreen(state.view, last);
+    if (Math.hypot(l[0] - q[0], l[1] - q[1]) < 2) return; // the second click of a double-click
+  }
+  points.push(p);
+  renderDrawing();
+}
+
+/** Add the drawn ring to its operand: a new polygon, or a hole of the last one. */
+function closeRing() {
+  const drawing = state.drawing;
+  if (!drawing) return;
+  if (drawing.points.length < 3) {
+    setStatus("error", "A ring needs at least 3 vertices.");
+    return;
+  }
+  const digits = Math.max(0, Math.ceil(-Math.log10(1 / state.view.scale)) + 1);
+  const ring = drawing.points.map((p) => p.map((c) => Number(c.toFixed(digits))));
+  ring.push(ring[0]);
+  const current = readOperand(drawing.operand);
+  const polygons = current instanceof Error || current === null ? [] : polygonsOf(current);
+  if ($("draw-hole").checked && polygons.length > 0) {
+    polygons[polygons.length - 1] = [...polygons[polygons.length - 1], ring];
+  } else {
+    polygons.push([ring]);
+  }
+  writeOperand(drawing.operand, { type: "MultiPolygon", coordinates: polygons });
+  drawing.points = [];
+  renderDrawing();
+  drawInputs({ refit: false });
+  run();
+}
+
+// ------------------------------------------------------------------ wiring
+
+function init() {
+  writeOperand("a", EXAMPLE_A);
+  writeOperand("b", EXAMPLE_B);
+  $("controls").addEventListener("submit", (event) => {
+    event.preventDefault();
+    run();
+  });
+  $("download").addEventListener("click", download);
+  for (const name of ["a", "b"]) {
+    $(`${name}-input`).addEventListener("change", () => {
+      state.result = null;
+      drawInputs();
+    });
+    $(`${name}-file`).addEventListener("change", (event) => upload(name, event.target));
+    $(`${name}-draw`).addEventListener("click", () => startDrawing(name));
+    $(`${name}-clear`).addEventListener("click", () => {
+      writeOperand(name, null);
+      state.result = null;
+      clearRegions();
+      drawInputs();
+    });
+  }
+  for (const id of ["op", "fill-rule"]) $(id).addEventListener("change", run);
+  for (const name of ["a", "b", "result"]) {
+    $(`show-${name}`).addEventListener("change", (event) => {
+      const hidden = !event.target.checked;
+      $(`${name}-path`).classList.toggle("hidden", hidden);
+      if (name !== "result") $(`${name}-rings`).classList.toggle("hidden", hidden);
+    });
+  }
+  const canvas = $("canvas");
+  canvas.addEventListener("click", addPoint);
+  canvas.addEventListener("dblclick", (event) => {
+    event.preventDefault();
+    closeRing();
+  });
+  canvas.addEventListener("mousemove", (event) => {
+    if (!state.view) return;
+    const [x, y] = toData(state.view, svgPoint(event));
+    $("cursor").textContent = `x ${formatNumber(Number(x.toPrecision(5)))}, y ${formatNumber(Number(y.toPrecision(5)))}`;
+  });
+  $("draw-done").addEventListener("click", closeRing);
+  document.addEventListener("keydown", (event) => {
+    if (!state.drawing) return;
+    if (event.key === "Escape") stopDrawing();
+    else if (event.key === "Enter" && event.target.tagName !== "TEXTAREA") {
+      event.preventDefault();
+      closeRing();
+    }
+  });
+  drawInputs();
+  run();
+}
+
+document.addEventListener("DOMContentLoaded", init);
