@@ -1,0 +1,269 @@
+"""The viewer page at ``/``, in real headless Chromium against a real ``geom serve``.
+
+Uses Debian's ``chromium`` and ``chromium-driver`` through selenium (no browser
+download); ``.ci/run`` installs both. Without them the tests skip and say so.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.live_server import LiveServer
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+CHROMEDRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"
+
+pytestmark = pytest.mark.skipif(
+    not (Path(CHROMIUM).exists() and Path(CHROMEDRIVER).exists()),
+    reason="headless Chromium is not installed: apt-get install chromium chromium-driver "
+    "(.ci/run does)",
+)
+
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-dev-shm-usage",
+    "--window-size=1200,900",
+]
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[LiveServer]:
+    with LiveServer(env={"GEOM_KERNEL_PROCESSES": "1"}) as live:
+        yield live
+
+
+@pytest.fixture(scope="module")
+def downloads(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("downloads")
+
+
+@pytest.fixture(scope="module")
+def browser(downloads: Path) -> Iterator[Any]:
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for flag in CHROMIUM_FLAGS:
+        options.add_argument(flag)
+    options.add_experimental_option(
+        "prefs",
+        {"download.default_directory": str(downloads), "download.prompt_for_download": False},
+    )
+    driver = webdriver.Chrome(service=Service(executable_path=CHROMEDRIVER), options=options)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+
+
+@pytest.fixture
+def page(browser: Any, server: LiveServer) -> Any:
+    browser.get(server.url + "/")
+    wait_for_run(browser, 0)
+    return browser
+
+
+def run_state(driver: Any) -> tuple[int, str, str]:
+    run_id, status, text = driver.execute_script(
+        "const s = document.getElementById('status');"
+        "return [state.runId, s.dataset.state, s.textContent];"
+    )
+    return int(run_id), str(status), str(text)
+
+
+def wait_for_run(driver: Any, after: int, timeout: float = 20) -> str:
+    """Wait until a run newer than ``after`` has finished; its status ("done"/"error")."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        run_id, status, _ = run_state(driver)
+        if run_id > after and status in ("done", "error"):
+            return status
+        time.sleep(0.05)
+    raise AssertionError(f"no run finished: {run_state(driver)}")
+
+
+def text_of(driver: Any, element_id: str) -> str:
+    from selenium.webdriver.common.by import By
+
+    return str(driver.find_element(By.ID, element_id).text)
+
+
+def in_fill(driver: Any, path_id: str, x: float, y: float) -> bool:
+    """Whether the data point (x, y) is inside the drawn path, by the path's own fill rule."""
+    return bool(
+        driver.execute_script(
+            "const [sx, sy] = toScreen(state.view, [arguments[1], arguments[2]]);"
+            "return document.getElementById(arguments[0]).isPointInFill(new DOMPoint(sx, sy));",
+            path_id,
+            x,
+            y,
+        )
+    )
+
+
+def set_operand(driver: Any, name: str, obj: Any) -> None:
+    """Type GeoJSON into an operand's text box, as a user pasting it would."""
+    from selenium.webdriver.common.by import By
+
+    box = driver.find_element(By.ID, f"{name}-input")
+    box.clear()
+    box.send_keys(json.dumps(obj))
+    driver.find_element(By.TAG_NAME, "h1").click()  # leave the box: its change event fires
+
+
+def choose(driver: Any, select_id: str, value: str) -> int:
+    """Pick an option (which starts a run); the run id before it."""
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.select import Select
+
+    before = run_state(driver)[0]
+    Select(driver.find_element(By.ID, select_id)).select_by_value(value)
+    return before
+
+
+def test_example_union_is_drawn_with_its_hole(page: Any) -> None:
+    # A: a 4x4 square with a 2x2 hole; B: [2, 6] x [-1, 5]
+    assert run_state(page)[1] == "done", run_state(page)
+    assert text_of(page, "a-area") == "12"
+    assert text_of(page, "b-area") == "24"
+    assert text_of(page, "result-area") == "30"
+    assert text_of(page, "result-vertices") == "12"
+    assert text_of(page, "a-vertices") == "8"
+    path = page.find_element("id", "result-path")
+    assert path.get_attribute("fill-rule") == "evenodd"
+    assert path.get_attribute("d").count("M") == 2  # the shell and the hole
+    assert in_fill(page, "result-path", 0.5, 0.5)
+    assert in_fill(page, "result-path", 5.0, 4.5)
+    assert not in_fill(page, "result-path", 1.5, 2.0)  # the hole shows through
+    assert in_fill(page, "result-path", 2.5, 2.0)  # B covers the rest of A's hole
+    assert "1 polygon, 1 hole" in run_state(page)[2]
+
+
+@pytest.mark.parametrize(
+    ("op", "area", "inside", "outside"),
+    [
+        ("intersection", "6", (3.5, 0.5), (1.5, 2.0)),
+        ("difference", "6", (0.5, 0.5), (3.5, 0.5)),
+        ("xor", "24", (5.0, 0.0), (3.5, 0.5)),
+    ],
+)
+def test_operations(
+    page: Any, op: str, area: str, inside: tuple[float, float], outside: tuple[float, float]
+) -> None:
+    before = choose(page, "op", op)
+    assert wait_for_run(page, before) == "done"
+    assert text_of(page, "result-area") == area
+    assert in_fill(page, "result-path", *inside)
+    assert not in_fill(page, "result-path", *outside)
+
+
+def test_fill_rule_is_respected(page: Any) -> None:
+    # two overlapping counter-clockwise squares in one operand: a hole under evenodd only
+    squares = {
+        "type": "MultiPolygon",
+        "coordinates": [
+            [[[0, 0], [2, 0], [2, 2], [0, 2], [0, 0]]],
+            [[[1, 1], [3, 1], [3, 3], [1, 3], [1, 1]]],
+        ],
+    }
+    far = {"type": "Polygon", "coordinates": [[[10, 10], [11, 10], [11, 11], [10, 11]]]}
+    set_operand(page, "a", squares)
+    set_operand(page, "b", far)
+    before = choose(page, "fill-rule", "evenodd")
+    assert wait_for_run(page, before) == "done"
+    assert text_of(page, "a-area") == "6"
+    assert text_of(page, "result-area") == "7"
+    assert not in_fill(page, "a-path", 1.5, 1.5)
+    assert not in_fill(page, "result-path", 1.5, 1.5)
+    assert in_fill(page, "result-path", 0.5, 0.5)
+    before = choose(page, "fill-rule", "nonzero")
+    assert wait_for_run(page, before) == "done"
+    assert text_of(page, "a-area") == "7"
+    assert text_of(page, "result-area") == "8"
+    assert in_fill(page, "result-path", 1.5, 1.5)
+    before = choose(page, "fill-rule", "negative")  # counter-clockwise counts +1: nothing
+    assert wait_for_run(page, before) == "done"
+    assert text_of(page, "a-area") == "0"
+
+
+def test_errors_are_shown_with_their_location(page: Any) -> None:
+    from selenium.webdriver.common.by import By
+
+    bad = {"type": "Polygon", "coordinates": [[[0, 0], [1, "x"], [1, 1]]]}
+    before = run_state(page)[0]
+    set_operand(page, "b", bad)
+    page.find_element(By.ID, "run").click()
+    assert wait_for_run(page, before) == "error"
+    message = run_state(page)[2]
+    assert "422" in message
+    assert "body.b.coordinates.0.1.1" in message
+    assert page.find_element(By.ID, "download").get_attribute("disabled") is not None
+
+
+def test_upload_draw_and_download(page: Any, tmp_path: Path, downloads: Path) -> None:
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    # upload B
+    square = {"type": "Polygon", "coordinates": [[[0, 0], [4, 0], [4, 4], [0, 4], [0, 0]]]}
+    upload = tmp_path / "square.geojson"
+    upload.write_text(json.dumps(square))
+    before = run_state(page)[0]
+    page.find_element(By.ID, "b-file").send_keys(str(upload))
+    assert wait_for_run(page, before) == "done"
+    assert json.loads(page.find_element(By.ID, "b-input").get_attribute("value")) == square
+
+    # draw A: a triangle of three clicks on the canvas, closed by clicking its first vertex
+    page.find_element(By.ID, "a-clear").click()
+    page.find_element(By.ID, "a-draw").click()
+    canvas = page.find_element(By.ID, "canvas")
+    size = canvas.size
+    points = [(0.5, 0.5), (0.8, 0.5), (0.5, 0.2)]  # fractions of the canvas, y down
+    offsets = [
+        (round((fx - 0.5) * size["width"]), round((fy - 0.5) * size["height"])) for fx, fy in points
+    ]
+    before = run_state(page)[0]
+    actions = ActionChains(page)
+    for dx, dy in [*offsets, offsets[0]]:
+        actions.move_to_element_with_offset(canvas, dx, dy).click().pause(0.1)
+    actions.perform()
+    assert wait_for_run(page, before) == "done"
+    drawn = json.loads(page.find_element(By.ID, "a-input").get_attribute("value"))
+    assert drawn["type"] == "MultiPolygon"
+    ((ring,),) = drawn["coordinates"]
+    assert len(ring) == 4
+    assert ring[0] == ring[-1]
+    assert text_of(page, "a-vertices") == "3"
+    assert float(text_of(page, "a-area")) > 0
+    ActionChains(page).send_keys(Keys.ESCAPE).perform()  # stop drawing
+    assert page.find_element(By.ID, "drawing-help").get_attribute("hidden") is not None
+
+    # download the result: the Feature the page drew
+    page.find_element(By.ID, "download").click()
+    expected = page.execute_script("return state.result;")
+    deadline = time.monotonic() + 10
+    files: list[Path] = []
+    while time.monotonic() < deadline:
+        files = [f for f in downloads.glob("geom-*.geojson") if f.stat().st_size]
+        if files:
+            break
+        time.sleep(0.1)
+    (saved,) = files
+    assert json.loads(saved.read_text()) == expected
+    assert expected["type"] == "Feature"
+    assert expected["properties"]["area"] == float(text_of(page, "result-area"))
