@@ -42,13 +42,12 @@ Examples
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Iterable
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
 from geom import _overlay, intervals, plane
-from geom._overlay import OPERATIONS
+from geom._overlay import ON_DEGENERATE, OPERATIONS, OnDegenerate, Problem
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
@@ -56,7 +55,7 @@ from geom.errors import (
     InvalidGeometryError,
     KernelError,
 )
-from geom.shape import FILL_RULES, Shape, check_fill_rule
+from geom.shape import FILL_RULES, Shape
 
 try:
     __version__ = version("geom")
@@ -65,12 +64,14 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "FILL_RULES",
+    "ON_DEGENERATE",
     "OPERATIONS",
     "DegenerateGeometryWarning",
     "GeoJSONError",
     "GeomError",
     "InvalidGeometryError",
     "KernelError",
+    "Problem",
     "Shape",
     "__version__",
     "boolean",
@@ -82,19 +83,12 @@ __all__ = [
     "symmetric_difference",
     "union",
     "union_all",
+    "validate",
     "xor",
 ]
 
 
-def _finish(outcome: _overlay.Outcome) -> Shape:
-    warning = outcome.degenerate_warning()
-    if warning is not None:
-        # warn() -> _finish -> public function -> the caller's line
-        warnings.warn(warning, stacklevel=3)
-    return outcome.shape
-
-
-def shape(obj: Any, *, fill_rule: str | None = None) -> Shape:
+def shape(obj: Any, *, fill_rule: str | None = None, on_degenerate: OnDegenerate = "warn") -> Shape:
     """Make a :class:`Shape` from GeoJSON or a geometry object.
 
     Parameters
@@ -107,6 +101,13 @@ def shape(obj: Any, *, fill_rule: str | None = None) -> Shape:
         returned unchanged.
     fill_rule : {None, "evenodd", "nonzero", "positive", "negative"}
         How the rings define the region; ignored when ``obj`` is a Shape.
+    on_degenerate : {"warn", "raise", "ignore"}
+        What to do about rings that bound nothing (fewer than three distinct
+        points on the grid, or all on one line): warn and drop them, raise, or
+        drop them quietly. With ``"warn"`` or ``"raise"`` the rings are checked
+        now, by computing the normalized form that :attr:`Shape.area` and the
+        other views read (so an error such as 3D rings that are not coplanar
+        is raised here too); ``"ignore"`` defers all of that to first use.
 
     Returns
     -------
@@ -117,9 +118,16 @@ def shape(obj: Any, *, fill_rule: str | None = None) -> Shape:
     GeoJSONError
         ``obj`` is not polygonal GeoJSON (``error.path`` says where).
     InvalidGeometryError
-        A coordinate is not finite, or 2D and 3D positions are mixed.
+        A coordinate is not finite, or 2D and 3D positions are mixed, or 3D
+        rings are not coplanar; with ``on_degenerate="raise"``, a degenerate
+        ring (its ``polygon``, ``ring`` and ``path``).
     ValueError
-        ``fill_rule`` is not one of the allowed values.
+        ``fill_rule`` or ``on_degenerate`` is not one of the allowed values.
+
+    Warns
+    -----
+    DegenerateGeometryWarning
+        With ``on_degenerate="warn"``: rings that bound nothing were dropped.
 
     Examples
     --------
@@ -131,9 +139,15 @@ def shape(obj: Any, *, fill_rule: str | None = None) -> Shape:
     >>> bowtie = {"type": "Polygon", "coordinates": [[[0, 0], [2, 2], [2, 0], [0, 2]]]}
     >>> geom.shape(bowtie, fill_rule="evenodd").area
     2.0
+    >>> needle = {"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [2, 2]]]}
+    >>> geom.shape(needle, on_degenerate="ignore").is_empty
+    True
+    >>> geom.shape(needle, on_degenerate="raise")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    geom.errors.InvalidGeometryError: polygon 0, ring 0 (coordinates[0]): degenerate ring (...)
     """
-    rule = check_fill_rule(fill_rule)
-    return _overlay.as_shape(obj, rule)
+    return _overlay.shape(obj, fill_rule, on_degenerate).result()
 
 
 def boolean(
@@ -143,6 +157,7 @@ def boolean(
     *,
     fill_rule: str | None = None,
     grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
 ) -> Shape:
     """Apply the boolean operation named ``op`` to ``a`` and ``b``.
 
@@ -157,7 +172,14 @@ def boolean(
     grid_size : float, optional
         Spacing of the integer grid the operation is computed on. By default
         a power-of-two grid fitted to the operands' joint extent (about
-        ``2**-60`` of it), so the result is as exact as float64 allows.
+        ``2**-53`` of its largest coordinate), so the result is as exact as
+        float64 allows.
+    on_degenerate : {"warn", "raise", "ignore"}
+        What to do about input rings that bound nothing on the grid (fewer
+        than three distinct points, or all on one line): drop them with a
+        :class:`DegenerateGeometryWarning`, raise
+        :class:`InvalidGeometryError` naming the first one, or drop them
+        quietly.
 
     Returns
     -------
@@ -166,17 +188,20 @@ def boolean(
     Raises
     ------
     ValueError
-        ``op`` or ``fill_rule`` is not an allowed value, or ``grid_size`` is
-        not a positive finite number.
+        ``op``, ``fill_rule`` or ``on_degenerate`` is not an allowed value, or
+        ``grid_size`` is not a positive finite number.
     GeoJSONError, InvalidGeometryError
         An operand is not usable (see :func:`shape`); 3D operands are not
-        coplanar; one operand is 2D and the other 3D.
+        coplanar; one operand is 2D and the other 3D; a coordinate is too
+        large for the grid; with ``on_degenerate="raise"``, a degenerate ring
+        (``error.operand``, ``polygon``, ``ring`` and ``path`` say which).
 
     Warns
     -----
     DegenerateGeometryWarning
-        Some input rings had fewer than three distinct points on the grid (or
-        all their points on one line) and were dropped.
+        With ``on_degenerate="warn"``: some input rings had fewer than three
+        distinct points on the grid (or all their points on one line) and
+        were dropped.
 
     Examples
     --------
@@ -185,11 +210,25 @@ def boolean(
     >>> b = {"type": "Polygon", "coordinates": [[[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1]]]}
     >>> geom.boolean("xor", a, b).area
     1.0
+    >>> sliver = {"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [0, 0]]]}
+    >>> geom.boolean("union", a, sliver, on_degenerate="ignore").area
+    1.0
+    >>> geom.boolean("union", a, sliver, on_degenerate="raise")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
-    return _finish(_overlay.boolean(op, a, b, fill_rule, grid_size))
+    return _overlay.boolean(op, a, b, fill_rule, grid_size, on_degenerate).result()
 
 
-def union(a: Any, b: Any, *, fill_rule: str | None = None, grid_size: float | None = None) -> Shape:
+def union(
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
+) -> Shape:
     """The region covered by ``a`` or ``b``.
 
     Parameters and errors as in :func:`boolean`.
@@ -203,11 +242,16 @@ def union(a: Any, b: Any, *, fill_rule: str | None = None, grid_size: float | No
     >>> u.area, u.bounds, len(u)
     (1.5, (0.0, 0.0, 1.5, 1.0), 1)
     """
-    return _finish(_overlay.boolean("union", a, b, fill_rule, grid_size))
+    return _overlay.boolean("union", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def intersection(
-    a: Any, b: Any, *, fill_rule: str | None = None, grid_size: float | None = None
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
 ) -> Shape:
     """The region covered by both ``a`` and ``b``.
 
@@ -222,11 +266,16 @@ def intersection(
     >>> i.area, i.bounds
     (0.5, (0.5, 0.0, 1.0, 1.0))
     """
-    return _finish(_overlay.boolean("intersection", a, b, fill_rule, grid_size))
+    return _overlay.boolean("intersection", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def difference(
-    a: Any, b: Any, *, fill_rule: str | None = None, grid_size: float | None = None
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
 ) -> Shape:
     """The region covered by ``a`` but not by ``b``.
 
@@ -241,10 +290,17 @@ def difference(
     >>> d.area, d.bounds
     (0.5, (0.0, 0.0, 0.5, 1.0))
     """
-    return _finish(_overlay.boolean("difference", a, b, fill_rule, grid_size))
+    return _overlay.boolean("difference", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
-def xor(a: Any, b: Any, *, fill_rule: str | None = None, grid_size: float | None = None) -> Shape:
+def xor(
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
+) -> Shape:
     """The region covered by exactly one of ``a`` and ``b``.
 
     Also available as :func:`symmetric_difference`. Parameters and errors as
@@ -259,11 +315,16 @@ def xor(a: Any, b: Any, *, fill_rule: str | None = None, grid_size: float | None
     >>> x.area, len(x)
     (1.0, 2)
     """
-    return _finish(_overlay.boolean("xor", a, b, fill_rule, grid_size))
+    return _overlay.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def symmetric_difference(
-    a: Any, b: Any, *, fill_rule: str | None = None, grid_size: float | None = None
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
 ) -> Shape:
     """Alias of :func:`xor`.
 
@@ -274,11 +335,15 @@ def symmetric_difference(
     >>> geom.symmetric_difference(a, a).is_empty
     True
     """
-    return _finish(_overlay.boolean("xor", a, b, fill_rule, grid_size))
+    return _overlay.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def union_all(
-    shapes: Iterable[Any], *, fill_rule: str | None = None, grid_size: float | None = None
+    shapes: Iterable[Any],
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
 ) -> Shape:
     """The union of any number of operands, in one pass.
 
@@ -287,8 +352,9 @@ def union_all(
     shapes : iterable of shape-like
         Anything :func:`shape` accepts, each. An empty iterable gives an
         empty Shape. Errors name the operand by its position (``shapes[2]``).
-    fill_rule, grid_size
-        As in :func:`boolean`.
+    fill_rule, grid_size, on_degenerate
+        As in :func:`boolean`; a degenerate ring's ``error.operand`` is its
+        position in ``shapes``.
 
     Returns
     -------
@@ -304,4 +370,59 @@ def union_all(
     >>> merged.area, len(merged), merged.vertex_count
     (3.0, 1, 4)
     """
-    return _finish(_overlay.union_all(shapes, fill_rule, grid_size))
+    return _overlay.union_all(shapes, fill_rule, grid_size, on_degenerate).result()
+
+
+def validate(obj: Any, *, rfc7946: bool = False) -> list[Problem]:
+    """Every reason ``obj`` is not a valid OGC MultiPolygon (empty when it is valid).
+
+    Rings need at least three distinct points and some area, must not cross,
+    overlap or touch themselves or each other except at isolated points, holes
+    must lie inside their shell and polygons must not overlap. Not checked:
+    connectivity of a polygon's interior (holes touching in a chain that cuts it
+    in two). The rings are read as given, shell first, whatever the Shape's fill
+    rule; for 3D shapes, in their plane.
+
+    The decisions are exact on the integer grid the kernel fits to ``obj`` alone
+    (a power-of-two unit of ``2**-53`` of the largest coordinate per axis), and
+    so exact for results of geom operations, whose vertices lie on such a grid.
+    For other input two things are rounded first: a coordinate whose own ulp is
+    finer than the unit moves by up to half a unit, and a crossing of two edges
+    within half a unit of a vertex is taken for a touch at that vertex. Either
+    can change the verdict on configurations that tight (see
+    ``docs/robustness.md``); ``shapely.is_valid`` is a useful second opinion.
+
+    Parameters
+    ----------
+    obj : shape-like
+        Anything :func:`shape` accepts. Results of operations are valid by
+        construction; checking them is how the tests make sure.
+    rfc7946 : bool, default False
+        Also require RFC 7946 winding: shells counter-clockwise, holes clockwise.
+
+    Returns
+    -------
+    list of Problem
+        Each with ``polygon``, ``ring``, ``vertex`` (``None`` where not
+        applicable), ``reason`` and the GeoJSON ``path`` when known.
+
+    Raises
+    ------
+    GeoJSONError, InvalidGeometryError
+        ``obj`` cannot be read (see :func:`shape`), e.g. a coordinate is not
+        finite, or 3D rings are not coplanar.
+
+    Examples
+    --------
+    >>> import geom
+    >>> square = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1]]]}
+    >>> geom.validate(square)
+    []
+    >>> bowtie = {"type": "Polygon", "coordinates": [[[0, 0], [2, 2], [2, 0], [0, 2]]]}
+    >>> [str(problem) for problem in geom.validate(bowtie)]  # doctest: +ELLIPSIS
+    ['polygon 0, ring 0...: ring crosses itself...']
+    >>> clockwise = {"type": "Polygon", "coordinates": [[[0, 0], [0, 1], [1, 1], [1, 0]]]}
+    >>> geom.validate(clockwise), [p.reason for p in geom.validate(clockwise, rfc7946=True)]
+    ([], ['shell is clockwise; RFC 7946 wants counter-clockwise shells'])
+    """
+    return _overlay.validate(obj, rfc7946)

@@ -2,16 +2,20 @@
 
 Converts operands to :class:`~geom.shape.Shape`, handles 3D (fit a plane,
 project, call the kernel, lift), traces kernel errors back to GeoJSON
-locations, and returns the degenerate-ring report instead of warning, so that
-callers (the public functions, the HTTP service) decide how to surface it.
+locations, and returns the degenerate-ring report with the result
+(:class:`Outcome`). The ``on_degenerate`` policy of the public functions is
+applied here, once, by :meth:`Outcome.result`; the HTTP service and the CLI
+read the report themselves. :func:`validate` is the thin layer over the
+kernel's exact validator.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -36,40 +40,112 @@ from geom.shape import Shape, check_fill_rule
 
 OPERATIONS = ("union", "intersection", "difference", "xor")
 ALIASES = {"symmetric_difference": "xor"}
+ON_DEGENERATE = ("warn", "raise", "ignore")
+"""What to do about input rings that bound nothing (see :meth:`Outcome.result`)."""
+
+OnDegenerate = Literal["warn", "raise", "ignore"]
+
+_DEGENERATE = "fewer than 3 distinct points on the grid, or all on one line"
 
 Operand = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]
 
 
 @dataclass(frozen=True, slots=True)
 class Outcome:
-    """A result with the input rings the kernel dropped as degenerate."""
+    """A result with the input rings the kernel dropped as degenerate.
+
+    ``on_degenerate`` is the caller's policy for them, applied by :meth:`result`;
+    ``anonymous`` leaves the operand out of messages (a single shape, as in
+    :func:`geom.shape`, where "operand a" would mislead).
+    """
 
     shape: Shape
     degenerate: list[tuple[int, int, int]]
     labels: list[str | None]
     operands: list[Shape]
+    on_degenerate: OnDegenerate = "warn"
+    anonymous: bool = False
+
+    def _describe(
+        self, operand: int, polygon: int, ring: int
+    ) -> tuple[str, list[str | int] | None]:
+        """``operand b, polygon 0, ring 1 (geometry.coordinates[1])`` and the JSON path."""
+        label = self.labels[operand] if 0 <= operand < len(self.labels) else None
+        text = format_location(None if self.anonymous else operand, polygon, ring, label=label)
+        path = None
+        if 0 <= operand < len(self.operands):
+            path = self.operands[operand]._path_of(polygon, ring)
+            if path is not None:
+                text += f" ({format_path(path)})"
+        return text, path
 
     def degenerate_warning(self) -> DegenerateGeometryWarning | None:
         """The warning to emit for the dropped rings, if any."""
         if not self.degenerate:
             return None
-        shown = []
-        for operand, polygon, ring in self.degenerate[:5]:
-            label = self.labels[operand] if 0 <= operand < len(self.labels) else None
-            text = format_location(operand, polygon, ring, label=label)
-            if 0 <= operand < len(self.operands):
-                path = self.operands[operand]._path_of(polygon, ring)
-                if path is not None:
-                    text += f" ({format_path(path)})"
-            shown.append(text)
+        shown = [self._describe(*ring)[0] for ring in self.degenerate[:5]]
         count = len(self.degenerate)
         more = f"; and {count - len(shown)} more" if count > len(shown) else ""
         noun = "ring" if count == 1 else "rings"
         return DegenerateGeometryWarning(
-            f"{count} degenerate {noun} (fewer than 3 distinct points on the grid, "
-            f"or all on one line) contributed nothing: {'; '.join(shown)}{more}",
+            f"{count} degenerate {noun} ({_DEGENERATE}) contributed nothing: "
+            f"{'; '.join(shown)}{more}",
             self.degenerate,
         )
+
+    def degenerate_error(self) -> InvalidGeometryError | None:
+        """The error ``on_degenerate="raise"`` raises: the first dropped ring, located."""
+        if not self.degenerate:
+            return None
+        operand, polygon, ring = self.degenerate[0]
+        text, path = self._describe(operand, polygon, ring)
+        others = len(self.degenerate) - 1
+        more = f" (and {others} more degenerate ring{'' if others == 1 else 's'})" if others else ""
+        return InvalidGeometryError(
+            f"{text}: degenerate ring ({_DEGENERATE}){more}",
+            operand=None if self.anonymous else operand,
+            polygon=polygon,
+            ring=ring,
+            path=path,
+        )
+
+    def result(self, depth: int = 1) -> Shape:
+        """The result, after applying the ``on_degenerate`` policy to the dropped rings.
+
+        ``"warn"`` emits a :class:`DegenerateGeometryWarning` attributed to the code
+        ``depth`` frames above the caller of this method (1: the caller's caller,
+        the user of a public function); ``"raise"`` raises
+        :class:`InvalidGeometryError` for the first dropped ring; ``"ignore"``
+        returns the result quietly.
+        """
+        if self.on_degenerate == "warn":
+            warning = self.degenerate_warning()
+            if warning is not None:
+                # warn() -> result() -> depth frames -> the line to blame
+                warnings.warn(warning, stacklevel=2 + depth)
+        elif self.on_degenerate == "raise":
+            error = self.degenerate_error()
+            if error is not None:
+                raise error
+        return self.shape
+
+
+def check_on_degenerate(on_degenerate: object) -> OnDegenerate:
+    """Return a valid ``on_degenerate`` policy or raise ``ValueError``.
+
+    Examples
+    --------
+    >>> check_on_degenerate("raise")
+    'raise'
+    >>> check_on_degenerate("error")
+    Traceback (most recent call last):
+    ...
+    ValueError: on_degenerate must be one of 'warn', 'raise', 'ignore'; got 'error'
+    """
+    if isinstance(on_degenerate, str) and on_degenerate in ON_DEGENERATE:
+        return on_degenerate  # type: ignore[return-value]
+    allowed = ", ".join(repr(value) for value in ON_DEGENERATE)
+    raise ValueError(f"on_degenerate must be one of {allowed}; got {on_degenerate!r}")
 
 
 def check_operation(op: object) -> str:
@@ -110,28 +186,59 @@ def as_shape(
     return Shape._from_layout(layout, fill_rule)
 
 
-def boolean(op: str, a: Any, b: Any, fill_rule: str | None, grid_size: float | None) -> Outcome:
+def shape(obj: Any, fill_rule: str | None, on_degenerate: str = "warn") -> Outcome:
+    """``obj`` as a Shape; see :func:`geom.shape`.
+
+    Unless the policy is ``"ignore"`` (or ``obj`` is a Shape already), the
+    normalized form is computed now, so that degenerate rings are found: it is
+    the form every geometric view of the Shape reads, and is kept.
+    """
+    policy = check_on_degenerate(on_degenerate)
+    fill = check_fill_rule(fill_rule)
+    result = as_shape(obj, fill)
+    if policy == "ignore" or result is obj or result._is_normalized:
+        return Outcome(result, [], [None], [result], policy, anonymous=True)
+    outcome = _run("union_all", [result], [None], None, labels_in_errors=False)
+    result._normal_form = outcome.shape
+    return Outcome(result, outcome.degenerate, [None], [result], policy, anonymous=True)
+
+
+def boolean(
+    op: str,
+    a: Any,
+    b: Any,
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: str = "warn",
+) -> Outcome:
     """``op(a, b)`` with argument checking; see :func:`geom.boolean`."""
     name = check_operation(op)
     fill = check_fill_rule(fill_rule)
     grid = check_grid_size(grid_size)
+    policy = check_on_degenerate(on_degenerate)
     shapes = [as_shape(a, fill, 0), as_shape(b, fill, 1)]
-    return _run(name, shapes, [None, None], grid)
+    return _run(name, shapes, [None, None], grid, on_degenerate=policy)
 
 
-def union_all(shapes: Iterable[Any], fill_rule: str | None, grid_size: float | None) -> Outcome:
+def union_all(
+    shapes: Iterable[Any],
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: str = "warn",
+) -> Outcome:
     """The union of any number of operands; see :func:`geom.union_all`."""
     if isinstance(shapes, str | bytes | dict | Shape):
         raise TypeError("union_all takes an iterable of shapes, not a single shape")
     fill = check_fill_rule(fill_rule)
     grid = check_grid_size(grid_size)
+    policy = check_on_degenerate(on_degenerate)
     operands = []
     labels: list[str | None] = []
     for i, obj in enumerate(shapes):
         label = f"shapes[{i}]"
         operands.append(as_shape(obj, fill, i, label))
         labels.append(label)
-    return _run("union_all", operands, labels, grid)
+    return _run("union_all", operands, labels, grid, on_degenerate=policy)
 
 
 def normalize(shape: Shape) -> Shape:
@@ -146,6 +253,7 @@ def _run(
     grid_size: float | None,
     *,
     labels_in_errors: bool = True,
+    on_degenerate: OnDegenerate = "warn",
 ) -> Outcome:
     dimension = _common_dimension(shapes, labels)
     frame: Frame | None = None
@@ -167,7 +275,71 @@ def _run(
         raise
     coords, ring_offsets, polygon_offsets, grid_unit, degenerate = result
     shape = Shape._from_result(coords, ring_offsets, polygon_offsets, grid_unit, frame)
-    return Outcome(shape, [tuple(d) for d in degenerate], labels, shapes)  # type: ignore[misc]
+    return Outcome(
+        shape,
+        [tuple(d) for d in degenerate],  # type: ignore[misc]
+        labels,
+        shapes,
+        on_degenerate,
+        anonymous=not labels_in_errors,
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class Problem:
+    """One reason a shape is not a valid OGC MultiPolygon, found by :func:`geom.validate`.
+
+    Attributes
+    ----------
+    polygon : int
+        Zero-based polygon index (as in :attr:`geom.Shape.polygons` of the rings as
+        given: shell first, then holes).
+    ring, vertex : int or None
+        Ring within the polygon and vertex within the ring, when the problem has one.
+    reason : str
+        What is wrong, e.g. ``"ring crosses itself"``.
+    path : list of str or int, or None
+        JSON location of the ring or vertex, when the shape came from GeoJSON.
+    """
+
+    polygon: int
+    ring: int | None
+    vertex: int | None
+    reason: str
+    path: list[str | int] | None = None
+
+    def __str__(self) -> str:
+        text = format_location(None, self.polygon, self.ring, self.vertex)
+        if self.path is not None:
+            text += f" ({format_path(self.path)})"
+        return f"{text}: {self.reason}"
+
+
+def validate(obj: Any, rfc7946: bool) -> list[Problem]:
+    """Every reason ``obj`` is not a valid multipolygon; see :func:`geom.validate`."""
+    if not isinstance(rfc7946, bool):
+        raise TypeError(f"rfc7946 must be a bool, got {rfc7946!r}")
+    target = as_shape(obj, None)
+    coords, rings, polygons = target._layout()
+    if target.dimension == 3:
+        if target._plane_coords is not None:
+            coords = target._plane_coords
+        elif len(coords):
+            frame = target.frame
+            assert frame is not None  # a 3D shape with vertices has one (or raised)
+            coords = frame.project(coords)
+        else:
+            coords = np.empty((0, 2))
+    try:
+        found = _kernel.validate((np.ascontiguousarray(coords), rings, polygons), rfc7946)
+    except InvalidGeometryError as error:
+        error.operand = None
+        _trace(error, [target])
+        raise
+    return [
+        Problem(polygon, ring, vertex, reason, target._path_of(polygon, ring, vertex))
+        for polygon, ring, vertex, reason in found
+    ]
 
 
 def _common_dimension(shapes: Sequence[Shape], labels: Sequence[str | None]) -> int:
@@ -234,16 +406,28 @@ def _trace(error: InvalidGeometryError, shapes: Sequence[Shape]) -> None:
     if operand is None or not 0 <= operand < len(shapes):
         return
     error.path = shapes[operand]._path_of(error.polygon, error.ring, error.vertex)
+    if error.path is not None:
+        # "operand a, polygon 0, ring 0, vertex 1: ..." -> "... vertex 1 (coordinates[0][1]): ..."
+        # as in the messages geom.io writes itself
+        head, colon, reason = error.message.partition(": ")
+        if colon:
+            error.args = (f"{head} ({format_path(error.path)}): {reason}", *error.args[1:])
 
 
 __all__ = [
     "ALIASES",
+    "ON_DEGENERATE",
     "OPERATIONS",
+    "OnDegenerate",
     "Outcome",
+    "Problem",
     "as_shape",
     "boolean",
     "check_grid_size",
+    "check_on_degenerate",
     "check_operation",
     "normalize",
+    "shape",
     "union_all",
+    "validate",
 ]

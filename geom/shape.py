@@ -297,6 +297,27 @@ class Shape:
         return self._normalized()._polygon_offsets
 
     @property
+    def is_valid(self) -> bool:
+        """Whether the rings as given form a valid OGC MultiPolygon.
+
+        Decided exactly by the kernel's validator; :func:`geom.validate` lists
+        the reasons. Results of operations are always valid; an input Shape
+        (rings as given, whatever its fill rule) may not be.
+
+        Examples
+        --------
+        >>> import geom
+        >>> bowtie = {"type": "Polygon", "coordinates": [[[0, 0], [2, 2], [2, 0], [0, 2]]]}
+        >>> geom.shape(bowtie, fill_rule="evenodd").is_valid
+        False
+        >>> geom.union(bowtie, bowtie, fill_rule="evenodd").is_valid
+        True
+        """
+        from geom import _overlay  # here: _overlay imports this module
+
+        return not _overlay.validate(self, False)
+
+    @property
     def is_empty(self) -> bool:
         """True when the region has no area (no polygons)."""
         if len(self._coords) == 0:
