@@ -26,6 +26,7 @@ position that is not two or three numbers) raise
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -49,6 +50,9 @@ JSONPath = tuple[str | int, ...]
 _POLYGONAL = ("Polygon", "MultiPolygon")
 _NOT_POLYGONAL = ("Point", "MultiPoint", "LineString", "MultiLineString")
 _KNOWN = (*_POLYGONAL, "GeometryCollection", "Feature", "FeatureCollection")
+#: How deep GeoJSON objects may nest (collections in collections): far beyond any real
+#: document, and well within Python's recursion limit.
+MAX_NESTING = 64
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -345,6 +349,14 @@ class _Builder:
     # -- walking
 
     def add_object(self, obj: Any, path: JSONPath, *, inside: str | None = None) -> None:
+        # every object level adds one member name to the path
+        if sum(isinstance(step, str) for step in path) > MAX_NESTING:
+            raise _error(
+                f"GeoJSON objects nested more than {MAX_NESTING} levels deep",
+                path,
+                self.operand,
+                self.label,
+            )
         if not isinstance(obj, Mapping):
             if hasattr(obj, "__geo_interface__") and inside is None:
                 obj = obj.__geo_interface__
@@ -468,6 +480,7 @@ class _Builder:
             and array.ndim == 2
             and array.shape[1] in (2, 3)
             and array.dtype.kind in "fiu"
+            and (array is ring or not _has_booleans(ring))
         ):
             return np.ascontiguousarray(array, dtype=np.float64)
         if array is not None and array.ndim == 2 and array.shape[0] == 0:
@@ -580,6 +593,12 @@ class _Builder:
                     )
                 index += 1
         raise AssertionError("unreachable: no ring of another dimension")  # pragma: no cover
+
+
+def _has_booleans(ring: Any) -> bool:
+    """Whether a ring of positions holds a boolean, which numpy would read as 0 or 1
+    (JSON ``true`` is not a number); one pass at C speed over the values."""
+    return bool in set(map(type, itertools.chain.from_iterable(ring)))
 
 
 def _check_finite(

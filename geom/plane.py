@@ -362,17 +362,43 @@ def _fit(
     normal = (normals * signs[:, None]).sum(axis=0)
     length = float(np.linalg.norm(normal))
     if not length > _DEGENERATE_RATIO * extent * extent:
-        if not allow_degenerate:
+        # No area vector: either the vertices are collinear, or the rings' signed areas
+        # cancel (a bowtie's two lobes, a ring run once each way); those still span a
+        # plane, which a least-squares fit finds.
+        spread = _normal_of_spread(coords - center)
+        if spread is not None:
+            normal = spread
+        elif not allow_degenerate:
             raise InvalidGeometryError(
                 "the rings span no plane: all their vertices are collinear or coincide"
             )
-        normal = _normal_of_line(coords - center)
+        else:
+            normal = _normal_of_line(coords - center)
     basis = _basis_for(normal)
     # Put the plane midway between the extreme vertices, measured about the centre.
     offsets = (coords - center) @ basis[2]
     middle = center + (float(offsets.min()) + float(offsets.max())) / 2 * basis[2]
     # + 0.0 turns -0.0 into 0.0 (cosmetic: the origin of a -z plane prints cleanly)
     return Frame(float(middle @ basis[2]) * basis[2] + 0.0, basis)
+
+
+def _normal_of_spread(local: NDArray[np.float64]) -> NDArray[np.float64] | None:
+    """The least-squares plane normal of centred points that spread in two directions
+    (the right singular vector of the smallest singular value), or None when they lie
+    on a line. Its largest component is made positive, and a normal along an axis is
+    that axis exactly (so axis-aligned planes stay exact)."""
+    if len(local) < 3:
+        return None
+    _, singular, rows = np.linalg.svd(local, full_matrices=False)
+    if len(singular) < 3 or not singular[1] > 1e-6 * singular[0]:
+        return None
+    normal = rows[2]
+    k = int(np.argmax(np.abs(normal)))
+    if normal[k] < 0:
+        normal = -normal
+    if float(np.delete(np.abs(normal), k).max()) <= 1e-15:
+        return np.asarray(np.eye(3)[k], dtype=np.float64)
+    return np.asarray(normal, dtype=np.float64)
 
 
 def _normal_of_line(local: NDArray[np.float64]) -> NDArray[np.float64]:

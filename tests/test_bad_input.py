@@ -1,0 +1,225 @@
+"""Input that has no answer raises the documented error, saying where.
+
+The table of cases is ``tests/bad_input_cases.py`` (also the source of the list in
+``docs/robustness.md``): each must raise its class (``GeoJSONError`` for input that is
+not polygonal GeoJSON, ``InvalidGeometryError`` for geometry that has no answer,
+``ValueError``/``TypeError`` for bad arguments), with the location attributes and the
+exact message. Then the ``on_degenerate`` policy for rings that bound nothing, in its
+three settings, and the ways bad input arrives (JSON text, numpy, shapely, the
+kernel's own buffers).
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Any
+
+import numpy as np
+import pytest
+import shapely
+
+import geom
+from geom import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
+from tests.bad_input_cases import BAD_INPUTS, SQUARE, BadInput
+
+
+@pytest.mark.parametrize("case", BAD_INPUTS, ids=[c.name for c in BAD_INPUTS])
+def test_bad_input_raises_the_documented_error(case: BadInput) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an error, never a warning plus a result
+        with pytest.raises(case.error) as caught:
+            case.call()
+    error = caught.value
+    assert str(error) == case.message
+    for key, value in case.where.items():
+        assert getattr(error, key) == value, key
+    if isinstance(error, geom.GeomError):
+        assert isinstance(error, ValueError)  # both geom errors are ValueErrors too
+
+
+def test_every_category_of_the_issue_is_covered() -> None:
+    categories = {c.category for c in BAD_INPUTS}
+    assert categories == {
+        "non-finite coordinates",
+        "rings with fewer than 3 distinct points (on_degenerate='raise')",
+        "wrong nesting",
+        "wrong JSON types and shapes",
+        "mixed 2D/3D",
+        "non-coplanar 3D",
+        "coordinates beyond the grid's capacity",
+        "absurd sizes",
+    }
+    assert len({c.name for c in BAD_INPUTS}) == len(BAD_INPUTS)
+
+
+# ------------------------------------------------------------------ on_degenerate
+
+HOLED = {
+    "type": "Polygon",
+    "coordinates": [
+        [[0, 0], [4, 0], [4, 4], [0, 4]],
+        [[1, 1], [2, 2], [1, 1]],  # two distinct points: bounds nothing
+        [[3, 3], [3.5, 3.5], [3.75, 3.75]],  # all on one line
+    ],
+}
+DEGENERATE_TEXT = "(fewer than 3 distinct points on the grid, or all on one line)"
+
+
+def _calls(on_degenerate: str) -> dict[str, Any]:
+    return {
+        "union": lambda: geom.union(SQUARE, HOLED, on_degenerate=on_degenerate),
+        "intersection": lambda: geom.intersection(SQUARE, HOLED, on_degenerate=on_degenerate),
+        "difference": lambda: geom.difference(SQUARE, HOLED, on_degenerate=on_degenerate),
+        "xor": lambda: geom.xor(SQUARE, HOLED, on_degenerate=on_degenerate),
+        "symmetric_difference": lambda: geom.symmetric_difference(
+            SQUARE, HOLED, on_degenerate=on_degenerate
+        ),
+        "boolean": lambda: geom.boolean("union", SQUARE, HOLED, on_degenerate=on_degenerate),
+        "union_all": lambda: geom.union_all([SQUARE, HOLED], on_degenerate=on_degenerate),
+        "shape": lambda: geom.shape(HOLED, on_degenerate=on_degenerate),
+    }
+
+
+CALLS = list(_calls("warn"))
+
+
+@pytest.mark.parametrize("call", CALLS)
+def test_on_degenerate_warn_is_the_default(call: str) -> None:
+    with pytest.warns(DegenerateGeometryWarning) as record:
+        result = _calls("warn")[call]()
+    assert len(record) == 1
+    warning = record[0].message
+    assert isinstance(warning, DegenerateGeometryWarning)
+    operand = None if call == "shape" else 1
+    name = {None: "", 1: "operand b, "}[operand] if call != "union_all" else "shapes[1], "
+    assert str(warning) == (
+        f"2 degenerate rings {DEGENERATE_TEXT} contributed nothing: "
+        f"{name}polygon 0, ring 1 (coordinates[1]); {name}polygon 0, ring 2 (coordinates[2])"
+    )
+    assert record[0].filename == __file__  # attributed to the caller's line
+    assert isinstance(result, geom.Shape)
+    assert result.area in (1.0, 0.0, 15.0, 16.0)
+
+
+@pytest.mark.parametrize("call", CALLS)
+def test_on_degenerate_raise(call: str) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InvalidGeometryError) as caught:
+            _calls("raise")[call]()
+    error = caught.value
+    name = {"shape": "", "union_all": "shapes[1], "}.get(call, "operand b, ")
+    assert str(error) == (
+        f"{name}polygon 0, ring 1 (coordinates[1]): degenerate ring {DEGENERATE_TEXT} "
+        "(and 1 more degenerate ring)"
+    )
+    assert error.operand == (None if call == "shape" else 1)
+    assert (error.polygon, error.ring, error.vertex) == (0, 1, None)
+    assert error.path == ["coordinates", 1]
+
+
+@pytest.mark.parametrize("call", CALLS)
+def test_on_degenerate_ignore(call: str) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = _calls("ignore")[call]()
+    expected = {"intersection": 1.0, "difference": 0.0, "xor": 15.0, "symmetric_difference": 15.0}
+    assert result.area == expected.get(call, 16.0)
+
+
+def test_on_degenerate_applies_to_the_call_not_to_shapes_made_before() -> None:
+    operand = geom.shape(HOLED, on_degenerate="ignore")  # lazy: nothing checked yet
+    with pytest.raises(InvalidGeometryError, match="operand a, polygon 0, ring 1"):
+        geom.union(operand, SQUARE, on_degenerate="raise")
+    with pytest.warns(DegenerateGeometryWarning, match="operand a, polygon 0, ring 1"):
+        geom.union(operand, SQUARE)
+    assert operand.area == 16.0  # its own views never warn
+
+
+def test_shape_checks_now_unless_ignored() -> None:
+    bent = {"type": "Polygon", "coordinates": [[[0, 0, 0], [1, 0, 0], [1, 1, 1], [0, 1, 0]]]}
+    lazy = geom.shape(bent, on_degenerate="ignore")  # nothing computed yet
+    with pytest.raises(InvalidGeometryError, match="not coplanar"):
+        _ = lazy.area
+    with pytest.raises(InvalidGeometryError, match="not coplanar"):
+        geom.shape(bent)  # checked at once
+
+
+@pytest.mark.parametrize("bad", ["error", "", None, 1, "WARN"])
+def test_on_degenerate_must_be_known(bad: Any) -> None:
+    with pytest.raises(ValueError, match="on_degenerate must be one of"):
+        geom.union(SQUARE, SQUARE, on_degenerate=bad)
+    with pytest.raises(ValueError, match="on_degenerate must be one of"):
+        geom.shape(SQUARE, on_degenerate=bad)
+    with pytest.raises(ValueError, match="on_degenerate must be one of"):
+        geom.union_all([SQUARE], on_degenerate=bad)
+
+
+def test_on_degenerate_in_3d() -> None:
+    triangle = {"type": "Polygon", "coordinates": [[[0, 0, 2], [1, 0, 2], [0, 1, 2]]]}
+    line = {"type": "Polygon", "coordinates": [[[0, 0, 2], [1, 1, 2], [2, 2, 2]]]}
+    with pytest.raises(InvalidGeometryError, match="operand b, polygon 0, ring 0"):
+        geom.union(triangle, line, on_degenerate="raise")
+    assert geom.union(triangle, line, on_degenerate="ignore").area == 0.5
+
+
+# ------------------------------------------------------------------ other routes in
+
+
+def test_non_finite_through_shapely() -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # shapely's own, on creation
+        bad = shapely.Polygon([(0, 0), (1, 0), (1, np.nan)])
+    with pytest.raises(InvalidGeometryError, match=r"vertex 2 \(coordinates\[0\]\[2\]\)"):
+        geom.union(SQUARE, bad)
+
+
+def test_non_finite_through_numpy_layout() -> None:
+    coords = np.array([[0, 0], [1, 0], [np.inf, 1]], dtype=float)
+    operand = geom.Shape(coords, [0, 3], [0, 1])
+    with pytest.raises(InvalidGeometryError) as caught:
+        geom.union(operand, SQUARE)
+    assert (caught.value.operand, caught.value.vertex) == (0, 2)
+    assert "non-finite coordinate (inf, 1)" in str(caught.value)
+
+
+def test_kernel_rejects_inconsistent_buffers() -> None:
+    """The extension checks its own input too (offsets past the coordinates)."""
+    from geom import _kernel
+
+    coords = np.zeros((3, 2))
+    good = (coords, np.array([0, 3]), np.array([0, 1]))
+    bad = (coords, np.array([0, 5]), np.array([0, 1]))
+    with pytest.raises(InvalidGeometryError, match="ring_offsets must start at 0 and end"):
+        _kernel.boolean("union", bad, good, None, None, None)
+
+
+def test_json_text_too_deep() -> None:
+    text = '{"type":"GeometryCollection","geometries":[' * 2000 + '{"type":"Polygon"}' + "]}" * 2000
+    with pytest.raises(GeoJSONError, match="not valid JSON"):
+        geom.union(text, SQUARE)
+
+
+def test_huge_finite_coordinates_have_an_answer() -> None:
+    """Near the float64 maximum the grid still fits; only the area overflows (to inf,
+    never nan), as the true area is beyond float64."""
+    a = {"type": "Polygon", "coordinates": [[[0, 0], [1e308, 0], [1e308, 1e308]]]}
+    b = {"type": "Polygon", "coordinates": [[[0, 0], [-1e308, 0], [-1e308, -1e308]]]}
+    result = geom.union(a, b)
+    assert len(result) == 2
+    assert result.area == float("inf")
+    assert geom.validate(result, rfc7946=True) == []
+
+
+def test_coplanar_rings_whose_areas_cancel_are_coplanar() -> None:
+    """A tilted bowtie has no Newell area vector (its lobes cancel) but does span a
+    plane: it must be clipped, not called "not coplanar" (it once was)."""
+    from geom.plane import Frame
+
+    frame = Frame.from_plane((1.0, -2.0, 0.5), (3.0, 1.0, -7.0))
+    bowtie = frame.lift(np.array([[0, 0], [2, 2], [2, 0], [0, 2]], dtype=float)).tolist()
+    operand = {"type": "Polygon", "coordinates": [bowtie]}
+    result = geom.union(operand, operand, fill_rule="evenodd")
+    assert result.area == pytest.approx(2.0, rel=1e-12)
+    assert result.frame is not None
+    assert abs(float(result.frame.normal @ frame.normal)) == pytest.approx(1.0, abs=1e-12)
