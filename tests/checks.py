@@ -1,0 +1,204 @@
+"""What every stress, regression and fuzz case must satisfy, in one place.
+
+- :func:`problems`: the result is valid by shapely (GEOS) and by geom's own exact
+  validator, with RFC 7946 winding (for 3D results, in their plane);
+- :func:`oracle_errors`: the area of the result and of ``result xor truth`` against
+  the exact rational oracle of ``tests/oracle.py``;
+- :func:`identity_errors`: the area identities between the four operations, for cases
+  too large for the oracle.
+
+The error bound is stated from the grid (``docs/algorithm.md``, *Accuracy*): a result
+vertex is an input vertex or a crossing rounded to the nearest grid point, so it moves
+by at most half a unit ``u`` per axis, and the area moves by at most about
+``perimeter x u``. Hence, with ``P`` the operands' total perimeter, ``s`` the larger
+side of their joint bounding box and ``T`` the true area,
+
+    bound = max(1e-12 * max(|T|, 1e-3 s^2), 2 P u)
+
+The first term is the 1e-12 relative claim (with the floor of ``tests/test_exact.py``
+for results much smaller than the operands); the second matters only where the grid
+is coarse next to the features, i.e. far from the origin (``u = 2^-53`` of the
+largest coordinate, so at an offset of 1e15 a unit is 0.125).
+"""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+
+import geom
+from tests import oracle
+
+__all__ = [
+    "FIXTURES",
+    "OPS",
+    "bound",
+    "dump_regression",
+    "identity_errors",
+    "load_regressions",
+    "operands",
+    "oracle_errors",
+    "plane_polygons",
+    "problems",
+    "projected",
+    "run",
+    "side",
+]
+
+OPS = ("union", "intersection", "difference", "xor")
+RELATIVE = 1e-12
+FLOOR = 1e-3  # of s^2
+GRID_FACTOR = 2.0  # of perimeter x grid unit
+FIXTURES = Path(__file__).parent / "fixtures" / "regressions"
+
+
+def operands(a: Any, b: Any, fill_a: str | None, fill_b: str | None) -> tuple[Any, Any]:
+    """``a`` and ``b`` as Shapes carrying their own fill rules (the Python API takes one
+    fill rule per call; Shapes keep theirs), read lazily as given."""
+    return (
+        geom.shape(a, fill_rule=fill_a, on_degenerate="ignore"),
+        geom.shape(b, fill_rule=fill_b, on_degenerate="ignore"),
+    )
+
+
+def run(
+    op: str, a: Any, b: Any, fill_a: str | None = None, fill_b: str | None = None
+) -> geom.Shape:
+    """``op(a, b)`` with degenerate rings dropped quietly (they are part of the cases)."""
+    sa, sb = operands(a, b, fill_a, fill_b)
+    return geom.boolean(op, sa, sb, on_degenerate="ignore")
+
+
+def plane_polygons(result: geom.Shape) -> list[list[np.ndarray]]:
+    """The result's polygons in 2D: as they are, or for 3D results the kernel's exact
+    answer in their plane (before the lift to float64 3D points, which rounds each
+    coordinate once more: a sub-ulp sliver cannot survive that exactly)."""
+    if result.dimension == 2:
+        return result.polygons
+    normal = result._normalized()
+    plane, rings, polys = normal._plane_coords, normal._ring_offsets, normal._polygon_offsets
+    assert plane is not None, "a 3D result keeps its plane coordinates"
+    return [
+        [plane[rings[r] : rings[r + 1]] for r in range(polys[p], polys[p + 1])]
+        for p in range(len(polys) - 1)
+    ]
+
+
+def projected(geometry: dict[str, Any], frame: Any) -> dict[str, Any]:
+    """A 3D mapping's rings in the plane coordinates of ``frame`` (what the kernel sees)."""
+    parts = [
+        [frame.project(np.asarray(ring, dtype=np.float64)).tolist() for ring in poly]
+        for poly in _polygons(geometry)
+    ]
+    return {"type": "MultiPolygon", "coordinates": parts}
+
+
+def problems(result: geom.Shape) -> list[str]:
+    """Every reason the result is not valid: shapely's, then geom's (RFC 7946 winding)."""
+    found = []
+    polygons = plane_polygons(result)
+    if polygons:
+        flat = shapely.MultiPolygon([shapely.Polygon(poly[0], poly[1:]) for poly in polygons])
+        if not shapely.is_valid(flat):
+            found.append(f"shapely: {shapely.is_valid_reason(flat)}")
+    found.extend(f"geom: {p}" for p in geom.validate(result, rfc7946=True))
+    return found
+
+
+def side(*geometries: Any) -> float:
+    """Larger side of the joint bounding box (of 2D mappings, Shapes or ring lists)."""
+    boxes = []
+    for g in geometries:
+        points = [
+            np.asarray(ring, dtype=np.float64)[:, :2]
+            for poly in _polygons(g)
+            for ring in poly
+            if len(ring)
+        ]
+        if points:
+            stacked = np.concatenate(points)
+            boxes.append((stacked.min(axis=0), stacked.max(axis=0)))
+    if not boxes:
+        return 1.0
+    low = np.min([b[0] for b in boxes], axis=0)
+    high = np.max([b[1] for b in boxes], axis=0)
+    return max(float((high - low).max()), 1e-300)
+
+
+def _polygons(g: Any) -> list[Any]:
+    if isinstance(g, geom.Shape):
+        return plane_polygons(g)
+    if isinstance(g, dict):
+        if g["type"] == "Polygon":
+            return [g["coordinates"]] if g["coordinates"] else []
+        return list(g["coordinates"])
+    return list(g)
+
+
+def bound(truth: float, s: float, perimeter: float, unit: float) -> float:
+    """The error bound of the module docstring."""
+    return max(RELATIVE * max(abs(truth), FLOOR * s * s), GRID_FACTOR * perimeter * unit)
+
+
+def oracle_errors(
+    op: str,
+    result: geom.Shape,
+    a: Any,
+    b: Any,
+    fill_a: str | None = None,
+    fill_b: str | None = None,
+    truth: Fraction | None = None,
+) -> tuple[Fraction, Fraction, Fraction]:
+    """``(|area(R) - area(T)|, area(R xor T), area(T))``, all exact.
+
+    ``a`` and ``b`` must be 2D (for 3D cases pass their projections).
+    """
+    polygons = [[[(p[0], p[1]) for p in ring] for ring in poly] for poly in plane_polygons(result)]
+    if truth is None:
+        truth = oracle.boolean_area(op, a, b, fill_a, fill_b)
+    got = oracle.exact_area_of_output(polygons)
+    mismatch = oracle.exact_xor_with_truth(polygons, op, a, b, fill_a, fill_b)
+    return abs(got - truth), mismatch, truth
+
+
+def identity_errors(areas: dict[str, float]) -> dict[str, float]:
+    """Residuals of the identities between ``|A|``, ``|B|`` and the four operations.
+
+    ``|A u B| + |A n B| = |A| + |B|``, ``xor = union - intersection`` and
+    ``difference = |A| - |A n B|``.
+    """
+    a, b = areas["a"], areas["b"]
+    u, i, d, x = (areas[op] for op in OPS)
+    return {
+        "union+intersection=a+b": abs(u + i - a - b),
+        "xor=union-intersection": abs(x - (u - i)),
+        "difference=a-intersection": abs(d - (a - i)),
+    }
+
+
+# ------------------------------------------------------------------ regression fixtures
+
+
+def load_regressions() -> list[dict[str, Any]]:
+    """Every ``tests/fixtures/regressions/*.json`` case, sorted by name."""
+    cases = [json.loads(path.read_text()) for path in sorted(FIXTURES.glob("*.json"))]
+    for case in cases:
+        missing = {"name", "source", "op", "a", "b", "fill_a", "fill_b", "why"} - set(case)
+        assert not missing, f"{case.get('name')}: missing {sorted(missing)}"
+    return cases
+
+
+def dump_regression(case: dict[str, Any]) -> Path:
+    """Write a regression case as ``tests/fixtures/regressions/<name>.json``: one key a
+    line, each operand on one line, floats as their shortest round-trip repr."""
+    path = FIXTURES / f"{case['name']}.json"
+    keys = ("name", "source", "op", "a", "b", "fill_a", "fill_b", "why")
+    lines = [f"  {json.dumps(k)}: {json.dumps(case[k])}" for k in keys]
+    lines += [f"  {json.dumps(k)}: {json.dumps(v)}" for k, v in case.items() if k not in keys]
+    path.write_text("{\n" + ",\n".join(lines) + "\n}\n")
+    return path
