@@ -65,6 +65,7 @@ pub(crate) fn max_abs(view: &RingsView<'_>) -> (f64, f64) {
 /// Converts an operand to the grid. Consecutive repeated points (and the closing point)
 /// are removed; rings with fewer than three distinct points, or all on one line, bound
 /// nothing and are left out, and their locations returned so the caller can say so.
+/// Under polygon structure the holes of a polygon whose shell is degenerate go too.
 pub(crate) fn to_grid(
     view: &RingsView<'_>,
     operand: usize,
@@ -73,6 +74,7 @@ pub(crate) fn to_grid(
 ) -> Result<(GridOperand, Vec<Location>)> {
     let mut rings = Vec::new();
     let mut degenerate = Vec::new();
+    let mut empty_shell: Option<usize> = None;
     for (polygon, ring, coords) in view.rings(operand)? {
         let here = Location::ring(operand, polygon, ring);
         let mut pts: Vec<Point> = Vec::with_capacity(coords.len());
@@ -101,6 +103,11 @@ pub(crate) fn to_grid(
             pts.pop();
         }
         if distinct_at_least_three(&pts) {
+            // Under polygon structure a polygon whose shell bounds nothing is empty: its
+            // holes must not subtract from other polygons.
+            if fill.is_none() && ring > 0 && empty_shell == Some(polygon) {
+                continue;
+            }
             rings.push(GridRing {
                 pts,
                 polygon,
@@ -108,6 +115,9 @@ pub(crate) fn to_grid(
                 oriented: false,
             });
         } else {
+            if ring == 0 {
+                empty_shell = Some(polygon);
+            }
             degenerate.push(here);
         }
     }

@@ -165,9 +165,16 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
         let point = cs.into_iter().chain(ct).flatten().next().unwrap_or(s.a);
         let at = grid.to_xy(point);
         let ((p0, r0), (p1, r1)) = (name(s.ring), name(t.ring));
-        let collinear = orient(s.a, s.b, t.a) == Equal && orient(s.a, s.b, t.b) == Equal;
-        // A cut point that is an endpoint of the other segment is a touch, not a crossing.
-        let touch = !collinear && [s.a, s.b, t.a, t.b].contains(&point);
+        let o = [
+            orient(s.a, s.b, t.a),
+            orient(s.a, s.b, t.b),
+            orient(t.a, t.b, s.a),
+            orient(t.a, t.b, s.b),
+        ];
+        let collinear = o[0] == Equal && o[1] == Equal;
+        // Decided by the exact orientations, not by where a rounded crossing lands: an
+        // endpoint on the other segment is a touch, four strict sides a crossing.
+        let touch = !collinear && o.contains(&Equal);
         let reason = match (s.ring == t.ring, collinear, touch) {
             (true, _, true) => format!("ring touches itself inside an edge at {at:?}"),
             (true, _, false) => format!("ring crosses itself near {at:?}"),

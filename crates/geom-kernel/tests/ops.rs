@@ -385,3 +385,12 @@ fn collinear_rings_are_degenerate_too() {
     assert_eq!(out.degenerate.len(), 1);
     assert_eq!(out.degenerate[0].polygon, Some(1));
 }
+
+#[test]
+fn holes_of_a_degenerate_shell_subtract_nothing() {
+    // Found by tests/test_fuzz.py: polygon 1 is an empty shell with a hole over polygon 0.
+    let tri = vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)];
+    let a = Rings::new(&[&[&tri], &[&[(5.0, 5.0), (5.0, 5.0)], &tri]]);
+    let out = run(BoolOp::Union, &a, &Rings::new(&[]));
+    assert_eq!(out.polygons.area(), 0.5);
+}
