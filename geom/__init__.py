@@ -345,7 +345,7 @@ def union_all(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
 ) -> Shape:
-    """The union of any number of operands, in one pass.
+    """The union of any number of operands, by a balanced pairwise reduction.
 
     Parameters
     ----------
