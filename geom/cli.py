@@ -1,51 +1,54 @@
-"""The ``geom`` command line.
+"""The ``geom`` command line: polygon booleans on GeoJSON files, scriptable.
 
 ::
 
     geom intersection a.geojson b.geojson -o out.geojson
-    geom union a.geojson - < b.geojson          # '-' reads stdin
+    geom union a.geojson - < b.geojson                  # '-' reads stdin
+    geom difference parcels.geojson flood.geojson --each --ndjson
     geom union_all parts/*.geojson --precision 6
+    geom dissolve parcels.geojson --by zone
+    geom overlay parcels.geojson flood.geojson --how identity --seq
+    geom validate parcels.geojson [--fix]
+    geom info parcels.geojson
+    geom render a.geojson b.geojson out.geojson -o picture.svg
     geom serve --port 8000
+    geom bench
 
-Each operation reads two GeoJSON files (``union_all``: any number; ``-`` is
-standard input, for at most one of them) and writes one GeoJSON Feature whose
-geometry is the result MultiPolygon and whose properties are ``op``,
-``area``, ``vertices`` and ``grid_unit`` — the same Feature the HTTP service
-returns. Output goes to ``-o FILE`` or standard output.
+Each command is a module of :mod:`geom.commands` (Fiona ``fio`` style), with
+the shared options ``-o/--output``, ``--fill-rule``, ``--grid-size``,
+``--precision N``, and ``--seq`` (RFC 8142 text sequence) or ``--ndjson``
+for the features written. Inputs may be a GeoJSON text, a text sequence or
+newline-delimited GeoJSON; outputs have RFC 7946 winding and keep 3D
+coordinates. Long layer work shows a progress bar when standard error is a
+terminal.
 
 Aliases: ``clip`` = intersection, ``erase`` = difference,
-``symmetric_difference`` = xor, ``dissolve`` = union_all.
+``symmetric_difference`` = xor.
 
 Exit status: 0 on success; 2 for bad input (unreadable file, invalid GeoJSON
-or geometry, bad option), with one line on standard error; 1 for any other
-failure.
+or geometry, bad option; ``validate``: invalid features), with one line on
+standard error naming the file and feature; 1 for any other failure.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
-import sys
 import tempfile
-import warnings
-from collections.abc import Callable, Sequence
-from typing import Any, NoReturn, TypeVar
+from collections.abc import Sequence
 
 import click
 
 import geom
-from geom.errors import GeoJSONError, GeomError, InvalidGeometryError
-from geom.io import dumps, to_geojson
+from geom.commands import COMMANDS
+from geom.commands.common import fail as _fail
 
 __all__ = ["cli", "main"]
-
-F = TypeVar("F", bound=Callable[..., Any])
 
 _ALIASES = {
     "clip": "intersection",
     "erase": "difference",
     "symmetric_difference": "xor",
-    "dissolve": "union_all",
 }
 
 
@@ -62,164 +65,14 @@ class _Group(click.Group):
         return (command.name if command else None), command, rest
 
 
-def _fail(message: str, code: int) -> NoReturn:
-    click.echo(f"geom: error: {' '.join(message.split())}", err=True)
-    sys.exit(code)
-
-
-def _read(source: str, stdin_used: list[bool]) -> bytes:
-    if source == "-":
-        if stdin_used[0]:
-            _fail("only one input can be '-' (standard input)", 2)
-        stdin_used[0] = True
-        return sys.stdin.buffer.read()
-    try:
-        with open(source, "rb") as file:
-            return file.read()
-    except OSError as error:
-        _fail(f"cannot read {source}: {error.strerror or error}", 2)
-
-
-def _write(target: str, data: bytes) -> None:
-    if target == "-":
-        stream = sys.stdout.buffer
-        stream.write(data)
-        stream.flush()
-        return
-    try:
-        with open(target, "wb") as file:
-            file.write(data)
-    except OSError as error:
-        _fail(f"cannot write {target}: {error.strerror or error}", 1)
-
-
-def _shared_options(function: F) -> F:
-    """Options common to every operation (Fiona ``fio`` style)."""
-    options = [
-        click.option(
-            "-o",
-            "--output",
-            default="-",
-            metavar="FILE",
-            help="Write the result here ('-' = standard output, the default).",
-        ),
-        click.option(
-            "--fill-rule",
-            type=click.Choice(geom.FILL_RULES),
-            default=None,
-            help="Read the inputs' rings with this fill rule (default: polygon structure).",
-        ),
-        click.option(
-            "--grid-size",
-            type=click.FloatRange(min=0, min_open=True),
-            default=None,
-            help="Spacing of the integer grid (default: fitted to the inputs).",
-        ),
-        click.option(
-            "--precision",
-            type=click.IntRange(min=0, max=17),
-            default=None,
-            help="Round output coordinates to this many decimals.",
-        ),
-    ]
-    for option in reversed(options):
-        function = option(function)
-    return function
-
-
-def _run(
-    op: str,
-    sources: Sequence[str],
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-) -> None:
-    stdin_used = [False]
-    texts = [_read(source, stdin_used) for source in sources]
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", geom.DegenerateGeometryWarning)
-        try:
-            if op == "union_all":
-                result = geom.union_all(texts, fill_rule=fill_rule, grid_size=grid_size)
-            else:
-                result = geom.boolean(
-                    op, texts[0], texts[1], fill_rule=fill_rule, grid_size=grid_size
-                )
-        except (GeoJSONError, InvalidGeometryError) as error:
-            _fail(_name_input(error, sources, op), 2)
-        except GeomError as error:
-            _fail(str(error), 1)
-    for warning in caught:
-        click.echo(f"geom: warning: {warning.message}", err=True)
-    geometry = to_geojson(
-        result.coords, result.ring_offsets, result.polygon_offsets, precision=precision, arrays=True
-    )
-    feature = {
-        "type": "Feature",
-        "geometry": geometry,
-        "properties": {
-            "op": op,
-            "area": result.area,
-            "vertices": result.vertex_count,
-            "grid_unit": result.grid_unit,
-        },
-    }
-    _write(output, dumps(feature) + b"\n")
-
-
-def _name_input(error: GeoJSONError | InvalidGeometryError, sources: Sequence[str], op: str) -> str:
-    """Prefix the message with the file the operand came from."""
-    operand = error.operand
-    if operand is None or not 0 <= operand < len(sources):
-        return str(error)
-    source = sources[operand]
-    name = "<stdin>" if source == "-" else source
-    return f"{name}: {error}"
-
-
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(geom.__version__, prog_name="geom")
 def cli() -> None:
     """Polygon boolean operations on GeoJSON files."""
 
 
-def _binary_command(op: str, summary: str) -> None:
-    @cli.command(name=op, help=f"{summary}\n\nA and B are GeoJSON files, '-' for standard input.")
-    @click.argument("a", metavar="A")
-    @click.argument("b", metavar="B")
-    @_shared_options
-    def command(
-        a: str,
-        b: str,
-        output: str,
-        fill_rule: str | None,
-        grid_size: float | None,
-        precision: int | None,
-    ) -> None:
-        _run(op, [a, b], output, fill_rule, grid_size, precision)
-
-
-_binary_command("union", "The region covered by A or B.")
-_binary_command("intersection", "The region covered by both A and B (alias: clip).")
-_binary_command("difference", "The region covered by A but not B (alias: erase).")
-_binary_command(
-    "xor", "The region covered by exactly one of A and B (alias: symmetric_difference)."
-)
-
-
-@cli.command(name="union_all")
-@click.argument("sources", metavar="FILES...", nargs=-1, required=True)
-@_shared_options
-def union_all_command(
-    sources: tuple[str, ...],
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-) -> None:
-    """The union of all FILES in one pass (alias: dissolve)."""
-    _run("union_all", sources, output, fill_rule, grid_size, precision)
+for _command in COMMANDS:
+    cli.add_command(_command)
 
 
 @cli.command()

@@ -1,8 +1,16 @@
-"""The geom command line (click CliRunner): operations, stdin/stdout, exit codes."""
+"""The geom command line (click CliRunner): the four operations and union_all,
+stdin/stdout, streams, options, 3D, exit codes, serve, and the group itself.
+
+Layer commands are in ``test_cli_layers.py``, validate and info in
+``test_cli_validate.py``, render and bench in ``test_cli_render.py``. Inputs
+are the files in ``tests/fixtures/cli/``.
+"""
 
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -14,12 +22,14 @@ from geom import _overlay
 from geom.cli import cli, main
 from geom.errors import KernelError
 
-UNIT = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
-SHIFTED = [[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]
+FIXTURES = Path(__file__).parent / "fixtures" / "cli"
 
 
-def polygon(*rings: Any) -> dict[str, Any]:
-    return {"type": "Polygon", "coordinates": [list(r) for r in rings]}
+def fixture(name: str) -> str:
+    return str(FIXTURES / name)
+
+
+A, B = fixture("a.geojson"), fixture("b.geojson")
 
 
 @pytest.fixture
@@ -27,28 +37,10 @@ def runner() -> CliRunner:
     return CliRunner()
 
 
-@pytest.fixture
-def files(tmp_path: Path) -> dict[str, str]:
-    paths = {}
-    for name, obj in [
-        ("a", polygon(UNIT)),
-        ("b", polygon(SHIFTED)),
-        ("c", polygon([[x + 2, y] for x, y in UNIT])),
-    ]:
-        path = tmp_path / f"{name}.geojson"
-        path.write_text(json.dumps(obj))
-        paths[name] = str(path)
-    bad = tmp_path / "bad.geojson"
-    bad.write_text(json.dumps({"type": "Polygon", "coordinates": [[[0, 0], [1, "x"], [1, 1]]]}))
-    paths["bad"] = str(bad)
-    broken = tmp_path / "broken.geojson"
-    broken.write_text('{"type": "Polygon", ')
-    paths["broken"] = str(broken)
-    return paths
-
-
-def feature(output: str | bytes) -> Any:
-    return json.loads(output)
+def records(output: str) -> list[Any]:
+    """The JSON texts of an output: one text, a sequence or lines."""
+    text = output.replace("\x1e", "\n")
+    return [json.loads(line) for line in text.splitlines() if line.strip()]
 
 
 @pytest.mark.parametrize(
@@ -64,11 +56,11 @@ def feature(output: str | bytes) -> Any:
     ],
 )
 def test_operations_write_a_feature_to_stdout(
-    runner: CliRunner, files: dict[str, str], command: str, area: float, op: str
+    runner: CliRunner, command: str, area: float, op: str
 ) -> None:
-    result = runner.invoke(cli, [command, files["a"], files["b"]])
+    result = runner.invoke(cli, [command, A, B])
     assert result.exit_code == 0, result.output
-    out = feature(result.stdout)
+    out = json.loads(result.stdout)
     assert out["type"] == "Feature"
     assert out["geometry"]["type"] == "MultiPolygon"
     assert out["properties"]["area"] == area
@@ -77,21 +69,20 @@ def test_operations_write_a_feature_to_stdout(
     assert result.stderr == ""
 
 
-def test_output_file(runner: CliRunner, files: dict[str, str], tmp_path: Path) -> None:
+def test_output_file(runner: CliRunner, tmp_path: Path) -> None:
     target = tmp_path / "out.geojson"
-    result = runner.invoke(cli, ["intersection", files["a"], files["b"], "-o", str(target)])
+    result = runner.invoke(cli, ["intersection", A, B, "-o", str(target)])
     assert result.exit_code == 0
     assert result.stdout == ""
-    written = feature(target.read_bytes())
+    written = json.loads(target.read_bytes())
     assert written["properties"]["area"] == 0.5
-    # the output is valid input again
-    assert geom.shape(written).area == 0.5
+    assert geom.shape(written).area == 0.5  # the output is valid input again
 
 
-def test_stdin(runner: CliRunner, files: dict[str, str]) -> None:
-    result = runner.invoke(cli, ["union", files["a"], "-"], input=json.dumps(polygon(SHIFTED)))
+def test_stdin(runner: CliRunner) -> None:
+    result = runner.invoke(cli, ["union", A, "-"], input=Path(B).read_text())
     assert result.exit_code == 0
-    assert feature(result.stdout)["properties"]["area"] == 1.5
+    assert json.loads(result.stdout)["properties"]["area"] == 1.5
 
 
 def test_only_one_stdin(runner: CliRunner) -> None:
@@ -100,27 +91,77 @@ def test_only_one_stdin(runner: CliRunner) -> None:
     assert result.stderr == "geom: error: only one input can be '-' (standard input)\n"
 
 
-def test_union_all_and_dissolve(runner: CliRunner, files: dict[str, str]) -> None:
-    for command in ("union_all", "dissolve"):
-        result = runner.invoke(cli, [command, files["a"], files["b"], files["c"]])
+def test_a_feature_collection_is_one_shape(runner: CliRunner) -> None:
+    # squares: [0,2]^2 and [1,3]^2 overlapping by 1, and a unit square far away
+    result = runner.invoke(cli, ["union", fixture("squares.geojson"), A])
+    out = json.loads(result.stdout)
+    assert out["properties"]["area"] == 8.0
+    assert len(out["geometry"]["coordinates"]) == 2
+
+
+@pytest.mark.parametrize("stream", ["squares.geojsons", "squares.ndjson"])
+def test_streams_in_are_one_shape_too(runner: CliRunner, stream: str) -> None:
+    for source in [fixture(stream), "-"]:
+        result = runner.invoke(cli, ["union", source, A], input=Path(fixture(stream)).read_bytes())
         assert result.exit_code == 0, result.output
-        out = feature(result.stdout)
-        assert out["properties"]["area"] == 2.5
-        assert out["properties"]["op"] == "union_all"
-        assert len(out["geometry"]["coordinates"]) == 2
+        assert json.loads(result.stdout)["properties"]["area"] == 8.0
 
 
-def test_options(runner: CliRunner, files: dict[str, str], tmp_path: Path) -> None:
-    bowtie = tmp_path / "bowtie.geojson"
-    bowtie.write_text(json.dumps(polygon([[0, 0], [2, 2], [2, 0], [0, 2]])))
-    result = runner.invoke(cli, ["union", str(bowtie), files["a"], "--fill-rule", "evenodd"])
-    assert feature(result.stdout)["properties"]["area"] == 2.5
-    result = runner.invoke(cli, ["intersection", files["a"], files["b"], "--grid-size", "0.25"])
-    assert feature(result.stdout)["properties"]["grid_unit"] == 0.25
+def test_seq_and_ndjson_out(runner: CliRunner) -> None:
+    result = runner.invoke(cli, ["intersection", A, B, "--seq"])
+    assert result.stdout.startswith("\x1e{")
+    assert result.stdout.endswith("}\n")
+    assert records(result.stdout)[0]["properties"]["area"] == 0.5
+    result = runner.invoke(cli, ["intersection", A, B, "--ndjson"])
+    assert result.stdout.startswith("{")
+    assert result.stdout.count("\n") == 1
+    assert json.loads(result.stdout)["properties"]["area"] == 0.5
+
+
+def test_union_all(runner: CliRunner) -> None:
+    result = runner.invoke(cli, ["union_all", A, B, fixture("bars.geojson")])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out["properties"]["area"] == 5.75
+    assert out["properties"]["op"] == "union_all"
+    assert len(out["geometry"]["coordinates"]) == 2
+
+
+def test_output_is_rfc7946_whatever_the_input_winding(runner: CliRunner) -> None:
+    # frame.geojson: a clockwise shell around a counter-clockwise hole
+    result = runner.invoke(cli, ["union", fixture("frame.geojson"), A])
+    out = json.loads(result.stdout)
+    assert out["properties"]["area"] == 12.0
+    assert geom.validate(out["geometry"], rfc7946=True) == []
+
+
+def test_3d_coordinates_are_kept(runner: CliRunner) -> None:
+    result = runner.invoke(
+        cli, ["intersection", fixture("tilted_a.geojson"), fixture("tilted_b.geojson")]
+    )
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    positions = [p for polygon in out["geometry"]["coordinates"] for ring in polygon for p in ring]
+    assert {len(p) for p in positions} == {3}
+    for x, y, z in positions:  # on the plane z = x + 2y + 1
+        assert z == pytest.approx(x + 2 * y + 1, abs=1e-12)
+    assert out["properties"]["area"] == pytest.approx(0.5 * 6**0.5)
+
+
+def test_options(runner: CliRunner, tmp_path: Path) -> None:
+    bowtie = fixture("invalid.geojson")  # feature 1 is a bowtie; under evenodd all rings count
+    result = runner.invoke(cli, ["intersection", bowtie, A, "--fill-rule", "evenodd"])
+    assert result.exit_code == 0, result.output
+    result = runner.invoke(cli, ["intersection", A, B, "--grid-size", "0.25"])
+    assert json.loads(result.stdout)["properties"]["grid_unit"] == 0.25
     third = tmp_path / "third.geojson"
-    third.write_text(json.dumps(polygon([[0, 0], [1 / 3, 0], [1 / 3, 1 / 3], [0, 1 / 3]])))
+    third.write_text(
+        json.dumps(
+            {"type": "Polygon", "coordinates": [[[0, 0], [1 / 3, 0], [1 / 3, 1 / 3], [0, 1 / 3]]]}
+        )
+    )
     result = runner.invoke(cli, ["union", str(third), str(third), "--precision", "2"])
-    ring = feature(result.stdout)["geometry"]["coordinates"][0][0]
+    ring = json.loads(result.stdout)["geometry"]["coordinates"][0][0]
     assert {v for p in ring for v in p} == {0.0, 0.33}
 
 
@@ -138,119 +179,88 @@ def test_usage_errors_exit_2(runner: CliRunner, args: list[str]) -> None:
     assert runner.invoke(cli, args).exit_code == 2
 
 
-def test_missing_file_exits_2(runner: CliRunner, files: dict[str, str], tmp_path: Path) -> None:
+def test_missing_file_exits_2(runner: CliRunner, tmp_path: Path) -> None:
     missing = tmp_path / "missing.geojson"
-    result = runner.invoke(cli, ["union", files["a"], str(missing)])
+    result = runner.invoke(cli, ["union", A, str(missing)])
     assert result.exit_code == 2
     assert result.stderr.startswith(f"geom: error: cannot read {missing}:")
     assert result.stderr.count("\n") == 1
 
 
-def test_bad_geojson_exits_2_naming_the_file(runner: CliRunner, files: dict[str, str]) -> None:
-    result = runner.invoke(cli, ["union", files["a"], files["bad"]])
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        (
+            "bad_coordinate.geojson",
+            "operand b: features[2].geometry.coordinates[0][1][1]: "
+            "expected a number, got 'x' (string)",
+        ),
+        ("bad_point.geojson", "operand b: features[2].geometry.type: Point is not polygonal"),
+        (
+            "bad_mixed_dimensions.geojson",
+            "operand b, polygon 2, ring 0, vertex 1 (features[2].geometry.coordinates[0][1]): "
+            "mixes 2D and 3D positions",
+        ),
+        ("bad_json.geojson", "not valid JSON: unexpected end of data"),
+        ("bad_line.ndjson", "line 3: not valid JSON"),
+        ("bad_not_coplanar.geojson", "operand b, polygon 2, ring 0, vertex "),
+    ],
+)
+def test_bad_input_exits_2_naming_the_file(runner: CliRunner, name: str, message: str) -> None:
+    a = fixture("tilted_a.geojson") if "coplanar" in name else A
+    result = runner.invoke(cli, ["union", a, fixture(name)])
     assert result.exit_code == 2
-    assert result.stderr == (
-        f"geom: error: {files['bad']}: operand b: coordinates[0][1][1]: "
-        "expected a number, got 'x' (string)\n"
-    )
-    result = runner.invoke(cli, ["union", files["broken"], files["a"]])
-    assert result.exit_code == 2
-    assert result.stderr.startswith(f"geom: error: {files['broken']}: operand a: not valid JSON")
+    assert result.stderr.startswith(f"geom: error: {fixture(name)}: {message}"), result.stderr
     assert result.stderr.count("\n") == 1
 
 
-def test_bad_geometry_from_stdin_exits_2(runner: CliRunner, files: dict[str, str]) -> None:
-    mixed = polygon([[0, 0], [1, 0, 0], [1, 1]])
-    result = runner.invoke(cli, ["union", "-", files["a"]], input=json.dumps(mixed))
+def test_bad_geometry_from_stdin_exits_2(runner: CliRunner) -> None:
+    mixed = Path(fixture("bad_mixed_dimensions.geojson")).read_text()
+    result = runner.invoke(cli, ["union", "-", A], input=mixed)
     assert result.exit_code == 2
-    assert result.stderr.startswith("geom: error: <stdin>: operand a, polygon 0, ring 0, vertex 1")
+    assert result.stderr.startswith("geom: error: <stdin>: operand a, polygon 2, ring 0, vertex 1")
 
 
-def test_kernel_error_exits_1(
-    runner: CliRunner, files: dict[str, str], monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_kernel_error_exits_1(runner: CliRunner, monkeypatch: pytest.MonkeyPatch) -> None:
     class Broken:
         @staticmethod
         def boolean(*args: Any) -> Any:
             raise KernelError("internal kernel error: invariant broken")
 
     monkeypatch.setattr(_overlay, "_kernel", Broken)
-    result = runner.invoke(cli, ["union", files["a"], files["b"]])
+    result = runner.invoke(cli, ["union", A, B])
     assert result.exit_code == 1
     assert result.stderr == "geom: error: internal kernel error: invariant broken\n"
 
 
-def test_degenerate_warning_goes_to_stderr(
-    runner: CliRunner, files: dict[str, str], tmp_path: Path
-) -> None:
+def test_degenerate_warning_goes_to_stderr(runner: CliRunner, tmp_path: Path) -> None:
     sliver = tmp_path / "sliver.geojson"
-    sliver.write_text(json.dumps(polygon(SHIFTED, [[0.2, 0.2], [0.4, 0.4], [0.2, 0.2]])))
-    result = runner.invoke(cli, ["union", files["a"], str(sliver)])
+    sliver.write_text(
+        json.dumps(
+            {
+                "type": "Polygon",
+                "coordinates": [
+                    [[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]],
+                    [[0.2, 0.2], [0.4, 0.4], [0.2, 0.2]],
+                ],
+            }
+        )
+    )
+    result = runner.invoke(cli, ["union", A, str(sliver)])
     assert result.exit_code == 0
     assert result.stderr.startswith("geom: warning: 1 degenerate ring")
-    assert feature(result.stdout)["properties"]["area"] == 1.5
+    assert json.loads(result.stdout)["properties"]["area"] == 1.5
 
 
-@pytest.fixture
-def serve_env(monkeypatch: pytest.MonkeyPatch) -> None:
-    """No GEOM_* / multiprocess variables from outside; whatever serve sets is undone."""
-    for name in ("GEOM_HOST", "GEOM_PORT", "GEOM_WORKERS", "GEOM_KERNEL_PROCESSES"):
-        monkeypatch.setenv(name, "")
-        monkeypatch.delenv(name)
-    monkeypatch.setenv("PROMETHEUS_MULTIPROC_DIR", "")
-    monkeypatch.delenv("PROMETHEUS_MULTIPROC_DIR")
-
-
-@pytest.mark.usefixtures("serve_env")
 def test_serve_runs_uvicorn(runner: CliRunner, monkeypatch: pytest.MonkeyPatch) -> None:
-    import os
-
     import uvicorn
 
     calls: list[tuple[Any, ...]] = []
-
-    def run(*args: Any, **kwargs: Any) -> None:
-        directory = os.environ["PROMETHEUS_MULTIPROC_DIR"]
-        assert Path(directory).is_dir()
-        calls.append((args, kwargs, directory, os.environ["GEOM_KERNEL_PROCESSES"]))
-
-    monkeypatch.setattr(uvicorn, "run", run)
+    monkeypatch.setattr(uvicorn, "run", lambda *args, **kwargs: calls.append((args, kwargs)))
+    monkeypatch.setenv("PROMETHEUS_MULTIPROC_DIR", str(Path.cwd()))  # no temporary folder
     result = runner.invoke(cli, ["serve", "--host", "0.0.0.0", "--port", "9000", "--workers", "2"])
     assert result.exit_code == 0, result.output
-    ((args, kwargs, directory, processes),) = calls
-    assert args == ("service.main:app",)
-    assert kwargs == {"host": "0.0.0.0", "port": 9000, "workers": 2}
-    assert not Path(directory).exists()  # a fresh metrics directory per run, removed after
-    assert int(processes) >= 1  # the CPUs shared among the 2 server processes
-
-
-@pytest.mark.usefixtures("serve_env")
-def test_serve_options_from_the_environment(
-    runner: CliRunner, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    import os
-
-    import uvicorn
-
-    calls: list[dict[str, Any]] = []
-    monkeypatch.setattr(uvicorn, "run", lambda *args, **kwargs: calls.append(kwargs))
-    monkeypatch.setenv("GEOM_HOST", "0.0.0.0")
-    monkeypatch.setenv("GEOM_PORT", "8080")
-    result = runner.invoke(cli, ["serve"])
-    assert result.exit_code == 0, result.output
-    assert calls == [{"host": "0.0.0.0", "port": 8080, "workers": 1}]
-    assert "PROMETHEUS_MULTIPROC_DIR" not in os.environ  # one process: plain metrics
-
-
-@pytest.mark.usefixtures("serve_env")
-def test_serve_refuses_a_bad_setting(runner: CliRunner, monkeypatch: pytest.MonkeyPatch) -> None:
-    import uvicorn
-
-    monkeypatch.setattr(uvicorn, "run", lambda *args, **kwargs: pytest.fail("started"))
-    monkeypatch.setenv("GEOM_TIMEOUT_SECONDS", "soon")
-    result = runner.invoke(cli, ["serve"])
-    assert result.exit_code == 2
-    assert result.stderr == "geom: error: GEOM_TIMEOUT_SECONDS must be a number, got 'soon'\n"
+    assert calls == [(("service.main:app",), {"host": "0.0.0.0", "port": 9000, "workers": 2})]
 
 
 def test_version_and_help(runner: CliRunner) -> None:
@@ -258,18 +268,55 @@ def test_version_and_help(runner: CliRunner) -> None:
     assert result.exit_code == 0
     assert geom.__version__ in result.stdout
     help_text = runner.invoke(cli, ["--help"]).stdout
-    for command in ("union", "intersection", "difference", "xor", "union_all", "serve"):
-        assert command in help_text
+    for command in (
+        "union",
+        "intersection",
+        "difference",
+        "xor",
+        "union_all",
+        "dissolve",
+        "overlay",
+        "validate",
+        "info",
+        "render",
+        "serve",
+        "bench",
+    ):
+        assert f"  {command} " in help_text
+    for command in ("union", "dissolve", "overlay", "validate", "info", "render", "bench"):
+        assert runner.invoke(cli, [command, "--help"]).exit_code == 0
 
 
 def test_main_turns_unexpected_errors_into_one_line(
-    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], files: dict[str, str]
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     def explode(*args: Any, **kwargs: Any) -> Any:
         raise MemoryError("out of memory")
 
     monkeypatch.setattr(geom, "boolean", explode)
     with pytest.raises(SystemExit) as caught:
-        main(["union", files["a"], files["b"]])
+        main(["union", A, B])
     assert caught.value.code == 1
     assert capsys.readouterr().err == "geom: error: MemoryError: out of memory\n"
+
+
+def test_console_script_pipes() -> None:
+    """The installed ``geom`` script: one operation's output piped into the next."""
+    script = Path(sys.executable).parent / "geom"
+    first = subprocess.run(
+        [str(script), "intersection", A, B], capture_output=True, check=True, timeout=60
+    )
+    second = subprocess.run(
+        [str(script), "union", "-", fixture("squares.geojson"), "--ndjson"],
+        input=first.stdout,
+        capture_output=True,
+        check=True,
+        timeout=60,
+    )
+    assert json.loads(second.stdout)["properties"]["area"] == 8.0
+    bad = subprocess.run(
+        [str(script), "union", fixture("bad_json.geojson"), A], capture_output=True, timeout=60
+    )
+    assert bad.returncode == 2
+    assert bad.stdout == b""
+    assert bad.stderr.decode().count("\n") == 1

@@ -1,0 +1,51 @@
+"""``geom dissolve IN [--by PROPERTY]``: the union of a layer's features.
+
+Without ``--by``, one feature: the union of all features of IN. With ``--by``,
+one feature per value of the property, in the order the values first appear,
+with the property as its only one (features without it form the group of
+``null``). A property that no feature has is bad input.
+
+::
+
+    geom dissolve parcels.geojson --by zone -o zones.geojson
+"""
+
+from __future__ import annotations
+
+import click
+
+from geom import layer
+from geom.commands.common import (
+    Inputs,
+    bad_input,
+    display_name,
+    geometry_options,
+    output_option,
+    progress_bar,
+    stream_options,
+    write_layer,
+)
+
+__all__ = ["dissolve"]
+
+
+@click.command()
+@click.argument("source", metavar="IN")
+@click.option("--by", metavar="PROPERTY", default=None, help="Dissolve per value of this property.")
+@output_option
+@geometry_options
+@stream_options
+def dissolve(
+    source: str,
+    by: str | None,
+    output: str,
+    fill_rule: str | None,
+    grid_size: float | None,
+    precision: int | None,
+    stream: str | None,
+) -> None:
+    """The union of all features of IN, or of those with the same value of PROPERTY."""
+    features = Inputs().layer(source, fill_rule, grid_size)
+    with bad_input(display_name(source)), progress_bar("dissolve") as step:
+        results = layer.dissolve(features, by, grid_size=grid_size, on_progress=step)
+    write_layer(output, results, stream, precision)

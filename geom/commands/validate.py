@@ -1,0 +1,97 @@
+"""``geom validate IN [--fix]``: every reason a feature is not a valid polygon.
+
+Each feature is checked on its own by the kernel's exact validator (see
+:func:`geom.validate`): rings with fewer than three distinct points or no
+area, rings that cross, overlap or touch themselves or each other except at
+points, holes outside their shell, overlapping polygons; with ``--rfc7946``
+also the winding (shells counter-clockwise, holes clockwise). One line per
+problem (shown here on two)::
+
+    parcels.geojson: feature 17, polygon 0, ring 1, vertex 3
+        (geometry.coordinates[1][3]): ring crosses itself
+
+The report goes to ``-o`` (standard output by default). The exit status is 0
+when every feature is valid and 2 (bad input) when some are not, with one line
+on standard error counting them.
+
+With ``--fix`` the output is the layer instead, every feature replaced by its
+repaired region (the union of its rings with nothing, under ``--fill-rule``: a
+valid MultiPolygon with RFC 7946 winding), and the problems found are warnings
+on standard error; the exit status is 0.
+"""
+
+from __future__ import annotations
+
+import click
+
+from geom import layer
+from geom._overlay import Problem
+from geom.commands.common import (
+    Inputs,
+    bad_input,
+    display_name,
+    fail,
+    geometry_options,
+    output_option,
+    stream_options,
+    warn,
+    write,
+    write_layer,
+)
+from geom.errors import format_location, format_path
+
+__all__ = ["validate"]
+
+
+@click.command()
+@click.argument("source", metavar="IN")
+@click.option("--fix", is_flag=True, help="Write the repaired layer instead of a report.")
+@click.option("--rfc7946", is_flag=True, help="Also require RFC 7946 winding.")
+@output_option
+@geometry_options
+@stream_options
+def validate(
+    source: str,
+    fix: bool,
+    rfc7946: bool,
+    output: str,
+    fill_rule: str | None,
+    grid_size: float | None,
+    precision: int | None,
+    stream: str | None,
+) -> None:
+    """Check every feature of IN; with --fix, write the repaired features."""
+    name = display_name(source)
+    features = Inputs().features(source, fill_rule)
+    lines: list[str] = []
+    invalid = 0
+    with bad_input(name):
+        for feature in features:
+            found = layer.problems(feature, rfc7946)
+            invalid += bool(found)
+            lines.extend(f"{name}: {_describe(feature.index, problem)}" for problem in found)
+    if fix:
+        for line in lines:
+            warn(f"{line} (fixed)")
+        with bad_input(name):
+            # degenerate rings are among the problems just reported: no second warning
+            repaired, _ = layer.normalized(features, grid_size)
+        write_layer(output, repaired, stream, precision)
+        return
+    if lines:
+        write(output, "".join(line + "\n" for line in lines).encode())
+        count = len(lines)
+        fail(
+            f"{name}: {count} problem{'s' if count > 1 else ''} in {invalid} of "
+            f"{len(features)} feature{'s' if len(features) > 1 else ''}",
+            2,
+        )
+
+
+def _describe(index: int, problem: Problem) -> str:
+    """``feature 17, polygon 0, ring 1, vertex 3 (geometry.coordinates[1][3]): reason``."""
+    text = format_location(None, problem.polygon, problem.ring, problem.vertex)
+    text = f"feature {index}, {text}" if text else f"feature {index}"
+    if problem.path is not None:
+        text += f" ({format_path(problem.path)})"
+    return f"{text}: {problem.reason}"
