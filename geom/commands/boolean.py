@@ -29,20 +29,17 @@ import geom
 from geom import layer
 from geom.commands.common import (
     Inputs,
+    Options,
     bad_input,
     display_name,
     fail,
-    geometry_options,
     one_object,
-    output_option,
     progress_bar,
     relay_warnings,
-    stream_options,
+    shared_options,
     write_features,
-    write_layer,
 )
 from geom.errors import GeoJSONError, GeomError, InvalidGeometryError
-from geom.io import to_geojson
 
 __all__ = ["COMMANDS", "binary_command", "union_all_command"]
 
@@ -68,55 +65,28 @@ def binary_command(op: str) -> click.Command:
     @click.option(
         "--each", is_flag=True, help="One result per feature of A (a layer), properties kept."
     )
-    @output_option
-    @geometry_options
-    @stream_options
-    def command(
-        a: str,
-        b: str,
-        each: bool,
-        output: str,
-        fill_rule: str | None,
-        grid_size: float | None,
-        precision: int | None,
-        stream: str | None,
-    ) -> None:
+    @shared_options()
+    def command(a: str, b: str, each: bool, options: Options) -> None:
         if each:
-            _each(op, a, b, output, fill_rule, grid_size, precision, stream)
+            _each(op, a, b, options)
         else:
-            _single(op, [a, b], output, fill_rule, grid_size, precision, stream)
+            _single(op, [a, b], options)
 
     return command
 
 
 @click.command(name="union_all")
 @click.argument("sources", metavar="FILES...", nargs=-1, required=True)
-@output_option
-@geometry_options
-@stream_options
-def union_all_command(
-    sources: tuple[str, ...],
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-    stream: str | None,
-) -> None:
+@shared_options()
+def union_all_command(sources: tuple[str, ...], options: Options) -> None:
     """The union of all FILES (each file one shape)."""
-    _single("union_all", sources, output, fill_rule, grid_size, precision, stream)
+    _single("union_all", sources, options)
 
 
-def _single(
-    op: str,
-    sources: Sequence[str],
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-    stream: str | None,
-) -> None:
+def _single(op: str, sources: Sequence[str], options: Options) -> None:
     inputs = Inputs()
     objects = [one_object(inputs.records(source)) for source in sources]
+    fill_rule, grid_size = options.fill_rule, options.grid_size
     with relay_warnings():
         try:
             if op == "union_all":
@@ -129,20 +99,16 @@ def _single(
             fail(_name_input(error, sources), 2)
         except GeomError as error:
             fail(str(error), 1)
-    geometry = to_geojson(
-        result.coords, result.ring_offsets, result.polygon_offsets, precision=precision, arrays=True
-    )
-    feature = {
-        "type": "Feature",
-        "geometry": geometry,
-        "properties": {
-            "op": op,
-            "area": result.area,
-            "vertices": result.vertex_count,
-            "grid_unit": result.grid_unit,
-        },
+    properties = {
+        "op": op,
+        "area": result.area,
+        "vertices": result.vertex_count,
+        "grid_unit": result.grid_unit,
     }
-    write_features(output, [feature], stream, single=True)
+    feature = layer.feature_geojson(
+        layer.Feature(0, None, properties, shape=result), options.precision
+    )
+    write_features(options.output, [feature], options.stream, single=True)
 
 
 def _name_input(error: GeoJSONError | InvalidGeometryError, sources: Sequence[str]) -> str:
@@ -153,22 +119,13 @@ def _name_input(error: GeoJSONError | InvalidGeometryError, sources: Sequence[st
     return f"{display_name(sources[operand])}: {error}"
 
 
-def _each(
-    op: str,
-    a: str,
-    b: str,
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-    stream: str | None,
-) -> None:
+def _each(op: str, a: str, b: str, options: Options) -> None:
     inputs = Inputs()
-    features = inputs.layer(a, fill_rule, grid_size)
-    other = inputs.shape(b, fill_rule, grid_size, "b")
+    features = inputs.layer(a, options)
+    other = inputs.shape(b, options, "b")
     with bad_input(display_name(a)), progress_bar(op) as step:
-        results = layer.each(op, features, other, grid_size=grid_size, on_progress=step)
-    write_layer(output, results, stream, precision)
+        results = layer.each(op, features, other, grid_size=options.grid_size, on_progress=step)
+    options.write_layer(results)
 
 
 COMMANDS: list[Any] = [*(binary_command(op) for op in SUMMARIES), union_all_command]

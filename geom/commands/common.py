@@ -19,9 +19,11 @@ warnings (rings that bound nothing) are ``geom: warning: ...`` lines.
 from __future__ import annotations
 
 import contextlib
+import functools
 import sys
 import warnings
 from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
 from typing import Any, NoReturn, TypeVar
 
 import click
@@ -36,14 +38,13 @@ from geom.layer import Feature
 
 __all__ = [
     "Inputs",
+    "Options",
     "bad_input",
     "fail",
-    "geometry_options",
-    "output_option",
     "progress_bar",
     "read_records",
     "relay_warnings",
-    "stream_options",
+    "shared_options",
     "warn",
     "write",
     "write_layer",
@@ -123,30 +124,30 @@ class Inputs:
         with bad_input(display_name(source)):
             return read_records(data)
 
-    def features(self, source: str, fill_rule: str | None) -> list[Feature]:
+    def features(self, source: str, options: Options) -> list[Feature]:
         """The features of an input, as read (not normalized)."""
         records = self.records(source)
         with bad_input(display_name(source)):
-            return layer.read_features(records, fill_rule)
+            return layer.read_features(records, options.fill_rule)
 
-    def layer(self, source: str, fill_rule: str | None, grid_size: float | None) -> list[Feature]:
+    def layer(self, source: str, options: Options) -> list[Feature]:
         """The normalized features of an input, degenerate rings reported as warnings."""
         name = display_name(source)
-        features = self.features(source, fill_rule)
+        features = self.features(source, options)
         with bad_input(name), progress_bar(f"reading {name}") as step:
-            features, messages = layer.normalized(features, grid_size, step)
+            features, messages = layer.normalized(features, options.grid_size, step)
         for message in messages:
             warn(f"{name}: {message}")
         return features
 
-    def shape(
-        self, source: str, fill_rule: str | None, grid_size: float | None, label: str
-    ) -> geom.Shape:
+    def shape(self, source: str, options: Options, label: str) -> geom.Shape:
         """An input read as one shape (all its features together), normalized."""
         name = display_name(source)
         obj = one_object(self.records(source))
         with bad_input(name):
-            shape, message = layer.normalized_shape(obj, fill_rule, grid_size, label)
+            shape, message = layer.normalized_shape(
+                obj, options.fill_rule, options.grid_size, label
+            )
         if message is not None:
             warn(f"{name}: {message}")
         return shape
@@ -257,68 +258,90 @@ def write_layer(
 # --------------------------------------------------------------------------- options
 
 
-def _apply(options: Sequence[Callable[[F], F]], function: F) -> F:
-    for option in reversed(options):
-        function = option(function)
-    return function
+@dataclass(frozen=True, slots=True)
+class Options:
+    """The shared options of a command, gathered by :func:`shared_options`."""
+
+    output: str = "-"
+    fill_rule: str | None = None
+    grid_size: float | None = None
+    precision: int | None = None
+    stream: str | None = None  # None (a collection, or one Feature), "seq" or "ndjson"
+
+    def write_layer(self, features: Sequence[Feature]) -> None:
+        """Write result features to the output in the form asked for."""
+        write_layer(self.output, features, self.stream, self.precision)
 
 
-def output_option(function: F) -> F:
-    """``-o/--output FILE``."""
-    return click.option(
-        "-o",
-        "--output",
-        default="-",
-        metavar="FILE",
-        help="Write the result here ('-' = standard output, the default).",
-    )(function)
+_OUTPUT = click.option(
+    "-o",
+    "--output",
+    default="-",
+    metavar="FILE",
+    help="Write the result here ('-' = standard output, the default).",
+)
+_GEOMETRY = [
+    click.option(
+        "--fill-rule",
+        type=click.Choice(geom.FILL_RULES),
+        default=None,
+        help="Read the inputs' rings with this fill rule (default: polygon structure).",
+    ),
+    click.option(
+        "--grid-size",
+        type=click.FloatRange(min=0, min_open=True),
+        default=None,
+        help="Spacing of the integer grid (default: fitted to the inputs).",
+    ),
+]
+_STREAM = [
+    click.option(
+        "--precision",
+        type=click.IntRange(min=0, max=17),
+        default=None,
+        metavar="N",
+        help="Round output coordinates to N decimals.",
+    ),
+    click.option(
+        "--seq",
+        "stream",
+        flag_value="seq",
+        default=None,
+        help="Write an RFC 8142 GeoJSON text sequence of Features.",
+    ),
+    click.option(
+        "--ndjson",
+        "stream",
+        flag_value="ndjson",
+        help="Write newline-delimited GeoJSON: one Feature a line.",
+    ),
+]
 
 
-def geometry_options(function: F) -> F:
-    """``--fill-rule`` and ``--grid-size``: how inputs are read and computed on."""
-    return _apply(
-        [
-            click.option(
-                "--fill-rule",
-                type=click.Choice(geom.FILL_RULES),
-                default=None,
-                help="Read the inputs' rings with this fill rule (default: polygon structure).",
-            ),
-            click.option(
-                "--grid-size",
-                type=click.FloatRange(min=0, min_open=True),
-                default=None,
-                help="Spacing of the integer grid (default: fitted to the inputs).",
-            ),
-        ],
-        function,
-    )
+def shared_options(*, output: bool = True, stream: bool = True) -> Callable[[F], F]:
+    """Add the shared options to a command; its callback gets them as ``options``.
 
+    ``--fill-rule`` and ``--grid-size`` always; ``-o/--output`` unless
+    ``output=False``; ``--precision``, ``--seq`` and ``--ndjson`` unless
+    ``stream=False`` (Fiona ``fio`` style: one definition, every command).
+    """
+    decorators = [*([_OUTPUT] if output else []), *_GEOMETRY, *(_STREAM if stream else [])]
+    names = [
+        *(["output"] if output else []),
+        "fill_rule",
+        "grid_size",
+        *(["precision", "stream"] if stream else []),
+    ]
 
-def stream_options(function: F) -> F:
-    """``--precision``, ``--seq`` and ``--ndjson``: how results are written."""
-    return _apply(
-        [
-            click.option(
-                "--precision",
-                type=click.IntRange(min=0, max=17),
-                default=None,
-                metavar="N",
-                help="Round output coordinates to N decimals.",
-            ),
-            click.option(
-                "--seq",
-                "stream",
-                flag_value="seq",
-                default=None,
-                help="Write an RFC 8142 GeoJSON text sequence of Features.",
-            ),
-            click.option(
-                "--ndjson",
-                "stream",
-                flag_value="ndjson",
-                help="Write newline-delimited GeoJSON: one Feature a line.",
-            ),
-        ],
-        function,
-    )
+    def decorate(function: F) -> F:
+        @functools.wraps(function)
+        def callback(**kwargs: Any) -> Any:
+            fields = {name: kwargs.pop(name) for name in names}
+            return function(options=Options(**fields), **kwargs)
+
+        wrapped: Any = callback
+        for decorator in reversed(decorators):
+            wrapped = decorator(wrapped)
+        return wrapped  # type: ignore[no-any-return]
+
+    return decorate

@@ -17,13 +17,11 @@ import click
 from geom import layer
 from geom.commands.common import (
     Inputs,
+    Options,
     bad_input,
     display_name,
-    geometry_options,
-    output_option,
     progress_bar,
-    stream_options,
-    write_layer,
+    shared_options,
 )
 
 __all__ = ["dissolve"]
@@ -32,20 +30,10 @@ __all__ = ["dissolve"]
 @click.command()
 @click.argument("source", metavar="IN")
 @click.option("--by", metavar="PROPERTY", default=None, help="Dissolve per value of this property.")
-@output_option
-@geometry_options
-@stream_options
-def dissolve(
-    source: str,
-    by: str | None,
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-    stream: str | None,
-) -> None:
+@shared_options()
+def dissolve(source: str, by: str | None, options: Options) -> None:
     """The union of all features of IN, or of those with the same value of PROPERTY."""
-    features = Inputs().layer(source, fill_rule, grid_size)
+    features = Inputs().layer(source, options)
     with bad_input(display_name(source)), progress_bar("dissolve") as step:
-        results = layer.dissolve(features, by, grid_size=grid_size, on_progress=step)
-    write_layer(output, results, stream, precision)
+        results = layer.dissolve(features, by, grid_size=options.grid_size, on_progress=step)
+    options.write_layer(results)

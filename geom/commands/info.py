@@ -27,14 +27,7 @@ import numpy as np
 import orjson
 
 from geom import layer
-from geom.commands.common import (
-    Inputs,
-    bad_input,
-    display_name,
-    geometry_options,
-    output_option,
-    write,
-)
+from geom.commands.common import Inputs, Options, bad_input, display_name, shared_options, write
 from geom.layer import Feature
 
 __all__ = ["info"]
@@ -42,15 +35,14 @@ __all__ = ["info"]
 
 @click.command()
 @click.argument("source", metavar="IN")
-@output_option
-@geometry_options
-def info(source: str, output: str, fill_rule: str | None, grid_size: float | None) -> None:
+@shared_options(stream=False)
+def info(source: str, options: Options) -> None:
     """Features, vertices, bounds, area and validity of IN, as JSON."""
     name = display_name(source)
-    features = Inputs().layer(source, fill_rule, grid_size)
+    features = Inputs().layer(source, options)
     with bad_input(name):
         summary = {"file": name, **describe(features)}
-    write(output, orjson.dumps(summary, option=orjson.OPT_INDENT_2) + b"\n")
+    write(options.output, orjson.dumps(summary, option=orjson.OPT_INDENT_2) + b"\n")
 
 
 def describe(features: list[Feature]) -> dict[str, Any]:

@@ -30,13 +30,11 @@ import click
 from geom import layer
 from geom.commands.common import (
     Inputs,
+    Options,
     bad_input,
     display_name,
-    geometry_options,
-    output_option,
     progress_bar,
-    stream_options,
-    write_layer,
+    shared_options,
 )
 
 __all__ = ["overlay"]
@@ -60,24 +58,12 @@ __all__ = ["overlay"]
     metavar="LEFT RIGHT",
     help="Appended to property names both layers use.",
 )
-@output_option
-@geometry_options
-@stream_options
-def overlay(
-    left: str,
-    right: str,
-    how: str,
-    suffixes: tuple[str, str],
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-    stream: str | None,
-) -> None:
+@shared_options()
+def overlay(left: str, right: str, how: str, suffixes: tuple[str, str], options: Options) -> None:
     """Overlay the features of LEFT and RIGHT, as geopandas.overlay does."""
     inputs = Inputs()
-    left_features = inputs.layer(left, fill_rule, grid_size)
-    right_features = inputs.layer(right, fill_rule, grid_size)
+    left_features = inputs.layer(left, options)
+    right_features = inputs.layer(right, options)
     names = (display_name(left), display_name(right))
     with bad_input(), progress_bar(f"overlay {how}") as step:
         results = layer.overlay(
@@ -85,8 +71,8 @@ def overlay(
             right_features,
             how,
             suffixes=suffixes,
-            grid_size=grid_size,
+            grid_size=options.grid_size,
             names=names,
             on_progress=step,
         )
-    write_layer(output, results, stream, precision)
+    options.write_layer(results)

@@ -27,7 +27,7 @@ import click
 import numpy as np
 from numpy.typing import NDArray
 
-from geom.commands.common import Inputs, display_name, fail, geometry_options, write
+from geom.commands.common import Inputs, Options, display_name, fail, shared_options, write
 from geom.shape import Shape
 
 __all__ = ["COLOURS", "png", "render", "svg"]
@@ -64,21 +64,16 @@ Layer = tuple[str, list[Shape]]
     show_default=True,
     help="Width in pixels (the height follows the data's aspect).",
 )
-@geometry_options
+@shared_options(output=False, stream=False)
 def render(
-    sources: tuple[str, ...],
-    output: str,
-    image_format: str | None,
-    width: int,
-    fill_rule: str | None,
-    grid_size: float | None,
+    sources: tuple[str, ...], output: str, image_format: str | None, width: int, options: Options
 ) -> None:
     """Draw the features of every IN (a file or '-') into one SVG or PNG picture."""
     kind = image_format or _format_of(output)
     inputs = Inputs()
     layers: list[Layer] = []
     for source in sources:
-        features = inputs.layer(source, fill_rule, grid_size)
+        features = inputs.layer(source, options)
         shapes = [f.region for f in features if not f.region.is_empty]
         layers.append((display_name(source), shapes))
     if kind == "svg":

@@ -28,15 +28,13 @@ from geom import layer
 from geom._overlay import Problem
 from geom.commands.common import (
     Inputs,
+    Options,
     bad_input,
     display_name,
     fail,
-    geometry_options,
-    output_option,
-    stream_options,
+    shared_options,
     warn,
     write,
-    write_layer,
 )
 from geom.errors import format_location, format_path
 
@@ -47,22 +45,11 @@ __all__ = ["validate"]
 @click.argument("source", metavar="IN")
 @click.option("--fix", is_flag=True, help="Write the repaired layer instead of a report.")
 @click.option("--rfc7946", is_flag=True, help="Also require RFC 7946 winding.")
-@output_option
-@geometry_options
-@stream_options
-def validate(
-    source: str,
-    fix: bool,
-    rfc7946: bool,
-    output: str,
-    fill_rule: str | None,
-    grid_size: float | None,
-    precision: int | None,
-    stream: str | None,
-) -> None:
+@shared_options()
+def validate(source: str, fix: bool, rfc7946: bool, options: Options) -> None:
     """Check every feature of IN; with --fix, write the repaired features."""
     name = display_name(source)
-    features = Inputs().features(source, fill_rule)
+    features = Inputs().features(source, options)
     lines: list[str] = []
     invalid = 0
     with bad_input(name):
@@ -75,11 +62,11 @@ def validate(
             warn(f"{line} (fixed)")
         with bad_input(name):
             # degenerate rings are among the problems just reported: no second warning
-            repaired, _ = layer.normalized(features, grid_size)
-        write_layer(output, repaired, stream, precision)
+            repaired, _ = layer.normalized(features, options.grid_size)
+        options.write_layer(repaired)
         return
     if lines:
-        write(output, "".join(line + "\n" for line in lines).encode())
+        write(options.output, "".join(line + "\n" for line in lines).encode())
         count = len(lines)
         fail(
             f"{name}: {count} problem{'s' if count > 1 else ''} in {invalid} of "
