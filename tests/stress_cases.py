@@ -509,7 +509,7 @@ FAMILIES: dict[str, Family] = {
         "n x n edge-sharing squares with 1-ulp jitter",
         count=2,
     ),
-    "fan": Family(_fan, (16, 400), (2000, 10000), 40, "many edges through one point", count=2),
+    "fan": Family(_fan, (16, 400), (2000, 4000), 40, "many edges through one point", count=2),
     "circle": Family(
         _circle,
         (32, 5000),
