@@ -37,7 +37,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     settings = Settings.from_environment() if settings is None else settings
     metrics = Metrics()
     pool = KernelPool(
-        settings.kernel_processes, on_restart=lambda reason: metrics.restarts.labels(reason).inc()
+        settings.kernel_processes,
+        settings.max_kernel_processes,
+        on_restart=lambda reason: metrics.restarts.labels(reason).inc(),
     )
 
     @asynccontextmanager

@@ -3,15 +3,28 @@
 The kernel releases the GIL but cannot be interrupted: a thread that has
 called it runs to the end however long that takes. So that a request past its
 time limit really stops using the CPU, the service does each request's work
-(:mod:`service.operations`: parse, validate, compute, serialize) in one of a few
-long-lived worker processes: the request thread sends it the body bytes, waits
-for the answer until the deadline, and on a timeout kills the process
-(``SIGKILL``) and starts a new one in its place.
+(:mod:`service.operations`: parse, validate, compute, serialize) in a worker
+process: the request thread sends it the body bytes, waits for the answer
+until the deadline, and on a timeout kills the process (``SIGKILL``).
 
-Workers are forked from a ``forkserver`` that has imported geom once, so a
-replacement is ready in milliseconds, and forking never happens in the
-multi-threaded server process itself. The cost is one pipe round trip per
-call, measured in ``docs/service.md``.
+The pool keeps ``processes`` workers ready. When all are busy, a call waits
+for one, unless one of them has spent ``grow_after`` seconds of CPU time on
+its task (20 ms: twice what a 10^4-vertex request needs): then the work in the
+way is slow, and the call starts a new worker
+(up to ``max_processes``), so that a few slow requests cannot hold up quick
+ones (the operating system shares the CPUs among the busy workers). Quick
+requests contending for the CPUs do not grow the pool (CPU time, unlike
+elapsed time, does not grow with contention): more processes than CPUs would
+only cost memory. The long-busy workers are also lowered in CPU priority (nice
+10), so that the quick requests come first on the CPUs; since a process cannot
+raise its priority back, such a worker is retired when its task ends. Workers
+beyond ``processes`` stop after being idle for ``idle_seconds``; killed,
+crashed or retired workers are replaced up to ``processes``.
+
+Workers are forked from a ``forkserver`` that has imported geom once, so a new
+one is ready in milliseconds, and forking never happens in the multi-threaded
+server process itself. The cost is one pipe round trip per call, measured in
+``docs/service.md``.
 
 :class:`KernelPool` with ``processes=0`` runs the work in the calling thread
 instead (no isolation; the time limit cannot be enforced), which is what the
@@ -20,14 +33,15 @@ benchmarks compare against.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import multiprocessing
 import os
 import pickle
-import queue
 import signal
 import threading
 import time
+from collections import deque
 from collections.abc import Callable
 from multiprocessing.connection import Connection
 from multiprocessing.process import BaseProcess
@@ -35,7 +49,7 @@ from typing import Any
 
 from geom.errors import KernelError
 
-__all__ = ["KernelPool", "KernelTimeout", "PoolClosed"]
+__all__ = ["KernelPool", "KernelTimeout", "PoolClosed", "default_processes"]
 
 log = logging.getLogger("geom.service")
 
@@ -53,6 +67,14 @@ class KernelTimeout(Exception):
 
 class PoolClosed(Exception):
     """The pool is shutting down."""
+
+
+def default_processes() -> int:
+    """One worker per CPU this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
 
 
 def _serve(connection: Connection) -> None:
@@ -77,36 +99,79 @@ def _serve(connection: Connection) -> None:
             connection.send((False, KernelError(f"{type(error).__name__}: {error}")))
 
 
+_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+
+
+def _cpu_seconds(pid: int | None) -> float:
+    """CPU time (user + system) a process has used; 0 where /proc cannot tell."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as file:
+            fields = file.read().rsplit(b")", 1)[1].split()
+    except (OSError, IndexError):
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / _TICKS  # utime, stime (fields 14, 15)
+
+
+def _lower_priority(pid: int | None) -> None:
+    """Nice a worker on a long task to 10, so that quick tasks come first on the CPUs."""
+    if pid is None:
+        return
+    with contextlib.suppress(OSError):  # gone meanwhile, or not permitted: only latency
+        os.setpriority(os.PRIO_PROCESS, pid, 10)
+
+
 class _Worker:
-    __slots__ = ("connection", "jobs", "process")
+    __slots__ = ("connection", "last_used", "process")
 
     def __init__(self, process: BaseProcess, connection: Connection) -> None:
         self.process = process
         self.connection = connection
-        self.jobs = 0
+        self.last_used = time.monotonic()
 
 
 class KernelPool:
-    """A fixed number of worker processes shared by the request threads.
+    """Worker processes shared by the request threads.
 
     Parameters
     ----------
     processes : int
-        Number of worker processes; ``0`` runs kernel calls in the calling
-        thread (no isolation, no enforced time limit).
+        Workers kept ready; ``0`` runs the work in the calling thread (no
+        isolation, no enforced time limit).
+    max_processes : int, optional
+        Most workers at once (default ``max(8, 4 * processes)``); a call that
+        finds them all busy waits for one, its deadline running.
+    grow_after : float
+        A call that finds every worker busy starts another one only once some
+        worker has spent this much CPU time (seconds) on its task.
+    idle_seconds : float
+        Workers beyond ``processes`` stop after this long unused.
     on_restart : callable, optional
         Called with a reason (``"timeout"``, ``"crash"``) whenever a worker is
-        replaced; the service counts these in its metrics.
+        killed or found dead; the service counts these in its metrics.
     """
 
-    def __init__(self, processes: int, on_restart: Callable[[str], None] | None = None) -> None:
+    def __init__(
+        self,
+        processes: int,
+        max_processes: int | None = None,
+        *,
+        grow_after: float = 0.02,
+        idle_seconds: float = 60.0,
+        on_restart: Callable[[str], None] | None = None,
+    ) -> None:
         if processes < 0:
             raise ValueError(f"processes must be >= 0, got {processes}")
         self.processes = processes
+        self.max_processes = max(processes, max_processes or max(8, 4 * processes))
+        self.grow_after = grow_after
+        self.idle_seconds = idle_seconds
         self._on_restart = on_restart
-        self._idle: queue.SimpleQueue[_Worker] = queue.SimpleQueue()
+        self._idle: deque[_Worker] = deque()  # most recently used on the right
         self._workers: set[_Worker] = set()
-        self._lock = threading.Lock()
+        self._busy: dict[_Worker, tuple[float, float]] = {}  # since: (elapsed, CPU) time
+        self._lowered: set[_Worker] = set()  # reniced: retired when their task ends
+        self._size = 0  # workers alive or being started
+        self._condition = threading.Condition()
         self._started = False
         self._closed = False
         self._context = multiprocessing.get_context("forkserver")
@@ -114,22 +179,26 @@ class KernelPool:
     # ------------------------------------------------------------------ lifecycle
 
     def start(self) -> None:
-        """Start the worker processes (idempotent; also done on first use)."""
-        with self._lock:
+        """Start the ready workers (idempotent; also done on first use)."""
+        with self._condition:
             if self._started or self._closed:
                 return
             self._started = True
-            if self.processes:
-                self._context.set_forkserver_preload(_PRELOAD)
+            if not self.processes:
+                return
+            self._context.set_forkserver_preload(_PRELOAD)
+            self._size += self.processes
         for _ in range(self.processes):
-            self._add_worker()
+            self._release(self._spawn())
 
     def close(self) -> None:
         """Stop every worker; calls in flight fail with :class:`PoolClosed`."""
-        with self._lock:
+        with self._condition:
             self._closed = True
             workers = list(self._workers)
             self._workers.clear()
+            self._idle.clear()
+            self._condition.notify_all()
         for worker in workers:
             worker.connection.close()
             worker.process.kill()
@@ -138,46 +207,107 @@ class KernelPool:
 
     @property
     def ready(self) -> bool:
-        """True when the pool is started, open and has at least one live worker."""
+        """True when the pool is started, open and has a live worker (or needs none)."""
         if self._closed:
             return False
         if not self.processes:
             return True
-        with self._lock:
+        with self._condition:
             return self._started and any(w.process.is_alive() for w in self._workers)
 
     def pids(self) -> list[int]:
         """Process ids of the current workers."""
-        with self._lock:
+        with self._condition:
             return sorted(w.process.pid for w in self._workers if w.process.pid is not None)
 
-    def _add_worker(self) -> None:
-        parent, child = self._context.Pipe(duplex=True)
-        process = self._context.Process(
-            target=_serve, args=(child,), name="geom-kernel", daemon=True
-        )
-        process.start()
-        child.close()
+    def _spawn(self) -> _Worker:
+        """Start one worker (its slot in ``_size`` is already taken)."""
+        try:
+            parent, child = self._context.Pipe(duplex=True)
+            process = self._context.Process(
+                target=_serve, args=(child,), name="geom-kernel", daemon=True
+            )
+            process.start()
+            child.close()
+        except BaseException:
+            with self._condition:
+                self._size -= 1
+                self._condition.notify()
+            raise
         worker = _Worker(process, parent)
-        with self._lock:
+        with self._condition:
+            closed = self._closed
+            if not closed:
+                self._workers.add(worker)
+        if closed:
+            process.kill()
+            process.join(timeout=5)
+            raise PoolClosed("the service is shutting down")
+        return worker
+
+    def _release(self, worker: _Worker) -> None:
+        """Make ``worker`` idle again; stop extra workers idle for too long."""
+        now = time.monotonic()
+        worker.last_used = now
+        stale: list[_Worker] = []
+        replace = False
+        with self._condition:
+            self._busy.pop(worker, None)
             if self._closed:
-                process.kill()
                 return
-            self._workers.add(worker)
-        self._idle.put(worker)
+            if worker in self._lowered:
+                self._lowered.discard(worker)
+                self._workers.discard(worker)
+                self._size -= 1
+                stale.append(worker)
+                replace = self._size < self.processes
+                if replace:
+                    self._size += 1
+            else:
+                self._idle.append(worker)
+            while (
+                self._size > self.processes
+                and len(self._idle) > 1
+                and now - self._idle[0].last_used > self.idle_seconds
+            ):
+                old = self._idle.popleft()
+                self._workers.discard(old)
+                self._size -= 1
+                stale.append(old)
+            self._condition.notify()
+        for old in stale:
+            old.connection.close()  # it sees EOF and exits
+            threading.Thread(target=old.process.join, daemon=True).start()
+        if replace:
+            threading.Thread(target=self._replace, name="geom-kernel-restart").start()
 
     def _retire(self, worker: _Worker, reason: str) -> None:
-        """Kill ``worker`` and start a replacement in the background."""
-        with self._lock:
-            self._workers.discard(worker)
-            closed = self._closed
+        """Kill ``worker``; start a replacement if fewer than ``processes`` remain."""
+        with self._condition:
+            self._busy.pop(worker, None)
+            self._lowered.discard(worker)
+            if worker in self._workers:
+                self._workers.discard(worker)
+                self._size -= 1
+            replace = not self._closed and self._size < self.processes
+            if replace:
+                self._size += 1
+            self._condition.notify()
         worker.process.kill()
         worker.connection.close()
         threading.Thread(target=worker.process.join, daemon=True).start()
         if self._on_restart is not None:
             self._on_restart(reason)
-        if not closed:
-            threading.Thread(target=self._add_worker, name="geom-kernel-restart").start()
+        if replace:
+            threading.Thread(target=self._replace, name="geom-kernel-restart").start()
+
+    def _replace(self) -> None:
+        try:
+            self._release(self._spawn())
+        except PoolClosed:
+            pass
+        except Exception:  # pragma: no cover - the next call spawns one instead
+            log.exception("could not start a kernel worker process")
 
     # ------------------------------------------------------------------ calls
 
@@ -207,49 +337,85 @@ class KernelPool:
             try:
                 worker.connection.send((function, args))
             except (AttributeError, TypeError, ValueError, pickle.PicklingError):
-                self._idle.put(worker)  # nothing was sent: a caller's mistake
+                self._release(worker)  # nothing was sent: a caller's mistake
                 raise
-            remaining = deadline - time.monotonic()
-            if not worker.connection.poll(max(remaining, 0.0)):
+            if not worker.connection.poll(max(deadline - time.monotonic(), 0.0)):
                 self._retire(worker, "timeout")
                 raise KernelTimeout("the kernel did not finish in time", started=True)
             ok, value = worker.connection.recv()
         except (EOFError, OSError) as error:
             if self._closed:
                 raise PoolClosed("the service is shutting down") from None
+            worker.process.join(timeout=1)
             code = worker.process.exitcode
             self._retire(worker, "crash")
             raise KernelError(
                 f"the kernel worker process died (exit code {code}); it has been replaced"
             ) from error
-        worker.jobs += 1
-        self._idle.put(worker)
+        self._release(worker)
         if ok:
             return value
         raise value
 
+    def _slow_workers(self, now: float) -> list[_Worker]:
+        """Busy workers that have used ``grow_after`` of CPU time on their task, or
+        have been on it for 10 times as long (a machine so loaded that CPU time
+        accrues slowly; a platform without /proc)."""
+        slow = []
+        for worker, (since, cpu) in self._busy.items():
+            elapsed = now - since
+            if elapsed < self.grow_after:
+                continue  # CPU time cannot exceed elapsed time
+            used = _cpu_seconds(worker.process.pid) - cpu if elapsed < 10 * self.grow_after else 0
+            if elapsed >= 10 * self.grow_after or used >= self.grow_after:
+                slow.append(worker)
+        return slow
+
     def _checkout(self, deadline: float) -> _Worker:
+        """An idle worker; a new one if all are busy, one for long, and there is room."""
         while True:
-            if self._closed:
-                raise PoolClosed("the service is shutting down")
-            remaining = deadline - time.monotonic()
-            try:
-                # wake up now and then to notice a closed pool
-                worker = self._idle.get(timeout=max(min(remaining, 1.0), 0.0))
-            except queue.Empty:
-                if time.monotonic() >= deadline:
-                    raise KernelTimeout(
-                        "no kernel process became free in time", started=False
-                    ) from None
-                continue
-            if worker.process.is_alive():
+            dead: list[_Worker] = []
+            slow: list[_Worker] = []
+            found: _Worker | None = None
+            spawn = False
+            with self._condition:
+                while True:
+                    if self._closed:
+                        raise PoolClosed("the service is shutting down")
+                    while self._idle and found is None:
+                        candidate = self._idle.pop()
+                        if candidate.process.is_alive():
+                            found = candidate
+                        else:
+                            dead.append(candidate)
+                    if found is not None or dead:
+                        break
+                    now = time.monotonic()
+                    pause = 1.0
+                    if self._size < self.max_processes and self._busy:
+                        slow = self._slow_workers(now)
+                        if slow:
+                            self._size += 1
+                            spawn = True
+                            slow = [w for w in slow if w not in self._lowered]
+                            self._lowered.update(slow)
+                            break
+                        # look again soon: a busy worker may become slow meanwhile
+                        pause = self.grow_after / 2
+                    remaining = deadline - now
+                    if remaining <= 0:
+                        raise KernelTimeout("no kernel process became free in time", started=False)
+                    self._condition.wait(min(remaining, pause))
+                if found is not None:
+                    self._busy[found] = (time.monotonic(), _cpu_seconds(found.process.pid))
+            for worker in dead:
+                self._retire(worker, "crash")
+            for worker in slow:
+                _lower_priority(worker.process.pid)
+            if found is not None:
+                return found
+            if spawn:
+                worker = self._spawn()
+                with self._condition:
+                    self._busy[worker] = (time.monotonic(), _cpu_seconds(worker.process.pid))
                 return worker
-            self._retire(worker, "crash")
-
-
-def default_processes() -> int:
-    """One worker per CPU this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        return os.cpu_count() or 1

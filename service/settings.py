@@ -13,9 +13,11 @@ variable                       default        meaning
                                               is stopped)
 ``GEOM_BATCH_TIMEOUT_SECONDS`` ``60``         time limit of a whole batch; items not done
                                               by then are reported as 504 errors
-``GEOM_KERNEL_PROCESSES``      CPUs           kernel worker processes per server process;
-                                              ``0`` computes in the request thread (no
-                                              isolation: the time limit is not enforced)
+``GEOM_KERNEL_PROCESSES``      CPUs           kernel worker processes kept ready per server
+                                              process; ``0`` computes in the request thread
+                                              (no isolation: the time limit is not enforced)
+``GEOM_MAX_KERNEL_PROCESSES``  max(8, 4 x      most kernel worker processes at once per
+                               the above)     server process (more start when all are busy)
 ``GEOM_CORS_ORIGINS``          (none)         comma-separated origins allowed by CORS, or
                                               ``*``; empty disables CORS
 ``GEOM_GZIP_MIN_BYTES``        ``1024``       responses at least this large are gzipped
@@ -65,6 +67,7 @@ class Settings:
     timeout_seconds: float = 10.0
     batch_timeout_seconds: float = 60.0
     kernel_processes: int = field(default_factory=default_processes)
+    max_kernel_processes: int | None = None
     cors_origins: tuple[str, ...] = ()
     gzip_min_bytes: int = 1024
 
