@@ -7,6 +7,11 @@ when the bytes received pass it, and for a gzip or deflate body
 cannot expand to gigabytes). The app then sees the decoded body, without
 ``Content-Encoding``.
 
+A refused body is still read, and dropped, up to :data:`DRAIN_BYTES` past the
+limit (not when the client sent ``Expect: 100-continue`` and is waiting), so
+that a client that writes its whole body before reading gets the 413 rather
+than a reset connection.
+
 :class:`RequestMetrics` times every request and counts it by route and status.
 """
 
@@ -22,9 +27,11 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from service.errors import ServiceError, detail_body
 from service.metrics import Metrics, route_label
 
-__all__ = ["BodyLimit", "RequestMetrics", "decode"]
+__all__ = ["DRAIN_BYTES", "BodyLimit", "RequestMetrics", "decode"]
 
 _IDENTITY = ("", "identity")
+DRAIN_BYTES = 64 * 1024 * 1024
+"""How much of a refused body is read and dropped so that the client sees the 413."""
 _ENCODINGS = {"gzip": 16 + zlib.MAX_WBITS, "x-gzip": 16 + zlib.MAX_WBITS, "deflate": zlib.MAX_WBITS}
 
 
@@ -76,6 +83,17 @@ def decode(body: bytes, encoding: str, limit: int) -> bytes:
         data = decoder.unused_data
         if not data or wbits != _ENCODINGS["gzip"]:
             return bytes(out)
+
+
+async def _discard(receive: Receive, budget: int) -> None:
+    """Receive and drop the rest of a request body, at most ``budget`` bytes."""
+    while budget > 0:
+        message = await receive()
+        if message["type"] != "http.request":
+            return
+        budget -= len(message.get("body", b""))
+        if not message.get("more_body", False):
+            return
 
 
 async def _respond(send: Send, error: ServiceError) -> None:
@@ -135,6 +153,14 @@ class BodyLimit:
 
         await self.app(scope, replay, send)
 
+    def _worth_draining(self, scope: Scope) -> bool:
+        """Whether to read and drop the rest of a refused body (see the module docstring)."""
+        headers = Headers(scope=scope)
+        if headers.get("expect", "").lower() == "100-continue":
+            return False  # the client waits for a go-ahead: it has sent nothing
+        length = headers.get("content-length", "")
+        return not length.isdigit() or int(length) <= self.limit + DRAIN_BYTES
+
     async def _read(self, scope: Scope, receive: Receive) -> tuple[bytes | None, Scope]:
         headers = Headers(scope=scope)
         encoding = headers.get("content-encoding", "").strip().lower()
@@ -147,7 +173,9 @@ class BodyLimit:
             )
         length = headers.get("content-length")
         if length is not None and length.isdigit() and int(length) > self.limit:
-            raise _too_large(self.limit)  # refused without reading a byte
+            if self._worth_draining(scope):
+                await _discard(receive, DRAIN_BYTES)
+            raise _too_large(self.limit)  # refused without keeping a byte
         chunks: list[bytes] = []
         size = 0
         while True:
@@ -157,6 +185,8 @@ class BodyLimit:
             chunk = message.get("body", b"")
             size += len(chunk)
             if size > self.limit:
+                if message.get("more_body", False) and self._worth_draining(scope):
+                    await _discard(receive, DRAIN_BYTES)
                 raise _too_large(self.limit)
             chunks.append(chunk)
             if not message.get("more_body", False):
