@@ -126,16 +126,20 @@ class LiveServer:
             index += 1
         return found
 
-    def rss_bytes(self) -> int:
-        """Resident memory of the server and all its descendants."""
+    def memory_bytes(self) -> int:
+        """Memory of the server and all its descendants: the sum of their proportional set
+        sizes (a page shared by k processes counts 1/k in each), so that pages the kernel
+        workers share with their forkserver are not counted once per worker."""
         total = 0
-        page = os.sysconf("SC_PAGE_SIZE")
         for pid in self.pids():
             try:
-                fields = Path(f"/proc/{pid}/statm").read_text().split()
+                rollup = Path(f"/proc/{pid}/smaps_rollup").read_text()
             except OSError:
                 continue
-            total += int(fields[1]) * page
+            for line in rollup.splitlines():
+                if line.startswith("Pss:"):
+                    total += int(line.split()[1]) * 1024
+                    break
         return total
 
     def stop(self) -> int | None:

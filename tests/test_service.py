@@ -9,6 +9,7 @@ from __future__ import annotations
 import gzip
 import math
 import os
+import socket
 import threading
 import time
 import urllib.request
@@ -27,7 +28,7 @@ from geom.errors import KernelError
 from service.main import create_app
 from service.middleware import decode
 from service.settings import Settings
-from tests.live_server import LiveServer, alive
+from tests.live_server import HOST, LiveServer, alive
 
 UNIT = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
 SHIFTED = [[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]
@@ -618,6 +619,35 @@ def test_pool_calls_functions_in_worker_processes() -> None:
     assert not pool.ready
 
 
+def test_slow_work_does_not_hold_up_quick_work() -> None:
+    """All workers on a slow task: a quick call gets a new worker, the slow one is niced."""
+    from service import operations
+    from service.pool import KernelPool
+
+    pool = KernelPool(1, 3)
+    pool.start()
+    try:
+        (slow_pid,) = pool.pids()
+        body = orjson.dumps(SLOW)
+        slow = threading.Thread(
+            target=pool.call, args=(operations.boolean, (body, 10**6), time.monotonic() + 30)
+        )
+        slow.start()
+        time.sleep(0.1)
+        started = time.monotonic()
+        quick_pid = pool.call(os.getpid, (), time.monotonic() + 10)
+        waited = time.monotonic() - started
+        assert quick_pid != slow_pid
+        assert waited < 0.5  # not the second or more the slow task takes
+        assert os.getpriority(os.PRIO_PROCESS, slow_pid) == 10
+        slow.join(30)
+        # a niced worker cannot be un-niced: it is retired when its task ends
+        assert slow_pid not in pool.pids()
+        assert pool.call(os.getpid, (), time.monotonic() + 10) == quick_pid
+    finally:
+        pool.close()
+
+
 def test_readyz_is_503_when_the_pool_is_closed() -> None:
     client = app_client(kernel_processes=1)
     with client:
@@ -735,7 +765,11 @@ def test_settings_from_environment() -> None:
 
 def test_real_server_on_loopback() -> None:
     """geom serve under uvicorn: every route over real HTTP, gzip, NDJSON, time limit."""
-    env = {"GEOM_KERNEL_PROCESSES": "1", "GEOM_TIMEOUT_SECONDS": "0.3"}
+    env = {
+        "GEOM_KERNEL_PROCESSES": "1",
+        "GEOM_TIMEOUT_SECONDS": "0.3",
+        "GEOM_MAX_BODY_BYTES": "1000000",
+    }
     with LiveServer(env=env) as server, httpx.Client(base_url=server.url, timeout=30) as http:
         assert http.get("/healthz").json()["status"] == "ok"
         body = {"op": "union", "a": polygon(UNIT), "b": polygon(SHIFTED)}
@@ -760,6 +794,16 @@ def test_real_server_on_loopback() -> None:
             lines = [orjson.loads(line) for line in stream.iter_lines() if line]
         check_batch(lines)
         assert http.post("/v1/union_all", json={"shapes": [polygon(UNIT)]}).status_code == 200
+        # a client that writes its whole body first still reads the 413 (the rest is drained)
+        too_big = http.post("/v1/boolean", content=b"x" * 3_000_000)
+        assert too_big.status_code == 413
+        assert too_big.json()["detail"][0]["type"] == "body_too_large"
+        # a body announced far past the limit is refused at once, before it is sent
+        with socket.create_connection((HOST, server.port), timeout=10) as raw:
+            raw.sendall(
+                b"POST /v1/boolean HTTP/1.1\r\nHost: x\r\nContent-Length: 100000000000\r\n\r\n"
+            )
+            assert raw.recv(100).startswith(b"HTTP/1.1 413 ")
         page = urllib.request.urlopen(server.url + "/", timeout=10).read()
         assert b"geom viewer" in page
         text = http.get("/metrics").text
