@@ -10,14 +10,16 @@ and the small run CI does (``tests/test_service_load.py``, a few seconds)::
 
 What it measures, each against a fresh server:
 
-* **throughput and latency**: requests/s and p50/p99 latency of ``POST /v1/boolean``
-  (intersection of two overlapping ~circles) with ~100 and ~10^4 input vertices, at
-  concurrency 1, 8 and 64 (one keep-alive connection per client thread); every answer
-  is checked (status 200, area as computed locally), so "errors" counts wrong answers too;
-* **isolation overhead**: the same small requests with the work in the request thread
+* **throughput and latency**, with the default limits: requests/s and p50/p99 latency
+  of ``POST /v1/boolean`` (intersection of two overlapping ~circles) with ~100 and ~10^4
+  input vertices, at concurrency 1, 8 and 64 (one keep-alive connection per client
+  thread); every answer is checked (status 200, area as computed locally), so "errors"
+  counts wrong answers too;
+* **isolation overhead**: the same requests with the work in the request thread
   (``GEOM_KERNEL_PROCESSES=0``), i.e. without the worker processes that make the time
   limit enforceable;
-* **memory**: resident memory of the server and all its processes over 10^4 requests;
+* **memory**: the proportional set size of the server and all its processes over 10^4
+  requests;
 * **bad requests in the mix**: good requests at concurrency 8 while other clients send
   malformed JSON, invalid geometry, bodies over the byte limit, operands over the vertex
   limit and operations past the time limit (whose worker processes are killed); the good
@@ -264,12 +266,15 @@ class Report:
         return self.memory[-1][1] - self.memory[0][1] if len(self.memory) > 1 else 0
 
 
-def server_env(kernel_processes: int | None) -> dict[str, str]:
-    env = {
-        "GEOM_TIMEOUT_SECONDS": str(TIMEOUT_SECONDS),
-        "GEOM_MAX_BODY_BYTES": str(MAX_BODY_BYTES),
-        "GEOM_MAX_VERTICES": str(MAX_VERTICES),
-    }
+def server_env(kernel_processes: int | None, *, strict: bool = False) -> dict[str, str]:
+    """The load server's environment: default limits, or (``strict``) the mix's small ones."""
+    env = {}
+    if strict:
+        env = {
+            "GEOM_TIMEOUT_SECONDS": str(TIMEOUT_SECONDS),
+            "GEOM_MAX_BODY_BYTES": str(MAX_BODY_BYTES),
+            "GEOM_MAX_VERTICES": str(MAX_VERTICES),
+        }
     if kernel_processes is not None:
         env["GEOM_KERNEL_PROCESSES"] = str(kernel_processes)
     return env
@@ -336,6 +341,7 @@ def run(quick: bool, workers: int, kernel_processes: int | None) -> Report:
     sizes = [100, 10_000]
     concurrencies = [1, 8] if quick else [1, 8, 64]
     counts = {100: 64, 10_000: 16} if quick else {100: 2000, 10_000: 256}
+    load = os.getloadavg()
     report = Report(
         settings={
             "workers": workers,
@@ -353,13 +359,15 @@ def run(quick: bool, workers: int, kernel_processes: int | None) -> Report:
         total, step = (400, 200) if quick else (10_000, 1000)
         report.memory = measure_memory(server, total, step)
         print(f"  {report.memory}", file=sys.stderr)
-        print("mix with bad requests:", file=sys.stderr)
+    print("mix with bad requests:", file=sys.stderr)
+    with LiveServer(workers=workers, env=server_env(kernel_processes, strict=True)) as server:
         good, rounds = (80, 1) if quick else (2000, 5)
         report.mix_good, report.mix_bad, report.mix_errors = measure_mix(server.url, good, rounds)
         print("  " + " | ".join(report.mix_good.cells()), report.mix_bad, file=sys.stderr)
     print("throughput (work in the request thread):", file=sys.stderr)
     with LiveServer(workers=workers, env=server_env(0)) as server:
         report.inline = measure_throughput(server.url, [100, 10_000], concurrencies, counts)
+    report.settings["load"] = f"{load[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end"
     report.seconds = time.perf_counter() - started
     return report
 
@@ -384,7 +392,7 @@ def markdown(report: Report) -> str:
         f"Measured with `{COMMAND}` ({'quick' if s['quick'] else 'full'} run, "
         f"{report.seconds:.0f} s): `geom serve --workers {s['workers']}`, kernel processes: "
         f"{s['kernel_processes']}, on {s['cpus']} CPUs ({s['machine']}, Python {s['python']}), "
-        "the client on the same machine.",
+        f"the client on the same machine; load average {s['load']} (the machine is shared).",
         "",
         "**Throughput and latency** (`POST /v1/boolean`, intersection of two overlapping",
         "~circles; one keep-alive connection per client; every answer checked):",
@@ -410,8 +418,10 @@ def markdown(report: Report) -> str:
     if report.mix_good is not None:
         lines += [
             "**Bad requests in the mix**: good requests on 8 clients while 2 more clients send,",
-            "in turn, each kind of bad request below (the ones past the time limit kill a",
-            "worker process each):",
+            "in turn, each kind of bad request below, to a server with small limits",
+            f"(`GEOM_TIMEOUT_SECONDS={TIMEOUT_SECONDS:g}`, `GEOM_MAX_BODY_BYTES={MAX_BODY_BYTES}`,",
+            f"`GEOM_MAX_VERTICES={MAX_VERTICES}`); each one past the time limit holds a worker",
+            "process for a second, until it is killed:",
             "",
             *_table(HEADER, [report.mix_good.cells()]),
             "",

@@ -14,7 +14,9 @@
        (``unsupported_encoding``)
 400    a gzip or deflate body that does not decode (``bad_encoding``)
 504    the operation ran past the time limit and was stopped (``timeout``)
-503    the service is shutting down (``unavailable``)
+503    every kernel process stayed busy for the time limit, so the operation was
+       not started (``overloaded``), or the service is shutting down
+       (``unavailable``); with ``Retry-After``
 500    the kernel broke one of its invariants, or its process died
        (``kernel_error``): a bug in geom
 =====  ====================================================================

@@ -71,6 +71,7 @@ ERROR_TYPES = frozenset(
         "unsupported_encoding",
         "bad_encoding",
         "timeout",
+        "overloaded",
         "unavailable",
         "kernel_error",
         "internal_error",

@@ -22,7 +22,6 @@ from pydantic import ValidationError
 from geom import _overlay
 from geom.errors import GeoJSONError, InvalidGeometryError, KernelError, format_path
 from geom.io import dumps, to_geojson
-from geom.shape import Shape
 from service.errors import ServiceError, detail_body, geometry_detail, validation_detail
 from service.schemas import BatchItem, BooleanRequest, Options, UnionAllRequest
 
@@ -57,12 +56,12 @@ def union_all(body: bytes, max_vertices: int) -> Reply:
         request = _validate(UnionAllRequest, body)
         prefix: list[str | int] = ["body", "shapes"]
         names = range(len(request.shapes))
+        vertices = _check_vertices(request.shapes, max_vertices)
         try:
             shapes = [
                 _overlay.as_shape(obj, request.fill_rule, i, f"shapes[{i}]")
                 for i, obj in enumerate(request.shapes)
             ]
-            vertices = _count(shapes, max_vertices)
             outcome = _overlay.union_all(shapes, request.fill_rule, request.grid_size)
         except (GeoJSONError, InvalidGeometryError) as error:
             raise ServiceError(422, geometry_detail(error, prefix, names)) from None
@@ -114,12 +113,12 @@ def _binary(
     *,
     index: int | None = None,
 ) -> Reply:
+    vertices = _check_vertices([a, b], max_vertices)
     try:
         shapes = [
             _overlay.as_shape(a, options.fill_rule, 0),
             _overlay.as_shape(b, options.fill_rule, 1),
         ]
-        vertices = _count(shapes, max_vertices)
         outcome = _overlay.boolean(op, shapes[0], shapes[1], options.fill_rule, options.grid_size)
     except (GeoJSONError, InvalidGeometryError) as error:
         raise ServiceError(422, geometry_detail(error, prefix, _OPERANDS)) from None
@@ -129,9 +128,9 @@ def _binary(
     return _feature(outcome, name, options, prefix, _OPERANDS, vertices, index=index)
 
 
-def _count(shapes: Sequence[Shape], limit: int) -> int:
-    """Input vertices of the operands; 413 over the limit (before any kernel work)."""
-    total = sum(len(shape._layout()[0]) for shape in shapes)
+def _check_vertices(operands: Sequence[Any], limit: int) -> int:
+    """Input vertices of the operands; 413 over the limit, before they are even read."""
+    total = sum(_positions(obj) for obj in operands)
     if total > limit:
         raise ServiceError.one(
             413,
@@ -142,6 +141,38 @@ def _count(shapes: Sequence[Shape], limit: int) -> int:
             vertices=total,
         )
     return total
+
+
+def _positions(obj: Any) -> int:
+    """Positions in a GeoJSON object, counted by ring lengths (positions are not read).
+
+    Parts of the wrong shape count nothing: reading the operand reports them.
+    """
+    if not isinstance(obj, dict):
+        return 0
+    kind = obj.get("type")
+    if kind in ("Polygon", "MultiPolygon"):
+        polygons = obj.get("coordinates")
+        if kind == "Polygon":
+            polygons = [polygons]
+        if not isinstance(polygons, list):
+            return 0
+        return sum(
+            len(ring)
+            for polygon in polygons
+            if isinstance(polygon, list)
+            for ring in polygon
+            if isinstance(ring, list)
+        )
+    if kind == "GeometryCollection":
+        parts = obj.get("geometries")
+    elif kind == "FeatureCollection":
+        parts = obj.get("features")
+    elif kind == "Feature":
+        parts = [obj.get("geometry")]
+    else:
+        return 0
+    return sum(_positions(part) for part in parts) if isinstance(parts, list) else 0
 
 
 def _kernel_fault(error: KernelError) -> ServiceError:

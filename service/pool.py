@@ -1,11 +1,15 @@
-"""Request work in worker processes that are killed past their deadline.
+"""Request work in worker processes that are killed past their time limit.
 
 The kernel releases the GIL but cannot be interrupted: a thread that has
 called it runs to the end however long that takes. So that a request past its
 time limit really stops using the CPU, the service does each request's work
 (:mod:`service.operations`: parse, validate, compute, serialize) in a worker
 process: the request thread sends it the body bytes, waits for the answer
-until the deadline, and on a timeout kills the process (``SIGKILL``).
+until the time limit, and then kills the process (``SIGKILL``).
+
+Waiting for a free worker is bounded by the same limit, but apart: a call that
+gets no worker in that time fails with :class:`PoolBusy` (the service answers
+503, retry later), and one that gets a worker has the whole limit for its work.
 
 The pool keeps ``processes`` workers ready. When all are busy, a call waits
 for one, unless one of them has spent ``grow_after`` seconds of CPU time on
@@ -49,7 +53,7 @@ from typing import Any
 
 from geom.errors import KernelError
 
-__all__ = ["KernelPool", "KernelTimeout", "PoolClosed", "default_processes"]
+__all__ = ["KernelPool", "KernelTimeout", "PoolBusy", "PoolClosed", "default_processes"]
 
 log = logging.getLogger("geom.service")
 
@@ -58,11 +62,11 @@ _PRELOAD = ["service.operations"]
 
 
 class KernelTimeout(Exception):
-    """The call did not finish by its deadline (it was stopped, or never started)."""
+    """The work did not finish in time; its worker process was killed."""
 
-    def __init__(self, message: str, *, started: bool) -> None:
-        super().__init__(message)
-        self.started = started
+
+class PoolBusy(Exception):
+    """No worker became free in time; the work was not started."""
 
 
 class PoolClosed(Exception):
@@ -103,12 +107,12 @@ _TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
 
 
 def _cpu_seconds(pid: int | None) -> float:
-    """CPU time (user + system) a process has used; 0 where /proc cannot tell."""
+    """CPU time (user + system) a process has used; -1 where /proc cannot tell."""
     try:
         with open(f"/proc/{pid}/stat", "rb") as file:
             fields = file.read().rsplit(b")", 1)[1].split()
     except (OSError, IndexError):
-        return 0.0
+        return -1.0
     return (int(fields[11]) + int(fields[12])) / _TICKS  # utime, stime (fields 14, 15)
 
 
@@ -139,7 +143,7 @@ class KernelPool:
         isolation, no enforced time limit).
     max_processes : int, optional
         Most workers at once (default ``max(8, 4 * processes)``); a call that
-        finds them all busy waits for one, its deadline running.
+        finds them all busy waits for one (see :meth:`call`).
     grow_after : float
         A call that finds every worker busy starts another one only once some
         worker has spent this much CPU time (seconds) on its task.
@@ -311,18 +315,27 @@ class KernelPool:
 
     # ------------------------------------------------------------------ calls
 
-    def call(self, function: Callable[..., Any], args: tuple[Any, ...], deadline: float) -> Any:
+    def call(
+        self,
+        function: Callable[..., Any],
+        args: tuple[Any, ...],
+        timeout: float,
+        deadline: float | None = None,
+    ) -> Any:
         """Run ``function(*args)`` in a worker and return its result.
 
         ``function`` must be importable by name (a module-level function) and
-        ``args`` picklable. ``deadline`` is a :func:`time.monotonic` time.
-        Exceptions raised by ``function`` are raised here.
+        ``args`` picklable. The call waits at most ``timeout`` seconds for a
+        free worker, and then gives the work ``timeout`` seconds; ``deadline``
+        (a :func:`time.monotonic` time) caps both. Exceptions raised by
+        ``function`` are raised here.
 
         Raises
         ------
+        PoolBusy
+            No worker became free in time (nothing was started).
         KernelTimeout
-            No worker became free, or the worker did not answer, by the
-            deadline; in the second case the worker was killed.
+            The work did not finish in time; its worker was killed.
         KernelError
             The worker process died (it is replaced).
         PoolClosed
@@ -332,16 +345,19 @@ class KernelPool:
             return function(*args)
         if not self._started:
             self.start()
-        worker = self._checkout(deadline)
+        now = time.monotonic()
+        cap = float("inf") if deadline is None else deadline
+        worker = self._checkout(min(now + timeout, cap))
+        stop = min(time.monotonic() + timeout, cap)
         try:
             try:
                 worker.connection.send((function, args))
             except (AttributeError, TypeError, ValueError, pickle.PicklingError):
                 self._release(worker)  # nothing was sent: a caller's mistake
                 raise
-            if not worker.connection.poll(max(deadline - time.monotonic(), 0.0)):
+            if not worker.connection.poll(max(stop - time.monotonic(), 0.0)):
                 self._retire(worker, "timeout")
-                raise KernelTimeout("the kernel did not finish in time", started=True)
+                raise KernelTimeout("the work did not finish in time and was stopped")
             ok, value = worker.connection.recv()
         except (EOFError, OSError) as error:
             if self._closed:
@@ -358,16 +374,22 @@ class KernelPool:
         raise value
 
     def _slow_workers(self, now: float) -> list[_Worker]:
-        """Busy workers that have used ``grow_after`` of CPU time on their task, or
-        have been on it for 10 times as long (a machine so loaded that CPU time
-        accrues slowly; a platform without /proc)."""
+        """Busy workers that have used ``grow_after`` of CPU time on their task.
+
+        Elapsed time decides instead only where /proc cannot tell CPU time (then
+        ten times as much), never on a loaded machine: there more processes would
+        not help.
+        """
         slow = []
         for worker, (since, cpu) in self._busy.items():
             elapsed = now - since
             if elapsed < self.grow_after:
                 continue  # CPU time cannot exceed elapsed time
-            used = _cpu_seconds(worker.process.pid) - cpu if elapsed < 10 * self.grow_after else 0
-            if elapsed >= 10 * self.grow_after or used >= self.grow_after:
+            used = _cpu_seconds(worker.process.pid)
+            if used < 0 or cpu < 0:
+                if elapsed >= 10 * self.grow_after:
+                    slow.append(worker)
+            elif used - cpu >= self.grow_after:
                 slow.append(worker)
         return slow
 
@@ -404,7 +426,7 @@ class KernelPool:
                         pause = self.grow_after / 2
                     remaining = deadline - now
                     if remaining <= 0:
-                        raise KernelTimeout("no kernel process became free in time", started=False)
+                        raise PoolBusy("no kernel process became free in time")
                     self._condition.wait(min(remaining, pause))
                 if found is not None:
                     self._busy[found] = (time.monotonic(), _cpu_seconds(found.process.pid))

@@ -28,7 +28,7 @@ from service.errors import ServiceError, detail_body, item, validation_detail
 from service.metrics import CONTENT_TYPE as METRICS_CONTENT_TYPE
 from service.metrics import Metrics
 from service.operations import Reply
-from service.pool import KernelPool, KernelTimeout, PoolClosed
+from service.pool import KernelPool, KernelTimeout, PoolBusy, PoolClosed
 from service.schemas import (
     BatchRequest,
     BatchResponse,
@@ -76,7 +76,7 @@ _ERRORS: dict[int | str, dict[str, Any]] = {
     413: {"model": ErrorResponse, "description": "Body or operands over the limits"},
     422: {"model": ErrorResponse, "description": "Invalid request, GeoJSON or geometry"},
     500: {"model": ErrorResponse, "description": "Internal kernel error (a bug in geom)"},
-    503: {"model": ErrorResponse, "description": "The service is shutting down"},
+    503: {"model": ErrorResponse, "description": "Every kernel process busy, or shutting down"},
     504: {"model": ErrorResponse, "description": "Past the time limit (the work was stopped)"},
 }
 REQUEST_MODELS = (BooleanRequest, UnionAllRequest, BatchRequest)
@@ -91,19 +91,27 @@ def _call(
     pool: KernelPool,
     function: Callable[..., Reply],
     args: tuple[Any, ...],
-    deadline: float,
     limit: float,
+    deadline: float | None = None,
 ) -> Reply:
     """Run ``function`` in a kernel worker; failures of the call itself as ServiceError."""
     try:
-        reply: Reply = pool.call(function, args, deadline)
-    except KernelTimeout as timeout:
-        what = "was stopped" if timeout.started else "could not start (all kernel processes busy)"
+        reply: Reply = pool.call(function, args, limit, deadline)
+    except KernelTimeout:
         raise ServiceError.one(
             504,
             [],
-            f"the operation did not finish within the time limit of {limit:g} s and {what}",
+            f"the operation did not finish within the time limit of {limit:g} s and was stopped",
             "timeout",
+            limit_seconds=limit,
+        ) from None
+    except PoolBusy:
+        raise ServiceError.one(
+            503,
+            [],
+            f"every kernel process stayed busy for {limit:g} s: the operation was not started; "
+            "retry later",
+            "overloaded",
             limit_seconds=limit,
         ) from None
     except KernelError as fault:
@@ -121,7 +129,11 @@ def _call(
 def _respond(reply: Reply, route: str, metrics: Metrics) -> Response:
     if reply.error is not None:
         metrics.error(route, reply.error)
-        return Response(reply.body, status_code=reply.status, media_type="application/json")
+        # 503: busy or shutting down, both passing
+        headers = {"Retry-After": "1"} if reply.status == 503 else None
+        return Response(
+            reply.body, status_code=reply.status, media_type="application/json", headers=headers
+        )
     metrics.computed(reply.vertices, reply.result_vertices)
     return GeoJSONResponse(reply.body, status_code=reply.status)
 
@@ -130,11 +142,8 @@ def _operation(
     request: Request, body: bytes, function: Callable[[bytes, int], Reply], route: str
 ) -> Response:
     settings, pool, metrics = _state(request)
-    deadline = time.monotonic() + settings.timeout_seconds
     try:
-        reply = _call(
-            pool, function, (body, settings.max_vertices), deadline, settings.timeout_seconds
-        )
+        reply = _call(pool, function, (body, settings.max_vertices), settings.timeout_seconds)
     except ServiceError as error:
         reply = Reply(error.status, detail_body(error.detail), error.kind)
     return _respond(reply, route, metrics)
@@ -250,7 +259,7 @@ def _batch_results(
             return operations.error_entry(late, index)
         args = (envelope.op, options, entry, index, settings.max_vertices)
         try:
-            return _call(pool, operations.batch_item, args, min(now + limit, batch_deadline), limit)
+            return _call(pool, operations.batch_item, args, limit, batch_deadline)
         except ServiceError as error:  # the call itself failed (timeout, crash)
             return operations.error_entry(error, index)
 

@@ -492,6 +492,21 @@ def test_vertex_limit() -> None:
         assert entry["ctx"] == {"limit": 9, "vertices": 10}
         shapes = {"shapes": [polygon(UNIT), polygon(UNIT)]}
         assert only_error(client.post("/v1/union_all", json=shapes), 413)["loc"] == ["body"]
+        # counted in every kind of container, before the positions are read
+        nested = {
+            "type": "FeatureCollection",
+            "features": [
+                {"type": "Feature", "geometry": polygon(UNIT), "properties": {}},
+                {"type": "Feature", "geometry": {"type": "GeometryCollection", "geometries": [
+                    {"type": "MultiPolygon", "coordinates": [[UNIT]]}
+                ]}, "properties": {}},
+            ],
+        }  # fmt: skip
+        entry = only_error(client.post("/v1/union_all", json={"shapes": [nested]}), 413)
+        assert entry["ctx"]["vertices"] == 10
+        assert (
+            post(client, op="union", a=nested, b={"type": "FeatureCollection"}).status_code == 413
+        )
 
 
 def test_cors() -> None:
@@ -605,15 +620,14 @@ def test_pool_calls_functions_in_worker_processes() -> None:
     pool.start()
     try:
         (pid,) = pool.pids()
-        assert pool.call(os.getpid, (), time.monotonic() + 10) == pid
+        assert pool.call(os.getpid, (), 10) == pid
         with pytest.raises(ZeroDivisionError):  # exceptions come back as themselves
-            pool.call(divmod, (1, 0), time.monotonic() + 10)
-        with pytest.raises(KernelTimeout) as caught:
-            pool.call(time.sleep, (5,), time.monotonic() + 0.1)
-        assert caught.value.started
+            pool.call(divmod, (1, 0), 10)
+        with pytest.raises(KernelTimeout):
+            pool.call(time.sleep, (5,), 0.1)
         with pytest.raises(KernelError, match="died"):
-            pool.call(os._exit, (3,), time.monotonic() + 10)
-        assert pool.call(os.getpid, (), time.monotonic() + 10) not in (pid, os.getpid())
+            pool.call(os._exit, (3,), 10)
+        assert pool.call(os.getpid, (), 10) not in (pid, os.getpid())
     finally:
         pool.close()
     assert not pool.ready
@@ -629,13 +643,11 @@ def test_slow_work_does_not_hold_up_quick_work() -> None:
     try:
         (slow_pid,) = pool.pids()
         body = orjson.dumps(SLOW)
-        slow = threading.Thread(
-            target=pool.call, args=(operations.boolean, (body, 10**6), time.monotonic() + 30)
-        )
+        slow = threading.Thread(target=pool.call, args=(operations.boolean, (body, 10**6), 30))
         slow.start()
         time.sleep(0.1)
         started = time.monotonic()
-        quick_pid = pool.call(os.getpid, (), time.monotonic() + 10)
+        quick_pid = pool.call(os.getpid, (), 10)
         waited = time.monotonic() - started
         assert quick_pid != slow_pid
         assert waited < 0.5  # not the second or more the slow task takes
@@ -643,9 +655,46 @@ def test_slow_work_does_not_hold_up_quick_work() -> None:
         slow.join(30)
         # a niced worker cannot be un-niced: it is retired when its task ends
         assert slow_pid not in pool.pids()
-        assert pool.call(os.getpid, (), time.monotonic() + 10) == quick_pid
+        assert pool.call(os.getpid, (), 10) == quick_pid
     finally:
         pool.close()
+
+
+def test_waiting_for_a_worker_is_bounded_apart_from_the_work() -> None:
+    from service.pool import KernelPool, PoolBusy
+
+    pool = KernelPool(1, 1)
+    pool.start()
+    try:
+        sleeper = threading.Thread(target=pool.call, args=(time.sleep, (1.0,), 5))
+        sleeper.start()
+        time.sleep(0.1)
+        with pytest.raises(PoolBusy):  # no worker free within 0.2 s: not started
+            pool.call(os.getpid, (), 0.2)
+        # a call that gets a worker after waiting still has its whole time limit
+        assert pool.call(time.sleep, (0.5,), 0.9) is None  # waited ~0.7 s, then worked 0.5 s
+        sleeper.join()
+    finally:
+        pool.close()
+
+
+def test_busy_pool_is_503_with_retry_after(monkeypatch: pytest.MonkeyPatch) -> None:
+    from service.pool import PoolBusy
+
+    with app_client() as client:
+
+        def busy(*args: Any) -> Any:
+            raise PoolBusy("no kernel process became free in time")
+
+        monkeypatch.setattr(client.app.state.pool, "call", busy)  # type: ignore[attr-defined]
+        response = post(client, op="union")
+        entry = only_error(response, 503)
+        assert entry["type"] == "overloaded"
+        assert response.headers["retry-after"] == "1"
+        (result,) = client.post(
+            "/v1/batch", json={"op": "union", "items": BATCH["items"][:1]}
+        ).json()["results"]
+        assert result["error"]["status"] == 503
 
 
 def test_readyz_is_503_when_the_pool_is_closed() -> None:
