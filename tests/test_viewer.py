@@ -1,12 +1,14 @@
 """The viewer page at ``/``, in real headless Chromium against a real ``geom serve``.
 
 Uses Debian's ``chromium`` and ``chromium-driver`` through selenium (no browser
-download); ``.ci/run`` installs both. Without them the tests skip and say so.
+download); ``.ci/run`` installs both. Without them the tests skip and say so, except
+under CI (``CI`` set), where that is a failure.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import time
 from collections.abc import Iterator
@@ -20,10 +22,9 @@ from tests.live_server import LiveServer
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 CHROMEDRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"
 
-pytestmark = pytest.mark.skipif(
-    not (Path(CHROMIUM).exists() and Path(CHROMEDRIVER).exists()),
-    reason="headless Chromium is not installed: apt-get install chromium chromium-driver "
-    "(.ci/run does)",
+MISSING = not (Path(CHROMIUM).exists() and Path(CHROMEDRIVER).exists())
+REASON = (
+    "headless Chromium is not installed: apt-get install chromium chromium-driver (.ci/run does)"
 )
 
 CHROMIUM_FLAGS = [
@@ -52,6 +53,10 @@ def downloads(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @pytest.fixture(scope="module")
 def browser(downloads: Path) -> Iterator[Any]:
+    if MISSING:
+        if os.environ.get("CI"):  # .ci/run installs them: absent there is a broken setup
+            pytest.fail(REASON)
+        pytest.skip(REASON)
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 
