@@ -298,3 +298,40 @@ def test_degenerate_rings_are_warnings_naming_the_feature(
         "or all on one line) contributed nothing: feature 1, polygon 0, ring 1 "
         "(geometry.coordinates[1])\n"
     )
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["dissolve", fixture("offgrid.ndjson")],
+        ["overlay", fixture("offgrid.ndjson"), fixture("offgrid.ndjson")],
+        ["intersection", fixture("offgrid.ndjson"), fixture("offgrid.ndjson"), "--each"],
+    ],
+)
+def test_layer_commands_take_grid_size_and_precision(runner: CliRunner, command: list[str]) -> None:
+    # a quadrilateral with vertices off the 0.25 grid: snapped, then rounded to 1 decimal
+    result = runner.invoke(cli, [*command, "--grid-size", "0.25", "--ndjson"])
+    (feature,) = features(result.stdout)
+    assert feature["geometry"]["coordinates"][0][0] == [
+        [0, 0],
+        [1, 0.25],
+        [0.75, 1],
+        [0, 1],
+        [0, 0],
+    ]
+    result = runner.invoke(cli, [*command, "--grid-size", "0.25", "--precision", "1", "--ndjson"])
+    (feature,) = features(result.stdout)
+    assert feature["geometry"]["coordinates"][0][0] == [[0, 0], [1, 0.2], [0.8, 1], [0, 1], [0, 0]]
+
+
+@pytest.mark.parametrize(
+    "command",
+    [["dissolve", "{in}", "--by", "name"], ["overlay", "{in}", "{in}", "--how", "intersection"]],
+)
+def test_layer_commands_take_a_fill_rule(runner: CliRunner, command: list[str]) -> None:
+    # feature 2 of invalid.geojson has a "hole" outside its shell: a second part under evenodd
+    args = [fixture("invalid.geojson") if a == "{in}" else a for a in command]
+    structure = features(runner.invoke(cli, args).stdout)
+    evenodd = features(runner.invoke(cli, [*args, "--fill-rule", "evenodd"]).stdout)
+    assert [area(f) for f in structure if area(f) >= 16] == [16.0]
+    assert [area(f) for f in evenodd if area(f) >= 16] == [17.0]
