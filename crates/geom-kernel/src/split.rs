@@ -142,21 +142,89 @@ fn snap_to_hot_pixels(segs: &[Segment], mut hot: Vec<Point>, cuts: &mut Vec<(u32
     }
     hot.sort_unstable();
     hot.dedup();
+    let columns = HotColumns::new(&hot);
+    let mut near = Vec::new();
     for (i, s) in segs.iter().enumerate() {
-        let (y0, y1) = if s.a.y <= s.b.y {
-            (s.a.y, s.b.y)
-        } else {
-            (s.b.y, s.a.y)
-        };
-        // The cell [h - 1/2, h + 1/2]² meets the segment's box iff h is inside the box.
-        let first = hot.partition_point(|h| h.x < s.a.x);
-        for &h in hot[first..].iter().take_while(|h| h.x <= s.b.x) {
-            if h.y < y0 || h.y > y1 || h == s.a || h == s.b {
+        near.clear();
+        columns.near(s, &mut near);
+        for &h in &near {
+            // Only cells the segment's box meets (h inside the box), and not its own ends.
+            let (y0, y1) = if s.a.y <= s.b.y {
+                (s.a.y, s.b.y)
+            } else {
+                (s.b.y, s.a.y)
+            };
+            if h.x < s.a.x || h.x > s.b.x || h.y < y0 || h.y > y1 || h == s.a || h == s.b {
                 continue;
             }
             if passes_through_cell(s, h) {
                 cuts.push((i as u32, h));
             }
+        }
+    }
+}
+
+/// Hot points in vertical columns, each sorted by y, so a segment finds the hot points
+/// near it by walking the columns it spans and searching each for the y-range the
+/// segment covers there — not by scanning every hot point under its x-range, which for
+/// long edges among many crossings (spiky stars) is quadratic.
+struct HotColumns {
+    x0: i64,
+    width: i64,
+    /// Per column, the hot points sorted by y.
+    columns: Vec<Vec<Point>>,
+}
+
+impl HotColumns {
+    fn new(hot: &[Point]) -> Self {
+        let x0 = hot.iter().map(|p| p.x).min().unwrap_or(0);
+        let x1 = hot.iter().map(|p| p.x).max().unwrap_or(0);
+        let count = (hot.len() as f64).sqrt().ceil().max(1.0) as i64;
+        let width = ((x1 - x0) / count).max(1);
+        let n = ((x1 - x0) / width + 1) as usize;
+        let mut columns = vec![Vec::new(); n];
+        for &p in hot {
+            columns[((p.x - x0) / width) as usize].push(p);
+        }
+        for c in &mut columns {
+            c.sort_unstable_by_key(|p| (p.y, p.x));
+        }
+        HotColumns { x0, width, columns }
+    }
+
+    /// Pushes every hot point that may lie within one unit of segment `s` (a superset,
+    /// filtered exactly by the caller).
+    fn near(&self, s: &Segment, out: &mut Vec<Point>) {
+        let last = self.columns.len() as i64 - 1;
+        let col = |x: i64| ((x - self.x0).div_euclid(self.width)).clamp(0, last.max(0));
+        let (c0, c1) = (col(s.a.x - 1), col(s.b.x + 1));
+        if s.b.x < self.x0 - 1 || s.a.x > self.x0 + (last + 1) * self.width {
+            return;
+        }
+        let (dx, dy) = ((s.b.x - s.a.x) as f64, (s.b.y - s.a.y) as f64);
+        for c in c0..=c1 {
+            // The segment's y over this column's x-range widened by one unit each side (a
+            // cell reaches half a unit past its point), plus a margin for the float
+            // rounding and the cell's height; the exact test follows.
+            let lo_x = (self.x0 + c * self.width - 1).max(s.a.x) as f64;
+            let hi_x = (self.x0 + (c + 1) * self.width + 1).min(s.b.x) as f64;
+            let y_at = |x: f64| {
+                if dx == 0.0 {
+                    s.a.y as f64
+                } else {
+                    s.a.y as f64 + dy * ((x - s.a.x as f64) / dx)
+                }
+            };
+            let (ya, yb) = if dx == 0.0 {
+                (s.a.y as f64, s.b.y as f64)
+            } else {
+                (y_at(lo_x.min(hi_x)), y_at(hi_x.max(lo_x)))
+            };
+            let margin = 2.0 + 1e-9 * (ya.abs() + yb.abs() + dy.abs());
+            let (ylo, yhi) = (ya.min(yb) - margin, ya.max(yb) + margin);
+            let column = &self.columns[c as usize];
+            let first = column.partition_point(|p| (p.y as f64) < ylo);
+            out.extend(column[first..].iter().take_while(|p| (p.y as f64) <= yhi));
         }
     }
 }
@@ -206,32 +274,43 @@ pub(crate) fn for_each_meeting(
             return;
         }
     }
-    let mut active: Vec<u32> = Vec::new();
-    let is_dirty = |i: u32| dirty.is_none_or(|d| d[i as usize]);
+    // Active entries carry what the scan reads (end x, y range, dirty flag) beside the
+    // index, so the scan over a long active list is linear in memory, not a chase
+    // through the segment array.
+    struct Active {
+        end_x: i64,
+        y0: i64,
+        y1: i64,
+        index: u32,
+        dirty: bool,
+    }
+    let mut active: Vec<Active> = Vec::new();
     for (i, s) in segs.iter().enumerate() {
         let i = i as u32;
         let (sy0, sy1) = y_range(s);
+        let s_dirty = dirty.is_none_or(|d| d[i as usize]);
         let mut k = 0;
         while k < active.len() {
-            let j = active[k];
-            let t = &segs[j as usize];
-            if t.b.x < s.a.x {
+            let t = &active[k];
+            if t.end_x < s.a.x {
                 active.swap_remove(k);
                 continue;
             }
             k += 1;
-            if !(is_dirty(i) || is_dirty(j)) {
+            if !(s_dirty || t.dirty) || t.y1 < sy0 || sy1 < t.y0 {
                 continue;
             }
-            let (ty0, ty1) = y_range(t);
-            if ty1 < sy0 || sy1 < ty0 {
-                continue;
-            }
-            if let Some(cuts) = pair_cuts(s, t) {
-                f(i, j, cuts);
+            if let Some(cuts) = pair_cuts(s, &segs[t.index as usize]) {
+                f(i, t.index, cuts);
             }
         }
-        active.push(i);
+        active.push(Active {
+            end_x: s.b.x,
+            y0: sy0,
+            y1: sy1,
+            index: i,
+            dirty: s_dirty,
+        });
     }
 }
 
@@ -420,5 +499,66 @@ mod tests {
         }
         let noded = node(segs, false).unwrap();
         assert_noded(&noded.segments);
+    }
+}
+
+#[cfg(test)]
+mod hot_column_tests {
+    use super::*;
+
+    /// The column search finds every hot point a brute-force scan finds, steep and
+    /// shallow segments alike, near column boundaries included.
+    #[test]
+    fn columns_find_what_a_scan_finds() {
+        let mut state = 12345u64;
+        let mut next = |m: i64| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as i64).rem_euclid(m)
+        };
+        let hot: Vec<Point> = (0..400)
+            .map(|_| Point {
+                x: next(200),
+                y: next(200),
+            })
+            .collect();
+        let mut sorted = hot.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        let columns = HotColumns::new(&sorted);
+        for _ in 0..2000 {
+            let (p, q) = (
+                Point {
+                    x: next(220) - 10,
+                    y: next(220) - 10,
+                },
+                Point {
+                    x: next(220) - 10,
+                    y: next(220) - 10,
+                },
+            );
+            if p == q {
+                continue;
+            }
+            let s = Segment::directed(p, q, 0, NO_RING);
+            let (y0, y1) = (s.a.y.min(s.b.y), s.a.y.max(s.b.y));
+            let brute: Vec<Point> = sorted
+                .iter()
+                .copied()
+                .filter(|&h| {
+                    h.x >= s.a.x
+                        && h.x <= s.b.x
+                        && h.y >= y0
+                        && h.y <= y1
+                        && passes_through_cell(&s, h)
+                })
+                .collect();
+            let mut near = Vec::new();
+            columns.near(&s, &mut near);
+            for h in brute {
+                assert!(near.contains(&h), "{s:?} misses {h:?}");
+            }
+        }
     }
 }
