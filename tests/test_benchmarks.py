@@ -1,0 +1,67 @@
+"""Smoke test of the benchmark harness (``benchmarks/``): it runs and writes its report.
+
+No timing is asserted (design.md §6: speed lives in ``benchmarks/``, never in a test);
+this only checks that every family generates valid operands, that the harness runs the
+smallest size of each family once, and that the report, its tables and plots appear.
+Engines that are not installed (the ``bench`` extra) are left out by the harness.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+
+from benchmarks import engines, families, measure, report, run
+
+
+@pytest.mark.parametrize("name", list(families.FAMILIES))
+def test_family_is_seeded_and_valid(name: str) -> None:
+    family = families.FAMILIES[name]
+    case = family.make(family.quick[0])
+    again = family.make(family.quick[0])
+    for ours, theirs in ((case.a, again.a), (case.b, again.b)):
+        np.testing.assert_array_equal(ours.coords, theirs.coords)
+        geometry = measure.to_shapely(
+            engines.Output(ours.coords, ours.ring_offsets, ours.polygon_offsets)
+        )[0]
+        assert shapely.is_valid(geometry), shapely.is_valid_reason(geometry)
+        assert ours.area() == pytest.approx(geometry.area, rel=1e-12)
+
+
+def test_nest_recovers_polygon_structure() -> None:
+    # a shell with a hole holding an island, as oriented rings in a shuffled order
+    shell = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], dtype=float)
+    hole = np.array([[2, 2], [2, 8], [8, 8], [8, 2]], dtype=float)
+    island = np.array([[4, 4], [6, 4], [6, 6], [4, 6]], dtype=float)
+    coords = np.concatenate([island, hole, shell])
+    out = engines.Output(coords, np.array([0, 4, 8, 12]), None)
+    geometry, problem = measure.to_shapely(out)
+    assert problem is None
+    assert shapely.is_valid(geometry)
+    assert geometry.area == pytest.approx(100 - 36 + 4)
+    assert measure.area(out) == pytest.approx(68)
+    assert measure.exact_area(out) == 68
+
+
+def test_harness_writes_the_report(tmp_path: Path) -> None:
+    status = run.main(["--sizes", "smallest", "--repeats", "1", "--output", str(tmp_path)])
+    assert status == 0
+    page = (tmp_path / "benchmarks.md").read_text()
+    assert "## Targets" in page
+    for name in families.FAMILIES:
+        assert f"### {name} — " in page
+    data = json.loads((tmp_path / "benchmarks.json").read_text())
+    records = [run.Record(**r) for r in data["records"]]
+    assert {r.family for r in records} == set(families.FAMILIES)
+    ours = [r for r in records if r.engine == "geom"]
+    assert len(ours) == len(families.FAMILIES) * len(engines.OPS)
+    assert all(r.status == "ok" and r.valid and r.error is not None for r in ours)
+    assert all(r.error < 1e-9 for r in ours if r.reference == "exact")  # type: ignore[operator]
+    assert len(report.targets(records)) == 6
+    pytest.importorskip("matplotlib")
+    assert (tmp_path / "img" / "time_vs_error.png").stat().st_size > 0
+    assert (tmp_path / "img" / "time_vs_size.png").stat().st_size > 0
