@@ -386,11 +386,11 @@ def validate(obj: Any, *, rfc7946: bool = False) -> list[Problem]:
     The decisions are exact on the integer grid the kernel fits to ``obj`` alone
     (a power-of-two unit of ``2**-53`` of the largest coordinate per axis), and
     so exact for results of geom operations, whose vertices lie on such a grid.
-    For other input two things are rounded first: a coordinate whose own ulp is
-    finer than the unit moves by up to half a unit, and a crossing of two edges
-    within half a unit of a vertex is taken for a touch at that vertex. Either
-    can change the verdict on configurations that tight (see
-    ``docs/robustness.md``); ``shapely.is_valid`` is a useful second opinion.
+    For other input, a coordinate whose own ulp is finer than the unit is first
+    moved to the grid (by up to half a unit), which can change the verdict on a
+    configuration that tight, such as a vertex exactly on another ring's edge
+    (see ``docs/robustness.md``); ``shapely.is_valid`` is a useful second
+    opinion there.
 
     Parameters
     ----------

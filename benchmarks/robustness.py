@@ -1,0 +1,647 @@
+"""Robustness report: the stress families of ``tests/stress_cases.py`` through geom,
+shapely (GEOS) and manifold3d (Clipper2), and the bad-input list; writes
+``docs/robustness.md`` and ``docs/robustness.png``.
+
+Run from the repository root::
+
+    .venv/bin/python benchmarks/robustness.py            # the full report (a few minutes)
+    .venv/bin/python benchmarks/robustness.py --quick    # fewer cases, to try it out
+
+Two tiers:
+
+- *exact*: every family at the sizes the rational oracle affords, many cases each;
+  each engine's area is compared with the exact area of the true result (bound of
+  ``tests/checks.py``: ``max(1e-12 max(|T|, 1e-3 s^2), 2 P u)``, where u is geom's grid
+  unit for geom and the float64 resolution ``2^-53 max|x|`` for the others);
+- *large*: the benchmark sizes (10^4 squares, 10^4 edges through one point, 10^5-vertex
+  circles, ...); no oracle, so each engine's own area identities
+  (``|A u B| + |A n B| = |A| + |B|`` and two more) and its distance from geom's area.
+
+Every output is checked for validity with shapely (GEOS) and, for geom, with its own
+validator (RFC 7946 winding). Operands are given to every engine as they are, in
+polygon-structure terms: shapely reads the GeoJSON, manifold3d gets every ring
+oriented by its signed area (shells counter-clockwise, holes clockwise) under the
+non-zero fill rule. manifold3d rounds to a fixed absolute precision (about 1e-8) in
+64-bit integers, so it is run twice: on the raw coordinates, as a user would, and
+"centred", mapped into ``[-1, 1]^2`` first (a favour). The 3D family is given to the
+2D engines projected into geom's plane frame.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import platform
+import subprocess
+import sys
+import time
+import warnings
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import manifold3d  # noqa: E402
+import shapely  # noqa: E402
+from shapely.geometry import shape as to_shapely  # noqa: E402
+
+import geom  # noqa: E402
+from tests import checks, oracle  # noqa: E402
+from tests import stress_cases as sc  # noqa: E402
+from tests.bad_input_cases import BAD_INPUTS  # noqa: E402
+from tests.test_against_peers import _manifold_op  # noqa: E402
+
+ENGINES = ("geom", "shapely", "manifold3d", "manifold3d centred")
+OPS = checks.OPS
+SHAPELY_OPS = {
+    "union": shapely.union,
+    "intersection": shapely.intersection,
+    "difference": shapely.difference,
+    "xor": shapely.symmetric_difference,
+}
+
+
+@dataclass
+class Outcome:
+    """One engine's answer to one operation of one case."""
+
+    area: float | None = None  # None: an exception
+    valid: bool = True
+    problem: str = ""
+    seconds: float = 0.0
+
+
+@dataclass
+class Tally:
+    """Per engine and family: what went wrong, over all cases and operations."""
+
+    runs: int = 0
+    exceptions: int = 0
+    invalid: int = 0
+    over_bound: int = 0
+    worst: float = 0.0  # largest relative area error (or identity residual)
+    seconds: float = 0.0
+    examples: list[str] = field(default_factory=list)
+
+    def note(self, text: str) -> None:
+        if len(self.examples) < 2:
+            self.examples.append(text)
+
+
+# ------------------------------------------------------------------ engines
+
+
+def _rings(geometry: dict[str, Any]) -> list[np.ndarray]:
+    polygons = (
+        geometry["coordinates"] if geometry["type"] == "MultiPolygon" else [geometry["coordinates"]]
+    )
+    out = []
+    for poly in polygons:
+        for r, ring in enumerate(poly):
+            pts = np.asarray(ring, dtype=np.float64).reshape(-1, 2)
+            if len(pts) > 1 and (pts[0] == pts[-1]).all():
+                pts = pts[:-1]
+            if len(pts) < 3:
+                continue
+            x, y = pts[:, 0] - pts[0, 0], pts[:, 1] - pts[0, 1]
+            twice = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+            if (twice < 0) == (r == 0):  # shells counter-clockwise, holes clockwise
+                pts = pts[::-1]
+            out.append(np.ascontiguousarray(pts))
+    return out
+
+
+def run_geom(op: str, a: dict, b: dict) -> tuple[Outcome, geom.Shape | None]:
+    start = time.perf_counter()
+    try:
+        result = checks.run(op, a, b)
+    except Exception as error:
+        return Outcome(
+            None, False, f"{type(error).__name__}: {error}"[:200], time.perf_counter() - start
+        ), None
+    seconds = time.perf_counter() - start
+    found = checks.problems(result)
+    return Outcome(result.area, not found, "; ".join(found)[:200], seconds), result
+
+
+def run_shapely(op: str, a: dict, b: dict) -> Outcome:
+    start = time.perf_counter()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ga, gb = to_shapely(a), to_shapely(b)
+            result = SHAPELY_OPS[op](ga, gb)
+    except Exception as error:
+        return Outcome(
+            None, False, f"{type(error).__name__}: {error}"[:200], time.perf_counter() - start
+        )
+    seconds = time.perf_counter() - start
+    valid = bool(shapely.is_valid(result))
+    return Outcome(
+        float(result.area), valid, "" if valid else shapely.is_valid_reason(result)[:200], seconds
+    )
+
+
+def _cross_section(rings: list[np.ndarray]) -> manifold3d.CrossSection:
+    return manifold3d.CrossSection(rings, manifold3d.FillRule.NonZero)
+
+
+def _nest(rings: list[np.ndarray]) -> shapely.Geometry:
+    """Oriented rings (manifold's output) as a MultiPolygon: each hole in the smallest
+    shell that contains one of its vertices."""
+    shells, holes = [], []
+    for ring in rings:
+        if len(ring) < 3:
+            continue
+        x, y = ring[:, 0] - ring[0, 0], ring[:, 1] - ring[0, 1]
+        twice = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+        (shells if twice > 0 else holes).append(ring)
+    polygons = [shapely.Polygon(s) for s in shells]
+    tree = shapely.STRtree(polygons)
+    inner: dict[int, list[np.ndarray]] = defaultdict(list)
+    for hole in holes:
+        point = shapely.Point(hole[0])
+        candidates = [i for i in tree.query(point) if polygons[i].covers(point)]
+        if candidates:
+            inner[min(candidates, key=lambda i: polygons[i].area)].append(hole)
+    return shapely.MultiPolygon([shapely.Polygon(s, inner[i]) for i, s in enumerate(shells)])
+
+
+def run_manifold(op: str, a: dict, b: dict, centred: bool) -> Outcome:
+    ra, rb = _rings(a), _rings(b)
+    factor, centre = 1.0, np.zeros(2)
+    if centred:
+        points = np.concatenate(ra + rb) if ra or rb else np.zeros((1, 2))
+        low, high = points.min(axis=0), points.max(axis=0)
+        centre = (low + high) / 2
+        factor = max(float((high - low).max()) / 2, 1e-300)
+        ra = [(r - centre) / factor for r in ra]
+        rb = [(r - centre) / factor for r in rb]
+    start = time.perf_counter()
+    try:
+        result = _manifold_op(op, _cross_section(ra), _cross_section(rb))
+        area = float(result.area()) * factor * factor
+        rings = [np.asarray(r) * factor + centre for r in result.to_polygons()]
+    except Exception as error:
+        return Outcome(
+            None, False, f"{type(error).__name__}: {error}"[:200], time.perf_counter() - start
+        )
+    seconds = time.perf_counter() - start
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        nested = _nest(rings)
+        valid = bool(shapely.is_valid(nested))
+    return Outcome(area, valid, "" if valid else shapely.is_valid_reason(nested)[:200], seconds)
+
+
+def run_all(op: str, a: dict, b: dict) -> tuple[dict[str, Outcome], geom.Shape | None]:
+    g, result = run_geom(op, a, b)
+    return {
+        "geom": g,
+        "shapely": run_shapely(op, a, b),
+        "manifold3d": run_manifold(op, a, b, centred=False),
+        "manifold3d centred": run_manifold(op, a, b, centred=True),
+    }, result
+
+
+# ------------------------------------------------------------------ tiers
+
+
+def _plane_inputs(c: sc.StressCase) -> tuple[dict, dict]:
+    """2D operands for every engine: as they are, or a 3D case projected into geom's plane."""
+    if c.dimension == 2:
+        return c.a, c.b
+    frame = geom.union(c.a, c.b, on_degenerate="ignore").frame
+    return checks.projected(c.a, frame), checks.projected(c.b, frame)
+
+
+def _resolution(a: dict, b: dict) -> float:
+    """float64 resolution of the operands: 2^-53 of the largest coordinate."""
+    largest = max((float(np.abs(r).max()) for r in _rings(a) + _rings(b)), default=1.0)
+    return math.ldexp(largest, -53)
+
+
+INPUTS_VALID: dict[tuple[str, str], list[int]] = defaultdict(lambda: [0, 0])
+"""Per (tier, family): [cases whose operands are both valid for GEOS, cases]."""
+
+
+def _count_valid_inputs(tier: str, family: str, a: dict, b: dict) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        valid = all(bool(shapely.is_valid(to_shapely(g))) for g in (a, b))
+    INPUTS_VALID[tier, family][0] += valid
+    INPUTS_VALID[tier, family][1] += 1
+
+
+def exact_tier(cases_per_size: int, quick: bool) -> tuple[dict, dict]:
+    """Tallies per (family, engine) against the oracle; and the data of the figure."""
+    tallies: dict[tuple[str, str], Tally] = defaultdict(Tally)
+    figure: dict[str, list[tuple[float, str, float]]] = defaultdict(list)
+    for family, spec in sc.FAMILIES.items():
+        sizes = [s for s in spec.test_sizes if s <= spec.oracle_limit] or [spec.test_sizes[0]]
+        count = max(2, cases_per_size // 3) if quick else cases_per_size
+        if family in ("near_collinear", "huge_offset"):
+            count = max(count, 10 if quick else 20)  # the figure wants every angle / offset
+        for size in sizes[:1] if quick else sizes:
+            for index in range(count):
+                c = sc.case(family, index, size)
+                a, b = _plane_inputs(c)
+                _count_valid_inputs("exact", family, a, b)
+                truths = oracle.boolean_areas(a, b)
+                s = checks.side(a, b)
+                perimeter = sc.perimeter(a) + sc.perimeter(b)
+                resolution = _resolution(a, b)
+                for op in OPS:
+                    outcomes, result = run_all(op, a, b)
+                    truth = float(truths[op])
+                    for engine, outcome in outcomes.items():
+                        unit = (
+                            (result.grid_unit or resolution)
+                            if engine == "geom" and result
+                            else resolution
+                        )
+                        error = _score(tallies[family, engine], outcome, truth, s, perimeter, unit,
+                                       f"{c.id} {op}")  # fmt: skip
+                        wanted = family == "near_collinear" or c.label.startswith("offset")
+                        if error is not None and wanted:
+                            figure[family].append((_parameter(c), engine, error))
+    return tallies, figure
+
+
+def _parameter(c: sc.StressCase) -> float:
+    """The x of the figure: the rotation angle, or the offset / extent (from the label)."""
+    return abs(float(c.label.split()[1].rstrip(",")))
+
+
+def _score(
+    tally: Tally,
+    outcome: Outcome,
+    truth: float,
+    s: float,
+    perimeter: float,
+    unit: float,
+    where: str,
+) -> float | None:
+    tally.runs += 1
+    tally.seconds += outcome.seconds
+    if outcome.area is None:
+        tally.exceptions += 1
+        tally.note(f"{where}: {outcome.problem}")
+        return None
+    if not outcome.valid:
+        tally.invalid += 1
+        tally.note(f"{where}: invalid ({outcome.problem})")
+    error = abs(outcome.area - truth)
+    limit = checks.bound(truth, s, perimeter, unit)
+    relative = error / max(abs(truth), checks.FLOOR * s * s)
+    tally.worst = max(tally.worst, relative)
+    if error > limit:
+        tally.over_bound += 1
+        tally.note(f"{where}: area {outcome.area!r}, exact {truth!r}")
+    return relative
+
+
+def large_tier(cases_per_size: int, quick: bool) -> dict:
+    tallies: dict[tuple[str, str], Tally] = defaultdict(Tally)
+    for family, spec in sc.FAMILIES.items():
+        sizes = spec.bench_sizes[:1] if quick else spec.bench_sizes
+        for size in sizes:
+            for index in range(cases_per_size):
+                c = sc.case(family, index, size)
+                a, b = _plane_inputs(c)
+                _count_valid_inputs("large", family, a, b)
+                s = checks.side(a, b)
+                perimeter = sc.perimeter(a) + sc.perimeter(b)
+                per_engine: dict[str, dict[str, Outcome]] = defaultdict(dict)
+                geom_unit = 0.0
+                for op in OPS:
+                    outcomes, result = run_all(op, a, b)
+                    geom_unit = max(geom_unit, (result.grid_unit or 0.0) if result else 0.0)
+                    for engine, outcome in outcomes.items():
+                        per_engine[engine][op] = outcome
+                for operand in ("a", "b"):  # each engine's own |A| and |B|
+                    g = a if operand == "a" else b
+                    outcomes, _ = run_all("union", g, {"type": "MultiPolygon", "coordinates": []})
+                    for engine, outcome in outcomes.items():
+                        per_engine[engine][operand] = outcome
+                resolution = _resolution(a, b)
+                for engine, answers in per_engine.items():
+                    tally = tallies[family, engine]
+                    for op in OPS:
+                        tally.runs += 1
+                        tally.seconds += answers[op].seconds
+                        if answers[op].area is None:
+                            tally.exceptions += 1
+                            tally.note(f"{c.id} {op}: {answers[op].problem}")
+                        elif not answers[op].valid:
+                            tally.invalid += 1
+                            tally.note(f"{c.id} {op}: invalid ({answers[op].problem})")
+                    areas = {k: v.area for k, v in answers.items()}
+                    if any(v is None for v in areas.values()):
+                        continue
+                    unit = geom_unit if engine == "geom" else resolution
+                    limit = checks.bound(max(areas["a"], areas["b"]), s, perimeter, unit)  # type: ignore[type-var]
+                    residual = max(checks.identity_errors(areas).values())  # type: ignore[arg-type]
+                    scale = max(areas["a"], areas["b"], checks.FLOOR * s * s)  # type: ignore[type-var]
+                    tally.worst = max(tally.worst, residual / scale)
+                    if residual > limit:
+                        tally.over_bound += 1
+                        tally.note(f"{c.id}: identity residual {residual:.3g} > {limit:.3g}")
+    return tallies
+
+
+# ------------------------------------------------------------------ extras
+
+
+def bad_input_rows() -> list[tuple[str, str, str, str]]:
+    rows = []
+    for case in BAD_INPUTS:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                case.call()
+            rows.append((case.category, case.shown, "(no error)", ""))
+        except Exception as error:
+            rows.append((case.category, case.shown, type(error).__name__, str(error)))
+    return rows
+
+
+def cargo_fuzz(seconds: int) -> str:
+    if seconds <= 0:
+        return "not run for this report (`--cargo-fuzz-seconds N` runs it)"
+    command = ["cargo", "+nightly", "fuzz", "run", "boolean", "--", f"-max_total_time={seconds}"]
+    done = subprocess.run(
+        command, cwd=ROOT / "crates" / "geom-kernel", capture_output=True, text=True, check=False
+    )
+    lines = (done.stdout + done.stderr).splitlines()
+    summary = [line for line in lines if line.startswith("Done ") or "crash" in line.lower()]
+    verdict = "no crash, no failed assertion" if done.returncode == 0 else f"exit {done.returncode}"
+    return f"{'; '.join(summary[-3:]) or '(no summary line)'}: {verdict}"
+
+
+def hypothesis_fuzz(examples: int) -> str:
+    if examples <= 0:
+        return "not run for this report (`--hypothesis-examples N` runs it)"
+    command = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_fuzz.py"]
+    done = subprocess.run(
+        command, cwd=ROOT, capture_output=True, text=True, check=False,
+        env={**__import__("os").environ, "GEOM_FUZZ_EXAMPLES": str(examples)},
+    )  # fmt: skip
+    last = [line for line in done.stdout.splitlines() if line.strip()][-1:]
+    return f"{examples} random examples per property: {last[0] if last else '(no output)'}"
+
+
+# ------------------------------------------------------------------ report
+
+
+def _table(tallies: dict, columns: tuple[str, ...], worst_label: str, tier: str) -> list[str]:
+    header = (
+        "| family (operations; cases with GEOS-valid input) | "
+        + " | ".join(f"{e}: exc / invalid / over bound / {worst_label}" for e in columns)
+        + " |"
+    )
+    lines = [header, "|---|" + "---|" * len(columns)]
+    for family in sc.FAMILIES:
+        cells = []
+        for engine in columns:
+            t = tallies.get((family, engine))
+            if t is None or t.runs == 0:
+                cells.append("-")
+                continue
+            cells.append(f"{t.exceptions} / {t.invalid} / {t.over_bound} / {t.worst:.1e}")
+        runs = tallies[(family, "geom")].runs
+        valid, total = INPUTS_VALID[tier, family]
+        lines.append(f"| {family} ({runs}; {valid}/{total}) | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _totals(tallies: dict) -> list[str]:
+    lines = [
+        "| engine | runs | exceptions | invalid outputs | over the bound |",
+        "|---|---|---|---|---|",
+    ]
+    for engine in ENGINES:
+        ts = [t for (f, e), t in tallies.items() if e == engine]
+        lines.append(
+            f"| {engine} | {sum(t.runs for t in ts)} | {sum(t.exceptions for t in ts)} | "
+            f"{sum(t.invalid for t in ts)} | {sum(t.over_bound for t in ts)} |"
+        )
+    return lines
+
+
+def _examples(tallies: dict) -> list[str]:
+    lines = []
+    for (family, engine), t in sorted(tallies.items()):
+        for example in t.examples:
+            lines.append(f"- {engine}, {family}: `{example}`")
+    return lines
+
+
+def _where_it_failed(tallies: dict, tier: str) -> list[str]:
+    lines = []
+    for engine in ENGINES:
+        parts = []
+        for what, attribute in (
+            ("exceptions", "exceptions"),
+            ("invalid outputs", "invalid"),
+            ("errors over the bound", "over_bound"),
+        ):
+            found = [
+                f"{family} {getattr(tallies[family, engine], attribute)}"
+                for family in sc.FAMILIES
+                if getattr(tallies[family, engine], attribute)
+            ]
+            if found:
+                parts.append(f"{what} in {', '.join(found)}")
+        lines.append(f"- {tier} tier, {engine}: {'; '.join(parts) if parts else 'none'}.")
+    return lines
+
+
+def _seconds(tallies: dict) -> list[str]:
+    lines = ["| family | " + " | ".join(ENGINES) + " |", "|---|" + "---|" * len(ENGINES)]
+    for family in sc.FAMILIES:
+        cells = [f"{tallies[(family, e)].seconds:.2f}" for e in ENGINES]
+        lines.append(f"| {family} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def plot(figure: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    titles = {
+        "near_collinear": ("B = A rotated by an angle about a vertex", "rotation angle (rad)"),
+        "huge_offset": ("stars of extent 1 at an offset", "offset"),
+    }
+    markers = {"geom": "o", "shapely": "s", "manifold3d": "^", "manifold3d centred": "v"}
+    floor = 1e-18
+    for ax, family in zip(axes, ("near_collinear", "huge_offset"), strict=True):
+        by_engine: dict[str, dict[float, float]] = defaultdict(dict)
+        for x, engine, error in figure.get(family, []):
+            by_engine[engine][x] = max(by_engine[engine].get(x, 0.0), error)
+        for engine in ENGINES:
+            points = sorted(by_engine[engine].items())
+            if points:
+                xs, ys = zip(*points, strict=True)
+                ax.plot(xs, [max(y, floor) for y in ys], marker=markers[engine], label=engine)
+        ax.axhline(1e-12, color="grey", linestyle="--", linewidth=0.8, label="1e-12")
+        if family == "huge_offset":  # what float64 output can resolve there: an ulp per unit
+            xs = sorted({x for x, _, _ in figure.get(family, [])})
+            ax.plot(xs, [math.ldexp(x, -52) for x in xs], color="grey", linestyle=":",
+                    label="float64 ulp at the offset")  # fmt: skip
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(titles[family][0])
+        ax.set_xlabel(titles[family][1])
+        ax.set_ylabel(f"worst relative area error (floored at {floor:g})")
+        ax.legend(fontsize=8)
+    fig.suptitle("Area error against the exact rational oracle, all four operations")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def write_report(args: argparse.Namespace) -> str:
+    started = time.perf_counter()
+    exact, figure = exact_tier(args.cases, args.quick)
+    large = large_tier(args.large_cases, args.quick)
+    bad = bad_input_rows()
+    fuzz_rust = cargo_fuzz(args.cargo_fuzz_seconds)
+    fuzz_python = hypothesis_fuzz(args.hypothesis_examples)
+    plot(figure, ROOT / "docs" / "robustness.png")
+    elapsed = time.perf_counter() - started
+
+    command = "benchmarks/robustness.py " + " ".join(sys.argv[1:])
+    out = [
+        "# Robustness: stress families, fuzzing and bad input",
+        "",
+        "<!-- written by benchmarks/robustness.py; do not edit by hand -->",
+        "",
+        f"Command: `.venv/bin/python {command.strip()}` ({elapsed:.0f} s on "
+        f"{platform.machine()}, Python {platform.python_version()}, geom {geom.__version__}, "
+        f"shapely {shapely.__version__} (GEOS {shapely.geos_version_string}), manifold3d "
+        f"{getattr(manifold3d, '__version__', '3.x')}). The same generators at bounded sizes are "
+        "`tests/test_stress.py`; the bound is stated in `tests/checks.py`.",
+        "",
+        "## The families",
+        "",
+        "| family | what | exact-tier sizes | large-tier sizes |",
+        "|---|---|---|---|",
+    ]
+    for family, spec in sc.FAMILIES.items():
+        exact_sizes = [s for s in spec.test_sizes if s <= spec.oracle_limit] or [spec.test_sizes[0]]
+        out.append(f"| {family} | {spec.description} | {', '.join(map(str, exact_sizes))} | "
+                   f"{', '.join(map(str, spec.bench_sizes))} |")  # fmt: skip
+    out += [
+        "",
+        "## Exact tier: against the rational oracle",
+        "",
+        "Per engine: exceptions / invalid outputs / area errors over the bound / worst relative "
+        "area error `|area - T| / max(T, 1e-3 s^2)`; in brackets the number of operations run "
+        "per engine. The bound is `max(1e-12 max(T, 1e-3 s^2), 2 P u)`, with u geom's grid unit "
+        "for geom and the float64 resolution of the input (`2^-53 max|x|`) for the others.",
+        "",
+        *_totals(exact),
+        "",
+        *_table(exact, ENGINES, "worst", "exact"),
+        "",
+        "![area error against the oracle](robustness.png)",
+        "",
+        "## Large tier: the benchmark sizes",
+        "",
+        "No oracle: each engine's own identities `|A u B| + |A n B| = |A| + |B|`, "
+        "`xor = union - intersection`, `difference = |A| - |A n B|` (worst residual relative to "
+        "`max(|A|, |B|, 1e-3 s^2)`), with the same bound.",
+        "",
+        *_totals(large),
+        "",
+        *_table(large, ENGINES, "worst identity", "large"),
+        "",
+        "Seconds per family (all cases, four operations; a robustness run, not a benchmark):",
+        "",
+        *_seconds(large),
+        "",
+        "## Examples of failures (first two per engine and family)",
+        "",
+        *(_examples(exact) + _examples(large) or ["(none)"]),
+        "",
+        "## What went wrong, where",
+        "",
+        *_where_it_failed(exact, "exact"),
+        *_where_it_failed(large, "large"),
+        "",
+        "Reading the peers' rows:",
+        "",
+        "- GEOS (shapely) requires valid OGC input; where a family's inputs are not valid on "
+        "purpose (spikes, revisited vertices, self-touching rings, ulp-overlapping "
+        "checkerboard squares; the count of valid-input cases is in each row) it may raise "
+        "`GEOSException: TopologyException` or answer with another region.",
+        "- manifold3d (Clipper2) rounds every coordinate to a fixed absolute precision in "
+        "64-bit integers: far from the origin it loses the features; centred into `[-1, 1]^2` it "
+        "keeps about 8 digits of the extent, so its area errors are of that order, and features "
+        "of an ulp (`ulp_shift`, `checkerboard`) are rounded away; its output rings, nested by "
+        "containment, are not always a valid multipolygon.",
+        "- geom's limits: output coordinates are float64, so far from the origin the error is "
+        "that of float64 there (the `2 P u` term of the bound; both geom and GEOS sit on it in "
+        "`huge_offset`); 3D results are lifted to float64 points within an ulp of the plane "
+        "(validity is checked on the exact answer in the plane); a `grid_size` that is not a "
+        "power of two makes the float64 output inexact "
+        "(`tests/fixtures/regressions/decimal_grid_pushes_a_vertex_inside.json`, an xfail); "
+        "the validator moves coordinates finer than its unit onto its grid "
+        "(`tests/fixtures/validator/`, an xfail); many edges through one vertex cost more "
+        "than linear time (the `fan` row of the seconds table).",
+        "",
+        "## Fuzzing",
+        "",
+        "- cargo-fuzz (`cd crates/geom-kernel && cargo +nightly fuzz run boolean -- "
+        f"-max_total_time=N`): {fuzz_rust}.",
+        "- hypothesis (`GEOM_FUZZ_EXAMPLES=N .venv/bin/python -m pytest -q tests/test_fuzz.py`; "
+        f"CI runs 80 derandomized examples per property): {fuzz_python}.",
+        "- Every failure found becomes a named case in `tests/fixtures/regressions/` "
+        "(`tests/test_regressions.py`), or `tests/fixtures/validator/` for the validator.",
+        "",
+        "## Bad input",
+        "",
+        "Input that has no answer raises; the message is what a run of this script printed "
+        "(`tests/test_bad_input.py` asserts each one). `GeoJSONError` and "
+        "`InvalidGeometryError` are both `ValueError`s and carry `operand`, `path` and (for "
+        "geometry) `polygon`, `ring`, `vertex`. Degenerate rings warn by default "
+        '(`DegenerateGeometryWarning`) and are dropped; `on_degenerate="raise"` turns that '
+        'into the error shown, `"ignore"` drops them quietly.',
+        "",
+        "| input | call | raises | message |",
+        "|---|---|---|---|",
+    ]
+    for category, shown, error, message in bad:
+        text = message.replace("|", "\\|")
+        if len(text) > 400:
+            text = text[:200] + " … " + text[-150:]
+        out.append(f"| {category} | `{shown}` | `{error}` | {text} |")
+    return "\n".join(out) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="fewer cases and sizes")
+    parser.add_argument(
+        "--cases", type=int, default=12, help="cases per family and size (exact tier)"
+    )
+    parser.add_argument("--large-cases", type=int, default=2, help="cases per size (large tier)")
+    parser.add_argument("--cargo-fuzz-seconds", type=int, default=0)
+    parser.add_argument("--hypothesis-examples", type=int, default=0)
+    parser.add_argument("--output", type=Path, default=ROOT / "docs" / "robustness.md")
+    args = parser.parse_args()
+    report = write_report(args)
+    args.output.write_text(report)
+    print(f"wrote {args.output} and docs/robustness.png")
+
+
+if __name__ == "__main__":
+    main()
