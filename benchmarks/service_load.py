@@ -38,6 +38,7 @@ import json
 import math
 import os
 import platform
+import statistics
 import sys
 import threading
 import time
@@ -57,7 +58,7 @@ COMMAND = ".venv/bin/python -m benchmarks.service_load --write docs/service.md"
 BEGIN, END = "<!-- service-load:begin -->", "<!-- service-load:end -->"
 
 # the load server's limits: small enough that the bad requests below hit them
-TIMEOUT_SECONDS = 1.0
+TIMEOUT_SECONDS = 3.0
 MAX_BODY_BYTES = 4 * 1024 * 1024
 MAX_VERTICES = 50_000
 
@@ -77,7 +78,7 @@ def circle(n: int, cx: float, radius: float = 1.0) -> dict[str, Any]:
 
 
 def star(n: int, cx: float) -> dict[str, Any]:
-    """n spikes: two overlapping stars cross about n^2/4 times (2 s of work at n=4000)."""
+    """n spikes: two overlapping stars cross about n^2/4 times (6 s of work or more at n=6000)."""
     ring = [
         [
             cx + (1.0 if i % 2 == 0 else 0.6) * math.cos(2 * math.pi * i / n),
@@ -135,7 +136,7 @@ def bad_requests() -> list[Request]:
         ),
         Request(
             "past the time limit",
-            json.dumps({"op": "intersection", "a": star(4000, 0.0), "b": star(4000, 0.5)}).encode(),
+            json.dumps({"op": "intersection", "a": star(6000, 0.0), "b": star(6000, 0.5)}).encode(),
             504,
         ),
     ]
@@ -247,6 +248,7 @@ class Report:
     settings: dict[str, Any]
     throughput: list[Row] = field(default_factory=list)
     inline: list[Row] = field(default_factory=list)
+    overhead: list[tuple[str, float, float, float]] = field(default_factory=list)
     memory: list[tuple[int, int]] = field(default_factory=list)  # (requests done, PSS bytes)
     mix_good: Row | None = None
     mix_bad: dict[str, tuple[int, int]] = field(default_factory=dict)  # name: (sent, right)
@@ -336,6 +338,49 @@ def measure_mix(
     return Row(f"{request.name}, with bad requests", 8, good_outcome), tally, problems
 
 
+def measure_overhead(repeats: dict[int, int]) -> list[tuple[str, float, float, float]]:
+    """The request work in the calling thread, through a ready worker, and in a new process.
+
+    No HTTP: :func:`service.operations.boolean` on the same bodies as above, timed one
+    way after the other, round after round, so that noise from the machine spreads
+    over all three; medians (seconds).
+    """
+    from service import operations
+    from service.pool import KernelPool
+
+    pool = KernelPool(1)
+    pool.start()
+    rows = []
+    try:
+        for size, count in repeats.items():
+            args = (good_request(size).body, 10**9)
+            inline, ready, fresh = [], [], []
+            for _ in range(count):
+                began = time.perf_counter()
+                operations.boolean(*args)
+                inline.append(time.perf_counter() - began)
+                began = time.perf_counter()
+                pool.call(operations.boolean, args, 60)
+                ready.append(time.perf_counter() - began)
+                began = time.perf_counter()
+                single = KernelPool(1)  # a process per request: fork, work, kill
+                single.start()
+                single.call(operations.boolean, args, 60)
+                single.close()
+                fresh.append(time.perf_counter() - began)
+            rows.append(
+                (
+                    f"{size} vertices",
+                    statistics.median(inline),
+                    statistics.median(ready),
+                    statistics.median(fresh),
+                )
+            )
+    finally:
+        pool.close()
+    return rows
+
+
 def run(quick: bool, workers: int, kernel_processes: int | None) -> Report:
     started = time.perf_counter()
     sizes = [100, 10_000]
@@ -367,6 +412,9 @@ def run(quick: bool, workers: int, kernel_processes: int | None) -> Report:
     print("throughput (work in the request thread):", file=sys.stderr)
     with LiveServer(workers=workers, env=server_env(0)) as server:
         report.inline = measure_throughput(server.url, [100, 10_000], concurrencies, counts)
+    print("isolation overhead, in process:", file=sys.stderr)
+    report.overhead = measure_overhead({100: 10, 10_000: 3} if quick else {100: 300, 10_000: 40})
+    print(f"  {report.overhead}", file=sys.stderr)
     report.settings["load"] = f"{load[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end"
     report.seconds = time.perf_counter() - started
     return report
@@ -404,6 +452,30 @@ def markdown(report: Report) -> str:
         "",
         *_table(HEADER, [row.cells() for row in report.inline]),
         "",
+        "**The cost of isolation**, without HTTP or client (`service.operations.boolean` on the",
+        "same bodies; medians, one way after the other so that the machine's noise spreads",
+        "over all three):",
+        "",
+        *_table(
+            [
+                "request",
+                "in the thread ms",
+                "in a ready worker ms",
+                "overhead ms",
+                "in a new process ms",
+            ],
+            [
+                [
+                    label,
+                    f"{inline * 1e3:.2f}",
+                    f"{ready * 1e3:.2f}",
+                    f"{(ready - inline) * 1e3:+.2f}",
+                    f"{fresh * 1e3:.2f}",
+                ]
+                for label, inline, ready, fresh in report.overhead
+            ],
+        ),
+        "",
         "**Memory** (proportional set size of the server and all its processes) over "
         f"{report.memory[-1][0]:,} requests of 100 vertices at concurrency 8:",
         "",
@@ -421,7 +493,7 @@ def markdown(report: Report) -> str:
             "in turn, each kind of bad request below, to a server with small limits",
             f"(`GEOM_TIMEOUT_SECONDS={TIMEOUT_SECONDS:g}`, `GEOM_MAX_BODY_BYTES={MAX_BODY_BYTES}`,",
             f"`GEOM_MAX_VERTICES={MAX_VERTICES}`); each one past the time limit holds a worker",
-            "process for a second, until it is killed:",
+            f"process for {TIMEOUT_SECONDS:g} s, until it is killed:",
             "",
             *_table(HEADER, [report.mix_good.cells()]),
             "",

@@ -40,6 +40,7 @@ __all__ = [
     "detail_body",
     "geometry_detail",
     "item",
+    "kernel_fault",
     "validation_detail",
 ]
 
@@ -77,6 +78,13 @@ class ServiceError(Exception):
         cls, status: int, loc: Sequence[str | int], msg: str, kind: str, **context: Any
     ) -> ServiceError:
         return cls(status, [item(loc, msg, kind, **context)])
+
+
+def kernel_fault(error: Exception) -> ServiceError:
+    """The 500 for a broken kernel invariant or a dead kernel process."""
+    return ServiceError.one(
+        500, [], f"internal error in the geometry kernel (a bug in geom): {error}", "kernel_error"
+    )
 
 
 def operand_loc(

@@ -22,7 +22,13 @@ from pydantic import ValidationError
 from geom import _overlay
 from geom.errors import GeoJSONError, InvalidGeometryError, KernelError, format_path
 from geom.io import dumps, to_geojson
-from service.errors import ServiceError, detail_body, geometry_detail, validation_detail
+from service.errors import (
+    ServiceError,
+    detail_body,
+    geometry_detail,
+    kernel_fault,
+    validation_detail,
+)
 from service.schemas import BatchItem, BooleanRequest, Options, UnionAllRequest
 
 __all__ = ["Reply", "batch_item", "boolean", "union_all"]
@@ -66,7 +72,7 @@ def union_all(body: bytes, max_vertices: int) -> Reply:
         except (GeoJSONError, InvalidGeometryError) as error:
             raise ServiceError(422, geometry_detail(error, prefix, names)) from None
         except KernelError as error:
-            raise _kernel_fault(error) from None
+            raise kernel_fault(error) from None
         return _feature(outcome, "union_all", request, prefix, names, vertices)
     except ServiceError as error:
         return _error_reply(error)
@@ -123,7 +129,7 @@ def _binary(
     except (GeoJSONError, InvalidGeometryError) as error:
         raise ServiceError(422, geometry_detail(error, prefix, _OPERANDS)) from None
     except KernelError as error:
-        raise _kernel_fault(error) from None
+        raise kernel_fault(error) from None
     name = _overlay.check_operation(op)
     return _feature(outcome, name, options, prefix, _OPERANDS, vertices, index=index)
 
@@ -173,12 +179,6 @@ def _positions(obj: Any) -> int:
     else:
         return 0
     return sum(_positions(part) for part in parts) if isinstance(parts, list) else 0
-
-
-def _kernel_fault(error: KernelError) -> ServiceError:
-    return ServiceError.one(
-        500, [], f"internal error in the geometry kernel (a bug in geom): {error}", "kernel_error"
-    )
 
 
 def _feature(

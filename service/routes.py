@@ -24,7 +24,7 @@ from pydantic import ValidationError
 import geom
 from geom.errors import KernelError
 from service import operations
-from service.errors import ServiceError, detail_body, item, validation_detail
+from service.errors import ServiceError, detail_body, item, kernel_fault, validation_detail
 from service.metrics import CONTENT_TYPE as METRICS_CONTENT_TYPE
 from service.metrics import Metrics
 from service.operations import Reply
@@ -115,12 +115,7 @@ def _call(
             limit_seconds=limit,
         ) from None
     except KernelError as fault:
-        raise ServiceError.one(
-            500,
-            [],
-            f"internal error in the geometry kernel (a bug in geom): {fault}",
-            "kernel_error",
-        ) from None
+        raise kernel_fault(fault) from None
     except PoolClosed:
         raise ServiceError.one(503, [], "the service is shutting down", "unavailable") from None
     return reply
