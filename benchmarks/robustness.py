@@ -38,6 +38,7 @@ import time
 import warnings
 from collections import defaultdict
 from dataclasses import dataclass, field
+from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
@@ -89,7 +90,7 @@ class Tally:
     examples: list[str] = field(default_factory=list)
 
     def note(self, text: str) -> None:
-        if len(self.examples) < 2:
+        if not self.examples:
             self.examples.append(text)
 
 
@@ -527,7 +528,7 @@ def write_report(args: argparse.Namespace) -> str:
         f"Command: `.venv/bin/python {command.strip()}` ({elapsed:.0f} s on "
         f"{platform.machine()}, Python {platform.python_version()}, geom {geom.__version__}, "
         f"shapely {shapely.__version__} (GEOS {shapely.geos_version_string}), manifold3d "
-        f"{getattr(manifold3d, '__version__', '3.x')}). The same generators at bounded sizes are "
+        f"{version('manifold3d')}). The same generators at bounded sizes are "
         "`tests/test_stress.py`; the bound is stated in `tests/checks.py`.",
         "",
         "## The families",
@@ -568,7 +569,7 @@ def write_report(args: argparse.Namespace) -> str:
         "",
         *_seconds(large),
         "",
-        "## Examples of failures (first two per engine and family)",
+        "## Examples of failures (the first per engine, family and tier)",
         "",
         *(_examples(exact) + _examples(large) or ["(none)"]),
         "",

@@ -13,8 +13,9 @@ There are two kinds of Shape, and they behave the same from the outside:
   as given (open or closed, any winding, possibly overlapping), with an optional
   ``fill_rule``. Every geometric view of an input (``area``, ``bounds``,
   ``polygons``, ``__geo_interface__``, ...) is taken of its *normalized* form,
-  which the kernel computes once, on first use, as the union of the input with
-  nothing. Operations read the rings as given, so no work is repeated.
+  which the kernel computes once, as the union of the input with nothing: on
+  first use, or at once when :func:`geom.shape` checks the rings for degenerate
+  ones (its default ``on_degenerate="warn"``). Operations read the rings as given.
 
 Fill rules (``fill_rule``):
 

@@ -291,18 +291,32 @@ def _opposite_edges(rng: random.Random, index: int, size: int) -> StressCase:
 
 def _nested(rng: random.Random, index: int, size: int) -> StressCase:
     """Shell, hole, shell in the hole, hole in that, ... as a MultiPolygon, against the
-    same nesting slightly moved (or against a plain shape straddling the levels)."""
+    same nesting slightly moved (or against a plain shape straddling the levels).
+
+    All rings of one nesting share their vertex angles, with radii decreasing level by
+    level, so each lies strictly inside the one before (two star-shaped rings on the
+    same rays nest when every vertex of the inner one is nearer the centre)."""
     levels = 2 + index % 3
     n = max(size, 4)
     radii = [1.0 - 0.9 * k / (2 * levels) for k in range(2 * levels)]
 
     def nest(dx: float, dy: float, turn: float) -> Geometry:
+        step = 2 * math.pi / n
+        angles = [(i + rng.uniform(0.05, 0.95)) * step + turn for i in range(n)]
         parts = []
         for level in range(levels):
-            r_out, r_in = radii[2 * level], radii[2 * level + 1]
-            shell = _rotate(_star(rng, n, dx, dy, 0.97 * r_out, r_out), turn, dx, dy)
-            hole = _rotate(_star(rng, n, dx, dy, 0.97 * r_in, r_in), turn, dx, dy)[::-1]
-            parts.append(polygon(shell, hole))
+            rings = []
+            for r in (radii[2 * level], radii[2 * level + 1]):
+                rings.append(
+                    [
+                        [
+                            dx + rng.uniform(0.97, 1.0) * r * math.cos(t),
+                            dy + rng.uniform(0.97, 1.0) * r * math.sin(t),
+                        ]
+                        for t in angles
+                    ]
+                )
+            parts.append(polygon(rings[0], rings[1][::-1]))
         return multipolygon(*parts)
 
     a = nest(0.0, 0.0, 0.0)
@@ -509,7 +523,7 @@ FAMILIES: dict[str, Family] = {
         "n x n edge-sharing squares with 1-ulp jitter",
         count=2,
     ),
-    "fan": Family(_fan, (16, 400), (2000, 4000), 40, "many edges through one point", count=2),
+    "fan": Family(_fan, (16, 400), (1000, 3000), 40, "many edges through one point", count=2),
     "circle": Family(
         _circle,
         (32, 5000),
