@@ -6,6 +6,8 @@ without any index: what the spatial index skips must not matter.
 
 from __future__ import annotations
 
+import doctest
+import importlib
 import json
 from pathlib import Path
 from typing import Any
@@ -196,3 +198,20 @@ def test_3d_layers_keep_their_plane() -> None:
     assert [p.region.area for p in pieces] == pytest.approx([0.5 * 6**0.5, 0.5 * 6**0.5])
     geometry = layer.feature_geojson(pieces[0], precision=9)["geometry"]
     assert geometry["coordinates"][0][0].shape[1] == 3
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "geom.index",
+        "geom.layer",
+        "geom.commands.common",
+        "geom.commands.progress",
+        "geom.commands.render",
+    ],
+)
+def test_doctests(name: str) -> None:
+    module = importlib.import_module(name)
+    failures, tried = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+    assert tried > 0
+    assert failures == 0
