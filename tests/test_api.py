@@ -439,7 +439,13 @@ def test_kernel_stub_matches_the_built_module() -> None:
 
     stub = ast.parse((Path(geom.__file__).parent / "_kernel.pyi").read_text())
     functions = [node for node in stub.body if isinstance(node, ast.FunctionDef)]
-    assert {f.name for f in functions} == {"boolean", "boolean_many", "union_all", "intervals", "validate"}
+    assert {f.name for f in functions} == {
+        "boolean",
+        "boolean_many",
+        "union_all",
+        "intervals",
+        "validate",
+    }
     for function in functions:
         built = inspect.signature(getattr(_kernel, function.name))
         arguments = function.args
