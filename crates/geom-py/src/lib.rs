@@ -356,3 +356,9 @@ fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GRID_BITS", 53)?;
     Ok(())
 }
+
+/// The kernel allocates and frees large flat buffers in every call; glibc's allocator
+/// hands big blocks back to the OS and takes the page faults again on the next call.
+/// mimalloc keeps them, which on large inputs saves a sizeable share of the run time.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
