@@ -209,14 +209,21 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
             .find(|t| t.a == s.a || t.b == s.b)
             .map_or(0, |t| t.ring)
     };
+    // One report per ring and kind: an overlap runs along many edges.
+    let mut reported: Vec<(usize, usize, bool)> = Vec::new();
     for (s, w) in merged.iter().zip(&below) {
         let (lo, hi) = (w[0], w[0] + s.wind[0]);
         if (lo, hi) == (0, 1) || (lo, hi) == (1, 0) {
             continue;
         }
         let (p, r) = name(owner(s));
+        let overlap = lo.max(hi) > 1;
+        if reported.contains(&(p, r, overlap)) {
+            continue;
+        }
+        reported.push((p, r, overlap));
         let at = grid.to_xy(s.a);
-        let reason = if lo.max(hi) > 1 {
+        let reason = if overlap {
             format!("polygons overlap along the edge from {at:?}")
         } else {
             format!("the edge from {at:?} has exterior on both sides: a hole outside its shell or overlapping holes")
