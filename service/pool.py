@@ -13,17 +13,16 @@ gets no worker in that time fails with :class:`PoolBusy` (the service answers
 
 The pool keeps ``processes`` workers ready. When all are busy, a call waits
 for one, unless one of them has spent ``grow_after`` seconds of CPU time on
-its task (20 ms: twice what a 10^4-vertex request needs): then the work in the
+its task (20 ms; a 10^4-vertex request needs 10-15 ms): then the work in the
 way is slow, and the call starts a new worker
 (up to ``max_processes``), so that a few slow requests cannot hold up quick
 ones (the operating system shares the CPUs among the busy workers). Quick
 requests contending for the CPUs do not grow the pool (CPU time, unlike
-elapsed time, does not grow with contention): more processes than CPUs would
-only cost memory. The long-busy workers are also lowered in CPU priority (nice
-10), so that the quick requests come first on the CPUs; since a process cannot
-raise its priority back, such a worker is retired when its task ends. Workers
-beyond ``processes`` stop after being idle for ``idle_seconds``; killed,
-crashed or retired workers are replaced up to ``processes``.
+elapsed time, does not grow with contention): more processes than CPUs cost
+memory and throughput. (Lowering the priority of the slow workers was tried: quick
+requests gained little, and a legitimate heavy request could be starved into
+its time limit.) Workers beyond ``processes`` stop after being idle for
+``idle_seconds``; killed or crashed workers are replaced up to ``processes``.
 
 Workers are forked from a ``forkserver`` that has imported geom once, so a new
 one is ready in milliseconds, and forking never happens in the multi-threaded
@@ -37,7 +36,6 @@ benchmarks compare against.
 
 from __future__ import annotations
 
-import contextlib
 import logging
 import multiprocessing
 import os
@@ -116,14 +114,6 @@ def _cpu_seconds(pid: int | None) -> float:
     return (int(fields[11]) + int(fields[12])) / _TICKS  # utime, stime (fields 14, 15)
 
 
-def _lower_priority(pid: int | None) -> None:
-    """Nice a worker on a long task to 10, so that quick tasks come first on the CPUs."""
-    if pid is None:
-        return
-    with contextlib.suppress(OSError):  # gone meanwhile, or not permitted: only latency
-        os.setpriority(os.PRIO_PROCESS, pid, 10)
-
-
 class _Worker:
     __slots__ = ("connection", "last_used", "process")
 
@@ -142,7 +132,10 @@ class KernelPool:
         Workers kept ready; ``0`` runs the work in the calling thread (no
         isolation, no enforced time limit).
     max_processes : int, optional
-        Most workers at once (default ``max(8, 4 * processes)``); a call that
+        Most workers at once (default ``max(processes + 2, 2 * processes)``:
+        room for as many slow tasks as there are ready workers; more processes
+        than that on the CPUs cost 25-50 % of throughput, measured with
+        uniformly heavy requests, for nothing); a call that
         finds them all busy waits for one (see :meth:`call`).
     grow_after : float
         A call that finds every worker busy starts another one only once some
@@ -166,14 +159,14 @@ class KernelPool:
         if processes < 0:
             raise ValueError(f"processes must be >= 0, got {processes}")
         self.processes = processes
-        self.max_processes = max(processes, max_processes or max(8, 4 * processes))
+        default = max(processes + 2, 2 * processes)
+        self.max_processes = max(processes, max_processes or default)
         self.grow_after = grow_after
         self.idle_seconds = idle_seconds
         self._on_restart = on_restart
         self._idle: deque[_Worker] = deque()  # most recently used on the right
         self._workers: set[_Worker] = set()
         self._busy: dict[_Worker, tuple[float, float]] = {}  # since: (elapsed, CPU) time
-        self._lowered: set[_Worker] = set()  # reniced: retired when their task ends
         self._size = 0  # workers alive or being started
         self._condition = threading.Condition()
         self._started = False
@@ -254,21 +247,11 @@ class KernelPool:
         now = time.monotonic()
         worker.last_used = now
         stale: list[_Worker] = []
-        replace = False
         with self._condition:
             self._busy.pop(worker, None)
             if self._closed:
                 return
-            if worker in self._lowered:
-                self._lowered.discard(worker)
-                self._workers.discard(worker)
-                self._size -= 1
-                stale.append(worker)
-                replace = self._size < self.processes
-                if replace:
-                    self._size += 1
-            else:
-                self._idle.append(worker)
+            self._idle.append(worker)
             while (
                 self._size > self.processes
                 and len(self._idle) > 1
@@ -282,14 +265,11 @@ class KernelPool:
         for old in stale:
             old.connection.close()  # it sees EOF and exits
             threading.Thread(target=old.process.join, daemon=True).start()
-        if replace:
-            threading.Thread(target=self._replace, name="geom-kernel-restart").start()
 
     def _retire(self, worker: _Worker, reason: str) -> None:
         """Kill ``worker``; start a replacement if fewer than ``processes`` remain."""
         with self._condition:
             self._busy.pop(worker, None)
-            self._lowered.discard(worker)
             if worker in self._workers:
                 self._workers.discard(worker)
                 self._size -= 1
@@ -397,7 +377,6 @@ class KernelPool:
         """An idle worker; a new one if all are busy, one for long, and there is room."""
         while True:
             dead: list[_Worker] = []
-            slow: list[_Worker] = []
             found: _Worker | None = None
             spawn = False
             with self._condition:
@@ -415,12 +394,9 @@ class KernelPool:
                     now = time.monotonic()
                     pause = 1.0
                     if self._size < self.max_processes and self._busy:
-                        slow = self._slow_workers(now)
-                        if slow:
+                        if self._slow_workers(now):
                             self._size += 1
                             spawn = True
-                            slow = [w for w in slow if w not in self._lowered]
-                            self._lowered.update(slow)
                             break
                         # look again soon: a busy worker may become slow meanwhile
                         pause = self.grow_after / 2
@@ -432,8 +408,6 @@ class KernelPool:
                     self._busy[found] = (time.monotonic(), _cpu_seconds(found.process.pid))
             for worker in dead:
                 self._retire(worker, "crash")
-            for worker in slow:
-                _lower_priority(worker.process.pid)
             if found is not None:
                 return found
             if spawn:

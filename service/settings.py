@@ -16,8 +16,9 @@ variable                       default        meaning
 ``GEOM_KERNEL_PROCESSES``      CPUs           kernel worker processes kept ready per server
                                               process; ``0`` computes in the request thread
                                               (no isolation: the time limit is not enforced)
-``GEOM_MAX_KERNEL_PROCESSES``  max(8, 4 x      most kernel worker processes at once per
-                               the above)     server process (more start when all are busy)
+``GEOM_MAX_KERNEL_PROCESSES``  2 x the above   most kernel worker processes at once per
+                               (at least +2)  server process (more start when the ready
+                                              ones are all busy on slow tasks)
 ``GEOM_CORS_ORIGINS``          (none)         comma-separated origins allowed by CORS, or
                                               ``*``; empty disables CORS
 ``GEOM_GZIP_MIN_BYTES``        ``1024``       responses at least this large are gzipped

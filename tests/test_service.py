@@ -634,7 +634,7 @@ def test_pool_calls_functions_in_worker_processes() -> None:
 
 
 def test_slow_work_does_not_hold_up_quick_work() -> None:
-    """All workers on a slow task: a quick call gets a new worker, the slow one is niced."""
+    """All workers on a slow task: a quick call gets a new worker instead of waiting."""
     from service import operations
     from service.pool import KernelPool
 
@@ -650,12 +650,29 @@ def test_slow_work_does_not_hold_up_quick_work() -> None:
         quick_pid = pool.call(os.getpid, (), 10)
         waited = time.monotonic() - started
         assert quick_pid != slow_pid
-        assert waited < 0.5  # not the second or more the slow task takes
-        assert os.getpriority(os.PRIO_PROCESS, slow_pid) == 10
+        assert waited < 0.8  # not the second or more the slow task takes
         slow.join(30)
-        # a niced worker cannot be un-niced: it is retired when its task ends
-        assert slow_pid not in pool.pids()
-        assert pool.call(os.getpid, (), 10) == quick_pid
+        assert pool.pids() == sorted([slow_pid, quick_pid])  # both kept, up to max_processes
+    finally:
+        pool.close()
+
+
+def test_quick_work_does_not_grow_the_pool() -> None:
+    """Contention alone (busy workers, none of them slow) makes calls wait, not fork."""
+    from service.pool import KernelPool
+
+    pool = KernelPool(1, 4)
+    pool.start()
+    try:
+        threads = [
+            threading.Thread(target=lambda: [pool.call(time.sleep, (0.03,), 10) for _ in range(5)])
+            for _ in range(4)
+        ]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+        assert len(pool.pids()) == 1  # sleeping uses no CPU: never slow
     finally:
         pool.close()
 
