@@ -307,15 +307,9 @@ def _nested(rng: random.Random, index: int, size: int) -> StressCase:
         for level in range(levels):
             rings = []
             for r in (radii[2 * level], radii[2 * level + 1]):
-                rings.append(
-                    [
-                        [
-                            dx + rng.uniform(0.97, 1.0) * r * math.cos(t),
-                            dy + rng.uniform(0.97, 1.0) * r * math.sin(t),
-                        ]
-                        for t in angles
-                    ]
-                )
+                # one radius per vertex, on its ray: the ring stays star-shaped
+                scaled = [(t, rng.uniform(0.97, 1.0) * r) for t in angles]
+                rings.append([[dx + q * math.cos(t), dy + q * math.sin(t)] for t, q in scaled])
             parts.append(polygon(rings[0], rings[1][::-1]))
         return multipolygon(*parts)
 
