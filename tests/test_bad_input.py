@@ -225,11 +225,6 @@ def test_coplanar_rings_whose_areas_cancel_are_coplanar() -> None:
     assert abs(float(result.frame.normal @ frame.normal)) == pytest.approx(1.0, abs=1e-12)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="kernel: 'too large for the grid' prints coordinates in positional notation "
-    "(1e-300 as 300 zeros), not the shortest repr",
-)
 def test_grid_capacity_message_stays_short() -> None:
     huge = {"type": "Polygon", "coordinates": [[[1e20, 1e-300], [0, 0], [0, 1]]]}
     with pytest.raises(InvalidGeometryError, match="too large for the grid") as caught:

@@ -82,14 +82,16 @@ pub(crate) fn to_grid(
             if !(x.is_finite() && y.is_finite()) {
                 return Err(GeomError::invalid(
                     here.with_vertex(v),
-                    format!("non-finite coordinate ({x}, {y})"),
+                    format!("non-finite coordinate ({}, {})", show(x), show(y)),
                 ));
             }
             let Some(p) = grid.to_grid(x, y) else {
                 return Err(GeomError::invalid(
                     here.with_vertex(v),
                     format!(
-                        "coordinate ({x}, {y}) is too large for the grid: at most {} units of {:e} from the origin",
+                        "coordinate ({}, {}) is too large for the grid: at most {} units of {:e} from the origin",
+                        show(x),
+                        show(y),
                         MAX_COORD,
                         grid.unit()
                     ),
@@ -133,6 +135,16 @@ pub(crate) fn to_grid(
 
 /// Whether a ring (consecutive repeats removed) bounds anything: at least three distinct
 /// points, not all on one line. A ring that fails bounds no area under any fill rule.
+/// A coordinate as people read it: positional in the usual range, exponent notation
+/// beyond it (Rust's `{}` would print 1e-300 with 300 zeros), as Python's `repr` does.
+pub(crate) fn show(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn distinct_at_least_three(pts: &[Point]) -> bool {
     if pts.len() < 3 {
         return false;

@@ -13,6 +13,7 @@ use crate::classify::windings_below;
 use crate::error::Result;
 use crate::grid::{Grid, Point};
 use crate::orient::{fix_orientation, Role};
+use crate::overlay::show;
 use crate::predicates::{doubled_area, orient};
 use crate::shape::{RingsView, Segment, NO_RING};
 use crate::split::{for_each_meeting, node};
@@ -76,7 +77,10 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
                     }
                 }
                 _ => {
-                    problem(Some(v), format!("non-finite coordinate ({x}, {y})"));
+                    problem(
+                        Some(v),
+                        format!("non-finite coordinate ({}, {})", show(x), show(y)),
+                    );
                     finite = false;
                 }
             }
