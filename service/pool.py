@@ -13,7 +13,7 @@ gets no worker in that time fails with :class:`PoolBusy` (the service answers
 
 The pool keeps ``processes`` workers ready. When all are busy, a call waits
 for one, unless one of them has spent ``grow_after`` seconds of CPU time on
-its task (20 ms; a 10^4-vertex request needs 10-15 ms): then the work in the
+its task (20 ms; a 10^4-vertex request needs about 10): then the work in the
 way is slow, and the call starts a new worker
 (up to ``max_processes``), so that a few slow requests cannot hold up quick
 ones (the operating system shares the CPUs among the busy workers). Quick
