@@ -23,25 +23,35 @@ Validity
     that cannot be placed, or has zero area, makes the output invalid.
 
 Peak memory
-    :func:`peak_memory` forks the process and runs the whole call once in the child:
-    after resetting the kernel's high-water mark (``/proc/self/clear_refs``, "5"),
-    the child reports ``VmHWM - VmRSS`` before the call, i.e. the largest resident memory
-    the call added, input conversion and output arrays included. Fork gives each call a
-    fresh allocator state, shares the already generated input, and costs milliseconds.
-    Linux only; elsewhere memory is not reported.
+    :func:`fresh_peak_memory` starts a new Python process per (engine, case) that
+    generates the case, imports the engine and runs each operation once on a tiny case
+    (so that code pages and library set-up are not counted); for each operation
+    it forks a child (:func:`peak_memory`) that gives freed heap memory back to the system
+    (glibc ``malloc_trim``), resets the kernel's high-water mark
+    (``/proc/self/clear_refs``, "5"), runs the whole call once and reports ``VmHWM`` minus
+    ``VmRSS`` before the call: the largest resident memory the call added, input
+    conversion and output arrays included, from a cold start. (Measured in the
+    benchmark's own, warm process the figure would be too low: memory freed by earlier
+    calls but kept by the allocator, or kept on purpose as scratch space, is reused
+    without showing.) Linux only; elsewhere memory is not reported.
 """
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import gc
 import itertools
+import json
 import os
 import struct
+import subprocess
 import sys
 import time
 import warnings
 from dataclasses import dataclass
 from fractions import Fraction
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -55,6 +65,7 @@ __all__ = [
     "Run",
     "area",
     "exact_area",
+    "fresh_peak_memory",
     "nest",
     "peak_memory",
     "quality",
@@ -233,6 +244,13 @@ def _status_kib(field: str) -> int:
     raise KeyError(field)
 
 
+def _trim_heap() -> None:
+    """Give the allocator's free memory back to the system (glibc ``malloc_trim``), so
+    that memory the parent freed but kept resident is not reused by the call unseen."""
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+
+
 def memory_supported() -> bool:
     """Whether peak memory can be measured here (Linux with a writable clear_refs)."""
     if not sys.platform.startswith("linux"):
@@ -244,6 +262,48 @@ def memory_supported() -> bool:
     except OSError:
         return False
     return True
+
+
+def fresh_peak_memory(engine: str, family: str, size: int, ops: list[str]) -> dict[str, int]:
+    """Peak memory (bytes) of one whole call per operation, each measured from a process
+    that has run no operation yet (see the module docs); operations that could not be
+    measured are left out."""
+    if not ops or not memory_supported():
+        return {}
+    root = Path(__file__).resolve().parent.parent
+    environment = dict(os.environ)
+    environment["PYTHONPATH"] = os.pathsep.join(
+        [str(root), *filter(None, [environment.get("PYTHONPATH")])]
+    )
+    done = subprocess.run(
+        [sys.executable, "-m", "benchmarks.measure", engine, family, str(size), *ops],
+        cwd=root,
+        env=environment,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if done.returncode != 0:
+        return {}
+    peaks: dict[str, int | None] = json.loads(done.stdout.strip().splitlines()[-1])
+    return {op: peak for op, peak in peaks.items() if peak is not None}
+
+
+def _main(argv: list[str]) -> int:
+    """``python -m benchmarks.measure ENGINE FAMILY SIZE OP...``: print the peaks as JSON."""
+    from benchmarks.engines import ENGINES
+    from benchmarks.families import FAMILIES
+
+    name, family, size, *ops = argv
+    case = FAMILIES[family].make(int(size))
+    engine = ENGINES[name]()
+    # page in the engine's code and let its libraries initialize on a tiny case, so the
+    # peak is the call's data, not the first touch of a few megabytes of machine code
+    tiny = FAMILIES["stars"].make(8)
+    for op in ops:
+        engine.call(op, tiny.a, tiny.b)
+    print(json.dumps({op: peak_memory(engine, op, case.a, case.b) for op in ops}))
+    return 0
 
 
 def peak_memory(engine: Engine, op: str, a: Polygons, b: Polygons) -> int | None:
@@ -263,6 +323,7 @@ def peak_memory(engine: Engine, op: str, a: Polygons, b: Polygons) -> int | None
             os.close(read)
             gc.collect()
             gc.disable()
+            _trim_heap()
             with open("/proc/self/clear_refs", "w") as refs:
                 refs.write("5")
             before = _status_kib("VmRSS")
@@ -279,3 +340,7 @@ def peak_memory(engine: Engine, op: str, a: Polygons, b: Polygons) -> int | None
     if status != 0 or len(data) != 8:
         return None
     return int(struct.unpack("q", data)[0])
+
+
+if __name__ == "__main__":
+    raise SystemExit(_main(sys.argv[1:]))

@@ -22,7 +22,9 @@ GEOM = "geom"
 LARGE = 10_000  # vertices, both operands together
 SMALL = 500
 ERROR_FLOOR = 1e-15  # below this a relative area error is float64 noise of an area sum
-MEMORY_FLOOR = 1 << 20  # bytes: below 1 MiB an added peak is allocator noise
+MEMORY_FLOOR = (
+    8 << 20
+)  # bytes: below 8 MiB an added peak is allocator noise (a 200-vertex call adds 4-5 MiB)
 ZERO_ERROR = 1e-18  # where an exact zero error is drawn on a log axis
 NOTES = Path(__file__).resolve().parent / "notes.md"
 
@@ -509,8 +511,10 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
         "size and seed), valid OGC operands with RFC 7946 winding. Sizes are in the "
         "family's unit (vertices per operand, squares, holes, cells); `vertices` counts "
         "both operands.",
-        "- **Time**: median of the timed runs (`runs`; 5 unless a single run exceeds the "
-        f"budget of {meta['budget']:g} s), engines interleaved round-robin, garbage "
+        "- **Time**: median of the timed runs (`runs`: 5; more, up to 25, for calls under "
+        "10 ms, so that a preemption on the busy machine cannot move a median; 1 when a "
+        f"single run exceeds the budget of {meta['budget']:g} s), engines interleaved "
+        "round-robin, garbage "
         "collection off during a run. *op*: the operation alone on native operands; "
         "*whole*: from the input coordinate arrays to output coordinate arrays, conversions "
         "included. *x peer*: the time over the fastest peer's (engines other than geom) on "
@@ -527,8 +531,11 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
         "oriented rings (manifold3d, pyclipper, pyclipr, skia-pathops) have their rings "
         "nested into polygons first, outside the timing (`measure.nest`).",
         "- **Peak MiB**: extra resident memory of one whole call, at the largest size of each "
-        "family, measured in a forked child (high-water mark reset through "
-        "`/proc/self/clear_refs`, then `VmHWM` - `VmRSS` before the call).",
+        "family (quick mode: geom and shapely only), from a cold start: a fresh process per "
+        "engine and case (which has run each operation once on an 8-vertex case, to page in "
+        "the code) forks a child per operation, which releases free heap memory "
+        "(`malloc_trim`), resets the high-water mark through `/proc/self/clear_refs` and "
+        "reports `VmHWM` - `VmRSS` before the call (`measure.fresh_peak_memory`).",
         "- **Engines** and how each is called:",
         "",
     ]

@@ -17,9 +17,10 @@ from saved results without running anything. :func:`main` is the entry point a
 
 For every case and operation, every engine runs once (its output is checked for area
 error and validity), then the other ``--repeats - 1`` timed runs follow, round-robin over
-the engines so that noise from other work on the machine spreads over all of them. A run
-slower than ``--budget`` seconds is not repeated (the table says how many runs a median
-is of); an engine other than geom whose median time at the previous size (if at least
+the engines so that noise from other work on the machine spreads over all of them (calls
+under 10 ms get more runs, up to 25, as many as take 50 ms). A run slower than
+``--budget`` seconds is not repeated (the table says how many runs a median is of); an
+engine other than geom whose median time at the previous size (if at least
 5 ms), scaled by the size ratio to the power 1.5, predicts more than ten budgets is not
 run at the larger size, and nor is one that failed at a smaller size.
 """
@@ -28,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import platform
 import statistics
@@ -41,7 +43,7 @@ from typing import Any
 
 from benchmarks.engines import OPS, Engine, available_engines
 from benchmarks.families import FAMILIES, Case
-from benchmarks.measure import memory_supported, peak_memory, quality, timed_run
+from benchmarks.measure import fresh_peak_memory, memory_supported, quality, timed_run
 
 __all__ = ["ORACLE_MAX_VERTICES", "Record", "Settings", "main", "run"]
 
@@ -51,6 +53,9 @@ ORACLE_MAX_VERTICES = 500  # the exact oracle is O((V + X) E) in rationals
 # to this power, exceeds ten budgets; times below PREDICT_FROM seconds are mostly call
 # overhead and predict nothing.
 PREDICT_EXPONENT = 1.5
+# Short calls get more runs: as many as take SHORT_TOTAL seconds, at most SHORT_RUNS.
+SHORT_TOTAL = 0.05
+SHORT_RUNS = 25
 # Engines whose time grows too fast to finish the larger cases in a run's time: Skia's
 # path ops take seconds at 2 x 10^4 vertices and minutes beyond.
 # Peak memory is measured for every engine in full mode, for these in the others (the
@@ -187,10 +192,21 @@ def _run_case(
             del first
             if record.whole_seconds[0] <= settings.budget:
                 active.append(engine)
-        # the other timed runs, round-robin (the first run above is the first of them)
-        for repeat in range(1, settings.repeats):
+        # the other timed runs, round-robin (the first run above is the first of them);
+        # calls shorter than SHORT_TOTAL / repeats get more runs, up to SHORT_RUNS, so that
+        # one preemption on a busy machine cannot move a median of sub-millisecond times
+        wanted = {
+            e.name: max(
+                settings.repeats,
+                min(SHORT_RUNS, math.ceil(SHORT_TOTAL / by_engine[e.name].whole_seconds[0])),
+            )
+            for e in active
+        }
+        for repeat in range(1, max(wanted.values(), default=1)):
             shift = repeat % len(active) if active else 0
             for engine in active[shift:] + active[:shift]:
+                if repeat >= wanted[engine.name]:
+                    continue
                 result = timed_run(engine, op, case.a, case.b)
                 record = by_engine[engine.name]
                 record.op_seconds.append(result.op_seconds)
@@ -217,12 +233,6 @@ def _run_case(
             )
             assert record.area is not None
             record.error = abs(record.area - record.reference_area) / scale
-        if memory:
-            for engine in engines:
-                record = by_engine[engine.name]
-                wanted = settings.mode == "full" or engine.name in QUICK_MEMORY_ENGINES
-                if record.area is not None and wanted:
-                    record.peak_bytes = peak_memory(engine, op, case.a, case.b)
         for record in by_engine.values():
             if record.whole_median is not None:
                 history[(record.engine, case.family, op)] = (case.vertices, record.whole_median)
@@ -233,6 +243,14 @@ def _run_case(
             if r.whole_median is not None
         )
         _log(f"  {op:12s} ms: {times}")
+    if memory:
+        for engine in engines:
+            if settings.mode != "full" and engine.name not in QUICK_MEMORY_ENGINES:
+                continue
+            mine = [r for r in records if r.engine == engine.name and r.area is not None]
+            peaks = fresh_peak_memory(engine.name, case.family, case.size, [r.op for r in mine])
+            for record in mine:
+                record.peak_bytes = peaks.get(record.op)
     return records
 
 
@@ -301,6 +319,12 @@ def _machine() -> str:
     except OSError:
         pass
     return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
+
+
+def write_json(path: Path, meta: dict[str, Any], records: list[dict[str, Any]]) -> None:
+    """The results, one record a line (so that a rerun diffs by case)."""
+    lines = ",\n".join(json.dumps(r) for r in records)
+    path.write_text(f'{{"meta": {json.dumps(meta)},\n"records": [\n{lines}\n]}}\n')
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -394,9 +418,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from benchmarks import report
 
     settings.output.mkdir(parents=True, exist_ok=True)
-    (settings.output / "benchmarks.json").write_text(
-        json.dumps({"meta": meta, "records": [asdict(r) for r in records]}, indent=1) + "\n"
-    )
+    write_json(settings.output / "benchmarks.json", meta, [asdict(r) for r in records])
     report.write(records, meta, settings.output)
     _log(f"wrote {settings.output / 'benchmarks.md'} in {meta['seconds']:.0f} s")
     return 0
