@@ -53,7 +53,8 @@ ORACLE_MAX_VERTICES = 500  # the exact oracle is O((V + X) E) in rationals
 # to this power, exceeds ten budgets; times below PREDICT_FROM seconds are mostly call
 # overhead and predict nothing.
 PREDICT_EXPONENT = 1.5
-# Short calls get more runs: as many as take SHORT_TOTAL seconds, at most SHORT_RUNS.
+# Short calls get more runs (when --repeats is at least 5): as many as take SHORT_TOTAL
+# seconds, at most SHORT_RUNS.
 SHORT_TOTAL = 0.05
 SHORT_RUNS = 25
 # Engines whose time grows too fast to finish the larger cases in a run's time: Skia's
@@ -195,13 +196,11 @@ def _run_case(
         # the other timed runs, round-robin (the first run above is the first of them);
         # calls shorter than SHORT_TOTAL / repeats get more runs, up to SHORT_RUNS, so that
         # one preemption on a busy machine cannot move a median of sub-millisecond times
-        wanted = {
-            e.name: max(
-                settings.repeats,
-                min(SHORT_RUNS, math.ceil(SHORT_TOTAL / by_engine[e.name].whole_seconds[0])),
-            )
-            for e in active
-        }
+        wanted = {e.name: settings.repeats for e in active}
+        if settings.repeats >= 5:  # a median worth steadying (not a one-run smoke test)
+            for e in active:
+                short = math.ceil(SHORT_TOTAL / by_engine[e.name].whole_seconds[0])
+                wanted[e.name] = max(settings.repeats, min(SHORT_RUNS, short))
         for repeat in range(1, max(wanted.values(), default=1)):
             shift = repeat % len(active) if active else 0
             for engine in active[shift:] + active[:shift]:

@@ -48,7 +48,8 @@ def test_nest_recovers_polygon_structure() -> None:
 
 
 def test_harness_writes_the_report(tmp_path: Path) -> None:
-    status = run.main(["--sizes", "smallest", "--repeats", "1", "--output", str(tmp_path)])
+    arguments = ["--sizes", "smallest", "--repeats", "1", "--no-memory", "--output", str(tmp_path)]
+    status = run.main(arguments)
     assert status == 0
     page = (tmp_path / "benchmarks.md").read_text()
     assert "## Targets" in page
@@ -65,3 +66,11 @@ def test_harness_writes_the_report(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     assert (tmp_path / "img" / "time_vs_error.png").stat().st_size > 0
     assert (tmp_path / "img" / "time_vs_size.png").stat().st_size > 0
+
+
+def test_peak_memory_is_measured_in_a_fresh_process() -> None:
+    if not measure.memory_supported():
+        pytest.skip("peak memory needs Linux's /proc/self/clear_refs")
+    peaks = measure.fresh_peak_memory("geom", "stars", 100, ["union"])
+    assert set(peaks) == {"union"}
+    assert peaks["union"] >= 0
