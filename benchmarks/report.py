@@ -400,7 +400,7 @@ def _fmt_valid(r: Record) -> str:
 
 def _family_table(records: list[Record], family: str) -> list[str]:
     lines = [
-        "| size | vertices | op | engine | op ms | whole ms | op xpeer | whole xpeer | "
+        "| size | vertices | op | engine | op ms | whole ms | op ratio | whole ratio | "
         "error | valid | peak MiB | runs |",
         "|---:|---:|---|---|---:|---:|---:|---:|---:|---|---:|---:|",
     ]
@@ -517,7 +517,7 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
         "round-robin, garbage "
         "collection off during a run. *op*: the operation alone on native operands; "
         "*whole*: from the input coordinate arrays to output coordinate arrays, conversions "
-        "included. *x peer*: the time over the fastest peer's (engines other than geom) on "
+        "included. *ratio*: the time over the fastest peer's (engines other than geom) on "
         "the same case and operation; for geom it is the number the targets use.",
         f"- **Error**: |area - reference| / (|A| + |B|). Cases of at most "
         f"{meta['oracle_max_vertices']} vertices: the reference is the exact rational area "
