@@ -23,8 +23,8 @@ polygon-structure terms: shapely reads the GeoJSON, manifold3d gets every ring
 oriented by its signed area (shells counter-clockwise, holes clockwise) under the
 non-zero fill rule. manifold3d rounds to a fixed absolute precision (about 1e-8) in
 64-bit integers, so it is run twice: on the raw coordinates, as a user would, and
-"centred", mapped into ``[-1, 1]^2`` first (a favour). The 3D family is given to the
-2D engines projected into geom's plane frame.
+"centred", mapped into ``[-1, 1]^2`` first (a favour) and its output mapped back.
+The 3D family is given to the 2D engines projected into geom's plane frame.
 """
 
 from __future__ import annotations
@@ -109,9 +109,7 @@ def _rings(geometry: dict[str, Any]) -> list[np.ndarray]:
                 pts = pts[:-1]
             if len(pts) < 3:
                 continue
-            x, y = pts[:, 0] - pts[0, 0], pts[:, 1] - pts[0, 1]
-            twice = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-            if (twice < 0) == (r == 0):  # shells counter-clockwise, holes clockwise
+            if (_signed_area(pts) < 0) == (r == 0):  # shells counter-clockwise, holes clockwise
                 pts = pts[::-1]
             out.append(np.ascontiguousarray(pts))
     return out
@@ -152,6 +150,12 @@ def _cross_section(rings: list[np.ndarray]) -> manifold3d.CrossSection:
     return manifold3d.CrossSection(rings, manifold3d.FillRule.NonZero)
 
 
+def _signed_area(ring: np.ndarray) -> float:
+    """Shoelace area about the first vertex (counter-clockwise positive)."""
+    x, y = ring[:, 0] - ring[0, 0], ring[:, 1] - ring[0, 1]
+    return float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) / 2
+
+
 def _nest(rings: list[np.ndarray]) -> shapely.Geometry:
     """Oriented rings (manifold's output) as a MultiPolygon: each hole in the smallest
     shell that contains one of its vertices."""
@@ -159,9 +163,7 @@ def _nest(rings: list[np.ndarray]) -> shapely.Geometry:
     for ring in rings:
         if len(ring) < 3:
             continue
-        x, y = ring[:, 0] - ring[0, 0], ring[:, 1] - ring[0, 1]
-        twice = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-        (shells if twice > 0 else holes).append(ring)
+        (shells if _signed_area(ring) > 0 else holes).append(ring)
     polygons = [shapely.Polygon(s) for s in shells]
     tree = shapely.STRtree(polygons)
     inner: dict[int, list[np.ndarray]] = defaultdict(list)
@@ -186,8 +188,10 @@ def run_manifold(op: str, a: dict, b: dict, centred: bool) -> Outcome:
     start = time.perf_counter()
     try:
         result = _manifold_op(op, _cross_section(ra), _cross_section(rb))
-        area = float(result.area()) * factor * factor
         rings = [np.asarray(r) * factor + centre for r in result.to_polygons()]
+        # the area of the rings handed back (mapped back from [-1, 1]^2 when centred),
+        # as for geom and shapely: the answer a user gets, in float64 where it lies
+        area = sum(_signed_area(r) for r in rings)
     except Exception as error:
         return Outcome(
             None, False, f"{type(error).__name__}: {error}"[:200], time.perf_counter() - start
@@ -587,7 +591,7 @@ def write_report(args: argparse.Namespace) -> str:
         "- manifold3d (Clipper2) rounds every coordinate to a fixed absolute precision in "
         "64-bit integers: far from the origin it loses the features; centred into `[-1, 1]^2` it "
         "keeps about 8 digits of the extent, so its area errors are of that order, and features "
-        "of an ulp (`ulp_shift`, `checkerboard`) are rounded away; its output rings, nested by "
+        "of a few ulps (`ulp_shift`) are rounded away; its output rings, nested by "
         "containment, are not always a valid multipolygon.",
         "- geom's limits: output coordinates are float64, so far from the origin the error is "
         "that of float64 there (the `2 P u` term of the bound; both geom and GEOS sit on it in "
