@@ -78,7 +78,9 @@ def circle(n: int, cx: float, radius: float = 1.0) -> dict[str, Any]:
 
 
 def star(n: int, cx: float) -> dict[str, Any]:
-    """n spikes: two overlapping stars cross about n^2/4 times (6 s of work or more at n=6000)."""
+    """n/2 spikes: two overlapping stars cross about n^2/4 times. At n=20000 (40000
+    vertices, under the vertex limit) that is far past the time limit whatever the
+    kernel's speed; at n=6000 a faster kernel once finished inside it."""
     ring = [
         [
             cx + (1.0 if i % 2 == 0 else 0.6) * math.cos(2 * math.pi * i / n),
@@ -136,7 +138,9 @@ def bad_requests() -> list[Request]:
         ),
         Request(
             "past the time limit",
-            json.dumps({"op": "intersection", "a": star(6000, 0.0), "b": star(6000, 0.5)}).encode(),
+            json.dumps(
+                {"op": "intersection", "a": star(20000, 0.0), "b": star(20000, 0.5)}
+            ).encode(),
             504,
         ),
     ]
