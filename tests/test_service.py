@@ -584,9 +584,13 @@ def test_batch_time_limit() -> None:
         body = {"op": "intersection", "items": [SLOW_PAIR, *items]}
         results = client.post("/v1/batch", json=body).json()["results"]
     assert results[0]["error"]["status"] == 504
-    # the rest either ran in the remaining 0.1 s or were not started; none ran past it
+    # the rest either ran in the remaining 0.1 s or were not started — past the batch's
+    # deadline (504) or, while the killed worker is being replaced, found no worker in
+    # time (503 overloaded); none ran past it
     for result in results[1:]:
-        assert "properties" in result or result["error"]["status"] == 504
+        assert "properties" in result or result["error"]["status"] in (503, 504), result
+        if "error" in result and result["error"]["status"] == 503:
+            assert result["error"]["detail"][0]["type"] == "overloaded"
 
 
 def test_worker_crash_is_500_and_the_worker_is_replaced() -> None:
