@@ -3,7 +3,7 @@
 //! so none crosses the FFI. No geometry is decided here.
 
 use geom_kernel::{
-    boolean as kernel_boolean, boolean_many as kernel_boolean_many, union_all as kernel_union_all,
+    boolean_many as kernel_boolean_many, union_all as kernel_union_all,
     validate as kernel_validate, BoolOp, FillRule, GeomError, IntervalList, Location, Operand,
     Options, Output, RingsView,
 };
@@ -188,19 +188,10 @@ fn boolean<'py>(
     fill_b: Option<&str>,
     grid_size: Option<f64>,
 ) -> PyResult<PyResultTuple<'py>> {
-    let op: BoolOp = parse(op)?;
-    let (fa, fb) = (fill(fill_a)?, fill(fill_b)?);
-    let (ba, bb) = (buffers(&a, "a")?, buffers(&b, "b")?);
-    let options = Options { grid_size };
-    let result = compute(py, || {
-        let subject = Operand::new(ba.view()).with_fill(fa);
-        let clip = Operand::new(bb.view()).with_fill(fb);
-        kernel_boolean(op, &subject, &clip, &options)
-    });
-    match result {
-        Ok(out) => to_py(py, out),
-        Err(e) => Err(to_py_err(py, e, Naming::Binary)),
-    }
+    // One operation is the many-operation call with a list of one.
+    let mut outs = boolean_many(py, vec![op.to_string()], a, b, fill_a, fill_b, grid_size)?;
+    outs.pop()
+        .ok_or_else(|| PyValueError::new_err("the kernel returned no result"))
 }
 
 /// Several operations on one pair of operands, sharing their common work; see
