@@ -14,6 +14,7 @@
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{angle_cmp, doubled_area, orient};
+use crate::shape::Arrangement;
 use ethnum::I256;
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -21,20 +22,36 @@ use std::collections::HashMap;
 /// A multi-polygon on the grid: polygons of rings (shell first), open rings.
 pub(crate) type GridPolygons = Vec<Vec<Vec<Point>>>;
 
-/// A kept edge, directed with the result on its left, and the sweep's ids of its ends.
+/// A kept piece, directed with the result on its left (`forward`: in its own sweep
+/// order), and the sweep's ids of its ends in that direction.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Edge {
-    pub from: Point,
-    pub to: Point,
+    pub piece: u32,
+    pub forward: bool,
     pub from_id: u32,
     pub to_id: u32,
 }
 
-/// Links the directed edges into rings and nests them into polygons. Vertex ids are
+/// Links the directed pieces into rings and nests them into polygons. Vertex ids are
 /// dense (below `vertices`) and name equal points equally, so edges are grouped by
-/// vertex with two counting sorts instead of comparison sorts.
-pub(crate) fn assemble(edges: Vec<Edge>, vertices: u32) -> Result<GridPolygons> {
+/// vertex with two counting sorts instead of comparison sorts. Only the ends of pieces
+/// are vertices where anything is decided; a ring's other vertices are copied along.
+pub(crate) fn assemble(arr: &Arrangement, edges: Vec<Edge>, vertices: u32) -> Result<GridPolygons> {
     let n = edges.len();
+    let pts = &arr.pts;
+    // An edge's points in its direction: first, second, ..., next to last, last.
+    let at = |e: &Edge, k: usize| -> Point {
+        let q = &arr.pieces[e.piece as usize];
+        if e.forward {
+            pts[q.start as usize + k]
+        } else {
+            pts[q.end as usize - 1 - k]
+        }
+    };
+    let len = |e: &Edge| {
+        let q = &arr.pieces[e.piece as usize];
+        (q.end - q.start) as usize
+    };
     let group = |key: &dyn Fn(&Edge) -> u32| -> (Vec<u32>, Vec<u32>) {
         let mut start = vec![0u32; vertices as usize + 1];
         for e in &edges {
@@ -62,14 +79,14 @@ pub(crate) fn assemble(edges: Vec<Edge>, vertices: u32) -> Result<GridPolygons> 
         let outs = &outgoing[out_start[v] as usize..out_start[v + 1] as usize];
         let ins = &incoming[in_start[v] as usize..in_start[v + 1] as usize];
         if ins.len() != outs.len() {
-            let p = outs.first().or(ins.first()).map_or(Point::default(), |&e| {
-                let e = edges[e as usize];
-                if e.from_id as usize == v {
-                    e.from
-                } else {
-                    e.to
-                }
-            });
+            let p = outs
+                .first()
+                .map(|&e| at(&edges[e as usize], 0))
+                .or(ins.first().map(|&e| {
+                    let e = &edges[e as usize];
+                    at(e, len(e) - 1)
+                }))
+                .unwrap_or_default();
             return Err(GeomError::Internal(format!(
                 "ring assembly: vertex ({}, {}) has {} incoming and {} outgoing edges",
                 p.x,
@@ -83,17 +100,18 @@ pub(crate) fn assemble(edges: Vec<Edge>, vertices: u32) -> Result<GridPolygons> 
             1 => next[ins[0] as usize] = outs[0],
             _ => {
                 let dir = |e: u32| {
-                    let e = edges[e as usize];
-                    (e.to.x - e.from.x, e.to.y - e.from.y)
+                    let e = &edges[e as usize];
+                    let (a, b) = (at(e, 0), at(e, 1));
+                    (b.x - a.x, b.y - a.y)
                 };
                 fan.clear();
                 fan.extend_from_slice(outs);
                 fan.sort_unstable_by(|&a, &b| angle_cmp(dir(a), dir(b)));
                 for &e in ins {
-                    let Edge {
-                        from: u, to: at, ..
-                    } = edges[e as usize];
-                    let back = (u.x - at.x, u.y - at.y);
+                    let edge = &edges[e as usize];
+                    let m = len(edge);
+                    let (u, to) = (at(edge, m - 2), at(edge, m - 1));
+                    let back = (u.x - to.x, u.y - to.y);
                     // The first outgoing edge clockwise from `back`: the last one before it
                     // in counter-clockwise order, wrapping around.
                     let pos = fan.partition_point(|&o| angle_cmp(dir(o), back) == Ordering::Less);
@@ -142,7 +160,8 @@ pub(crate) fn assemble(edges: Vec<Edge>, vertices: u32) -> Result<GridPolygons> 
                 ));
             }
             used[e] = true;
-            let v = edges[e].from;
+            let edge = &edges[e];
+            let v = at(edge, 0);
             if pinch[e] {
                 if let Some(&at) = seen.get(&v) {
                     // The cycle came back to v: the loop since then is a ring of its own.
@@ -154,7 +173,14 @@ pub(crate) fn assemble(edges: Vec<Edge>, vertices: u32) -> Result<GridPolygons> 
                 }
                 seen.insert(v, stack.len());
             }
-            stack.push(v);
+            // The piece's points but its last, which starts the next piece.
+            let q = &arr.pieces[edge.piece as usize];
+            let span = &pts[q.start as usize..q.end as usize];
+            if edge.forward {
+                stack.extend_from_slice(&span[..span.len() - 1]);
+            } else {
+                stack.extend(span[1..].iter().rev());
+            }
             e = next[e] as usize;
             if e == start {
                 break;
@@ -270,6 +296,7 @@ pub(crate) fn contains_doubled(ring: &[Point], (qx, qy): (i64, i64)) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shape::Piece;
 
     fn p(x: i64, y: i64) -> Point {
         Point { x, y }
@@ -290,16 +317,23 @@ mod tests {
         points.sort_unstable();
         points.dedup();
         let id = |q: Point| points.binary_search(&q).unwrap() as u32;
-        let edges = pairs
-            .iter()
-            .map(|&(from, to)| Edge {
-                from,
-                to,
+        let mut arr = Arrangement::default();
+        let mut edges = Vec::new();
+        for (k, &(from, to)) in pairs.iter().enumerate() {
+            arr.pts.extend([from.min(to), from.max(to)]);
+            arr.pieces.push(Piece {
+                start: 2 * k as u32,
+                end: 2 * k as u32 + 2,
+                wind: [1, 0],
+            });
+            edges.push(Edge {
+                piece: k as u32,
+                forward: from < to,
                 from_id: id(from),
                 to_id: id(to),
-            })
-            .collect();
-        assemble(edges, points.len() as u32)
+            });
+        }
+        assemble(&arr, edges, points.len() as u32)
     }
 
     #[test]

@@ -17,7 +17,7 @@
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{cross, orient};
-use crate::shape::Segment;
+use crate::shape::{Arrangement, Piece};
 use crate::FillRule;
 use std::cmp::Ordering;
 
@@ -55,35 +55,39 @@ pub(crate) struct Sweep {
     pub vertices: u32,
 }
 
-/// Winding numbers of both operands on the right ("below") side of every segment.
+/// Winding numbers of both operands on the right ("below") side of every piece.
 ///
-/// `segs` must be noded and sorted by `(a, b)`. Events are the start points (in that
-/// order) and the few points where segments only end (local maxima in sweep order),
-/// found by galloping forward from each segment to where its end would start another:
-/// in ring order that is a few places on, so no sort of all ends is needed.
-pub(crate) fn windings_below(segs: &[Segment]) -> Result<Sweep> {
+/// The pieces must be noded and sorted by their first two points. Events are the start
+/// points (in that order) and the few points where pieces only end (local maxima in
+/// sweep order), found by galloping forward from each piece to where its end would start
+/// another: in ring order that is a few places on, so no sort of all ends is needed. An
+/// active piece is compared with an event point through its edge spanning the point's
+/// place in sweep order, kept in a cursor that only moves forward, since events come in
+/// sweep order: a piece of many edges costs one comparison per event it is compared
+/// with, plus one step per edge over the whole sweep.
+pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
+    let (pts, segs) = (&arr.pts, &arr.pieces);
     let n = segs.len();
-    debug_assert!(segs
-        .windows(2)
-        .all(|w| (w[0].a, w[0].b) <= (w[1].a, w[1].b)));
-    // Segments starting at one point, from bottom to top: for directions in the right
+    debug_assert!(segs.windows(2).all(|w| {
+        let key = |q: &Piece| (pts[q.start as usize], pts[q.start as usize + 1]);
+        key(&w[0]) <= key(&w[1])
+    }));
+    let first = |q: &Piece| pts[q.start as usize];
+    let second = |q: &Piece| pts[q.start as usize + 1];
+    // Pieces starting at one point, from bottom to top: for directions in the right
     // half plane, clockwise first. Only runs with a common start need reordering.
     let mut starts: Vec<u32> = (0..n as u32).collect();
     let mut run = 0;
     while run < n {
         let mut end = run + 1;
-        while end < n && segs[end].a == segs[run].a {
+        while end < n && first(&segs[end]) == first(&segs[run]) {
             end += 1;
         }
         if end - run > 1 {
             starts[run..end].sort_unstable_by(|&i, &j| {
                 let (s, t) = (&segs[i as usize], &segs[j as usize]);
-                0.cmp(&cross(
-                    s.b.x - s.a.x,
-                    s.b.y - s.a.y,
-                    t.b.x - t.a.x,
-                    t.b.y - t.a.y,
-                ))
+                let (sa, sb, ta, tb) = (first(s), second(s), first(t), second(t));
+                0.cmp(&cross(sb.x - sa.x, sb.y - sa.y, tb.x - ta.x, tb.y - ta.y))
             });
         }
         run = end;
@@ -91,8 +95,8 @@ pub(crate) fn windings_below(segs: &[Segment]) -> Result<Sweep> {
     let mut end_only: Vec<Point> = segs
         .iter()
         .enumerate()
-        .filter(|&(i, s)| !starts_somewhere(segs, i, s.b))
-        .map(|(_, s)| s.b)
+        .filter(|&(i, s)| !starts_somewhere(arr, i, arr.last(s)))
+        .map(|(_, s)| arr.last(s))
         .collect();
     end_only.sort_unstable();
     end_only.dedup();
@@ -100,43 +104,50 @@ pub(crate) fn windings_below(segs: &[Segment]) -> Result<Sweep> {
     let mut ids = vec![[u32::MAX; 2]; n];
     let mut vertex = 0u32;
     let mut below = vec![[0i32; 2]; n];
+    // Per piece, the index in `pts` of the first point of its edge at the sweep line.
+    let mut cursor: Vec<u32> = segs.iter().map(|q| q.start).collect();
+    let mut side = |j: u32, p: Point| -> Ordering {
+        let q = &segs[j as usize];
+        let c = &mut cursor[j as usize];
+        while *c + 2 < q.end && pts[*c as usize + 1] < p {
+            *c += 1;
+        }
+        orient(pts[*c as usize], pts[*c as usize + 1], p)
+    };
     let mut active: Vec<u32> = Vec::new();
     let (mut si, mut ei) = (0usize, 0usize);
     let mut inserting: Vec<u32> = Vec::new();
     loop {
         // The next event point: the smaller of the next start and the next end-only point.
         let p = match (starts.get(si), end_only.get(ei)) {
-            (Some(&s), Some(&e)) => segs[s as usize].a.min(e),
-            (Some(&s), None) => segs[s as usize].a,
+            (Some(&s), Some(&e)) => first(&segs[s as usize]).min(e),
+            (Some(&s), None) => first(&segs[s as usize]),
             (None, Some(&e)) => e,
             (None, None) => break,
         };
         if end_only.get(ei) == Some(&p) {
             ei += 1;
         }
-        // Segments strictly below p come first in the active list; those through p end
+        // Pieces strictly below p come first in the active list; those through p end
         // there (the arrangement is noded).
-        let k = active.partition_point(|&j| {
-            let s = &segs[j as usize];
-            orient(s.a, s.b, p) == Ordering::Greater
-        });
+        let k = active.partition_point(|&j| side(j, p) == Ordering::Greater);
         let mut m = 0;
         while k + m < active.len() {
-            let j = active[k + m] as usize;
-            if orient(segs[j].a, segs[j].b, p) != Ordering::Equal {
+            let j = active[k + m];
+            if side(j, p) != Ordering::Equal {
                 break;
             }
-            if segs[j].b != p {
+            if arr.last(&segs[j as usize]) != p {
                 return Err(GeomError::Internal(format!(
-                    "classification sweep: ({}, {}) lies inside an active segment",
+                    "classification sweep: ({}, {}) lies inside an active piece",
                     p.x, p.y
                 )));
             }
-            ids[j][1] = vertex;
+            ids[j as usize][1] = vertex;
             m += 1;
         }
         inserting.clear();
-        while si < n && segs[starts[si] as usize].a == p {
+        while si < n && first(&segs[starts[si] as usize]) == p {
             ids[starts[si] as usize][0] = vertex;
             inserting.push(starts[si]);
             si += 1;
@@ -157,7 +168,7 @@ pub(crate) fn windings_below(segs: &[Segment]) -> Result<Sweep> {
     }
     if !active.is_empty() || ids.iter().any(|e| e[1] == u32::MAX) {
         return Err(GeomError::Internal(
-            "classification sweep: a segment never ended".into(),
+            "classification sweep: a piece never ended".into(),
         ));
     }
     Ok(Sweep {
@@ -167,31 +178,33 @@ pub(crate) fn windings_below(segs: &[Segment]) -> Result<Sweep> {
     })
 }
 
-/// Whether some segment starts at `p`, the end of segment `i`: galloping forward from `i`
-/// (every start at `p > segs[i].a` comes after `i` in `(a, b)` order).
-fn starts_somewhere(segs: &[Segment], i: usize, p: Point) -> bool {
+/// Whether some piece starts at `p`, the end of piece `i`: galloping forward from `i`
+/// (every start at `p > first(i)` comes after `i` in sweep order).
+fn starts_somewhere(arr: &Arrangement, i: usize, p: Point) -> bool {
+    let segs = &arr.pieces;
     let (mut lo, mut step) = (i + 1, 1);
-    // Find a bound `hi` with segs[hi].a >= p, doubling the step.
+    // Find a bound `hi` with first(segs[hi]) >= p, doubling the step.
     let mut hi = lo;
-    while hi < segs.len() && segs[hi].a < p {
+    while hi < segs.len() && arr.first(&segs[hi]) < p {
         lo = hi + 1;
         hi += step;
         step *= 2;
     }
     let hi = hi.min(segs.len());
-    let at = lo + segs[lo..hi].partition_point(|s| s.a < p);
-    at < segs.len() && segs[at].a == p
+    let at = lo + segs[lo..hi].partition_point(|s| arr.first(s) < p);
+    at < segs.len() && arr.first(&segs[at]) == p
 }
 
-/// The class of every segment under each operand's fill rule (`None`: winding > 0, the
+/// The class of every piece under each operand's fill rule (`None`: winding > 0, the
 /// rule of polygon structure once orientations are fixed).
 pub(crate) fn classify(
-    segs: &[Segment],
+    arr: &Arrangement,
     fills: [Option<FillRule>; 2],
 ) -> Result<(Vec<EdgeClass>, Sweep)> {
-    let sweep = windings_below(segs)?;
+    let sweep = windings_below(arr)?;
     let fills = fills.map(|f| f.unwrap_or(FillRule::Positive));
-    let classes = segs
+    let classes = arr
+        .pieces
         .iter()
         .zip(&sweep.below)
         .map(|(s, w)| {
@@ -214,6 +227,7 @@ pub(crate) fn classify(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shape::Segment;
 
     fn seg(p: (i64, i64), q: (i64, i64), op: usize) -> Segment {
         Segment::directed(Point { x: p.0, y: p.1 }, Point { x: q.0, y: q.1 }, op, 0)
@@ -231,7 +245,9 @@ mod tests {
         let mut segs = square(0, 10);
         segs.extend(square(2, 4));
         segs.sort_unstable_by_key(|s| (s.a, s.b));
-        let below = windings_below(&segs).unwrap().below;
+        let below = windings_below(&Arrangement::from_segments(&segs))
+            .unwrap()
+            .below;
         for (s, w) in segs.iter().zip(&below) {
             let inner = s.a.x >= 2 && s.b.x <= 4 && s.a.y >= 2 && s.b.y <= 4;
             let horizontal = s.a.y == s.b.y;

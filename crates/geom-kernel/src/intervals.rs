@@ -42,6 +42,23 @@ impl<T: Copy + PartialOrd> IntervalList<T> {
         IntervalList { spans: out }
     }
 
+    /// The intersection of two single spans, without building lists: what
+    /// [`IntervalList::intersection`] gives for `new([a])` and `new([b])`, as the one span
+    /// it can hold. The collinear-overlap step calls this for every pair of collinear
+    /// edges, so it must not allocate.
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::IntervalList;
+    /// assert_eq!(IntervalList::span_intersection((0, 4), (2, 9)), Some((2, 4)));
+    /// assert_eq!(IntervalList::span_intersection((0, 2), (2, 9)), None);
+    /// ```
+    pub fn span_intersection(a: (T, T), b: (T, T)) -> Option<(T, T)> {
+        let lo = if a.0 < b.0 { b.0 } else { a.0 };
+        let hi = if a.1 < b.1 { a.1 } else { b.1 };
+        (lo < hi).then_some((lo, hi))
+    }
+
     /// The intervals, sorted and disjoint.
     pub fn spans(&self) -> &[(T, T)] {
         &self.spans
@@ -179,5 +196,25 @@ mod tests {
         assert!(list(&[(2, 3)]).difference(&list(&[(0, 10)])).is_empty());
         assert!(list(&[]).union(&list(&[])).is_empty());
         assert_eq!(list(&[]).union(&b).spans(), b.spans());
+    }
+
+    #[test]
+    fn span_intersection_agrees_with_the_list_intersection() {
+        for a0 in -3..4 {
+            for a1 in -3..4 {
+                for b0 in -3..4 {
+                    for b1 in -3..4 {
+                        let lists = IntervalList::new([(a0, a1)])
+                            .intersection(&IntervalList::new([(b0, b1)]));
+                        let direct = IntervalList::span_intersection((a0, a1), (b0, b1));
+                        assert_eq!(
+                            lists.spans().first().copied(),
+                            direct,
+                            "{a0} {a1} {b0} {b1}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }

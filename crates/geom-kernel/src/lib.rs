@@ -41,6 +41,7 @@
 //! `O(n log n)` sweep; assembly sorts the kept edges once.
 
 pub mod assemble;
+pub mod chains;
 pub mod classify;
 pub mod error;
 pub mod grid;

@@ -5,23 +5,22 @@
 //! stored in sweep order) and resolved with interval-list booleans: the shared part
 //! `S ∩ T` becomes one piece of the arrangement, the remainders `S \ T` and `T \ S` stay
 //! ordinary fragments. The pieces are cut at the ends of the shared interval; once both
-//! are cut, the shared piece is the same segment twice and [`merge_coincident`] keeps it
-//! once with both operands' windings — *shared, same direction* when the two windings
+//! are cut, the shared piece is the same segment twice and the noder
+//! ([`crate::chains`]) keeps it once with both operands' windings — *shared, same direction* when the two windings
 //! have the same sign, *shared, opposite direction* when they differ.
 
 use crate::grid::Point;
 use crate::intervals::IntervalList;
-use crate::shape::{Segment, NO_RING};
+use crate::shape::Segment;
 
 /// Where two collinear segments must be cut so that their common part is a whole piece
 /// of each: up to two points inside `s`, up to two inside `t`.
 pub(crate) fn collinear_cuts(s: &Segment, t: &Segment) -> ([Option<Point>; 2], [Option<Point>; 2]) {
     // Parameter along the common line: x, or y for a vertical line.
     let param = |p: Point| if s.a.x != s.b.x { p.x } else { p.y };
-    let si = IntervalList::new([(param(s.a), param(s.b))]);
-    let ti = IntervalList::new([(param(t.a), param(t.b))]);
-    let shared = si.intersection(&ti);
-    let Some(&(lo, hi)) = shared.spans().first() else {
+    let shared =
+        IntervalList::span_intersection((param(s.a), param(s.b)), (param(t.a), param(t.b)));
+    let Some((lo, hi)) = shared else {
         return ([None; 2], [None; 2]);
     };
     let point_at = |v: i64| [s.a, s.b, t.a, t.b].into_iter().find(|&p| param(p) == v);
@@ -30,52 +29,6 @@ pub(crate) fn collinear_cuts(s: &Segment, t: &Segment) -> ([Option<Point>; 2], [
         [lo, hi].map(|v| if inside(v) { point_at(v) } else { None })
     };
     (cuts(s), cuts(t))
-}
-
-/// Merges identical segments, adding their windings; drops segments whose windings
-/// cancel (a zero-area spike or an edge run once each way), which bound nothing.
-///
-/// Returns the merged segments, sorted by `(a, b)`, and for each whether any of its parts
-/// was `dirty`.
-#[cfg(test)]
-pub(crate) fn merge_coincident(mut segs: Vec<(Segment, bool)>) -> (Vec<Segment>, Vec<bool>) {
-    segs.sort_unstable_by_key(|(s, _)| (s.a, s.b));
-    combine_sorted(segs)
-}
-
-/// [`merge_coincident`] of a list already sorted by `(a, b)`.
-pub(crate) fn combine_sorted(segs: Vec<(Segment, bool)>) -> (Vec<Segment>, Vec<bool>) {
-    let mut out: Vec<Segment> = Vec::with_capacity(segs.len());
-    let mut dirty: Vec<bool> = Vec::with_capacity(segs.len());
-    for (s, d) in segs {
-        match out.last_mut() {
-            Some(last) if last.a == s.a && last.b == s.b => {
-                last.wind[0] += s.wind[0];
-                last.wind[1] += s.wind[1];
-                if last.ring != s.ring {
-                    last.ring = NO_RING;
-                }
-                if let Some(flag) = dirty.last_mut() {
-                    *flag |= d;
-                }
-            }
-            _ => {
-                out.push(s);
-                dirty.push(d);
-            }
-        }
-    }
-    let mut k = 0;
-    for i in 0..out.len() {
-        if out[i].wind != [0, 0] {
-            out[k] = out[i];
-            dirty[k] = dirty[i];
-            k += 1;
-        }
-    }
-    out.truncate(k);
-    dirty.truncate(k);
-    (out, dirty)
 }
 
 #[cfg(test)]
@@ -108,15 +61,5 @@ mod tests {
     fn touching_collinear_segments_are_not_cut() {
         let (cs, ct) = collinear_cuts(&seg(0, 0, 2, 2, 0), &seg(2, 2, 5, 5, 1));
         assert_eq!((cs, ct), ([None; 2], [None; 2]));
-    }
-
-    #[test]
-    fn merge_adds_windings_and_drops_cancelled() {
-        let same = [seg(0, 0, 1, 0, 0), seg(0, 0, 1, 0, 1)];
-        let opposite = [seg(0, 1, 1, 1, 0), seg(1, 1, 0, 1, 0)];
-        let all = same.iter().chain(&opposite).map(|&s| (s, false)).collect();
-        let (merged, _) = merge_coincident(all);
-        assert_eq!(merged.len(), 1);
-        assert_eq!(merged[0].wind, [1, 1]);
     }
 }

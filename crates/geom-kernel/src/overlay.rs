@@ -2,12 +2,12 @@
 //! selection per operation and ring assembly.
 
 use crate::assemble::{assemble, Edge, GridPolygons};
+use crate::chains::{node_rings, RingInput};
 use crate::classify::{classify, EdgeClass};
 use crate::error::{GeomError, Location, Result};
 use crate::grid::{Grid, Point, MAX_COORD};
 use crate::orient::{fix_orientation, has_repeated_vertex, Role};
-use crate::shape::{MultiPolygon, RingsView, Segment, NO_RING};
-use crate::split::node;
+use crate::shape::{MultiPolygon, RingsView};
 use crate::{BoolOp, FillRule};
 
 /// One ring on the grid, with where it came from.
@@ -158,41 +158,38 @@ fn distinct_at_least_three(pts: &[Point]) -> bool {
         .any(|&p| crate::predicates::orient(p0, p1, p) != std::cmp::Ordering::Equal)
 }
 
-/// The segments of both operands, orientation fixed where the fill rule asks for it.
-fn segments(ops: &[GridOperand; 2]) -> Vec<Segment> {
-    let total: usize = ops.iter().flat_map(|o| &o.rings).map(|r| r.pts.len()).sum();
-    let mut segs = Vec::with_capacity(total);
+/// Orientation fixing (step 1) in place: shells counter-clockwise, holes clockwise,
+/// for the rings of polygon structure not already in the convention.
+fn orient_rings(ops: &mut [GridOperand; 2]) {
+    for op in ops.iter_mut().filter(|o| o.fill.is_none()) {
+        for ring in op.rings.iter_mut().filter(|r| !r.oriented) {
+            let role = if ring.ring == 0 {
+                Role::Shell
+            } else {
+                Role::Hole
+            };
+            fix_orientation(&mut ring.pts, role);
+        }
+    }
+}
+
+/// The rings of both operands as the noder reads them, tagged in order; only rings of
+/// polygon structure that may meet themselves are watched.
+fn ring_inputs(ops: &[GridOperand; 2]) -> Vec<RingInput<'_>> {
     let mut tag = 0u32;
-    let mut fixed: Vec<Point> = Vec::new();
+    let mut out = Vec::with_capacity(ops[0].rings.len() + ops[1].rings.len());
     for (k, op) in ops.iter().enumerate() {
         for ring in &op.rings {
-            let pts: &[Point] = if op.fill.is_none() && !ring.oriented {
-                fixed.clear();
-                fixed.extend_from_slice(&ring.pts);
-                let role = if ring.ring == 0 {
-                    Role::Shell
-                } else {
-                    Role::Hole
-                };
-                fix_orientation(&mut fixed, role);
-                &fixed
-            } else {
-                &ring.pts
-            };
-            // Only rings of polygon structure that may meet themselves are watched.
-            let watch = if needs_tracking(op) && !ring.oriented {
-                tag
-            } else {
-                NO_RING
-            };
-            let n = pts.len();
-            for i in 0..n {
-                segs.push(Segment::directed(pts[i], pts[(i + 1) % n], k, watch));
-            }
+            out.push(RingInput {
+                pts: &ring.pts,
+                operand: k,
+                tag,
+                watch: needs_tracking(op) && !ring.oriented,
+            });
             tag += 1;
         }
     }
-    segs
+    out
 }
 
 /// Replaces the rings of polygon structure that cross or touch themselves with the
@@ -382,38 +379,35 @@ pub(crate) fn overlay_grid_many(
     if !pre.is_empty() {
         normalize_rings(&mut ops, &pre)?;
     }
+    orient_rings(&mut ops);
     let track = ops.iter().any(needs_tracking);
-    let mut noded = node(segments(&ops), track)?;
+    let mut noded = node_rings(&ring_inputs(&ops), track)?;
     if !noded.nonsimple_rings.is_empty() {
         normalize_rings(&mut ops, &noded.nonsimple_rings)?;
-        noded = node(segments(&ops), false)?;
+        noded = node_rings(&ring_inputs(&ops), false)?;
     }
-    let (classes, sweep) = classify(&noded.segments, [ops[0].fill, ops[1].fill])?;
+    let arr = &noded.arrangement;
+    let (classes, sweep) = classify(arr, [ops[0].fill, ops[1].fill])?;
     wanted
         .iter()
         .map(|&op| {
-            let edges = noded
-                .segments
+            let edges = classes
                 .iter()
-                .zip(&classes)
                 .zip(&sweep.ends)
-                .filter_map(|((s, &c), &[ia, ib])| {
-                    select(op, c).map(|left| {
-                        let (from, to, from_id, to_id) = if left {
-                            (s.a, s.b, ia, ib)
-                        } else {
-                            (s.b, s.a, ib, ia)
-                        };
+                .enumerate()
+                .filter_map(|(i, (&c, &[ia, ib]))| {
+                    select(op, c).map(|forward| {
+                        let (from_id, to_id) = if forward { (ia, ib) } else { (ib, ia) };
                         Edge {
-                            from,
-                            to,
+                            piece: i as u32,
+                            forward,
                             from_id,
                             to_id,
                         }
                     })
                 })
                 .collect();
-            assemble(edges, sweep.vertices)
+            assemble(arr, edges, sweep.vertices)
         })
         .collect()
 }

@@ -137,9 +137,6 @@ impl MultiPolygon {
     }
 }
 
-/// The "no ring" tag of a segment merged from several rings.
-pub(crate) const NO_RING: u32 = u32::MAX;
-
 /// A segment of the arrangement, stored with `a < b` in sweep order.
 ///
 /// `wind[k]` is the net number of times operand `k`'s boundary runs along the segment
@@ -150,7 +147,7 @@ pub struct Segment {
     pub a: Point,
     pub b: Point,
     pub wind: [i32; 2],
-    /// The input ring it came from, or [`NO_RING`].
+    /// The input ring it came from (a tag for messages and self-contact).
     pub(crate) ring: u32,
 }
 
@@ -175,5 +172,56 @@ impl Segment {
                 ring,
             }
         }
+    }
+}
+
+/// A piece of a noded [`Arrangement`]: the polyline `pts[start..end]` (at least two
+/// points, increasing in sweep order), which meets the rest of the arrangement at its
+/// two ends only. `wind` as for [`Segment`], for every edge of the piece.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Piece {
+    pub start: u32,
+    pub end: u32,
+    pub wind: [i32; 2],
+}
+
+/// A noded arrangement: pieces over one point buffer, sorted by their first two points.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Arrangement {
+    pub pts: Vec<Point>,
+    pub pieces: Vec<Piece>,
+}
+
+impl Arrangement {
+    /// Noded segments (sorted by `(a, b)`) as an arrangement of two-point pieces.
+    #[cfg(test)]
+    pub(crate) fn from_segments(segs: &[Segment]) -> Arrangement {
+        let pts = segs.iter().flat_map(|s| [s.a, s.b]).collect();
+        let pieces = (0..segs.len() as u32)
+            .map(|i| Piece {
+                start: 2 * i,
+                end: 2 * i + 2,
+                wind: segs[i as usize].wind,
+            })
+            .collect();
+        Arrangement { pts, pieces }
+    }
+
+    /// The points of a piece, in sweep order.
+    #[cfg(test)]
+    pub(crate) fn points(&self, q: &Piece) -> &[Point] {
+        &self.pts[q.start as usize..q.end as usize]
+    }
+
+    /// A piece's first point.
+    #[inline]
+    pub(crate) fn first(&self, q: &Piece) -> Point {
+        self.pts[q.start as usize]
+    }
+
+    /// A piece's last point.
+    #[inline]
+    pub(crate) fn last(&self, q: &Piece) -> Point {
+        self.pts[q.end as usize - 1]
     }
 }

@@ -1,78 +1,39 @@
-//! Step 2, parametric split: every crossing of two edges is stored on both edges and each
-//! edge is split into fragments between consecutive parameters.
+//! Step 2, parametric split: where two edges must be cut so that they meet only at
+//! common endpoints, and snap rounding's hot pixels.
 //!
-//! On the grid a crossing's parameter `alpha = num / den` is exact, but the point it
-//! names must be rounded to the grid, which moves it by up to half a unit. The rounded
-//! fragments can then cross other edges, or pass through other vertices, where the exact
-//! ones did not; so the split is repeated on the new fragments until the arrangement is
-//! *noded*: any two segments meet only at common endpoints or coincide. Those are the
-//! consistency conditions of snap rounding (Hobby, "Practical segment intersection with
-//! finite precision output", 1999): every segment through a rounded crossing's unit cell
-//! (a hot pixel) is cut at that point too, no vertex lies inside a segment, and no two
-//! segments cross. Hot pixels keep nearly parallel segments from walking: without them a
-//! rounded crossing can make a new crossing one unit along, pass after pass. In practice
-//! the repetition ends after one extra pass over the few new fragments.
+//! Every crossing of two edges is stored on both edges and each edge is split into
+//! fragments between consecutive parameters. On the grid a crossing's parameter
+//! `alpha = num / den` is exact, but the point it names must be rounded to the grid, which
+//! moves it by up to half a unit. The rounded fragments can then cross other edges, or
+//! pass through other vertices, where the exact ones did not; so the split is repeated on
+//! the new fragments until the arrangement is *noded*: any two segments meet only at
+//! common endpoints or coincide. Those are the consistency conditions of snap rounding
+//! (Hobby, "Practical segment intersection with finite precision output", 1999): every
+//! segment through a rounded crossing's unit cell (a hot pixel) is cut at that point too,
+//! no vertex lies inside a segment, and no two segments cross. Hot pixels keep nearly
+//! parallel segments from walking: without them a rounded crossing can make a new
+//! crossing one unit along, pass after pass. In practice the repetition ends after one
+//! extra pass over the few new fragments.
 //!
-//! Candidate pairs come from a sweep over x; in repeated passes only pairs with a new
-//! fragment are tested, since an old pair was found apart before.
+//! This module decides for one pair ([`pair_cuts`]) and one cell ([`passes_through_cell`]);
+//! [`crate::chains`] finds the pairs and cells and repeats the passes.
 
-use crate::error::{GeomError, Result};
 use crate::grid::Point;
-use crate::overlap::{collinear_cuts, combine_sorted};
-use crate::predicates::{crossing_point, dot, orient};
-use crate::shape::{Segment, NO_RING};
+use crate::overlap::collinear_cuts;
+use crate::predicates::{crossing_point, orient};
+use crate::shape::Segment;
 use std::cmp::Ordering::Equal;
-
-/// How many passes of splitting may pass before the kernel reports a fault.
-const MAX_PASSES: usize = 64;
-
-/// A noded arrangement.
-pub(crate) struct Noded {
-    pub segments: Vec<Segment>,
-    /// Input rings found to cross or touch themselves (only when tracked).
-    pub nonsimple_rings: Vec<u32>,
-}
-
-/// Splits `segments` until no two cross or touch except at common endpoints, merging
-/// coincident pieces. With `track_rings`, also reports the rings that meet themselves
-/// other than at the common vertex of consecutive edges.
-pub(crate) fn node(segments: Vec<Segment>, track_rings: bool) -> Result<Noded> {
-    // The first pass runs on the segments as given, unmerged, so that every segment still
-    // knows its ring: a ring crossing itself along an edge it shares with another ring
-    // is still seen.
-    // Kept sorted by (a, b) throughout: by `a.x` for the sweep, and coincident segments
-    // side by side for merging.
-    let mut segs: Vec<Segment> = segments.into_iter().filter(|s| s.a != s.b).collect();
-    segs.sort_by_key(|s| (s.a, s.b));
-    let mut dirty = vec![true; segs.len()];
-    let mut nonsimple = Vec::new();
-    for pass in 0..MAX_PASSES {
-        let track = track_rings && pass == 0;
-        let cuts = find_cuts(&segs, &dirty, track, &mut nonsimple);
-        if cuts.is_empty() {
-            nonsimple.sort_unstable();
-            nonsimple.dedup();
-            let (segments, _) = combine_sorted(segs.into_iter().map(|s| (s, false)).collect());
-            return Ok(Noded {
-                segments,
-                nonsimple_rings: nonsimple,
-            });
-        }
-        let (uncut, mut pieces) = apply_cuts(segs, cuts);
-        pieces.sort_unstable_by_key(|(s, _)| (s.a, s.b));
-        (segs, dirty) = combine_sorted(merge_sorted(uncut, pieces));
-    }
-    Err(GeomError::Internal(format!(
-        "noding did not settle after {MAX_PASSES} passes"
-    )))
-}
 
 /// Up to two cut points for each of two segments.
 pub(crate) type Cuts = ([Option<Point>; 2], [Option<Point>; 2]);
 
 /// Where `s` and `t` must be cut so that they meet only at common endpoints; `None` when
 /// they already do.
-fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
+pub(crate) fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
+    if (s.a, s.b) == (t.a, t.b) {
+        // Coincident: already a whole piece of each (shared edges of neighbours).
+        return None;
+    }
     let o1 = orient(s.a, s.b, t.a);
     let o2 = orient(s.a, s.b, t.b);
     if o1 == Equal && o2 == Equal {
@@ -102,73 +63,11 @@ fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
     (cuts != ([None; 2], [None; 2])).then_some(cuts)
 }
 
-fn find_cuts(
-    segs: &[Segment],
-    dirty: &[bool],
-    track: bool,
-    nonsimple: &mut Vec<u32>,
-) -> Vec<(u32, Point)> {
-    let mut cuts = Vec::new();
-    if !dirty.iter().any(|&d| d) {
-        return cuts;
-    }
-    let mut hot = Vec::new();
-    for_each_meeting(segs, Some(dirty), |i, j, (cs, ct)| {
-        let (s, t) = (&segs[i as usize], &segs[j as usize]);
-        for p in cs.into_iter().chain(ct).flatten() {
-            // A point that is no endpoint of the pair is a rounded crossing.
-            if ![s.a, s.b, t.a, t.b].contains(&p) {
-                hot.push(p);
-            }
-        }
-        cuts.extend(cs.into_iter().flatten().map(|p| (i, p)));
-        cuts.extend(ct.into_iter().flatten().map(|p| (j, p)));
-        if track && s.ring == t.ring && s.ring != NO_RING {
-            nonsimple.push(s.ring);
-        }
-    });
-    snap_to_hot_pixels(segs, hot, &mut cuts);
-    cuts
-}
-
-/// Snap rounding's hot pixels: every segment that passes through the unit cell around a
-/// rounded crossing point is cut there too, so that segments which the rounding brought
-/// together meet at that point instead of crossing again one cell further on. Without
-/// this, nearly parallel segments crossing a third one can make every pass produce a
-/// new crossing one grid unit along from the last, a walk that never settles.
-fn snap_to_hot_pixels(segs: &[Segment], mut hot: Vec<Point>, cuts: &mut Vec<(u32, Point)>) {
-    if hot.is_empty() {
-        return;
-    }
-    hot.sort_unstable();
-    hot.dedup();
-    let columns = HotColumns::new(&hot);
-    let mut near = Vec::new();
-    for (i, s) in segs.iter().enumerate() {
-        near.clear();
-        columns.near(s, &mut near);
-        for &h in &near {
-            // Only cells the segment's box meets (h inside the box), and not its own ends.
-            let (y0, y1) = if s.a.y <= s.b.y {
-                (s.a.y, s.b.y)
-            } else {
-                (s.b.y, s.a.y)
-            };
-            if h.x < s.a.x || h.x > s.b.x || h.y < y0 || h.y > y1 || h == s.a || h == s.b {
-                continue;
-            }
-            if passes_through_cell(s, h) {
-                cuts.push((i as u32, h));
-            }
-        }
-    }
-}
-
 /// Hot points in vertical columns, each sorted by y, so a segment finds the hot points
 /// near it by walking the columns it spans and searching each for the y-range the
 /// segment covers there — not by scanning every hot point under its x-range, which for
 /// long edges among many crossings (spiky stars) is quadratic.
-struct HotColumns {
+pub(crate) struct HotColumns {
     x0: i64,
     width: i64,
     /// Per column, the hot points sorted by y.
@@ -176,7 +75,7 @@ struct HotColumns {
 }
 
 impl HotColumns {
-    fn new(hot: &[Point]) -> Self {
+    pub(crate) fn new(hot: &[Point]) -> Self {
         let x0 = hot.iter().map(|p| p.x).min().unwrap_or(0);
         let x1 = hot.iter().map(|p| p.x).max().unwrap_or(0);
         let count = (hot.len() as f64).sqrt().ceil().max(1.0) as i64;
@@ -194,7 +93,7 @@ impl HotColumns {
 
     /// Pushes every hot point that may lie within one unit of segment `s` (a superset,
     /// filtered exactly by the caller).
-    fn near(&self, s: &Segment, out: &mut Vec<Point>) {
+    pub(crate) fn near(&self, s: &Segment, out: &mut Vec<Point>) {
         let last = self.columns.len() as i64 - 1;
         let col = |x: i64| ((x - self.x0).div_euclid(self.width)).clamp(0, last.max(0));
         let (c0, c1) = (col(s.a.x - 1), col(s.b.x + 1));
@@ -232,7 +131,7 @@ impl HotColumns {
 /// Whether the segment's line passes through the closed unit cell centred on `h` (the
 /// boxes are known to overlap): not all four corners strictly on one side. Exact, on
 /// doubled coordinates.
-fn passes_through_cell(s: &Segment, h: Point) -> bool {
+pub(crate) fn passes_through_cell(s: &Segment, h: Point) -> bool {
     let double = |p: Point| Point {
         x: 2 * p.x,
         y: 2 * p.y,
@@ -255,40 +154,22 @@ fn passes_through_cell(s: &Segment, h: Point) -> bool {
 
 /// Calls `f(i, j, cuts)` for every pair of segments that meet other than at common
 /// endpoints (a crossing, an endpoint inside the other, a partial collinear overlap),
-/// found by a sweep over x; `segs` must be sorted by `a.x`. With `dirty`, pairs of two
-/// clean segments are skipped.
-pub(crate) fn for_each_meeting(
-    segs: &[Segment],
-    dirty: Option<&[bool]>,
-    mut f: impl FnMut(u32, u32, Cuts),
-) {
-    let y_range = |s: &Segment| {
-        if s.a.y <= s.b.y {
-            (s.a.y, s.b.y)
-        } else {
-            (s.b.y, s.a.y)
-        }
-    };
-    if let Some(d) = dirty {
-        if few_dirty_meetings(segs, d, &y_range, &mut f) {
-            return;
-        }
-    }
-    // Active entries carry what the scan reads (end x, y range, dirty flag) beside the
-    // index, so the scan over a long active list is linear in memory, not a chase
-    // through the segment array.
+/// found by a sweep over x; `segs` must be sorted by `a.x`. The validator's check of
+/// every pair; the overlay finds its pairs chain against chain ([`crate::chains`]).
+pub(crate) fn for_each_meeting(segs: &[Segment], mut f: impl FnMut(u32, u32, Cuts)) {
+    // Active entries carry what the scan reads (end x, y range) beside the index, so the
+    // scan over a long active list is linear in memory, not a chase through the segment
+    // array.
     struct Active {
         end_x: i64,
         y0: i64,
         y1: i64,
         index: u32,
-        dirty: bool,
     }
     let mut active: Vec<Active> = Vec::new();
     for (i, s) in segs.iter().enumerate() {
         let i = i as u32;
-        let (sy0, sy1) = y_range(s);
-        let s_dirty = dirty.is_none_or(|d| d[i as usize]);
+        let (sy0, sy1) = (s.a.y.min(s.b.y), s.a.y.max(s.b.y));
         let mut k = 0;
         while k < active.len() {
             let t = &active[k];
@@ -297,7 +178,7 @@ pub(crate) fn for_each_meeting(
                 continue;
             }
             k += 1;
-            if !(s_dirty || t.dirty) || t.y1 < sy0 || sy1 < t.y0 {
+            if t.y1 < sy0 || sy1 < t.y0 {
                 continue;
             }
             if let Some(cuts) = pair_cuts(s, &segs[t.index as usize]) {
@@ -309,196 +190,37 @@ pub(crate) fn for_each_meeting(
             y0: sy0,
             y1: sy1,
             index: i,
-            dirty: s_dirty,
         });
     }
-}
-
-/// The meetings of the few dirty segments of a later pass, without sweeping the rest:
-/// a segment that meets dirty segment `d` starts at most the widest segment's x-extent
-/// before `d` does, so its candidates are one binary-searched range of the `a.x` order.
-/// Returns false, doing nothing, when those ranges would cover more than the whole list
-/// (long segments), where the sweep is cheaper.
-fn few_dirty_meetings(
-    segs: &[Segment],
-    dirty: &[bool],
-    y_range: &dyn Fn(&Segment) -> (i64, i64),
-    f: &mut impl FnMut(u32, u32, Cuts),
-) -> bool {
-    let wanted: Vec<usize> = (0..segs.len()).filter(|&i| dirty[i]).collect();
-    if wanted.len() * 8 > segs.len() {
-        return false;
-    }
-    let widest = segs.iter().map(|s| s.b.x - s.a.x).max().unwrap_or(0);
-    let ranges: Vec<(usize, usize)> = wanted
-        .iter()
-        .map(|&d| {
-            let s = &segs[d];
-            let lo = segs.partition_point(|t| t.a.x < s.a.x.saturating_sub(widest));
-            let hi = segs.partition_point(|t| t.a.x <= s.b.x);
-            (lo, hi)
-        })
-        .collect();
-    if ranges.iter().map(|(lo, hi)| hi - lo).sum::<usize>() > segs.len() {
-        return false;
-    }
-    for (&d, &(lo, hi)) in wanted.iter().zip(&ranges) {
-        let s = &segs[d];
-        let (sy0, sy1) = y_range(s);
-        for (j, t) in segs.iter().enumerate().take(hi).skip(lo) {
-            // A pair of two dirty segments is met from the smaller index only.
-            if j == d || (dirty[j] && j < d) || t.b.x < s.a.x {
-                continue;
-            }
-            let (ty0, ty1) = y_range(t);
-            if ty1 < sy0 || sy1 < ty0 {
-                continue;
-            }
-            // Keep the sweep's convention: the first segment is the later-starting one.
-            let (i, j) = if j < d { (d, j) } else { (j, d) };
-            if let Some(cuts) = pair_cuts(&segs[i], &segs[j]) {
-                f(i as u32, j as u32, cuts);
-            }
-        }
-    }
-    true
-}
-
-/// Two lists sorted by `(a, b)` as one sorted list, in linear time.
-fn merge_sorted(a: Vec<(Segment, bool)>, b: Vec<(Segment, bool)>) -> Vec<(Segment, bool)> {
-    let mut out = Vec::with_capacity(a.len() + b.len());
-    let mut b = b.into_iter().peekable();
-    for x in a {
-        while let Some(y) = b.next_if(|y| (y.0.a, y.0.b) < (x.0.a, x.0.b)) {
-            out.push(y);
-        }
-        out.push(x);
-    }
-    out.extend(b);
-    out
-}
-
-/// Cuts every segment at its cut points (sorted by their parameter along it). Returns
-/// the uncut segments (clean, in their order) and the new fragments (dirty, unsorted).
-type Split = (Vec<(Segment, bool)>, Vec<(Segment, bool)>);
-
-fn apply_cuts(segs: Vec<Segment>, mut cuts: Vec<(u32, Point)>) -> Split {
-    cuts.sort_unstable();
-    cuts.dedup();
-    let mut out = Vec::with_capacity(segs.len());
-    let mut pieces = Vec::with_capacity(3 * cuts.len());
-    let mut c = 0;
-    for (i, s) in segs.into_iter().enumerate() {
-        let start = c;
-        while c < cuts.len() && cuts[c].0 as usize == i {
-            c += 1;
-        }
-        if start == c {
-            out.push((s, false));
-            continue;
-        }
-        let mut points: Vec<Point> = cuts[start..c].iter().map(|&(_, p)| p).collect();
-        points.sort_by_key(|&p| dot(s.a, s.b, p));
-        let mut prev = s.a;
-        for p in points.into_iter().chain(std::iter::once(s.b)) {
-            if p == prev {
-                continue;
-            }
-            let piece = if prev < p {
-                Segment { a: prev, b: p, ..s }
-            } else {
-                Segment {
-                    a: p,
-                    b: prev,
-                    wind: [-s.wind[0], -s.wind[1]],
-                    ring: s.ring,
-                }
-            };
-            pieces.push((piece, true));
-            prev = p;
-        }
-    }
-    (out, pieces)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn p(x: i64, y: i64) -> Point {
-        Point { x, y }
-    }
-
-    fn ring(points: &[(i64, i64)], operand: usize, tag: u32) -> Vec<Segment> {
-        let pts: Vec<Point> = points.iter().map(|&(x, y)| p(x, y)).collect();
-        (0..pts.len())
-            .map(|i| Segment::directed(pts[i], pts[(i + 1) % pts.len()], operand, tag))
-            .collect()
-    }
-
-    fn assert_noded(segs: &[Segment]) {
-        for (i, s) in segs.iter().enumerate() {
-            for t in &segs[i + 1..] {
-                assert!(pair_cuts(s, t).is_none(), "{s:?} and {t:?} still meet");
-                assert!((s.a, s.b) != (t.a, t.b), "duplicate {s:?}");
-            }
-        }
+    fn seg(ax: i64, ay: i64, bx: i64, by: i64) -> Segment {
+        Segment::directed(Point { x: ax, y: ay }, Point { x: bx, y: by }, 0, 0)
     }
 
     #[test]
-    fn two_crossing_squares() {
-        let mut segs = ring(&[(0, 0), (4, 0), (4, 4), (0, 4)], 0, 0);
-        segs.extend(ring(&[(2, 2), (6, 2), (6, 6), (2, 6)], 1, 1));
-        let noded = node(segs, true).unwrap();
-        assert_eq!(noded.segments.len(), 12);
-        assert!(noded.nonsimple_rings.is_empty());
-        assert_noded(&noded.segments);
+    fn a_proper_crossing_cuts_both_at_the_rounded_point() {
+        let (cs, ct) = pair_cuts(&seg(0, 0, 4, 3), &seg(0, 3, 4, 0)).unwrap();
+        // The exact crossing is (2, 1.5); halves round away from zero.
+        assert_eq!(cs, [Some(Point { x: 2, y: 2 }), None]);
+        assert_eq!(ct, cs);
     }
 
     #[test]
-    fn shared_edges_merge_with_both_windings() {
-        let mut segs = ring(&[(0, 0), (4, 0), (4, 4), (0, 4)], 0, 0);
-        segs.extend(ring(&[(4, 1), (8, 1), (8, 3), (4, 3)], 1, 1));
-        let noded = node(segs, false).unwrap();
-        assert_noded(&noded.segments);
-        let shared = noded
-            .segments
-            .iter()
-            .find(|s| s.a == p(4, 1) && s.b == p(4, 3))
-            .unwrap();
-        // A runs up the shared piece, B runs down it: shared, opposite direction.
-        assert_eq!(shared.wind, [1, -1]);
+    fn an_endpoint_inside_the_other_cuts_only_the_other() {
+        let (cs, ct) = pair_cuts(&seg(0, 0, 4, 0), &seg(2, 0, 2, 5)).unwrap();
+        assert_eq!((cs, ct), ([Some(Point { x: 2, y: 0 }), None], [None, None]));
     }
 
     #[test]
-    fn bowtie_is_reported_non_simple() {
-        let segs = ring(&[(0, 0), (4, 4), (4, 0), (0, 4)], 0, 7);
-        let noded = node(segs, true).unwrap();
-        assert_eq!(noded.nonsimple_rings, vec![7]);
-        assert_noded(&noded.segments);
-    }
-
-    #[test]
-    fn rounded_crossings_are_renoded() {
-        // Many nearly parallel segments through one region: crossings round to grid points
-        // that may lie off the exact lines; the result must still be noded.
-        let mut segs = Vec::new();
-        for k in 0..12i64 {
-            segs.push(Segment::directed(
-                p(-1000 + 7 * k, -999 + k * k),
-                p(1000 - 3 * k, 1001 - 5 * k),
-                0,
-                NO_RING,
-            ));
-            segs.push(Segment::directed(
-                p(-1000 + k, 1000 - 13 * k),
-                p(1000 + 2 * k, -1000 + k),
-                1,
-                NO_RING,
-            ));
-        }
-        let noded = node(segs, false).unwrap();
-        assert_noded(&noded.segments);
+    fn common_endpoints_and_coincident_segments_need_no_cut() {
+        assert!(pair_cuts(&seg(0, 0, 4, 0), &seg(4, 0, 6, 5)).is_none());
+        assert!(pair_cuts(&seg(0, 0, 4, 0), &seg(4, 0, 0, 0)).is_none());
+        assert!(pair_cuts(&seg(0, 0, 1, 1), &seg(3, 3, 5, 5)).is_none());
     }
 }
 
@@ -541,7 +263,7 @@ mod hot_column_tests {
             if p == q {
                 continue;
             }
-            let s = Segment::directed(p, q, 0, NO_RING);
+            let s = Segment::directed(p, q, 0, 0);
             let (y0, y1) = (s.a.y.min(s.b.y), s.a.y.max(s.b.y));
             let brute: Vec<Point> = sorted
                 .iter()

@@ -9,14 +9,15 @@
 //! cutting it in two), which the kernel's own output never violates by construction.
 
 use crate::assemble::contains_doubled;
+use crate::chains::{node_rings, RingInput};
 use crate::classify::windings_below;
 use crate::error::Result;
 use crate::grid::{Grid, Point};
 use crate::orient::{fix_orientation, Role};
 use crate::overlay::show;
 use crate::predicates::{doubled_area, orient};
-use crate::shape::{RingsView, Segment, NO_RING};
-use crate::split::{for_each_meeting, node};
+use crate::shape::{Piece, RingsView, Segment};
+use crate::split::for_each_meeting;
 use ethnum::I256;
 use std::cmp::Ordering::Equal;
 
@@ -137,11 +138,13 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
 
     // Segments of orientation-fixed rings, tagged with their ring.
     let mut segs: Vec<Segment> = Vec::new();
+    let mut fixed: Vec<Vec<Point>> = Vec::with_capacity(rings.len());
     for (tag, r) in rings.iter().enumerate() {
         let mut pts = r.pts.clone();
         fix_orientation(&mut pts, if r.ring == 0 { Role::Shell } else { Role::Hole });
         let n = pts.len();
         segs.extend((0..n).map(|i| Segment::directed(pts[i], pts[(i + 1) % n], 0, tag as u32)));
+        fixed.push(pts);
     }
     segs.sort_unstable_by_key(|s| (s.a, s.b));
     let name = |tag: u32| {
@@ -161,7 +164,7 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
             });
         }
     }
-    for_each_meeting(&segs, None, |i, j, (cs, ct)| {
+    for_each_meeting(&segs, |i, j, (cs, ct)| {
         if problems.len() - before >= MAX_REPORTED {
             return;
         }
@@ -202,31 +205,44 @@ pub fn validate(view: &RingsView<'_>, rfc7946: bool) -> Result<Vec<Problem>> {
 
     // The boundary, cut where rings touch, is noded: every edge must have winding 0 on one
     // side and 1 on the other.
-    let merged = node(segs.clone(), false)?.segments;
-    let below = windings_below(&merged)?.below;
-    // Merged pieces may have lost their ring tag; find one by position for messages.
-    let owner = |s: &Segment| {
-        if s.ring != NO_RING {
-            return s.ring;
+    let inputs: Vec<RingInput<'_>> = fixed
+        .iter()
+        .enumerate()
+        .map(|(tag, pts)| RingInput {
+            pts,
+            operand: 0,
+            tag: tag as u32,
+            watch: false,
+        })
+        .collect();
+    let arr = node_rings(&inputs, false)?.arrangement;
+    let below = windings_below(&arr)?.below;
+    // A ring to name for a piece: the one its first edge came from.
+    let owner = |q: &Piece| {
+        let (a, b) = (arr.first(q), arr.pts[q.start as usize + 1]);
+        let at = segs.partition_point(|t| (t.a, t.b) < (a, b));
+        match segs.get(at) {
+            Some(t) if (t.a, t.b) == (a, b) => t.ring,
+            _ => segs
+                .iter()
+                .find(|t| t.a == a || t.b == b)
+                .map_or(0, |t| t.ring),
         }
-        segs.iter()
-            .find(|t| t.a == s.a || t.b == s.b)
-            .map_or(0, |t| t.ring)
     };
     // One report per ring and kind: an overlap runs along many edges.
     let mut reported: Vec<(usize, usize, bool)> = Vec::new();
-    for (s, w) in merged.iter().zip(&below) {
-        let (lo, hi) = (w[0], w[0] + s.wind[0]);
+    for (q, w) in arr.pieces.iter().zip(&below) {
+        let (lo, hi) = (w[0], w[0] + q.wind[0]);
         if (lo, hi) == (0, 1) || (lo, hi) == (1, 0) {
             continue;
         }
-        let (p, r) = name(owner(s));
+        let (p, r) = name(owner(q));
         let overlap = lo.max(hi) > 1;
         if reported.contains(&(p, r, overlap)) {
             continue;
         }
         reported.push((p, r, overlap));
-        let at = grid.to_xy(s.a);
+        let at = grid.to_xy(arr.first(q));
         let reason = if overlap {
             format!("polygons overlap along the edge from {at:?}")
         } else {

@@ -1,0 +1,702 @@
+//! Step 2 on monotone chains: the parametric split of [`crate::split`], with candidate
+//! pairs found chain against chain instead of segment against segment, and everything
+//! the other boundary never comes near left whole.
+//!
+//! A ring is cut into *monotone chains*: maximal runs of consecutive edges that all go
+//! forward (or all backward) in sweep order `(x, y)`. Two edges of one chain never meet
+//! except consecutive ones at their common vertex — their points are separated in sweep
+//! order — so only pairs of chains whose boxes meet are compared, and inside such a pair
+//! a merge over x visits only the edges whose x-ranges overlap (the monotone-chain
+//! noding of GEOS's `MCIndexNoder`, after Hobby's and de Berg's sweeps). Cut edges become
+//! fragments and the passes repeat on them (rounded crossings, hot pixels) exactly as in
+//! [`crate::split`]; uncut runs stay chains, stored once, never copied or re-sorted.
+//!
+//! The result is an [`Arrangement`] of *pieces*: the chains cut at every *node* — a
+//! point where another boundary touches (a crossing, a shared vertex, a vertex on an
+//! edge) — so that pieces meet only at their ends. A circle crossing another twice is
+//! four pieces, however many vertices it has, and the steps after this one (the
+//! classification sweep, selection, assembly) work per piece: untouched chains are
+//! classified once and linked once.
+
+use crate::error::{GeomError, Result};
+use crate::grid::Point;
+use crate::predicates::dot;
+use crate::shape::{Arrangement, Piece, Segment};
+use crate::split::{pair_cuts, passes_through_cell, HotColumns};
+
+/// How many passes of splitting may pass before the kernel reports a fault.
+const MAX_PASSES: usize = 64;
+
+/// One ring of the input to [`node_rings`]: its points (in the orientation it is to be
+/// read in), the operand it belongs to, its tag, and whether to watch it for
+/// self-contact.
+pub(crate) struct RingInput<'a> {
+    pub pts: &'a [Point],
+    pub operand: usize,
+    pub tag: u32,
+    pub watch: bool,
+}
+
+/// A noded arrangement of pieces, and the watched rings found to meet themselves.
+pub(crate) struct NodedPieces {
+    pub arrangement: Arrangement,
+    pub nonsimple_rings: Vec<u32>,
+}
+
+/// Not a chain of the input (a fragment or what is left of a cut chain).
+const DERIVED: u32 = u32::MAX;
+
+#[derive(Debug, Clone, Copy)]
+struct Chain {
+    /// `pts[start..end]`, increasing in sweep order, at least two points.
+    start: u32,
+    end: u32,
+    wind: [i32; 2],
+    tag: u32,
+    watch: bool,
+    /// Its place among its ring's chains and their number ([`DERIVED`] when cut).
+    pos: u32,
+    count: u32,
+    dirty: bool,
+    /// `[x0, y0, x1, y1]`.
+    bbox: [i64; 4],
+}
+
+fn bbox_of(pts: &[Point]) -> [i64; 4] {
+    let (mut y0, mut y1) = (i64::MAX, i64::MIN);
+    for p in pts {
+        y0 = y0.min(p.y);
+        y1 = y1.max(p.y);
+    }
+    [pts[0].x, y0, pts[pts.len() - 1].x, y1]
+}
+
+/// Cuts every ring into monotone chains, appending their points to `pts`.
+#[inline(never)]
+fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<Chain>) {
+    for ring in rings {
+        let p = ring.pts;
+        let n = p.len();
+        if n < 2 {
+            continue;
+        }
+        let forward = |i: usize| p[i] < p[(i + 1) % n];
+        // Start at a change of direction, so no chain wraps around the ring's start.
+        let Some(first) = (0..n).find(|&i| forward(i) != forward((i + n - 1) % n)) else {
+            continue;
+        };
+        let first_chain = chains.len();
+        let mut i = first;
+        let mut done = 0;
+        while done < n {
+            let dir = forward(i);
+            let begin = pts.len();
+            pts.push(p[i]);
+            let mut k = i;
+            while done < n && forward(k) == dir {
+                let next = (k + 1) % n;
+                if p[next] != p[k] {
+                    pts.push(p[next]);
+                }
+                k = next;
+                done += 1;
+            }
+            i = k;
+            if pts.len() - begin < 2 {
+                pts.truncate(begin);
+                continue;
+            }
+            if !dir {
+                pts[begin..].reverse();
+            }
+            let mut wind = [0; 2];
+            wind[ring.operand] = if dir { 1 } else { -1 };
+            chains.push(Chain {
+                start: begin as u32,
+                end: pts.len() as u32,
+                wind,
+                tag: ring.tag,
+                watch: ring.watch,
+                pos: (chains.len() - first_chain) as u32,
+                count: 0,
+                dirty: true,
+                bbox: bbox_of(&pts[begin..]),
+            });
+        }
+        let count = (chains.len() - first_chain) as u32;
+        for c in &mut chains[first_chain..] {
+            c.count = count;
+        }
+    }
+}
+
+/// Whether `p` is the common vertex of two consecutive chains of one ring, where the
+/// ring turns back in sweep order: there the two meet by construction, not by contact.
+fn is_junction(c: &Chain, d: &Chain, p: Point, pts: &[Point]) -> bool {
+    if c.tag != d.tag || c.pos == DERIVED || d.pos == DERIVED {
+        return false;
+    }
+    let gap = c.pos.abs_diff(d.pos);
+    if gap != 1 && gap + 1 != c.count {
+        return false;
+    }
+    let ends = |k: &Chain| [pts[k.start as usize], pts[k.end as usize - 1]];
+    ends(c).contains(&p) && ends(d).contains(&p)
+}
+
+/// Calls `f(c, d)` for every pair of chains whose boxes meet, at least one of them dirty
+/// unless `all`: a sweep over the boxes' x-ranges. `chains` must be sorted by `x0`.
+///
+/// Active entries carry what the scan reads beside the index, so a scan over a long
+/// active list is linear in memory. In a later pass (few dirty chains) a clean chain
+/// scans only the active dirty chains, and only dirty chains scan everything.
+#[inline(never)]
+fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
+    #[derive(Clone, Copy)]
+    struct Active {
+        x1: i64,
+        y0: i64,
+        y1: i64,
+        index: u32,
+    }
+    let scan =
+        |active: &mut Vec<Active>, c: usize, b: [i64; 4], f: &mut dyn FnMut(usize, usize)| {
+            let mut k = 0;
+            while k < active.len() {
+                let e = active[k];
+                if e.x1 < b[0] {
+                    active.swap_remove(k);
+                    continue;
+                }
+                k += 1;
+                if e.y0 <= b[3] && b[1] <= e.y1 {
+                    f(c, e.index as usize);
+                }
+            }
+        };
+    let mut every: Vec<Active> = Vec::new();
+    let mut dirty: Vec<Active> = Vec::new();
+    for (c, ch) in chains.iter().enumerate() {
+        let b = ch.bbox;
+        let entry = Active {
+            x1: b[2],
+            y0: b[1],
+            y1: b[3],
+            index: c as u32,
+        };
+        if all || ch.dirty {
+            scan(&mut every, c, b, &mut f);
+        } else {
+            scan(&mut dirty, c, b, &mut f);
+        }
+        every.push(entry);
+        if !all && ch.dirty {
+            dirty.push(entry);
+        }
+    }
+}
+
+/// Calls `f(i, j)` for the edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]` of two monotone
+/// chains whose x-ranges overlap: a merge over x, linear in the edges of the common
+/// x-range plus the pairs reported.
+fn edge_pairs(p: &[Point], q: &[Point], mut f: impl FnMut(usize, usize)) {
+    let lo = p[0].x.max(q[0].x);
+    let hi = p[p.len() - 1].x.min(q[q.len() - 1].x);
+    if lo > hi {
+        return;
+    }
+    // The first edge whose right end reaches `lo`.
+    let first = |c: &[Point]| c[1..].partition_point(|v| v.x < lo);
+    let (mut i, mut j0) = (first(p), first(q));
+    while i + 1 < p.len() && p[i].x <= hi {
+        while j0 + 1 < q.len() && q[j0 + 1].x < p[i].x {
+            j0 += 1;
+        }
+        let mut j = j0;
+        while j + 1 < q.len() && q[j].x <= p[i + 1].x {
+            f(i, j);
+            j += 1;
+        }
+        i += 1;
+    }
+}
+
+/// What one pass of comparisons finds.
+#[derive(Default)]
+struct Found {
+    /// `(chain, edge within the chain, point)`.
+    cuts: Vec<(u32, u32, Point)>,
+    /// Rounded crossings (hot pixels).
+    hot: Vec<Point>,
+    /// Points where two chains touch: where pieces must end.
+    nodes: Vec<Point>,
+}
+
+/// Compares the edges of every pair of chains that may meet (all pairs when `all`, else
+/// pairs with a dirty chain), recording cuts, hot pixels and contacts.
+#[inline(never)]
+fn compare(
+    pts: &[Point],
+    chains: &[Chain],
+    all: bool,
+    track: bool,
+    found: &mut Found,
+    nonsimple: &mut Vec<u32>,
+) {
+    chain_pairs(chains, all, |c, d| {
+        let (cc, dc) = (&chains[c], &chains[d]);
+        let p = &pts[cc.start as usize..cc.end as usize];
+        let q = &pts[dc.start as usize..dc.end as usize];
+        edge_pairs(p, q, |i, j| {
+            let (sa, sb, ta, tb) = (p[i], p[i + 1], q[j], q[j + 1]);
+            let (sy0, sy1) = (sa.y.min(sb.y), sa.y.max(sb.y));
+            let (ty0, ty1) = (ta.y.min(tb.y), ta.y.max(tb.y));
+            if sy1 < ty0 || ty1 < sy0 {
+                return;
+            }
+            for v in [sa, sb] {
+                if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
+                    found.nodes.push(v);
+                }
+            }
+            let s = Segment {
+                a: sa,
+                b: sb,
+                wind: cc.wind,
+                ring: cc.tag,
+            };
+            let t = Segment {
+                a: ta,
+                b: tb,
+                wind: dc.wind,
+                ring: dc.tag,
+            };
+            let Some((cs, ct)) = pair_cuts(&s, &t) else {
+                return;
+            };
+            for v in cs.into_iter().chain(ct).flatten() {
+                found.nodes.push(v);
+                if ![sa, sb, ta, tb].contains(&v) {
+                    found.hot.push(v);
+                }
+            }
+            found
+                .cuts
+                .extend(cs.into_iter().flatten().map(|v| (c as u32, i as u32, v)));
+            found
+                .cuts
+                .extend(ct.into_iter().flatten().map(|v| (d as u32, j as u32, v)));
+            if track && cc.watch && cc.tag == dc.tag {
+                nonsimple.push(cc.tag);
+            }
+        });
+    });
+}
+
+/// Snap rounding's hot pixels (see [`crate::split`]): every edge passing through the
+/// unit cell around a rounded crossing is cut there.
+///
+/// Each chain looks up the hot points under its x-range (binary search over the points
+/// sorted by x). Few of them, against many edges (a long untouched arc): each point finds
+/// its edges by binary search in the chain. Many of them, against few edges (spiky stars
+/// have crossings in the hundreds of thousands under long single-edge chains): each edge
+/// walks the hot columns it spans, as [`crate::split`] does for every segment.
+#[inline(never)]
+fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
+    if found.hot.is_empty() {
+        return;
+    }
+    let mut hot = std::mem::take(&mut found.hot);
+    hot.sort_unstable();
+    hot.dedup();
+    let mut columns: Option<HotColumns> = None;
+    let mut near: Vec<Point> = Vec::new();
+    for (c, ch) in chains.iter().enumerate() {
+        let lo = hot.partition_point(|h| h.x < ch.bbox[0] - 1);
+        let hi = hot.partition_point(|h| h.x <= ch.bbox[2] + 1);
+        if lo == hi {
+            continue;
+        }
+        let p = &pts[ch.start as usize..ch.end as usize];
+        let mut test = |i: usize, h: Point| {
+            let (a, b) = (p[i], p[i + 1]);
+            let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
+            // Only cells the edge's box meets, and not at its own ends.
+            if h.x >= a.x && h.x <= b.x && h.y >= y0 && h.y <= y1 && h != a && h != b {
+                let s = Segment {
+                    a,
+                    b,
+                    wind: ch.wind,
+                    ring: ch.tag,
+                };
+                if passes_through_cell(&s, h) {
+                    found.cuts.push((c as u32, i as u32, h));
+                }
+            }
+        };
+        if hi - lo < p.len() {
+            for &h in &hot[lo..hi] {
+                if h.y < ch.bbox[1] - 1 || h.y > ch.bbox[3] + 1 {
+                    continue;
+                }
+                let mut i = p[1..].partition_point(|v| v.x < h.x - 1);
+                while i + 1 < p.len() && p[i].x <= h.x + 1 {
+                    test(i, h);
+                    i += 1;
+                }
+            }
+        } else {
+            let columns = columns.get_or_insert_with(|| HotColumns::new(&hot));
+            for i in 0..p.len() - 1 {
+                near.clear();
+                let s = Segment {
+                    a: p[i],
+                    b: p[i + 1],
+                    wind: ch.wind,
+                    ring: ch.tag,
+                };
+                columns.near(&s, &mut near);
+                for &h in &near {
+                    test(i, h);
+                }
+            }
+        }
+    }
+}
+
+/// Cuts the chains at the found points: each cut edge becomes dirty fragments (new
+/// two-point chains), the uncut runs between them stay clean chains over the same points.
+#[inline(never)]
+fn apply_cuts(
+    pts: &mut Vec<Point>,
+    chains: Vec<Chain>,
+    mut cuts: Vec<(u32, u32, Point)>,
+) -> Vec<Chain> {
+    cuts.sort_unstable();
+    cuts.dedup();
+    let mut out = Vec::with_capacity(chains.len() + 2 * cuts.len());
+    let mut k = 0;
+    let mut along: Vec<Point> = Vec::new();
+    for (c, chain) in chains.into_iter().enumerate() {
+        if k >= cuts.len() || cuts[k].0 as usize != c {
+            out.push(Chain {
+                dirty: false,
+                ..chain
+            });
+            continue;
+        }
+        let base = chain.start as usize;
+        let edges = (chain.end - chain.start) as usize - 1;
+        let mut clean_from = 0usize;
+        let derived = |start: usize, end: usize, pts: &[Point], dirty: bool| Chain {
+            start: start as u32,
+            end: end as u32,
+            pos: DERIVED,
+            dirty,
+            bbox: bbox_of(&pts[start..end]),
+            ..chain
+        };
+        while k < cuts.len() && cuts[k].0 as usize == c {
+            let i = cuts[k].1 as usize;
+            along.clear();
+            while k < cuts.len() && cuts[k].0 as usize == c && cuts[k].1 as usize == i {
+                along.push(cuts[k].2);
+                k += 1;
+            }
+            if i > clean_from {
+                out.push(derived(base + clean_from, base + i + 1, pts, false));
+            }
+            let (a, b) = (pts[base + i], pts[base + i + 1]);
+            along.sort_by_key(|&v| dot(a, b, v));
+            let mut prev = a;
+            for v in along.iter().copied().chain(std::iter::once(b)) {
+                if v == prev {
+                    continue;
+                }
+                let start = pts.len();
+                let (lo, hi, sign) = if prev < v {
+                    (prev, v, 1)
+                } else {
+                    (v, prev, -1)
+                };
+                pts.extend([lo, hi]);
+                out.push(Chain {
+                    wind: [sign * chain.wind[0], sign * chain.wind[1]],
+                    ..derived(start, start + 2, pts, true)
+                });
+                prev = v;
+            }
+            clean_from = i + 1;
+        }
+        if clean_from < edges {
+            out.push(derived(base + clean_from, base + edges + 1, pts, false));
+        }
+    }
+    out
+}
+
+/// Nodes the rings: splits until no two edges cross or touch except at common
+/// endpoints, then cuts the chains at every contact into pieces, merging coincident
+/// pieces. With `track`, also reports the watched rings that meet themselves other than
+/// at the common vertex of consecutive edges.
+pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPieces> {
+    let total: usize = rings.iter().map(|r| r.pts.len()).sum();
+    let mut pts: Vec<Point> = Vec::with_capacity(total + total / 4 + 16);
+    let mut chains: Vec<Chain> = Vec::new();
+    build_chains(rings, &mut pts, &mut chains);
+    // Sorted by x0 for the sweeps, and kept so: cut chains come out near their old place,
+    // and the adaptive stable sort restores the order in about linear time.
+    chains.sort_by_key(|c| c.bbox[0]);
+    let mut nonsimple = Vec::new();
+    let mut nodes: Vec<Point> = Vec::new();
+    for pass in 0..MAX_PASSES {
+        let mut found = Found::default();
+        compare(
+            &pts,
+            &chains,
+            pass == 0,
+            track && pass == 0,
+            &mut found,
+            &mut nonsimple,
+        );
+        snap_to_hot_pixels(&pts, &chains, &mut found);
+        nodes.append(&mut found.nodes);
+        if found.cuts.is_empty() {
+            nonsimple.sort_unstable();
+            nonsimple.dedup();
+            return Ok(NodedPieces {
+                arrangement: pieces(pts, &chains, nodes),
+                nonsimple_rings: nonsimple,
+            });
+        }
+        nodes.extend(found.cuts.iter().map(|&(_, _, v)| v));
+        chains = apply_cuts(&mut pts, chains, found.cuts);
+        chains.sort_by_key(|c| c.bbox[0]);
+    }
+    Err(GeomError::Internal(format!(
+        "noding did not settle after {MAX_PASSES} passes"
+    )))
+}
+
+/// Cuts the noded chains at the nodes into pieces, sorted by their first two points,
+/// coincident pieces merged (windings added, cancelled ones dropped).
+#[inline(never)]
+fn pieces(pts: Vec<Point>, chains: &[Chain], mut nodes: Vec<Point>) -> Arrangement {
+    nodes.sort_unstable();
+    nodes.dedup();
+    let mut pieces: Vec<Piece> = Vec::with_capacity(chains.len() + nodes.len());
+    for ch in chains {
+        let p = &pts[ch.start as usize..ch.end as usize];
+        let mut from = 0usize;
+        if p.len() > 2 {
+            // Nodes inside the chain's box, in sweep order, found in the chain by search.
+            let lo = nodes.partition_point(|v| *v <= p[0]);
+            let hi = nodes.partition_point(|v| *v < p[p.len() - 1]);
+            let mut at = 1usize;
+            for v in &nodes[lo..hi] {
+                if v.y < ch.bbox[1] || v.y > ch.bbox[3] {
+                    continue;
+                }
+                at += p[at..p.len() - 1].partition_point(|w| w < v);
+                if at < p.len() - 1 && p[at] == *v {
+                    pieces.push(Piece {
+                        start: ch.start + from as u32,
+                        end: ch.start + at as u32 + 1,
+                        wind: ch.wind,
+                    });
+                    from = at;
+                }
+            }
+        }
+        pieces.push(Piece {
+            start: ch.start + from as u32,
+            end: ch.end,
+            wind: ch.wind,
+        });
+    }
+    let key = |q: &Piece| (pts[q.start as usize], pts[q.start as usize + 1]);
+    pieces.sort_unstable_by(|a, b| {
+        key(a)
+            .cmp(&key(b))
+            .then((a.end - a.start).cmp(&(b.end - b.start)))
+    });
+    // Coincident pieces are two-point pieces side by side in this order: a longer piece
+    // sharing its first edge with another would have a node at that edge's end.
+    let mut merged: Vec<Piece> = Vec::with_capacity(pieces.len());
+    for q in pieces {
+        match merged.last_mut() {
+            Some(last)
+                if last.end - last.start == 2 && q.end - q.start == 2 && key(last) == key(&q) =>
+            {
+                last.wind[0] += q.wind[0];
+                last.wind[1] += q.wind[1];
+            }
+            _ => merged.push(q),
+        }
+    }
+    merged.retain(|q| q.wind != [0, 0]);
+    Arrangement {
+        pts,
+        pieces: merged,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: i64, y: i64) -> Point {
+        Point { x, y }
+    }
+
+    fn ring(v: &[(i64, i64)]) -> Vec<Point> {
+        v.iter().map(|&(x, y)| p(x, y)).collect()
+    }
+
+    fn node(rings: &[(Vec<Point>, usize)], track: bool) -> NodedPieces {
+        let inputs: Vec<RingInput<'_>> = rings
+            .iter()
+            .enumerate()
+            .map(|(t, (pts, op))| RingInput {
+                pts,
+                operand: *op,
+                tag: t as u32,
+                watch: true,
+            })
+            .collect();
+        node_rings(&inputs, track).unwrap()
+    }
+
+    /// Pieces meet only at their ends: no vertex of one lies on another except at both
+    /// pieces' ends, and no two edges cross.
+    fn assert_noded(arr: &Arrangement) {
+        let edges: Vec<(usize, Point, Point)> = arr
+            .pieces
+            .iter()
+            .enumerate()
+            .flat_map(|(k, q)| {
+                let pts = arr.points(q);
+                pts.windows(2).map(move |w| (k, w[0], w[1]))
+            })
+            .collect();
+        for (x, &(k, a, b)) in edges.iter().enumerate() {
+            for &(l, c, d) in &edges[x + 1..] {
+                let s = Segment::directed(a, b, 0, 0);
+                let t = Segment::directed(c, d, 0, 1);
+                assert!(
+                    pair_cuts(&s, &t).is_none(),
+                    "{a:?}-{b:?} and {c:?}-{d:?} meet"
+                );
+                if k != l {
+                    for v in [a, b] {
+                        if v == c || v == d {
+                            let ends = |q: &Piece| {
+                                [arr.pts[q.start as usize], arr.pts[q.end as usize - 1]]
+                            };
+                            assert!(
+                                ends(&arr.pieces[k]).contains(&v)
+                                    && ends(&arr.pieces[l]).contains(&v),
+                                "{v:?} is inside a piece"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_ring_is_two_monotone_chains_and_one_piece_each() {
+        let square = ring(&[(0, 0), (4, 0), (4, 4), (0, 4)]);
+        let noded = node(&[(square, 0)], true);
+        // Alone, a ring is its two chains, untouched.
+        assert_eq!(noded.arrangement.pieces.len(), 2);
+        assert!(noded.nonsimple_rings.is_empty());
+    }
+
+    #[test]
+    fn crossing_squares_are_cut_at_the_crossings_only() {
+        let a = ring(&[(0, 0), (10, 0), (10, 1), (10, 2), (10, 10), (0, 10)]);
+        let b = ring(&[(5, 5), (15, 5), (15, 15), (5, 15)]);
+        let noded = node(&[(a, 0), (b, 1)], true);
+        assert_noded(&noded.arrangement);
+        // Each square: its two chains, each with one edge cut at a crossing into two
+        // fragments — the uncut run before and after stay whole (three vertices of A's
+        // first chain in one piece).
+        assert_eq!(noded.arrangement.pieces.len(), 12);
+        let arr = &noded.arrangement;
+        assert!(arr
+            .pieces
+            .iter()
+            .any(|q| arr.points(q) == [p(0, 0), p(10, 0), p(10, 1), p(10, 2)]));
+    }
+
+    #[test]
+    fn shared_edges_merge_with_both_windings() {
+        let a = ring(&[(0, 0), (4, 0), (4, 4), (0, 4)]);
+        let b = ring(&[(4, 1), (8, 1), (8, 3), (4, 3)]);
+        let noded = node(&[(a, 0), (b, 1)], false);
+        let arr = &noded.arrangement;
+        assert_noded(arr);
+        let shared = arr
+            .pieces
+            .iter()
+            .find(|q| arr.points(q) == [p(4, 1), p(4, 3)])
+            .unwrap();
+        assert_eq!(shared.wind, [1, -1]);
+    }
+
+    #[test]
+    fn an_edge_run_once_each_way_cancels() {
+        // Two squares of one operand sharing the edge x = 4: it bounds nothing.
+        let a = ring(&[(0, 0), (4, 0), (4, 4), (0, 4)]);
+        let b = ring(&[(4, 0), (8, 0), (8, 4), (4, 4)]);
+        let noded = node(&[(a, 0), (b, 0)], false);
+        let arr = &noded.arrangement;
+        assert_noded(arr);
+        assert!(arr.pieces.iter().all(|q| arr.points(q) != [p(4, 0), p(4, 4)]));
+        assert!(arr.pieces.iter().all(|q| q.wind != [0, 0]));
+    }
+
+    #[test]
+    fn bowtie_is_reported_non_simple() {
+        let noded = node(&[(ring(&[(0, 0), (4, 4), (4, 0), (0, 4)]), 0)], true);
+        assert_eq!(noded.nonsimple_rings, vec![0]);
+        assert_noded(&noded.arrangement);
+    }
+
+    #[test]
+    fn touching_vertices_become_piece_ends() {
+        // Two diamonds sharing the vertex (4, 2), which is inside a chain of each.
+        let a = ring(&[(0, 2), (2, 0), (4, 2), (2, 4)]);
+        let b = ring(&[(4, 2), (6, 0), (8, 2), (6, 4)]);
+        let c = ring(&[(3, -3), (5, -3), (5, 7), (3, 7)]);
+        let noded = node(&[(a, 0), (b, 1), (c, 1)], false);
+        assert_noded(&noded.arrangement);
+    }
+
+    #[test]
+    fn rounded_crossings_are_renoded() {
+        let mut rings = Vec::new();
+        for k in 0..12i64 {
+            rings.push((
+                ring(&[
+                    (-1000 + 7 * k, -999 + k * k),
+                    (1000 - 3 * k, 1001 - 5 * k),
+                    (1000 - 3 * k, 1002 - 5 * k),
+                ]),
+                0,
+            ));
+            rings.push((
+                ring(&[
+                    (-1000 + k, 1000 - 13 * k),
+                    (1000 + 2 * k, -1000 + k),
+                    (1000 + 2 * k, -999 + k),
+                ]),
+                1,
+            ));
+        }
+        let noded = node(&rings, false);
+        assert_noded(&noded.arrangement);
+    }
+}
