@@ -3,11 +3,12 @@
 //! the other boundary never comes near left whole.
 //!
 //! A ring is cut into *monotone chains*: maximal runs of consecutive edges that all go
-//! forward (or all backward) in sweep order `(x, y)`. Two edges of one chain never meet
-//! except consecutive ones at their common vertex — their points are separated in sweep
-//! order — so only pairs of chains whose boxes meet are compared, and inside such a pair
-//! a merge over x visits only the edges whose x-ranges overlap (the monotone-chain
-//! noding of GEOS's `MCIndexNoder`, after Hobby's and de Berg's sweeps). Cut edges become
+//! forward (or all backward) in sweep order `(x, y)`, and all up or all down in y. Two
+//! edges of one chain never meet except consecutive ones at their common vertex — their
+//! points are separated in sweep order — so only pairs of chains whose boxes meet are
+//! compared, and inside such a pair recursive bisection (the box of a run of edges is
+//! the box of its ends) narrows down to the edges that may meet: the monotone-chain
+//! overlap search of GEOS's `MCIndexNoder` and JTS's `MonotoneChain`. Cut edges become
 //! fragments and the passes repeat on them (rounded crossings, hot pixels) exactly as in
 //! [`crate::split`]; uncut runs stay chains, stored once, never copied or re-sorted.
 //!
@@ -93,8 +94,17 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
             let begin = pts.len();
             pts.push(p[i]);
             let mut k = i;
+            // Monotone in y too (horizontal edges go with either way), so the box of any
+            // run of a chain's edges is the box of the run's two ends.
+            let mut rising = 0i64;
             while done < n && forward(k) == dir {
                 let next = (k + 1) % n;
+                let dy = (p[next].y - p[k].y).signum();
+                if rising == 0 {
+                    rising = dy;
+                } else if dy != 0 && dy != rising {
+                    break;
+                }
                 if p[next] != p[k] {
                     pts.push(p[next]);
                 }
@@ -196,29 +206,48 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
     }
 }
 
-/// Calls `f(i, j)` for the edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]` of two monotone
-/// chains whose x-ranges overlap: a merge over x, linear in the edges of the common
-/// x-range plus the pairs reported.
-fn edge_pairs(p: &[Point], q: &[Point], mut f: impl FnMut(usize, usize)) {
-    let lo = p[0].x.max(q[0].x);
-    let hi = p[p.len() - 1].x.min(q[q.len() - 1].x);
-    if lo > hi {
-        return;
+/// Calls `f(i, j)` for the edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]` of two
+/// monotone chains whose boxes may meet: recursive bisection of the chains' index ranges
+/// (the box of a range of a chain monotone in x and y is the box of its two ends), down
+/// to a few edges a side, where every pair is reported and `f` tests the edges' boxes.
+/// Two chains that only touch at an end cost `O(log n)`, not a walk over their edges.
+fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
+    /// Below this many edges a side, a range is compared pair by pair.
+    const LEAF: usize = 4;
+    fn meets(a0: Point, a1: Point, b0: Point, b1: Point) -> bool {
+        a0.x <= b1.x
+            && b0.x <= a1.x
+            && a0.y.min(a1.y) <= b0.y.max(b1.y)
+            && b0.y.min(b1.y) <= a0.y.max(a1.y)
     }
-    // The first edge whose right end reaches `lo`.
-    let first = |c: &[Point]| c[1..].partition_point(|v| v.x < lo);
-    let (mut i, mut j0) = (first(p), first(q));
-    while i + 1 < p.len() && p[i].x <= hi {
-        while j0 + 1 < q.len() && q[j0 + 1].x < p[i].x {
-            j0 += 1;
+    fn go(
+        p: &[Point],
+        (i0, i1): (usize, usize),
+        q: &[Point],
+        (j0, j1): (usize, usize),
+        f: &mut impl FnMut(usize, usize),
+    ) {
+        if !meets(p[i0], p[i1], q[j0], q[j1]) {
+            return;
         }
-        let mut j = j0;
-        while j + 1 < q.len() && q[j].x <= p[i + 1].x {
-            f(i, j);
-            j += 1;
+        let (ni, nj) = (i1 - i0, j1 - j0);
+        if ni <= LEAF && nj <= LEAF {
+            for i in i0..i1 {
+                for j in j0..j1 {
+                    f(i, j);
+                }
+            }
+        } else if ni >= nj {
+            let m = (i0 + i1) / 2;
+            go(p, (i0, m), q, (j0, j1), f);
+            go(p, (m, i1), q, (j0, j1), f);
+        } else {
+            let m = (j0 + j1) / 2;
+            go(p, (i0, i1), q, (j0, m), f);
+            go(p, (i0, i1), q, (m, j1), f);
         }
-        i += 1;
     }
+    go(p, (0, p.len() - 1), q, (0, q.len() - 1), f);
 }
 
 /// What one pass of comparisons finds.
@@ -247,8 +276,11 @@ fn compare(
         let (cc, dc) = (&chains[c], &chains[d]);
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
-        edge_pairs(p, q, |i, j| {
+        edge_pairs(p, q, &mut |i, j| {
             let (sa, sb, ta, tb) = (p[i], p[i + 1], q[j], q[j + 1]);
+            if sa.x > tb.x || ta.x > sb.x {
+                return;
+            }
             let (sy0, sy1) = (sa.y.min(sb.y), sa.y.max(sb.y));
             let (ty0, ty1) = (ta.y.min(tb.y), ta.y.max(tb.y));
             if sy1 < ty0 || ty1 < sy0 {
@@ -257,6 +289,11 @@ fn compare(
             for v in [sa, sb] {
                 if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
                     found.nodes.push(v);
+                    // Two chains of one ring meeting at a vertex other than where the ring
+                    // turns: the ring visits that vertex twice.
+                    if track && cc.watch && cc.tag == dc.tag {
+                        nonsimple.push(cc.tag);
+                    }
                 }
             }
             let s = Segment {
@@ -654,8 +691,20 @@ mod tests {
         let noded = node(&[(a, 0), (b, 0)], false);
         let arr = &noded.arrangement;
         assert_noded(arr);
-        assert!(arr.pieces.iter().all(|q| arr.points(q) != [p(4, 0), p(4, 4)]));
+        assert!(arr
+            .pieces
+            .iter()
+            .all(|q| arr.points(q) != [p(4, 0), p(4, 4)]));
         assert!(arr.pieces.iter().all(|q| q.wind != [0, 0]));
+    }
+
+    #[test]
+    fn a_ring_through_one_vertex_twice_is_reported_non_simple() {
+        // (2, 2) is visited twice: inside a chain once, where the ring turns the other time.
+        let touching = ring(&[(0, 0), (2, 2), (4, 0), (4, 4), (2, 2), (0, 4)]);
+        let simple = ring(&[(10, 0), (14, 0), (14, 4)]);
+        let noded = node(&[(touching, 0), (simple, 0)], true);
+        assert_eq!(noded.nonsimple_rings, vec![0]);
     }
 
     #[test]

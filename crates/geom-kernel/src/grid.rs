@@ -33,6 +33,9 @@ pub const MAX_COORD: i64 = 1 << 53;
 pub struct Grid {
     unit_x: f64,
     unit_y: f64,
+    /// `1 / unit` per axis where exact, else 0 (see [`snap`]).
+    inv_x: f64,
+    inv_y: f64,
 }
 
 /// The smallest power of two `u` with `max_abs / u < 2^53` (1 for no coordinates).
@@ -56,11 +59,32 @@ fn fitted_unit(max_abs: f64) -> f64 {
     }
 }
 
+/// `v / unit` rounded to the nearest integer (halves away from zero), and whether that
+/// is on the grid (false beyond it, or for NaN). `inv` is `1 / unit` when that is exact
+/// (a power of two with a finite inverse), else 0: multiplying by it gives the same
+/// quotient without a division.
+///
+/// Branch-free, since it runs on every input coordinate: `f64::round` is a libm call on
+/// baseline x86-64, while for `|g| < 2^63` the truncation `t` is exact in `f64`, so is
+/// `g - t`, and that fraction decides the rounding.
 #[inline]
-fn snap(v: f64, unit: f64) -> Option<i64> {
-    let g = (v / unit).round();
-    // Also rejects NaN, for which every comparison is false.
-    (g.abs() <= MAX_COORD as f64).then_some(g as i64)
+pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
+    let g = if inv != 0.0 { v * inv } else { v / unit };
+    let t = g as i64;
+    let frac = g - t as f64;
+    let r = t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5);
+    (r, g.abs() <= MAX_COORD as f64)
+}
+
+/// `1 / unit` when it is exact and finite (powers of two within range), else 0.
+fn exact_inverse(unit: f64) -> f64 {
+    let inv = 1.0 / unit;
+    let power_of_two = unit.to_bits() & ((1u64 << 52) - 1) == 0 && unit.is_normal();
+    if power_of_two && inv.is_normal() {
+        inv
+    } else {
+        0.0
+    }
 }
 
 impl Grid {
@@ -76,9 +100,12 @@ impl Grid {
     /// assert_eq!(grid.to_xy(p), [0.75, 99.5]);
     /// ```
     pub fn fitted(max_x: f64, max_y: f64) -> Grid {
+        let (unit_x, unit_y) = (fitted_unit(max_x), fitted_unit(max_y));
         Grid {
-            unit_x: fitted_unit(max_x),
-            unit_y: fitted_unit(max_y),
+            unit_x,
+            unit_y,
+            inv_x: exact_inverse(unit_x),
+            inv_y: exact_inverse(unit_y),
         }
     }
 
@@ -88,6 +115,8 @@ impl Grid {
             Ok(Grid {
                 unit_x: size,
                 unit_y: size,
+                inv_x: exact_inverse(size),
+                inv_y: exact_inverse(size),
             })
         } else {
             Err(GeomError::invalid(
@@ -111,10 +140,17 @@ impl Grid {
     /// The grid point of `(x, y)`, or `None` when it is beyond the grid's capacity.
     #[inline]
     pub fn to_grid(&self, x: f64, y: f64) -> Option<Point> {
-        Some(Point {
-            x: snap(x, self.unit_x)?,
-            y: snap(y, self.unit_y)?,
-        })
+        let ((gx, ok_x), (gy, ok_y)) = self.snap(x, y);
+        (ok_x && ok_y).then_some(Point { x: gx, y: gy })
+    }
+
+    /// Both coordinates snapped, each with whether it is on the grid (see [`snap`]).
+    #[inline]
+    pub(crate) fn snap(&self, x: f64, y: f64) -> ((i64, bool), (i64, bool)) {
+        (
+            snap(x, self.unit_x, self.inv_x),
+            snap(y, self.unit_y, self.inv_y),
+        )
     }
 
     /// The `f64` coordinates of grid point `p` (exact for power-of-two units).
@@ -145,6 +181,28 @@ mod tests {
             assert!(p.x.abs() <= MAX_COORD && p.y.abs() <= MAX_COORD, "{m}");
             assert_eq!(grid.to_xy(p), [m, -m / 3.0], "{m} round trip");
         }
+    }
+
+    #[test]
+    fn snapping_rounds_halves_away_from_zero_like_round() {
+        for unit in [1.0, 0.5, 0.1, 3.0, 2f64.powi(-40)] {
+            let inv = exact_inverse(unit);
+            for k in -40..=40 {
+                for v in [
+                    k as f64 * 0.25 * unit,
+                    k as f64 * 0.3 * unit,
+                    k as f64 * 0.5 * unit,
+                ] {
+                    let expect = (v / unit).round() as i64;
+                    assert_eq!(snap(v, unit, inv), (expect, true), "{v} / {unit}");
+                }
+            }
+        }
+        assert_eq!(exact_inverse(0.1), 0.0);
+        assert_eq!(exact_inverse(0.25), 4.0);
+        assert!(!snap(f64::NAN, 1.0, 1.0).1);
+        assert!(!snap(f64::INFINITY, 1.0, 1.0).1);
+        assert!(!snap(-(2f64.powi(63)), 1.0, 1.0).1);
     }
 
     #[test]

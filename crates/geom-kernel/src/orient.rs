@@ -12,8 +12,6 @@
 use crate::grid::Point;
 use crate::predicates::doubled_area;
 use ethnum::I256;
-use std::collections::HashSet;
-use std::hash::{BuildHasherDefault, Hasher};
 
 /// Whether a ring is its polygon's exterior (the first ring) or a hole.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,40 +32,6 @@ pub(crate) fn fix_orientation(ring: &mut [Point], role: Role) {
     }
 }
 
-/// Whether a ring visits one vertex twice (its consecutive duplicates removed): such a
-/// ring touches itself and has no single orientation. One pass with a hash set: this runs
-/// on every input ring, so it must cost far less than a sort.
-pub(crate) fn has_repeated_vertex(ring: &[Point]) -> bool {
-    let mut seen: HashSet<Point, BuildHasherDefault<PointHasher>> =
-        HashSet::with_capacity_and_hasher(ring.len(), BuildHasherDefault::default());
-    ring.iter().any(|&p| !seen.insert(p))
-}
-
-/// A multiply-rotate hasher for grid points (the FxHash scheme of rustc): fast, and good
-/// enough for keys that are not chosen by an adversary to collide.
-#[derive(Default)]
-pub(crate) struct PointHasher(u64);
-
-impl Hasher for PointHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(u64::from(b));
-        }
-    }
-
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-
-    fn write_i64(&mut self, v: i64) {
-        self.write_u64(v as u64);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,18 +49,5 @@ mod tests {
         let mut hole = cw.clone();
         fix_orientation(&mut hole, Role::Hole);
         assert_eq!(hole, cw);
-    }
-
-    #[test]
-    fn repeated_vertices_are_found() {
-        assert!(has_repeated_vertex(&pts(&[
-            (0, 0),
-            (2, 2),
-            (4, 0),
-            (4, 4),
-            (2, 2),
-            (0, 4)
-        ])));
-        assert!(!has_repeated_vertex(&pts(&[(0, 0), (4, 0), (4, 4)])));
     }
 }

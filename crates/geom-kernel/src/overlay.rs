@@ -6,7 +6,7 @@ use crate::chains::{node_rings, RingInput};
 use crate::classify::{classify, EdgeClass};
 use crate::error::{GeomError, Location, Result};
 use crate::grid::{Grid, Point, MAX_COORD};
-use crate::orient::{fix_orientation, has_repeated_vertex, Role};
+use crate::orient::{fix_orientation, Role};
 use crate::shape::{MultiPolygon, RingsView};
 use crate::{BoolOp, FillRule};
 
@@ -77,30 +77,22 @@ pub(crate) fn to_grid(
     let mut empty_shell: Option<usize> = None;
     for (polygon, ring, coords) in view.rings(operand)? {
         let here = Location::ring(operand, polygon, ring);
-        let mut pts: Vec<Point> = Vec::with_capacity(coords.len());
-        for (v, &[x, y]) in coords.iter().enumerate() {
-            if !(x.is_finite() && y.is_finite()) {
-                return Err(GeomError::invalid(
-                    here.with_vertex(v),
-                    format!("non-finite coordinate ({}, {})", show(x), show(y)),
-                ));
-            }
-            let Some(p) = grid.to_grid(x, y) else {
-                return Err(GeomError::invalid(
-                    here.with_vertex(v),
-                    format!(
-                        "coordinate ({}, {}) is too large for the grid: at most {} units of {:e} from the origin",
-                        show(x),
-                        show(y),
-                        MAX_COORD,
-                        grid.unit()
-                    ),
-                ));
-            };
-            if pts.last() != Some(&p) {
-                pts.push(p);
-            }
+        // One branch-free pass (every coordinate snapped, validity gathered), then the
+        // consecutive repeats dropped; only a ring with a bad coordinate is read again,
+        // to say which vertex.
+        let mut ok = true;
+        let mut pts: Vec<Point> = coords
+            .iter()
+            .map(|&[x, y]| {
+                let ((gx, ok_x), (gy, ok_y)) = grid.snap(x, y);
+                ok &= ok_x & ok_y;
+                Point { x: gx, y: gy }
+            })
+            .collect();
+        if !ok {
+            return Err(bad_coordinate(coords, here, grid));
         }
+        pts.dedup();
         while pts.len() > 1 && pts.first() == pts.last() {
             pts.pop();
         }
@@ -131,6 +123,31 @@ pub(crate) fn to_grid(
         },
         degenerate,
     ))
+}
+
+/// The error for the first coordinate of a ring that is not finite or not on the grid.
+fn bad_coordinate(coords: &[[f64; 2]], here: Location, grid: &Grid) -> GeomError {
+    for (v, &[x, y]) in coords.iter().enumerate() {
+        if !(x.is_finite() && y.is_finite()) {
+            return GeomError::invalid(
+                here.with_vertex(v),
+                format!("non-finite coordinate ({}, {})", show(x), show(y)),
+            );
+        }
+        if grid.to_grid(x, y).is_none() {
+            return GeomError::invalid(
+                here.with_vertex(v),
+                format!(
+                    "coordinate ({}, {}) is too large for the grid: at most {} units of {:e} from the origin",
+                    show(x),
+                    show(y),
+                    MAX_COORD,
+                    grid.unit()
+                ),
+            );
+        }
+    }
+    GeomError::Internal("a coordinate was refused but none is bad".into())
 }
 
 /// Whether a ring (consecutive repeats removed) bounds anything: at least three distinct
@@ -364,21 +381,8 @@ pub(crate) fn overlay_grid_many(
     for o in ops.iter_mut().filter(|o| needs_tracking(o)) {
         normalize_entangled_polygons(o)?;
     }
-    // Self-touching rings (a vertex visited twice) are found here; self-crossing ones by
-    // the split step, which sees every pair of edges that meet.
-    let mut pre: Vec<u32> = Vec::new();
-    let mut tag = 0u32;
-    for o in &ops {
-        for r in &o.rings {
-            if needs_tracking(o) && !r.oriented && has_repeated_vertex(&r.pts) {
-                pre.push(tag);
-            }
-            tag += 1;
-        }
-    }
-    if !pre.is_empty() {
-        normalize_rings(&mut ops, &pre)?;
-    }
+    // Rings that cross or touch themselves (a vertex visited twice) are found by the
+    // noder, which sees every pair of edges that meet.
     orient_rings(&mut ops);
     let track = ops.iter().any(needs_tracking);
     let mut noded = node_rings(&ring_inputs(&ops), track)?;
