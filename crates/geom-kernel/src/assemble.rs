@@ -193,30 +193,39 @@ pub(crate) fn assemble(arr: &Arrangement, edges: Vec<Edge>, vertices: u32) -> Re
 
 /// Removes vertices where the ring goes straight on. Rings from assembly are simple, so
 /// a collinear vertex is never a turn back.
-fn drop_collinear(ring: Vec<Point>) -> Vec<Point> {
+fn drop_collinear(mut ring: Vec<Point>) -> Vec<Point> {
     let n = ring.len();
     if n < 3 {
         return ring;
     }
-    let keep: Vec<bool> = (0..n)
-        .map(|i| orient(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]) != Ordering::Equal)
-        .collect();
-    let mut out: Vec<Point> = ring
-        .into_iter()
-        .zip(keep)
-        .filter(|&(_, k)| k)
-        .map(|(p, _)| p)
-        .collect();
+    // In place: `kept` vertices are compacted to the front; each vertex is judged
+    // between the last kept one and its successor in the input, which is the same test
+    // as between its input neighbours because a dropped vertex lies on the line.
+    let first = ring[0];
+    let mut kept = 0;
+    for i in 0..n {
+        let prev = if kept == 0 {
+            ring[n - 1]
+        } else {
+            ring[kept - 1]
+        };
+        let next = if i + 1 < n { ring[i + 1] } else { first };
+        if orient(prev, ring[i], next) != Ordering::Equal {
+            ring[kept] = ring[i];
+            kept += 1;
+        }
+    }
+    ring.truncate(kept);
     // Start at the smallest vertex, so equal results print equally.
-    if let Some(m) = out
+    if let Some(m) = ring
         .iter()
         .enumerate()
         .min_by_key(|&(_, p)| *p)
         .map(|(i, _)| i)
     {
-        out.rotate_left(m);
+        ring.rotate_left(m);
     }
-    out
+    ring
 }
 
 /// Puts each hole in the smallest shell that contains it.

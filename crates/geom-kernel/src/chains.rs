@@ -63,13 +63,10 @@ struct Chain {
     bbox: [i64; 4],
 }
 
+/// The box of a run of a chain: monotone in x and y, so the box of its two ends.
 fn bbox_of(pts: &[Point]) -> [i64; 4] {
-    let (mut y0, mut y1) = (i64::MAX, i64::MIN);
-    for p in pts {
-        y0 = y0.min(p.y);
-        y1 = y1.max(p.y);
-    }
-    [pts[0].x, y0, pts[pts.len() - 1].x, y1]
+    let (a, b) = (pts[0], pts[pts.len() - 1]);
+    [a.x, a.y.min(b.y), b.x, a.y.max(b.y)]
 }
 
 /// Cuts every ring into monotone chains, appending their points to `pts`.

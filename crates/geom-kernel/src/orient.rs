@@ -10,8 +10,29 @@
 //! rings are taken as given and the rule decides what is inside.
 
 use crate::grid::Point;
-use crate::predicates::doubled_area;
+use crate::predicates::{doubled_area, orient};
 use ethnum::I256;
+use std::cmp::Ordering;
+
+/// The orientation of a ring (`None`: zero area). For a simple ring it is the turn at
+/// the ring's smallest vertex in sweep order, which is convex: one comparison pass and
+/// one orientation test instead of the exact area's multiplications. Where that turn is
+/// straight (a spike or collinear neighbours there) the exact signed area decides; a
+/// ring that is not simple is replaced by its own region before it matters.
+fn is_counter_clockwise(ring: &[Point]) -> Option<bool> {
+    let n = ring.len();
+    let m = (0..n).min_by_key(|&i| ring[i])?;
+    let (prev, next) = (ring[(m + n - 1) % n], ring[(m + 1) % n]);
+    match orient(prev, ring[m], next) {
+        Ordering::Greater => Some(true),
+        Ordering::Less => Some(false),
+        Ordering::Equal => match doubled_area(ring).cmp(&I256::ZERO) {
+            Ordering::Greater => Some(true),
+            Ordering::Less => Some(false),
+            Ordering::Equal => None,
+        },
+    }
+}
 
 /// Whether a ring is its polygon's exterior (the first ring) or a hole.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,10 +43,10 @@ pub(crate) enum Role {
 
 /// Reverses `ring` in place if its orientation disagrees with its role.
 pub(crate) fn fix_orientation(ring: &mut [Point], role: Role) {
-    let area = doubled_area(ring);
+    let counter_clockwise = is_counter_clockwise(ring);
     let wrong = match role {
-        Role::Shell => area < I256::ZERO,
-        Role::Hole => area > I256::ZERO,
+        Role::Shell => counter_clockwise == Some(false),
+        Role::Hole => counter_clockwise == Some(true),
     };
     if wrong {
         ring.reverse();
