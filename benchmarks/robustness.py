@@ -11,8 +11,10 @@ Two tiers:
 
 - *exact*: every family at the sizes the rational oracle affords, many cases each;
   each engine's area is compared with the exact area of the true result (bound of
-  ``tests/checks.py``: ``max(1e-12 max(|T|, 1e-3 s^2), 2 P u)``, where u is geom's grid
-  unit for geom and the float64 resolution ``2^-53 max|x|`` for the others);
+  ``tests/checks.py``: ``max(1e-12 max(|T|, 1e-3 s^2), 2 P u)``, where u is geom's
+  rounding step for geom (``checks.rounding_unit``: the grid unit, or the float64 spacing
+  of the largest result coordinate) and the float64 resolution ``2^-53 max|x|`` for the
+  others);
 - *large*: the benchmark sizes (10^4 squares, 10^4 edges through one point, 10^5-vertex
   circles, ...); no oracle, so each engine's own area identities
   (``|A u B| + |A n B| = |A| + |B|`` and two more) and its distance from geom's area.
@@ -266,7 +268,7 @@ def exact_tier(cases_per_size: int, quick: bool) -> tuple[dict, dict]:
                     truth = float(truths[op])
                     for engine, outcome in outcomes.items():
                         unit = (
-                            (result.grid_unit or resolution)
+                            (checks.rounding_unit(result) or resolution)
                             if engine == "geom" and result
                             else resolution
                         )
@@ -326,7 +328,7 @@ def large_tier(cases_per_size: int, quick: bool) -> dict:
                 geom_unit = 0.0
                 for op in OPS:
                     outcomes, result = run_all(op, a, b)
-                    geom_unit = max(geom_unit, (result.grid_unit or 0.0) if result else 0.0)
+                    geom_unit = max(geom_unit, checks.rounding_unit(result) if result else 0.0)
                     for engine, outcome in outcomes.items():
                         per_engine[engine][op] = outcome
                 for operand in ("a", "b"):  # each engine's own |A| and |B|
@@ -550,8 +552,10 @@ def write_report(args: argparse.Namespace) -> str:
         "",
         "Per engine: exceptions / invalid outputs / area errors over the bound / worst relative "
         "area error `|area - T| / max(T, 1e-3 s^2)`; in brackets the number of operations run "
-        "per engine. The bound is `max(1e-12 max(T, 1e-3 s^2), 2 P u)`, with u geom's grid unit "
-        "for geom and the float64 resolution of the input (`2^-53 max|x|`) for the others.",
+        "per engine. The bound is `max(1e-12 max(T, 1e-3 s^2), 2 P u)`, with u geom's rounding "
+        "step for geom (its grid unit, or the float64 spacing of its largest result coordinate "
+        "where that is coarser) and the float64 resolution of the input (`2^-53 max|x|`) for "
+        "the others.",
         "",
         *_totals(exact),
         "",
@@ -599,9 +603,9 @@ def write_report(args: argparse.Namespace) -> str:
         "(validity is checked on the exact answer in the plane); a `grid_size` that is not a "
         "power of two makes the float64 output inexact "
         "(`tests/fixtures/regressions/decimal_grid_pushes_a_vertex_inside.json`, an xfail); "
-        "the validator moves coordinates finer than its unit onto its grid "
-        "(`tests/fixtures/validator/`, an xfail); many edges through one vertex cost more "
-        "than linear time (the `fan` row of the seconds table).",
+        "the validator moves coordinates finer than its unit (below 2^-7 of the largest) "
+        "onto its grid, which can turn an exact touch there into a crossing; many edges "
+        "through one vertex cost more than linear time (the `fan` row of the seconds table).",
         "",
         "## Fuzzing",
         "",

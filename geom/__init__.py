@@ -172,8 +172,9 @@ def boolean(
     grid_size : float, optional
         Spacing of the integer grid the operation is computed on. By default
         a power-of-two grid fitted to the operands' joint extent (about
-        ``2**-53`` of its largest coordinate), so the result is as exact as
-        float64 allows.
+        ``2**-60`` of its largest coordinate, seven bits finer than float64
+        there), so every input coordinate within a factor ``2**-7`` of the
+        largest is exact on it and the result is as exact as float64 allows.
     on_degenerate : {"warn", "raise", "ignore"}
         What to do about input rings that bound nothing on the grid (fewer
         than three distinct points, or all on one line): drop them with a
@@ -384,10 +385,11 @@ def validate(obj: Any, *, rfc7946: bool = False) -> list[Problem]:
     rule; for 3D shapes, in their plane.
 
     The decisions are exact on the integer grid the kernel fits to ``obj`` alone
-    (a power-of-two unit of ``2**-53`` of the largest coordinate per axis), and
-    so exact for results of geom operations, whose vertices lie on such a grid.
-    For other input, a coordinate whose own ulp is finer than the unit is first
-    moved to the grid (by up to half a unit), which can change the verdict on a
+    (a power-of-two unit of about ``2**-60`` of the largest coordinate per
+    axis), and so exact for results of geom operations, whose vertices lie on
+    such a grid. For other input, a coordinate whose own ulp is finer than the
+    unit (possible only below ``2**-7`` of the largest) is first moved to the grid
+    (by up to half a unit), which can change the verdict on a
     configuration that tight, such as a vertex exactly on another ring's edge
     (see ``docs/robustness.md``); ``shapely.is_valid`` is a useful second
     opinion there.

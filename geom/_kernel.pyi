@@ -19,6 +19,7 @@ Result = tuple[
     list[tuple[int, int, int]],  # degenerate input rings (operand, polygon, ring)
 ]
 
+# The fitted grid's unit per axis: the smallest power of two with max|x| / unit < 2**GRID_BITS.
 GRID_BITS: int
 
 def boolean(

@@ -328,6 +328,7 @@ def validate(obj: Any, rfc7946: bool) -> list[Problem]:
             frame = target.frame
             assert frame is not None  # a 3D shape with vertices has one (or raised)
             coords = frame.project(coords)
+            coords = _snap(coords, _projection_unit([coords]))
         else:
             coords = np.empty((0, 2))
     try:
@@ -379,14 +380,43 @@ def _project(
     except InvalidGeometryError as error:
         _trace(error, shapes)
         raise
+    planes: list[NDArray[np.float64]] = []
+    fresh: list[bool] = []
+    for shape, (coords, _rings, _polygons) in zip(shapes, layouts, strict=True):
+        reused = shape._plane_coords if shape._frame == frame else None
+        # the exact kernel output of an earlier operation is used as it is, no re-rounding
+        planes.append(frame.project(coords) if reused is None else reused)
+        fresh.append(reused is None)
+    unit = _projection_unit(planes)
     operands: list[Operand] = []
-    for shape, (coords, rings, polygons) in zip(shapes, layouts, strict=True):
-        if shape._frame == frame and shape._plane_coords is not None:
-            plane = shape._plane_coords  # the exact kernel output, no re-rounding
-        else:
-            plane = frame.project(coords)
-        operands.append((plane, rings, polygons))
+    for plane, new, (_coords, rings, polygons) in zip(planes, fresh, layouts, strict=True):
+        operands.append((_snap(plane, unit) if new else plane, rings, polygons))
     return frame, operands
+
+
+_PROJECTION_BITS = 53
+"""Plane coordinates of 3D input carry the projection's rounding, an ulp or so of their
+magnitude. They are snapped, per axis, to the power-of-two grid of ``2^-53`` of the
+largest of them (the kernel's own default grid before its headroom grew to
+``_kernel.GRID_BITS`` = 60) before the kernel sees them, so that its finer grid does not
+keep that noise as geometry: slivers and zigzags an ulp wide along edges that are shared
+or collinear in 3D, which do not survive the lift back to 3D."""
+
+
+def _projection_unit(planes: Sequence[NDArray[np.float64]]) -> NDArray[np.float64]:
+    """The per-axis snapping units of :data:`_PROJECTION_BITS` for these plane coordinates."""
+    units = np.ones(2)
+    for axis in range(2):
+        largest = max((float(np.abs(p[:, axis]).max()) for p in planes if p.size), default=0.0)
+        if largest > 0.0:
+            exponent = math.frexp(largest)[1] - _PROJECTION_BITS
+            units[axis] = math.ldexp(1.0, max(exponent, -1074))
+    return units
+
+
+def _snap(plane: NDArray[np.float64], unit: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``plane`` rounded to multiples of the powers of two ``unit`` (exact doubles)."""
+    return np.ascontiguousarray(np.rint(plane / unit) * unit)
 
 
 def _normalize_operand(error: InvalidGeometryError) -> None:

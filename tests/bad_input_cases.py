@@ -405,7 +405,7 @@ BAD_INPUTS: list[BadInput] = [
         lambda: geom.union(_polygon([[0, 0], [1e20, 0], [0, 1e20]]), SQUARE, grid_size=1e-3),
         geom.InvalidGeometryError,
         "operand a, polygon 0, ring 0, vertex 1 (coordinates[0][1]): coordinate "
-        "(1e20, 0) is too large for the grid: at most 9007199254740992 "
+        "(1e20, 0) is too large for the grid: at most 1152921504606846976 "
         "units of 1e-3 from the origin",
         {"operand": 0, "polygon": 0, "ring": 0, "vertex": 1, "path": ["coordinates", 0, 1]},
         "geom.union(triangle of side 1e20, square, grid_size=1e-3)",
@@ -418,7 +418,7 @@ BAD_INPUTS: list[BadInput] = [
         ),
         geom.InvalidGeometryError,
         "shapes[0], polygon 0, ring 0, vertex 1 (coordinates[0][1]): coordinate (1, 0) is too "
-        "large for the grid: at most 9007199254740992 units of 1e-300 from the origin",
+        "large for the grid: at most 1152921504606846976 units of 1e-300 from the origin",
         {"operand": 0, "vertex": 1},
         "geom.union_all([square, square, triangle], grid_size=1e-300)",
     ),

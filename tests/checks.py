@@ -8,22 +8,25 @@
   too large for the oracle.
 
 The error bound is stated from the grid (``docs/algorithm.md``, *Accuracy*): a result
-vertex is an input vertex or a crossing rounded to the nearest grid point, so it moves
-by at most half a unit ``u`` per axis, and the area moves by at most about
+vertex is an input vertex or a crossing rounded to the nearest grid point that is a
+float64, so it moves by at most half a step ``u`` per axis — the grid unit, or where
+coordinates are large the float64 spacing there, at most ``2^-52`` of the largest
+coordinate (:func:`rounding_unit`) — and the area moves by at most about
 ``perimeter x u``. Hence, with ``P`` the operands' total perimeter, ``s`` the larger
 side of their joint bounding box and ``T`` the true area,
 
     bound = max(1e-12 * max(|T|, 1e-3 s^2), 2 P u)
 
 The first term is the 1e-12 relative claim (with the floor of ``tests/test_exact.py``
-for results much smaller than the operands); the second matters only where the grid
-is coarse next to the features, i.e. far from the origin (``u = 2^-53`` of the
-largest coordinate, so at an offset of 1e15 a unit is 0.125).
+for results much smaller than the operands); the second matters only where ``u`` is
+coarse next to the features, i.e. far from the origin (``u`` about ``2^-52`` of the
+largest coordinate, so at an offset of 1e15 it is 0.125).
 """
 
 from __future__ import annotations
 
 import json
+import math
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -46,6 +49,7 @@ __all__ = [
     "plane_polygons",
     "problems",
     "projected",
+    "rounding_unit",
     "run",
     "side",
 ]
@@ -87,6 +91,17 @@ def plane_polygons(result: geom.Shape) -> list[list[np.ndarray]]:
         [plane[rings[r] : rings[r + 1]] for r in range(polys[p], polys[p + 1])]
         for p in range(len(polys) - 1)
     ]
+
+
+def rounding_unit(result: geom.Shape) -> float:
+    """The step ``u`` of the bound: how far apart the points a crossing of ``result`` could
+    round to are, at most. The kernel rounds a crossing to the nearest grid point whose
+    coordinates are float64s: the grid unit, or where coordinates exceed ``2^53`` units the
+    float64 spacing there, at most ``2^-52`` of the largest coordinate of the result (in
+    its plane, for 3D results)."""
+    rings = [ring for poly in plane_polygons(result) for ring in poly if len(ring)]
+    largest = max((float(np.abs(ring).max()) for ring in rings), default=0.0)
+    return max(result.grid_unit or 0.0, math.ldexp(largest, -52))
 
 
 def projected(geometry: dict[str, Any], frame: Any) -> dict[str, Any]:

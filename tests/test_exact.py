@@ -22,6 +22,7 @@ names one reproducible case; the assertion message carries it as GeoJSON.
 from __future__ import annotations
 
 import json
+import math
 from fractions import Fraction
 from functools import cache
 
@@ -29,6 +30,7 @@ import pytest
 import shapely
 
 import geom
+from geom import _kernel
 from tests import common, oracle
 
 OPS = ("union", "intersection", "difference", "xor")
@@ -119,6 +121,59 @@ def test_polygon_structure(case_id: str, op: str) -> None:
 def test_fill_rule(case_id: str, op: str) -> None:
     rule, a, b = FILL_BY_ID[case_id]
     check(op, a, b, rule, _truth(case_id)[op])
+
+
+# ------------------------------------------------------- coordinates below the largest one
+
+
+def _rotated_square(centre: float, half: float, angle: float) -> dict:
+    c, s = math.cos(angle), math.sin(angle)
+    corners = [(-half, -half), (half, -half), (half, half), (-half, half)]
+    return common.polygon(
+        [[centre + dx * c - dy * s, centre + dx * s + dy * c] for dx, dy in corners]
+    )
+
+
+_DECIMALS = [3.1, 17.3, 31.7, 45.9]
+# Largest coordinate about 50, the others decimals with a smaller exponent (ulps of 2^-48
+# to 2^-51): the benchmark's "grid" family in small. A thin strip (its area is all
+# boundary), and small squares against a rotated square (crossings to round).
+BELOW_LARGEST = {
+    "strip": (
+        common.polygon([[0.4, 3.1], [31.7, 3.1], [31.7, 47.3], [0.4, 47.3]]),
+        common.polygon([[31.6, 17.3], [49.7, 17.3], [49.7, 45.1], [31.6, 45.1]]),
+    ),
+    "squares": (
+        common.multipolygon(
+            *(
+                [[[x, y], [x + 0.7, y], [x + 0.7, y + 0.7], [x, y + 0.7]]]
+                for x in _DECIMALS
+                for y in _DECIMALS
+            )
+        ),
+        _rotated_square(24.6, 18.2, 0.3),
+    ),
+}
+
+
+@pytest.mark.parametrize("op", OPS)
+@pytest.mark.parametrize("name", list(BELOW_LARGEST))
+def test_coordinates_below_the_largest_convert_exactly(name: str, op: str) -> None:
+    """The fitted grid has 7 bits over f64 (``_kernel.GRID_BITS`` = 60), so every input
+    coordinate within ``2^-7`` of the largest is exact on it and the answer is as exact
+    as f64 allows: within 1e-15 of the true area of the f64 input. With ``max / unit <
+    2^53`` 31.7 and 17.3 moved by half a unit (2^-48), and the strip's intersection was
+    off by 3.5e-14, the squares' by 1e-14.
+    """
+    a, b = BELOW_LARGEST[name]
+    result = getattr(geom, op)(a, b)
+    assert result.grid_unit == 2.0 ** (6 - _kernel.GRID_BITS)  # largest 49.7 < 2^6
+    expected = oracle.boolean_area(op, a, b)
+    where = _reproducer(op, a, b, None)
+    error = abs(oracle.exact_area_of_output(result.polygons) - expected)
+    assert error <= 1e-15 * expected, f"relative error {float(error / expected):.3g}\n{where}"
+    mismatch = oracle.exact_xor_with_truth(result.polygons, op, a, b, None, None)
+    assert mismatch <= 1e-15 * expected, f"area(result xor truth) {float(mismatch):.3g}\n{where}"
 
 
 # ------------------------------------------------------------------ explicit fill-rule cases

@@ -130,7 +130,7 @@ def check_everything(a: Any, b: Any, fill_a: str | None, fill_b: str | None, whe
     sa, sb = checks.operands(a, b, fill_a, fill_b)
     areas = {op: r.area for op, r in results.items()}
     areas["a"], areas["b"] = sa.area, sb.area
-    unit = max([r.grid_unit or 0.0 for r in results.values()])
+    unit = max(checks.rounding_unit(r) for r in results.values())
     s = checks.side(a, b)
     perimeter = sc.perimeter(a) + sc.perimeter(b)
     limit = checks.bound(max(areas["a"], areas["b"]), s, perimeter, unit)
@@ -178,7 +178,7 @@ def test_fuzz_union_all(operands: list[dict]) -> None:
         chained = geom.union(chained, operand, on_degenerate="ignore")
     s = checks.side(*operands)
     perimeter = sum(sc.perimeter(o) for o in operands)
-    unit = max(merged.grid_unit or 0.0, chained.grid_unit or 0.0)
+    unit = max(checks.rounding_unit(merged), checks.rounding_unit(chained))
     mismatch = oracle.region_area(
         [merged.polygons, chained.polygons], [None, None], lambda x, y: x != y
     )

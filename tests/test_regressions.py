@@ -55,7 +55,7 @@ def test_regression(case: dict[str, Any], op: str) -> None:
         )
         perimeter = sc.perimeter(case["a"]) + sc.perimeter(case["b"])
         limit = checks.bound(
-            float(truth), checks.side(case["a"], case["b"]), perimeter, result.grid_unit or 0.0
+            float(truth), checks.side(case["a"], case["b"]), perimeter, checks.rounding_unit(result)
         )
         assert error <= limit
         assert mismatch <= limit

@@ -64,7 +64,7 @@ def test_stress_case(family: str, index: int, size: int) -> None:
 
     s = checks.side(c.a, c.b) if c.dimension == 2 else checks.side(*results.values())
     perimeter = sc.perimeter(c.a) + sc.perimeter(c.b)
-    unit = max(r.grid_unit or 0.0 for r in results.values())
+    unit = max(checks.rounding_unit(r) for r in results.values())
     if size <= sc.FAMILIES[family].oracle_limit:
         a, b = _kernel_inputs(c, results["union"])
         truths = oracle.boolean_areas(a, b)

@@ -2,11 +2,22 @@
 //!
 //! Coordinates are mapped to integers `round(x / unit)`. By default `unit` is a power of
 //! two fitted to the largest absolute coordinate `M` of all operands, the smallest with
-//! `M / unit < 2^53`: division by a power of two is exact, every grid point converts back
-//! to exactly one `f64`, and an input coordinate converts exactly whenever its own ulp is
-//! at least `unit` (always for the coordinates near `M`; for a coordinate `c` far smaller
-//! than `M` the move is at most `unit / 2 ≈ 2^-54 M`). With a caller's `grid_size` the
-//! unit is that size and the answer is snapped to it.
+//! `M / unit < 2^60` ([`GRID_BITS`]): division by a power of two is exact, and an input
+//! coordinate converts exactly whenever its own ulp is at least `unit` — always for a
+//! coordinate within a factor `2^-7` of `M` (its ulp is at least `2^-52 · 2^-8 · 2^e`
+//! for `M < 2^e`, and the unit is `2^-60 · 2^e`). A coordinate `c` still smaller moves by
+//! at most `unit / 2`, about `2^-61 M` (at most `2^-60 M`), far below its own `f64`
+//! resolution relative to `M`. The seven bits of headroom over the 53 of an `f64` are
+//! what makes that so: with `M / unit < 2^53` every coordinate with a smaller exponent
+//! than `M` lost bits (31.7 beside a maximum of 50 moved by half a unit).
+//!
+//! Beyond `2^53` units not every integer is an `f64`, so the kernel keeps its points on
+//! the integers that are ([`gap_above`]): input coordinates are computed in `f64`, and
+//! crossings are rounded to the nearest such point — the nearest grid point up to `2^53`
+//! units, the nearest `f64` beyond (where that is the finer of the two). Going back, a
+//! grid point is then exactly `i · unit` in `f64`, and the answer's validity on the grid
+//! is its validity in `f64`. With a caller's `grid_size` the unit is that size and the
+//! answer is snapped to it.
 
 use crate::error::{GeomError, Location, Result};
 
@@ -17,10 +28,49 @@ pub struct Point {
     pub y: i64,
 }
 
-/// The bound on grid coordinates: `|x|, |y| <= MAX_COORD` keeps cross products of
-/// coordinate differences inside 109 bits (see [`crate::predicates`]) and makes every
-/// grid coordinate an exact `f64` integer.
-pub const MAX_COORD: i64 = 1 << 53;
+/// `log2` of [`MAX_COORD`]: a fitted grid has `max|x| / unit < 2^GRID_BITS`.
+pub const GRID_BITS: u32 = 60;
+
+/// The bound on grid coordinates: `|x|, |y| <= MAX_COORD = 2^60`. A coordinate difference
+/// then fits in 62 bits (`i64`), a cross product of two differences in 124 bits (`i128`),
+/// and the doubled coordinates of hot pixels and point-in-ring probes (`2^61`) still
+/// leave their cross products inside `i128` (see [`crate::predicates`]).
+pub const MAX_COORD: i64 = 1 << GRID_BITS;
+
+/// The gap from grid coordinate `v` to the next larger integer that is an `f64` (every
+/// integer up to 2^53 in magnitude; beyond, the multiples of `2^(bits - 53)`).
+///
+/// Grid coordinates are kept on these *representable* integers: input coordinates are
+/// computed in `f64` and so are representable, and crossings are rounded to the nearest
+/// representable integer ([`crate::predicates::crossing_point`]). Converting a grid
+/// point back to `f64` is then exact for a power-of-two unit, and the answer's validity
+/// on the grid is its validity in `f64`. Where `|v| > 2^53` this lattice is coarser than
+/// the grid, but no coarser than `f64` itself at that magnitude.
+#[inline]
+pub fn gap_above(v: i64) -> i64 {
+    // Representable integers are symmetric about 0; below 0 the gap above `v` is the
+    // spacing of the magnitudes just under `|v|`.
+    let magnitude = if v >= 0 {
+        v.unsigned_abs()
+    } else {
+        v.unsigned_abs() - 1
+    };
+    let bits = 64 - magnitude.leading_zeros();
+    1 << bits.saturating_sub(53)
+}
+
+/// The gap from grid coordinate `v` to the next smaller representable integer (see
+/// [`gap_above`]).
+#[inline]
+pub fn gap_below(v: i64) -> i64 {
+    gap_above(-v)
+}
+
+/// Whether grid coordinate `v` is an integer that is an `f64` (see [`gap_above`]).
+#[inline]
+pub fn is_representable(v: i64) -> bool {
+    v as f64 as i64 == v
+}
 
 /// The grid: coordinates are `(unit_x * i, unit_y * j)` for integers `i`, `j`.
 ///
@@ -35,7 +85,8 @@ pub struct Grid {
     unit_y: f64,
 }
 
-/// The smallest power of two `u` with `max_abs / u < 2^53` (1 for no coordinates).
+/// The smallest power of two `u` with `max_abs / u < 2^60` (1 for no coordinates), or the
+/// smallest positive `f64` when that is finer than any `f64`.
 fn fitted_unit(max_abs: f64) -> f64 {
     if !(max_abs.is_finite() && max_abs > 0.0) {
         return 1.0;
@@ -48,7 +99,7 @@ fn fitted_unit(max_abs: f64) -> f64 {
     } else {
         biased - 1023 + 1
     };
-    let unit_exp = (e - 53).max(-1074);
+    let unit_exp = (e - GRID_BITS as i32).max(-1074);
     if unit_exp >= -1022 {
         f64::from_bits(((unit_exp + 1023) as u64) << 52)
     } else {
@@ -71,9 +122,10 @@ impl Grid {
     /// ```
     /// use geom_kernel::Grid;
     /// let grid = Grid::fitted(1.0, 100.0);
-    /// assert_eq!(grid.units(), (2f64.powi(-52), 2f64.powi(-46)));
-    /// let p = grid.to_grid(0.75, 99.5).unwrap();
-    /// assert_eq!(grid.to_xy(p), [0.75, 99.5]);
+    /// assert_eq!(grid.units(), (2f64.powi(-59), 2f64.powi(-53)));
+    /// // Every coordinate within 2^-7 of the axis maximum converts exactly.
+    /// let p = grid.to_grid(0.1, 0.9).unwrap();
+    /// assert_eq!(grid.to_xy(p), [0.1, 0.9]);
     /// ```
     pub fn fitted(max_x: f64, max_y: f64) -> Grid {
         Grid {
@@ -117,7 +169,10 @@ impl Grid {
         })
     }
 
-    /// The `f64` coordinates of grid point `p` (exact for power-of-two units).
+    /// The `f64` coordinates of grid point `p`: the nearest `f64` to `p · unit`, exact for
+    /// a power-of-two unit and representable coordinates ([`is_representable`]), which
+    /// are all the kernel makes. (Any other integer beyond `2^53` rounds to 53 bits
+    /// first.)
     #[inline]
     pub fn to_xy(&self, p: Point) -> [f64; 2] {
         [p.x as f64 * self.unit_x, p.y as f64 * self.unit_y]
@@ -147,10 +202,53 @@ mod tests {
         }
     }
 
+    /// The seven bits of headroom: with the largest coordinate 50 (unit `2^-54`), a
+    /// coordinate with a smaller exponent such as 31.7 (ulp `2^-48`) or 3.1 (`2^-51`)
+    /// is on the grid. With `max / unit < 2^53` (unit `2^-47`) 31.7 and 17.3 moved by
+    /// half a unit.
+    #[test]
+    fn coordinates_below_the_maximum_convert_exactly() {
+        let grid = Grid::fitted(50.0, 50.0);
+        assert_eq!(grid.units(), (2f64.powi(-54), 2f64.powi(-54)));
+        for [x, y] in [[31.7, 17.3], [3.1, -49.9], [-0.4, 0.390625], [50.0, -31.7]] {
+            let p = grid.to_grid(x, y).unwrap();
+            assert_eq!(grid.to_xy(p), [x, y], "{x}, {y}");
+        }
+        // Every double in [2^-7, 1] with the maximum 1: the extremes of each binade.
+        let grid = Grid::fitted(1.0, 1.0);
+        assert_eq!(grid.to_xy(grid.to_grid(1.0, -1.0).unwrap()), [1.0, -1.0]);
+        for k in 1..=7 {
+            let lo = 2f64.powi(-k);
+            for c in [lo, lo * (2.0 - f64::EPSILON), lo * (1.0 + f64::EPSILON)] {
+                let p = grid.to_grid(c, -c).unwrap();
+                assert_eq!(grid.to_xy(p), [c, -c], "{c}");
+            }
+        }
+    }
+
+    /// Integers beyond `2^53` units are not all doubles (the kernel never makes such a
+    /// point, see [`gap_above`]): they convert to the nearest.
+    #[test]
+    fn far_grid_points_round_to_the_nearest_double() {
+        // Unit 2^-59: 2^59 units are 1.0, where the ulp is 2^-52 = 128 units.
+        let grid = Grid::fitted(1.0, 1.0);
+        let at = |i: i64| grid.to_xy(Point { x: i, y: -i })[0];
+        assert_eq!(at((1 << 59) + 1), 1.0);
+        assert_eq!(at((1 << 59) + 100), 1.0 + f64::EPSILON);
+        assert_eq!(at(MAX_COORD - 1), 2.0);
+        assert_eq!(at((1 << 53) - 1), 2f64.powi(-6) - 2f64.powi(-59));
+    }
+
     #[test]
     fn coordinates_beyond_capacity_are_refused() {
         let grid = Grid::with_size(1e-10).unwrap();
-        assert!(grid.to_grid(1e7, 0.0).is_none());
+        assert!(grid.to_grid(1e8, -1e8).is_some());
+        assert!(grid.to_grid(1e9, 0.0).is_none());
+        // The limit itself is on the grid; the next double beyond it is not.
+        let grid = Grid::with_size(1.0).unwrap();
+        let limit = MAX_COORD as f64;
+        assert!(grid.to_grid(-limit, limit).is_some());
+        assert!(grid.to_grid(limit.next_up(), 0.0).is_none());
         assert!(grid.to_grid(0.0, f64::NAN).is_none());
         assert!(Grid::with_size(0.0).is_err());
         assert!(Grid::with_size(f64::INFINITY).is_err());

@@ -34,7 +34,10 @@
 //! counter-clockwise and holes clockwise, holes inside their shells touching them at
 //! points at most, polygons with disjoint interiors, no repeated or collinear vertices.
 //! Vertices are grid points: the input's, and crossings rounded to the nearest grid point
-//! (half a grid unit at most per coordinate; `2^-54` of the largest coordinate by default).
+//! that is an `f64` — half a grid unit at most per coordinate (about `2^-61` of the
+//! largest coordinate by default, at most `2^-60`), or where that is coarser, half the
+//! gap between the doubles there — so the output coordinates are exact and its validity
+//! holds in `f64`.
 //!
 //! # Performance
 //! Crossings are found by a sweep over x with an active list; classification is one

@@ -2,16 +2,25 @@
 //!
 //! Every decision of the kernel that takes the sign of a determinant goes through this
 //! module; nowhere else compares cross products or uses an epsilon. Grid coordinates are
-//! bounded by [`crate::grid::MAX_COORD`] = 2^53, so a coordinate difference fits in 54
-//! bits, a cross product of two differences in 109 bits, and `i128` evaluates the
-//! orientation determinant exactly — the integer counterpart of Shewchuk's adaptive
-//! predicates ("Adaptive Precision Floating-Point Arithmetic and Fast Robust Geometric
-//! Predicates", 1997), with no filter needed. Intersection points are exact rationals
-//! `p + (num/den)(q - p)` rounded to the nearest grid point in 256-bit arithmetic.
+//! bounded by [`crate::grid::MAX_COORD`] = 2^60, so a coordinate difference is at most
+//! 2^61 in magnitude (an `i64`), a product of two differences at most 2^122 and a cross
+//! product or dot product (two such products added) at most 2^123, and `i128` (up to
+//! 2^127) evaluates the orientation determinant exactly — the integer counterpart of
+//! Shewchuk's adaptive predicates ("Adaptive Precision Floating-Point Arithmetic and Fast
+//! Robust Geometric Predicates", 1997), with no filter needed. Callers that double
+//! coordinates (hot-pixel corners in [`crate::split`], point-in-ring probes in
+//! [`crate::assemble`]) pass points up to 2^61 + 1: differences up to 2^62 + 2 (still an
+//! `i64`), products up to about 2^124 and cross products up to about 2^125, still exact.
+//! Intersection points are exact rationals `p + (num/den)(q - p)` rounded to the nearest
+//! grid point whose coordinates are `f64`s, in 256-bit arithmetic.
 
 use crate::grid::Point;
 use ethnum::I256;
 use std::cmp::Ordering;
+
+// The bounds stated in this module (and the block size of `doubled_area`) assume grid
+// coordinates of at most 2^60 in magnitude.
+const _: () = assert!(crate::grid::MAX_COORD <= 1 << 60);
 
 /// `u × v` for two grid vectors, exact.
 #[inline]
@@ -46,19 +55,22 @@ pub fn angle_cmp(u: (i64, i64), v: (i64, i64)) -> Ordering {
 /// may be open or closed (the closing edge ends at the first vertex and adds nothing).
 ///
 /// Uses the shoelace formula relative to the first vertex, so each term is a cross
-/// product of two grid differences (109 bits) and the sum cannot overflow.
+/// product of two grid differences: twice the area of a triangle inside the `2^61`-wide
+/// box of the grid, at most `2^122` in magnitude. The partial sums are not bounded by the
+/// ring's area (a ring may wind many times, and even a simple spiral's fans overlap), so
+/// they are carried in 256 bits.
 pub fn doubled_area(ring: &[Point]) -> I256 {
     let Some(&o) = ring.first() else {
         return I256::ZERO;
     };
     let mut sum = I256::ZERO;
-    // Sum terms in i128 in blocks: 2^18 terms of 2^109 cannot overflow 2^127.
+    // Sum terms in i128 in blocks: 16 terms of at most 2^122 stay below 2^126.
     let mut block: i128 = 0;
     let mut count = 0u32;
     for w in ring.windows(2) {
         block += cross(w[0].x - o.x, w[0].y - o.y, w[1].x - o.x, w[1].y - o.y);
         count += 1;
-        if count == 1 << 16 {
+        if count == 1 << 4 {
             sum += I256::from(block);
             block = 0;
             count = 0;
@@ -69,35 +81,51 @@ pub fn doubled_area(ring: &[Point]) -> I256 {
 
 /// The crossing point of segments `a b` and `c d`, which must cross properly (each
 /// segment's endpoints strictly on both sides of the other), rounded to the nearest
-/// grid point.
+/// representable grid point ([`crate::grid::gap_above`]): the nearest grid point where
+/// the coordinates are at most 2^53 units, otherwise the nearest point whose
+/// coordinates are `f64` integers, so that every grid point converts back to `f64`
+/// exactly.
 ///
-/// `t = ((c - a) × (d - c)) / ((b - a) × (d - c))`, and the point is `a + t (b - a)`;
-/// the products `(b - a) · num` need 163 bits, so they are formed in `I256`.
+/// `t = ((c - a) × (d - c)) / ((b - a) × (d - c)) = num / den`, and the point is
+/// `a + t (b - a) = (a · den + (b - a) · num) / den`. `num` (twice the area of triangle
+/// `a c d`) is at most 2^122 and `den` at most 2^123, both exact in `i128`; the numerator
+/// needs up to 185 bits (2^60 · 2^123 + 2^61 · 2^122), so it is formed in `I256`. The
+/// exact point lies strictly between `a` and `b`, whose coordinates are representable,
+/// so the rounded one lies between them too (within the grid's bounds).
 pub fn crossing_point(a: Point, b: Point, c: Point, d: Point) -> Point {
     let num = cross(c.x - a.x, c.y - a.y, d.x - c.x, d.y - c.y);
     let den = cross(b.x - a.x, b.y - a.y, d.x - c.x, d.y - c.y);
     let (num, den) = if den < 0 { (-num, -den) } else { (num, den) };
     let num = I256::from(num);
     let den = I256::from(den);
-    let step = |delta: i64| -> i64 {
-        let n = I256::from(delta) * num;
-        round_div(n, den)
+    let coordinate = |base: i64, delta: i64| -> i64 {
+        round_to_representable(I256::from(base) * den + I256::from(delta) * num, den)
     };
     Point {
-        x: a.x + step(b.x - a.x),
-        y: a.y + step(b.y - a.y),
+        x: coordinate(a.x, b.x - a.x),
+        y: coordinate(a.y, b.y - a.y),
     }
 }
 
-/// `n / d` rounded to the nearest integer (halves away from zero), `d > 0`.
-fn round_div(n: I256, d: I256) -> i64 {
-    let q = n.div_euclid(d);
-    let r = n.rem_euclid(d);
-    // r in [0, d): round up when 2r > d, and on a tie when the quotient is non-negative.
-    let twice = r * 2;
-    let up = twice > d || (twice == d && q >= 0);
-    let q = if up { q + 1 } else { q };
-    q.as_i64()
+/// `n / d` (`d > 0`, `|n / d| <= 2^60`) rounded to the nearest representable integer, halves
+/// away from zero: below 2^53 in magnitude the nearest integer, in the binade
+/// `[2^k, 2^(k+1))` beyond it the nearest multiple of `2^(k - 52)`.
+fn round_to_representable(n: I256, d: I256) -> i64 {
+    let negative = n < I256::ZERO;
+    let m = if negative { -n } else { n };
+    // The binade of |n / d| is that of its floor (for a floor of 2^53 or more).
+    let floor = m / d;
+    let bits = 256 - floor.leading_zeros();
+    let shift = bits.saturating_sub(53);
+    let unit = d << shift;
+    // round(m / unit), halves up: floor((2m + unit) / (2 unit)).
+    let q = (m * 2 + unit) / (unit * 2);
+    let v = (q << shift).as_i64();
+    if negative {
+        -v
+    } else {
+        v
+    }
 }
 
 #[cfg(test)]
@@ -131,6 +159,72 @@ mod tests {
             crossing_point(p(-m, -m), p(m, m), p(-m, m), p(m, -m)),
             p(0, 0)
         );
+    }
+
+    #[test]
+    fn predicates_are_exact_on_doubled_coordinates_at_the_limit() {
+        // Hot-pixel corners and ring probes double coordinates: up to 2^61 + 1.
+        let m = 2 * crate::grid::MAX_COORD;
+        let (a, b) = (p(-m, -m + 2), p(m, m));
+        // Differences of 2^62, cross products of about 2^125, decided by a margin of 2.
+        assert_eq!(orient(a, b, p(m - 1, m - 1)), Ordering::Less);
+        assert_eq!(orient(a, b, p(0, 1)), Ordering::Equal);
+        assert_eq!(orient(a, b, p(1 - m, 3 - m)), Ordering::Greater);
+        assert_eq!(orient(a, b, p(m + 1, m + 1)), Ordering::Greater);
+        assert_eq!(dot(a, b, p(m + 1, -m - 1)), {
+            let (ux, uy, vx, vy) = (2 * m as i128, 2 * m as i128 - 2, 2 * m as i128 + 1, -3);
+            ux * vx + uy * vy
+        });
+    }
+
+    #[test]
+    fn crossing_points_beyond_2_53_round_to_doubles() {
+        use crate::grid::is_representable;
+        let m = crate::grid::MAX_COORD;
+        // A steep segment from (x0, -2) to (x0 + 1, 2) crosses y = 0 at x0 + 1/2.
+        let at = |x0: i64| crossing_point(p(x0, -2), p(x0 + 1, 2), p(-m, 0), p(m, 1)).x;
+        let at_y0 = |x0: i64| crossing_point(p(x0, -2), p(x0 + 1, 2), p(-m, 0), p(m, 0));
+        // In [2^59, 2^60) the doubles are 128 apart.
+        let b = 1 << 59;
+        assert_eq!(at_y0(b + 100), p(b + 128, 0));
+        assert_eq!(at_y0(b + 63), p(b, 0));
+        assert_eq!(at_y0(-b - 101), p(-b - 128, 0));
+        // Across the binade boundary at 2^53: 2^53 - 1/2 and 2^53 + 1/2 both round to 2^53.
+        let e = 1 << 53;
+        assert_eq!(at_y0(e - 1), p(e, 0));
+        assert_eq!(at_y0(e), p(e, 0));
+        assert_eq!(at_y0(e + 2), p(e + 2, 0));
+        // A tie below 2^53 rounds away from zero.
+        assert_eq!(at_y0(e - 3), p(e - 2, 0));
+        // Every crossing near the limit is a double.
+        for k in 0..200 {
+            let x = at(m - 1000 - 37 * k);
+            assert!(is_representable(x), "{x}");
+        }
+    }
+
+    #[test]
+    fn crossing_point_of_long_segments_at_the_limit() {
+        let m = crate::grid::MAX_COORD;
+        // A diagonal and a slightly tilted one: t = 1/4 of the first, (-m/2, -m/2).
+        let x = crossing_point(p(-m, -m), p(m, m), p(-m, 0), p(0, -m));
+        assert_eq!(x, p(-m / 2, -m / 2));
+        // num of 122 bits, den of 123 bits; the exact crossing is (2.5, 2 - 8.7e-19)
+        // (by rationals), and the tie rounds away from a.
+        let x = crossing_point(p(-m, -m), p(m, m - 1), p(5 - m, m), p(m - 3, 7 - m));
+        assert_eq!(x, p(3, 2));
+    }
+
+    #[test]
+    fn area_of_a_ring_winding_many_times_at_the_limit() {
+        // 40 turns around the whole grid: partial sums far beyond i128, the total 40 · 2^123.
+        let m = crate::grid::MAX_COORD;
+        let square = [p(-m, -m), p(m, -m), p(m, m), p(-m, m)];
+        let ring: Vec<Point> = square.iter().copied().cycle().take(4 * 40 + 1).collect();
+        assert_eq!(doubled_area(&ring), I256::from(40) * (I256::ONE << 123u32));
+        let mut cw = ring;
+        cw.reverse();
+        assert_eq!(doubled_area(&cw), -I256::from(40) * (I256::ONE << 123u32));
     }
 
     #[test]

@@ -2,22 +2,25 @@
 //! edge is split into fragments between consecutive parameters.
 //!
 //! On the grid a crossing's parameter `alpha = num / den` is exact, but the point it
-//! names must be rounded to the grid, which moves it by up to half a unit. The rounded
-//! fragments can then cross other edges, or pass through other vertices, where the exact
-//! ones did not; so the split is repeated on the new fragments until the arrangement is
-//! *noded*: any two segments meet only at common endpoints or coincide. Those are the
-//! consistency conditions of snap rounding (Hobby, "Practical segment intersection with
-//! finite precision output", 1999): every segment through a rounded crossing's unit cell
-//! (a hot pixel) is cut at that point too, no vertex lies inside a segment, and no two
-//! segments cross. Hot pixels keep nearly parallel segments from walking: without them a
-//! rounded crossing can make a new crossing one unit along, pass after pass. In practice
-//! the repetition ends after one extra pass over the few new fragments.
+//! names must be rounded to the grid — to the nearest grid point whose coordinates are
+//! `f64`s ([`crate::grid::gap_above`]) — which moves it by up to half a unit (half the
+//! gap between neighbouring doubles, beyond `2^53` units). The rounded fragments can
+//! then cross other edges, or pass through other vertices, where the exact ones did not;
+//! so the split is repeated on the new fragments until the arrangement is *noded*: any
+//! two segments meet only at common endpoints or coincide. Those are the consistency
+//! conditions of snap rounding (Hobby, "Practical segment intersection with finite
+//! precision output", 1999): every segment through a rounded crossing's cell (a hot
+//! pixel: the points that round to it) is cut at that point too, no vertex lies inside a
+//! segment, and no two segments cross. Hot pixels keep nearly parallel segments from
+//! walking: without them a rounded crossing can make a new crossing one unit along, pass
+//! after pass. In practice the repetition ends after one extra pass over the few new
+//! fragments.
 //!
 //! Candidate pairs come from a sweep over x; in repeated passes only pairs with a new
 //! fragment are tested, since an old pair was found apart before.
 
 use crate::error::{GeomError, Result};
-use crate::grid::Point;
+use crate::grid::{gap_above, gap_below, Point};
 use crate::overlap::{collinear_cuts, combine_sorted};
 use crate::predicates::{crossing_point, dot, orient};
 use crate::shape::{Segment, NO_RING};
@@ -131,11 +134,12 @@ fn find_cuts(
     cuts
 }
 
-/// Snap rounding's hot pixels: every segment that passes through the unit cell around a
-/// rounded crossing point is cut there too, so that segments which the rounding brought
-/// together meet at that point instead of crossing again one cell further on. Without
-/// this, nearly parallel segments crossing a third one can make every pass produce a
-/// new crossing one grid unit along from the last, a walk that never settles.
+/// Snap rounding's hot pixels: every segment that passes through the cell around a
+/// rounded crossing point (see `passes_through_cell`) is cut there too, so that segments
+/// which the rounding brought together meet at that point instead of crossing again one
+/// cell further on. Without this, nearly parallel segments crossing a third one can make
+/// every pass produce a new crossing one grid unit along from the last, a walk that
+/// never settles.
 fn snap_to_hot_pixels(segs: &[Segment], mut hot: Vec<Point>, cuts: &mut Vec<(u32, Point)>) {
     if hot.is_empty() {
         return;
@@ -148,7 +152,9 @@ fn snap_to_hot_pixels(segs: &[Segment], mut hot: Vec<Point>, cuts: &mut Vec<(u32
         near.clear();
         columns.near(s, &mut near);
         for &h in &near {
-            // Only cells the segment's box meets (h inside the box), and not its own ends.
+            // Only cells the segment's box meets, and not its own ends. A segment meets
+            // the cell of h only if its box holds h: its ends are representable, and the
+            // cell reaches less than a gap towards the next representable coordinate.
             let (y0, y1) = if s.a.y <= s.b.y {
                 (s.a.y, s.b.y)
             } else {
@@ -192,27 +198,37 @@ impl HotColumns {
         HotColumns { x0, width, columns }
     }
 
-    /// Pushes every hot point that may lie within one unit of segment `s` (a superset,
+    /// Pushes every hot point whose cell segment `s` may pass through (a superset,
     /// filtered exactly by the caller).
     fn near(&self, s: &Segment, out: &mut Vec<Point>) {
+        // How far a cell reaches past its point in x, at most: half a gap (see
+        // `passes_through_cell`), which grows with the magnitude, and no hot point the
+        // segment can meet is farther from the origin than its farther end.
+        let reach = 1 + gap_above(s.a.x.abs().max(s.b.x.abs())) / 2;
         let last = self.columns.len() as i64 - 1;
         let col = |x: i64| ((x - self.x0).div_euclid(self.width)).clamp(0, last.max(0));
-        let (c0, c1) = (col(s.a.x - 1), col(s.b.x + 1));
-        if s.b.x < self.x0 - 1 || s.a.x > self.x0 + (last + 1) * self.width {
+        let (c0, c1) = (col(s.a.x - reach), col(s.b.x + reach));
+        if s.b.x < self.x0 - reach || s.a.x > self.x0 + (last + 1) * self.width + reach {
             return;
         }
         let (dx, dy) = ((s.b.x - s.a.x) as f64, (s.b.y - s.a.y) as f64);
         for c in c0..=c1 {
-            // The segment's y over this column's x-range widened by one unit each side (a
-            // cell reaches half a unit past its point), plus a margin for the float
-            // rounding and the cell's height; the exact test follows.
-            let lo_x = (self.x0 + c * self.width - 1).max(s.a.x) as f64;
-            let hi_x = (self.x0 + (c + 1) * self.width + 1).min(s.b.x) as f64;
-            let y_at = |x: f64| {
+            // The segment's y over this column's x-range widened by a cell's reach each
+            // side, plus a margin for the float rounding and the cell's height (which is
+            // at most 2^-52 of |y| plus one, inside the relative part); the exact test
+            // follows.
+            let lo_x = (self.x0 + c * self.width - reach).max(s.a.x);
+            let hi_x = (self.x0 + (c + 1) * self.width + reach).min(s.b.x);
+            // Both in [a.x, b.x]. The offset from a.x is taken in integers before the
+            // conversion: beyond 2^53 the column bounds are not all doubles, and
+            // converting x and a.x separately could lose the whole of a short dx. So every
+            // factor has a relative error of a few 2^-53 and `t` is in [0, 1]; the result
+            // is off by less than 1e-15 (|a.y| + |dy|), well inside the margin.
+            let y_at = |x: i64| {
                 if dx == 0.0 {
                     s.a.y as f64
                 } else {
-                    s.a.y as f64 + dy * ((x - s.a.x as f64) / dx)
+                    s.a.y as f64 + dy * ((x - s.a.x) as f64 / dx)
                 }
             };
             let (ya, yb) = if dx == 0.0 {
@@ -229,21 +245,25 @@ impl HotColumns {
     }
 }
 
-/// Whether the segment's line passes through the closed unit cell centred on `h` (the
-/// boxes are known to overlap): not all four corners strictly on one side. Exact, on
-/// doubled coordinates.
+/// Whether the segment's line passes through the closed cell of `h` (the boxes are
+/// known to overlap): not all four corners strictly on one side. Exact, on doubled
+/// coordinates.
+///
+/// The cell is the set of points that round to `h`: half-way to the neighbouring
+/// representable coordinates on each side ([`gap_above`], [`gap_below`]), so the unit
+/// cell centred on `h` up to 2^53 units, wider beyond (128 units just below 2^60; the
+/// doubled corners stay below 2^62 and their cross products inside `i128`).
 fn passes_through_cell(s: &Segment, h: Point) -> bool {
     let double = |p: Point| Point {
         x: 2 * p.x,
         y: 2 * p.y,
     };
     let (a, b) = (double(s.a), double(s.b));
+    let (x0, x1) = (2 * h.x - gap_below(h.x), 2 * h.x + gap_above(h.x));
+    let (y0, y1) = (2 * h.y - gap_below(h.y), 2 * h.y + gap_above(h.y));
     let mut sides = [false; 2];
-    for (dx, dy) in [(-1, -1), (1, -1), (1, 1), (-1, 1)] {
-        let corner = Point {
-            x: 2 * h.x + dx,
-            y: 2 * h.y + dy,
-        };
+    for (x, y) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
+        let corner = Point { x, y };
         match orient(a, b, corner) {
             std::cmp::Ordering::Greater => sides[0] = true,
             std::cmp::Ordering::Less => sides[1] = true,
@@ -500,16 +520,46 @@ mod tests {
         let noded = node(segs, false).unwrap();
         assert_noded(&noded.segments);
     }
+
+    /// Near the grid's limit the crossings round to grid points that are doubles, so the
+    /// noded arrangement converts to `f64` exactly (with plain rounding to the grid, the
+    /// conversion moved vertices again, by up to 64 units, and noded answers came out
+    /// crossing in `f64`).
+    #[test]
+    fn crossings_near_the_limit_round_to_doubles() {
+        use crate::grid::is_representable;
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            // A double in [2^58, 2^60): the coordinates of input vertices there.
+            let v = (1i64 << 58) + ((state >> 6) as i64).rem_euclid(3 << 58);
+            v & !((1 << 7) - 1)
+        };
+        let mut segs = Vec::new();
+        for k in 0..40 {
+            let (a, b) = (p(next(), next()), p(next(), next()));
+            segs.push(Segment::directed(a, b, k % 2, NO_RING));
+        }
+        let noded = node(segs, false).unwrap();
+        assert!(noded.segments.len() > 200, "{}", noded.segments.len());
+        assert_noded(&noded.segments);
+        for s in &noded.segments {
+            for q in [s.a, s.b] {
+                assert!(is_representable(q.x) && is_representable(q.y), "{q:?}");
+            }
+        }
+    }
 }
 
 #[cfg(test)]
 mod hot_column_tests {
     use super::*;
 
-    /// The column search finds every hot point a brute-force scan finds, steep and
-    /// shallow segments alike, near column boundaries included.
-    #[test]
-    fn columns_find_what_a_scan_finds() {
+    /// Checks that the column search finds every hot point a brute-force scan finds, on
+    /// random points of a 200 x 200 lattice (segments reach 10 beyond it) mapped by `map`.
+    fn check_columns_against_a_scan(map: impl Fn(i64, i64) -> Point) -> usize {
         let mut state = 12345u64;
         let mut next = |m: i64| {
             state = state
@@ -517,26 +567,16 @@ mod hot_column_tests {
                 .wrapping_add(1442695040888963407);
             ((state >> 33) as i64).rem_euclid(m)
         };
-        let hot: Vec<Point> = (0..400)
-            .map(|_| Point {
-                x: next(200),
-                y: next(200),
-            })
-            .collect();
+        let hot: Vec<Point> = (0..400).map(|_| map(next(200), next(200))).collect();
         let mut sorted = hot.clone();
         sorted.sort_unstable();
         sorted.dedup();
         let columns = HotColumns::new(&sorted);
+        let mut found = 0;
         for _ in 0..2000 {
             let (p, q) = (
-                Point {
-                    x: next(220) - 10,
-                    y: next(220) - 10,
-                },
-                Point {
-                    x: next(220) - 10,
-                    y: next(220) - 10,
-                },
+                map(next(220) - 10, next(220) - 10),
+                map(next(220) - 10, next(220) - 10),
             );
             if p == q {
                 continue;
@@ -558,7 +598,46 @@ mod hot_column_tests {
             columns.near(&s, &mut near);
             for h in brute {
                 assert!(near.contains(&h), "{s:?} misses {h:?}");
+                found += 1;
             }
         }
+        found
+    }
+
+    /// The column search finds every hot point a brute-force scan finds, steep and
+    /// shallow segments alike, near column boundaries included.
+    #[test]
+    fn columns_find_what_a_scan_finds() {
+        assert!(check_columns_against_a_scan(|x, y| Point { x, y }) > 100);
+    }
+
+    /// The same near the grid's limit: x within a few hundred units below 2^60, y spread
+    /// over the whole range, so segments are steep and short in x. Converting x and a.x
+    /// to floats separately (not all integers there are doubles) lost the short dx, and
+    /// the search missed hot points.
+    #[test]
+    fn columns_find_what_a_scan_finds_at_the_grid_limit() {
+        let m = crate::grid::MAX_COORD;
+        let found = check_columns_against_a_scan(|x, y| Point {
+            x: m - 300 + x,
+            y: (y - 105) * (1 << 52) + 3 * x,
+        });
+        assert!(found > 100, "{found}");
+    }
+
+    /// Near the limit on the representable coordinates the kernel uses there: doubles 128
+    /// apart, cells 128 units wide.
+    #[test]
+    fn columns_find_what_a_scan_finds_among_wide_cells() {
+        let m = crate::grid::MAX_COORD;
+        let found = check_columns_against_a_scan(|x, y| {
+            let p = Point {
+                x: m - 128 * (300 - x),
+                y: (y - 105) * (1 << 52) + 128 * x,
+            };
+            assert!(crate::grid::is_representable(p.x) && crate::grid::is_representable(p.y));
+            p
+        });
+        assert!(found > 100, "{found}");
     }
 }

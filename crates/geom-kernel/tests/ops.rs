@@ -394,3 +394,44 @@ fn holes_of_a_degenerate_shell_subtract_nothing() {
     let out = run(BoolOp::Union, &a, &Rings::new(&[]));
     assert_eq!(out.polygons.area(), 0.5);
 }
+
+/// A simple ring whose shoelace partial sums run far beyond its area: a spiral band of
+/// 400 turns at the grid's full extent (unit 2^-59 for coordinates up to 1, so a turn adds
+/// about 2^120 to the doubled area relative to the first vertex, and the partial sums
+/// reach about 2^128 before the way back cancels them). With 2^60 grid coordinates they
+/// overflowed the `i128` blocks of 2^16 terms the area was summed in: a panic under
+/// overflow checks, and without them a wrong area (and orientation) whenever a block
+/// ended while its sum was out of range.
+#[test]
+fn spiral_of_many_turns_keeps_its_orientation() {
+    let (turns, per_turn) = (400usize, 8usize);
+    let steps = turns * per_turn;
+    let pitch = 0.5 / turns as f64;
+    let point = |k: usize, inset: f64| {
+        let t = k as f64 / per_turn as f64;
+        let r = 1.0 - pitch * t - inset;
+        let angle = std::f64::consts::TAU * t;
+        (r * angle.cos(), r * angle.sin())
+    };
+    let mut ring: Vec<(f64, f64)> = (0..=steps).map(|k| point(k, 0.0)).collect();
+    ring.extend((0..=steps).rev().map(|k| point(k, 0.4 * pitch)));
+    let twice: f64 = (0..ring.len())
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+            a.0 * b.1 - a.1 * b.0
+        })
+        .sum();
+    let area = twice / 2.0;
+    assert!(area > 0.5, "{area}");
+    for reversed in [false, true] {
+        let mut r = ring.clone();
+        if reversed {
+            r.reverse();
+        }
+        let spiral = Rings::new(&[&[&r]]);
+        let out = run(BoolOp::Union, &spiral, &Rings::new(&[]));
+        let got = out.polygons.area();
+        assert!((got - area).abs() < 1e-9 * area, "{got} vs {area}");
+        assert_eq!(out.polygons.len(), 1);
+    }
+}

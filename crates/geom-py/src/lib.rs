@@ -344,7 +344,7 @@ fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(union_all, m)?)?;
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
-    m.add("GRID_BITS", 53)?;
+    m.add("GRID_BITS", geom_kernel::grid::GRID_BITS)?;
     Ok(())
 }
 
