@@ -745,4 +745,34 @@ mod tests {
         let noded = node(&rings, false);
         assert_noded(&noded.arrangement);
     }
+
+    /// Near the grid's limit the crossings round to grid points that are doubles, so the
+    /// noded arrangement converts to `f64` exactly (with plain rounding to the grid, the
+    /// conversion moved vertices again, by up to 64 units, and noded answers came out
+    /// crossing in `f64`).
+    #[test]
+    fn crossings_near_the_limit_round_to_doubles() {
+        use crate::grid::is_representable;
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            // A double in [2^58, 2^60): the coordinates of input vertices there.
+            let v = (1i64 << 58) + ((state >> 6) as i64).rem_euclid(3 << 58);
+            v & !((1 << 7) - 1)
+        };
+        let rings: Vec<(Vec<Point>, usize)> = (0..14)
+            .map(|k| ((0..3).map(|_| p(next(), next())).collect(), k % 2))
+            .collect();
+        let noded = node(&rings, false);
+        let arr = &noded.arrangement;
+        assert!(arr.pieces.len() > 100, "{}", arr.pieces.len());
+        assert_noded(arr);
+        for q in &arr.pieces {
+            for v in arr.points(q) {
+                assert!(is_representable(v.x) && is_representable(v.y), "{v:?}");
+            }
+        }
+    }
 }

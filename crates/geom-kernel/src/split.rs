@@ -2,23 +2,27 @@
 //! common endpoints, and snap rounding's hot pixels.
 //!
 //! Every crossing of two edges is stored on both edges and each edge is split into
-//! fragments between consecutive parameters. On the grid a crossing's parameter
-//! `alpha = num / den` is exact, but the point it names must be rounded to the grid, which
-//! moves it by up to half a unit. The rounded fragments can then cross other edges, or
-//! pass through other vertices, where the exact ones did not; so the split is repeated on
-//! the new fragments until the arrangement is *noded*: any two segments meet only at
-//! common endpoints or coincide. Those are the consistency conditions of snap rounding
-//! (Hobby, "Practical segment intersection with finite precision output", 1999): every
-//! segment through a rounded crossing's unit cell (a hot pixel) is cut at that point too,
-//! no vertex lies inside a segment, and no two segments cross. Hot pixels keep nearly
-//! parallel segments from walking: without them a rounded crossing can make a new
-//! crossing one unit along, pass after pass. In practice the repetition ends after one
-//! extra pass over the few new fragments.
+//! fragments between consecutive parameters.
+//!
+//! On the grid a crossing's parameter `alpha = num / den` is exact, but the point it
+//! names must be rounded to the grid — to the nearest grid point whose coordinates are
+//! `f64`s ([`crate::grid::gap_above`]) — which moves it by up to half a unit (half the
+//! gap between neighbouring doubles, beyond `2^53` units). The rounded fragments can
+//! then cross other edges, or pass through other vertices, where the exact ones did not;
+//! so the split is repeated on the new fragments until the arrangement is *noded*: any
+//! two segments meet only at common endpoints or coincide. Those are the consistency
+//! conditions of snap rounding (Hobby, "Practical segment intersection with finite
+//! precision output", 1999): every segment through a rounded crossing's cell (a hot
+//! pixel: the points that round to it) is cut at that point too, no vertex lies inside a
+//! segment, and no two segments cross. Hot pixels keep nearly parallel segments from
+//! walking: without them a rounded crossing can make a new crossing one unit along, pass
+//! after pass. In practice the repetition ends after one extra pass over the few new
+//! fragments.
 //!
 //! This module decides for one pair ([`pair_cuts`]) and one cell ([`passes_through_cell`]);
 //! [`crate::chains`] finds the pairs and cells and repeats the passes.
 
-use crate::grid::Point;
+use crate::grid::{gap_above, gap_below, Point};
 use crate::overlap::collinear_cuts;
 use crate::predicates::{crossing_point, orient};
 use crate::shape::Segment;
@@ -91,27 +95,37 @@ impl HotColumns {
         HotColumns { x0, width, columns }
     }
 
-    /// Pushes every hot point that may lie within one unit of segment `s` (a superset,
+    /// Pushes every hot point whose cell segment `s` may pass through (a superset,
     /// filtered exactly by the caller).
     pub(crate) fn near(&self, s: &Segment, out: &mut Vec<Point>) {
+        // How far a cell reaches past its point in x, at most: half a gap (see
+        // `passes_through_cell`), which grows with the magnitude, and no hot point the
+        // segment can meet is farther from the origin than its farther end.
+        let reach = 1 + gap_above(s.a.x.abs().max(s.b.x.abs())) / 2;
         let last = self.columns.len() as i64 - 1;
         let col = |x: i64| ((x - self.x0).div_euclid(self.width)).clamp(0, last.max(0));
-        let (c0, c1) = (col(s.a.x - 1), col(s.b.x + 1));
-        if s.b.x < self.x0 - 1 || s.a.x > self.x0 + (last + 1) * self.width {
+        let (c0, c1) = (col(s.a.x - reach), col(s.b.x + reach));
+        if s.b.x < self.x0 - reach || s.a.x > self.x0 + (last + 1) * self.width + reach {
             return;
         }
         let (dx, dy) = ((s.b.x - s.a.x) as f64, (s.b.y - s.a.y) as f64);
         for c in c0..=c1 {
-            // The segment's y over this column's x-range widened by one unit each side (a
-            // cell reaches half a unit past its point), plus a margin for the float
-            // rounding and the cell's height; the exact test follows.
-            let lo_x = (self.x0 + c * self.width - 1).max(s.a.x) as f64;
-            let hi_x = (self.x0 + (c + 1) * self.width + 1).min(s.b.x) as f64;
-            let y_at = |x: f64| {
+            // The segment's y over this column's x-range widened by a cell's reach each
+            // side, plus a margin for the float rounding and the cell's height (which is
+            // at most 2^-52 of |y| plus one, inside the relative part); the exact test
+            // follows.
+            let lo_x = (self.x0 + c * self.width - reach).max(s.a.x);
+            let hi_x = (self.x0 + (c + 1) * self.width + reach).min(s.b.x);
+            // Both in [a.x, b.x]. The offset from a.x is taken in integers before the
+            // conversion: beyond 2^53 the column bounds are not all doubles, and
+            // converting x and a.x separately could lose the whole of a short dx. So every
+            // factor has a relative error of a few 2^-53 and `t` is in [0, 1]; the result
+            // is off by less than 1e-15 (|a.y| + |dy|), well inside the margin.
+            let y_at = |x: i64| {
                 if dx == 0.0 {
                     s.a.y as f64
                 } else {
-                    s.a.y as f64 + dy * ((x - s.a.x as f64) / dx)
+                    s.a.y as f64 + dy * ((x - s.a.x) as f64 / dx)
                 }
             };
             let (ya, yb) = if dx == 0.0 {
@@ -128,21 +142,25 @@ impl HotColumns {
     }
 }
 
-/// Whether the segment's line passes through the closed unit cell centred on `h` (the
-/// boxes are known to overlap): not all four corners strictly on one side. Exact, on
-/// doubled coordinates.
+/// Whether the segment's line passes through the closed cell of `h` (the boxes are
+/// known to overlap): not all four corners strictly on one side. Exact, on doubled
+/// coordinates.
+///
+/// The cell is the set of points that round to `h`: half-way to the neighbouring
+/// representable coordinates on each side ([`gap_above`], [`gap_below`]), so the unit
+/// cell centred on `h` up to 2^53 units, wider beyond (128 units just below 2^60; the
+/// doubled corners stay below 2^62 and their cross products inside `i128`).
 pub(crate) fn passes_through_cell(s: &Segment, h: Point) -> bool {
     let double = |p: Point| Point {
         x: 2 * p.x,
         y: 2 * p.y,
     };
     let (a, b) = (double(s.a), double(s.b));
+    let (x0, x1) = (2 * h.x - gap_below(h.x), 2 * h.x + gap_above(h.x));
+    let (y0, y1) = (2 * h.y - gap_below(h.y), 2 * h.y + gap_above(h.y));
     let mut sides = [false; 2];
-    for (dx, dy) in [(-1, -1), (1, -1), (1, 1), (-1, 1)] {
-        let corner = Point {
-            x: 2 * h.x + dx,
-            y: 2 * h.y + dy,
-        };
+    for (x, y) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
+        let corner = Point { x, y };
         match orient(a, b, corner) {
             std::cmp::Ordering::Greater => sides[0] = true,
             std::cmp::Ordering::Less => sides[1] = true,
@@ -228,10 +246,9 @@ mod tests {
 mod hot_column_tests {
     use super::*;
 
-    /// The column search finds every hot point a brute-force scan finds, steep and
-    /// shallow segments alike, near column boundaries included.
-    #[test]
-    fn columns_find_what_a_scan_finds() {
+    /// Checks that the column search finds every hot point a brute-force scan finds, on
+    /// random points of a 200 x 200 lattice (segments reach 10 beyond it) mapped by `map`.
+    fn check_columns_against_a_scan(map: impl Fn(i64, i64) -> Point) -> usize {
         let mut state = 12345u64;
         let mut next = |m: i64| {
             state = state
@@ -239,26 +256,16 @@ mod hot_column_tests {
                 .wrapping_add(1442695040888963407);
             ((state >> 33) as i64).rem_euclid(m)
         };
-        let hot: Vec<Point> = (0..400)
-            .map(|_| Point {
-                x: next(200),
-                y: next(200),
-            })
-            .collect();
+        let hot: Vec<Point> = (0..400).map(|_| map(next(200), next(200))).collect();
         let mut sorted = hot.clone();
         sorted.sort_unstable();
         sorted.dedup();
         let columns = HotColumns::new(&sorted);
+        let mut found = 0;
         for _ in 0..2000 {
             let (p, q) = (
-                Point {
-                    x: next(220) - 10,
-                    y: next(220) - 10,
-                },
-                Point {
-                    x: next(220) - 10,
-                    y: next(220) - 10,
-                },
+                map(next(220) - 10, next(220) - 10),
+                map(next(220) - 10, next(220) - 10),
             );
             if p == q {
                 continue;
@@ -280,7 +287,46 @@ mod hot_column_tests {
             columns.near(&s, &mut near);
             for h in brute {
                 assert!(near.contains(&h), "{s:?} misses {h:?}");
+                found += 1;
             }
         }
+        found
+    }
+
+    /// The column search finds every hot point a brute-force scan finds, steep and
+    /// shallow segments alike, near column boundaries included.
+    #[test]
+    fn columns_find_what_a_scan_finds() {
+        assert!(check_columns_against_a_scan(|x, y| Point { x, y }) > 100);
+    }
+
+    /// The same near the grid's limit: x within a few hundred units below 2^60, y spread
+    /// over the whole range, so segments are steep and short in x. Converting x and a.x
+    /// to floats separately (not all integers there are doubles) lost the short dx, and
+    /// the search missed hot points.
+    #[test]
+    fn columns_find_what_a_scan_finds_at_the_grid_limit() {
+        let m = crate::grid::MAX_COORD;
+        let found = check_columns_against_a_scan(|x, y| Point {
+            x: m - 300 + x,
+            y: (y - 105) * (1 << 52) + 3 * x,
+        });
+        assert!(found > 100, "{found}");
+    }
+
+    /// Near the limit on the representable coordinates the kernel uses there: doubles 128
+    /// apart, cells 128 units wide.
+    #[test]
+    fn columns_find_what_a_scan_finds_among_wide_cells() {
+        let m = crate::grid::MAX_COORD;
+        let found = check_columns_against_a_scan(|x, y| {
+            let p = Point {
+                x: m - 128 * (300 - x),
+                y: (y - 105) * (1 << 52) + 128 * x,
+            };
+            assert!(crate::grid::is_representable(p.x) && crate::grid::is_representable(p.y));
+            p
+        });
+        assert!(found > 100, "{found}");
     }
 }
