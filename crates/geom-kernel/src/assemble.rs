@@ -132,7 +132,11 @@ pub(crate) fn assemble(arr: &Arrangement, edges: Vec<Edge>, vertices: u32) -> Re
     let mut used = vec![false; n];
     let mut shells: Vec<(Vec<Point>, I256)> = Vec::new();
     let mut holes: Vec<(Vec<Point>, I256)> = Vec::new();
-    let mut stack: Vec<Point> = Vec::new();
+    // One buffer for tracing every ring, sized for the longest possible; each ring is
+    // copied out at its exact size (growing a ring by doubling re-copied it, and fresh
+    // blocks of a large answer cost page faults).
+    let kept: usize = edges.iter().map(|e| len(e) - 1).sum();
+    let mut stack: Vec<Point> = Vec::with_capacity(kept);
     let mut seen: HashMap<Point, usize> = HashMap::new();
     let mut emit = |ring: Vec<Point>| {
         let ring = drop_collinear(ring);
@@ -186,7 +190,7 @@ pub(crate) fn assemble(arr: &Arrangement, edges: Vec<Edge>, vertices: u32) -> Re
                 break;
             }
         }
-        emit(std::mem::take(&mut stack));
+        emit(stack.as_slice().to_vec());
     }
     nest(shells, holes)
 }

@@ -390,8 +390,11 @@ pub(crate) fn overlay_grid_many(
         normalize_rings(&mut ops, &noded.nonsimple_rings)?;
         noded = node_rings(&ring_inputs(&ops), false)?;
     }
+    let fills = [ops[0].fill, ops[1].fill];
+    // The rings live on in the arrangement's chains: free them before assembly.
+    drop(ops);
     let arr = &noded.arrangement;
-    let (classes, sweep) = classify(arr, [ops[0].fill, ops[1].fill])?;
+    let (classes, sweep) = classify(arr, fills)?;
     wanted
         .iter()
         .map(|&op| {
@@ -434,11 +437,17 @@ pub(crate) fn select(op: BoolOp, c: EdgeClass) -> Option<bool> {
 
 /// Converts grid polygons to the flat `f64` layout.
 pub(crate) fn to_multipolygon(polys: &GridPolygons, grid: &Grid) -> MultiPolygon {
+    // Sized once: growing by doubling re-copies, and for large answers each fresh block
+    // is a round of page faults.
+    let rings: usize = polys.iter().map(Vec::len).sum();
+    let points: usize = polys.iter().flatten().map(Vec::len).sum();
     let mut out = MultiPolygon {
-        coords: Vec::new(),
-        ring_offsets: vec![0],
-        polygon_offsets: vec![0],
+        coords: Vec::with_capacity(points),
+        ring_offsets: Vec::with_capacity(rings + 1),
+        polygon_offsets: Vec::with_capacity(polys.len() + 1),
     };
+    out.ring_offsets.push(0);
+    out.polygon_offsets.push(0);
     for poly in polys {
         for ring in poly {
             out.coords.extend(ring.iter().map(|&p| grid.to_xy(p)));

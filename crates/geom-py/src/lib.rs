@@ -134,7 +134,8 @@ type PyResultTuple<'py> = Bound<'py, PyTuple>;
 
 fn to_py(py: Python<'_>, out: Output) -> PyResult<PyResultTuple<'_>> {
     let n = out.polygons.coords.len();
-    let flat: Vec<f64> = out.polygons.coords.into_iter().flatten().collect();
+    // The same buffer as n x 2 doubles: no copy.
+    let flat: Vec<f64> = out.polygons.coords.into_flattened();
     let coords: Bound<'_, PyArray2<f64>> = Array2::from_shape_vec((n, 2), flat)
         .map_err(|e| PyValueError::new_err(e.to_string()))?
         .into_pyarray(py);
