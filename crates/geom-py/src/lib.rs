@@ -352,5 +352,10 @@ fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// The kernel allocates and frees large flat buffers in every call; glibc's allocator
 /// hands big blocks back to the OS and takes the page faults again on the next call.
 /// mimalloc keeps them, which on large inputs saves a sizeable share of the run time.
+/// Built with `no_thp`: with transparent huge pages every fresh 2 MiB region is zeroed
+/// whole on first touch — `perf` showed `clear_page_erms` at 35–40% of a union of two
+/// 10^6-vertex circles (108 ms without, 292 ms with), and the peak memory of a
+/// 10^4-vertex case went from 8 to 19 MiB (`python -m benchmarks.measure geom
+/// coastlines 10000 union`).
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
