@@ -284,7 +284,7 @@ pub(crate) fn contains_doubled(ring: &[Point], (qx, qy): (i64, i64)) -> bool {
     let mut wn = 0i32;
     let n = ring.len();
     for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let (a, b) = (ring[i], ring[if i + 1 == n { 0 } else { i + 1 }]);
         let (a, b) = (
             Point {
                 x: 2 * a.x,

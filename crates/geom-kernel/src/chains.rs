@@ -78,9 +78,14 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
         if n < 2 {
             continue;
         }
-        let forward = |i: usize| p[i] < p[(i + 1) % n];
+        // The successor's index without a division (`%` per vertex was a tenth of a
+        // large run).
+        let succ = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let forward = |i: usize| p[i] < p[succ(i)];
         // Start at a change of direction, so no chain wraps around the ring's start.
-        let Some(first) = (0..n).find(|&i| forward(i) != forward((i + n - 1) % n)) else {
+        let Some(first) =
+            (0..n).find(|&i| forward(i) != forward(if i == 0 { n - 1 } else { i - 1 }))
+        else {
             continue;
         };
         let first_chain = chains.len();
@@ -88,31 +93,33 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
         let mut done = 0;
         while done < n {
             let dir = forward(i);
-            let begin = pts.len();
-            pts.push(p[i]);
             let mut k = i;
+            let mut edges = 0;
             // Monotone in y too (horizontal edges go with either way), so the box of any
             // run of a chain's edges is the box of the run's two ends.
             let mut rising = 0i64;
             while done < n && forward(k) == dir {
-                let next = (k + 1) % n;
+                let next = succ(k);
+                debug_assert!(p[next] != p[k], "rings come without repeated points");
                 let dy = (p[next].y - p[k].y).signum();
                 if rising == 0 {
                     rising = dy;
                 } else if dy != 0 && dy != rising {
                     break;
                 }
-                if p[next] != p[k] {
-                    pts.push(p[next]);
-                }
                 k = next;
                 done += 1;
+                edges += 1;
+            }
+            // Ring points i ..= i + edges (cyclically), copied as one or two slices.
+            let begin = pts.len();
+            if i + edges < n {
+                pts.extend_from_slice(&p[i..=i + edges]);
+            } else {
+                pts.extend_from_slice(&p[i..]);
+                pts.extend_from_slice(&p[..=i + edges - n]);
             }
             i = k;
-            if pts.len() - begin < 2 {
-                pts.truncate(begin);
-                continue;
-            }
             if !dir {
                 pts[begin..].reverse();
             }

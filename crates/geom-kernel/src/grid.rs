@@ -123,7 +123,10 @@ pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
     let g = if inv != 0.0 { v * inv } else { v / unit };
     let t = g as i64;
     let frac = g - t as f64;
-    let r = t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5);
+    // Wrapping: beyond the grid `t` saturates and the result is refused anyway.
+    let r = t
+        .wrapping_add(i64::from(frac >= 0.5))
+        .wrapping_sub(i64::from(frac <= -0.5));
     (r, g.abs() <= MAX_COORD as f64)
 }
 

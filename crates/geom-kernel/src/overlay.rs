@@ -55,11 +55,24 @@ impl GridOperand {
 /// The largest finite absolute x and y coordinates of an operand (what the grid must hold).
 pub(crate) fn max_abs(view: &RingsView<'_>) -> (f64, f64) {
     let big = |m: f64, v: f64| if v.is_finite() { m.max(v.abs()) } else { m };
-    view.coords
-        .iter()
-        .fold((0.0f64, 0.0f64), |(mx, my), &[x, y]| {
-            (big(mx, x), big(my, y))
-        })
+    // Four independent running maxima: one would make every step wait for the last
+    // (this pass reads every coordinate before anything else can start).
+    let mut m = [0.0f64; 8];
+    let mut quads = view.coords.chunks_exact(4);
+    for q in &mut quads {
+        for (k, &[x, y]) in q.iter().enumerate() {
+            m[2 * k] = big(m[2 * k], x);
+            m[2 * k + 1] = big(m[2 * k + 1], y);
+        }
+    }
+    for &[x, y] in quads.remainder() {
+        m[0] = big(m[0], x);
+        m[1] = big(m[1], y);
+    }
+    (
+        m[0].max(m[2]).max(m[4]).max(m[6]),
+        m[1].max(m[3]).max(m[5]).max(m[7]),
+    )
 }
 
 /// Converts an operand to the grid. Consecutive repeated points (and the closing point)
