@@ -158,12 +158,17 @@ fn is_junction(c: &Chain, d: &Chain, p: Point, pts: &[Point]) -> bool {
     ends(c).contains(&p) && ends(d).contains(&p)
 }
 
-/// Calls `f(c, d)` for every pair of chains whose boxes meet, at least one of them dirty
-/// unless `all`: a sweep over the boxes' x-ranges. `chains` must be sorted by `x0`.
+/// Calls `f(c, d)` once for every pair of chains whose boxes meet, at least one of them
+/// dirty unless `all`: a sweep over x (`chains` sorted by `x0`) whose active list is cut
+/// into horizontal bands.
 ///
-/// Active entries carry what the scan reads beside the index, so a scan over a long
-/// active list is linear in memory. In a later pass (few dirty chains) a clean chain
-/// scans only the active dirty chains, and only dirty chains scan everything.
+/// A plain active list makes every chain scan all chains alive at its x, however far
+/// away in y: thousands of small squares in a grid, or the fragments of a split pass,
+/// made that scan the whole cost. With `sqrt(n)` bands a chain is entered in the bands
+/// its y-range covers and scans only those; a pair seen in several common bands is
+/// reported from the lowest. Active entries carry what the scan reads beside the index,
+/// so a scan is linear in memory. In a later pass (few dirty chains) a clean chain scans
+/// only the active dirty chains, and only dirty chains scan everything.
 #[inline(never)]
 fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
     #[derive(Clone, Copy)]
@@ -173,39 +178,53 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
         y1: i64,
         index: u32,
     }
-    let scan =
-        |active: &mut Vec<Active>, c: usize, b: [i64; 4], f: &mut dyn FnMut(usize, usize)| {
-            let mut k = 0;
-            while k < active.len() {
-                let e = active[k];
+    let Some(first) = chains.first() else {
+        return;
+    };
+    let (ylo, yhi) = chains
+        .iter()
+        .fold((first.bbox[1], first.bbox[3]), |(lo, hi), c| {
+            (lo.min(c.bbox[1]), hi.max(c.bbox[3]))
+        });
+    let bands = ((chains.len() as f64).sqrt() as i64).clamp(1, 1024);
+    let height = (yhi - ylo) / bands + 1;
+    let band = |y: i64| ((y - ylo) / height) as usize;
+    let mut every: Vec<Vec<Active>> = vec![Vec::new(); bands as usize];
+    let mut dirty: Vec<Vec<Active>> = vec![Vec::new(); bands as usize];
+    for (c, ch) in chains.iter().enumerate() {
+        let b = ch.bbox;
+        let (b0, b1) = (band(b[1]), band(b[3]));
+        let lists = if all || ch.dirty {
+            &mut every
+        } else {
+            &mut dirty
+        };
+        for (k, list) in lists.iter_mut().enumerate().take(b1 + 1).skip(b0) {
+            let mut i = 0;
+            while i < list.len() {
+                let e = list[i];
                 if e.x1 < b[0] {
-                    active.swap_remove(k);
+                    list.swap_remove(i);
                     continue;
                 }
-                k += 1;
-                if e.y0 <= b[3] && b[1] <= e.y1 {
+                i += 1;
+                // Reported from the lowest band both are in.
+                if e.y0 <= b[3] && b[1] <= e.y1 && band(e.y0).max(b0) == k {
                     f(c, e.index as usize);
                 }
             }
-        };
-    let mut every: Vec<Active> = Vec::new();
-    let mut dirty: Vec<Active> = Vec::new();
-    for (c, ch) in chains.iter().enumerate() {
-        let b = ch.bbox;
+        }
         let entry = Active {
             x1: b[2],
             y0: b[1],
             y1: b[3],
             index: c as u32,
         };
-        if all || ch.dirty {
-            scan(&mut every, c, b, &mut f);
-        } else {
-            scan(&mut dirty, c, b, &mut f);
-        }
-        every.push(entry);
-        if !all && ch.dirty {
-            dirty.push(entry);
+        for k in b0..=b1 {
+            every[k].push(entry);
+            if !all && ch.dirty {
+                dirty[k].push(entry);
+            }
         }
     }
 }
@@ -292,7 +311,11 @@ fn compare(
             }
             for v in [sa, sb] {
                 if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
-                    found.nodes.push(v);
+                    // A node matters where a chain must be cut: inside one of the two
+                    // (chain ends are piece ends anyway).
+                    if (v != p[0] && v != p[p.len() - 1]) || (v != q[0] && v != q[q.len() - 1]) {
+                        found.nodes.push(v);
+                    }
                     // Two chains of one ring meeting at a vertex other than where the ring
                     // turns: the ring visits that vertex twice.
                     if track && cc.watch && cc.tag == dc.tag {
@@ -530,22 +553,35 @@ fn pieces(pts: Vec<Point>, chains: &[Chain], mut nodes: Vec<Point>) -> Arrangeme
         let p = &pts[ch.start as usize..ch.end as usize];
         let mut from = 0usize;
         if p.len() > 2 {
-            // Nodes inside the chain's box, in sweep order, found in the chain by search.
+            let mut split_at = |at: usize, from: &mut usize| {
+                pieces.push(Piece {
+                    start: ch.start + *from as u32,
+                    end: ch.start + at as u32 + 1,
+                    wind: ch.wind,
+                });
+                *from = at;
+            };
+            // The nodes strictly between the chain's ends in sweep order.
             let lo = nodes.partition_point(|v| *v <= p[0]);
             let hi = nodes.partition_point(|v| *v < p[p.len() - 1]);
-            let mut at = 1usize;
-            for v in &nodes[lo..hi] {
-                if v.y < ch.bbox[1] || v.y > ch.bbox[3] {
-                    continue;
+            if hi - lo <= p.len() {
+                // Few nodes there (a long arc): each found in the chain by search.
+                let mut at = 1usize;
+                for v in &nodes[lo..hi] {
+                    if v.y < ch.bbox[1] || v.y > ch.bbox[3] {
+                        continue;
+                    }
+                    at += p[at..p.len() - 1].partition_point(|w| w < v);
+                    if at < p.len() - 1 && p[at] == *v {
+                        split_at(at, &mut from);
+                    }
                 }
-                at += p[at..p.len() - 1].partition_point(|w| w < v);
-                if at < p.len() - 1 && p[at] == *v {
-                    pieces.push(Piece {
-                        start: ch.start + from as u32,
-                        end: ch.start + at as u32 + 1,
-                        wind: ch.wind,
-                    });
-                    from = at;
+            } else {
+                // Many (a short chain under a column of nodes): each vertex looked up.
+                for (at, v) in p.iter().enumerate().take(p.len() - 1).skip(1) {
+                    if nodes[lo..hi].binary_search(v).is_ok() {
+                        split_at(at, &mut from);
+                    }
                 }
             }
         }
