@@ -232,11 +232,12 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
 /// Calls `f(i, j)` for the edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]` of two
 /// monotone chains whose boxes may meet: recursive bisection of the chains' index ranges
 /// (the box of a range of a chain monotone in x and y is the box of its two ends), down
-/// to a few edges a side, where every pair is reported and `f` tests the edges' boxes.
+/// to a few edges a side, where a merge over x reports the pairs whose x-ranges overlap
+/// and `f` tests the edges' boxes.
 /// Two chains that only touch at an end cost `O(log n)`, not a walk over their edges.
 fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
-    /// Below this many edges a side, a range is compared pair by pair.
-    const LEAF: usize = 4;
+    /// Below this many edges a side, a range is compared by a merge over x.
+    const LEAF: usize = 16;
     fn meets(a0: Point, a1: Point, b0: Point, b1: Point) -> bool {
         a0.x <= b1.x
             && b0.x <= a1.x
@@ -255,9 +256,16 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
         }
         let (ni, nj) = (i1 - i0, j1 - j0);
         if ni <= LEAF && nj <= LEAF {
+            // A merge over x: only edges whose x-ranges overlap.
+            let mut from = j0;
             for i in i0..i1 {
-                for j in j0..j1 {
+                while from < j1 && q[from + 1].x < p[i].x {
+                    from += 1;
+                }
+                let mut j = from;
+                while j < j1 && q[j].x <= p[i + 1].x {
                     f(i, j);
+                    j += 1;
                 }
             }
         } else if ni >= nj {
