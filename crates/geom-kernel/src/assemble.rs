@@ -244,27 +244,35 @@ fn nest(
 ) -> Result<GridPolygons> {
     shells.sort_by(|a, b| a.1.cmp(&b.1).then_with(|| a.0.cmp(&b.0)));
     let boxes: Vec<[i64; 4]> = shells.iter().map(|(r, _)| bbox(r)).collect();
-    let mut polygons: GridPolygons = shells.iter().map(|(r, _)| vec![r.clone()]).collect();
+    let mut polygons: GridPolygons = shells.into_iter().map(|(r, _)| vec![r]).collect();
+    let mut candidates: Vec<usize> = Vec::new();
     for (hole, _) in holes {
         let hb = bbox(&hole);
-        let probe = (hole[0].x + hole[1].x, hole[0].y + hole[1].y);
-        let owner = (0..shells.len()).find(|&s| {
+        candidates.clear();
+        candidates.extend((0..boxes.len()).filter(|&s| {
             let b = boxes[s];
-            b[0] <= hb[0]
-                && b[1] <= hb[1]
-                && b[2] >= hb[2]
-                && b[3] >= hb[3]
-                && contains_doubled(&shells[s].0, probe)
-        });
-        // Every hole lies in some shell: the unbounded face is outside the result.
-        let Some(s) = owner else {
-            let p = hole[0];
-            return Err(GeomError::Internal(format!(
-                "ring assembly: hole at ({}, {}) lies in no shell",
-                p.x, p.y
-            )));
+            b[0] <= hb[0] && b[1] <= hb[1] && b[2] >= hb[2] && b[3] >= hb[3]
+        }));
+        // Every hole lies in some shell (the unbounded face is outside the result), so
+        // the largest candidate needs no test: a union with one big shell and thousands
+        // of holes does no point-in-ring test at all, where testing each hole against
+        // the shell was quadratic.
+        let probe = (hole[0].x + hole[1].x, hole[0].y + hole[1].y);
+        let owner = match candidates.split_last() {
+            Some((&last, rest)) => rest
+                .iter()
+                .copied()
+                .find(|&s| contains_doubled(&polygons[s][0], probe))
+                .unwrap_or(last),
+            None => {
+                let p = hole[0];
+                return Err(GeomError::Internal(format!(
+                    "ring assembly: hole at ({}, {}) lies in no shell",
+                    p.x, p.y
+                )));
+            }
         };
-        polygons[s].push(hole);
+        polygons[owner].push(hole);
     }
     polygons.sort_by(|a, b| a[0][0].cmp(&b[0][0]));
     Ok(polygons)
