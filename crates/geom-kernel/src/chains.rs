@@ -12,7 +12,7 @@
 //! fragments and the passes repeat on them (rounded crossings, hot pixels) exactly as in
 //! [`crate::split`]; uncut runs stay chains, stored once, never copied or re-sorted.
 //!
-//! The result is an [`Arrangement`] of *pieces*: the chains cut at every *node* — a
+//! The result is an `Arrangement` of *pieces*: the chains cut at every *node* — a
 //! point where another boundary touches (a crossing, a shared vertex, a vertex on an
 //! edge) — so that pieces meet only at their ends. A circle crossing another twice is
 //! four pieces, however many vertices it has, and the steps after this one (the

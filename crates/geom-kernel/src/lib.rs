@@ -6,8 +6,9 @@
 //! The algorithm is the classic coplanar polygon boolean, on an integer grid:
 //!
 //! 1. [`orient`]: orientation fixing (shells counter-clockwise, holes clockwise);
-//! 2. [`split`]: parametric split of crossing edges, repeated on rounded fragments
-//!    until the arrangement is noded;
+//! 2. [`chains`] and [`split`]: parametric split of crossing edges, found monotone
+//!    chain against monotone chain and repeated on rounded fragments until the
+//!    arrangement is noded, then cut into pieces that meet only at their ends;
 //! 3. [`overlap`]: collinear overlaps resolved with [`intervals`] booleans into shared
 //!    pieces carrying both operands' windings;
 //! 4. [`classify`]: every fragment classified inside/outside each operand in one sweep;
@@ -40,8 +41,11 @@
 //! holds in `f64`.
 //!
 //! # Performance
-//! Crossings are found by a sweep over x with an active list; classification is one
-//! `O(n log n)` sweep; assembly sorts the kept edges once.
+//! Rings are cut into monotone chains; chain pairs come from a banded sweep over x and
+//! edge pairs from recursive bisection, so the work is about linear in the vertices plus
+//! the edges near the other boundary. The classification sweep and assembly run per
+//! piece (a maximal untouched run of a chain), not per edge. `docs/benchmarks.md` has
+//! the figures against GEOS and Clipper2.
 
 pub mod assemble;
 pub mod chains;

@@ -19,7 +19,7 @@
 //! after pass. In practice the repetition ends after one extra pass over the few new
 //! fragments.
 //!
-//! This module decides for one pair ([`pair_cuts`]) and one cell ([`passes_through_cell`]);
+//! This module decides for one pair (`pair_cuts`) and one cell (`passes_through_cell`);
 //! [`crate::chains`] finds the pairs and cells and repeats the passes.
 
 use crate::grid::{gap_above, gap_below, Point};
