@@ -21,9 +21,10 @@
 
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
-use crate::predicates::dot;
+use crate::predicates::{dot, orient};
 use crate::shape::{Arrangement, Piece, Segment};
 use crate::split::{pair_cuts, passes_through_cell, HotColumns};
+use std::cmp::Ordering;
 
 /// How many passes of splitting may pass before the kernel reports a fault.
 const MAX_PASSES: usize = 64;
@@ -244,6 +245,15 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
             && a0.y.min(a1.y) <= b0.y.max(b1.y)
             && b0.y.min(b1.y) <= a0.y.max(a1.y)
     }
+    /// Whether the box of a monotone range from `lo` to `hi` lies strictly on one side
+    /// of the line through `a` and `b` (exact orientations of its corners).
+    fn beside(a: Point, b: Point, lo: Point, hi: Point) -> bool {
+        let (y0, y1) = (lo.y.min(hi.y), lo.y.max(hi.y));
+        let corners = [(lo.x, y0), (hi.x, y0), (lo.x, y1), (hi.x, y1)];
+        let side = |(x, y): (i64, i64)| orient(a, b, Point { x, y });
+        let first = side(corners[0]);
+        first != Ordering::Equal && corners[1..].iter().all(|&c| side(c) == first)
+    }
     fn go(
         p: &[Point],
         (i0, i1): (usize, usize),
@@ -255,6 +265,13 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
             return;
         }
         let (ni, nj) = (i1 - i0, j1 - j0);
+        // A single long edge (a star's spike) has a box that meets many ranges its line
+        // passes far from: a range whose box lies on one side of the line is done.
+        if (ni == 1 && beside(p[i0], p[i1], q[j0], q[j1]))
+            || (nj == 1 && beside(q[j0], q[j1], p[i0], p[i1]))
+        {
+            return;
+        }
         if ni <= LEAF && nj <= LEAF {
             // A merge over x: only edges whose x-ranges overlap.
             let mut from = j0;
@@ -321,7 +338,10 @@ fn compare(
                 if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
                     // A node matters where a chain must be cut: inside one of the two
                     // (chain ends are piece ends anyway).
-                    if (v != p[0] && v != p[p.len() - 1]) || (v != q[0] && v != q[q.len() - 1]) {
+                    let inside =
+                        (v != p[0] && v != p[p.len() - 1]) || (v != q[0] && v != q[q.len() - 1]);
+                    // The same vertex comes up for every pair around it: skip repeats.
+                    if inside && found.nodes.last() != Some(&v) {
                         found.nodes.push(v);
                     }
                     // Two chains of one ring meeting at a vertex other than where the ring
@@ -600,11 +620,9 @@ fn pieces(pts: Vec<Point>, chains: &[Chain], mut nodes: Vec<Point>) -> Arrangeme
         });
     }
     let key = |q: &Piece| (pts[q.start as usize], pts[q.start as usize + 1]);
-    pieces.sort_unstable_by(|a, b| {
-        key(a)
-            .cmp(&key(b))
-            .then((a.end - a.start).cmp(&(b.end - b.start)))
-    });
+    // Keys gathered once: comparing through the point buffer was a tenth of a run on
+    // grids of small squares.
+    pieces.sort_by_cached_key(|q| (key(q), q.end - q.start));
     // Coincident pieces are two-point pieces side by side in this order: a longer piece
     // sharing its first edge with another would have a node at that edge's end.
     let mut merged: Vec<Piece> = Vec::with_capacity(pieces.len());
