@@ -258,16 +258,14 @@ MANIFOLD_BITS = 26
 
 
 def _manifold() -> Engine:
-    import manifold3d
-
-    nonzero = manifold3d.FillRule.NonZero
+    from benchmarks.cross_sections import cross_section
 
     def convert(a: Polygons, b: Polygons) -> tuple[Any, Any, Frame]:
         frame = _frame(a, b, MANIFOLD_BITS)
         sections = []
         for p in (a, b):
             moved = frame.forward(p.coords)
-            sections.append(manifold3d.CrossSection(np.split(moved, p.ring_offsets[1:-1]), nonzero))
+            sections.append(cross_section(np.split(moved, p.ring_offsets[1:-1])))
         return sections[0], sections[1], frame
 
     def operate(op: str, native: tuple[Any, Any, Frame]) -> Any:

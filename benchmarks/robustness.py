@@ -54,6 +54,7 @@ import shapely  # noqa: E402
 from shapely.geometry import shape as to_shapely  # noqa: E402
 
 import geom  # noqa: E402
+from benchmarks.cross_sections import cross_section  # noqa: E402
 from tests import checks, oracle  # noqa: E402
 from tests import stress_cases as sc  # noqa: E402
 from tests.bad_input_cases import BAD_INPUTS  # noqa: E402
@@ -149,7 +150,7 @@ def run_shapely(op: str, a: dict, b: dict) -> Outcome:
 
 
 def _cross_section(rings: list[np.ndarray]) -> manifold3d.CrossSection:
-    return manifold3d.CrossSection(rings, manifold3d.FillRule.NonZero)
+    return cross_section(rings)
 
 
 def _signed_area(ring: np.ndarray) -> float:

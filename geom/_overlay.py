@@ -327,8 +327,8 @@ def validate(obj: Any, rfc7946: bool) -> list[Problem]:
         elif len(coords):
             frame = target.frame
             assert frame is not None  # a 3D shape with vertices has one (or raised)
-            coords = frame.project(coords)
-            coords = _snap(coords, _projection_unit([coords]))
+            plane = frame.project(coords)
+            coords = _snap(plane, _projection_unit([plane], [coords]))
         else:
             coords = np.empty((0, 2))
     try:
@@ -387,35 +387,46 @@ def _project(
         # the exact kernel output of an earlier operation is used as it is, no re-rounding
         planes.append(frame.project(coords) if reused is None else reused)
         fresh.append(reused is None)
-    unit = _projection_unit(planes)
+    unit = _projection_unit(
+        [p for p, new in zip(planes, fresh, strict=True) if new],
+        [c for (c, _r, _p), new in zip(layouts, fresh, strict=True) if new],
+    )
     operands: list[Operand] = []
     for plane, new, (_coords, rings, polygons) in zip(planes, fresh, layouts, strict=True):
         operands.append((_snap(plane, unit) if new else plane, rings, polygons))
     return frame, operands
 
 
-_PROJECTION_BITS = 53
-"""Plane coordinates of 3D input carry the projection's rounding, an ulp or so of their
-magnitude. They are snapped, per axis, to the power-of-two grid of ``2^-53`` of the
-largest of them (the kernel's own default grid before its headroom grew to
-``_kernel.GRID_BITS`` = 60) before the kernel sees them, so that its finer grid does not
-keep that noise as geometry: slivers and zigzags an ulp wide along edges that are shared
-or collinear in 3D, which do not survive the lift back to 3D."""
+_PROJECTION_BITS = 49
+"""Plane coordinates of 3D input carry rounding: the input's own (coplanar vertices
+stored as doubles sit off the plane by an ulp of their 3D magnitude) and the
+projection's (a difference and a three-term dot product, a few ulps more). Together that
+is under 8 ulps of the largest 3D coordinate. So they are snapped to the power-of-two grid
+of ``2^-49`` of the largest 3D coordinate or plane coordinate (16 ulps: the noise rounds
+away unless it straddles a grid midpoint) before the kernel sees them; its finer grid
+would otherwise keep that noise as geometry: slivers and steps an ulp high along edges
+that are shared or collinear in 3D, which do not survive the lift back to 3D. One unit
+serves both axes, since the rounding of either plane coordinate scales with the 3D
+magnitude, not with that axis's extent."""
 
 
-def _projection_unit(planes: Sequence[NDArray[np.float64]]) -> NDArray[np.float64]:
-    """The per-axis snapping units of :data:`_PROJECTION_BITS` for these plane coordinates."""
-    units = np.ones(2)
-    for axis in range(2):
-        largest = max((float(np.abs(p[:, axis]).max()) for p in planes if p.size), default=0.0)
-        if largest > 0.0:
-            exponent = math.frexp(largest)[1] - _PROJECTION_BITS
-            units[axis] = math.ldexp(1.0, max(exponent, -1074))
-    return units
+def _projection_unit(
+    planes: Sequence[NDArray[np.float64]], points: Sequence[NDArray[np.float64]]
+) -> float:
+    """The snapping unit of :data:`_PROJECTION_BITS` for these plane coordinates,
+    projected from these 3D ``points``."""
+    largest = max(
+        (float(np.abs(p).max()) for p in [*planes, *points] if p.size),
+        default=0.0,
+    )
+    if largest == 0.0:
+        return 1.0
+    exponent = math.frexp(largest)[1] - _PROJECTION_BITS
+    return math.ldexp(1.0, max(exponent, -1074))
 
 
-def _snap(plane: NDArray[np.float64], unit: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``plane`` rounded to multiples of the powers of two ``unit`` (exact doubles)."""
+def _snap(plane: NDArray[np.float64], unit: float) -> NDArray[np.float64]:
+    """``plane`` rounded to multiples of the power of two ``unit`` (exact doubles)."""
     return np.ascontiguousarray(np.rint(plane / unit) * unit)
 
 

@@ -104,13 +104,26 @@ def rounding_unit(result: geom.Shape) -> float:
     return max(result.grid_unit or 0.0, math.ldexp(largest, -52))
 
 
-def projected(geometry: dict[str, Any], frame: Any) -> dict[str, Any]:
-    """A 3D mapping's rings in the plane coordinates of ``frame`` (what the kernel sees)."""
-    parts = [
-        [frame.project(np.asarray(ring, dtype=np.float64)).tolist() for ring in poly]
-        for poly in _polygons(geometry)
+def projected(
+    a: dict[str, Any], b: dict[str, Any], frame: Any
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Two 3D mappings' rings in the plane coordinates of ``frame``, snapped as geom snaps
+    them (``geom._overlay._snap``, one unit for both operands): what the kernel sees."""
+    from geom import _overlay
+
+    rings = [
+        [[np.asarray(ring, dtype=np.float64) for ring in poly] for poly in _polygons(g)]
+        for g in (a, b)
     ]
-    return {"type": "MultiPolygon", "coordinates": parts}
+    points = [ring for g in rings for poly in g for ring in poly]
+    planes = [frame.project(ring) for ring in points]
+    unit = _overlay._projection_unit(planes, points)
+    snapped = iter(_overlay._snap(plane, unit).tolist() for plane in planes)
+    parts = [[[next(snapped) for _ring in poly] for poly in g] for g in rings]
+    return (
+        {"type": "MultiPolygon", "coordinates": parts[0]},
+        {"type": "MultiPolygon", "coordinates": parts[1]},
+    )
 
 
 def problems(result: geom.Shape) -> list[str]:

@@ -21,7 +21,8 @@ bounding box:
 - R is valid (``shapely.is_valid``).
 
 Explicit fill rules have no shapely counterpart; they are compared with
-manifold3d's ``CrossSection(contours, fillrule)`` on self-intersecting paths.
+manifold3d's ``CrossSection`` under the same rule (``benchmarks.cross_sections``)
+on self-intersecting paths.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ import shapely
 from shapely.geometry import shape
 
 import geom
+from benchmarks import cross_sections
 from tests import common, oracle
 
 OPS = ("union", "intersection", "difference", "xor")
@@ -48,12 +50,6 @@ SHAPELY_OPS = {
     "intersection": shapely.intersection,
     "difference": shapely.difference,
     "xor": shapely.symmetric_difference,
-}
-MANIFOLD_RULES = {
-    "evenodd": manifold3d.FillRule.EvenOdd,
-    "nonzero": manifold3d.FillRule.NonZero,
-    "positive": manifold3d.FillRule.Positive,
-    "negative": manifold3d.FillRule.Negative,
 }
 
 CASE_IDS = [f"{common.PEER_KINDS[i % len(common.PEER_KINDS)]}-{i}" for i in range(N_CASES)]
@@ -84,8 +80,8 @@ def _manifold_op(
 def _cross_section(
     rings: list[np.ndarray], centre: np.ndarray, half: float, rule: str
 ) -> manifold3d.CrossSection:
-    return manifold3d.CrossSection(
-        [(np.asarray(r, dtype=np.float64) - centre) / half for r in rings], MANIFOLD_RULES[rule]
+    return cross_sections.cross_section(
+        [(np.asarray(r, dtype=np.float64) - centre) / half for r in rings], rule
     )
 
 

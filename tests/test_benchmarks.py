@@ -8,6 +8,7 @@ Engines that are not installed (the ``bench`` extra) are left out by the harness
 
 from __future__ import annotations
 
+import doctest
 import json
 from pathlib import Path
 
@@ -15,7 +16,7 @@ import numpy as np
 import pytest
 import shapely
 
-from benchmarks import engines, families, measure, report, run
+from benchmarks import cross_sections, engines, families, measure, report, run
 
 
 @pytest.mark.parametrize("name", list(families.FAMILIES))
@@ -74,3 +75,20 @@ def test_peak_memory_is_measured_in_a_fresh_process() -> None:
     peaks = measure.fresh_peak_memory("geom", "stars", 100, ["union"])
     assert set(peaks) == {"union"}
     assert peaks["union"] >= 0
+
+
+@pytest.mark.parametrize("rule", cross_sections.RULES)
+def test_cross_section_reads_the_fill_rule(rule: str) -> None:
+    # two counter-clockwise unit squares overlapping in a 0.5 x 1 strip, and one clockwise
+    # square apart: windings 1, 2 (the strip), -1; the areas each rule fills are exact
+    a = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    b = a + [0.5, 0.0]
+    c = (a + [3.0, 0.0])[::-1]
+    expected = {"evenodd": 2.0, "nonzero": 2.5, "positive": 1.5, "negative": 1.0}
+    assert cross_sections.cross_section([a, b, c], rule).area() == pytest.approx(expected[rule])
+
+
+def test_cross_section_doctests() -> None:
+    failures, tried = doctest.testmod(cross_sections)
+    assert tried > 0
+    assert failures == 0

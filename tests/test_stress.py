@@ -41,10 +41,11 @@ def _describe(c: sc.StressCase, op: str) -> str:
 
 
 def _kernel_inputs(c: sc.StressCase, result: geom.Shape) -> tuple[dict, dict]:
-    """The operands as the kernel saw them: 2D as given, 3D projected into the plane."""
+    """The operands as the kernel saw them: 2D as given, 3D projected into the plane and
+    snapped."""
     if c.dimension == 2:
         return c.a, c.b
-    return checks.projected(c.a, result.frame), checks.projected(c.b, result.frame)
+    return checks.projected(c.a, c.b, result.frame)
 
 
 @pytest.mark.parametrize(

@@ -178,6 +178,8 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
         y0: i64,
         y1: i64,
         index: u32,
+        /// The band of `y0` (a division saved per candidate).
+        band0: u32,
     }
     let Some(first) = chains.first() else {
         return;
@@ -210,7 +212,7 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
                 }
                 i += 1;
                 // Reported from the lowest band both are in.
-                if e.y0 <= b[3] && b[1] <= e.y1 && band(e.y0).max(b0) == k {
+                if e.y0 <= b[3] && b[1] <= e.y1 && (e.band0 as usize).max(b0) == k {
                     f(c, e.index as usize);
                 }
             }
@@ -220,6 +222,7 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
             y0: b[1],
             y1: b[3],
             index: c as u32,
+            band0: b0 as u32,
         };
         for k in b0..=b1 {
             every[k].push(entry);
@@ -239,6 +242,8 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
 fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
     /// Below this many edges a side, a range is compared by a merge over x.
     const LEAF: usize = 16;
+    /// A single edge tests a range for lying beside its line from this many edges on.
+    const BESIDE_MIN: usize = 2;
     fn meets(a0: Point, a1: Point, b0: Point, b1: Point) -> bool {
         a0.x <= b1.x
             && b0.x <= a1.x
@@ -267,8 +272,10 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
         let (ni, nj) = (i1 - i0, j1 - j0);
         // A single long edge (a star's spike) has a box that meets many ranges its line
         // passes far from: a range whose box lies on one side of the line is done.
-        if (ni == 1 && beside(p[i0], p[i1], q[j0], q[j1]))
-            || (nj == 1 && beside(q[j0], q[j1], p[i0], p[i1]))
+        // Edge against edge (two fragments of a split pass, say), the edge test itself
+        // is cheaper than the four orientations.
+        if (ni == 1 && nj >= BESIDE_MIN && beside(p[i0], p[i1], q[j0], q[j1]))
+            || (nj == 1 && ni >= BESIDE_MIN && beside(q[j0], q[j1], p[i0], p[i1]))
         {
             return;
         }

@@ -38,6 +38,21 @@ pub(crate) fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
         // Coincident: already a whole piece of each (shared edges of neighbours).
         return None;
     }
+    // Sharing an end (neighbours in a ring, fragments of one pass meeting at a cut):
+    // unless the two are collinear they meet there and nowhere else, which cuts neither.
+    // One orientation instead of four, for most of the pairs a split pass sees.
+    let shared = if t.a == s.a || t.a == s.b {
+        Some(t.b)
+    } else if t.b == s.a || t.b == s.b {
+        Some(t.a)
+    } else {
+        None
+    };
+    if let Some(other) = shared {
+        if orient(s.a, s.b, other) != Equal {
+            return None;
+        }
+    }
     let o1 = orient(s.a, s.b, t.a);
     let o2 = orient(s.a, s.b, t.b);
     if o1 == Equal && o2 == Equal {
