@@ -170,8 +170,15 @@ fn is_junction(c: &Chain, d: &Chain, p: Point, pts: &[Point]) -> bool {
 /// reported from the lowest. Active entries carry what the scan reads beside the index,
 /// so a scan is linear in memory. In a later pass (few dirty chains) a clean chain scans
 /// only the active dirty chains, and only dirty chains scan everything.
+///
+/// Also in a later pass, two *segments* (two-point chains: the fragments of the pass
+/// before) that share one end and are not collinear meet there and nowhere else: no
+/// cut, no node (the point is an end of both). Such pairs are most of a later pass
+/// (the four fragments around every rounded crossing, end to end along every cut edge)
+/// and are settled here from the entries, one orientation each, without `f` reading
+/// either chain or its points.
 #[inline(never)]
-fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
+fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
     #[derive(Clone, Copy)]
     struct Active {
         x1: i64,
@@ -180,6 +187,19 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
         index: u32,
         /// The band of `y0` (a division saved per candidate).
         band0: u32,
+        /// For a segment in a later pass, its two points.
+        ends: Option<(Point, Point)>,
+    }
+    /// Whether two segments meet only at one common end.
+    fn end_to_end((a, b): (Point, Point), (c, d): (Point, Point)) -> bool {
+        let other = if c == a || c == b {
+            d
+        } else if d == a || d == b {
+            c
+        } else {
+            return false;
+        };
+        orient(a, b, other) != Ordering::Equal
     }
     let Some(first) = chains.first() else {
         return;
@@ -197,6 +217,8 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
     for (c, ch) in chains.iter().enumerate() {
         let b = ch.bbox;
         let (b0, b1) = (band(b[1]), band(b[3]));
+        let ends = (!all && ch.end - ch.start == 2)
+            .then(|| (pts[ch.start as usize], pts[ch.start as usize + 1]));
         let lists = if all || ch.dirty {
             &mut every
         } else {
@@ -213,6 +235,11 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
                 i += 1;
                 // Reported from the lowest band both are in.
                 if e.y0 <= b[3] && b[1] <= e.y1 && (e.band0 as usize).max(b0) == k {
+                    if let (Some(s), Some(t)) = (ends, e.ends) {
+                        if end_to_end(s, t) {
+                            continue;
+                        }
+                    }
                     f(c, e.index as usize);
                 }
             }
@@ -223,6 +250,7 @@ fn chain_pairs(chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
             y1: b[3],
             index: c as u32,
             band0: b0 as u32,
+            ends,
         };
         for k in b0..=b1 {
             every[k].push(entry);
@@ -327,7 +355,7 @@ fn compare(
     found: &mut Found,
     nonsimple: &mut Vec<u32>,
 ) {
-    chain_pairs(chains, all, |c, d| {
+    chain_pairs(pts, chains, all, |c, d| {
         let (cc, dc) = (&chains[c], &chains[d]);
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
@@ -820,6 +848,32 @@ mod tests {
         }
         let noded = node(&rings, false);
         assert_noded(&noded.arrangement);
+    }
+
+    /// Many long thin triangles in a box a few units wide: nearly every crossing rounds,
+    /// fragments land on one another, end to end and collinear, and the later passes
+    /// (where segment pairs meeting end to end are settled in the sweep itself) must
+    /// still leave no contact but shared ends.
+    #[test]
+    fn crowded_rounded_crossings_settle() {
+        let mut state = 11u64;
+        let mut next = |m: i64| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as i64).rem_euclid(m)
+        };
+        for _case in 0..20 {
+            let rings: Vec<(Vec<Point>, usize)> = (0..16)
+                .map(|k| {
+                    let (a, b) = (p(next(3), next(24)), p(21 + next(3), next(24)));
+                    let c = p(b.x - next(2), b.y + 1);
+                    (vec![a, b, c], k % 2)
+                })
+                .collect();
+            let noded = node(&rings, false);
+            assert_noded(&noded.arrangement);
+        }
     }
 
     /// Near the grid's limit the crossings round to grid points that are doubles, so the
