@@ -179,16 +179,15 @@ fn is_junction(c: &Chain, d: &Chain, p: Point, pts: &[Point]) -> bool {
 /// either chain or its points.
 #[inline(never)]
 fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
+    /// A chain's entry in one band: the box of its part in that band.
     #[derive(Clone, Copy)]
     struct Active {
-        x1: i64,
-        y0: i64,
-        y1: i64,
+        bbox: [i64; 4],
         index: u32,
-        /// The band of `y0` (a division saved per candidate).
-        band0: u32,
-        /// For a segment in a later pass, its two points.
-        ends: Option<(Point, Point)>,
+        /// In more than one band (so a pair may come up in several).
+        multi: bool,
+        /// A segment (two points), in a later pass.
+        segment: bool,
     }
     /// Whether two segments meet only at one common end.
     fn end_to_end((a, b): (Point, Point), (c, d): (Point, Point)) -> bool {
@@ -212,53 +211,107 @@ fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usi
     let bands = ((chains.len() as f64).sqrt() as i64).clamp(1, 1024);
     let height = (yhi - ylo) / bands + 1;
     let band = |y: i64| ((y - ylo) / height) as usize;
-    let mut every: Vec<Vec<Active>> = vec![Vec::new(); bands as usize];
+    // A band holds up to about `sqrt(n)` entries at a time; room for that (capped, so a
+    // huge input does not reserve what it never fills) saves most regrowth of every list
+    // (a few per cent of a grid of squares).
+    let room = (2 * chains.len() / bands as usize).min(64) + 4;
+    let mut every: Vec<Vec<Active>> = (0..bands).map(|_| Vec::with_capacity(room)).collect();
     let mut dirty: Vec<Vec<Active>> = vec![Vec::new(); bands as usize];
+    // Per chain, the last chain it was reported with (pairs of chains in several bands).
+    let mut seen: Vec<u32> = vec![u32::MAX; chains.len()];
     for (c, ch) in chains.iter().enumerate() {
         let b = ch.bbox;
         let (b0, b1) = (band(b[1]), band(b[3]));
-        let ends = (!all && ch.end - ch.start == 2)
-            .then(|| (pts[ch.start as usize], pts[ch.start as usize + 1]));
-        let lists = if all || ch.dirty {
-            &mut every
-        } else {
-            &mut dirty
-        };
-        for (k, list) in lists.iter_mut().enumerate().take(b1 + 1).skip(b0) {
+        let two = ch.end - ch.start == 2;
+        let ends = (!all && two).then(|| (pts[ch.start as usize], pts[ch.start as usize + 1]));
+        let multi = b0 != b1;
+        let scans_every = all || ch.dirty;
+        for k in b0..=b1 {
+            let own = if multi {
+                band_box(ch, pts, ylo + k as i64 * height, height)
+            } else {
+                b
+            };
+            let list = if scans_every {
+                &mut every[k]
+            } else {
+                &mut dirty[k]
+            };
             let mut i = 0;
             while i < list.len() {
                 let e = list[i];
-                if e.x1 < b[0] {
+                // No chain to come starts left of this one, nor its part in this band.
+                if e.bbox[2] < b[0] {
                     list.swap_remove(i);
                     continue;
                 }
                 i += 1;
-                // Reported from the lowest band both are in.
-                if e.y0 <= b[3] && b[1] <= e.y1 && (e.band0 as usize).max(b0) == k {
-                    if let (Some(s), Some(t)) = (ends, e.ends) {
-                        if end_to_end(s, t) {
-                            continue;
-                        }
-                    }
-                    f(c, e.index as usize);
+                if e.bbox[0] > own[2]
+                    || e.bbox[1] > own[3]
+                    || own[1] > e.bbox[3]
+                    || own[0] > e.bbox[2]
+                {
+                    continue;
                 }
+                let d = e.index as usize;
+                if multi && e.multi {
+                    // Reported from the first band where the parts meet.
+                    if seen[d] == c as u32 {
+                        continue;
+                    }
+                    seen[d] = c as u32;
+                }
+                if let (Some(s), true) = (ends, e.segment) {
+                    let t = (
+                        pts[chains[d].start as usize],
+                        pts[chains[d].start as usize + 1],
+                    );
+                    if end_to_end(s, t) {
+                        continue;
+                    }
+                }
+                f(c, d);
             }
-        }
-        let entry = Active {
-            x1: b[2],
-            y0: b[1],
-            y1: b[3],
-            index: c as u32,
-            band0: b0 as u32,
-            ends,
-        };
-        for k in b0..=b1 {
+            let entry = Active {
+                bbox: own,
+                index: c as u32,
+                multi,
+                segment: !all && two,
+            };
             every[k].push(entry);
             if !all && ch.dirty {
                 dirty[k].push(entry);
             }
         }
     }
+}
+
+/// The box of the part of a chain with `lo <= y <= lo + height` (a band of
+/// [`chain_pairs`], closed, so the real points between two bands' integer rows are in
+/// both): its y-range clipped, and for a single edge its x-range there too, which for a
+/// long diagonal edge (a star's spike, the side of a rotated square) is the difference
+/// between meeting the boxes of everything under it and of only what is near it.
+/// Conservative: the x-range is widened past the float rounding of the interpolation.
+fn band_box(ch: &Chain, pts: &[Point], lo: i64, height: i64) -> [i64; 4] {
+    let b = ch.bbox;
+    let (y0, y1) = (b[1].max(lo), b[3].min(lo + height));
+    if ch.end - ch.start != 2 {
+        return [b[0], y0, b[2], y1];
+    }
+    let (a, z) = (pts[ch.start as usize], pts[ch.start as usize + 1]);
+    let (dx, dy) = (z.x - a.x, z.y - a.y);
+    if dy == 0 || dx == 0 {
+        return [b[0], y0, b[2], y1];
+    }
+    // x at height y on the line, within (|a.x| + |dx|) 2^-50 of the exact value: the
+    // differences are exact in i64, and the five conversions and operations after them
+    // and the final sum each add a relative 2^-53 (t = (y - a.y) / dy is in [0, 1]).
+    let at = |y: i64| a.x as f64 + (y - a.y) as f64 / dy as f64 * dx as f64;
+    let margin = (a.x.unsigned_abs() as f64 + dx as f64) * (4.0 * f64::EPSILON) + 2.0;
+    let (xa, xb) = (at(y0), at(y1));
+    let x0 = ((xa.min(xb) - margin).floor() as i64).clamp(b[0], b[2]);
+    let x1 = ((xa.max(xb) + margin).ceil() as i64).clamp(b[0], b[2]);
+    [x0, y0, x1, y1]
 }
 
 /// Calls `f(i, j)` for the edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]` of two
@@ -438,9 +491,15 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
     hot.dedup();
     let mut columns: Option<HotColumns> = None;
     let mut near: Vec<Point> = Vec::new();
+    // The chains come sorted by x0, so the first hot point under a chain only moves
+    // forward; the end of its run is galloped to from there (two binary searches over all
+    // hot points per chain were a tenth of a grid of squares against a rotated square).
+    let mut lo = 0usize;
     for (c, ch) in chains.iter().enumerate() {
-        let lo = hot.partition_point(|h| h.x < ch.bbox[0] - 1);
-        let hi = hot.partition_point(|h| h.x <= ch.bbox[2] + 1);
+        while lo < hot.len() && hot[lo].x < ch.bbox[0] - 1 {
+            lo += 1;
+        }
+        let hi = lo + gallop(&hot[lo..], |h| h.x <= ch.bbox[2] + 1);
         if lo == hi {
             continue;
         }
@@ -489,6 +548,21 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
             }
         }
     }
+}
+
+/// The length of the prefix of `v` whose elements satisfy `pred` (which must hold on a
+/// prefix), by exponential then binary search: `O(log k)` for a prefix of `k`.
+fn gallop<T>(v: &[T], pred: impl Fn(&T) -> bool) -> usize {
+    let mut step = 1;
+    let mut end = 0;
+    while end < v.len() && pred(&v[end]) {
+        end = (end + step).min(v.len());
+        step *= 2;
+    }
+    // The last index found to satisfy `pred` is `end - step / 2` (or none): the boundary
+    // is in the last stride.
+    let from = end.saturating_sub(step / 2);
+    from + v[from..end].partition_point(&pred)
 }
 
 /// Cuts the chains at the found points: each cut edge becomes dirty fragments (new
@@ -612,6 +686,8 @@ fn pieces(pts: Vec<Point>, chains: &[Chain], mut nodes: Vec<Point>) -> Arrangeme
     nodes.sort_unstable();
     nodes.dedup();
     let mut pieces: Vec<Piece> = Vec::with_capacity(chains.len() + nodes.len());
+    debug_assert!(chains.windows(2).all(|w| w[0].bbox[0] <= w[1].bbox[0]));
+    let mut xlo = 0usize;
     for ch in chains {
         let p = &pts[ch.start as usize..ch.end as usize];
         let mut from = 0usize;
@@ -624,9 +700,14 @@ fn pieces(pts: Vec<Point>, chains: &[Chain], mut nodes: Vec<Point>) -> Arrangeme
                 });
                 *from = at;
             };
-            // The nodes strictly between the chain's ends in sweep order.
-            let lo = nodes.partition_point(|v| *v <= p[0]);
-            let hi = nodes.partition_point(|v| *v < p[p.len() - 1]);
+            // The nodes strictly between the chain's ends in sweep order: the chains come
+            // sorted by x0, so the first node at or after x0 only moves forward, and the
+            // rest is galloped to from there.
+            while xlo < nodes.len() && nodes[xlo].x < p[0].x {
+                xlo += 1;
+            }
+            let lo = xlo + gallop(&nodes[xlo..], |v| *v <= p[0]);
+            let hi = lo + gallop(&nodes[lo..], |v| *v < p[p.len() - 1]);
             if hi - lo <= p.len() {
                 // Few nodes there (a long arc): each found in the chain by search.
                 let mut at = 1usize;
@@ -848,6 +929,151 @@ mod tests {
         }
         let noded = node(&rings, false);
         assert_noded(&noded.arrangement);
+    }
+
+    #[test]
+    fn gallop_finds_the_end_of_a_prefix() {
+        for n in 0..40usize {
+            let v: Vec<usize> = (0..n).collect();
+            for k in 0..=n {
+                assert_eq!(gallop(&v, |&x| x < k), k, "n {n}, k {k}");
+            }
+        }
+    }
+
+    /// Whether two closed segments have a point in common.
+    fn segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool {
+        let within = |p: Point, q: Point, r: Point| {
+            r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
+        };
+        let (o1, o2) = (orient(a, b, c), orient(a, b, d));
+        let (o3, o4) = (orient(c, d, a), orient(c, d, b));
+        if o1 != o2 && o3 != o4 && o1 != Ordering::Equal && o2 != Ordering::Equal {
+            return true;
+        }
+        (o1 == Ordering::Equal && within(a, b, c))
+            || (o2 == Ordering::Equal && within(a, b, d))
+            || (o3 == Ordering::Equal && within(c, d, a))
+            || (o4 == Ordering::Equal && within(c, d, b))
+            || (o1 != o2 && o3 != o4)
+    }
+
+    /// The sweep reports every pair of chains with edges that meet (spiky rings whose
+    /// long edges cross many bands, squares sharing edges and corners), once; in a later
+    /// pass, pairs with a dirty chain, less segment pairs that meet end to end only.
+    #[test]
+    fn chain_pairs_finds_every_meeting_pair_once() {
+        let mut state = 5u64;
+        let mut next = |m: i64| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as i64).rem_euclid(m)
+        };
+        for case in 0..30 {
+            let scale = [8, 1000, 1 << 40][case % 3];
+            let mut rings: Vec<Vec<Point>> = Vec::new();
+            for _ in 0..6 {
+                // A star: long edges in every direction.
+                let n = 3 + next(12) as usize;
+                let (cx, cy) = (next(scale), next(scale));
+                let mut r: Vec<Point> = (0..n)
+                    .map(|i| {
+                        let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                        let len = (1 + next(scale)) as f64 * if i % 2 == 0 { 1.0 } else { 0.1 };
+                        p(cx + (len * t.cos()) as i64, cy + (len * t.sin()) as i64)
+                    })
+                    .collect();
+                r.dedup();
+                if r.len() >= 3 && r[0] != r[r.len() - 1] {
+                    rings.push(r);
+                }
+            }
+            for _ in 0..4 {
+                let (x, y, w) = (next(4) * scale / 8, next(4) * scale / 8, scale / 8 + 1);
+                rings.push(vec![p(x, y), p(x + w, y), p(x + w, y + w), p(x, y + w)]);
+            }
+            let inputs: Vec<RingInput<'_>> = rings
+                .iter()
+                .enumerate()
+                .map(|(t, r)| RingInput {
+                    pts: r,
+                    operand: t % 2,
+                    tag: t as u32,
+                    watch: false,
+                })
+                .collect();
+            let (mut pts, mut chains) = (Vec::new(), Vec::new());
+            build_chains(&inputs, &mut pts, &mut chains);
+            if case % 2 == 1 {
+                // A later pass: some chains cut into segments, some of them dirty.
+                let mut cut = Vec::new();
+                for ch in &chains {
+                    for i in ch.start..ch.end - 1 {
+                        if next(3) == 0 {
+                            let start = pts.len() as u32;
+                            let (a, b) = (pts[i as usize], pts[i as usize + 1]);
+                            pts.extend([a, b]);
+                            cut.push(Chain {
+                                start,
+                                end: start + 2,
+                                dirty: next(2) == 0,
+                                pos: DERIVED,
+                                bbox: bbox_of(&[a, b]),
+                                ..*ch
+                            });
+                        }
+                    }
+                }
+                for ch in &mut chains {
+                    ch.dirty = next(4) == 0;
+                }
+                chains.extend(cut);
+            }
+            chains.sort_by_key(|c| c.bbox[0]);
+            let all = case % 2 == 0;
+            let mut reported = std::collections::HashMap::new();
+            chain_pairs(&pts, &chains, all, |c, d| {
+                *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
+            });
+            assert!(
+                reported.values().all(|&k| k == 1),
+                "case {case}: a pair twice"
+            );
+            for c in 0..chains.len() {
+                for d in c + 1..chains.len() {
+                    let (cc, dc) = (&chains[c], &chains[d]);
+                    if !all && !cc.dirty && !dc.dirty {
+                        continue;
+                    }
+                    let (pc, pd) = (
+                        &pts[cc.start as usize..cc.end as usize],
+                        &pts[dc.start as usize..dc.end as usize],
+                    );
+                    let mut meet = false;
+                    let mut only_shared_end = pc.len() == 2 && pd.len() == 2 && !all;
+                    for s in pc.windows(2) {
+                        for t in pd.windows(2) {
+                            if segments_meet(s[0], s[1], t[0], t[1]) {
+                                meet = true;
+                            }
+                        }
+                    }
+                    if only_shared_end {
+                        let shared = pc.iter().filter(|v| pd.contains(v)).count();
+                        let other = pd.iter().find(|v| !pc.contains(v));
+                        only_shared_end = shared == 1
+                            && other.is_some_and(|&o| orient(pc[0], pc[1], o) != Ordering::Equal);
+                    }
+                    if meet && !only_shared_end {
+                        assert!(
+                            reported.contains_key(&(c, d)),
+                            "case {case}: chains {c} and {d} meet, not reported"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     /// Many long thin triangles in a box a few units wide: nearly every crossing rounds,
