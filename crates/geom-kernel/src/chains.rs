@@ -565,15 +565,41 @@ fn gallop<T>(v: &[T], pred: impl Fn(&T) -> bool) -> usize {
     from + v[from..end].partition_point(&pred)
 }
 
+/// The cuts sorted by chain, edge and point: a counting sort by chain (the cuts of a
+/// pass are many, the chains known), then each chain's few cuts by edge and point.
+fn by_chain(cuts: Vec<(u32, u32, Point)>, chains: usize) -> Vec<(u32, u32, Point)> {
+    let mut start = vec![0u32; chains + 1];
+    for &(c, _, _) in &cuts {
+        start[c as usize + 1] += 1;
+    }
+    for c in 0..chains {
+        start[c + 1] += start[c];
+    }
+    let mut sorted = vec![(0u32, 0u32, Point { x: 0, y: 0 }); cuts.len()];
+    let mut next = start.clone();
+    for cut in cuts {
+        let at = &mut next[cut.0 as usize];
+        sorted[*at as usize] = cut;
+        *at += 1;
+    }
+    for c in 0..chains {
+        let run = &mut sorted[start[c] as usize..start[c + 1] as usize];
+        if run.len() > 1 {
+            run.sort_unstable();
+        }
+    }
+    sorted
+}
+
 /// Cuts the chains at the found points: each cut edge becomes dirty fragments (new
 /// two-point chains), the uncut runs between them stay clean chains over the same points.
 #[inline(never)]
 fn apply_cuts(
     pts: &mut Vec<Point>,
     chains: Vec<Chain>,
-    mut cuts: Vec<(u32, u32, Point)>,
+    cuts: Vec<(u32, u32, Point)>,
 ) -> Vec<Chain> {
-    cuts.sort_unstable();
+    let mut cuts = by_chain(cuts, chains.len());
     cuts.dedup();
     let mut out = Vec::with_capacity(chains.len() + 2 * cuts.len());
     let mut k = 0;
@@ -670,7 +696,8 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
                 nonsimple_rings: nonsimple,
             });
         }
-        nodes.extend(found.cuts.iter().map(|&(_, _, v)| v));
+        // Every cut point is a node already: `compare` records the points it cuts at and
+        // the hot points it rounds to, which are all the points `apply_cuts` cuts at.
         chains = apply_cuts(&mut pts, chains, found.cuts);
         chains.sort_by_key(|c| c.bbox[0]);
     }
