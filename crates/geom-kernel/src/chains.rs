@@ -171,14 +171,22 @@ fn is_junction(c: &Chain, d: &Chain, p: Point, pts: &[Point]) -> bool {
 /// so a scan is linear in memory. In a later pass (few dirty chains) a clean chain scans
 /// only the active dirty chains, and only dirty chains scan everything.
 ///
-/// Also in a later pass, two *segments* (two-point chains: the fragments of the pass
-/// before) that share one end and are not collinear meet there and nowhere else: no
-/// cut, no node (the point is an end of both). Such pairs are most of a later pass
-/// (the four fragments around every rounded crossing, end to end along every cut edge)
-/// and are settled here from the entries, one orientation each, without `f` reading
-/// either chain or its points.
+/// Two *segments* (two-point chains: single edges of the input, the fragments of a pass
+/// before) that share one end and are not collinear meet there and nowhere else: no cut,
+/// no node (the point is an end of both), and no self-contact unless they are of one
+/// ring. Such pairs are most of a later pass (the four fragments around every rounded
+/// crossing, end to end along every cut edge) and of a fan of edges through one vertex;
+/// they are settled here with one orientation each, without `f`. Under `track` (the
+/// first pass, watching rings for self-contact) pairs from one watched ring still go to
+/// `f`.
 #[inline(never)]
-fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usize, usize)) {
+fn chain_pairs(
+    pts: &[Point],
+    chains: &[Chain],
+    all: bool,
+    track: bool,
+    mut f: impl FnMut(usize, usize),
+) {
     /// A chain's entry in one band: the box of its part in that band.
     #[derive(Clone, Copy)]
     struct Active {
@@ -186,7 +194,7 @@ fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usi
         index: u32,
         /// In more than one band (so a pair may come up in several).
         multi: bool,
-        /// A segment (two points), in a later pass.
+        /// A segment (two points).
         segment: bool,
     }
     /// Whether two segments meet only at one common end.
@@ -223,7 +231,7 @@ fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usi
         let b = ch.bbox;
         let (b0, b1) = (band(b[1]), band(b[3]));
         let two = ch.end - ch.start == 2;
-        let ends = (!all && two).then(|| (pts[ch.start as usize], pts[ch.start as usize + 1]));
+        let ends = two.then(|| (pts[ch.start as usize], pts[ch.start as usize + 1]));
         let multi = b0 != b1;
         let scans_every = all || ch.dirty;
         for k in b0..=b1 {
@@ -262,11 +270,9 @@ fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usi
                     seen[d] = c as u32;
                 }
                 if let (Some(s), true) = (ends, e.segment) {
-                    let t = (
-                        pts[chains[d].start as usize],
-                        pts[chains[d].start as usize + 1],
-                    );
-                    if end_to_end(s, t) {
+                    let dc = &chains[d];
+                    let t = (pts[dc.start as usize], pts[dc.start as usize + 1]);
+                    if !(track && ch.watch && dc.tag == ch.tag) && end_to_end(s, t) {
                         continue;
                     }
                 }
@@ -276,7 +282,7 @@ fn chain_pairs(pts: &[Point], chains: &[Chain], all: bool, mut f: impl FnMut(usi
                 bbox: own,
                 index: c as u32,
                 multi,
-                segment: !all && two,
+                segment: two,
             };
             every[k].push(entry);
             if !all && ch.dirty {
@@ -408,7 +414,7 @@ fn compare(
     found: &mut Found,
     nonsimple: &mut Vec<u32>,
 ) {
-    chain_pairs(pts, chains, all, |c, d| {
+    chain_pairs(pts, chains, all, track, |c, d| {
         let (cc, dc) = (&chains[c], &chains[d]);
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
@@ -987,7 +993,8 @@ mod tests {
 
     /// The sweep reports every pair of chains with edges that meet (spiky rings whose
     /// long edges cross many bands, squares sharing edges and corners), once; in a later
-    /// pass, pairs with a dirty chain, less segment pairs that meet end to end only.
+    /// pass, pairs with a dirty chain; less segment pairs that meet end to end only (but
+    /// for pairs of one ring when watching rings for self-contact).
     #[test]
     fn chain_pairs_finds_every_meeting_pair_once() {
         let mut state = 5u64;
@@ -1027,7 +1034,7 @@ mod tests {
                     pts: r,
                     operand: t % 2,
                     tag: t as u32,
-                    watch: false,
+                    watch: t % 2 == 0,
                 })
                 .collect();
             let (mut pts, mut chains) = (Vec::new(), Vec::new());
@@ -1059,8 +1066,9 @@ mod tests {
             }
             chains.sort_by_key(|c| c.bbox[0]);
             let all = case % 2 == 0;
+            let track = case % 4 == 0;
             let mut reported = std::collections::HashMap::new();
-            chain_pairs(&pts, &chains, all, |c, d| {
+            chain_pairs(&pts, &chains, all, track, |c, d| {
                 *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
             });
             assert!(
@@ -1078,7 +1086,9 @@ mod tests {
                         &pts[dc.start as usize..dc.end as usize],
                     );
                     let mut meet = false;
-                    let mut only_shared_end = pc.len() == 2 && pd.len() == 2 && !all;
+                    // Settled in the sweep unless watched for self-contact.
+                    let mut only_shared_end =
+                        pc.len() == 2 && pd.len() == 2 && !(track && cc.watch && cc.tag == dc.tag);
                     for s in pc.windows(2) {
                         for t in pd.windows(2) {
                             if segments_meet(s[0], s[1], t[0], t[1]) {
