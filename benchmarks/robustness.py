@@ -225,7 +225,7 @@ def _plane_inputs(c: sc.StressCase) -> tuple[dict, dict]:
     if c.dimension == 2:
         return c.a, c.b
     frame = geom.union(c.a, c.b, on_degenerate="ignore").frame
-    return checks.projected(c.a, frame), checks.projected(c.b, frame)
+    return checks.projected(c.a, c.b, frame)
 
 
 def _resolution(a: dict, b: dict) -> float:
@@ -387,6 +387,8 @@ def cargo_fuzz(seconds: int) -> str:
         command, cwd=ROOT / "crates" / "geom-kernel", capture_output=True, text=True, check=False
     )
     lines = (done.stdout + done.stderr).splitlines()
+    if "no such command: `fuzz`" in done.stderr:
+        return "not run: cargo-fuzz is not installed (`cargo install cargo-fuzz`)"
     summary = [line for line in lines if line.startswith("Done ") or "crash" in line.lower()]
     verdict = "no crash, no failed assertion" if done.returncode == 0 else f"exit {done.returncode}"
     return f"{'; '.join(summary[-3:]) or '(no summary line)'}: {verdict}"
@@ -523,7 +525,8 @@ def write_report(args: argparse.Namespace) -> str:
     bad = bad_input_rows()
     fuzz_rust = cargo_fuzz(args.cargo_fuzz_seconds)
     fuzz_python = hypothesis_fuzz(args.hypothesis_examples)
-    plot(figure, ROOT / "docs" / "robustness.png")
+    # beside the report, which links it by name
+    plot(figure, args.output.parent / "robustness.png")
     elapsed = time.perf_counter() - started
 
     command = "benchmarks/robustness.py " + " ".join(sys.argv[1:])
@@ -650,7 +653,7 @@ def main() -> None:
     args = parser.parse_args()
     report = write_report(args)
     args.output.write_text(report)
-    print(f"wrote {args.output} and docs/robustness.png")
+    print(f"wrote {args.output} and {args.output.parent / 'robustness.png'}")
 
 
 if __name__ == "__main__":

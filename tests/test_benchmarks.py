@@ -15,7 +15,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
+import shapely.geometry
 
+import geom
 from benchmarks import cross_sections, engines, families, measure, report, run
 
 
@@ -92,3 +94,15 @@ def test_cross_section_doctests() -> None:
     failures, tried = doctest.testmod(cross_sections)
     assert tried > 0
     assert failures == 0
+
+
+def test_robustness_projects_3d_cases_as_geom_does() -> None:
+    from benchmarks import robustness
+    from tests import stress_cases
+
+    case = stress_cases.case("tilted_3d", 0, 8)
+    a, b = robustness._plane_inputs(case)
+    # the operands in the plane (what every engine gets) have the 3D operands' areas
+    for planar, spatial in ((a, case.a), (b, case.b)):
+        expected = geom.shape(spatial, on_degenerate="ignore").area
+        assert shapely.geometry.shape(planar).area == pytest.approx(expected, rel=1e-12)

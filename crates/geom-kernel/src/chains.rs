@@ -997,13 +997,7 @@ mod tests {
     /// for pairs of one ring when watching rings for self-contact).
     #[test]
     fn chain_pairs_finds_every_meeting_pair_once() {
-        let mut state = 5u64;
-        let mut next = |m: i64| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 33) as i64).rem_euclid(m)
-        };
+        let mut next = crate::test_rng::uniform(5);
         for case in 0..30 {
             let scale = [8, 1000, 1 << 40][case % 3];
             let mut rings: Vec<Vec<Point>> = Vec::new();
@@ -1119,13 +1113,7 @@ mod tests {
     /// still leave no contact but shared ends.
     #[test]
     fn crowded_rounded_crossings_settle() {
-        let mut state = 11u64;
-        let mut next = |m: i64| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 33) as i64).rem_euclid(m)
-        };
+        let mut next = crate::test_rng::uniform(11);
         for _case in 0..20 {
             let rings: Vec<(Vec<Point>, usize)> = (0..16)
                 .map(|k| {
@@ -1146,13 +1134,10 @@ mod tests {
     #[test]
     fn crossings_near_the_limit_round_to_doubles() {
         use crate::grid::is_representable;
-        let mut state = 7u64;
+        let mut raw = crate::test_rng::raw(7);
         let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
             // A double in [2^58, 2^60): the coordinates of input vertices there.
-            let v = (1i64 << 58) + ((state >> 6) as i64).rem_euclid(3 << 58);
+            let v = (1i64 << 58) + ((raw() >> 6) as i64).rem_euclid(3 << 58);
             v & !((1 << 7) - 1)
         };
         let rings: Vec<(Vec<Point>, usize)> = (0..14)

@@ -59,6 +59,8 @@ pub mod overlay;
 pub mod predicates;
 pub mod shape;
 pub mod split;
+#[cfg(test)]
+mod test_rng;
 pub mod validate;
 
 pub use error::{GeomError, Location, Result};

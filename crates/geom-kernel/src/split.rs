@@ -264,13 +264,7 @@ mod hot_column_tests {
     /// Checks that the column search finds every hot point a brute-force scan finds, on
     /// random points of a 200 x 200 lattice (segments reach 10 beyond it) mapped by `map`.
     fn check_columns_against_a_scan(map: impl Fn(i64, i64) -> Point) -> usize {
-        let mut state = 12345u64;
-        let mut next = |m: i64| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 33) as i64).rem_euclid(m)
-        };
+        let mut next = crate::test_rng::uniform(12345);
         let hot: Vec<Point> = (0..400).map(|_| map(next(200), next(200))).collect();
         let mut sorted = hot.clone();
         sorted.sort_unstable();
