@@ -26,7 +26,10 @@ its time limit.) Workers beyond ``processes`` stop after being idle for
 
 Workers are forked from a ``forkserver`` that has imported geom once, so a new
 one is ready in milliseconds, and forking never happens in the multi-threaded
-server process itself. The cost is one pipe round trip per call, measured in
+server process itself. A new worker is handed work only once it has said it is
+ready: its start-up after the fork (multiprocessing's bootstrap of the child) used
+to be counted as CPU time on its first task, and on a loaded machine made quick
+work look slow and grow the pool. The cost is one pipe round trip per call, measured in
 ``docs/service.md``.
 
 :class:`KernelPool` with ``processes=0`` runs the work in the calling thread
@@ -58,6 +61,10 @@ log = logging.getLogger("geom.service")
 # Forked children share these pages with the forkserver instead of importing again.
 _PRELOAD = ["service.operations"]
 
+# A worker's first message, once it is ready for work; how long to wait for it.
+_READY = "ready"
+_START_SECONDS = 60.0
+
 
 class KernelTimeout(Exception):
     """The work did not finish in time; its worker process was killed."""
@@ -86,6 +93,10 @@ def _serve(connection: Connection) -> None:
     """
     # Ctrl-C reaches the whole process group; the server decides when workers end.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # Started: the pool measures a worker's CPU time on a task only from here on, so
+    # that its start-up after the fork (multiprocessing's bootstrap) is not mistaken
+    # for slow work.
+    connection.send(_READY)
     while True:
         try:
             function, args = connection.recv()
@@ -219,6 +230,7 @@ class KernelPool:
 
     def _spawn(self) -> _Worker:
         """Start one worker (its slot in ``_size`` is already taken)."""
+        process: BaseProcess | None = None
         try:
             parent, child = self._context.Pipe(duplex=True)
             process = self._context.Process(
@@ -226,7 +238,19 @@ class KernelPool:
             )
             process.start()
             child.close()
+            # Ready before it counts: see _serve.
+            try:
+                started = parent.poll(_START_SECONDS) and parent.recv() == _READY
+            except (EOFError, OSError):
+                started = False
+            if not started:
+                raise KernelError(
+                    f"a kernel worker process did not start (exit code {process.exitcode})"
+                )
         except BaseException:
+            if process is not None and process.pid is not None:
+                process.kill()
+                process.join(timeout=5)
             with self._condition:
                 self._size -= 1
                 self._condition.notify()

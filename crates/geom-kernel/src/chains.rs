@@ -482,8 +482,8 @@ fn compare(
 /// Snap rounding's hot pixels (see [`crate::split`]): every edge passing through the
 /// unit cell around a rounded crossing is cut there.
 ///
-/// Each chain looks up the hot points under its x-range (binary search over the points
-/// sorted by x). Few of them, against many edges (a long untouched arc): each point finds
+/// Each chain looks up the hot points under its x-range (the points sorted by x, the
+/// chains by x0: a forward pointer and a gallop). Few of them, against many edges (a long untouched arc): each point finds
 /// its edges by binary search in the chain. Many of them, against few edges (spiky stars
 /// have crossings in the hundreds of thousands under long single-edge chains): each edge
 /// walks the hot columns it spans, as [`crate::split`] does for every segment.
