@@ -22,8 +22,9 @@
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{dot, orient};
+use crate::search::gallop;
 use crate::shape::{Arrangement, Piece, Segment};
-use crate::split::{pair_cuts, passes_through_cell, HotColumns};
+use crate::split::{meet_only_at_a_shared_end, pair_cuts, passes_through_cell, HotColumns};
 use std::cmp::Ordering;
 
 /// How many passes of splitting may pass before the kernel reports a fault.
@@ -197,17 +198,6 @@ fn chain_pairs(
         /// A segment (two points).
         segment: bool,
     }
-    /// Whether two segments meet only at one common end.
-    fn end_to_end((a, b): (Point, Point), (c, d): (Point, Point)) -> bool {
-        let other = if c == a || c == b {
-            d
-        } else if d == a || d == b {
-            c
-        } else {
-            return false;
-        };
-        orient(a, b, other) != Ordering::Equal
-    }
     let Some(first) = chains.first() else {
         return;
     };
@@ -272,7 +262,7 @@ fn chain_pairs(
                 if let (Some(s), true) = (ends, e.segment) {
                     let dc = &chains[d];
                     let t = (pts[dc.start as usize], pts[dc.start as usize + 1]);
-                    if !(track && ch.watch && dc.tag == ch.tag) && end_to_end(s, t) {
+                    if !(track && ch.watch && dc.tag == ch.tag) && meet_only_at_a_shared_end(s, t) {
                         continue;
                     }
                 }
@@ -483,8 +473,8 @@ fn compare(
 /// unit cell around a rounded crossing is cut there.
 ///
 /// Each chain looks up the hot points under its x-range (the points sorted by x, the
-/// chains by x0: a forward pointer and a gallop). Few of them, against many edges (a long untouched arc): each point finds
-/// its edges by binary search in the chain. Many of them, against few edges (spiky stars
+/// chains by x0: a forward pointer and a gallop). Few of them, against many edges (a
+/// long untouched arc): each point finds its edges by binary search in the chain. Many of them, against few edges (spiky stars
 /// have crossings in the hundreds of thousands under long single-edge chains): each edge
 /// walks the hot columns it spans, as [`crate::split`] does for every segment.
 #[inline(never)]
@@ -554,21 +544,6 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
             }
         }
     }
-}
-
-/// The length of the prefix of `v` whose elements satisfy `pred` (which must hold on a
-/// prefix), by exponential then binary search: `O(log k)` for a prefix of `k`.
-fn gallop<T>(v: &[T], pred: impl Fn(&T) -> bool) -> usize {
-    let mut step = 1;
-    let mut end = 0;
-    while end < v.len() && pred(&v[end]) {
-        end = (end + step).min(v.len());
-        step *= 2;
-    }
-    // The last index found to satisfy `pred` is `end - step / 2` (or none): the boundary
-    // is in the last stride.
-    let from = end.saturating_sub(step / 2);
-    from + v[from..end].partition_point(&pred)
 }
 
 /// The cuts sorted by chain, edge and point: a counting sort by chain (the cuts of a
@@ -962,16 +937,6 @@ mod tests {
         }
         let noded = node(&rings, false);
         assert_noded(&noded.arrangement);
-    }
-
-    #[test]
-    fn gallop_finds_the_end_of_a_prefix() {
-        for n in 0..40usize {
-            let v: Vec<usize> = (0..n).collect();
-            for k in 0..=n {
-                assert_eq!(gallop(&v, |&x| x < k), k, "n {n}, k {k}");
-            }
-        }
     }
 
     /// Whether two closed segments have a point in common.

@@ -17,6 +17,7 @@
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{cross, orient};
+use crate::search::gallop;
 use crate::shape::{Arrangement, Piece};
 use crate::FillRule;
 use std::cmp::Ordering;
@@ -182,16 +183,7 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
 /// (every start at `p > first(i)` comes after `i` in sweep order).
 fn starts_somewhere(arr: &Arrangement, i: usize, p: Point) -> bool {
     let segs = &arr.pieces;
-    let (mut lo, mut step) = (i + 1, 1);
-    // Find a bound `hi` with first(segs[hi]) >= p, doubling the step.
-    let mut hi = lo;
-    while hi < segs.len() && arr.first(&segs[hi]) < p {
-        lo = hi + 1;
-        hi += step;
-        step *= 2;
-    }
-    let hi = hi.min(segs.len());
-    let at = lo + segs[lo..hi].partition_point(|s| arr.first(s) < p);
+    let at = i + 1 + gallop(&segs[i + 1..], |s| arr.first(s) < p);
     at < segs.len() && arr.first(&segs[at]) == p
 }
 

@@ -57,6 +57,7 @@ pub mod orient;
 pub mod overlap;
 pub mod overlay;
 pub mod predicates;
+mod search;
 pub mod shape;
 pub mod split;
 #[cfg(test)]

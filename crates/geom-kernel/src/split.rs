@@ -31,6 +31,20 @@ use std::cmp::Ordering::Equal;
 /// Up to two cut points for each of two segments.
 pub(crate) type Cuts = ([Option<Point>; 2], [Option<Point>; 2]);
 
+/// Whether two segments share exactly one end and are not collinear: then they meet
+/// there and nowhere else, which cuts neither (and makes no node: the point is an end
+/// of both).
+pub(crate) fn meet_only_at_a_shared_end((a, b): (Point, Point), (c, d): (Point, Point)) -> bool {
+    let other = if c == a || c == b {
+        d
+    } else if d == a || d == b {
+        c
+    } else {
+        return false;
+    };
+    orient(a, b, other) != Equal
+}
+
 /// Where `s` and `t` must be cut so that they meet only at common endpoints; `None` when
 /// they already do.
 pub(crate) fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
@@ -38,20 +52,10 @@ pub(crate) fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
         // Coincident: already a whole piece of each (shared edges of neighbours).
         return None;
     }
-    // Sharing an end (neighbours in a ring, fragments of one pass meeting at a cut):
-    // unless the two are collinear they meet there and nowhere else, which cuts neither.
-    // One orientation instead of four, for most of the pairs a split pass sees.
-    let shared = if t.a == s.a || t.a == s.b {
-        Some(t.b)
-    } else if t.b == s.a || t.b == s.b {
-        Some(t.a)
-    } else {
-        None
-    };
-    if let Some(other) = shared {
-        if orient(s.a, s.b, other) != Equal {
-            return None;
-        }
+    // Neighbours in a ring, fragments of one pass meeting at a cut: one orientation
+    // instead of four, for most of the pairs a split pass sees.
+    if meet_only_at_a_shared_end((s.a, s.b), (t.a, t.b)) {
+        return None;
     }
     let o1 = orient(s.a, s.b, t.a);
     let o2 = orient(s.a, s.b, t.b);

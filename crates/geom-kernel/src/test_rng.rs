@@ -3,13 +3,8 @@
 
 /// `next(m)`: a number in `0..m` from the high 31 bits of the next state.
 pub(crate) fn uniform(seed: u64) -> impl FnMut(i64) -> i64 {
-    let mut state = seed;
-    move |m: i64| {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((state >> 33) as i64).rem_euclid(m)
-    }
+    let mut next = raw(seed);
+    move |m: i64| ((next() >> 33) as i64).rem_euclid(m)
 }
 
 /// The raw next state (for tests that need all 64 bits).
