@@ -27,8 +27,8 @@ its time limit.) Workers beyond ``processes`` stop after being idle for
 Workers are forked from a ``forkserver`` that has imported geom once, so a new
 one is ready in milliseconds, and forking never happens in the multi-threaded
 server process itself. A new worker is handed work only once it has said it is
-ready: its start-up after the fork (multiprocessing's bootstrap of the child) used
-to be counted as CPU time on its first task, and on a loaded machine made quick
+ready: its start-up after the fork (multiprocessing runs the main module again in
+the child) used to be counted as CPU time on its first task, and on a loaded machine made quick
 work look slow and grow the pool. The cost is one pipe round trip per call, measured in
 ``docs/service.md``.
 
@@ -94,8 +94,8 @@ def _serve(connection: Connection) -> None:
     # Ctrl-C reaches the whole process group; the server decides when workers end.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     # Started: the pool measures a worker's CPU time on a task only from here on, so
-    # that its start-up after the fork (multiprocessing's bootstrap) is not mistaken
-    # for slow work.
+    # that its start-up after the fork (multiprocessing runs the main module again) is
+    # not mistaken for slow work.
     connection.send(_READY)
     while True:
         try:
@@ -116,7 +116,20 @@ _TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
 
 
 def _cpu_seconds(pid: int | None) -> float:
-    """CPU time (user + system) a process has used; -1 where /proc cannot tell."""
+    """CPU time a process's main thread has used (where the work runs); -1 where /proc
+    cannot tell.
+
+    The scheduler's own count (``/proc/PID/schedstat``, nanoseconds) where there is one:
+    user and system time in ``/proc/PID/stat`` are sampled at clock ticks (10 ms), and
+    on a virtual machine whose CPU the host takes away now and then, a worker that ran
+    for a few microseconds around a tick was charged the whole tick — twice in one quick
+    task was enough to look slow and grow the pool.
+    """
+    try:
+        with open(f"/proc/{pid}/schedstat", "rb") as file:
+            return int(file.read().split()[0]) / 1e9
+    except (OSError, IndexError, ValueError):
+        pass
     try:
         with open(f"/proc/{pid}/stat", "rb") as file:
             fields = file.read().rsplit(b")", 1)[1].split()

@@ -903,3 +903,17 @@ def test_real_server_with_two_workers_sums_metrics() -> None:
             )
             == 6
         )
+
+
+def test_cpu_time_is_measured_below_a_clock_tick() -> None:
+    """The pool's CPU time is the scheduler's nanosecond count: a few milliseconds of
+    work show as such (clock-tick sampling, 10 ms, often showed 0 or a whole tick)."""
+    from service.pool import _cpu_seconds
+
+    before = _cpu_seconds(os.getpid())
+    start = time.process_time()
+    while time.process_time() - start < 0.003:
+        pass
+    used = _cpu_seconds(os.getpid()) - before
+    assert 0.002 <= used < 0.5
+    assert _cpu_seconds(2**22 + 12345) == -1.0  # no such process
