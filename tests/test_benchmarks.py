@@ -18,7 +18,7 @@ import shapely
 import shapely.geometry
 
 import geom
-from benchmarks import cross_sections, engines, families, measure, report, run
+from benchmarks import compare_builds, cross_sections, engines, families, measure, report, run
 
 
 @pytest.mark.parametrize("name", list(families.FAMILIES))
@@ -106,3 +106,39 @@ def test_robustness_projects_3d_cases_as_geom_does() -> None:
     for planar, spatial in ((a, case.a), (b, case.b)):
         expected = geom.shape(spatial, on_degenerate="ignore").area
         assert shapely.geometry.shape(planar).area == pytest.approx(expected, rel=1e-12)
+
+
+def test_compare_builds_times_copies_of_one_build_alike(tmp_path: Path) -> None:
+    source = Path(geom._kernel.__file__)
+    copies = []
+    for name in ("before", "after"):
+        copy = tmp_path / f"{name}.so"
+        copy.write_bytes(source.read_bytes())
+        copies.append(compare_builds.load_kernel(copy))
+    (timing,) = compare_builds.compare(copies, [("circles", 1000, "xor")], rounds=6)
+    assert timing.same_output
+    assert timing.ratios[0] == 1.0
+    assert all(m > 0 for m in timing.medians)
+    # The two copies are the same code: far from a 2x difference, however noisy the host.
+    assert 0.5 < timing.ratios[1] < 2.0
+
+
+def test_compare_builds_reports_builds_that_disagree() -> None:
+    class Kernel:
+        def __init__(self, shift: float) -> None:
+            self.shift = shift
+
+        def boolean(self, op: str, a: tuple, b: tuple) -> tuple:  # type: ignore[type-arg]
+            return (a[0] + self.shift, a[1], a[2], 1.0, [])
+
+    kernels = [Kernel(0.0), Kernel(0.0), Kernel(1e-9)]
+    (agree,) = compare_builds.compare(kernels[:2], [("stars", 100, "union")], rounds=2)  # type: ignore[arg-type]
+    (differ,) = compare_builds.compare(kernels, [("stars", 100, "union")], rounds=2)  # type: ignore[arg-type]
+    assert agree.same_output
+    assert not differ.same_output
+
+
+def test_compare_builds_doctests() -> None:
+    failures, tried = doctest.testmod(compare_builds)
+    assert tried > 0
+    assert failures == 0
