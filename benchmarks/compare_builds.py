@@ -5,7 +5,7 @@ fresh processes can differ by 20-30 %, which hides the few per cent a kernel cha
 worth. Loaded side by side in one process and called in alternation (the order reversed
 every round), the builds see the same machine state, and the median over rounds of the
 per-round ratio to the first build is stable to a few per cent: on the same build it
-reads 1.00 +- 0.03.
+reads 1.00 +- 0.05.
 
 Each build is a copy of the compiled extension (``geom/_kernel.abi3.so`` after
 ``bash scripts/setup``), kept under its own file name: one ``dlopen`` per file, so each

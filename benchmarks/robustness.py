@@ -49,7 +49,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-import manifold3d  # noqa: E402
 import shapely  # noqa: E402
 from shapely.geometry import shape as to_shapely  # noqa: E402
 
@@ -149,10 +148,6 @@ def run_shapely(op: str, a: dict, b: dict) -> Outcome:
     )
 
 
-def _cross_section(rings: list[np.ndarray]) -> manifold3d.CrossSection:
-    return cross_section(rings)
-
-
 def _signed_area(ring: np.ndarray) -> float:
     """Shoelace area about the first vertex (counter-clockwise positive)."""
     x, y = ring[:, 0] - ring[0, 0], ring[:, 1] - ring[0, 1]
@@ -190,7 +185,7 @@ def run_manifold(op: str, a: dict, b: dict, centred: bool) -> Outcome:
         rb = [(r - centre) / factor for r in rb]
     start = time.perf_counter()
     try:
-        result = _manifold_op(op, _cross_section(ra), _cross_section(rb))
+        result = _manifold_op(op, cross_section(ra), cross_section(rb))
         rings = [np.asarray(r) * factor + centre for r in result.to_polygons()]
         # the area of the rings handed back (mapped back from [-1, 1]^2 when centred),
         # as for geom and shapely: the answer a user gets, in float64 where it lies

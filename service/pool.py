@@ -28,9 +28,9 @@ Workers are forked from a ``forkserver`` that has imported geom once, so a new
 one is ready in milliseconds, and forking never happens in the multi-threaded
 server process itself. A new worker is handed work only once it has said it is
 ready: its start-up after the fork (multiprocessing runs the main module again in
-the child) used to be counted as CPU time on its first task, and on a loaded machine made quick
-work look slow and grow the pool. The cost is one pipe round trip per call, measured in
-``docs/service.md``.
+the child) used to be counted as CPU time on its first task, and on a loaded machine
+made quick work look slow and grow the pool. The cost is one pipe round trip per
+call, measured in ``docs/service.md``.
 
 :class:`KernelPool` with ``processes=0`` runs the work in the calling thread
 instead (no isolation; the time limit cannot be enforced), which is what the

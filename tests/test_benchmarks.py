@@ -9,6 +9,7 @@ Engines that are not installed (the ``bench`` extra) are left out by the harness
 from __future__ import annotations
 
 import doctest
+import importlib
 import json
 from pathlib import Path
 
@@ -90,8 +91,10 @@ def test_cross_section_reads_the_fill_rule(rule: str) -> None:
     assert cross_sections.cross_section([a, b, c], rule).area() == pytest.approx(expected[rule])
 
 
-def test_cross_section_doctests() -> None:
-    failures, tried = doctest.testmod(cross_sections)
+@pytest.mark.parametrize("name", ["benchmarks.cross_sections", "benchmarks.compare_builds"])
+def test_doctests(name: str) -> None:
+    module = importlib.import_module(name)
+    failures, tried = doctest.testmod(module)
     assert tried > 0
     assert failures == 0
 
@@ -136,9 +139,3 @@ def test_compare_builds_reports_builds_that_disagree() -> None:
     (differ,) = compare_builds.compare(kernels, [("stars", 100, "union")], rounds=2)  # type: ignore[arg-type]
     assert agree.same_output
     assert not differ.same_output
-
-
-def test_compare_builds_doctests() -> None:
-    failures, tried = doctest.testmod(compare_builds)
-    assert tried > 0
-    assert failures == 0

@@ -474,9 +474,10 @@ fn compare(
 ///
 /// Each chain looks up the hot points under its x-range (the points sorted by x, the
 /// chains by x0: a forward pointer and a gallop). Few of them, against many edges (a
-/// long untouched arc): each point finds its edges by binary search in the chain. Many of them, against few edges (spiky stars
-/// have crossings in the hundreds of thousands under long single-edge chains): each edge
-/// walks the hot columns it spans, as [`crate::split`] does for every segment.
+/// long untouched arc): each point finds its edges by binary search in the chain. Many
+/// of them, against few edges (spiky stars have crossings in the hundreds of thousands
+/// under long single-edge chains): each edge walks the hot columns it spans, as
+/// [`crate::split`] does for every segment.
 #[inline(never)]
 fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
     if found.hot.is_empty() {
@@ -946,9 +947,8 @@ mod tests {
         };
         let (o1, o2) = (orient(a, b, c), orient(a, b, d));
         let (o3, o4) = (orient(c, d, a), orient(c, d, b));
-        if o1 != o2 && o3 != o4 && o1 != Ordering::Equal && o2 != Ordering::Equal {
-            return true;
-        }
+        // Each line separates the other's ends (a crossing, or an end on the other's
+        // interior), or an end lies on the other segment (collinear cases included).
         (o1 == Ordering::Equal && within(a, b, c))
             || (o2 == Ordering::Equal && within(a, b, d))
             || (o3 == Ordering::Equal && within(c, d, a))
