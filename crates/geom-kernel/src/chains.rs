@@ -19,6 +19,7 @@
 //! classification sweep, selection, assembly) work per piece: untouched chains are
 //! classified once and linked once.
 
+use crate::bits::Bits;
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{dot, orient};
@@ -389,12 +390,20 @@ struct Found {
     cuts: Vec<(u32, u32, Point)>,
     /// Rounded crossings (hot pixels).
     hot: Vec<Point>,
-    /// Points where two chains touch: where pieces must end.
-    nodes: Vec<Point>,
 }
 
 /// Compares the edges of every pair of chains that may meet (all pairs when `all`, else
-/// pairs with a dirty chain), recording cuts, hot pixels and contacts.
+/// pairs with a dirty chain), recording cuts and hot pixels, and marking in `nodes` (by
+/// index into `pts`) the vertices where two chains touch: where pieces must end.
+///
+/// A contact is marked on the vertices themselves, not recorded as a point: every vertex
+/// touched by another boundary is found here as the common vertex of two edges, in the
+/// pass that first compares the two, and uncut runs of a chain keep their indices into
+/// `pts` in later passes. Points where an edge is cut need no mark: they become fragment
+/// ends, and the fragments meet any vertex at such a point in the next pass (where an
+/// edge is cut at another's vertex, or a crossing rounds onto a third ring's vertex).
+/// Gathered as points, the contacts were sorted and searched for in every chain (a sixth
+/// of a checkerboard, where every vertex is touched several times).
 #[inline(never)]
 fn compare(
     pts: &[Point],
@@ -402,12 +411,14 @@ fn compare(
     all: bool,
     track: bool,
     found: &mut Found,
+    nodes: &mut Bits,
     nonsimple: &mut Vec<u32>,
 ) {
     chain_pairs(pts, chains, all, track, |c, d| {
         let (cc, dc) = (&chains[c], &chains[d]);
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
+        let (pc, qc) = (cc.start as usize, dc.start as usize);
         edge_pairs(p, q, &mut |i, j| {
             let (sa, sb, ta, tb) = (p[i], p[i + 1], q[j], q[j + 1]);
             if sa.x > tb.x || ta.x > sb.x {
@@ -418,16 +429,12 @@ fn compare(
             if sy1 < ty0 || ty1 < sy0 {
                 return;
             }
-            for v in [sa, sb] {
+            for (k, v) in [(i, sa), (i + 1, sb)] {
+                let at = if v == ta { j } else { j + 1 };
                 if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
-                    // A node matters where a chain must be cut: inside one of the two
-                    // (chain ends are piece ends anyway).
-                    let inside =
-                        (v != p[0] && v != p[p.len() - 1]) || (v != q[0] && v != q[q.len() - 1]);
-                    // The same vertex comes up for every pair around it: skip repeats.
-                    if inside && found.nodes.last() != Some(&v) {
-                        found.nodes.push(v);
-                    }
+                    // Marks on chain ends are harmless: `pieces` reads interior ones.
+                    nodes.set(pc + k);
+                    nodes.set(qc + at);
                     // Two chains of one ring meeting at a vertex other than where the ring
                     // turns: the ring visits that vertex twice.
                     if track && cc.watch && cc.tag == dc.tag {
@@ -451,7 +458,6 @@ fn compare(
                 return;
             };
             for v in cs.into_iter().chain(ct).flatten() {
-                found.nodes.push(v);
                 if ![sa, sb, ta, tb].contains(&v) {
                     found.hot.push(v);
                 }
@@ -657,29 +663,28 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
     // and the adaptive stable sort restores the order in about linear time.
     chains.sort_by_key(|c| c.bbox[0]);
     let mut nonsimple = Vec::new();
-    let mut nodes: Vec<Point> = Vec::new();
+    let mut nodes = Bits::default();
     for pass in 0..MAX_PASSES {
         let mut found = Found::default();
+        nodes.grow(pts.len());
         compare(
             &pts,
             &chains,
             pass == 0,
             track && pass == 0,
             &mut found,
+            &mut nodes,
             &mut nonsimple,
         );
         snap_to_hot_pixels(&pts, &chains, &mut found);
-        nodes.append(&mut found.nodes);
         if found.cuts.is_empty() {
             nonsimple.sort_unstable();
             nonsimple.dedup();
             return Ok(NodedPieces {
-                arrangement: pieces(pts, &chains, nodes),
+                arrangement: pieces(pts, &chains, &nodes),
                 nonsimple_rings: nonsimple,
             });
         }
-        // Every cut point is a node already: `compare` records the points it cuts at and
-        // the hot points it rounds to, which are all the points `apply_cuts` cuts at.
         chains = apply_cuts(&mut pts, chains, found.cuts);
         chains.sort_by_key(|c| c.bbox[0]);
     }
@@ -688,58 +693,25 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
     )))
 }
 
-/// Cuts the noded chains at the nodes into pieces, sorted by their first two points,
-/// coincident pieces merged (windings added, cancelled ones dropped).
+/// Cuts the noded chains into pieces at the vertices marked in `nodes` (see
+/// [`compare`]), sorted by their first two points, coincident pieces merged (windings
+/// added, cancelled ones dropped).
 #[inline(never)]
-fn pieces(pts: Vec<Point>, chains: &[Chain], mut nodes: Vec<Point>) -> Arrangement {
-    nodes.sort_unstable();
-    nodes.dedup();
-    let mut pieces: Vec<Piece> = Vec::with_capacity(chains.len() + nodes.len());
-    debug_assert!(chains.windows(2).all(|w| w[0].bbox[0] <= w[1].bbox[0]));
-    let mut xlo = 0usize;
+fn pieces(pts: Vec<Point>, chains: &[Chain], nodes: &Bits) -> Arrangement {
+    let mut pieces: Vec<Piece> = Vec::with_capacity(chains.len() + chains.len() / 2);
     for ch in chains {
-        let p = &pts[ch.start as usize..ch.end as usize];
-        let mut from = 0usize;
-        if p.len() > 2 {
-            let mut split_at = |at: usize, from: &mut usize| {
-                pieces.push(Piece {
-                    start: ch.start + *from as u32,
-                    end: ch.start + at as u32 + 1,
-                    wind: ch.wind,
-                });
-                *from = at;
-            };
-            // The nodes strictly between the chain's ends in sweep order: the chains come
-            // sorted by x0, so the first node at or after x0 only moves forward, and the
-            // rest is galloped to from there.
-            while xlo < nodes.len() && nodes[xlo].x < p[0].x {
-                xlo += 1;
-            }
-            let lo = xlo + gallop(&nodes[xlo..], |v| *v <= p[0]);
-            let hi = lo + gallop(&nodes[lo..], |v| *v < p[p.len() - 1]);
-            if hi - lo <= p.len() {
-                // Few nodes there (a long arc): each found in the chain by search.
-                let mut at = 1usize;
-                for v in &nodes[lo..hi] {
-                    if v.y < ch.bbox[1] || v.y > ch.bbox[3] {
-                        continue;
-                    }
-                    at += p[at..p.len() - 1].partition_point(|w| w < v);
-                    if at < p.len() - 1 && p[at] == *v {
-                        split_at(at, &mut from);
-                    }
-                }
-            } else {
-                // Many (a short chain under a column of nodes): each vertex looked up.
-                for (at, v) in p.iter().enumerate().take(p.len() - 1).skip(1) {
-                    if nodes[lo..hi].binary_search(v).is_ok() {
-                        split_at(at, &mut from);
-                    }
-                }
-            }
+        let (start, end) = (ch.start as usize, ch.end as usize);
+        let mut from = start;
+        while let Some(at) = nodes.next(from + 1, end - 1) {
+            pieces.push(Piece {
+                start: from as u32,
+                end: at as u32 + 1,
+                wind: ch.wind,
+            });
+            from = at;
         }
         pieces.push(Piece {
-            start: ch.start + from as u32,
+            start: from as u32,
             end: ch.end,
             wind: ch.wind,
         });
@@ -913,6 +885,31 @@ mod tests {
         let c = ring(&[(3, -3), (5, -3), (5, 7), (3, 7)]);
         let noded = node(&[(a, 0), (b, 1), (c, 1)], false);
         assert_noded(&noded.arrangement);
+    }
+
+    /// A vertex inside a chain at the point a crossing of two other edges rounds to (not
+    /// on either edge): only the fragments of the pass after meet it, and the chain must
+    /// still be cut there.
+    #[test]
+    fn a_vertex_at_a_rounded_crossing_ends_pieces() {
+        // (0, 0)-(4, 3) crosses (0, 3)-(4, 0) at (2, 1.5), which rounds to (2, 2); the
+        // third ring rises through (2, 2) on both sides, so it is inside one chain.
+        let rings = vec![
+            (ring(&[(0, 0), (4, 3), (4, -5)]), 0),
+            (ring(&[(0, 3), (4, 0), (-3, -4)]), 1),
+            (ring(&[(-4, -1), (2, 2), (6, 10), (-10, 10)]), 1),
+        ];
+        let noded = node(&rings, false);
+        let arr = &noded.arrangement;
+        assert_noded(arr);
+        let ends_at = |v: Point| {
+            arr.pieces
+                .iter()
+                .filter(|q| arr.pts[q.start as usize] == v || arr.pts[q.end as usize - 1] == v)
+                .count()
+        };
+        // Two fragments of each crossing edge and the two sides of the third ring.
+        assert_eq!(ends_at(p(2, 2)), 6);
     }
 
     #[test]

@@ -48,6 +48,7 @@
 //! the figures against GEOS and Clipper2.
 
 pub mod assemble;
+mod bits;
 pub mod chains;
 pub mod classify;
 pub mod error;
