@@ -478,12 +478,13 @@ fn compare(
 /// Snap rounding's hot pixels (see [`crate::split`]): every edge passing through the
 /// unit cell around a rounded crossing is cut there.
 ///
-/// Each chain looks up the hot points under its x-range (the points sorted by x, the
-/// chains by x0: a forward pointer and a gallop). Few of them, against many edges (a
-/// long untouched arc): each point finds its edges by binary search in the chain. Many
-/// of them, against few edges (spiky stars have crossings in the hundreds of thousands
-/// under long single-edge chains): each edge walks the hot columns it spans, as
-/// [`crate::split`] does for every segment.
+/// The hot points are kept in columns sorted by y ([`HotColumns`]). A chain spanning
+/// a column or two looks up the points in its box. A wider one looks up the hot points
+/// under its x-range (the points sorted by x, the chains by x0: a forward pointer and a
+/// gallop). Few of them, against many edges (a long untouched arc): each point finds its
+/// edges by binary search in the chain. Many of them, against few edges (spiky stars
+/// have crossings in the hundreds of thousands under long single-edge chains): each edge
+/// walks the hot columns it spans, as [`crate::split`] does for every segment.
 #[inline(never)]
 fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
     if found.hot.is_empty() {
@@ -492,7 +493,7 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
     let mut hot = std::mem::take(&mut found.hot);
     hot.sort_unstable();
     hot.dedup();
-    let mut columns: Option<HotColumns> = None;
+    let columns = HotColumns::new(&hot);
     let mut near: Vec<Point> = Vec::new();
     // The chains come sorted by x0, so the first hot point under a chain only moves
     // forward; the end of its run is galloped to from there (two binary searches over all
@@ -523,7 +524,22 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
                 }
             }
         };
-        if hi - lo < p.len() {
+        if columns.span(ch.bbox[0], ch.bbox[2]) <= 2 {
+            // A short chain (most of a rough input's): the hot points in its box, a
+            // search or two (scanning those under its x-range was most of the time on a
+            // rotated coastline, where a thin slab crosses the ring many times), each
+            // found in the chain by search. An edge passes through the cell of a point
+            // only if the point is in its box (the box's corners are representable).
+            near.clear();
+            columns.in_box(ch.bbox, &mut near);
+            for &h in &near {
+                let mut i = p[1..].partition_point(|v| v.x < h.x);
+                while i + 1 < p.len() && p[i].x <= h.x {
+                    test(i, h);
+                    i += 1;
+                }
+            }
+        } else if hi - lo < p.len() {
             for &h in &hot[lo..hi] {
                 if h.y < ch.bbox[1] - 1 || h.y > ch.bbox[3] + 1 {
                     continue;
@@ -535,7 +551,6 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
                 }
             }
         } else {
-            let columns = columns.get_or_insert_with(|| HotColumns::new(&hot));
             for i in 0..p.len() - 1 {
                 near.clear();
                 let s = Segment {
@@ -910,6 +925,28 @@ mod tests {
         };
         // Two fragments of each crossing edge and the two sides of the third ring.
         assert_eq!(ends_at(p(2, 2)), 6);
+    }
+
+    /// Snap rounding: an edge through the cell of a rounded crossing is cut at it, though
+    /// it touches neither crossing edge there.
+    #[test]
+    fn an_edge_through_a_hot_cell_is_cut_there() {
+        // Two nearly flat edges cross at (0, 0.5), which rounds to (0, 1); the third ring's
+        // first edge passes 0.05 below that point and crosses the two only at x = 4.7.
+        let rings = vec![
+            (ring(&[(-1000, 0), (1000, 1), (0, -3000)]), 0),
+            (ring(&[(-1000, 1), (1000, 0), (0, 3000)]), 1),
+            (ring(&[(-11, 2), (10, 0), (30, 40)]), 0),
+        ];
+        let noded = node(&rings, false);
+        let arr = &noded.arrangement;
+        assert_noded(arr);
+        // The edge's part left of the cell runs to the hot point, not past it to (5, 1).
+        let edge = [p(-11, 2), p(0, 1)];
+        assert!(arr
+            .pieces
+            .iter()
+            .any(|q| arr.points(q).windows(2).any(|w| w == edge)));
     }
 
     #[test]

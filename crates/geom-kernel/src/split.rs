@@ -114,6 +114,31 @@ impl HotColumns {
         HotColumns { x0, width, columns }
     }
 
+    /// The column holding x (clamped to the columns there are).
+    fn column(&self, x: i64) -> usize {
+        let last = self.columns.len() as i64 - 1;
+        ((x - self.x0).div_euclid(self.width)).clamp(0, last.max(0)) as usize
+    }
+
+    /// How many columns the x-range `x0..=x1` spans.
+    pub(crate) fn span(&self, x0: i64, x1: i64) -> usize {
+        self.column(x1) - self.column(x0) + 1
+    }
+
+    /// Pushes every hot point in the closed box `[x0, y0, x1, y1]`: a binary search for
+    /// the y-range in each column the box spans.
+    pub(crate) fn in_box(&self, [x0, y0, x1, y1]: [i64; 4], out: &mut Vec<Point>) {
+        for column in &self.columns[self.column(x0)..=self.column(x1)] {
+            let first = column.partition_point(|p| p.y < y0);
+            out.extend(
+                column[first..]
+                    .iter()
+                    .take_while(|p| p.y <= y1)
+                    .filter(|p| p.x >= x0 && p.x <= x1),
+            );
+        }
+    }
+
     /// Pushes every hot point whose cell segment `s` may pass through (a superset,
     /// filtered exactly by the caller).
     pub(crate) fn near(&self, s: &Segment, out: &mut Vec<Point>) {
@@ -304,6 +329,48 @@ mod hot_column_tests {
             }
         }
         found
+    }
+
+    /// `in_box` finds exactly the hot points in a box, boxes within one column and
+    /// across several, on the lattice and near the grid's limit; `span` counts the
+    /// columns it reads.
+    #[test]
+    fn in_box_finds_the_points_in_the_box() {
+        let m = crate::grid::MAX_COORD;
+        let maps: [&dyn Fn(i64, i64) -> Point; 2] = [&|x, y| Point { x, y }, &|x, y| Point {
+            x: m - 128 * (300 - x),
+            y: 128 * y,
+        }];
+        for map in maps {
+            let mut next = crate::test_rng::uniform(99);
+            let mut hot: Vec<Point> = (0..400).map(|_| map(next(200), next(200))).collect();
+            hot.sort_unstable();
+            hot.dedup();
+            let columns = HotColumns::new(&hot);
+            let mut spans = std::collections::BTreeSet::new();
+            for _ in 0..500 {
+                // Boxes from a point to a few columns wide (a column is about 10 wide).
+                let (x, y) = (next(220) - 10, next(220) - 10);
+                let (a, b) = (map(x, y), map(x + next(60), y + next(60)));
+                let bbox = [a.x, a.y, b.x, b.y];
+                let mut found = Vec::new();
+                columns.in_box(bbox, &mut found);
+                found.sort_unstable();
+                let want: Vec<Point> = hot
+                    .iter()
+                    .copied()
+                    .filter(|h| {
+                        h.x >= bbox[0] && h.x <= bbox[2] && h.y >= bbox[1] && h.y <= bbox[3]
+                    })
+                    .collect();
+                assert_eq!(found, want, "{bbox:?}");
+                spans.insert(columns.span(bbox[0], bbox[2]));
+            }
+            assert!(
+                spans.contains(&1) && spans.iter().any(|&k| k > 2),
+                "{spans:?}"
+            );
+        }
     }
 
     /// The column search finds every hot point a brute-force scan finds, steep and
