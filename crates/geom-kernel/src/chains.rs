@@ -178,9 +178,14 @@ fn is_junction(c: &Chain, d: &Chain, p: Point, pts: &[Point]) -> bool {
 /// no node (the point is an end of both), and no self-contact unless they are of one
 /// ring. Such pairs are most of a later pass (the four fragments around every rounded
 /// crossing, end to end along every cut edge) and of a fan of edges through one vertex;
-/// they are settled here with one orientation each, without `f`. Under `track` (the
-/// first pass, watching rings for self-contact) pairs from one watched ring still go to
-/// `f`.
+/// they are settled here with one orientation each, without `f`. So are two chains one
+/// after the other in sweep order, the last point of one at or before the first of the
+/// other (a chain's points lie between its ends in that order): they share at most that
+/// point, an end of both. Their boxes then touch only along a vertical line, so the test
+/// is rare; such pairs are a third of a fractal coastline's (where a ring turns in y but
+/// not in x) and a quarter of a checkerboard's (squares meeting corner to corner). Under
+/// `track` (the first pass, watching rings for self-contact) pairs from one watched ring
+/// still go to `f`, but for consecutive chains of the ring meeting where it turns.
 #[inline(never)]
 fn chain_pairs(
     pts: &[Point],
@@ -223,6 +228,7 @@ fn chain_pairs(
         let (b0, b1) = (band(b[1]), band(b[3]));
         let two = ch.end - ch.start == 2;
         let ends = two.then(|| (pts[ch.start as usize], pts[ch.start as usize + 1]));
+        let (first, last) = (pts[ch.start as usize], pts[ch.end as usize - 1]);
         let multi = b0 != b1;
         let scans_every = all || ch.dirty;
         for k in b0..=b1 {
@@ -259,6 +265,16 @@ fn chain_pairs(
                         continue;
                     }
                     seen[d] = c as u32;
+                }
+                if own[2] == e.bbox[0] || e.bbox[2] == own[0] {
+                    let dc = &chains[d];
+                    let (d0, d1) = (pts[dc.start as usize], pts[dc.end as usize - 1]);
+                    let at = if last <= d0 { last } else { first };
+                    if (last <= d0 || d1 <= first)
+                        && !(track && ch.watch && dc.tag == ch.tag && !is_junction(ch, dc, at, pts))
+                    {
+                        continue;
+                    }
                 }
                 if let (Some(s), true) = (ends, e.segment) {
                     let dc = &chains[d];
@@ -1095,7 +1111,16 @@ mod tests {
                         only_shared_end = shared == 1
                             && other.is_some_and(|&o| orient(pc[0], pc[1], o) != Ordering::Equal);
                     }
-                    if meet && !only_shared_end {
+                    // One after the other in sweep order: they can share only an end of
+                    // both (settled unless watched and not where a ring turns).
+                    let (c0, c1, d0, d1) = (pc[0], pc[pc.len() - 1], pd[0], pd[pd.len() - 1]);
+                    let at = if c1 <= d0 { c1 } else { c0 };
+                    let ordered = (c1 <= d0 || d1 <= c0)
+                        && !(track
+                            && cc.watch
+                            && cc.tag == dc.tag
+                            && !is_junction(cc, dc, at, &pts));
+                    if meet && !only_shared_end && !ordered {
                         assert!(
                             reported.contains_key(&(c, d)),
                             "case {case}: chains {c} and {d} meet, not reported"
