@@ -2,10 +2,10 @@
 
 On a shared machine (a VM that loses CPU time to its host) the same build timed in two
 fresh processes can differ by 20-30 %, which hides the few per cent a kernel change is
-worth. Loaded side by side in one process and called in alternation (the order reversed
-every round), the builds see the same machine state, and the median over rounds of the
-per-round ratio to the first build is stable to a few per cent: on the same build it
-reads 1.00 +- 0.05.
+worth. Loaded side by side in one process and called in turn (the order rotated every
+round, see `call_order`), the builds see the same machine state, and the median over
+rounds of the per-round ratio to the first build is stable to a few per cent: on the
+same build it reads 1.00 +- 0.05.
 
 Each build is a copy of the compiled extension (``geom/_kernel.abi3.so`` after
 ``bash scripts/setup``), kept under its own file name: one ``dlopen`` per file, so each
@@ -78,6 +78,24 @@ def parse_case(text: str) -> tuple[str, int, str]:
     return family, int(size), op
 
 
+def call_order(rounds: int, builds: int) -> list[list[int]]:
+    """The order the builds are called in, round by round: rotated one place per round,
+    so over ``builds`` rounds each build takes each place once, and (from three builds
+    on) none is called twice running across a round's end.
+
+    A build called twice running finds its code and data warm in the caches. Reversing
+    the order every round, as this first did, gave that to the first and last builds at
+    every round's end and never to the middle ones: a copy of the first build in the
+    middle read 2-5 % slower than the first.
+
+    >>> call_order(3, 3)
+    [[0, 1, 2], [1, 2, 0], [2, 0, 1]]
+    >>> call_order(2, 2)
+    [[0, 1], [1, 0]]
+    """
+    return [[(r + k) % builds for k in range(builds)] for r in range(rounds)]
+
+
 def compare(
     kernels: Sequence[ModuleType], cases: Sequence[tuple[str, int, str]], rounds: int = 30
 ) -> list[Timing]:
@@ -102,8 +120,7 @@ def compare(
             for result in first[1:]
         )
         times: list[list[float]] = [[] for _ in kernels]
-        for r in range(rounds):
-            order = range(len(kernels)) if r % 2 == 0 else reversed(range(len(kernels)))
+        for order in call_order(rounds, len(kernels)):
             for k in order:
                 start = time.perf_counter()
                 kernels[k].boolean(op, a, b)

@@ -126,6 +126,20 @@ def test_compare_builds_times_copies_of_one_build_alike(tmp_path: Path) -> None:
     assert 0.5 < timing.ratios[1] < 2.0
 
 
+@pytest.mark.parametrize("builds", [1, 2, 3, 5])
+def test_compare_builds_gives_every_build_every_place(builds: int) -> None:
+    rounds = 4 * builds
+    order = compare_builds.call_order(rounds, builds)
+    assert all(sorted(r) == list(range(builds)) for r in order)
+    # every build in every place equally often
+    for place in range(builds):
+        counts = [sum(r[place] == k for r in order) for k in range(builds)]
+        assert counts == [rounds // builds] * builds
+    # from three builds on, no build runs twice in a row across a round's end
+    if builds >= 3:
+        assert all(a[-1] != b[0] for a, b in zip(order, order[1:], strict=False))
+
+
 def test_compare_builds_reports_builds_that_disagree() -> None:
     class Kernel:
         def __init__(self, shift: float) -> None:
