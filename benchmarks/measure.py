@@ -3,7 +3,12 @@
 Time
     Each run times the three phases of an adapter (:mod:`benchmarks.engines`) with
     ``time.perf_counter``, garbage collection off and a collection before the run.
-    "Operation alone" is the middle phase, "whole call" all three.
+    "Operation alone" is the middle phase, "whole call" all three. The collection sees
+    only the objects of the case at hand: :func:`benchmarks.run.run` freezes everything
+    older first. Over the whole heap it took 14 ms before every call, which made a quick
+    run take 2.6 minutes, and every call started with the caches swept by the walk over
+    a million objects (small calls then read up to 1.5x slower for some engines, geom
+    less so).
 
 Area
     Computed by the harness from the output arrays, the same way for every engine:

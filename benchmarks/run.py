@@ -28,6 +28,7 @@ run at the larger size, and nor is one that failed at a smaller size.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import os
@@ -265,9 +266,18 @@ def run(settings: Settings) -> tuple[list[Record], dict[str, Any]]:
         for size in sizes:
             case = FAMILIES[family].make(size)
             _log(f"{case.name} ({case.vertices} vertices)")
-            records.extend(
-                _run_case(case, engines, settings, history, memory and size == sizes[-1])
-            )
+            # What lives through the case (modules, the records so far, the case itself)
+            # out of the collector's sight: `timed_run` collects before every call, and a
+            # full collection over all of it was 14 ms a call, 60 % of a quick run
+            # (cProfile); the calls' own garbage is still collected.
+            gc.collect()
+            gc.freeze()
+            try:
+                records.extend(
+                    _run_case(case, engines, settings, history, memory and size == sizes[-1])
+                )
+            finally:
+                gc.unfreeze()
     meta = {
         "mode": settings.mode,
         "command": settings.command,
