@@ -361,7 +361,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--sizes", nargs="+", help="'smallest', 'quick', 'full' or sizes in the family's unit"
     )
-    parser.add_argument("--repeats", type=int, default=5, help="timed runs per engine (5)")
+    parser.add_argument("--repeats", type=int, help="timed runs per engine (quick 7, full 5)")
     parser.add_argument(
         "--budget",
         type=float,
@@ -402,6 +402,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         sizes = args.sizes[0]
     else:
         sizes = [int(float(s)) for s in args.sizes]
+    if args.repeats is None:
+        # Quick mode has the time for more (7 runs take about 80 s of its two minutes, 9
+        # took 94 s): its slopes come from two sizes 5x apart, where a 20 % wobble of one
+        # median moves a slope by 0.1.
+        args.repeats = 5 if full else 7
     if args.repeats < 1:
         raise SystemExit("--repeats must be at least 1")
     from benchmarks.engines import ENGINES
