@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import doctest
 import importlib
+import itertools
 import json
 from pathlib import Path
 
@@ -137,7 +138,7 @@ def test_compare_builds_gives_every_build_every_place(builds: int) -> None:
         assert counts == [rounds // builds] * builds
     # from three builds on, no build runs twice in a row across a round's end
     if builds >= 3:
-        assert all(a[-1] != b[0] for a, b in zip(order, order[1:], strict=False))
+        assert all(a[-1] != b[0] for a, b in itertools.pairwise(order))
 
 
 def test_compare_builds_reports_builds_that_disagree() -> None:
