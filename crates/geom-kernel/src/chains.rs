@@ -901,6 +901,30 @@ mod tests {
         assert_eq!(noded.nonsimple_rings, vec![0]);
     }
 
+    /// Visited twice where the ring turns both times, back in x once and forward once:
+    /// every pair of its chains there is one chain ending where the other starts, the
+    /// pairs the sweep settles unless it watches the ring.
+    #[test]
+    fn a_ring_turning_twice_at_one_vertex_is_reported_non_simple() {
+        let touching = ring(&[
+            (0, -1),
+            (0, 0),
+            (2, 1),
+            (0, 2),
+            (0, 3),
+            (6, 3),
+            (6, 2),
+            (4, 2),
+            (2, 1),
+            (4, 0),
+            (6, 0),
+            (6, -1),
+        ]);
+        let simple = ring(&[(10, 0), (14, 0), (14, 4)]);
+        let noded = node(&[(touching, 0), (simple, 0)], true);
+        assert_eq!(noded.nonsimple_rings, vec![0]);
+    }
+
     #[test]
     fn bowtie_is_reported_non_simple() {
         let noded = node(&[(ring(&[(0, 0), (4, 4), (4, 0), (0, 4)]), 0)], true);
