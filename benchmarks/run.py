@@ -403,9 +403,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         sizes = [int(float(s)) for s in args.sizes]
     if args.repeats is None:
-        # Quick mode has the time for more (7 runs take about 80 s of its two minutes, 9
-        # took 94 s): its slopes come from two sizes 5x apart, where a 20 % wobble of one
-        # median moves a slope by 0.1.
+        # Quick mode has the time for more (with 7 runs it took 66-69 s of its two
+        # minutes, with 9 94 s): its slopes come from two sizes 5x apart, where a 20 %
+        # wobble of one median moves a slope by 0.1.
         args.repeats = 5 if full else 7
     if args.repeats < 1:
         raise SystemExit("--repeats must be at least 1")

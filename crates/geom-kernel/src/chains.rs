@@ -540,6 +540,14 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
                 }
             }
         };
+        // A point against the edges whose x-range holds it, found by search in the chain.
+        let mut test_point = |h: Point| {
+            let mut i = p[1..].partition_point(|v| v.x < h.x);
+            while i + 1 < p.len() && p[i].x <= h.x {
+                test(i, h);
+                i += 1;
+            }
+        };
         if columns.span(ch.bbox[0], ch.bbox[2]) <= 2 {
             // A short chain (most of a rough input's): the hot points in its box, a
             // search or two (scanning those under its x-range was most of the time on a
@@ -548,22 +556,11 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
             // only if the point is in its box (the box's corners are representable).
             near.clear();
             columns.in_box(ch.bbox, &mut near);
-            for &h in &near {
-                let mut i = p[1..].partition_point(|v| v.x < h.x);
-                while i + 1 < p.len() && p[i].x <= h.x {
-                    test(i, h);
-                    i += 1;
-                }
-            }
+            near.iter().for_each(|&h| test_point(h));
         } else if hi - lo < p.len() {
             for &h in &hot[lo..hi] {
-                if h.y < ch.bbox[1] - 1 || h.y > ch.bbox[3] + 1 {
-                    continue;
-                }
-                let mut i = p[1..].partition_point(|v| v.x < h.x - 1);
-                while i + 1 < p.len() && p[i].x <= h.x + 1 {
-                    test(i, h);
-                    i += 1;
+                if h.y >= ch.bbox[1] - 1 && h.y <= ch.bbox[3] + 1 {
+                    test_point(h);
                 }
             }
         } else {

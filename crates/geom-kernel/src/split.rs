@@ -146,14 +146,13 @@ impl HotColumns {
         // `passes_through_cell`), which grows with the magnitude, and no hot point the
         // segment can meet is farther from the origin than its farther end.
         let reach = 1 + gap_above(s.a.x.abs().max(s.b.x.abs())) / 2;
-        let last = self.columns.len() as i64 - 1;
-        let col = |x: i64| ((x - self.x0).div_euclid(self.width)).clamp(0, last.max(0));
-        let (c0, c1) = (col(s.a.x - reach), col(s.b.x + reach));
-        if s.b.x < self.x0 - reach || s.a.x > self.x0 + (last + 1) * self.width + reach {
+        let (c0, c1) = (self.column(s.a.x - reach), self.column(s.b.x + reach));
+        let right = self.x0 + self.columns.len() as i64 * self.width;
+        if s.b.x < self.x0 - reach || s.a.x > right + reach {
             return;
         }
         let (dx, dy) = ((s.b.x - s.a.x) as f64, (s.b.y - s.a.y) as f64);
-        for c in c0..=c1 {
+        for c in c0 as i64..=c1 as i64 {
             // The segment's y over this column's x-range widened by a cell's reach each
             // side, plus a margin for the float rounding and the cell's height (which is
             // at most 2^-52 of |y| plus one, inside the relative part); the exact test
