@@ -473,7 +473,9 @@ def _offsets(values: ArrayLike, name: str, end: int) -> NDArray[np.int64]:
         raise ValueError(f"{name} must start with 0")
     if array[-1] != end:
         raise ValueError(f"{name} must end with {end}, got {int(array[-1])}")
-    if (np.diff(array) < 0).any():
+    # Slices, not np.diff: this runs for every Shape built, and np.diff's overhead was a
+    # tenth of a boolean call on a pair of 100-vertex stars.
+    if (array[1:] < array[:-1]).any():
         raise ValueError(f"{name} must be non-decreasing")
     return array
 

@@ -722,8 +722,8 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
 }
 
 /// Cuts the noded chains into pieces at the vertices marked in `nodes` (see
-/// [`compare`]), sorted by their first two points, coincident pieces merged (windings
-/// added, cancelled ones dropped).
+/// [`compare`]), in sweep order, coincident pieces merged (windings added, cancelled ones
+/// dropped).
 #[inline(never)]
 fn pieces(pts: Vec<Point>, chains: &[Chain], nodes: &Bits) -> Arrangement {
     let mut pieces: Vec<Piece> = Vec::with_capacity(chains.len() + chains.len() / 2);
@@ -744,29 +744,7 @@ fn pieces(pts: Vec<Point>, chains: &[Chain], nodes: &Bits) -> Arrangement {
             wind: ch.wind,
         });
     }
-    let key = |q: &Piece| (pts[q.start as usize], pts[q.start as usize + 1]);
-    // Keys gathered once: comparing through the point buffer was a tenth of a run on
-    // grids of small squares.
-    pieces.sort_by_cached_key(|q| (key(q), q.end - q.start));
-    // Coincident pieces are two-point pieces side by side in this order: a longer piece
-    // sharing its first edge with another would have a node at that edge's end.
-    let mut merged: Vec<Piece> = Vec::with_capacity(pieces.len());
-    for q in pieces {
-        match merged.last_mut() {
-            Some(last)
-                if last.end - last.start == 2 && q.end - q.start == 2 && key(last) == key(&q) =>
-            {
-                last.wind[0] += q.wind[0];
-                last.wind[1] += q.wind[1];
-            }
-            _ => merged.push(q),
-        }
-    }
-    merged.retain(|q| q.wind != [0, 0]);
-    Arrangement {
-        pts,
-        pieces: merged,
-    }
+    Arrangement::sweep_order(pts, pieces)
 }
 
 #[cfg(test)]

@@ -58,8 +58,8 @@ pub(crate) struct Sweep {
 
 /// Winding numbers of both operands on the right ("below") side of every piece.
 ///
-/// The pieces must be noded and sorted by their first two points. Events are the start
-/// points (in that order) and the few points where pieces only end (local maxima in
+/// The pieces must be noded and in sweep order ([`Arrangement::sweep_order`]: pieces with
+/// a common start already from bottom to top). Events are the start points (in that order) and the few points where pieces only end (local maxima in
 /// sweep order), found by galloping forward from each piece to where its end would start
 /// another: in ring order that is a few places on, so no sort of all ends is needed. An
 /// active piece is compared with an event point through its edge spanning the point's
@@ -69,30 +69,17 @@ pub(crate) struct Sweep {
 pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
     let (pts, segs) = (&arr.pts, &arr.pieces);
     let n = segs.len();
-    debug_assert!(segs.windows(2).all(|w| {
-        let key = |q: &Piece| (pts[q.start as usize], pts[q.start as usize + 1]);
-        key(&w[0]) <= key(&w[1])
-    }));
     let first = |q: &Piece| pts[q.start as usize];
-    let second = |q: &Piece| pts[q.start as usize + 1];
-    // Pieces starting at one point, from bottom to top: for directions in the right
-    // half plane, clockwise first. Only runs with a common start need reordering.
-    let mut starts: Vec<u32> = (0..n as u32).collect();
-    let mut run = 0;
-    while run < n {
-        let mut end = run + 1;
-        while end < n && first(&segs[end]) == first(&segs[run]) {
-            end += 1;
-        }
-        if end - run > 1 {
-            starts[run..end].sort_unstable_by(|&i, &j| {
-                let (s, t) = (&segs[i as usize], &segs[j as usize]);
-                let (sa, sb, ta, tb) = (first(s), second(s), first(t), second(t));
-                0.cmp(&cross(sb.x - sa.x, sb.y - sa.y, tb.x - ta.x, tb.y - ta.y))
-            });
-        }
-        run = end;
-    }
+    debug_assert!(segs.windows(2).all(|w| {
+        let (s, t) = (&w[0], &w[1]);
+        let (sa, sb, tb) = (
+            first(s),
+            pts[s.start as usize + 1],
+            pts[t.start as usize + 1],
+        );
+        sa < first(t)
+            || (sa == first(t) && cross(sb.x - sa.x, sb.y - sa.y, tb.x - sa.x, tb.y - sa.y) >= 0)
+    }));
     let mut end_only: Vec<Point> = segs
         .iter()
         .enumerate()
@@ -120,9 +107,9 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
     let mut inserting: Vec<u32> = Vec::new();
     loop {
         // The next event point: the smaller of the next start and the next end-only point.
-        let p = match (starts.get(si), end_only.get(ei)) {
-            (Some(&s), Some(&e)) => first(&segs[s as usize]).min(e),
-            (Some(&s), None) => first(&segs[s as usize]),
+        let p = match (segs.get(si), end_only.get(ei)) {
+            (Some(s), Some(&e)) => first(s).min(e),
+            (Some(s), None) => first(s),
             (None, Some(&e)) => e,
             (None, None) => break,
         };
@@ -148,9 +135,9 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
             m += 1;
         }
         inserting.clear();
-        while si < n && first(&segs[starts[si] as usize]) == p {
-            ids[starts[si] as usize][0] = vertex;
-            inserting.push(starts[si]);
+        while si < n && first(&segs[si]) == p {
+            ids[si][0] = vertex;
+            inserting.push(si as u32);
             si += 1;
         }
         let mut w = if k > 0 {
@@ -236,11 +223,18 @@ mod tests {
         };
         let mut segs = square(0, 10);
         segs.extend(square(2, 4));
-        segs.sort_unstable_by_key(|s| (s.a, s.b));
-        let below = windings_below(&Arrangement::from_segments(&segs))
-            .unwrap()
-            .below;
-        for (s, w) in segs.iter().zip(&below) {
+        let arr = Arrangement::from_segments(&segs);
+        let below = windings_below(&arr).unwrap().below;
+        assert_eq!(arr.pieces.len(), segs.len());
+        for (q, w) in arr.pieces.iter().zip(&below) {
+            let s = seg(
+                (arr.pts[q.start as usize].x, arr.pts[q.start as usize].y),
+                (
+                    arr.pts[q.start as usize + 1].x,
+                    arr.pts[q.start as usize + 1].y,
+                ),
+                0,
+            );
             let inner = s.a.x >= 2 && s.b.x <= 4 && s.a.y >= 2 && s.b.y <= 4;
             let horizontal = s.a.y == s.b.y;
             let expect = match (inner, horizontal, s.a.y) {

@@ -8,6 +8,7 @@
 
 use crate::error::{GeomError, Location, Result};
 use crate::grid::Point;
+use crate::predicates::cross;
 
 /// A borrowed multi-polygon in the flat layout; rings may be open or closed.
 #[derive(Debug, Clone, Copy)]
@@ -185,15 +186,23 @@ pub(crate) struct Piece {
     pub wind: [i32; 2],
 }
 
-/// A noded arrangement: pieces over one point buffer, sorted by their first two points.
+/// A noded arrangement: pieces over one point buffer, in sweep order (see
+/// [`Arrangement::sweep_order`]).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Arrangement {
     pub pts: Vec<Point>,
     pub pieces: Vec<Piece>,
 }
 
+/// A point as one integer whose order is the sweep order `(x, y)`: the sign bits
+/// flipped, so that two's complement sorts as unsigned, x above y.
+fn sweep_key(p: Point) -> u128 {
+    let flip = |v: i64| (v as u64 ^ (1 << 63)) as u128;
+    flip(p.x) << 64 | flip(p.y)
+}
+
 impl Arrangement {
-    /// Noded segments (sorted by `(a, b)`) as an arrangement of two-point pieces.
+    /// Noded segments as an arrangement of two-point pieces, in sweep order.
     #[cfg(test)]
     pub(crate) fn from_segments(segs: &[Segment]) -> Arrangement {
         let pts = segs.iter().flat_map(|s| [s.a, s.b]).collect();
@@ -204,7 +213,69 @@ impl Arrangement {
                 wind: segs[i as usize].wind,
             })
             .collect();
-        Arrangement { pts, pieces }
+        Arrangement::sweep_order(pts, pieces)
+    }
+
+    /// The arrangement of these pieces in the order the classification sweep reads them:
+    /// by first point, and pieces with a common first point from bottom to top
+    /// (clockwise, their directions all in the right half-plane). Coincident two-point
+    /// pieces — a shared edge of neighbours — become one with their windings added, and
+    /// pieces whose windings cancel are dropped.
+    ///
+    /// Sorted by the first point alone, as one integer, and only runs with a common first
+    /// point ordered by direction: sorting every piece by its first two points compared
+    /// field by field was most of this step on a checkerboard (where every vertex starts
+    /// several pieces), and the sweep then reordered those runs by direction anyway.
+    /// In a noded arrangement two pieces leaving a point in one direction coincide and
+    /// have two points each (a longer one would have a node at the first edge's end).
+    pub(crate) fn sweep_order(pts: Vec<Point>, pieces: Vec<Piece>) -> Arrangement {
+        let mut keys: Vec<(u128, u32)> = pieces
+            .iter()
+            .enumerate()
+            .map(|(i, q)| (sweep_key(pts[q.start as usize]), i as u32))
+            .collect();
+        keys.sort_unstable();
+        let second = |i: u32| pts[pieces[i as usize].start as usize + 1];
+        let mut out: Vec<Piece> = Vec::with_capacity(pieces.len());
+        let mut run = Vec::new();
+        let mut k = 0;
+        while k < keys.len() {
+            let mut end = k + 1;
+            while end < keys.len() && keys[end].0 == keys[k].0 {
+                end += 1;
+            }
+            let from = out.len();
+            if end - k == 1 {
+                out.push(pieces[keys[k].1 as usize]);
+            } else {
+                let p = pts[pieces[keys[k].1 as usize].start as usize];
+                run.clear();
+                run.extend(keys[k..end].iter().map(|&(_, i)| i));
+                // Clockwise first; ties (one direction) by index, for a fixed order.
+                run.sort_unstable_by(|&i, &j| {
+                    let (u, v) = (second(i), second(j));
+                    0.cmp(&cross(u.x - p.x, u.y - p.y, v.x - p.x, v.y - p.y))
+                        .then(i.cmp(&j))
+                });
+                for &i in &run {
+                    let q = pieces[i as usize];
+                    match out[from..].last_mut() {
+                        Some(last)
+                            if last.end - last.start == 2
+                                && q.end - q.start == 2
+                                && pts[last.start as usize + 1] == second(i) =>
+                        {
+                            last.wind[0] += q.wind[0];
+                            last.wind[1] += q.wind[1];
+                        }
+                        _ => out.push(q),
+                    }
+                }
+            }
+            k = end;
+        }
+        out.retain(|q| q.wind != [0, 0]);
+        Arrangement { pts, pieces: out }
     }
 
     /// The points of a piece, in sweep order.
