@@ -678,6 +678,20 @@ fn apply_cuts(
     out
 }
 
+/// The chains sorted by `x0` (ties in their order): small keys sorted, then the chains
+/// gathered once. Sorting the chains themselves moved every one (64 bytes) at every
+/// level of the sort, a twentieth of a rotated coastline; cut chains come out of
+/// [`apply_cuts`] in too many short runs for a merge of runs to pay.
+fn by_x0(chains: Vec<Chain>) -> Vec<Chain> {
+    let mut keys: Vec<(i64, u32)> = chains
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.bbox[0], i as u32))
+        .collect();
+    keys.sort_unstable();
+    keys.iter().map(|&(_, i)| chains[i as usize]).collect()
+}
+
 /// Nodes the rings: splits until no two edges cross or touch except at common
 /// endpoints, then cuts the chains at every contact into pieces, merging coincident
 /// pieces. With `track`, also reports the watched rings that meet themselves other than
@@ -685,11 +699,10 @@ fn apply_cuts(
 pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPieces> {
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
     let mut pts: Vec<Point> = Vec::with_capacity(total + total / 4 + 16);
-    let mut chains: Vec<Chain> = Vec::new();
-    build_chains(rings, &mut pts, &mut chains);
-    // Sorted by x0 for the sweeps, and kept so: cut chains come out near their old place,
-    // and the adaptive stable sort restores the order in about linear time.
-    chains.sort_by_key(|c| c.bbox[0]);
+    let mut built: Vec<Chain> = Vec::new();
+    build_chains(rings, &mut pts, &mut built);
+    // Sorted by x0 for the sweeps.
+    let mut chains = by_x0(built);
     let mut nonsimple = Vec::new();
     let mut nodes = Bits::default();
     for pass in 0..MAX_PASSES {
@@ -713,8 +726,7 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
                 nonsimple_rings: nonsimple,
             });
         }
-        chains = apply_cuts(&mut pts, chains, found.cuts);
-        chains.sort_by_key(|c| c.bbox[0]);
+        chains = by_x0(apply_cuts(&mut pts, chains, found.cuts));
     }
     Err(GeomError::Internal(format!(
         "noding did not settle after {MAX_PASSES} passes"
