@@ -59,13 +59,16 @@ pub(crate) struct Sweep {
 /// Winding numbers of both operands on the right ("below") side of every piece.
 ///
 /// The pieces must be noded and in sweep order ([`Arrangement::sweep_order`]: pieces with
-/// a common start already from bottom to top). Events are the start points (in that order) and the few points where pieces only end (local maxima in
-/// sweep order), found by galloping forward from each piece to where its end would start
-/// another: in ring order that is a few places on, so no sort of all ends is needed. An
-/// active piece is compared with an event point through its edge spanning the point's
-/// place in sweep order, kept in a cursor that only moves forward, since events come in
-/// sweep order: a piece of many edges costs one comparison per event it is compared
-/// with, plus one step per edge over the whole sweep.
+/// a common start already from bottom to top). Events are the start points (in that
+/// order) and the few points where pieces only end (local maxima in sweep order). Each
+/// piece's end event is found by galloping forward from it to where its end would start
+/// another (in ring order a few places on), so no sort of all ends is needed; at an event
+/// where some piece ends — most of them, a ring going on through the point — the pieces
+/// ending there are found around that piece's place in the active list, without a
+/// search. An active piece is compared with an event point through its edge spanning the
+/// point's place in sweep order, kept in a cursor that only moves forward, since events
+/// come in sweep order: a piece of many edges costs one comparison per event it is
+/// compared with, plus one step per edge over the whole sweep.
 pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
     let (pts, segs) = (&arr.pts, &arr.pieces);
     let n = segs.len();
@@ -80,14 +83,33 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
         sa < first(t)
             || (sa == first(t) && cross(sb.x - sa.x, sb.y - sa.y, tb.x - sa.x, tb.y - sa.y) >= 0)
     }));
-    let mut end_only: Vec<Point> = segs
-        .iter()
-        .enumerate()
-        .filter(|&(i, s)| !starts_somewhere(arr, i, arr.last(s)))
-        .map(|(_, s)| arr.last(s))
-        .collect();
-    end_only.sort_unstable();
-    end_only.dedup();
+    // Per piece, the event where it ends: the first piece starting at its last point
+    // (galloping forward: in ring order that is a few places on), or `n` plus the place of
+    // that point among the points where pieces only end.
+    let mut end_event = vec![0u32; n];
+    let mut end_only_at: Vec<(Point, u32)> = Vec::new();
+    for (i, s) in segs.iter().enumerate() {
+        let p = arr.last(s);
+        let at = i + 1 + gallop(&segs[i + 1..], |t| arr.first(t) < p);
+        if at < n && arr.first(&segs[at]) == p {
+            end_event[i] = at as u32;
+        } else {
+            end_only_at.push((p, i as u32));
+        }
+    }
+    end_only_at.sort_unstable();
+    let mut end_only: Vec<Point> = Vec::new();
+    for &(p, i) in &end_only_at {
+        if end_only.last() != Some(&p) {
+            end_only.push(p);
+        }
+        end_event[i as usize] = (n + end_only.len() - 1) as u32;
+    }
+    // Per event, one piece ending there, if any.
+    let mut one_ending = vec![u32::MAX; n + end_only.len()];
+    for (i, &e) in end_event.iter().enumerate() {
+        one_ending[e as usize] = i as u32;
+    }
 
     let mut ids = vec![[u32::MAX; 2]; n];
     let mut vertex = 0u32;
@@ -102,37 +124,61 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
         }
         orient(pts[*c as usize], pts[*c as usize + 1], p)
     };
+    let inside = |p: Point| {
+        GeomError::Internal(format!(
+            "classification sweep: ({}, {}) lies inside an active piece",
+            p.x, p.y
+        ))
+    };
     let mut active: Vec<u32> = Vec::new();
+    // Per active piece, its index in `active`.
+    let mut pos = vec![0u32; n];
     let (mut si, mut ei) = (0usize, 0usize);
     let mut inserting: Vec<u32> = Vec::new();
     loop {
         // The next event point: the smaller of the next start and the next end-only point.
-        let p = match (segs.get(si), end_only.get(ei)) {
-            (Some(s), Some(&e)) => first(s).min(e),
-            (Some(s), None) => first(s),
-            (None, Some(&e)) => e,
+        let (p, event) = match (segs.get(si), end_only.get(ei)) {
+            (Some(s), Some(&e)) if e < first(s) => (e, n + ei),
+            (Some(s), _) => (first(s), si),
+            (None, Some(&e)) => (e, n + ei),
             (None, None) => break,
         };
-        if end_only.get(ei) == Some(&p) {
+        if event >= n {
             ei += 1;
         }
-        // Pieces strictly below p come first in the active list; those through p end
-        // there (the arrangement is noded).
-        let k = active.partition_point(|&j| side(j, p) == Ordering::Greater);
-        let mut m = 0;
-        while k + m < active.len() {
-            let j = active[k + m];
-            if side(j, p) != Ordering::Equal {
-                break;
+        // The pieces through p end there (the arrangement is noded) and lie together in
+        // the active list, the pieces strictly below p before them. Where some piece
+        // ends (most events: a ring goes on through p), they are found around its place,
+        // and only their two neighbours are compared with p, to check they pass it;
+        // where pieces only start, by binary search.
+        let (k, m) = match one_ending[event] {
+            u32::MAX => {
+                let k = active.partition_point(|&j| side(j, p) == Ordering::Greater);
+                if k < active.len() && side(active[k], p) == Ordering::Equal {
+                    return Err(inside(p));
+                }
+                (k, 0)
             }
-            if arr.last(&segs[j as usize]) != p {
-                return Err(GeomError::Internal(format!(
-                    "classification sweep: ({}, {}) lies inside an active piece",
-                    p.x, p.y
-                )));
+            j => {
+                let at = pos[j as usize] as usize;
+                let mut k = at;
+                while k > 0 && end_event[active[k - 1] as usize] as usize == event {
+                    k -= 1;
+                }
+                let mut e = at + 1;
+                while e < active.len() && end_event[active[e] as usize] as usize == event {
+                    e += 1;
+                }
+                if (k > 0 && side(active[k - 1], p) != Ordering::Greater)
+                    || (e < active.len() && side(active[e], p) != Ordering::Less)
+                {
+                    return Err(inside(p));
+                }
+                (k, e - k)
             }
+        };
+        for &j in &active[k..k + m] {
             ids[j as usize][1] = vertex;
-            m += 1;
         }
         inserting.clear();
         while si < n && first(&segs[si]) == p {
@@ -152,6 +198,16 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
             w = [w[0] + s.wind[0], w[1] + s.wind[1]];
         }
         active.splice(k..k + m, inserting.iter().copied());
+        // The places after the new pieces move only where more or fewer pieces start
+        // than end.
+        let moved = if inserting.len() == m {
+            k + m
+        } else {
+            active.len()
+        };
+        for (t, &j) in active.iter().enumerate().take(moved).skip(k) {
+            pos[j as usize] = t as u32;
+        }
         vertex += 1;
     }
     if !active.is_empty() || ids.iter().any(|e| e[1] == u32::MAX) {
@@ -164,14 +220,6 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
         ends: ids,
         vertices: vertex,
     })
-}
-
-/// Whether some piece starts at `p`, the end of piece `i`: galloping forward from `i`
-/// (every start at `p > first(i)` comes after `i` in sweep order).
-fn starts_somewhere(arr: &Arrangement, i: usize, p: Point) -> bool {
-    let segs = &arr.pieces;
-    let at = i + 1 + gallop(&segs[i + 1..], |s| arr.first(s) < p);
-    at < segs.len() && arr.first(&segs[at]) == p
 }
 
 /// The class of every piece under each operand's fill rule (`None`: winding > 0, the
@@ -247,6 +295,23 @@ mod tests {
                 (true, false, _) => 1 + i32::from(s.a.x == 2),
             };
             assert_eq!(w[0], expect, "{s:?}");
+        }
+    }
+
+    /// The sweep trusts the noding but checks it where it looks: a crossing found at the
+    /// end of a piece (by its neighbour there), a vertex inside a piece (where pieces
+    /// only start). Both are internal errors, not silent windings.
+    #[test]
+    fn an_arrangement_that_is_not_noded_is_an_internal_error() {
+        for segs in [
+            vec![seg((0, 0), (4, 4), 0), seg((0, 4), (4, 0), 1)],
+            vec![seg((0, 0), (4, 0), 0), seg((2, 0), (2, 3), 1)],
+        ] {
+            let err = windings_below(&Arrangement::from_segments(&segs));
+            assert!(
+                matches!(&err, Err(GeomError::Internal(m)) if m.contains("inside an active piece")),
+                "{segs:?}"
+            );
         }
     }
 }
