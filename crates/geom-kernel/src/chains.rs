@@ -72,10 +72,17 @@ fn bbox_of(pts: &[Point]) -> [i64; 4] {
     [a.x, a.y.min(b.y), b.x, a.y.max(b.y)]
 }
 
-/// Cuts every ring into monotone chains, appending their points to `pts`.
+/// Cuts every ring into monotone chains, sorted by `x0` for the sweeps, appending their
+/// points to `pts` in that order: the sweep compares each chain with chains that started
+/// just before it, whose points are then near its own in memory (in ring order, a grid's
+/// neighbours in x are a row apart). The chains are found first, as runs of their
+/// rings, and their points copied once they are sorted.
 #[inline(never)]
 fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<Chain>) {
-    for ring in rings {
+    // Per chain: its ring, where the run starts in the ring, and whether it goes forward.
+    let mut runs: Vec<(u32, u32, bool)> = Vec::new();
+    let mut found: Vec<Chain> = Vec::new();
+    for (r, ring) in rings.iter().enumerate() {
         let p = ring.pts;
         let n = p.len();
         if n < 2 {
@@ -91,7 +98,7 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
         else {
             continue;
         };
-        let first_chain = chains.len();
+        let first_chain = found.len();
         let mut i = first;
         let mut done = 0;
         while done < n {
@@ -114,36 +121,46 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
                 done += 1;
                 edges += 1;
             }
-            // Ring points i ..= i + edges (cyclically), copied as one or two slices.
-            let begin = pts.len();
-            if i + edges < n {
-                pts.extend_from_slice(&p[i..=i + edges]);
-            } else {
-                pts.extend_from_slice(&p[i..]);
-                pts.extend_from_slice(&p[..=i + edges - n]);
-            }
-            i = k;
-            if !dir {
-                pts[begin..].reverse();
-            }
+            let (lo, hi) = if dir { (p[i], p[k]) } else { (p[k], p[i]) };
             let mut wind = [0; 2];
             wind[ring.operand] = if dir { 1 } else { -1 };
-            chains.push(Chain {
-                start: begin as u32,
-                end: pts.len() as u32,
+            runs.push((r as u32, i as u32, dir));
+            found.push(Chain {
+                start: 0,
+                end: edges as u32 + 1,
                 wind,
                 tag: ring.tag,
                 watch: ring.watch,
-                pos: (chains.len() - first_chain) as u32,
+                pos: (found.len() - first_chain) as u32,
                 count: 0,
                 dirty: true,
-                bbox: bbox_of(&pts[begin..]),
+                bbox: bbox_of(&[lo, hi]),
             });
+            i = k;
         }
-        let count = (chains.len() - first_chain) as u32;
-        for c in &mut chains[first_chain..] {
+        let count = (found.len() - first_chain) as u32;
+        for c in &mut found[first_chain..] {
             c.count = count;
         }
+    }
+    for at in x0_order(&found) {
+        let (r, i, dir) = runs[at as usize];
+        let (p, i) = (rings[r as usize].pts, i as usize);
+        let mut ch = found[at as usize];
+        let points = ch.end as usize;
+        // Ring points i ..= i + edges (cyclically), copied as one or two slices.
+        let begin = pts.len();
+        if i + points <= p.len() {
+            pts.extend_from_slice(&p[i..i + points]);
+        } else {
+            pts.extend_from_slice(&p[i..]);
+            pts.extend_from_slice(&p[..i + points - p.len()]);
+        }
+        if !dir {
+            pts[begin..].reverse();
+        }
+        (ch.start, ch.end) = (begin as u32, pts.len() as u32);
+        chains.push(ch);
     }
 }
 
@@ -678,18 +695,23 @@ fn apply_cuts(
     out
 }
 
-/// The chains sorted by `x0` (ties in their order): small keys sorted, then the chains
-/// gathered once. Sorting the chains themselves moved every one (64 bytes) at every
-/// level of the sort, a twentieth of a rotated coastline; cut chains come out of
-/// [`apply_cuts`] in too many short runs for a merge of runs to pay.
-fn by_x0(chains: Vec<Chain>) -> Vec<Chain> {
+/// The order of the chains by `x0` (ties in their order): small keys sorted. Sorting the
+/// chains themselves moved every one (64 bytes) at every level of the sort, a twentieth
+/// of a rotated coastline; cut chains come out of [`apply_cuts`] in too many short runs
+/// for a merge of runs to pay.
+fn x0_order(chains: &[Chain]) -> impl Iterator<Item = u32> {
     let mut keys: Vec<(i64, u32)> = chains
         .iter()
         .enumerate()
         .map(|(i, c)| (c.bbox[0], i as u32))
         .collect();
     keys.sort_unstable();
-    keys.iter().map(|&(_, i)| chains[i as usize]).collect()
+    keys.into_iter().map(|(_, i)| i)
+}
+
+/// The chains sorted by `x0`, gathered once in [`x0_order`].
+fn by_x0(chains: Vec<Chain>) -> Vec<Chain> {
+    x0_order(&chains).map(|i| chains[i as usize]).collect()
 }
 
 /// Nodes the rings: splits until no two edges cross or touch except at common
@@ -699,10 +721,8 @@ fn by_x0(chains: Vec<Chain>) -> Vec<Chain> {
 pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPieces> {
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
     let mut pts: Vec<Point> = Vec::with_capacity(total + total / 4 + 16);
-    let mut built: Vec<Chain> = Vec::new();
-    build_chains(rings, &mut pts, &mut built);
-    // Sorted by x0 for the sweeps.
-    let mut chains = by_x0(built);
+    let mut chains: Vec<Chain> = Vec::new();
+    build_chains(rings, &mut pts, &mut chains);
     let mut nonsimple = Vec::new();
     let mut nodes = Bits::default();
     for pass in 0..MAX_PASSES {
