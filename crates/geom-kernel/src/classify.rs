@@ -86,12 +86,15 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
     // Per piece, the event where it ends: the first piece starting at its last point
     // (galloping forward: in ring order that is a few places on), or `n` plus the place of
     // that point among the points where pieces only end.
+    // The first points side by side: the searches below read them, not the points the
+    // pieces index (which lie in chain order, all over the buffer).
+    let firsts: Vec<Point> = segs.iter().map(first).collect();
     let mut end_event = vec![0u32; n];
     let mut end_only_at: Vec<(Point, u32)> = Vec::new();
     for (i, s) in segs.iter().enumerate() {
         let p = arr.last(s);
-        let at = i + 1 + gallop(&segs[i + 1..], |t| arr.first(t) < p);
-        if at < n && arr.first(&segs[at]) == p {
+        let at = i + 1 + gallop(&firsts[i + 1..], |&f| f < p);
+        if at < n && firsts[at] == p {
             end_event[i] = at as u32;
         } else {
             end_only_at.push((p, i as u32));
@@ -137,9 +140,9 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
     let mut inserting: Vec<u32> = Vec::new();
     loop {
         // The next event point: the smaller of the next start and the next end-only point.
-        let (p, event) = match (segs.get(si), end_only.get(ei)) {
-            (Some(s), Some(&e)) if e < first(s) => (e, n + ei),
-            (Some(s), _) => (first(s), si),
+        let (p, event) = match (firsts.get(si), end_only.get(ei)) {
+            (Some(&s), Some(&e)) if e < s => (e, n + ei),
+            (Some(&s), _) => (s, si),
             (None, Some(&e)) => (e, n + ei),
             (None, None) => break,
         };
@@ -181,7 +184,7 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
             ids[j as usize][1] = vertex;
         }
         inserting.clear();
-        while si < n && first(&segs[si]) == p {
+        while si < n && firsts[si] == p {
             ids[si][0] = vertex;
             inserting.push(si as u32);
             si += 1;
