@@ -457,7 +457,7 @@ fn compare(
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
         let (pc, qc) = (cc.start as usize, dc.start as usize);
-        edge_pairs(p, q, &mut |i, j| {
+        let mut edge = |i: usize, j: usize| {
             let (sa, sb, ta, tb) = (p[i], p[i + 1], q[j], q[j + 1]);
             if sa.x > tb.x || ta.x > sb.x {
                 return;
@@ -509,9 +509,24 @@ fn compare(
             if track && cc.watch && cc.tag == dc.tag {
                 nonsimple.push(cc.tag);
             }
-        });
+        };
+        // Short chains (most of a rough input's: squares are two chains of two edges)
+        // every edge against every edge, the box test first: the bisection's frames and
+        // merge cost more there than the few tests they save.
+        if p.len() <= SHORT && q.len() <= SHORT {
+            for i in 0..p.len() - 1 {
+                for j in 0..q.len() - 1 {
+                    edge(i, j);
+                }
+            }
+        } else {
+            edge_pairs(p, q, &mut edge);
+        }
     });
 }
+
+/// Chains of up to this many points are compared edge against edge in [`compare`].
+const SHORT: usize = 4;
 
 /// Snap rounding's hot pixels (see [`crate::split`]): every edge passing through the
 /// unit cell around a rounded crossing is cut there.
