@@ -296,3 +296,69 @@ impl Arrangement {
         self.pts[q.end as usize - 1]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    /// [`Arrangement::sweep_order`] gives what a plain sort does: two-point pieces
+    /// grouped by their two points with windings added, cancelled ones dropped, in order
+    /// of first point and, leaving one point, clockwise (by exact cross products). The
+    /// pieces are noded: none leave a point in one direction with different ends.
+    #[test]
+    fn sweep_order_merges_and_orders_as_a_plain_sort_does() {
+        let mut next = crate::test_rng::uniform(5);
+        for case in 0..200 {
+            let side = 2 + case % 6;
+            let (mut pts, mut pieces) = (Vec::new(), Vec::new());
+            let mut expect: BTreeMap<(Point, Point), [i32; 2]> = BTreeMap::new();
+            for _ in 0..(1 + next(40)) {
+                let mut pick = || Point {
+                    x: next(side),
+                    y: next(side),
+                };
+                let (a, b) = (pick(), pick());
+                if a == b {
+                    continue;
+                }
+                let (a, b) = (a.min(b), a.max(b));
+                // Noded: two pieces leaving a point in one direction coincide.
+                let along = |q: Point| cross(b.x - a.x, b.y - a.y, q.x - a.x, q.y - a.y) == 0;
+                if expect.keys().any(|&(s, t)| s == a && t != b && along(t)) {
+                    continue;
+                }
+                let mut wind = [0; 2];
+                wind[next(2) as usize] = if next(2) == 0 { 1 } else { -1 };
+                let start = pts.len() as u32;
+                pts.extend([a, b]);
+                pieces.push(Piece {
+                    start,
+                    end: start + 2,
+                    wind,
+                });
+                let w = expect.entry((a, b)).or_insert([0, 0]);
+                (w[0], w[1]) = (w[0] + wind[0], w[1] + wind[1]);
+            }
+            let arr = Arrangement::sweep_order(pts, pieces);
+            let got: Vec<(Point, Point, [i32; 2])> = arr
+                .pieces
+                .iter()
+                .map(|q| (arr.first(q), arr.last(q), q.wind))
+                .collect();
+            let mut want: Vec<(Point, Point, [i32; 2])> = expect
+                .into_iter()
+                .filter(|&(_, w)| w != [0, 0])
+                .map(|((a, b), w)| (a, b, w))
+                .collect();
+            want.sort_by(|s, t| {
+                s.0.cmp(&t.0).then_with(|| {
+                    let (u, v) = (s.1, t.1);
+                    let p = s.0;
+                    0.cmp(&cross(u.x - p.x, u.y - p.y, v.x - p.x, v.y - p.y))
+                })
+            });
+            assert_eq!(got, want, "case {case}");
+        }
+    }
+}
