@@ -10,6 +10,11 @@ Time
     a million objects (small calls then read up to 1.5x slower for some engines, geom
     less so).
 
+Slope
+    The log-log slope of geom's time against size that the scaling target reads comes
+    from calls at every size interleaved round by round (:func:`interleaved_slope`), not
+    from the tables' medians, which are timed a minute apart.
+
 Area
     Computed by the harness from the output arrays, the same way for every engine:
     the shoelace sum of every ring about its first vertex, in extended precision
@@ -48,7 +53,9 @@ import ctypes
 import gc
 import itertools
 import json
+import math
 import os
+import statistics
 import struct
 import subprocess
 import sys
@@ -63,7 +70,7 @@ import numpy as np
 import shapely
 
 from benchmarks.engines import Engine, Output, shapely_multipolygon
-from benchmarks.families import Polygons, closed_rings, ring_areas
+from benchmarks.families import Case, Polygons, closed_rings, ring_areas
 
 __all__ = [
     "Quality",
@@ -71,6 +78,8 @@ __all__ = [
     "area",
     "exact_area",
     "fresh_peak_memory",
+    "interleaved_slope",
+    "log_log_slope",
     "nest",
     "peak_memory",
     "quality",
@@ -105,6 +114,51 @@ def timed_run(engine: Engine, op: str, a: Polygons, b: Polygons) -> Run:
         if enabled:
             gc.enable()
     return Run(out, t2 - t1, t3 - t0)
+
+
+def log_log_slope(points: list[tuple[float, float]]) -> float:
+    """Least-squares slope of ``log y`` against ``log x`` through ``(x, y)`` points.
+
+    >>> round(log_log_slope([(10, 3.0), (100, 30.0), (1000, 300.0)]), 12)
+    1.0
+    """
+    xs = [math.log(x) for x, _ in points]
+    ys = [math.log(y) for _, y in points]
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sxx
+
+
+def interleaved_slope(engine: Engine, op: str, cases: list[Case], rounds: int) -> float:
+    """The log-log slope of the engine's operation-alone time against vertices over
+    ``cases`` (two sizes or more of one family): every round calls the operation once at
+    each size, in an order rotated by one each round, and fits a slope to that round's
+    times; the median over the rounds is returned.
+
+    The main tables time each size on its own, a minute apart on a quick run: a slope
+    from two of their medians takes in whatever the shared machine did in between (a
+    fifth faster or slower moves a slope over sizes 5x apart by 0.1, and the verdict of
+    the 1.2 target flipped between runs on that). Interleaved, a change of speed touches
+    every size of a round alike.
+    """
+    natives = [engine.convert(c.a, c.b) for c in cases]
+    for native in natives:
+        engine.operate(op, native)  # warm, as the tables' calls are
+    fits = []
+    for r in range(rounds):
+        times = [0.0] * len(cases)
+        for k in range(len(cases)):
+            i = (k + r) % len(cases)
+            gc.collect()
+            gc.disable()
+            try:
+                t0 = time.perf_counter()
+                engine.operate(op, natives[i])
+                times[i] = time.perf_counter() - t0
+            finally:
+                gc.enable()
+        fits.append(log_log_slope([(c.vertices, t) for c, t in zip(cases, times, strict=True)]))
+    return statistics.median(fits)
 
 
 def _roles(out: Output) -> np.ndarray | None:

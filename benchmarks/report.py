@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks.families import FAMILIES
+from benchmarks.measure import log_log_slope
 from benchmarks.run import Record
 
 __all__ = ["Target", "ratios", "slopes", "targets", "write"]
@@ -75,16 +76,8 @@ def slopes(records: Iterable[Record], engine: str = GEOM) -> dict[tuple[str, str
     points: dict[tuple[str, str], list[tuple[float, float]]] = defaultdict(list)
     for r in records:
         if r.engine == engine and r.op_median is not None and r.op_median > 0:
-            points[(r.family, r.op)].append((math.log(r.vertices), math.log(r.op_median)))
-    out = {}
-    for key, xy in points.items():
-        if len({x for x, _ in xy}) < 2:
-            continue
-        mx = statistics.fmean(x for x, _ in xy)
-        my = statistics.fmean(y for _, y in xy)
-        sxx = sum((x - mx) ** 2 for x, _ in xy)
-        out[key] = sum((x - mx) * (y - my) for x, y in xy) / sxx
-    return out
+            points[(r.family, r.op)].append((r.vertices, r.op_median))
+    return {key: log_log_slope(xy) for key, xy in points.items() if len({x for x, _ in xy}) >= 2}
 
 
 class Target:
@@ -127,8 +120,10 @@ def _ratio_target(
     return target
 
 
-def targets(records: list[Record]) -> list[Target]:
-    """The targets of issue 3, each with pass/miss and its numbers."""
+def targets(records: list[Record], meta: dict[str, Any] | None = None) -> list[Target]:
+    """The targets of issue 3, each with pass/miss and its numbers. The scaling target
+    reads the interleaved slopes of ``meta["slopes"]`` where the run measured them
+    (:func:`benchmarks.measure.interleaved_slope`), else the tables' medians."""
     table = ratios(records)
     entries = sorted(table.items())
     large = [(k, e) for k, e in entries if e["vertices"] >= LARGE]
@@ -163,11 +158,23 @@ def targets(records: list[Record]) -> list[Target]:
         "Log-log slope of geom's time (operation alone) against size <= 1.2 on blobs and circles"
     )
     wanted = {k: v for k, v in slope.items() if k[0] in ("blobs", "circles")}
-    if wanted:
-        target.passed = all(v <= 1.2 for v in wanted.values())
-        for (family, op), value in sorted(wanted.items()):
+    meta = meta or {}
+    measured: dict[tuple[str, str], float] = {}
+    for key, value in (meta.get("slopes") or {}).items():
+        family, op = key.split(" ", 1)
+        measured[(family, op)] = value
+    if measured:
+        target.lines.append(
+            f"from calls at every size interleaved, the median of {meta.get('slope_rounds')} "
+            "rounds' slopes (from the tables' medians, timed apart, in brackets)"
+        )
+    if wanted or measured:
+        shown = measured or wanted
+        target.passed = all(v <= 1.2 for v in shown.values())
+        for (family, op), value in sorted(shown.items()):
             mark = "" if value <= 1.2 else f" — miss by {value - 1.2:.2f}"
-            target.lines.append(f"{family} {op}: {value:.2f}{mark}")
+            apart = f" ({wanted[(family, op)]:.2f})" if measured and (family, op) in wanted else ""
+            target.lines.append(f"{family} {op}: {value:.2f}{apart}{mark}")
         others = {k: v for k, v in slope.items() if k[0] not in ("blobs", "circles")}
         if others:
             target.lines.append(
@@ -489,7 +496,7 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
     if "time_vs_error.png" in images:
         lines += ["![time against error](img/time_vs_error.png)", ""]
     lines += ["## Targets", ""]
-    for target in targets(records):
+    for target in targets(records, meta):
         lines.append(f"- {target.verdict()} — {target.title}")
         lines.extend(f"  - {line}" for line in target.lines)
     lines += [

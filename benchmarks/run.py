@@ -44,7 +44,13 @@ from typing import Any
 
 from benchmarks.engines import OPS, Engine, available_engines
 from benchmarks.families import FAMILIES, Case
-from benchmarks.measure import fresh_peak_memory, memory_supported, quality, timed_run
+from benchmarks.measure import (
+    fresh_peak_memory,
+    interleaved_slope,
+    memory_supported,
+    quality,
+    timed_run,
+)
 
 __all__ = ["ORACLE_MAX_VERTICES", "Record", "Settings", "main", "run"]
 
@@ -278,7 +284,10 @@ def run(settings: Settings) -> tuple[list[Record], dict[str, Any]]:
                 )
             finally:
                 gc.unfreeze()
+    slope_rounds = 31
     meta = {
+        "slopes": _scaling(settings, engines, slope_rounds),
+        "slope_rounds": slope_rounds,
         "mode": settings.mode,
         "command": settings.command,
         "repeats": settings.repeats,
@@ -296,6 +305,26 @@ def run(settings: Settings) -> tuple[list[Record], dict[str, Any]]:
         "oracle_max_vertices": ORACLE_MAX_VERTICES,
     }
     return records, meta
+
+
+#: The families whose scaling is a target (issue 3: slope <= 1.2).
+SCALING_FAMILIES = ("blobs", "circles")
+
+
+def _scaling(settings: Settings, engines: list[Engine], rounds: int) -> dict[str, float]:
+    """geom's slopes on the scaling families at the run's sizes, by
+    :func:`benchmarks.measure.interleaved_slope`: ``{"blobs union": 1.01, ...}``."""
+    geom = next((e for e in engines if e.name == "geom"), None)
+    out: dict[str, float] = {}
+    for family in (f for f in SCALING_FAMILIES if f in settings.families):
+        sizes = _sizes(family, settings.sizes)
+        if geom is None or len(sizes) < 2:
+            continue
+        _log(f"{family}: slopes from interleaved calls at sizes {sizes}")
+        cases = [FAMILIES[family].make(size) for size in sizes]
+        for op in settings.ops:
+            out[f"{family} {op}"] = interleaved_slope(geom, op, cases, rounds)
+    return out
 
 
 def _revision() -> str:

@@ -12,6 +12,7 @@ import doctest
 import importlib
 import itertools
 import json
+import time
 from pathlib import Path
 
 import numpy as np
@@ -154,3 +155,55 @@ def test_compare_builds_reports_builds_that_disagree() -> None:
     (differ,) = compare_builds.compare(kernels, [("stars", 100, "union")], rounds=2)  # type: ignore[arg-type]
     assert agree.same_output
     assert not differ.same_output
+
+
+@pytest.mark.parametrize("power", [1.0, 1.5])
+def test_interleaved_slope_reads_the_cost_of_an_operation(power: float) -> None:
+    # An engine whose operation busy-waits for a time proportional to vertices**power:
+    # the slope read is that power, and every size is called once a round.
+    calls: list[int] = []
+
+    def operate(op: str, native: int) -> None:
+        calls.append(native)
+        end = time.perf_counter() + 2e-8 * native**power
+        while time.perf_counter() < end:
+            pass
+
+    fake = engines.Engine(
+        "fake",
+        "fake",
+        "busy-waits",
+        lambda a, b: len(a.coords) + len(b.coords),
+        operate,
+        lambda result, native: None,  # type: ignore[arg-type,return-value]
+    )
+    cases = [families.FAMILIES["circles"].make(size) for size in (2_000, 10_000)]
+    slope = measure.interleaved_slope(fake, "union", cases, rounds=9)
+    assert slope == pytest.approx(power, abs=0.15)
+    # one warm-up call per size, then each round calls each size once
+    timed = calls[len(cases) :]
+    assert len(timed) == 9 * len(cases)
+    sizes = sorted(c.vertices for c in cases)
+    assert all(sorted(pair) == sizes for pair in zip(timed[::2], timed[1::2], strict=True))
+
+
+def test_scaling_target_reads_the_interleaved_slopes() -> None:
+    # Records whose medians say 1.5 (a miss) and interleaved slopes that say 1.0.
+    def record(size: int, seconds: float) -> run.Record:
+        return run.Record(
+            family="blobs",
+            size=size,
+            vertices=2 * size,
+            op="union",
+            engine="geom",
+            op_seconds=[seconds],
+            whole_seconds=[seconds],
+        )
+
+    records = [record(10_000, 1e-3), record(50_000, 1e-3 * 5**1.5)]
+    tables = next(t for t in report.targets(records) if "slope" in t.title)
+    assert tables.passed is False
+    meta = {"slopes": {"blobs union": 1.0}, "slope_rounds": 31}
+    target = next(t for t in report.targets(records, meta) if "slope" in t.title)
+    assert target.passed is True
+    assert "blobs union: 1.00 (1.50)" in target.lines
