@@ -79,11 +79,12 @@ fn bbox_of(pts: &[Point]) -> [i64; 4] {
 /// rings, and their points copied once they are sorted.
 #[inline(never)]
 fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<Chain>) {
-    // Per chain: its ring, where the run starts in the ring, and whether it goes forward.
     // Room for two chains a ring, the most common count, and a few more (growing from
     // empty was a twentieth of a checkerboard: thousands of small rings).
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
     let room = 2 * rings.len() + total / 16;
+    // Per chain: its ring, where the run starts in the ring, and whether it goes forward;
+    // and the chain, whose `end` holds its number of points until they are copied.
     let mut runs: Vec<(u32, u32, bool)> = Vec::with_capacity(room);
     let mut found: Vec<Chain> = Vec::with_capacity(room);
     chains.reserve(room);

@@ -83,12 +83,12 @@ pub(crate) fn windings_below(arr: &Arrangement) -> Result<Sweep> {
         sa < first(t)
             || (sa == first(t) && cross(sb.x - sa.x, sb.y - sa.y, tb.x - sa.x, tb.y - sa.y) >= 0)
     }));
-    // Per piece, the event where it ends: the first piece starting at its last point
-    // (galloping forward: in ring order that is a few places on), or `n` plus the place of
-    // that point among the points where pieces only end.
     // The first points side by side: the searches below read them, not the points the
     // pieces index (which lie in chain order, all over the buffer).
     let firsts: Vec<Point> = segs.iter().map(first).collect();
+    // Per piece, the event where it ends: the first piece starting at its last point
+    // (galloping forward: in ring order that is a few places on), or `n` plus the place of
+    // that point among the points where pieces only end.
     let mut end_event = vec![0u32; n];
     let mut end_only_at: Vec<(Point, u32)> = Vec::new();
     for (i, s) in segs.iter().enumerate() {
