@@ -61,6 +61,7 @@ import subprocess
 import sys
 import time
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -97,12 +98,23 @@ class Run:
     whole_seconds: float
 
 
-def timed_run(engine: Engine, op: str, a: Polygons, b: Polygons) -> Run:
-    """One call, its phases timed (see the module docs)."""
+@contextlib.contextmanager
+def _collected_then_off() -> Iterator[None]:
+    """A collection, then garbage collection off for the timed block (see the module
+    docs), back on afterwards if it was on."""
     gc.collect()
     enabled = gc.isenabled()
     gc.disable()
     try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def timed_run(engine: Engine, op: str, a: Polygons, b: Polygons) -> Run:
+    """One call, its phases timed (see the module docs)."""
+    with _collected_then_off():
         t0 = time.perf_counter()
         native = engine.convert(a, b)
         t1 = time.perf_counter()
@@ -110,9 +122,6 @@ def timed_run(engine: Engine, op: str, a: Polygons, b: Polygons) -> Run:
         t2 = time.perf_counter()
         out = engine.output(result, native)
         t3 = time.perf_counter()
-    finally:
-        if enabled:
-            gc.enable()
     return Run(out, t2 - t1, t3 - t0)
 
 
@@ -149,14 +158,10 @@ def interleaved_slope(engine: Engine, op: str, cases: list[Case], rounds: int) -
         times = [0.0] * len(cases)
         for k in range(len(cases)):
             i = (k + r) % len(cases)
-            gc.collect()
-            gc.disable()
-            try:
+            with _collected_then_off():
                 t0 = time.perf_counter()
                 engine.operate(op, natives[i])
                 times[i] = time.perf_counter() - t0
-            finally:
-                gc.enable()
         fits.append(log_log_slope([(c.vertices, t) for c, t in zip(cases, times, strict=True)]))
     return statistics.median(fits)
 

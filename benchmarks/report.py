@@ -15,7 +15,7 @@ from typing import Any
 
 from benchmarks.families import FAMILIES
 from benchmarks.measure import log_log_slope
-from benchmarks.run import Record
+from benchmarks.run import SCALING_FAMILIES, Record
 
 __all__ = ["Target", "ratios", "slopes", "targets", "write"]
 
@@ -157,7 +157,7 @@ def targets(records: list[Record], meta: dict[str, Any] | None = None) -> list[T
     target = Target(
         "Log-log slope of geom's time (operation alone) against size <= 1.2 on blobs and circles"
     )
-    wanted = {k: v for k, v in slope.items() if k[0] in ("blobs", "circles")}
+    wanted = {k: v for k, v in slope.items() if k[0] in SCALING_FAMILIES}
     meta = meta or {}
     measured: dict[tuple[str, str], float] = {}
     for key, value in (meta.get("slopes") or {}).items():
@@ -175,7 +175,7 @@ def targets(records: list[Record], meta: dict[str, Any] | None = None) -> list[T
             mark = "" if value <= 1.2 else f" — miss by {value - 1.2:.2f}"
             apart = f" ({wanted[(family, op)]:.2f})" if measured and (family, op) in wanted else ""
             target.lines.append(f"{family} {op}: {value:.2f}{apart}{mark}")
-        others = {k: v for k, v in slope.items() if k[0] not in ("blobs", "circles")}
+        others = {k: v for k, v in slope.items() if k[0] not in SCALING_FAMILIES}
         if others:
             target.lines.append(
                 "other families (for information): "
