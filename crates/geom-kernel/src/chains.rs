@@ -83,9 +83,10 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
     // empty was a twentieth of a checkerboard: thousands of small rings).
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
     let room = 2 * rings.len() + total / 16;
-    // Per chain: its ring, where the run starts in the ring, and whether it goes forward;
-    // and the chain, whose `end` holds its number of points until they are copied.
-    let mut runs: Vec<(u32, u32, bool)> = Vec::with_capacity(room);
+    // Per chain: its ring, where the run starts in the ring, its number of points, and
+    // whether it goes forward (the chain's own `start` and `end` are set once its points
+    // are copied).
+    let mut runs: Vec<(u32, u32, u32, bool)> = Vec::with_capacity(room);
     let mut found: Vec<Chain> = Vec::with_capacity(room);
     chains.reserve(room);
     for (r, ring) in rings.iter().enumerate() {
@@ -130,10 +131,10 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
             let (lo, hi) = if dir { (p[i], p[k]) } else { (p[k], p[i]) };
             let mut wind = [0; 2];
             wind[ring.operand] = if dir { 1 } else { -1 };
-            runs.push((r as u32, i as u32, dir));
+            runs.push((r as u32, i as u32, edges as u32 + 1, dir));
             found.push(Chain {
                 start: 0,
-                end: edges as u32 + 1,
+                end: 0,
                 wind,
                 tag: ring.tag,
                 watch: ring.watch,
@@ -150,10 +151,9 @@ fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<
         }
     }
     for at in x0_order(&found) {
-        let (r, i, dir) = runs[at as usize];
-        let (p, i) = (rings[r as usize].pts, i as usize);
+        let (r, i, points, dir) = runs[at as usize];
+        let (p, i, points) = (rings[r as usize].pts, i as usize, points as usize);
         let mut ch = found[at as usize];
-        let points = ch.end as usize;
         // Ring points i ..= i + edges (cyclically), copied as one or two slices.
         let begin = pts.len();
         if i + points <= p.len() {

@@ -278,26 +278,19 @@ mod tests {
         let below = windings_below(&arr).unwrap().below;
         assert_eq!(arr.pieces.len(), segs.len());
         for (q, w) in arr.pieces.iter().zip(&below) {
-            let s = seg(
-                (arr.pts[q.start as usize].x, arr.pts[q.start as usize].y),
-                (
-                    arr.pts[q.start as usize + 1].x,
-                    arr.pts[q.start as usize + 1].y,
-                ),
-                0,
-            );
-            let inner = s.a.x >= 2 && s.b.x <= 4 && s.a.y >= 2 && s.b.y <= 4;
-            let horizontal = s.a.y == s.b.y;
-            let expect = match (inner, horizontal, s.a.y) {
+            let (a, b) = (arr.first(q), arr.last(q));
+            let inner = a.x >= 2 && b.x <= 4 && a.y >= 2 && b.y <= 4;
+            let horizontal = a.y == b.y;
+            let expect = match (inner, horizontal, a.y) {
                 (false, true, 0) => 0,
                 (false, true, _) => 1,
                 (true, true, 2) => 1,
                 (true, true, _) => 2,
                 // Vertical: "below" is the right (east) side.
-                (false, false, _) => i32::from(s.a.x == 0),
-                (true, false, _) => 1 + i32::from(s.a.x == 2),
+                (false, false, _) => i32::from(a.x == 0),
+                (true, false, _) => 1 + i32::from(a.x == 2),
             };
-            assert_eq!(w[0], expect, "{s:?}");
+            assert_eq!(w[0], expect, "{a:?}-{b:?}");
         }
     }
 
