@@ -70,6 +70,7 @@ from typing import Any
 import numpy as np
 import shapely
 
+from benchmarks.compare_builds import call_order
 from benchmarks.engines import Engine, Output, shapely_multipolygon
 from benchmarks.families import Case, Polygons, closed_rings, ring_areas
 
@@ -141,7 +142,8 @@ def log_log_slope(points: list[tuple[float, float]]) -> float:
 def interleaved_slope(engine: Engine, op: str, cases: list[Case], rounds: int) -> float:
     """The log-log slope of the engine's operation-alone time against vertices over
     ``cases`` (two sizes or more of one family): every round calls the operation once at
-    each size, in an order rotated by one each round, and fits a slope to that round's
+    each size, in an order rotated by one each round
+    (:func:`benchmarks.compare_builds.call_order`), and fits a slope to that round's
     times; the median over the rounds is returned.
 
     The main tables time each size on its own, a minute apart on a quick run: a slope
@@ -154,10 +156,9 @@ def interleaved_slope(engine: Engine, op: str, cases: list[Case], rounds: int) -
     for native in natives:
         engine.operate(op, native)  # warm, as the tables' calls are
     fits = []
-    for r in range(rounds):
+    for order in call_order(rounds, len(cases)):
         times = [0.0] * len(cases)
-        for k in range(len(cases)):
-            i = (k + r) % len(cases)
+        for i in order:
             with _collected_then_off():
                 t0 = time.perf_counter()
                 engine.operate(op, natives[i])
