@@ -12,7 +12,8 @@
 //! [`crate::assemble`]) pass points up to 2^61 + 1: differences up to 2^62 + 2 (still an
 //! `i64`), products up to about 2^124 and cross products up to about 2^125, still exact.
 //! Intersection points are exact rationals `p + (num/den)(q - p)` rounded to the nearest
-//! grid point whose coordinates are `f64`s, in 256-bit arithmetic.
+//! grid point whose coordinates are `f64`s: a floating point estimate of the quotient,
+//! corrected by its exact remainder.
 
 use crate::grid::Point;
 use ethnum::I256;
@@ -87,19 +88,21 @@ pub fn doubled_area(ring: &[Point]) -> I256 {
 /// exactly.
 ///
 /// `t = ((c - a) × (d - c)) / ((b - a) × (d - c)) = num / den`, and the point is
-/// `a + t (b - a) = (a · den + (b - a) · num) / den`. `num` (twice the area of triangle
-/// `a c d`) is at most 2^122 and `den` at most 2^123, both exact in `i128`; the numerator
-/// needs up to 185 bits (2^60 · 2^123 + 2^61 · 2^122), so it is formed in `I256`. The
-/// exact point lies strictly between `a` and `b`, whose coordinates are representable,
-/// so the rounded one lies between them too (within the grid's bounds).
+/// `a + t (b - a) = a + (b - a) · num / den`. `num` (twice the area of triangle `a c d`)
+/// is at most 2^122 and `den` at most 2^123, both exact in `i128`; `(b - a) · num` needs
+/// up to 183 bits, so its quotient by `den` is found from a floating point estimate and
+/// an exact remainder ([`quotient`]). The exact point lies strictly between `a` and `b`,
+/// whose coordinates are representable, so the rounded one lies between them too
+/// (within the grid's bounds).
 pub fn crossing_point(a: Point, b: Point, c: Point, d: Point) -> Point {
     let num = cross(c.x - a.x, c.y - a.y, d.x - c.x, d.y - c.y);
     let den = cross(b.x - a.x, b.y - a.y, d.x - c.x, d.y - c.y);
     let (num, den) = if den < 0 { (-num, -den) } else { (num, den) };
-    let num = I256::from(num);
-    let den = I256::from(den);
+    // The parameter in floating point, for the estimates of `quotient`.
+    let t = num as f64 / den as f64;
     let coordinate = |base: i64, delta: i64| -> i64 {
-        round_to_representable(I256::from(base) * den + I256::from(delta) * num, den)
+        let Quotient { q, r } = quotient(delta, num, den, t);
+        round_to_representable(base + q, r, den)
     };
     Point {
         x: coordinate(a.x, b.x - a.x),
@@ -107,20 +110,100 @@ pub fn crossing_point(a: Point, b: Point, c: Point, d: Point) -> Point {
     }
 }
 
-/// `n / d` (`d > 0`, `|n / d| <= 2^60`) rounded to the nearest representable integer, halves
-/// away from zero: below 2^53 in magnitude the nearest integer, in the binade
-/// `[2^k, 2^(k+1))` beyond it the nearest multiple of `2^(k - 52)`.
-fn round_to_representable(n: I256, d: I256) -> i64 {
-    let negative = n < I256::ZERO;
-    let m = if negative { -n } else { n };
-    // The binade of |n / d| is that of its floor (for a floor of 2^53 or more).
-    let floor = m / d;
-    let bits = 256 - floor.leading_zeros();
+/// `delta · num / den` as floor `q` and remainder `r`, `0 <= r < den`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Quotient {
+    q: i64,
+    r: i128,
+}
+
+/// `delta · num / den` (`0 < den <= 2^123`, `|num| <= den`, `|delta| <= 2^62`) as floor
+/// and remainder, from `t`, the floating point value of `num / den`: the estimate
+/// `delta · t` corrected by the exact remainder. A 256-bit division (two per coordinate,
+/// in a first version) was a tenth of a rough input's whole call: a disc with holes
+/// against a spiky star rounds 5,000 crossings.
+///
+/// `t` is within a relative `3 · 2^-53` of `num / den` and the product adds two more
+/// roundings, so the estimate is within `|delta| 2^-50 + 1` of the floor, and the
+/// remainder it leaves within that many `den` of zero. Where that is below `2^126` (all
+/// but edges spanning most of the grid) the remainder is computed in `i128`, wrapping:
+/// its low 128 bits are exact, and they are the whole of it. Beyond, in `I256`.
+fn quotient(delta: i64, num: i128, den: i128, t: f64) -> Quotient {
+    let estimate = delta as f64 * t;
+    let bound = (1i64 << 62) as f64;
+    let mut q = estimate.clamp(-bound, bound).floor() as i64;
+    let reach = delta.unsigned_abs() as f64 * (1.0 / (1u64 << 50) as f64) + 4.0;
+    if reach * den as f64 > (1u128 << 125) as f64 {
+        return quotient_wide(delta, num, den, q);
+    }
+    let mut r = (delta as i128)
+        .wrapping_mul(num)
+        .wrapping_sub((q as i128).wrapping_mul(den));
+    if r < 0 || r >= den {
+        let k = (r as f64 / den as f64).floor() as i64;
+        q += k;
+        r = r.wrapping_sub((k as i128).wrapping_mul(den));
+    }
+    while r < 0 {
+        q -= 1;
+        r += den;
+    }
+    while r >= den {
+        q += 1;
+        r -= den;
+    }
+    Quotient { q, r }
+}
+
+/// [`quotient`] in `I256` from any first guess `q`: each step divides the remainder left
+/// by `den` in floating point, which leaves at most a `2^-50` part of it, and the last few
+/// units are stepped.
+fn quotient_wide(delta: i64, num: i128, den: i128, mut q: i64) -> Quotient {
+    let (num, den) = (I256::from(num), I256::from(den));
+    let mut r = I256::from(delta) * num - I256::from(q) * den;
+    while r < -den || r >= den * 2 {
+        let k = (r.as_f64() / den.as_f64()).floor() as i64;
+        q += k;
+        r -= I256::from(k) * den;
+    }
+    while r < I256::ZERO {
+        q -= 1;
+        r += den;
+    }
+    while r >= den {
+        q += 1;
+        r -= den;
+    }
+    Quotient { q, r: r.as_i128() }
+}
+
+/// `q + r / den` (`0 <= r < den`, `|q| <= 2^60`) rounded to the nearest representable
+/// integer, halves away from zero: below 2^53 in magnitude the nearest integer, in the
+/// binade `[2^k, 2^(k+1))` beyond it (the binade of the magnitude's floor) the nearest
+/// multiple of `2^(k - 52)`.
+fn round_to_representable(q: i64, r: i128, den: i128) -> i64 {
+    // The magnitude `m + s / den`, `0 <= s < den`.
+    let negative = q < 0;
+    let (m, s) = if !negative {
+        (q, r)
+    } else if r == 0 {
+        (-q, r)
+    } else {
+        (-q - 1, den - r)
+    };
+    let bits = 64 - m.leading_zeros();
     let shift = bits.saturating_sub(53);
-    let unit = d << shift;
-    // round(m / unit), halves up: floor((2m + unit) / (2 unit)).
-    let q = (m * 2 + unit) / (unit * 2);
-    let v = (q << shift).as_i64();
+    let v = if shift == 0 {
+        // The nearest integer, a half up (2s < 2^124).
+        m + i64::from(2 * s >= den)
+    } else {
+        // The nearest multiple of an even `unit`: `m = base + low`, and `base + unit / 2`
+        // is an integer, so the fraction `s / den < 1` decides nothing — up exactly when
+        // `low >= unit / 2` (a tie, `low = unit / 2` and `s = 0`, goes up too).
+        let unit = 1i64 << shift;
+        let low = m & (unit - 1);
+        m - low + if 2 * low >= unit { unit } else { 0 }
+    };
     if negative {
         -v
     } else {
@@ -146,6 +229,108 @@ mod tests {
             orient(p(-m, -m), p(m, m), p(m - 2, m - 1)),
             Ordering::Greater
         );
+    }
+
+    /// The rounding by 256-bit division that `quotient` replaced: the reference.
+    fn by_division(n: I256, d: I256) -> i64 {
+        let negative = n < I256::ZERO;
+        let m = if negative { -n } else { n };
+        let floor = m / d;
+        let bits = 256 - floor.leading_zeros();
+        let shift = bits.saturating_sub(53);
+        let unit = d << shift;
+        let q = (m * 2 + unit) / (unit * 2);
+        let v = (q << shift).as_i64();
+        if negative {
+            -v
+        } else {
+            v
+        }
+    }
+
+    /// Crossings of random segments (coordinates of every magnitude up to the limit,
+    /// nearly parallel ones, ties), the estimate-and-correct rounding against the
+    /// division, and against estimates that are far off.
+    #[test]
+    fn crossing_points_round_as_by_division() {
+        let mut next = crate::test_rng::raw(7);
+        let m = crate::grid::MAX_COORD;
+        let mut checked = 0;
+        while checked < 20_000 {
+            let scale = 1i64 << (next() % 61);
+            let mut pt = || {
+                let mut v = || ((next() % (2 * scale as u64 + 1)) as i64 - scale).clamp(-m, m);
+                p(v(), v())
+            };
+            let (a, b, c) = (pt(), pt(), pt());
+            // Sometimes nearly parallel to a b, through c.
+            let d = if checked % 3 == 0 {
+                p(
+                    (c.x + (b.x - a.x)).clamp(-m, m),
+                    (c.y + (b.y - a.y) + 1).clamp(-m, m),
+                )
+            } else {
+                pt()
+            };
+            let crosses = orient(a, b, c) != orient(a, b, d)
+                && orient(c, d, a) != orient(c, d, b)
+                && [
+                    orient(a, b, c),
+                    orient(a, b, d),
+                    orient(c, d, a),
+                    orient(c, d, b),
+                ]
+                .iter()
+                .all(|&o| o != Ordering::Equal);
+            if !crosses {
+                continue;
+            }
+            checked += 1;
+            let num = cross(c.x - a.x, c.y - a.y, d.x - c.x, d.y - c.y);
+            let den = cross(b.x - a.x, b.y - a.y, d.x - c.x, d.y - c.y);
+            let (num, den) = if den < 0 { (-num, -den) } else { (num, den) };
+            let expected = |base: i64, delta: i64| {
+                let n = I256::from(base) * I256::from(den) + I256::from(delta) * I256::from(num);
+                by_division(n, I256::from(den))
+            };
+            let x = crossing_point(a, b, c, d);
+            assert_eq!(x, p(expected(a.x, b.x - a.x), expected(a.y, b.y - a.y)));
+            // The wide path from any first guess, against the narrow one.
+            let delta = b.x - a.x;
+            let right = quotient(delta, num, den, num as f64 / den as f64);
+            for wrong in [0, 1, -1, 1 << 40, -(1 << 61)] {
+                assert_eq!(quotient_wide(delta, num, den, wrong), right);
+            }
+            let Quotient { q, r } = right;
+            assert_eq!(
+                round_to_representable(a.x + q, r, den),
+                expected(a.x, delta)
+            );
+        }
+        // Ties: halves away from zero, below and beyond 2^53.
+        let e = 1i64 << 53;
+        for q in [
+            0,
+            1,
+            2,
+            -1,
+            -2,
+            -3,
+            e - 2,
+            e - 1,
+            e,
+            e + 1,
+            e + 2,
+            -e - 1,
+            -e,
+            -e + 1,
+        ] {
+            for (r, den) in [(0i128, 1i128), (1, 2), (1, 3), (2, 3), (0, 4), (3, 4)] {
+                let n = (I256::from(q) * I256::from(den)) + I256::from(r);
+                let got = round_to_representable(q, r, den);
+                assert_eq!(got, by_division(n, I256::from(den)), "{q} + {r} / {den}");
+            }
+        }
     }
 
     #[test]
