@@ -458,16 +458,16 @@ fn compare(
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
         let (pc, qc) = (cc.start as usize, dc.start as usize);
+        // Whether the boxes of two edges meet (edges run forward in x).
+        let boxes_meet = |(sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
+            sa.x <= tb.x
+                && ta.x <= sb.x
+                && sa.y.min(sb.y) <= ta.y.max(tb.y)
+                && ta.y.min(tb.y) <= sa.y.max(sb.y)
+        };
+        // The edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]`, whose boxes meet.
         let mut edge = |i: usize, j: usize| {
             let (sa, sb, ta, tb) = (p[i], p[i + 1], q[j], q[j + 1]);
-            if sa.x > tb.x || ta.x > sb.x {
-                return;
-            }
-            let (sy0, sy1) = (sa.y.min(sb.y), sa.y.max(sb.y));
-            let (ty0, ty1) = (ta.y.min(tb.y), ta.y.max(tb.y));
-            if sy1 < ty0 || ty1 < sy0 {
-                return;
-            }
             for (k, v) in [(i, sa), (i + 1, sb)] {
                 let at = if v == ta { j } else { j + 1 };
                 if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
@@ -514,14 +514,22 @@ fn compare(
         // Short chains (most of a rough input's: squares are two chains of two edges)
         // every edge against every edge, the box test first: the bisection's frames and
         // merge cost more there than the few tests they save.
+        // The box test before the call: most pairs of edges fail it, and the edge test
+        // is out of line (a third of its calls were the box test alone, and the call).
         if p.len() <= SHORT && q.len() <= SHORT {
-            for i in 0..p.len() - 1 {
-                for j in 0..q.len() - 1 {
-                    edge(i, j);
+            for (i, s) in p.windows(2).enumerate() {
+                for (j, t) in q.windows(2).enumerate() {
+                    if boxes_meet((s[0], s[1]), (t[0], t[1])) {
+                        edge(i, j);
+                    }
                 }
             }
         } else {
-            edge_pairs(p, q, &mut edge);
+            edge_pairs(p, q, &mut |i, j| {
+                if boxes_meet((p[i], p[i + 1]), (q[j], q[j + 1])) {
+                    edge(i, j);
+                }
+            });
         }
     });
 }
