@@ -465,9 +465,9 @@ fn compare(
                 && sa.y.min(sb.y) <= ta.y.max(tb.y)
                 && ta.y.min(tb.y) <= sa.y.max(sb.y)
         };
-        // The edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]`, whose boxes meet.
-        let mut edge = |i: usize, j: usize| {
-            let (sa, sb, ta, tb) = (p[i], p[i + 1], q[j], q[j + 1]);
+        // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
+        // meet (the caller has their points at hand).
+        let mut edge = |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
             for (k, v) in [(i, sa), (i + 1, sb)] {
                 let at = if v == ta { j } else { j + 1 };
                 if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
@@ -519,15 +519,17 @@ fn compare(
         if p.len() <= SHORT && q.len() <= SHORT {
             for (i, s) in p.windows(2).enumerate() {
                 for (j, t) in q.windows(2).enumerate() {
-                    if boxes_meet((s[0], s[1]), (t[0], t[1])) {
-                        edge(i, j);
+                    let (s, t) = ((s[0], s[1]), (t[0], t[1]));
+                    if boxes_meet(s, t) {
+                        edge(i, j, s, t);
                     }
                 }
             }
         } else {
             edge_pairs(p, q, &mut |i, j| {
-                if boxes_meet((p[i], p[i + 1]), (q[j], q[j + 1])) {
-                    edge(i, j);
+                let (s, t) = ((p[i], p[i + 1]), (q[j], q[j + 1]));
+                if boxes_meet(s, t) {
+                    edge(i, j, s, t);
                 }
             });
         }
