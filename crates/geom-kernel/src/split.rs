@@ -52,20 +52,24 @@ pub(crate) fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
         // Coincident: already a whole piece of each (shared edges of neighbours).
         return None;
     }
-    // Neighbours in a ring, fragments of one pass meeting at a cut: one orientation
-    // instead of four, for most of the pairs a split pass sees.
-    if meet_only_at_a_shared_end((s.a, s.b), (t.a, t.b)) {
-        return None;
-    }
     let o1 = orient(s.a, s.b, t.a);
     let o2 = orient(s.a, s.b, t.b);
+    // `t` strictly on one side of `s`'s line: they do not meet. Most pairs whose boxes
+    // meet (a spike of a star over the edges of holes it passes).
+    if o1 == o2 && o1 != Equal {
+        return None;
+    }
+    // One end shared and the other off the line (neighbours in a ring, fragments of one
+    // pass meeting at a cut): they meet there only ([`meet_only_at_a_shared_end`], from
+    // the orientations at hand).
+    if (t.a == s.a || t.a == s.b) && o2 != Equal || (t.b == s.a || t.b == s.b) && o1 != Equal {
+        return None;
+    }
     if o1 == Equal && o2 == Equal {
         let cuts = collinear_cuts(s, t);
         return (cuts != ([None; 2], [None; 2])).then_some(cuts);
     }
-    if o1 == o2 {
-        return None;
-    }
+    // From here `t`'s ends are on different sides of `s`'s line, or one on it.
     let o3 = orient(t.a, t.b, s.a);
     let o4 = orient(t.a, t.b, s.b);
     if o3 == o4 {
