@@ -655,8 +655,14 @@ fn by_chain(cuts: Vec<(u32, u32, Point)>, chains: usize) -> Vec<(u32, u32, Point
     sorted
 }
 
-/// Cuts the chains at the found points: each cut edge becomes dirty fragments (new
-/// two-point chains), the uncut runs between them stay clean chains over the same points.
+/// Cuts the chains (sorted by `x0`) at the found points: each cut edge becomes dirty
+/// fragments (new two-point chains), the uncut runs between them stay clean chains over
+/// the same points. Returns them sorted by `x0`.
+///
+/// The first part of a cut chain starts at the chain's first point, so uncut chains and
+/// first parts stay in order as they come; only the other parts are sorted (by small keys,
+/// [`x0_order`]) and merged in. Sorting all of them was a twentieth of a rotated
+/// coastline.
 #[inline(never)]
 fn apply_cuts(
     pts: &mut Vec<Point>,
@@ -665,12 +671,13 @@ fn apply_cuts(
 ) -> Vec<Chain> {
     let mut cuts = by_chain(cuts, chains.len());
     cuts.dedup();
-    let mut out = Vec::with_capacity(chains.len() + 2 * cuts.len());
+    let mut firsts = Vec::with_capacity(chains.len());
+    let mut rest = Vec::with_capacity(2 * cuts.len());
     let mut k = 0;
     let mut along: Vec<Point> = Vec::new();
     for (c, chain) in chains.into_iter().enumerate() {
         if k >= cuts.len() || cuts[k].0 as usize != c {
-            out.push(Chain {
+            firsts.push(Chain {
                 dirty: false,
                 ..chain
             });
@@ -687,6 +694,14 @@ fn apply_cuts(
             bbox: bbox_of(&pts[start..end]),
             ..chain
         };
+        let mut first = true;
+        let mut push = |part: Chain| {
+            if std::mem::take(&mut first) {
+                firsts.push(part);
+            } else {
+                rest.push(part);
+            }
+        };
         while k < cuts.len() && cuts[k].0 as usize == c {
             let i = cuts[k].1 as usize;
             along.clear();
@@ -695,7 +710,7 @@ fn apply_cuts(
                 k += 1;
             }
             if i > clean_from {
-                out.push(derived(base + clean_from, base + i + 1, pts, false));
+                push(derived(base + clean_from, base + i + 1, pts, false));
             }
             let (a, b) = (pts[base + i], pts[base + i + 1]);
             along.sort_by_key(|&v| dot(a, b, v));
@@ -711,7 +726,7 @@ fn apply_cuts(
                     (v, prev, -1)
                 };
                 pts.extend([lo, hi]);
-                out.push(Chain {
+                push(Chain {
                     wind: [sign * chain.wind[0], sign * chain.wind[1]],
                     ..derived(start, start + 2, pts, true)
                 });
@@ -720,17 +735,26 @@ fn apply_cuts(
             clean_from = i + 1;
         }
         if clean_from < edges {
-            out.push(derived(base + clean_from, base + edges + 1, pts, false));
+            push(derived(base + clean_from, base + edges + 1, pts, false));
         }
     }
+    debug_assert!(firsts.windows(2).all(|w| w[0].bbox[0] <= w[1].bbox[0]));
+    let mut out = Vec::with_capacity(firsts.len() + rest.len());
+    let mut later = x0_order(&rest).map(|i| rest[i as usize]).peekable();
+    for ch in firsts {
+        while let Some(r) = later.next_if(|r| r.bbox[0] < ch.bbox[0]) {
+            out.push(r);
+        }
+        out.push(ch);
+    }
+    out.extend(later);
     out
 }
 
 /// The order of the chains by `x0` (ties in their order): small keys sorted. Sorting the
 /// chains themselves moved every one (64 bytes) at every level of the sort, a twentieth
-/// of a rotated coastline; cut chains come out of [`apply_cuts`] in too many short runs
-/// for a merge of runs to pay.
-fn x0_order(chains: &[Chain]) -> impl Iterator<Item = u32> {
+/// of a rotated coastline.
+fn x0_order(chains: &[Chain]) -> impl Iterator<Item = u32> + '_ {
     let mut keys: Vec<(i64, u32)> = chains
         .iter()
         .enumerate()
@@ -738,11 +762,6 @@ fn x0_order(chains: &[Chain]) -> impl Iterator<Item = u32> {
         .collect();
     keys.sort_unstable();
     keys.into_iter().map(|(_, i)| i)
-}
-
-/// The chains sorted by `x0`, gathered once in [`x0_order`].
-fn by_x0(chains: Vec<Chain>) -> Vec<Chain> {
-    x0_order(&chains).map(|i| chains[i as usize]).collect()
 }
 
 /// Nodes the rings: splits until no two edges cross or touch except at common
@@ -777,7 +796,7 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
                 nonsimple_rings: nonsimple,
             });
         }
-        chains = by_x0(apply_cuts(&mut pts, chains, found.cuts));
+        chains = apply_cuts(&mut pts, chains, found.cuts);
     }
     Err(GeomError::Internal(format!(
         "noding did not settle after {MAX_PASSES} passes"
