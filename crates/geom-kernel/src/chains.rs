@@ -760,7 +760,7 @@ fn x0_order(chains: &[Chain]) -> impl Iterator<Item = u32> + '_ {
         .enumerate()
         .map(|(i, c)| (c.bbox[0], i as u32))
         .collect();
-    keys.sort_unstable();
+    crate::bucket::sort_spread(&mut keys, |&(x, _)| x as u64 ^ (1 << 63));
     keys.into_iter().map(|(_, i)| i)
 }
 

@@ -49,6 +49,7 @@
 
 pub mod assemble;
 mod bits;
+mod bucket;
 pub mod chains;
 pub mod classify;
 pub mod error;

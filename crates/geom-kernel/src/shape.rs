@@ -234,7 +234,7 @@ impl Arrangement {
             .enumerate()
             .map(|(i, q)| (sweep_key(pts[q.start as usize]), i as u32))
             .collect();
-        keys.sort_unstable();
+        crate::bucket::sort_spread(&mut keys, |&(k, _)| (k >> 64) as u64);
         let second = |i: u32| pts[pieces[i as usize].start as usize + 1];
         let mut out: Vec<Piece> = Vec::with_capacity(pieces.len());
         let mut run = Vec::new();
