@@ -12,6 +12,7 @@ import doctest
 import importlib
 import itertools
 import json
+import shutil
 import time
 from pathlib import Path
 
@@ -93,12 +94,27 @@ def test_cross_section_reads_the_fill_rule(rule: str) -> None:
     assert cross_sections.cross_section([a, b, c], rule).area() == pytest.approx(expected[rule])
 
 
-@pytest.mark.parametrize("name", ["benchmarks.cross_sections", "benchmarks.compare_builds"])
+@pytest.mark.parametrize(
+    "name", ["benchmarks.cross_sections", "benchmarks.compare_builds", "benchmarks.instructions"]
+)
 def test_doctests(name: str) -> None:
     module = importlib.import_module(name)
     failures, tried = doctest.testmod(module)
     assert tried > 0
     assert failures == 0
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
+def test_instruction_counts_of_one_build_repeat_exactly() -> None:
+    """Two runs of one build under callgrind execute the same instructions: the count is
+    what `benchmarks.instructions` compares builds by."""
+    from benchmarks import instructions
+
+    build = Path(geom._kernel.__file__)
+    first, second = (instructions.count(build, ("stars", 100, "union")) for _ in range(2))
+    assert first.instructions > 100_000
+    assert first.instructions == second.instructions
+    assert first.mispredicts > 0
 
 
 def test_robustness_projects_3d_cases_as_geom_does() -> None:
