@@ -25,7 +25,9 @@ use crate::grid::Point;
 use crate::predicates::{dot, orient};
 use crate::search::gallop;
 use crate::shape::{Arrangement, Piece, Segment};
-use crate::split::{meet_only_at_a_shared_end, pair_cuts, passes_through_cell, HotColumns};
+use crate::split::{
+    meet_only_at_a_shared_end, pair_cuts_oriented, passes_through_cell, HotColumns,
+};
 use std::cmp::Ordering;
 
 /// How many passes of splitting may pass before the kernel reports a fault.
@@ -468,6 +470,12 @@ fn compare(
         // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
         // meet (the caller has their points at hand).
         let mut edge = |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
+            // `t` strictly on one side of `s`'s line (most pairs whose boxes meet): no
+            // contact, and no common vertex to mark.
+            let (o1, o2) = (orient(sa, sb, ta), orient(sa, sb, tb));
+            if o1 == o2 && o1 != Ordering::Equal {
+                return;
+            }
             for (k, v) in [(i, sa), (i + 1, sb)] {
                 let at = if v == ta { j } else { j + 1 };
                 if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
@@ -493,7 +501,7 @@ fn compare(
                 wind: dc.wind,
                 ring: dc.tag,
             };
-            let Some((cs, ct)) = pair_cuts(&s, &t) else {
+            let Some((cs, ct)) = pair_cuts_oriented(&s, &t, o1, o2) else {
                 return;
             };
             for v in cs.into_iter().chain(ct).flatten() {
@@ -872,7 +880,7 @@ mod tests {
                 let s = Segment::directed(a, b, 0, 0);
                 let t = Segment::directed(c, d, 0, 1);
                 assert!(
-                    pair_cuts(&s, &t).is_none(),
+                    crate::split::pair_cuts(&s, &t).is_none(),
                     "{a:?}-{b:?} and {c:?}-{d:?} meet"
                 );
                 if k != l {

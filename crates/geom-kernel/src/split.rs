@@ -26,7 +26,7 @@ use crate::grid::{gap_above, gap_below, Point};
 use crate::overlap::collinear_cuts;
 use crate::predicates::{crossing_point, orient};
 use crate::shape::Segment;
-use std::cmp::Ordering::Equal;
+use std::cmp::Ordering::{self, Equal};
 
 /// Up to two cut points for each of two segments.
 pub(crate) type Cuts = ([Option<Point>; 2], [Option<Point>; 2]);
@@ -48,12 +48,22 @@ pub(crate) fn meet_only_at_a_shared_end((a, b): (Point, Point), (c, d): (Point, 
 /// Where `s` and `t` must be cut so that they meet only at common endpoints; `None` when
 /// they already do.
 pub(crate) fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
+    pair_cuts_oriented(s, t, orient(s.a, s.b, t.a), orient(s.a, s.b, t.b))
+}
+
+/// [`pair_cuts`] given the orientations of `t`'s ends on `s`'s line (`o1` of `t.a`,
+/// `o2` of `t.b`), for a caller that has them.
+#[inline]
+pub(crate) fn pair_cuts_oriented(
+    s: &Segment,
+    t: &Segment,
+    o1: Ordering,
+    o2: Ordering,
+) -> Option<Cuts> {
     if (s.a, s.b) == (t.a, t.b) {
         // Coincident: already a whole piece of each (shared edges of neighbours).
         return None;
     }
-    let o1 = orient(s.a, s.b, t.a);
-    let o2 = orient(s.a, s.b, t.b);
     // `t` strictly on one side of `s`'s line: they do not meet. Most pairs whose boxes
     // meet (a spike of a star over the edges of holes it passes).
     if o1 == o2 && o1 != Equal {
