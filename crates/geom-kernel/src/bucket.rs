@@ -12,9 +12,9 @@
 /// Below this many keys a plain sort is as fast.
 const MIN_LEN: usize = 512;
 
-/// Sorts `keys` (each distinct under `Ord`), given `lead`, a map to `u64` that is
-/// monotone in their order (`a <= b` implies `lead(a) <= lead(b)`): the keys' leading
-/// coordinate, biased to unsigned.
+/// Sorts `keys` (unstably: keys equal under `Ord` come in any order), given `lead`, a
+/// map to `u64` that is monotone in their order (`a <= b` implies `lead(a) <= lead(b)`):
+/// the keys' leading coordinate, biased to unsigned.
 ///
 /// For example (crate-private, so run as the unit test below rather than as a doctest):
 ///

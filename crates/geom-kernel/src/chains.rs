@@ -563,7 +563,7 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
         return;
     }
     let mut hot = std::mem::take(&mut found.hot);
-    hot.sort_unstable();
+    crate::bucket::sort_spread(&mut hot, |p| p.x as u64 ^ (1 << 63));
     hot.dedup();
     let columns = HotColumns::new(&hot);
     let mut near: Vec<Point> = Vec::new();
