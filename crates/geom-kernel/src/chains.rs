@@ -237,9 +237,14 @@ fn chain_pairs(
         .fold((first.bbox[1], first.bbox[3]), |(lo, hi), c| {
             (lo.min(c.bbox[1]), hi.max(c.bbox[3]))
         });
-    let bands = ((chains.len() as f64).sqrt() as i64).clamp(1, 1024);
-    let height = (yhi - ylo) / bands + 1;
-    let band = |y: i64| ((y - ylo) / height) as usize;
+    // About `sqrt(n)` bands (between half that and that), of a power-of-two height: a
+    // chain's bands are then found by shifts, not two 64-bit divisions per chain.
+    let shift = (((yhi - ylo) / ((chains.len() as f64).sqrt() as i64).clamp(1, 1024) + 1) as u64)
+        .next_power_of_two()
+        .trailing_zeros();
+    let height = 1i64 << shift;
+    let bands = ((yhi - ylo) >> shift) + 1;
+    let band = |y: i64| ((y - ylo) >> shift) as usize;
     // A band holds up to about `sqrt(n)` entries at a time; room for that (capped, so a
     // huge input does not reserve what it never fills) saves most regrowth of every list
     // (a few per cent of a grid of squares).
