@@ -525,10 +525,10 @@ fn compare(
             }
         };
         // Short chains (most of a rough input's: squares are two chains of two edges)
-        // every edge against every edge, the box test first: the bisection's frames and
-        // merge cost more there than the few tests they save.
-        // The box test before the call: most pairs of edges fail it, and the edge test
-        // is out of line (a third of its calls were the box test alone, and the call).
+        // every edge against every edge: the bisection's frames and merge cost more there
+        // than the few tests they save. Either way the box test comes before the call:
+        // most pairs of edges fail it, and the edge test is out of line (two thirds of its
+        // calls had been the box test alone).
         if p.len() <= SHORT && q.len() <= SHORT {
             for (i, s) in p.windows(2).enumerate() {
                 for (j, t) in q.windows(2).enumerate() {
