@@ -9,6 +9,16 @@
 //! on a few hundred columns) only makes the buckets' own sorts larger: never worse than
 //! sorting them all at once.
 
+/// `v` as an unsigned integer in the same order: the sign bit flipped, so that two's
+/// complement sorts as unsigned (a key's leading coordinate for [`sort_spread`]).
+///
+/// ```text
+/// assert!(biased(-1) < biased(0) && biased(i64::MIN) == 0 && biased(i64::MAX) == u64::MAX);
+/// ```
+pub(crate) fn biased(v: i64) -> u64 {
+    v as u64 ^ (1 << 63)
+}
+
 /// Below this many keys a plain sort is as fast.
 const MIN_LEN: usize = 512;
 
@@ -65,6 +75,13 @@ pub(crate) fn sort_spread<T: Copy + Ord>(keys: &mut Vec<T>, lead: impl Fn(&T) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn biased_keeps_the_order() {
+        let v = [i64::MIN, -5, -1, 0, 1, 7, i64::MAX];
+        assert!(v.windows(2).all(|w| biased(w[0]) < biased(w[1])));
+        assert_eq!((biased(i64::MIN), biased(i64::MAX)), (0, u64::MAX));
+    }
 
     /// Against a plain sort: spread keys, keys piled on a few leading values, keys all
     /// on one, the full range of `u64`.

@@ -20,6 +20,7 @@
 //! classified once and linked once.
 
 use crate::bits::Bits;
+use crate::bucket::{biased, sort_spread};
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{dot, orient};
@@ -568,7 +569,7 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
         return;
     }
     let mut hot = std::mem::take(&mut found.hot);
-    crate::bucket::sort_spread(&mut hot, |p| p.x as u64 ^ (1 << 63));
+    sort_spread(&mut hot, |p| biased(p.x));
     hot.dedup();
     let columns = HotColumns::new(&hot);
     let mut near: Vec<Point> = Vec::new();
@@ -642,32 +643,6 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
     }
 }
 
-/// The cuts sorted by chain, edge and point: a counting sort by chain (the cuts of a
-/// pass are many, the chains known), then each chain's few cuts by edge and point.
-fn by_chain(cuts: Vec<(u32, u32, Point)>, chains: usize) -> Vec<(u32, u32, Point)> {
-    let mut start = vec![0u32; chains + 1];
-    for &(c, _, _) in &cuts {
-        start[c as usize + 1] += 1;
-    }
-    for c in 0..chains {
-        start[c + 1] += start[c];
-    }
-    let mut sorted = vec![(0u32, 0u32, Point { x: 0, y: 0 }); cuts.len()];
-    let mut next = start.clone();
-    for cut in cuts {
-        let at = &mut next[cut.0 as usize];
-        sorted[*at as usize] = cut;
-        *at += 1;
-    }
-    for c in 0..chains {
-        let run = &mut sorted[start[c] as usize..start[c + 1] as usize];
-        if run.len() > 1 {
-            run.sort_unstable();
-        }
-    }
-    sorted
-}
-
 /// Cuts the chains (sorted by `x0`) at the found points: each cut edge becomes dirty
 /// fragments (new two-point chains), the uncut runs between them stay clean chains over
 /// the same points. Returns them sorted by `x0`.
@@ -682,7 +657,10 @@ fn apply_cuts(
     chains: Vec<Chain>,
     cuts: Vec<(u32, u32, Point)>,
 ) -> Vec<Chain> {
-    let mut cuts = by_chain(cuts, chains.len());
+    // By chain, edge and point: bucketed by chain (the cuts of a pass are many), then
+    // each chain's few cuts sorted.
+    let mut cuts = cuts;
+    sort_spread(&mut cuts, |&(c, _, _)| u64::from(c));
     cuts.dedup();
     let mut firsts = Vec::with_capacity(chains.len());
     let mut rest = Vec::with_capacity(2 * cuts.len());
@@ -773,7 +751,7 @@ fn x0_order(chains: &[Chain]) -> impl Iterator<Item = u32> + '_ {
         .enumerate()
         .map(|(i, c)| (c.bbox[0], i as u32))
         .collect();
-    crate::bucket::sort_spread(&mut keys, |&(x, _)| x as u64 ^ (1 << 63));
+    sort_spread(&mut keys, |&(x, _)| biased(x));
     keys.into_iter().map(|(_, i)| i)
 }
 

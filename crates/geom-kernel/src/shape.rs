@@ -6,6 +6,7 @@
 //! `coords[ring_offsets[r]..ring_offsets[r + 1]]`) and `polygon_offsets` (polygon `p` is
 //! rings `polygon_offsets[p]..polygon_offsets[p + 1]`, shell first).
 
+use crate::bucket::{biased, sort_spread};
 use crate::error::{GeomError, Location, Result};
 use crate::grid::Point;
 use crate::predicates::cross;
@@ -194,11 +195,10 @@ pub(crate) struct Arrangement {
     pub pieces: Vec<Piece>,
 }
 
-/// A point as one integer whose order is the sweep order `(x, y)`: the sign bits
-/// flipped, so that two's complement sorts as unsigned, x above y.
+/// A point as one integer whose order is the sweep order `(x, y)`: x above y, each
+/// [`biased`] to unsigned.
 fn sweep_key(p: Point) -> u128 {
-    let flip = |v: i64| (v as u64 ^ (1 << 63)) as u128;
-    flip(p.x) << 64 | flip(p.y)
+    u128::from(biased(p.x)) << 64 | u128::from(biased(p.y))
 }
 
 impl Arrangement {
@@ -234,7 +234,7 @@ impl Arrangement {
             .enumerate()
             .map(|(i, q)| (sweep_key(pts[q.start as usize]), i as u32))
             .collect();
-        crate::bucket::sort_spread(&mut keys, |&(k, _)| (k >> 64) as u64);
+        sort_spread(&mut keys, |&(k, _)| (k >> 64) as u64);
         let second = |i: u32| pts[pieces[i as usize].start as usize + 1];
         let mut out: Vec<Piece> = Vec::with_capacity(pieces.len());
         let mut run = Vec::new();
