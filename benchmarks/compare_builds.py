@@ -32,6 +32,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 import numpy as np
 
@@ -78,6 +79,19 @@ def parse_case(text: str) -> tuple[str, int, str]:
     return family, int(size), op
 
 
+def kernel_inputs(family: str, size: int) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
+    """A family's case as the kernel's ``boolean`` takes its operands: each the
+    coordinates, ring offsets and polygon offsets.
+
+    >>> a, b = kernel_inputs("stars", 100)
+    >>> len(a), a[0].shape, a[1].tolist(), a[2].tolist()
+    (3, (100, 2), [0, 100], [0, 1])
+    """
+    case = families.FAMILIES[family].make(size)
+    a, b = ((p.coords, p.ring_offsets, p.polygon_offsets) for p in (case.a, case.b))
+    return a, b
+
+
 def call_order(rounds: int, builds: int) -> list[list[int]]:
     """The order the builds are called in, round by round: rotated one place per round,
     so over ``builds`` rounds each build takes each place once, and (from three builds
@@ -109,9 +123,7 @@ def compare(
     """
     out = []
     for family, size, op in cases:
-        case = families.FAMILIES[family].make(size)
-        a = (case.a.coords, case.a.ring_offsets, case.a.polygon_offsets)
-        b = (case.b.coords, case.b.ring_offsets, case.b.polygon_offsets)
+        a, b = kernel_inputs(family, size)
         # One call each first: page faults of the first use of memory are not the
         # kernel's speed, and the answers are compared on these.
         first = [kernel.boolean(op, a, b) for kernel in kernels]

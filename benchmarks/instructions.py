@@ -37,8 +37,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from benchmarks import families
-from benchmarks.compare_builds import load_kernel, parse_case
+from benchmarks.compare_builds import kernel_inputs, load_kernel, parse_case
 
 # The events callgrind records with --cache-sim=yes --branch-sim=yes, in its order.
 EVENTS = (
@@ -117,9 +116,7 @@ def _child(build: Path, case: tuple[str, int, str]) -> None:
     """The call callgrind watches: the inputs are built first, outside the kernel."""
     family, size, op = case
     kernel = load_kernel(build)
-    made = families.FAMILIES[family].make(size)
-    a = (made.a.coords, made.a.ring_offsets, made.a.polygon_offsets)
-    b = (made.b.coords, made.b.ring_offsets, made.b.polygon_offsets)
+    a, b = kernel_inputs(family, size)
     kernel.boolean(op, a, b)
 
 
