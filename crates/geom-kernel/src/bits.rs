@@ -1,7 +1,7 @@
 //! A set of indices as bits, for marks on many vertices of which few are set.
 
 /// Indices `0..len` as one bit each, growing with `len`.
-#[derive(Default)]
+#[derive(Default, Clone)]
 pub(crate) struct Bits {
     words: Vec<u64>,
 }

@@ -11,6 +11,8 @@
 //! overlap search of GEOS's `MCIndexNoder` and JTS's `MonotoneChain`. Cut edges become
 //! fragments and the passes repeat on them (rounded crossings, hot pixels) exactly as in
 //! [`crate::split`]; uncut runs stay chains, stored once, never copied or re-sorted.
+//! Where the first pass cuts many edges, the second is a certificate from the pairs of
+//! edges the first found near each other (`chains/near.rs`) instead of a sweep.
 //!
 //! The result is an `Arrangement` of *pieces*: the chains cut at every *node* — a
 //! point where another boundary touches (a crossing, a shared vertex, a vertex on an
@@ -23,13 +25,16 @@ use crate::bits::Bits;
 use crate::bucket::{biased, sort_spread};
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
-use crate::predicates::{dot, orient};
+use crate::predicates::{dot, line_cross, orient};
 use crate::search::gallop;
 use crate::shape::{Arrangement, Piece, Segment};
 use crate::split::{
     meet_only_at_a_shared_end, pair_cuts_oriented, passes_through_cell, HotColumns,
 };
 use std::cmp::Ordering;
+
+mod near;
+use near::{CutEdge, EdgePair, NearPairs};
 
 /// How many passes of splitting may pass before the kernel reports a fault.
 const MAX_PASSES: usize = 64;
@@ -188,8 +193,11 @@ fn is_junction(c: &Chain, d: &Chain, p: Point, pts: &[Point]) -> bool {
 }
 
 /// Calls `f(c, d)` once for every pair of chains whose boxes meet, at least one of them
-/// dirty unless `all`: a sweep over x (`chains` sorted by `x0`) whose active list is cut
-/// into horizontal bands.
+/// dirty unless `all`, until it returns `false`: a sweep over x (`chains` sorted by `x0`)
+/// whose active list is cut into horizontal bands. The pairs settled in the sweep itself
+/// (below) are appended to `settled` when given, as the pairs of edges that may come
+/// near each other ([`near`]); a pair of chains one after the other whose edges at the
+/// common column are not both slanted goes to `f` then.
 ///
 /// A plain active list makes every chain scan all chains alive at its x, however far
 /// away in y: thousands of small squares in a grid, or the fragments of a split pass,
@@ -218,7 +226,8 @@ fn chain_pairs(
     chains: &[Chain],
     all: bool,
     track: bool,
-    mut f: impl FnMut(usize, usize),
+    mut settled: Option<&mut Vec<EdgePair>>,
+    mut f: impl FnMut(usize, usize) -> bool,
 ) {
     /// A chain's entry in one band: the box of its part in that band.
     #[derive(Clone, Copy)]
@@ -304,17 +313,37 @@ fn chain_pairs(
                     if (last <= d0 || d1 <= first)
                         && !(track && ch.watch && dc.tag == ch.tag && !is_junction(ch, dc, at, pts))
                     {
-                        continue;
+                        match settled.as_mut() {
+                            None => continue,
+                            Some(list) => {
+                                // Only the edges at the common column can come near each
+                                // other; where one is vertical there may be more, and
+                                // the pair is compared in full.
+                                let (a, b) = if last <= d0 { (ch, dc) } else { (dc, ch) };
+                                let x = pts[a.end as usize - 1].x;
+                                if pts[a.end as usize - 2].x < x && pts[b.start as usize + 1].x > x
+                                {
+                                    let (ca, cb) = if last <= d0 { (c, d) } else { (d, c) };
+                                    list.push([ca as u32, a.end - a.start - 2, cb as u32, 0]);
+                                    continue;
+                                }
+                            }
+                        }
                     }
                 }
                 if let (Some(s), true) = (ends, e.segment) {
                     let dc = &chains[d];
                     let t = (pts[dc.start as usize], pts[dc.start as usize + 1]);
                     if !(track && ch.watch && dc.tag == ch.tag) && meet_only_at_a_shared_end(s, t) {
+                        if let Some(list) = settled.as_mut() {
+                            list.push([c as u32, 0, d as u32, 0]);
+                        }
                         continue;
                     }
                 }
-                f(c, d);
+                if !f(c, d) {
+                    return;
+                }
             }
             let entry = Active {
                 bbox: own,
@@ -364,7 +393,9 @@ fn band_box(ch: &Chain, pts: &[Point], lo: i64, height: i64) -> [i64; 4] {
 /// to a few edges a side, where a merge over x reports the pairs whose x-ranges overlap
 /// and `f` tests the edges' boxes.
 /// Two chains that only touch at an end cost `O(log n)`, not a walk over their edges.
-fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
+/// A range beside a single edge's line is passed over only when it is farther than
+/// `margin` from it (the first pass reports every pair that close: see [`NearPairs`]).
+fn edge_pairs(p: &[Point], q: &[Point], margin: i64, f: &mut impl FnMut(usize, usize)) {
     /// Below this many edges a side, a range is compared by a merge over x.
     const LEAF: usize = 16;
     /// A single edge tests a range for lying beside its line from this many edges on.
@@ -375,11 +406,14 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
             && a0.y.min(a1.y) <= b0.y.max(b1.y)
             && b0.y.min(b1.y) <= a0.y.max(a1.y)
     }
-    /// Whether the box of a monotone range from `lo` to `hi` lies strictly on one side
-    /// of the line through `a` and `b` (exact orientations of its corners).
-    fn beside(a: Point, b: Point, lo: Point, hi: Point) -> bool {
-        let (y0, y1) = (lo.y.min(hi.y), lo.y.max(hi.y));
-        let corners = [(lo.x, y0), (hi.x, y0), (lo.x, y1), (hi.x, y1)];
+    /// Whether the box of a monotone range from `lo` to `hi`, widened by `m` on every
+    /// side, lies strictly on one side of the line through `a` and `b` (exact
+    /// orientations of its corners): then every point of the range is farther than `m`
+    /// from the line (the foot of a nearer point would be in the widened box).
+    fn beside(a: Point, b: Point, lo: Point, hi: Point, m: i64) -> bool {
+        let (y0, y1) = (lo.y.min(hi.y) - m, lo.y.max(hi.y) + m);
+        let (x0, x1) = (lo.x - m, hi.x + m);
+        let corners = [(x0, y0), (x1, y0), (x0, y1), (x1, y1)];
         let side = |(x, y): (i64, i64)| orient(a, b, Point { x, y });
         let first = side(corners[0]);
         first != Ordering::Equal && corners[1..].iter().all(|&c| side(c) == first)
@@ -389,6 +423,7 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
         (i0, i1): (usize, usize),
         q: &[Point],
         (j0, j1): (usize, usize),
+        m: i64,
         f: &mut impl FnMut(usize, usize),
     ) {
         if !meets(p[i0], p[i1], q[j0], q[j1]) {
@@ -399,8 +434,8 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
         // passes far from: a range whose box lies on one side of the line is done.
         // Edge against edge (two fragments of a split pass, say), the edge test itself
         // is cheaper than the four orientations.
-        if (ni == 1 && nj >= BESIDE_MIN && beside(p[i0], p[i1], q[j0], q[j1]))
-            || (nj == 1 && ni >= BESIDE_MIN && beside(q[j0], q[j1], p[i0], p[i1]))
+        if (ni == 1 && nj >= BESIDE_MIN && beside(p[i0], p[i1], q[j0], q[j1], m))
+            || (nj == 1 && ni >= BESIDE_MIN && beside(q[j0], q[j1], p[i0], p[i1], m))
         {
             return;
         }
@@ -418,16 +453,16 @@ fn edge_pairs(p: &[Point], q: &[Point], f: &mut impl FnMut(usize, usize)) {
                 }
             }
         } else if ni >= nj {
-            let m = (i0 + i1) / 2;
-            go(p, (i0, m), q, (j0, j1), f);
-            go(p, (m, i1), q, (j0, j1), f);
+            let mid = (i0 + i1) / 2;
+            go(p, (i0, mid), q, (j0, j1), m, f);
+            go(p, (mid, i1), q, (j0, j1), m, f);
         } else {
-            let m = (j0 + j1) / 2;
-            go(p, (i0, i1), q, (j0, m), f);
-            go(p, (i0, i1), q, (m, j1), f);
+            let mid = (j0 + j1) / 2;
+            go(p, (i0, i1), q, (j0, mid), m, f);
+            go(p, (i0, i1), q, (mid, j1), m, f);
         }
     }
-    go(p, (0, p.len() - 1), q, (0, q.len() - 1), f);
+    go(p, (0, p.len() - 1), q, (0, q.len() - 1), margin, f);
 }
 
 /// What one pass of comparisons finds.
@@ -451,8 +486,15 @@ struct Found {
 /// edge is cut at another's vertex, or a crossing rounds onto a third ring's vertex).
 /// Gathered as points, the contacts were sorted and searched for in every chain (a sixth
 /// of a checkerboard, where every vertex is touched several times).
+///
+/// With `near` (the first pass), also records every pair of edges that may come within
+/// its margin of each other ([`NearPairs`]), those the sweep settles included. Without
+/// it, stops once the cuts found while the sweep is at a chain before `stop_before` are
+/// many ([`many_cuts`]), and returns `false` then: the caller runs the pass again
+/// recording, at the cost of that prefix.
 #[inline(never)]
-fn compare(
+#[allow(clippy::too_many_arguments)]
+fn compare<const RECORD: bool>(
     pts: &[Point],
     chains: &[Chain],
     all: bool,
@@ -460,94 +502,158 @@ fn compare(
     found: &mut Found,
     nodes: &mut Bits,
     nonsimple: &mut Vec<u32>,
-) {
-    chain_pairs(pts, chains, all, track, |c, d| {
-        let (cc, dc) = (&chains[c], &chains[d]);
-        let p = &pts[cc.start as usize..cc.end as usize];
-        let q = &pts[dc.start as usize..dc.end as usize];
-        let (pc, qc) = (cc.start as usize, dc.start as usize);
-        // Whether the boxes of two edges meet (edges run forward in x).
-        let boxes_meet = |(sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
-            sa.x <= tb.x
-                && ta.x <= sb.x
-                && sa.y.min(sb.y) <= ta.y.max(tb.y)
-                && ta.y.min(tb.y) <= sa.y.max(sb.y)
-        };
-        // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
-        // meet (the caller has their points at hand).
-        let mut edge = |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
-            // `t` strictly on one side of `s`'s line (most pairs whose boxes meet): no
-            // contact, and no common vertex to mark.
-            let (o1, o2) = (orient(sa, sb, ta), orient(sa, sb, tb));
-            if o1 == o2 && o1 != Ordering::Equal {
-                return;
-            }
-            for (k, v) in [(i, sa), (i + 1, sb)] {
-                let at = if v == ta { j } else { j + 1 };
-                if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
-                    // Marks on chain ends are harmless: `pieces` reads interior ones.
-                    nodes.set(pc + k);
-                    nodes.set(qc + at);
-                    // Two chains of one ring meeting at a vertex other than where the ring
-                    // turns: the ring visits that vertex twice.
+    near: Option<&mut NearPairs>,
+    stop_before: usize,
+) -> bool {
+    let margin = near.as_ref().map_or(0, |n| n.margin);
+    // The pairs settled in the sweep in one list, the others in another: one closure
+    // borrows each.
+    let (mut settled, mut close) = (Vec::new(), Vec::new());
+    // A constant, so that the pass that does not record pays nothing for it.
+    let recording = RECORD;
+    debug_assert_eq!(recording, near.is_some());
+    let mut stopped = false;
+    chain_pairs(
+        pts,
+        chains,
+        all,
+        track,
+        recording.then_some(&mut settled),
+        |c, d| {
+            let (cc, dc) = (&chains[c], &chains[d]);
+            let p = &pts[cc.start as usize..cc.end as usize];
+            let q = &pts[dc.start as usize..dc.end as usize];
+            let (pc, qc) = (cc.start as usize, dc.start as usize);
+            // Whether the boxes of two edges meet (edges run forward in x).
+            let boxes_meet = |(sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
+                sa.x <= tb.x
+                    && ta.x <= sb.x
+                    && sa.y.min(sb.y) <= ta.y.max(tb.y)
+                    && ta.y.min(tb.y) <= sa.y.max(sb.y)
+            };
+            // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
+            // meet (the caller has their points at hand).
+            let mut edge =
+                |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
+                    let (x1, x2) = (line_cross(sa, sb, ta), line_cross(sa, sb, tb));
+                    let (o1, o2) = (x1.cmp(&0), x2.cmp(&0));
+                    // `t` strictly on one side of `s`'s line (most pairs whose boxes meet): no
+                    // contact, and no common vertex to mark.
+                    let one_side = o1 == o2 && o1 != Ordering::Equal;
+                    // Recorded unless provably farther apart than the margin (by either line), or
+                    // coincident: those are cut at the same points (by the same pairs), so their
+                    // fragments coincide.
+                    if recording
+                        && !(one_side && far_beside(sa, sb, x1, x2, margin))
+                        && !far_beside(
+                            ta,
+                            tb,
+                            line_cross(ta, tb, sa),
+                            line_cross(ta, tb, sb),
+                            margin,
+                        )
+                        && (sa, sb) != (ta, tb)
+                    {
+                        close.push([c as u32, i as u32, d as u32, j as u32]);
+                    }
+                    if one_side {
+                        return;
+                    }
+                    for (k, v) in [(i, sa), (i + 1, sb)] {
+                        let at = if v == ta { j } else { j + 1 };
+                        if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
+                            // Marks on chain ends are harmless: `pieces` reads interior ones.
+                            nodes.set(pc + k);
+                            nodes.set(qc + at);
+                            // Two chains of one ring meeting at a vertex other than where the ring
+                            // turns: the ring visits that vertex twice.
+                            if track && cc.watch && cc.tag == dc.tag {
+                                nonsimple.push(cc.tag);
+                            }
+                        }
+                    }
+                    let s = Segment {
+                        a: sa,
+                        b: sb,
+                        wind: cc.wind,
+                        ring: cc.tag,
+                    };
+                    let t = Segment {
+                        a: ta,
+                        b: tb,
+                        wind: dc.wind,
+                        ring: dc.tag,
+                    };
+                    let Some((cs, ct)) = pair_cuts_oriented(&s, &t, o1, o2) else {
+                        return;
+                    };
+                    for v in cs.into_iter().chain(ct).flatten() {
+                        if ![sa, sb, ta, tb].contains(&v) {
+                            found.hot.push(v);
+                        }
+                    }
+                    found
+                        .cuts
+                        .extend(cs.into_iter().flatten().map(|v| (c as u32, i as u32, v)));
+                    found
+                        .cuts
+                        .extend(ct.into_iter().flatten().map(|v| (d as u32, j as u32, v)));
                     if track && cc.watch && cc.tag == dc.tag {
                         nonsimple.push(cc.tag);
                     }
+                };
+            // Short chains (most of a rough input's: squares are two chains of two edges)
+            // every edge against every edge: the bisection's frames and merge cost more there
+            // than the few tests they save. Either way the box test comes before the call:
+            // most pairs of edges fail it, and the edge test is out of line (two thirds of its
+            // calls had been the box test alone).
+            if p.len() <= SHORT && q.len() <= SHORT {
+                for (i, s) in p.windows(2).enumerate() {
+                    for (j, t) in q.windows(2).enumerate() {
+                        let (s, t) = ((s[0], s[1]), (t[0], t[1]));
+                        if boxes_meet(s, t) {
+                            edge(i, j, s, t);
+                        }
+                    }
                 }
-            }
-            let s = Segment {
-                a: sa,
-                b: sb,
-                wind: cc.wind,
-                ring: cc.tag,
-            };
-            let t = Segment {
-                a: ta,
-                b: tb,
-                wind: dc.wind,
-                ring: dc.tag,
-            };
-            let Some((cs, ct)) = pair_cuts_oriented(&s, &t, o1, o2) else {
-                return;
-            };
-            for v in cs.into_iter().chain(ct).flatten() {
-                if ![sa, sb, ta, tb].contains(&v) {
-                    found.hot.push(v);
-                }
-            }
-            found
-                .cuts
-                .extend(cs.into_iter().flatten().map(|v| (c as u32, i as u32, v)));
-            found
-                .cuts
-                .extend(ct.into_iter().flatten().map(|v| (d as u32, j as u32, v)));
-            if track && cc.watch && cc.tag == dc.tag {
-                nonsimple.push(cc.tag);
-            }
-        };
-        // Short chains (most of a rough input's: squares are two chains of two edges)
-        // every edge against every edge: the bisection's frames and merge cost more there
-        // than the few tests they save. Either way the box test comes before the call:
-        // most pairs of edges fail it, and the edge test is out of line (two thirds of its
-        // calls had been the box test alone).
-        if p.len() <= SHORT && q.len() <= SHORT {
-            for (i, s) in p.windows(2).enumerate() {
-                for (j, t) in q.windows(2).enumerate() {
-                    let (s, t) = ((s[0], s[1]), (t[0], t[1]));
+            } else {
+                edge_pairs(p, q, margin, &mut |i, j| {
+                    let (s, t) = ((p[i], p[i + 1]), (q[j], q[j + 1]));
                     if boxes_meet(s, t) {
                         edge(i, j, s, t);
                     }
-                }
+                });
             }
-        } else {
-            edge_pairs(p, q, &mut |i, j| {
-                let (s, t) = ((p[i], p[i + 1]), (q[j], q[j + 1]));
-                if boxes_meet(s, t) {
-                    edge(i, j, s, t);
-                }
-            });
-        }
-    });
+            stopped = c < stop_before && many_cuts(found.cuts.len(), c);
+            !stopped
+        },
+    );
+    if let Some(near) = near {
+        near.pairs.append(&mut settled);
+        near.pairs.append(&mut close);
+    }
+    !stopped
+}
+
+/// Whether `cuts` cuts in the sweep's first `chains` chains are many enough that
+/// recording the near pairs costs less than the second pass it spares: at least 16, and
+/// one for every two chains. Recording costs every pair of edges whose boxes meet two
+/// more orientations and the pairs a push; the second pass costs a sweep over every
+/// chain, worth sparing where most are cut (spiky stars have 15 cuts a chain, the disc
+/// with holes 4, the rotated coastline 1.5) and not where few are (the grid of squares
+/// against a square, 0.1).
+fn many_cuts(cuts: usize, chains: usize) -> bool {
+    cuts >= 16 && 2 * cuts >= chains
+}
+
+/// Whether the two points whose cross products with the line `a → b` are `c1` and `c2`
+/// ([`line_cross`]) lie strictly on one side of it and farther than `m` from it. Exact
+/// and conservative: `|c|` is `|b - a|` times the distance, and `|b - a|` is at most
+/// `|dx| + |dy|`.
+fn far_beside(a: Point, b: Point, c1: i128, c2: i128, m: i64) -> bool {
+    let reach = m.unsigned_abs() as u128
+        * ((b.x - a.x).unsigned_abs() as u128 + (b.y - a.y).unsigned_abs() as u128);
+    c1.signum() == c2.signum() && c1.unsigned_abs() > reach && c2.unsigned_abs() > reach
 }
 
 /// Chains of up to this many points are compared edge against edge in [`compare`].
@@ -645,18 +751,15 @@ fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Found) {
 
 /// Cuts the chains (sorted by `x0`) at the found points: each cut edge becomes dirty
 /// fragments (new two-point chains), the uncut runs between them stay clean chains over
-/// the same points. Returns them sorted by `x0`.
-///
-/// The first part of a cut chain starts at the chain's first point, so uncut chains and
-/// first parts stay in order as they come; only the other parts are sorted (by small keys,
-/// [`x0_order`]) and merged in. Sorting all of them was a twentieth of a rotated
-/// coastline.
+/// the same points. With `cut_edges`, also lists every cut edge and its fragments, by
+/// chain and edge.
 #[inline(never)]
 fn apply_cuts(
     pts: &mut Vec<Point>,
-    chains: Vec<Chain>,
+    chains: &[Chain],
     cuts: Vec<(u32, u32, Point)>,
-) -> Vec<Chain> {
+    mut cut_edges: Option<&mut Vec<CutEdge>>,
+) -> CutChains {
     // By chain, edge and point: bucketed by chain (the cuts of a pass are many), then
     // each chain's few cuts sorted.
     let mut cuts = cuts;
@@ -666,7 +769,7 @@ fn apply_cuts(
     let mut rest = Vec::with_capacity(2 * cuts.len());
     let mut k = 0;
     let mut along: Vec<Point> = Vec::new();
-    for (c, chain) in chains.into_iter().enumerate() {
+    for (c, &chain) in chains.iter().enumerate() {
         if k >= cuts.len() || cuts[k].0 as usize != c {
             firsts.push(Chain {
                 dirty: false,
@@ -705,6 +808,7 @@ fn apply_cuts(
             }
             let (a, b) = (pts[base + i], pts[base + i + 1]);
             along.sort_by_key(|&v| dot(a, b, v));
+            let from = pts.len();
             let mut prev = a;
             for v in along.iter().copied().chain(std::iter::once(b)) {
                 if v == prev {
@@ -723,6 +827,10 @@ fn apply_cuts(
                 });
                 prev = v;
             }
+            if let Some(list) = cut_edges.as_mut() {
+                let count = (pts.len() - from) / 2;
+                list.push([c as u32, i as u32, from as u32, count as u32]);
+            }
             clean_from = i + 1;
         }
         if clean_from < edges {
@@ -730,16 +838,46 @@ fn apply_cuts(
         }
     }
     debug_assert!(firsts.windows(2).all(|w| w[0].bbox[0] <= w[1].bbox[0]));
-    let mut out = Vec::with_capacity(firsts.len() + rest.len());
-    let mut later = x0_order(&rest).map(|i| rest[i as usize]).peekable();
-    for ch in firsts {
-        while let Some(r) = later.next_if(|r| r.bbox[0] < ch.bbox[0]) {
-            out.push(r);
+    CutChains { firsts, rest }
+}
+
+/// The chains after a pass's cuts: the uncut chains and the first part of every cut
+/// one, still sorted by `x0` (a first part starts at its chain's first point), and the
+/// other parts.
+#[derive(Clone)]
+struct CutChains {
+    firsts: Vec<Chain>,
+    rest: Vec<Chain>,
+}
+
+impl CutChains {
+    /// All of them sorted by `x0`, for another pass: only the other parts are sorted (by
+    /// small keys, [`x0_order`]) and merged in (sorting all of them was a twentieth of a
+    /// rotated coastline).
+    fn in_x0_order(self) -> Vec<Chain> {
+        let CutChains { firsts, rest } = self;
+        let mut out = Vec::with_capacity(firsts.len() + rest.len());
+        let mut later = x0_order(&rest).map(|i| rest[i as usize]).peekable();
+        for ch in firsts {
+            while let Some(r) = later.next_if(|r| r.bbox[0] < ch.bbox[0]) {
+                out.push(r);
+            }
+            out.push(ch);
         }
-        out.push(ch);
+        out.extend(later);
+        out
     }
-    out.extend(later);
-    out
+
+    /// All of them in no particular order, where no pass follows (the pieces are
+    /// sorted on their own).
+    fn unordered(self) -> Vec<Chain> {
+        let CutChains {
+            mut firsts,
+            mut rest,
+        } = self;
+        firsts.append(&mut rest);
+        firsts
+    }
 }
 
 /// The order of the chains by `x0` (ties in their order): small keys sorted. Sorting the
@@ -766,32 +904,92 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
     build_chains(rings, &mut pts, &mut chains);
     let mut nonsimple = Vec::new();
     let mut nodes = Bits::default();
+    let mut near = NearPairs {
+        margin: 0,
+        pairs: Vec::new(),
+    };
     for pass in 0..MAX_PASSES {
         let mut found = Found::default();
         nodes.grow(pts.len());
-        compare(
+        let (all, watch) = (pass == 0, track && pass == 0);
+        // The first pass records its near pairs (for certifying its cuts without a second
+        // pass, [`near`]) only when its first eighth (or first 64 chains) shows many cuts:
+        // it is run again recording, at the cost of that prefix. A scene without cuts
+        // (the checkerboard: 60,000 pairs, all sharing corners or edges) or with few
+        // (two circles, a grid of squares against a square: a second pass over a few
+        // dirty fragments costs less than recording) runs the second pass in full.
+        let stop_before = if pass == 0 {
+            (chains.len() / 8).max(chains.len().min(64))
+        } else {
+            0
+        };
+        let recorded = !compare::<false>(
             &pts,
             &chains,
-            pass == 0,
-            track && pass == 0,
+            all,
+            watch,
             &mut found,
             &mut nodes,
             &mut nonsimple,
+            None,
+            stop_before,
         );
+        if recorded {
+            found = Found::default();
+            near.margin = near::margin(&pts);
+            let near = Some(&mut near);
+            compare::<true>(
+                &pts,
+                &chains,
+                all,
+                watch,
+                &mut found,
+                &mut nodes,
+                &mut nonsimple,
+                near,
+                0,
+            );
+        }
         snap_to_hot_pixels(&pts, &chains, &mut found);
         if found.cuts.is_empty() {
-            nonsimple.sort_unstable();
-            nonsimple.dedup();
-            return Ok(NodedPieces {
-                arrangement: pieces(pts, &chains, &nodes),
-                nonsimple_rings: nonsimple,
-            });
+            return Ok(noded(pts, &chains, &nodes, nonsimple));
         }
-        chains = apply_cuts(&mut pts, chains, found.cuts);
+        let mut cut_edges = Vec::new();
+        let cut = apply_cuts(
+            &mut pts,
+            &chains,
+            found.cuts,
+            recorded.then_some(&mut cut_edges),
+        );
+        nodes.grow(pts.len());
+        if recorded {
+            let before = cfg!(debug_assertions).then(|| nodes.clone());
+            if near::settled(&pts, &chains, &cut_edges, &near, &mut nodes) {
+                if let Some(before) = before {
+                    let sorted = cut.clone().in_x0_order();
+                    debug_assert!(
+                        near::agrees_with_full_pass(&pts, &sorted, &before, &nodes),
+                        "the near pairs missed a contact"
+                    );
+                }
+                return Ok(noded(pts, &cut.unordered(), &nodes, nonsimple));
+            }
+        }
+        chains = cut.in_x0_order();
     }
     Err(GeomError::Internal(format!(
         "noding did not settle after {MAX_PASSES} passes"
     )))
+}
+
+/// The noded chains as pieces, and the watched rings that met themselves (each once).
+fn noded(pts: Vec<Point>, chains: &[Chain], nodes: &Bits, mut nonsimple: Vec<u32>) -> NodedPieces {
+    nonsimple.sort_unstable();
+    nonsimple.dedup();
+    NodedPieces {
+        arrangement: pieces(pts, chains, nodes),
+        nonsimple_rings: nonsimple,
+    }
 }
 
 /// Cuts the noded chains into pieces at the vertices marked in `nodes` (see
@@ -1149,8 +1347,9 @@ mod tests {
             let all = case % 2 == 0;
             let track = case % 4 == 0;
             let mut reported = std::collections::HashMap::new();
-            chain_pairs(&pts, &chains, all, track, |c, d| {
+            chain_pairs(&pts, &chains, all, track, None, |c, d| {
                 *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
+                true
             });
             assert!(
                 reported.values().all(|&k| k == 1),

@@ -33,7 +33,14 @@ pub fn cross(ux: i64, uy: i64, vx: i64, vy: i64) -> i128 {
 /// `Greater` = left (counter-clockwise turn), `Less` = right, `Equal` = collinear.
 #[inline]
 pub fn orient(a: Point, b: Point, c: Point) -> Ordering {
-    cross(b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y).cmp(&0)
+    line_cross(a, b, c).cmp(&0)
+}
+
+/// `(b - a) × (c - a)`, exact: its sign is [`orient`]'s, its magnitude `|b - a|` times
+/// the distance of `c` from the line through `a` and `b`.
+#[inline]
+pub fn line_cross(a: Point, b: Point, c: Point) -> i128 {
+    cross(b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y)
 }
 
 /// Dot product of `b - a` and `c - a`, exact.

@@ -1,0 +1,434 @@
+//! Certifying the first pass's cuts from the pairs of edges it found near each other,
+//! instead of a second full pass over every fragment.
+//!
+//! After the first pass the cut edges are fragments whose ends are the edge's own ends,
+//! cut points of crossings rounded to the grid, and hot points the edge passes through
+//! the cell of. Each cut point is inside the edge's box and within half a cell of the
+//! edge in x and in y (a cell being the gap between neighbouring representable
+//! coordinates, at most [`margin`]'s half-cell at the scene's largest magnitude), so every
+//! fragment lies in its edge's box and within `sqrt(2)/2` of a cell of the edge. Two
+//! fragments (or a fragment and an uncut edge) that meet therefore come from two edges
+//! whose boxes meet and which come within `sqrt(2)` cells of each other: farther apart
+//! than [`margin`], or with disjoint boxes, their fragments cannot meet.
+//!
+//! So the first pass records every pair of edges whose boxes meet and which it cannot
+//! prove farther apart than the margin (`compare` with [`NearPairs`]; pairs the sweep
+//! settles without a walk included), and [`settled`] compares again only the fragments
+//! of those pairs, and the fragments of each cut edge among themselves. Two edges of
+//! one monotone chain need no look: their boxes meet at most at their common vertex (a
+//! corner of both), where their fragments can meet only end to end.
+//!
+//! Full snap rounding (Hobby) proves more, that no fragment passes through a hot pixel
+//! its edge missed, but needs cells of one size; beyond `2^53` grid units these cells
+//! grow with the magnitude, and the argument here needs only a bound on the rounding.
+
+use super::{Chain, Found};
+use crate::bits::Bits;
+use crate::grid::{gap_above, Point};
+use crate::predicates::{dot, line_cross};
+use crate::shape::Segment;
+use crate::split::pair_cuts;
+
+/// Edge `i` of chain `c` and edge `j` of chain `d` (`[c, i, d, j]`): a pair of edges the
+/// first pass found near each other.
+pub(super) type EdgePair = [u32; 4];
+
+/// A cut edge and its fragments: `[chain, edge, start, count]`, the fragments being
+/// `pts[start + 2k] .. pts[start + 2k + 1]` for `k < count`, in order along the edge.
+pub(super) type CutEdge = [u32; 4];
+
+/// What the first pass records: the pairs of edges that may come within `margin` of
+/// each other.
+pub(super) struct NearPairs {
+    pub(super) margin: i64,
+    pub(super) pairs: Vec<EdgePair>,
+}
+
+/// Up to this many fragments of a cut edge are all tested against a segment near it;
+/// beyond, only those whose projection on the edge overlaps the segment's.
+const FEW: u32 = 4;
+
+/// Two cells at the largest magnitude of `pts`: no cut point is farther than half a cell
+/// from its edge in x or y, so fragments of two edges farther apart than this never meet.
+///
+/// ```text
+/// margin(&[Point { x: 3, y: -5 }]) == 2        (cells of one unit below 2^53)
+/// margin(&[Point { x: 1 << 60, y: 0 }]) == 512 (2^8 units at 2^60)
+/// ```
+pub(super) fn margin(pts: &[Point]) -> i64 {
+    let largest = pts
+        .iter()
+        .map(|p| p.x.abs().max(p.y.abs()))
+        .max()
+        .unwrap_or(0);
+    2 * gap_above(largest)
+}
+
+/// Whether the first pass's cuts left the arrangement noded, judged from its near pairs
+/// (module docs): every near pair with a cut edge is compared again, fragment against
+/// fragment or against the uncut edge, and the fragments of each cut edge among
+/// themselves. Marks in `nodes` the vertices of uncut edges that a fragment ends at (a
+/// crossing rounded onto a vertex, an edge cut at another's vertex): a second pass would
+/// have found them as common vertices. `false` when any two still meet other than at
+/// common ends, or when the walks would cost more than a full pass; the caller then runs
+/// one.
+///
+/// `chains` are the first pass's, whose indices the pairs and cut edges use; `pts` holds
+/// the fragments after their points.
+pub(super) fn settled(
+    pts: &[Point],
+    chains: &[Chain],
+    cut_edges: &[CutEdge],
+    near: &NearPairs,
+    nodes: &mut Bits,
+) -> bool {
+    let margin = near.margin;
+    let meet = |(a, b): (Point, Point), (c, d): (Point, Point)| {
+        let segment = |a, b| Segment {
+            a,
+            b,
+            wind: [0, 0],
+            ring: 0,
+        };
+        a.x.min(b.x) <= c.x.max(d.x)
+            && c.x.min(d.x) <= a.x.max(b.x)
+            && a.y.min(b.y) <= c.y.max(d.y)
+            && c.y.min(d.y) <= a.y.max(b.y)
+            && pair_cuts(&segment(a, b), &segment(c, d)).is_some()
+    };
+    let fragment = |start: u32, k: u32| {
+        let at = (start + 2 * k) as usize;
+        (pts[at], pts[at + 1])
+    };
+    let at = |c: u32, i: u32| (chains[c as usize].start + i) as usize;
+    // The cut edge starting at each point of the first pass's chains, if any (a search
+    // among a chain's cut edges, twice for every pair, was a tenth of the disc with
+    // holes).
+    let points = chains.iter().map(|c| c.end as usize).max().unwrap_or(0);
+    let mut cut_at = vec![u32::MAX; points];
+    for (k, e) in cut_edges.iter().enumerate() {
+        cut_at[at(e[0], e[1])] = k as u32;
+    }
+    let find = |c: u32, i: u32| {
+        let k = cut_at[at(c, i)];
+        (k != u32::MAX).then(|| cut_edges[k as usize])
+    };
+    // The projections of a cut edge's fragments on it, which come in order.
+    let span = |[c, i, start, _]: CutEdge, k: u32| {
+        let (a, b) = (pts[at(c, i)], pts[at(c, i) + 1]);
+        let (p, q) = fragment(start, k);
+        let (u, v) = (dot(a, b, p), dot(a, b, q));
+        (u.min(v), u.max(v))
+    };
+    // Fragments of one edge: consecutive ones share a cut point, and one that starts
+    // beyond another's end cannot meet it.
+    for &cut in cut_edges {
+        let [_, _, start, count] = cut;
+        for k in 0..count {
+            let end = span(cut, k).1;
+            for l in k + 2..count {
+                if span(cut, l).0 > end {
+                    break;
+                }
+                if meet(fragment(start, k), fragment(start, l)) {
+                    return false;
+                }
+            }
+        }
+    }
+    // Where both edges of many pairs are cut many times (spikes crossing spikes) the
+    // walks would outweigh a full pass: then that is run instead.
+    let budget = 8 * (near.pairs.len() + cut_edges.len());
+    let mut walks = 0usize;
+    for &[c, i, d, j] in &near.pairs {
+        let count = |cut: Option<CutEdge>| cut.map_or(1, |e| e[3] as usize);
+        let (s, t) = (find(c, i), find(d, j));
+        if s.is_some() || t.is_some() {
+            walks += count(s).min(count(t));
+            if walks > budget {
+                return false;
+            }
+        }
+    }
+    // Whether segment `g` meets a fragment of a cut edge other than at common ends; the
+    // fragments that may are a run found by binary search (the spike of a star is cut
+    // hundreds of times, and every edge crossing it is a pair), and none can when `g` is
+    // farther than the margin from the edge's line. With `mark`, `g` is the uncut edge
+    // at `pts[mark]..pts[mark + 1]`, and its ends that are fragment ends are marked.
+    let mut meets_fragment = |cut: CutEdge, g: (Point, Point), mark: Option<usize>| {
+        let [c, i, start, count] = cut;
+        // Fragments `k..end`: all of a few (most cut edges have two or three, and the
+        // edge tests reject them by their boxes), else the run found by search.
+        let (mut k, mut end) = (0, count);
+        if count > FEW {
+            let (a, b) = (pts[at(c, i)], pts[at(c, i) + 1]);
+            if super::far_beside(a, b, line_cross(a, b, g.0), line_cross(a, b, g.1), margin) {
+                return false;
+            }
+            let (u, v) = (dot(a, b, g.0), dot(a, b, g.1));
+            let (lo, hi) = (u.min(v), u.max(v));
+            while k < end {
+                let mid = (k + end) / 2;
+                if span(cut, mid).1 < lo {
+                    k = mid + 1;
+                } else {
+                    end = mid;
+                }
+            }
+            end = k;
+            while end < count && span(cut, end).0 <= hi {
+                end += 1;
+            }
+        }
+        for f in (k..end).map(|k| fragment(start, k)) {
+            if meet(f, g) {
+                return true;
+            }
+            if let Some(e) = mark {
+                for (v, index) in [(g.0, e), (g.1, e + 1)] {
+                    if v == f.0 || v == f.1 {
+                        nodes.set(index);
+                    }
+                }
+            }
+        }
+        false
+    };
+    for &[c, i, d, j] in &near.pairs {
+        let edge = |c: u32, i: u32| (pts[at(c, i)], pts[at(c, i) + 1]);
+        let met = match (find(c, i), find(d, j)) {
+            (None, None) => false,
+            (Some(cut), None) => meets_fragment(cut, edge(d, j), Some(at(d, j))),
+            (None, Some(cut)) => meets_fragment(cut, edge(c, i), Some(at(c, i))),
+            (Some(s), Some(t)) => {
+                // The side with fewer fragments walks, the other searches.
+                let (walk, search) = if s[3] <= t[3] { (s, t) } else { (t, s) };
+                (0..walk[3]).any(|k| meets_fragment(search, fragment(walk[2], k), None))
+            }
+        };
+        if met {
+            return false;
+        }
+    }
+    true
+}
+
+/// For a debug build: whether a full pass over `chains` (after the cuts), from the marks
+/// `before` [`settled`], finds what it found: no cut, and the same vertices to mark
+/// inside a chain as `after`.
+pub(super) fn agrees_with_full_pass(
+    pts: &[Point],
+    chains: &[Chain],
+    before: &Bits,
+    after: &Bits,
+) -> bool {
+    let mut check = Found::default();
+    let mut full = before.clone();
+    super::compare::<false>(
+        pts,
+        chains,
+        false,
+        false,
+        &mut check,
+        &mut full,
+        &mut Vec::new(),
+        None,
+        0,
+    );
+    let inside = |bits: &Bits| -> Vec<usize> {
+        let mut marks = Vec::new();
+        for ch in chains {
+            let mut from = ch.start as usize + 1;
+            while let Some(at) = bits.next(from, ch.end as usize - 1) {
+                marks.push(at);
+                from = at + 1;
+            }
+        }
+        marks
+    };
+    check.cuts.is_empty() && inside(&full) == inside(after)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{apply_cuts, build_chains, compare, snap_to_hot_pixels, RingInput};
+    use super::*;
+
+    fn p(x: i64, y: i64) -> Point {
+        Point { x, y }
+    }
+
+    /// The first pass over `rings` recording its near pairs, its cuts applied: `None`
+    /// without cuts, else whether [`settled`] certified them and whether a full second
+    /// pass agrees (finds no cut and marks the same vertices).
+    fn certify(rings: &[Vec<Point>]) -> Option<(bool, bool)> {
+        let inputs: Vec<RingInput<'_>> = rings
+            .iter()
+            .enumerate()
+            .map(|(t, pts)| RingInput {
+                pts,
+                operand: t % 2,
+                tag: t as u32,
+                watch: false,
+            })
+            .collect();
+        let (mut pts, mut chains) = (Vec::new(), Vec::new());
+        build_chains(&inputs, &mut pts, &mut chains);
+        let mut nodes = Bits::default();
+        nodes.grow(pts.len());
+        let mut found = Found::default();
+        let mut near = NearPairs {
+            margin: margin(&pts),
+            pairs: Vec::new(),
+        };
+        let (record, mut rings_met) = (Some(&mut near), Vec::new());
+        compare::<true>(
+            &pts,
+            &chains,
+            true,
+            false,
+            &mut found,
+            &mut nodes,
+            &mut rings_met,
+            record,
+            0,
+        );
+        snap_to_hot_pixels(&pts, &chains, &mut found);
+        if found.cuts.is_empty() {
+            return None;
+        }
+        let mut cut_edges = Vec::new();
+        let cut = apply_cuts(&mut pts, &chains, found.cuts, Some(&mut cut_edges)).in_x0_order();
+        nodes.grow(pts.len());
+        let before = nodes.clone();
+        let certified = settled(&pts, &chains, &cut_edges, &near, &mut nodes);
+        Some((
+            certified,
+            agrees_with_full_pass(&pts, &cut, &before, &nodes),
+        ))
+    }
+
+    /// Scenes whose rounded crossings crowd (thin triangles a few cells across, at unit
+    /// cells and at 128-unit cells near the grid's limit), spiky stars over squares (long
+    /// edges cut many times, vertical and horizontal edges at chain ends), and a ring
+    /// against itself turned a little: whatever the near pairs certify, a full second
+    /// pass confirms. Many are certified, and among the crowded scenes some need the
+    /// second pass (their rounded fragments meet anew), which the check must not have
+    /// certified.
+    #[test]
+    fn near_pairs_certify_only_what_a_full_pass_confirms() {
+        let mut next = crate::test_rng::uniform(23);
+        let (mut certified, mut needed, mut scenes) = (0, 0, 0);
+        for case in 0..360 {
+            let rings: Vec<Vec<Point>> = match case % 6 {
+                0 | 1 => {
+                    // Cells of one unit, or of 128 units in [2^59, 2^60).
+                    let (base, cell) = if case % 6 == 0 {
+                        (0, 1)
+                    } else {
+                        (1i64 << 59, 128)
+                    };
+                    let at = |x: i64, y: i64| p(base + x * cell, base + y * cell);
+                    (0..16)
+                        .map(|_| {
+                            let (a, b) = ((next(3), next(24)), (21 + next(3), next(24)));
+                            let c = (b.0 - next(2), b.1 + 1);
+                            vec![at(a.0, a.1), at(b.0, b.1), at(c.0, c.1)]
+                        })
+                        .collect()
+                }
+                2 => {
+                    let mut rings: Vec<Vec<Point>> = (0..3)
+                        .map(|_| {
+                            let n = 5 + 2 * next(8) as usize;
+                            let (cx, cy) = (500 + next(200), 500 + next(200));
+                            let mut r: Vec<Point> = (0..n)
+                                .map(|i| {
+                                    let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                                    let len = if i % 2 == 0 {
+                                        300.0 + next(200) as f64
+                                    } else {
+                                        20.0
+                                    };
+                                    p(cx + (len * t.cos()) as i64, cy + (len * t.sin()) as i64)
+                                })
+                                .collect();
+                            r.dedup();
+                            r
+                        })
+                        .collect();
+                    for k in 0..12 {
+                        let (x, y, w) = (200 + 50 * (k % 4), 200 + 50 * (k / 4), 30 + next(30));
+                        rings.push(vec![p(x, y), p(x + w, y), p(x + w, y + w), p(x, y + w)]);
+                    }
+                    rings
+                }
+                4 | 5 => {
+                    // Rings through one apex, nearly parallel there (a fan of single
+                    // edges, or peaks of two-edge chains meeting end to start), and short
+                    // edges crossing them where they are within a cell of each other.
+                    let mut rings: Vec<Vec<Point>> = (0..6)
+                        .map(|_| {
+                            let (y0, y1) = (next(41) - 20, next(41) - 20);
+                            if case % 6 == 4 {
+                                vec![p(0, 0), p(1000, y0), p(999, y0 + 1 + next(3))]
+                            } else {
+                                let (m0, m1) = (y0 / 2 - next(2), y1 / 2 - next(2));
+                                let low = -40 - next(20);
+                                vec![
+                                    p(-1000, y0 - 30),
+                                    p(-500, m0 - 15),
+                                    p(0, 0),
+                                    p(500, m1 - 15),
+                                    p(1000, y1 - 30),
+                                    p(0, low - 1000),
+                                ]
+                            }
+                        })
+                        .collect();
+                    for _ in 0..6 {
+                        let (x, y) = (next(25) - 12, next(9) - 4);
+                        rings.push(vec![
+                            p(x, y),
+                            p(x + 1 + next(3), y + next(7) - 3),
+                            p(x + next(3) - 1, y + 4 + next(4)),
+                        ]);
+                    }
+                    rings
+                }
+                _ => {
+                    let n = 40 + next(40) as usize;
+                    let ring: Vec<(f64, f64)> = (0..n)
+                        .map(|i| {
+                            let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                            let r = 1e6 * (1.0 + 0.3 * ((5 * i) as f64).sin());
+                            (r * t.cos(), r * t.sin())
+                        })
+                        .collect();
+                    let turn = 1e-6 * (1 + next(50)) as f64;
+                    let (c, s) = (turn.cos(), turn.sin());
+                    let a: Vec<Point> = ring.iter().map(|&(x, y)| p(x as i64, y as i64)).collect();
+                    let b = ring
+                        .iter()
+                        .map(|&(x, y)| p((x * c - y * s) as i64, (x * s + y * c) as i64))
+                        .collect();
+                    vec![a, b]
+                }
+            };
+            let rings: Vec<Vec<Point>> = rings.into_iter().filter(|r| r.len() >= 3).collect();
+            let Some((ok, agrees)) = certify(&rings) else {
+                continue;
+            };
+            scenes += 1;
+            assert!(
+                !ok || agrees,
+                "case {case}: certified, but a full pass finds more"
+            );
+            certified += usize::from(ok);
+            needed += usize::from(!agrees);
+        }
+        assert!(scenes >= 200, "{scenes} scenes with cuts");
+        assert!(certified * 3 >= scenes, "{certified} of {scenes} certified");
+        assert!(needed > 0, "no scene needed a second pass");
+    }
+}
