@@ -472,6 +472,9 @@ struct Found {
     cuts: Vec<(u32, u32, Point)>,
     /// Rounded crossings (hot pixels).
     hot: Vec<Point>,
+    /// When recording near pairs: each rounded crossing on each of its two edges, `(chain,
+    /// edge, point)` ([`near::snap`]).
+    crossings: Vec<(u32, u32, Point)>,
 }
 
 /// Compares the edges of every pair of chains that may meet (all pairs when `all`, else
@@ -590,6 +593,13 @@ fn compare<const RECORD: bool>(
                     for v in cs.into_iter().chain(ct).flatten() {
                         if ![sa, sb, ta, tb].contains(&v) {
                             found.hot.push(v);
+                        }
+                    }
+                    // A rounded crossing is the first cut of both (the others are ends).
+                    if let (true, Some(x)) = (recording, cs[0]) {
+                        if ![sa, sb, ta, tb].contains(&x) {
+                            found.crossings.push((c as u32, i as u32, x));
+                            found.crossings.push((d as u32, j as u32, x));
                         }
                     }
                     found
@@ -950,7 +960,18 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
                 0,
             );
         }
-        snap_to_hot_pixels(&pts, &chains, &mut found);
+        // With the near pairs, the hot pixels are found from them (where that is cheap).
+        let before = cfg!(debug_assertions).then(|| found.cuts.len());
+        if recorded && near::snap(&pts, &chains, &near, &mut found) {
+            if let Some(before) = before {
+                debug_assert!(
+                    near::snaps_as_the_search(&pts, &chains, &found, before),
+                    "the near pairs missed a hot pixel"
+                );
+            }
+        } else {
+            snap_to_hot_pixels(&pts, &chains, &mut found);
+        }
         if found.cuts.is_empty() {
             return Ok(noded(pts, &chains, &nodes, nonsimple));
         }

@@ -27,7 +27,7 @@ use crate::bits::Bits;
 use crate::grid::{gap_above, Point};
 use crate::predicates::{dot, line_cross};
 use crate::shape::Segment;
-use crate::split::pair_cuts;
+use crate::split::{pair_cuts, passes_through_cell};
 
 /// Edge `i` of chain `c` and edge `j` of chain `d` (`[c, i, d, j]`): a pair of edges the
 /// first pass found near each other.
@@ -113,12 +113,29 @@ pub(super) fn settled(
         let k = cut_at[at(c, i)];
         (k != u32::MAX).then(|| cut_edges[k as usize])
     };
-    // The projections of a cut edge's fragments on it, which come in order.
-    let span = |[c, i, start, _]: CutEdge, k: u32| {
+    // The projections of a cut edge's fragments on it, which come in order: computed
+    // once for the edges cut more than a few times, which are searched (loading the
+    // fragments' points at every step of every search was a tenth of the disc with
+    // holes), by the fragment's place after the first fragment's point.
+    let base = cut_edges.iter().map(|e| e[2]).min().unwrap_or(0);
+    let project = |[c, i, start, _]: CutEdge, k: u32| {
         let (a, b) = (pts[at(c, i)], pts[at(c, i) + 1]);
         let (p, q) = fragment(start, k);
         let (u, v) = (dot(a, b, p), dot(a, b, q));
         (u.min(v), u.max(v))
+    };
+    let mut spans = vec![(0i128, 0i128); (pts.len() - base as usize) / 2];
+    for &cut in cut_edges.iter().filter(|e| e[3] > FEW) {
+        for k in 0..cut[3] {
+            spans[((cut[2] - base) / 2 + k) as usize] = project(cut, k);
+        }
+    }
+    let span = |cut: CutEdge, k: u32| {
+        if cut[3] > FEW {
+            spans[((cut[2] - base) / 2 + k) as usize]
+        } else {
+            project(cut, k)
+        }
     };
     // Fragments of one edge: consecutive ones share a cut point, and one that starts
     // beyond another's end cannot meet it.
@@ -213,6 +230,105 @@ pub(super) fn settled(
     true
 }
 
+/// Snap rounding's hot pixels ([`super::snap_to_hot_pixels`]) from the near pairs, where
+/// that is cheap: `false`, with nothing done, where it is not.
+///
+/// An edge `u` passing through the cell of a rounded crossing `h` of `s` and `t` has a
+/// point within half a cell of `h` in x and y, and so does `s` (the exact crossing rounds
+/// to `h`): `u` comes within `sqrt(2)` cells of `s`. Its box holds `h` (a cell meets a box
+/// with representable corners only if its point is in the box), and so does `s`'s (a cut
+/// point is in its edge's box): their boxes meet. So `(u, s)` is a near pair, and testing
+/// each near pair's edges against the other's rounded crossings finds every cut the
+/// search over all chains does. The search costs two binary searches a chain (a tenth of
+/// the rotated coastline); this, a few tests a pair. Where an edge has many crossings
+/// (a spike of a star) and many partners, the tests would outnumber the search's.
+pub(super) fn snap(pts: &[Point], chains: &[Chain], near: &NearPairs, found: &mut Found) -> bool {
+    let at = |c: u32, i: u32| (chains[c as usize].start + i) as usize;
+    // The rounded crossings on each edge, by its first point (a counting pass).
+    let points = chains.iter().map(|c| c.end as usize).max().unwrap_or(0);
+    let mut first = vec![0u32; points + 1];
+    for &(c, i, _) in &found.crossings {
+        first[at(c, i) + 1] += 1;
+    }
+    for e in 0..points {
+        first[e + 1] += first[e];
+    }
+    let on = |e: usize| (first[e] as usize, first[e + 1] as usize);
+    let budget = 8 * (near.pairs.len() + found.crossings.len());
+    let work: usize = near
+        .pairs
+        .iter()
+        .map(|&[c, i, d, j]| {
+            let ((s0, s1), (t0, t1)) = (on(at(c, i)), on(at(d, j)));
+            s1 - s0 + t1 - t0
+        })
+        .sum();
+    if work > budget {
+        return false;
+    }
+    let mut hot = vec![Point { x: 0, y: 0 }; found.crossings.len()];
+    let mut next = first.clone();
+    for &(c, i, h) in &found.crossings {
+        let slot = &mut next[at(c, i)];
+        hot[*slot as usize] = h;
+        *slot += 1;
+    }
+    // Cuts edge `i` of chain `c` at each crossing of `from` its cell is passed through by
+    // (not at its own crossings, which cut it already).
+    let mut test = |c: u32, i: u32, from: usize| {
+        let e = at(c, i);
+        let (a, b) = (pts[e], pts[e + 1]);
+        let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
+        let (own0, own1) = on(e);
+        let (h0, h1) = on(from);
+        for &h in &hot[h0..h1] {
+            if h.x >= a.x
+                && h.x <= b.x
+                && h.y >= y0
+                && h.y <= y1
+                && h != a
+                && h != b
+                && !hot[own0..own1].contains(&h)
+            {
+                let s = Segment {
+                    a,
+                    b,
+                    wind: [0, 0],
+                    ring: 0,
+                };
+                if passes_through_cell(&s, h) {
+                    found.cuts.push((c, i, h));
+                }
+            }
+        }
+    };
+    for &[c, i, d, j] in &near.pairs {
+        test(c, i, at(d, j));
+        test(d, j, at(c, i));
+    }
+    true
+}
+
+/// For a debug build: whether the cuts [`snap`] added to `found.cuts` (those from
+/// `before` on) are those the search over all chains adds, but for the crossings' own.
+pub(super) fn snaps_as_the_search(
+    pts: &[Point],
+    chains: &[Chain],
+    found: &Found,
+    before: usize,
+) -> bool {
+    let mut search = Found {
+        hot: found.hot.clone(),
+        ..Found::default()
+    };
+    super::snap_to_hot_pixels(pts, chains, &mut search);
+    let own: std::collections::HashSet<_> = found.crossings.iter().copied().collect();
+    let set = |cuts: &[(u32, u32, Point)]| -> std::collections::BTreeSet<(u32, u32, Point)> {
+        cuts.iter().copied().filter(|k| !own.contains(k)).collect()
+    };
+    set(&found.cuts[before..]) == set(&search.cuts)
+}
+
 /// For a debug build: whether a full pass over `chains` (after the cuts), from the marks
 /// `before` [`settled`], finds what it found: no cut, and the same vertices to mark
 /// inside a chain as `after`.
@@ -258,9 +374,10 @@ mod tests {
         Point { x, y }
     }
 
-    /// The first pass over `rings` recording its near pairs, its cuts applied: `None`
-    /// without cuts, else whether [`settled`] certified them and whether a full second
-    /// pass agrees (finds no cut and marks the same vertices).
+    /// The first pass over `rings` recording its near pairs, its hot pixels found from
+    /// them ([`snap`], checked against the search over all chains), its cuts applied:
+    /// `None` without cuts, else whether [`settled`] certified them and whether a full
+    /// second pass agrees (finds no cut and marks the same vertices).
     fn certify(rings: &[Vec<Point>]) -> Option<(bool, bool)> {
         let inputs: Vec<RingInput<'_>> = rings
             .iter()
@@ -293,7 +410,15 @@ mod tests {
             record,
             0,
         );
-        snap_to_hot_pixels(&pts, &chains, &mut found);
+        let before = found.cuts.len();
+        if snap(&pts, &chains, &near, &mut found) {
+            assert!(
+                snaps_as_the_search(&pts, &chains, &found, before),
+                "snap missed a cut"
+            );
+        } else {
+            snap_to_hot_pixels(&pts, &chains, &mut found);
+        }
         if found.cuts.is_empty() {
             return None;
         }
