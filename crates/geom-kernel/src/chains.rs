@@ -34,7 +34,7 @@ use crate::split::{
 use std::cmp::Ordering;
 
 mod near;
-use near::{CutEdge, EdgePair, NearPairs};
+use near::{far_beside, many_cuts, CutEdge, EdgePair, NearPairs};
 
 /// How many passes of splitting may pass before the kernel reports a fault.
 const MAX_PASSES: usize = 64;
@@ -516,154 +516,133 @@ fn compare<const RECORD: bool>(
     let recording = RECORD;
     debug_assert_eq!(recording, near.is_some());
     let mut stopped = false;
+    let per_pair = |c: usize, d: usize| {
+        let (cc, dc) = (&chains[c], &chains[d]);
+        let p = &pts[cc.start as usize..cc.end as usize];
+        let q = &pts[dc.start as usize..dc.end as usize];
+        let (pc, qc) = (cc.start as usize, dc.start as usize);
+        // Whether the boxes of two edges meet (edges run forward in x).
+        let boxes_meet = |(sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
+            sa.x <= tb.x
+                && ta.x <= sb.x
+                && sa.y.min(sb.y) <= ta.y.max(tb.y)
+                && ta.y.min(tb.y) <= sa.y.max(sb.y)
+        };
+        // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
+        // meet (the caller has their points at hand).
+        let mut edge = |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
+            let (x1, x2) = (line_cross(sa, sb, ta), line_cross(sa, sb, tb));
+            let (o1, o2) = (x1.cmp(&0), x2.cmp(&0));
+            // `t` strictly on one side of `s`'s line (most pairs whose boxes meet): no
+            // contact, and no common vertex to mark.
+            let one_side = o1 == o2 && o1 != Ordering::Equal;
+            // Recorded unless provably farther apart than the margin (by either line), or
+            // coincident: those are cut at the same points (by the same pairs), so their
+            // fragments coincide.
+            if recording
+                && !(one_side && far_beside(sa, sb, x1, x2, margin))
+                && !far_beside(
+                    ta,
+                    tb,
+                    line_cross(ta, tb, sa),
+                    line_cross(ta, tb, sb),
+                    margin,
+                )
+                && (sa, sb) != (ta, tb)
+            {
+                close.push([c as u32, i as u32, d as u32, j as u32]);
+            }
+            if one_side {
+                return;
+            }
+            for (k, v) in [(i, sa), (i + 1, sb)] {
+                let at = if v == ta { j } else { j + 1 };
+                if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
+                    // Marks on chain ends are harmless: `pieces` reads interior ones.
+                    nodes.set(pc + k);
+                    nodes.set(qc + at);
+                    // Two chains of one ring meeting at a vertex other than where the ring
+                    // turns: the ring visits that vertex twice.
+                    if track && cc.watch && cc.tag == dc.tag {
+                        nonsimple.push(cc.tag);
+                    }
+                }
+            }
+            let s = Segment {
+                a: sa,
+                b: sb,
+                wind: cc.wind,
+                ring: cc.tag,
+            };
+            let t = Segment {
+                a: ta,
+                b: tb,
+                wind: dc.wind,
+                ring: dc.tag,
+            };
+            let Some((cs, ct)) = pair_cuts_oriented(&s, &t, o1, o2) else {
+                return;
+            };
+            for v in cs.into_iter().chain(ct).flatten() {
+                if ![sa, sb, ta, tb].contains(&v) {
+                    found.hot.push(v);
+                }
+            }
+            // A rounded crossing is the first cut of both (the others are ends).
+            if let (true, Some(x)) = (recording, cs[0]) {
+                if ![sa, sb, ta, tb].contains(&x) {
+                    found.crossings.push((c as u32, i as u32, x));
+                    found.crossings.push((d as u32, j as u32, x));
+                }
+            }
+            found
+                .cuts
+                .extend(cs.into_iter().flatten().map(|v| (c as u32, i as u32, v)));
+            found
+                .cuts
+                .extend(ct.into_iter().flatten().map(|v| (d as u32, j as u32, v)));
+            if track && cc.watch && cc.tag == dc.tag {
+                nonsimple.push(cc.tag);
+            }
+        };
+        // Short chains (most of a rough input's: squares are two chains of two edges)
+        // every edge against every edge: the bisection's frames and merge cost more there
+        // than the few tests they save. Either way the box test comes before the call:
+        // most pairs of edges fail it, and the edge test is out of line (two thirds of its
+        // calls had been the box test alone).
+        if p.len() <= SHORT && q.len() <= SHORT {
+            for (i, s) in p.windows(2).enumerate() {
+                for (j, t) in q.windows(2).enumerate() {
+                    let (s, t) = ((s[0], s[1]), (t[0], t[1]));
+                    if boxes_meet(s, t) {
+                        edge(i, j, s, t);
+                    }
+                }
+            }
+        } else {
+            edge_pairs(p, q, margin, &mut |i, j| {
+                let (s, t) = ((p[i], p[i + 1]), (q[j], q[j + 1]));
+                if boxes_meet(s, t) {
+                    edge(i, j, s, t);
+                }
+            });
+        }
+        stopped = c < stop_before && many_cuts(found.cuts.len(), c);
+        !stopped
+    };
     chain_pairs(
         pts,
         chains,
         all,
         track,
         recording.then_some(&mut settled),
-        |c, d| {
-            let (cc, dc) = (&chains[c], &chains[d]);
-            let p = &pts[cc.start as usize..cc.end as usize];
-            let q = &pts[dc.start as usize..dc.end as usize];
-            let (pc, qc) = (cc.start as usize, dc.start as usize);
-            // Whether the boxes of two edges meet (edges run forward in x).
-            let boxes_meet = |(sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
-                sa.x <= tb.x
-                    && ta.x <= sb.x
-                    && sa.y.min(sb.y) <= ta.y.max(tb.y)
-                    && ta.y.min(tb.y) <= sa.y.max(sb.y)
-            };
-            // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
-            // meet (the caller has their points at hand).
-            let mut edge =
-                |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
-                    let (x1, x2) = (line_cross(sa, sb, ta), line_cross(sa, sb, tb));
-                    let (o1, o2) = (x1.cmp(&0), x2.cmp(&0));
-                    // `t` strictly on one side of `s`'s line (most pairs whose boxes meet): no
-                    // contact, and no common vertex to mark.
-                    let one_side = o1 == o2 && o1 != Ordering::Equal;
-                    // Recorded unless provably farther apart than the margin (by either line), or
-                    // coincident: those are cut at the same points (by the same pairs), so their
-                    // fragments coincide.
-                    if recording
-                        && !(one_side && far_beside(sa, sb, x1, x2, margin))
-                        && !far_beside(
-                            ta,
-                            tb,
-                            line_cross(ta, tb, sa),
-                            line_cross(ta, tb, sb),
-                            margin,
-                        )
-                        && (sa, sb) != (ta, tb)
-                    {
-                        close.push([c as u32, i as u32, d as u32, j as u32]);
-                    }
-                    if one_side {
-                        return;
-                    }
-                    for (k, v) in [(i, sa), (i + 1, sb)] {
-                        let at = if v == ta { j } else { j + 1 };
-                        if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
-                            // Marks on chain ends are harmless: `pieces` reads interior ones.
-                            nodes.set(pc + k);
-                            nodes.set(qc + at);
-                            // Two chains of one ring meeting at a vertex other than where the ring
-                            // turns: the ring visits that vertex twice.
-                            if track && cc.watch && cc.tag == dc.tag {
-                                nonsimple.push(cc.tag);
-                            }
-                        }
-                    }
-                    let s = Segment {
-                        a: sa,
-                        b: sb,
-                        wind: cc.wind,
-                        ring: cc.tag,
-                    };
-                    let t = Segment {
-                        a: ta,
-                        b: tb,
-                        wind: dc.wind,
-                        ring: dc.tag,
-                    };
-                    let Some((cs, ct)) = pair_cuts_oriented(&s, &t, o1, o2) else {
-                        return;
-                    };
-                    for v in cs.into_iter().chain(ct).flatten() {
-                        if ![sa, sb, ta, tb].contains(&v) {
-                            found.hot.push(v);
-                        }
-                    }
-                    // A rounded crossing is the first cut of both (the others are ends).
-                    if let (true, Some(x)) = (recording, cs[0]) {
-                        if ![sa, sb, ta, tb].contains(&x) {
-                            found.crossings.push((c as u32, i as u32, x));
-                            found.crossings.push((d as u32, j as u32, x));
-                        }
-                    }
-                    found
-                        .cuts
-                        .extend(cs.into_iter().flatten().map(|v| (c as u32, i as u32, v)));
-                    found
-                        .cuts
-                        .extend(ct.into_iter().flatten().map(|v| (d as u32, j as u32, v)));
-                    if track && cc.watch && cc.tag == dc.tag {
-                        nonsimple.push(cc.tag);
-                    }
-                };
-            // Short chains (most of a rough input's: squares are two chains of two edges)
-            // every edge against every edge: the bisection's frames and merge cost more there
-            // than the few tests they save. Either way the box test comes before the call:
-            // most pairs of edges fail it, and the edge test is out of line (two thirds of its
-            // calls had been the box test alone).
-            if p.len() <= SHORT && q.len() <= SHORT {
-                for (i, s) in p.windows(2).enumerate() {
-                    for (j, t) in q.windows(2).enumerate() {
-                        let (s, t) = ((s[0], s[1]), (t[0], t[1]));
-                        if boxes_meet(s, t) {
-                            edge(i, j, s, t);
-                        }
-                    }
-                }
-            } else {
-                edge_pairs(p, q, margin, &mut |i, j| {
-                    let (s, t) = ((p[i], p[i + 1]), (q[j], q[j + 1]));
-                    if boxes_meet(s, t) {
-                        edge(i, j, s, t);
-                    }
-                });
-            }
-            stopped = c < stop_before && many_cuts(found.cuts.len(), c);
-            !stopped
-        },
+        per_pair,
     );
     if let Some(near) = near {
         near.pairs.append(&mut settled);
         near.pairs.append(&mut close);
     }
     !stopped
-}
-
-/// Whether `cuts` cuts in the sweep's first `chains` chains are many enough that
-/// recording the near pairs costs less than the second pass it spares: at least 16, and
-/// one for every two chains. Recording costs every pair of edges whose boxes meet two
-/// more orientations and the pairs a push; the second pass costs a sweep over every
-/// chain, worth sparing where most are cut (spiky stars have 15 cuts a chain, the disc
-/// with holes 4, the rotated coastline 1.5) and not where few are (the grid of squares
-/// against a square, 0.1).
-fn many_cuts(cuts: usize, chains: usize) -> bool {
-    cuts >= 16 && 2 * cuts >= chains
-}
-
-/// Whether the two points whose cross products with the line `a → b` are `c1` and `c2`
-/// ([`line_cross`]) lie strictly on one side of it and farther than `m` from it. Exact
-/// and conservative: `|c|` is `|b - a|` times the distance, and `|b - a|` is at most
-/// `|dx| + |dy|`.
-fn far_beside(a: Point, b: Point, c1: i128, c2: i128, m: i64) -> bool {
-    let reach = m.unsigned_abs() as u128
-        * ((b.x - a.x).unsigned_abs() as u128 + (b.y - a.y).unsigned_abs() as u128);
-    c1.signum() == c2.signum() && c1.unsigned_abs() > reach && c2.unsigned_abs() > reach
 }
 
 /// Chains of up to this many points are compared edge against edge in [`compare`].

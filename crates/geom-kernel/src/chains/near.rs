@@ -44,6 +44,47 @@ pub(super) struct NearPairs {
     pub(super) pairs: Vec<EdgePair>,
 }
 
+/// Whether `cuts` cuts in the sweep's first `chains` chains are many enough that
+/// recording the near pairs costs less than the second pass it spares: at least 16, and
+/// one for every two chains. Recording costs every pair of edges whose boxes meet two
+/// more orientations and the pairs a push; the second pass costs a sweep over every
+/// chain, worth sparing where most are cut (spiky stars have 15 cuts a chain, the disc
+/// with holes 4, the rotated coastline 1.5) and not where few are (the grid of squares
+/// against a square, 0.1).
+pub(super) fn many_cuts(cuts: usize, chains: usize) -> bool {
+    cuts >= 16 && 2 * cuts >= chains
+}
+
+/// Whether the two points whose cross products with the line `a → b` are `c1` and `c2`
+/// ([`line_cross`]) lie strictly on one side of it and farther than `m` from it. Exact
+/// and conservative: `|c|` is `|b - a|` times the distance, and `|b - a|` is at most
+/// `|dx| + |dy|`.
+pub(super) fn far_beside(a: Point, b: Point, c1: i128, c2: i128, m: i64) -> bool {
+    let reach = m.unsigned_abs() as u128
+        * ((b.x - a.x).unsigned_abs() as u128 + (b.y - a.y).unsigned_abs() as u128);
+    c1.signum() == c2.signum() && c1.unsigned_abs() > reach && c2.unsigned_abs() > reach
+}
+
+/// The index in `pts` of the first point of edge `i` of chain `c`.
+fn edge_start(chains: &[Chain], c: u32, i: u32) -> usize {
+    (chains[c as usize].start + i) as usize
+}
+
+/// How many of `pts` the chains reach: the range of the edges' first points.
+fn points_of(chains: &[Chain]) -> usize {
+    chains.iter().map(|c| c.end as usize).max().unwrap_or(0)
+}
+
+/// The segment from `a` to `b`, for the predicates that read only its ends.
+fn bare(a: Point, b: Point) -> Segment {
+    Segment {
+        a,
+        b,
+        wind: [0, 0],
+        ring: 0,
+    }
+}
+
 /// Up to this many fragments of a cut edge are all tested against a segment near it;
 /// beyond, only those whose projection on the edge overlaps the segment's.
 const FEW: u32 = 4;
@@ -84,27 +125,21 @@ pub(super) fn settled(
 ) -> bool {
     let margin = near.margin;
     let meet = |(a, b): (Point, Point), (c, d): (Point, Point)| {
-        let segment = |a, b| Segment {
-            a,
-            b,
-            wind: [0, 0],
-            ring: 0,
-        };
         a.x.min(b.x) <= c.x.max(d.x)
             && c.x.min(d.x) <= a.x.max(b.x)
             && a.y.min(b.y) <= c.y.max(d.y)
             && c.y.min(d.y) <= a.y.max(b.y)
-            && pair_cuts(&segment(a, b), &segment(c, d)).is_some()
+            && pair_cuts(&bare(a, b), &bare(c, d)).is_some()
     };
     let fragment = |start: u32, k: u32| {
         let at = (start + 2 * k) as usize;
         (pts[at], pts[at + 1])
     };
-    let at = |c: u32, i: u32| (chains[c as usize].start + i) as usize;
+    let at = |c: u32, i: u32| edge_start(chains, c, i);
     // The cut edge starting at each point of the first pass's chains, if any (a search
     // among a chain's cut edges, twice for every pair, was a tenth of the disc with
     // holes).
-    let points = chains.iter().map(|c| c.end as usize).max().unwrap_or(0);
+    let points = points_of(chains);
     let mut cut_at = vec![u32::MAX; points];
     for (k, e) in cut_edges.iter().enumerate() {
         cut_at[at(e[0], e[1])] = k as u32;
@@ -179,7 +214,7 @@ pub(super) fn settled(
         let (mut k, mut end) = (0, count);
         if count > FEW {
             let (a, b) = (pts[at(c, i)], pts[at(c, i) + 1]);
-            if super::far_beside(a, b, line_cross(a, b, g.0), line_cross(a, b, g.1), margin) {
+            if far_beside(a, b, line_cross(a, b, g.0), line_cross(a, b, g.1), margin) {
                 return false;
             }
             let (u, v) = (dot(a, b, g.0), dot(a, b, g.1));
@@ -243,9 +278,9 @@ pub(super) fn settled(
 /// the rotated coastline); this, a few tests a pair. Where an edge has many crossings
 /// (a spike of a star) and many partners, the tests would outnumber the search's.
 pub(super) fn snap(pts: &[Point], chains: &[Chain], near: &NearPairs, found: &mut Found) -> bool {
-    let at = |c: u32, i: u32| (chains[c as usize].start + i) as usize;
+    let at = |c: u32, i: u32| edge_start(chains, c, i);
     // The rounded crossings on each edge, by its first point (a counting pass).
-    let points = chains.iter().map(|c| c.end as usize).max().unwrap_or(0);
+    let points = points_of(chains);
     let mut first = vec![0u32; points + 1];
     for &(c, i, _) in &found.crossings {
         first[at(c, i) + 1] += 1;
@@ -289,16 +324,9 @@ pub(super) fn snap(pts: &[Point], chains: &[Chain], near: &NearPairs, found: &mu
                 && h != a
                 && h != b
                 && !hot[own0..own1].contains(&h)
+                && passes_through_cell(&bare(a, b), h)
             {
-                let s = Segment {
-                    a,
-                    b,
-                    wind: [0, 0],
-                    ring: 0,
-                };
-                if passes_through_cell(&s, h) {
-                    found.cuts.push((c, i, h));
-                }
+                found.cuts.push((c, i, h));
             }
         }
     };
