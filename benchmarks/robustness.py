@@ -609,7 +609,10 @@ def write_report(args: argparse.Namespace) -> str:
         "## Fuzzing",
         "",
         "- cargo-fuzz (`cd crates/geom-kernel && cargo +nightly fuzz run boolean -- "
-        f"-max_total_time=N`): {fuzz_rust}.",
+        f"-max_total_time=N`): {fuzz_rust}. The target is built with debug assertions, "
+        "and under `cfg(fuzzing)` the noder certifies the first pass's cuts from its near "
+        "pairs on every input with a cut, so each input also checks the certificate and "
+        "the snap from the pairs against a full second pass and the search over all chains.",
         "- hypothesis (`GEOM_FUZZ_EXAMPLES=N .venv/bin/python -m pytest -q tests/test_fuzz.py`; "
         f"CI runs 80 derandomized examples per property): {fuzz_python}.",
         "- Every failure found becomes a named case in `tests/fixtures/regressions/` "

@@ -52,6 +52,12 @@ pub(super) struct NearPairs {
 /// with holes 4, the rotated coastline 1.5) and not where few are (the grid of squares
 /// against a square, 0.1).
 pub(super) fn many_cuts(cuts: usize, chains: usize) -> bool {
+    // Under the fuzzer (whose inputs are a few dozen vertices) any cut will do, so that
+    // the certificate, and the debug builds' checks of it against a full pass, run on
+    // every input with a cut.
+    if cfg!(fuzzing) {
+        return cuts > 0;
+    }
     cuts >= 16 && 2 * cuts >= chains
 }
 
