@@ -951,6 +951,9 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
         } else {
             snap_to_hot_pixels(&pts, &chains, &mut found);
         }
+        // The crossings have cut their edges and found their hot pixels: freed before the
+        // fragments are made.
+        (found.hot, found.crossings) = (Vec::new(), Vec::new());
         if found.cuts.is_empty() {
             return Ok(noded(pts, &chains, &nodes, nonsimple));
         }
@@ -972,6 +975,9 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
                         "the near pairs missed a contact"
                     );
                 }
+                // Only the pieces are left to make: the first pass's chains and records
+                // go first (they were a quarter of the rotated coastline's peak).
+                drop((cut_edges, chains, near));
                 return Ok(noded(pts, &cut.unordered(), &nodes, nonsimple));
             }
         }

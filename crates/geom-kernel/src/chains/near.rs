@@ -152,40 +152,43 @@ pub(super) fn settled(
     }
     let find = |c: u32, i: u32| {
         let k = cut_at[at(c, i)];
-        (k != u32::MAX).then(|| cut_edges[k as usize])
+        (k != u32::MAX).then_some(k as usize)
     };
     // The projections of a cut edge's fragments on it, which come in order: computed
     // once for the edges cut more than a few times, which are searched (loading the
     // fragments' points at every step of every search was a tenth of the disc with
-    // holes), by the fragment's place after the first fragment's point.
-    let base = cut_edges.iter().map(|e| e[2]).min().unwrap_or(0);
+    // holes), from the cut edge's place in `offset` on (only those edges have one).
     let project = |[c, i, start, _]: CutEdge, k: u32| {
         let (a, b) = (pts[at(c, i)], pts[at(c, i) + 1]);
         let (p, q) = fragment(start, k);
         let (u, v) = (dot(a, b, p), dot(a, b, q));
         (u.min(v), u.max(v))
     };
-    let mut spans = vec![(0i128, 0i128); (pts.len() - base as usize) / 2];
-    for &cut in cut_edges.iter().filter(|e| e[3] > FEW) {
-        for k in 0..cut[3] {
-            spans[((cut[2] - base) / 2 + k) as usize] = project(cut, k);
-        }
+    let long: usize = cut_edges
+        .iter()
+        .filter(|e| e[3] > FEW)
+        .map(|e| e[3] as usize)
+        .sum();
+    let (mut offset, mut spans) = (vec![0u32; cut_edges.len()], Vec::with_capacity(long));
+    for (e, &cut) in cut_edges.iter().enumerate().filter(|(_, e)| e[3] > FEW) {
+        offset[e] = spans.len() as u32;
+        spans.extend((0..cut[3]).map(|k| project(cut, k)));
     }
-    let span = |cut: CutEdge, k: u32| {
+    let span = |e: usize, k: u32| {
+        let cut = cut_edges[e];
         if cut[3] > FEW {
-            spans[((cut[2] - base) / 2 + k) as usize]
+            spans[(offset[e] + k) as usize]
         } else {
             project(cut, k)
         }
     };
     // Fragments of one edge: consecutive ones share a cut point, and one that starts
     // beyond another's end cannot meet it.
-    for &cut in cut_edges {
-        let [_, _, start, count] = cut;
+    for (e, &[_, _, start, count]) in cut_edges.iter().enumerate() {
         for k in 0..count {
-            let end = span(cut, k).1;
+            let end = span(e, k).1;
             for l in k + 2..count {
-                if span(cut, l).0 > end {
+                if span(e, l).0 > end {
                     break;
                 }
                 if meet(fragment(start, k), fragment(start, l)) {
@@ -199,7 +202,7 @@ pub(super) fn settled(
     let budget = 8 * (near.pairs.len() + cut_edges.len());
     let mut walks = 0usize;
     for &[c, i, d, j] in &near.pairs {
-        let count = |cut: Option<CutEdge>| cut.map_or(1, |e| e[3] as usize);
+        let count = |cut: Option<usize>| cut.map_or(1, |e| cut_edges[e][3] as usize);
         let (s, t) = (find(c, i), find(d, j));
         if s.is_some() || t.is_some() {
             walks += count(s).min(count(t));
@@ -213,8 +216,8 @@ pub(super) fn settled(
     // hundreds of times, and every edge crossing it is a pair), and none can when `g` is
     // farther than the margin from the edge's line. With `mark`, `g` is the uncut edge
     // at `pts[mark]..pts[mark + 1]`, and its ends that are fragment ends are marked.
-    let mut meets_fragment = |cut: CutEdge, g: (Point, Point), mark: Option<usize>| {
-        let [c, i, start, count] = cut;
+    let mut meets_fragment = |cut: usize, g: (Point, Point), mark: Option<usize>| {
+        let [c, i, start, count] = cut_edges[cut];
         // Fragments `k..end`: all of a few (most cut edges have two or three, and the
         // edge tests reject them by their boxes), else the run found by search.
         let (mut k, mut end) = (0, count);
@@ -260,8 +263,13 @@ pub(super) fn settled(
             (None, Some(cut)) => meets_fragment(cut, edge(c, i), Some(at(c, i))),
             (Some(s), Some(t)) => {
                 // The side with fewer fragments walks, the other searches.
-                let (walk, search) = if s[3] <= t[3] { (s, t) } else { (t, s) };
-                (0..walk[3]).any(|k| meets_fragment(search, fragment(walk[2], k), None))
+                let (walk, search) = if cut_edges[s][3] <= cut_edges[t][3] {
+                    (s, t)
+                } else {
+                    (t, s)
+                };
+                let [_, _, start, count] = cut_edges[walk];
+                (0..count).any(|k| meets_fragment(search, fragment(start, k), None))
             }
         };
         if met {
