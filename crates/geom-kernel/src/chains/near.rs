@@ -5,7 +5,7 @@
 //! cut points of crossings rounded to the grid, and hot points the edge passes through
 //! the cell of. Each cut point is inside the edge's box and within half a cell of the
 //! edge in x and in y (a cell being the gap between neighbouring representable
-//! coordinates, at most [`margin`]'s half-cell at the scene's largest magnitude), so every
+//! coordinates, at most half of [`margin`] at the scene's largest magnitude), so every
 //! fragment lies in its edge's box and within `sqrt(2)/2` of a cell of the edge. Two
 //! fragments (or a fragment and an uncut edge) that meet therefore come from two edges
 //! whose boxes meet and which come within `sqrt(2)` cells of each other: farther apart
@@ -16,7 +16,9 @@
 //! settles without a walk included), and [`settled`] compares again only the fragments
 //! of those pairs, and the fragments of each cut edge among themselves. Two edges of
 //! one monotone chain need no look: their boxes meet at most at their common vertex (a
-//! corner of both), where their fragments can meet only end to end.
+//! corner of both), where their fragments can meet only end to end. The same pairs
+//! find the first pass's hot pixels ([`snap`]): an edge through the cell of a rounded
+//! crossing is near both edges that cross there.
 //!
 //! Full snap rounding (Hobby) proves more, that no fragment passes through a hot pixel
 //! its edge missed, but needs cells of one size; beyond `2^53` grid units these cells
