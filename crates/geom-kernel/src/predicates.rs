@@ -98,7 +98,7 @@ pub fn doubled_area(ring: &[Point]) -> I256 {
 /// `a + t (b - a) = a + (b - a) · num / den`. `num` (twice the area of triangle `a c d`)
 /// is at most 2^122 and `den` at most 2^123, both exact in `i128`; `(b - a) · num` needs
 /// up to 183 bits, so its quotient by `den` is found from a floating point estimate and
-/// an exact remainder ([`quotient`]). The exact point lies strictly between `a` and `b`,
+/// an exact remainder (`quotient`). The exact point lies strictly between `a` and `b`,
 /// whose coordinates are representable, so the rounded one lies between them too
 /// (within the grid's bounds).
 pub fn crossing_point(a: Point, b: Point, c: Point, d: Point) -> Point {
