@@ -387,6 +387,16 @@ fn band_box(ch: &Chain, pts: &[Point], lo: i64, height: i64) -> [i64; 4] {
     [x0, y0, x1, y1]
 }
 
+/// Whether the boxes of two segments meet, each given by its ends in sweep order (so x
+/// runs forward; y either way): edges and fragments of chains, and the ends of a run of
+/// a chain, whose box is theirs (monotone in x and y).
+fn boxes_meet((a0, a1): (Point, Point), (b0, b1): (Point, Point)) -> bool {
+    a0.x <= b1.x
+        && b0.x <= a1.x
+        && a0.y.min(a1.y) <= b0.y.max(b1.y)
+        && b0.y.min(b1.y) <= a0.y.max(a1.y)
+}
+
 /// Calls `f(i, j)` for the edges `p[i]..p[i + 1]` and `q[j]..q[j + 1]` of two
 /// monotone chains whose boxes may meet: recursive bisection of the chains' index ranges
 /// (the box of a range of a chain monotone in x and y is the box of its two ends), down
@@ -400,12 +410,6 @@ fn edge_pairs(p: &[Point], q: &[Point], margin: i64, f: &mut impl FnMut(usize, u
     const LEAF: usize = 16;
     /// A single edge tests a range for lying beside its line from this many edges on.
     const BESIDE_MIN: usize = 2;
-    fn meets(a0: Point, a1: Point, b0: Point, b1: Point) -> bool {
-        a0.x <= b1.x
-            && b0.x <= a1.x
-            && a0.y.min(a1.y) <= b0.y.max(b1.y)
-            && b0.y.min(b1.y) <= a0.y.max(a1.y)
-    }
     /// Whether the box of a monotone range from `lo` to `hi`, widened by `m` on every
     /// side, lies strictly on one side of the line through `a` and `b` (exact
     /// orientations of its corners): then every point of the range is farther than `m`
@@ -426,7 +430,7 @@ fn edge_pairs(p: &[Point], q: &[Point], margin: i64, f: &mut impl FnMut(usize, u
         m: i64,
         f: &mut impl FnMut(usize, usize),
     ) {
-        if !meets(p[i0], p[i1], q[j0], q[j1]) {
+        if !boxes_meet((p[i0], p[i1]), (q[j0], q[j1])) {
             return;
         }
         let (ni, nj) = (i1 - i0, j1 - j0);
@@ -521,13 +525,6 @@ fn compare<const RECORD: bool>(
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
         let (pc, qc) = (cc.start as usize, dc.start as usize);
-        // Whether the boxes of two edges meet (edges run forward in x).
-        let boxes_meet = |(sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
-            sa.x <= tb.x
-                && ta.x <= sb.x
-                && sa.y.min(sb.y) <= ta.y.max(tb.y)
-                && ta.y.min(tb.y) <= sa.y.max(sb.y)
-        };
         // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
         // meet (the caller has their points at hand).
         let mut edge = |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {

@@ -24,7 +24,7 @@
 //! its edge missed, but needs cells of one size; beyond `2^53` grid units these cells
 //! grow with the magnitude, and the argument here needs only a bound on the rounding.
 
-use super::{Chain, Found};
+use super::{boxes_meet, Chain, Found};
 use crate::bits::Bits;
 use crate::grid::{gap_above, Point};
 use crate::predicates::{dot, line_cross};
@@ -132,12 +132,9 @@ pub(super) fn settled(
     nodes: &mut Bits,
 ) -> bool {
     let margin = near.margin;
-    let meet = |(a, b): (Point, Point), (c, d): (Point, Point)| {
-        a.x.min(b.x) <= c.x.max(d.x)
-            && c.x.min(d.x) <= a.x.max(b.x)
-            && a.y.min(b.y) <= c.y.max(d.y)
-            && c.y.min(d.y) <= a.y.max(b.y)
-            && pair_cuts(&bare(a, b), &bare(c, d)).is_some()
+    // Fragments (stored in sweep order) and edges: their boxes first.
+    let meet = |s: (Point, Point), t: (Point, Point)| {
+        boxes_meet(s, t) && pair_cuts(&bare(s.0, s.1), &bare(t.0, t.1)).is_some()
     };
     let fragment = |start: u32, k: u32| {
         let at = (start + 2 * k) as usize;
