@@ -42,7 +42,9 @@ RUN apt-get update \
     && rm -rf /var/lib/apt/lists/*
 
 COPY --from=builder /dist/*.whl /tmp/wheels/
-RUN pip install /tmp/wheels/*.whl && rm -rf /tmp/wheels
+# the wheel's `service` extra: FastAPI, uvicorn, prometheus-client
+RUN for wheel in /tmp/wheels/*.whl; do pip install "${wheel}[service]"; done \
+    && rm -rf /tmp/wheels
 
 RUN useradd --system --uid 10001 --no-create-home --home-dir /nonexistent \
         --shell /usr/sbin/nologin geom

@@ -96,11 +96,17 @@ def serve(host: str, port: int, workers: int) -> None:
     Limits and options come from GEOM_* environment variables (see
     docs/service.md); options default to GEOM_HOST, GEOM_PORT and GEOM_WORKERS.
     """
-    import uvicorn  # only this command needs it
+    try:  # the service is the extra geom[service]: only this command needs it
+        import uvicorn
 
-    from service.pool import default_processes
-    from service.settings import Settings
-
+        from service.pool import default_processes
+        from service.settings import Settings
+    except ImportError as error:
+        _fail(
+            f"geom serve needs the service extra ({error.name or error} is missing): "
+            "pip install 'geom[service]'",
+            1,
+        )
     try:
         Settings.from_environment()  # a bad GEOM_* value fails here, not per request
     except ValueError as error:
