@@ -14,9 +14,30 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["RULES", "cross_section"]
+__all__ = ["RULES", "boolean", "cross_section"]
 
 RULES = ("evenodd", "nonzero", "positive", "negative")
+
+
+def boolean(op: str, a: Any, b: Any) -> Any:
+    """``op`` (``union``, ``intersection``, ``difference``, ``xor``) of two CrossSections:
+    the ``+ ^ -`` operators, and xor as ``(a - b) + (b - a)`` (CrossSection has none).
+
+    >>> import numpy as np
+    >>> unit = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> a, b = cross_section([unit]), cross_section([unit + [0.5, 0.0]])
+    >>> [boolean(op, a, b).area() for op in ("union", "intersection", "difference", "xor")]
+    [1.5, 0.5, 0.5, 1.0]
+    """
+    if op == "union":
+        return a + b
+    if op == "intersection":
+        return a ^ b
+    if op == "difference":
+        return a - b
+    if op == "xor":
+        return (a - b) + (b - a)
+    raise ValueError(f"unknown operation {op!r}")
 
 
 def cross_section(contours: Sequence[np.ndarray], rule: str = "nonzero") -> Any:

@@ -258,25 +258,18 @@ MANIFOLD_BITS = 26
 
 
 def _manifold() -> Engine:
-    from benchmarks.cross_sections import cross_section
+    from benchmarks import cross_sections
 
     def convert(a: Polygons, b: Polygons) -> tuple[Any, Any, Frame]:
         frame = _frame(a, b, MANIFOLD_BITS)
         sections = []
         for p in (a, b):
             moved = frame.forward(p.coords)
-            sections.append(cross_section(np.split(moved, p.ring_offsets[1:-1])))
+            sections.append(cross_sections.cross_section(np.split(moved, p.ring_offsets[1:-1])))
         return sections[0], sections[1], frame
 
     def operate(op: str, native: tuple[Any, Any, Frame]) -> Any:
-        a, b, _ = native
-        if op == "union":
-            return a + b
-        if op == "intersection":
-            return a ^ b
-        if op == "difference":
-            return a - b
-        return (a - b) + (b - a)  # CrossSection has no xor
+        return cross_sections.boolean(op, native[0], native[1])
 
     def output(result: Any, native: tuple[Any, Any, Frame]) -> Output:
         coords, offsets = _concat_rings(result.to_polygons())

@@ -528,7 +528,7 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
         "the same case and operation; for geom it is the number the targets use.",
         f"- **Error**: |area - reference| / (|A| + |B|). Cases of at most "
         f"{meta['oracle_max_vertices']} vertices: the reference is the exact rational area "
-        "of `tests/oracle.py` and the output's area is summed exactly too. Larger cases "
+        "of `benchmarks/oracle.py` and the output's area is summed exactly too. Larger cases "
         "(marked ≈): the median area of the *other* engines' valid outputs; output areas "
         "are shoelace sums about each ring's first vertex in extended precision "
         "(numpy longdouble), so the area sum adds no noise, but the reference is only as "

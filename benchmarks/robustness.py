@@ -1,4 +1,4 @@
-"""Robustness report: the stress families of ``tests/stress_cases.py`` through geom,
+"""Robustness report: the stress families of ``benchmarks/stress_cases.py`` through geom,
 shapely (GEOS) and manifold3d (Clipper2), and the bad-input list; writes
 ``docs/robustness.md`` and ``docs/robustness.png``.
 
@@ -11,7 +11,7 @@ Two tiers:
 
 - *exact*: every family at the sizes the rational oracle affords, many cases each;
   each engine's area is compared with the exact area of the true result (bound of
-  ``tests/checks.py``: ``max(1e-12 max(|T|, 1e-3 s^2), 2 P u)``, where u is geom's
+  ``benchmarks/checks.py``: ``max(1e-12 max(|T|, 1e-3 s^2), 2 P u)``, where u is geom's
   rounding step for geom (``checks.rounding_unit``: the grid unit, or the float64 spacing
   of the largest result coordinate) and the float64 resolution ``2^-53 max|x|`` for the
   others);
@@ -53,11 +53,14 @@ import shapely  # noqa: E402
 from shapely.geometry import shape as to_shapely  # noqa: E402
 
 import geom  # noqa: E402
+from benchmarks import (  # noqa: E402
+    checks,
+    cross_sections,
+    oracle,
+)
+from benchmarks import stress_cases as sc  # noqa: E402
+from benchmarks.bad_input_cases import BAD_INPUTS  # noqa: E402
 from benchmarks.cross_sections import cross_section  # noqa: E402
-from tests import checks, oracle  # noqa: E402
-from tests import stress_cases as sc  # noqa: E402
-from tests.bad_input_cases import BAD_INPUTS  # noqa: E402
-from tests.test_against_peers import _manifold_op  # noqa: E402
 
 ENGINES = ("geom", "shapely", "manifold3d", "manifold3d centred")
 OPS = checks.OPS
@@ -185,7 +188,7 @@ def run_manifold(op: str, a: dict, b: dict, centred: bool) -> Outcome:
         rb = [(r - centre) / factor for r in rb]
     start = time.perf_counter()
     try:
-        result = _manifold_op(op, cross_section(ra), cross_section(rb))
+        result = cross_sections.boolean(op, cross_section(ra), cross_section(rb))
         rings = [np.asarray(r) * factor + centre for r in result.to_polygons()]
         # the area of the rings handed back (mapped back from [-1, 1]^2 when centred),
         # as for geom and shapely: the answer a user gets, in float64 where it lies
@@ -534,7 +537,7 @@ def write_report(args: argparse.Namespace) -> str:
         f"{platform.machine()}, Python {platform.python_version()}, geom {geom.__version__}, "
         f"shapely {shapely.__version__} (GEOS {shapely.geos_version_string}), manifold3d "
         f"{version('manifold3d')}). The same generators at bounded sizes are "
-        "`tests/test_stress.py`; the bound is stated in `tests/checks.py`.",
+        "`tests/test_stress.py`; the bound is stated in `benchmarks/checks.py`.",
         "",
         "## The families",
         "",

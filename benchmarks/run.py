@@ -12,8 +12,9 @@ Both write ``docs/benchmarks.md``, ``docs/benchmarks.json`` and ``docs/img/*.png
 (``--output DIR`` puts them elsewhere). ``--families``, ``--ops``, ``--engines``,
 ``--sizes`` (``smallest``, ``quick``, ``full`` or a list of numbers) and ``--repeats``
 narrow or widen a run; ``--from-json docs/benchmarks.json`` rewrites the page and plots
-from saved results without running anything. :func:`main` is the entry point a
-``geom bench`` command can call.
+from saved results without running anything. :func:`main` is the entry point
+(``python -m benchmarks.run --quick``; there is no ``geom bench``: the benchmark needs its
+peers and lives in the source tree).
 
 For every case and operation, every engine runs once (its output is checked for area
 error and validity), then the other ``--repeats - 1`` timed runs follow, round-robin over
@@ -137,7 +138,7 @@ def _exact_truth(case: Case) -> dict[str, Fraction] | None:
     if case.vertices > ORACLE_MAX_VERTICES:
         return None
     try:
-        from tests import oracle
+        from benchmarks import oracle
     except ImportError:  # running outside the source tree
         return None
     return oracle.boolean_areas(case.a.to_geojson(), case.b.to_geojson())

@@ -52,7 +52,7 @@ if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
 import geom  # noqa: E402
-from tests.live_server import LiveServer  # noqa: E402
+from benchmarks.live_server import LiveServer  # noqa: E402
 
 COMMAND = ".venv/bin/python -m benchmarks.service_load --write docs/service.md"
 BEGIN, END = "<!-- service-load:begin -->", "<!-- service-load:end -->"

@@ -47,7 +47,15 @@ from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
 from geom import _overlay, intervals, plane
-from geom._overlay import ON_DEGENERATE, OPERATIONS, OnDegenerate, Problem
+from geom._overlay import (
+    ALIASES,
+    ON_DEGENERATE,
+    OPERATIONS,
+    DegenerateRing,
+    OnDegenerate,
+    Outcome,
+    Problem,
+)
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
@@ -63,26 +71,32 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0"
 
 __all__ = [
+    "ALIASES",
     "FILL_RULES",
     "ON_DEGENERATE",
     "OPERATIONS",
     "DegenerateGeometryWarning",
+    "DegenerateRing",
     "GeoJSONError",
     "GeomError",
     "InvalidGeometryError",
     "KernelError",
+    "Outcome",
     "Problem",
     "Shape",
     "__version__",
     "boolean",
+    "boolean_outcome",
     "difference",
     "intersection",
     "intervals",
+    "operation_name",
     "plane",
     "shape",
     "symmetric_difference",
     "union",
     "union_all",
+    "union_all_outcome",
     "validate",
     "xor",
 ]
@@ -220,6 +234,62 @@ def boolean(
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
     return _overlay.boolean(op, a, b, fill_rule, grid_size, on_degenerate).result()
+
+
+def boolean_outcome(
+    op: str,
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+) -> Outcome:
+    """:func:`boolean` with the dropped input rings reported instead of warned about.
+
+    For front-ends that report degenerate rings themselves (the HTTP service
+    lists them in the result's properties): ``outcome.shape`` is the result,
+    ``outcome.degenerate_rings()`` the dropped rings located as errors are, and
+    ``outcome.degenerate_warning()`` the warning :func:`boolean` would emit.
+
+    Examples
+    --------
+    >>> import geom
+    >>> a = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1]]]}
+    >>> sliver = {"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [0, 0]]]}
+    >>> outcome = geom.boolean_outcome("union", a, sliver)
+    >>> outcome.shape.area, outcome.degenerate_rings()[0].location()
+    (1.0, 'operand b, polygon 0, ring 0 (coordinates[0])')
+    """
+    return _overlay.boolean(op, a, b, fill_rule, grid_size, "ignore")
+
+
+def union_all_outcome(
+    shapes: Iterable[Any], *, fill_rule: str | None = None, grid_size: float | None = None
+) -> Outcome:
+    """:func:`union_all` with the dropped input rings reported (see :func:`boolean_outcome`).
+
+    Examples
+    --------
+    >>> import geom
+    >>> needle = {"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [2, 2]]]}
+    >>> geom.union_all_outcome([needle]).degenerate_rings()[0].operand
+    0
+    """
+    return _overlay.union_all(shapes, fill_rule, grid_size, "ignore")
+
+
+def operation_name(op: str) -> str:
+    """The operation an ``op`` names, its aliases (:data:`ALIASES`) resolved.
+
+    Raises ``ValueError`` for an unknown name.
+
+    Examples
+    --------
+    >>> import geom
+    >>> geom.operation_name("symmetric_difference"), geom.operation_name("union")
+    ('xor', 'union')
+    """
+    return _overlay.check_operation(op)
 
 
 def union(

@@ -30,6 +30,7 @@ from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
     InvalidGeometryError,
+    OperandName,
     format_location,
     format_path,
     operand_name,
@@ -51,39 +52,60 @@ Operand = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]
 
 
 @dataclass(frozen=True, slots=True)
+class DegenerateRing:
+    """One input ring the kernel dropped: where, as an error would say it."""
+
+    operand: OperandName | None
+    polygon: int
+    ring: int
+    path: list[str | int] | None
+    label: str | None = None
+
+    def location(self) -> str:
+        """``operand b, polygon 0, ring 1 (coordinates[1])``."""
+        return format_location(
+            self.operand, self.polygon, self.ring, path=self.path, label=self.label
+        )
+
+
+@dataclass(frozen=True, slots=True)
 class Outcome:
     """A result with the input rings the kernel dropped as degenerate.
 
-    ``on_degenerate`` is the caller's policy for them, applied by :meth:`result`;
-    ``anonymous`` leaves the operand out of messages (a single shape, as in
-    :func:`geom.shape`, where "operand a" would mislead).
+    ``degenerate`` holds ``(position, polygon, ring)`` of each dropped ring;
+    ``names`` says how errors name the operand at each position (``"a"``/``"b"``,
+    the position in ``union_all``, ``None`` for a single shape, where "operand a"
+    would mislead) and ``labels`` names it verbatim instead, when given.
+    ``on_degenerate`` is the caller's policy for them, applied by :meth:`result`.
     """
 
     shape: Shape
     degenerate: list[tuple[int, int, int]]
+    names: list[OperandName | None]
     labels: list[str | None]
     operands: list[Shape]
     on_degenerate: OnDegenerate = "warn"
-    anonymous: bool = False
 
-    def _describe(
-        self, operand: int, polygon: int, ring: int
-    ) -> tuple[str, list[str | int] | None]:
-        """``operand b, polygon 0, ring 1 (geometry.coordinates[1])`` and the JSON path."""
-        label = self.labels[operand] if 0 <= operand < len(self.labels) else None
-        text = format_location(None if self.anonymous else operand, polygon, ring, label=label)
-        path = None
-        if 0 <= operand < len(self.operands):
-            path = self.operands[operand]._path_of(polygon, ring)
-            if path is not None:
-                text += f" ({format_path(path)})"
-        return text, path
+    def degenerate_rings(self) -> list[DegenerateRing]:
+        """The dropped rings, located as errors are (operand name, indices, JSON path)."""
+        return [
+            DegenerateRing(
+                self.names[operand] if 0 <= operand < len(self.names) else operand,
+                polygon,
+                ring,
+                self.operands[operand].path_of(polygon, ring)
+                if 0 <= operand < len(self.operands)
+                else None,
+                self.labels[operand] if 0 <= operand < len(self.labels) else None,
+            )
+            for operand, polygon, ring in self.degenerate
+        ]
 
     def degenerate_warning(self) -> DegenerateGeometryWarning | None:
         """The warning to emit for the dropped rings, if any."""
         if not self.degenerate:
             return None
-        shown = [self._describe(*ring)[0] for ring in self.degenerate[:5]]
+        shown = [ring.location() for ring in self.degenerate_rings()[:5]]
         count = len(self.degenerate)
         more = f"; and {count - len(shown)} more" if count > len(shown) else ""
         noun = "ring" if count == 1 else "rings"
@@ -97,16 +119,17 @@ class Outcome:
         """The error ``on_degenerate="raise"`` raises: the first dropped ring, located."""
         if not self.degenerate:
             return None
-        operand, polygon, ring = self.degenerate[0]
-        text, path = self._describe(operand, polygon, ring)
+        first = self.degenerate_rings()[0]
         others = len(self.degenerate) - 1
         more = f" (and {others} more degenerate ring{'' if others == 1 else 's'})" if others else ""
         return InvalidGeometryError(
-            f"{text}: degenerate ring ({_DEGENERATE}){more}",
-            operand=None if self.anonymous else operand,
-            polygon=polygon,
-            ring=ring,
-            path=path,
+            f"degenerate ring ({_DEGENERATE}){more}",
+            kind="degenerate",
+            operand=first.operand,
+            polygon=first.polygon,
+            ring=first.ring,
+            path=first.path,
+            label=first.label,
         )
 
     def result(self, depth: int = 1) -> Shape:
@@ -171,16 +194,22 @@ def check_grid_size(grid_size: object) -> float | None:
 
 
 def as_shape(
-    obj: Any, fill_rule: str | None, operand: int | None = None, label: str | None = None
+    obj: Any,
+    fill_rule: str | None,
+    operand: OperandName | None = None,
+    label: str | None = None,
 ) -> Shape:
-    """A Shape as is; anything else parsed as GeoJSON with ``fill_rule``."""
+    """A Shape as is; anything else parsed as GeoJSON with ``fill_rule``.
+
+    ``operand`` and ``label`` locate its errors (see :mod:`geom.errors`).
+    """
     if isinstance(obj, Shape):
         return obj
     if obj is None:
         raise GeoJSONError(
-            f"{format_location(operand, label=label) or 'shape'}: expected a GeoJSON object, "
-            "got None",
+            "expected a GeoJSON object, got None",
             operand=operand,
+            label=label if label is not None or operand is not None else "shape",
         )
     layout = parse_geojson(obj, operand=operand, label=label)
     return Shape._from_layout(layout, fill_rule)
@@ -197,10 +226,10 @@ def shape(obj: Any, fill_rule: str | None, on_degenerate: str = "warn") -> Outco
     fill = check_fill_rule(fill_rule)
     result = as_shape(obj, fill)
     if policy == "ignore" or result is obj or result._is_normalized:
-        return Outcome(result, [], [None], [result], policy, anonymous=True)
-    outcome = _run("union_all", [result], [None], None, labels_in_errors=False)
+        return Outcome(result, [], [None], [None], [result], policy)
+    outcome = _run("union_all", [result], [None], [None], None)
     result._normal_form = outcome.shape
-    return Outcome(result, outcome.degenerate, [None], [result], policy, anonymous=True)
+    return Outcome(result, outcome.degenerate, [None], [None], [result], policy)
 
 
 def boolean(
@@ -216,8 +245,8 @@ def boolean(
     fill = check_fill_rule(fill_rule)
     grid = check_grid_size(grid_size)
     policy = check_on_degenerate(on_degenerate)
-    shapes = [as_shape(a, fill, 0), as_shape(b, fill, 1)]
-    return _run(name, shapes, [None, None], grid, on_degenerate=policy)
+    shapes = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
+    return _run(name, shapes, ["a", "b"], [None, None], grid, on_degenerate=policy)
 
 
 def union_all(
@@ -232,33 +261,39 @@ def union_all(
     fill = check_fill_rule(fill_rule)
     grid = check_grid_size(grid_size)
     policy = check_on_degenerate(on_degenerate)
-    operands = []
-    labels: list[str | None] = []
-    for i, obj in enumerate(shapes):
-        label = f"shapes[{i}]"
-        operands.append(as_shape(obj, fill, i, label))
-        labels.append(label)
-    return _run("union_all", operands, labels, grid, on_degenerate=policy)
+    operands = [as_shape(obj, fill, i) for i, obj in enumerate(shapes)]
+    positions: list[OperandName | None] = list(range(len(operands)))
+    return _run(
+        "union_all", operands, positions, [None] * len(operands), grid, on_degenerate=policy
+    )
 
 
-def normalize(shape: Shape) -> Shape:
-    """The normalized form of an input shape: its union with nothing."""
-    return _run("union_all", [shape], [None], None, labels_in_errors=False).shape
+def normalize(shape: Shape, grid_size: float | None = None, label: str | None = None) -> Outcome:
+    """The normalized form of an input shape (its union with nothing), with its
+    dropped rings; ``label`` names the shape in errors and warnings.
+
+    Examples
+    --------
+    >>> square = as_shape({"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1]]]}, None)
+    >>> normalize(square, label="b").shape.area
+    0.5
+    """
+    return _run("union_all", [shape], [None], [label], grid_size)
 
 
 def _run(
     op: str,
     shapes: list[Shape],
+    names: list[OperandName | None],
     labels: list[str | None],
     grid_size: float | None,
     *,
-    labels_in_errors: bool = True,
     on_degenerate: OnDegenerate = "warn",
 ) -> Outcome:
-    dimension = _common_dimension(shapes, labels)
+    dimension = _common_dimension(shapes, names, labels)
     frame: Frame | None = None
     if dimension == 3:
-        frame, operands = _project(shapes, labels if labels_in_errors else None)
+        frame, operands = _project(shapes, names, labels)
     else:
         operands = [shape._layout() for shape in shapes]
     fills = [shape._kernel_fill for shape in shapes]
@@ -268,20 +303,17 @@ def _run(
         else:
             result = _kernel.boolean(op, operands[0], operands[1], fills[0], fills[1], grid_size)
     except InvalidGeometryError as error:
-        _normalize_operand(error)
-        _trace(error, shapes)
-        if not labels_in_errors:
-            error.operand = None
+        _locate(error, shapes, names, labels)
         raise
     coords, ring_offsets, polygon_offsets, grid_unit, degenerate = result
     shape = Shape._from_result(coords, ring_offsets, polygon_offsets, grid_unit, frame)
     return Outcome(
         shape,
         [tuple(d) for d in degenerate],  # type: ignore[misc]
+        names,
         labels,
         shapes,
         on_degenerate,
-        anonymous=not labels_in_errors,
     )
 
 
@@ -334,16 +366,17 @@ def validate(obj: Any, rfc7946: bool) -> list[Problem]:
     try:
         found = _kernel.validate((np.ascontiguousarray(coords), rings, polygons), rfc7946)
     except InvalidGeometryError as error:
-        error.operand = None
-        _trace(error, [target])
+        _locate(error, [target], [None], [None])
         raise
     return [
-        Problem(polygon, ring, vertex, reason, target._path_of(polygon, ring, vertex))
+        Problem(polygon, ring, vertex, reason, target.path_of(polygon, ring, vertex))
         for polygon, ring, vertex, reason in found
     ]
 
 
-def _common_dimension(shapes: Sequence[Shape], labels: Sequence[str | None]) -> int:
+def _common_dimension(
+    shapes: Sequence[Shape], names: Sequence[OperandName | None], labels: Sequence[str | None]
+) -> int:
     """2 or 3; every operand that has vertices must agree."""
     first: int | None = None
     for i, shape in enumerate(shapes):
@@ -352,12 +385,13 @@ def _common_dimension(shapes: Sequence[Shape], labels: Sequence[str | None]) -> 
         if first is None:
             first = i
         elif shape.dimension != shapes[first].dimension:
-            name_first = labels[first] or operand_name(first)
-            name = labels[i] or operand_name(i)
+            name_first = labels[first] or operand_name(names[first]) or f"operand {first}"
+            name = labels[i] or operand_name(names[i]) or f"operand {i}"
             raise InvalidGeometryError(
                 f"{name} is {shape.dimension}D but {name_first} is "
                 f"{shapes[first].dimension}D: operands must both be 2D or both 3D",
-                operand=i,
+                kind="different_dimensions",
+                operand=names[i],
             )
     if first is not None:
         return shapes[first].dimension
@@ -365,20 +399,17 @@ def _common_dimension(shapes: Sequence[Shape], labels: Sequence[str | None]) -> 
 
 
 def _project(
-    shapes: Sequence[Shape], labels: Sequence[str | None] | None
+    shapes: Sequence[Shape], names: Sequence[OperandName | None], labels: Sequence[str | None]
 ) -> tuple[Frame, list[Operand]]:
     """Fit (or reuse) a plane for 3D operands and project them into it."""
     given = next((s._frame for s in shapes if s._frame is not None), None)
     layouts = [s._layout() for s in shapes]
     try:
         frame = check_coplanar(
-            layouts,
-            frame=given,
-            operand_ids=list(range(len(shapes))) if labels is not None else [None] * len(shapes),
-            operand_labels=list(labels) if labels is not None else [None] * len(shapes),
+            layouts, frame=given, operand_ids=list(names), operand_labels=list(labels)
         )
     except InvalidGeometryError as error:
-        _trace(error, shapes)
+        _trace(error, shapes, names)
         raise
     planes: list[NDArray[np.float64]] = []
     fresh: list[bool] = []
@@ -430,35 +461,41 @@ def _snap(plane: NDArray[np.float64], unit: float) -> NDArray[np.float64]:
     return np.ascontiguousarray(np.rint(plane / unit) * unit)
 
 
-def _normalize_operand(error: InvalidGeometryError) -> None:
-    """The extension names binary operands "a"/"b"; the Python side uses 0/1."""
-    operand: object = error.operand
-    if isinstance(operand, str):
-        error.operand = {"a": 0, "b": 1}.get(operand)
+def _locate(
+    error: InvalidGeometryError,
+    shapes: Sequence[Shape],
+    names: Sequence[OperandName | None],
+    labels: Sequence[str | None],
+) -> None:
+    """Name the operand of a kernel error (which gives its position) as the call does,
+    and attach its GeoJSON location; the message follows from the fields."""
+    position = error.operand
+    if isinstance(position, int) and 0 <= position < len(names):
+        error.operand = names[position]
+        error.label = labels[position]
+    _trace(error, shapes, names)
 
 
-def _trace(error: InvalidGeometryError, shapes: Sequence[Shape]) -> None:
-    """Attach the GeoJSON location of a kernel or plane error to it."""
+def _trace(
+    error: InvalidGeometryError, shapes: Sequence[Shape], names: Sequence[OperandName | None]
+) -> None:
+    """Attach the GeoJSON location of the error's operand, polygon, ring and vertex."""
     if error.path is not None:
         return
-    operand = error.operand
-    if operand is None and len(shapes) == 1:
-        operand = 0
-    if operand is None or not 0 <= operand < len(shapes):
+    if len(shapes) == 1:
+        position = 0
+    elif error.operand is not None and error.operand in names:
+        position = list(names).index(error.operand)
+    else:
         return
-    error.path = shapes[operand]._path_of(error.polygon, error.ring, error.vertex)
-    if error.path is not None:
-        # "operand a, polygon 0, ring 0, vertex 1: ..." -> "... vertex 1 (coordinates[0][1]): ..."
-        # as in the messages geom.io writes itself
-        head, colon, reason = error.message.partition(": ")
-        if colon:
-            error.args = (f"{head} ({format_path(error.path)}): {reason}", *error.args[1:])
+    error.path = shapes[position].path_of(error.polygon, error.ring, error.vertex)
 
 
 __all__ = [
     "ALIASES",
     "ON_DEGENERATE",
     "OPERATIONS",
+    "DegenerateRing",
     "OnDegenerate",
     "Outcome",
     "Problem",

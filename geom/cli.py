@@ -12,7 +12,6 @@
     geom info parcels.geojson
     geom render a.geojson b.geojson out.geojson -o picture.svg
     geom serve --port 8000
-    geom bench
 
 Each command is a module of :mod:`geom.commands` (Fiona ``fio`` style), with
 the shared options ``-o/--output``, ``--fill-rule``, ``--grid-size``,
@@ -20,7 +19,8 @@ the shared options ``-o/--output``, ``--fill-rule``, ``--grid-size``,
 for the features written. Inputs may be a GeoJSON text, a text sequence or
 newline-delimited GeoJSON; outputs have RFC 7946 winding and keep 3D
 coordinates. Long layer work shows a progress bar when standard error is a
-terminal.
+terminal. The benchmark is not a command: it needs the peers it compares with
+and lives in the source tree (``python -m benchmarks.run``).
 
 Aliases: ``clip`` = intersection, ``erase`` = difference,
 ``symmetric_difference`` = xor.
@@ -41,15 +41,12 @@ import click
 
 import geom
 from geom.commands import COMMANDS
+from geom.commands.common import ERROR_FORMATS
 from geom.commands.common import fail as _fail
 
 __all__ = ["cli", "main"]
 
-_ALIASES = {
-    "clip": "intersection",
-    "erase": "difference",
-    "symmetric_difference": "xor",
-}
+_ALIASES = {"clip": "intersection", "erase": "difference", **geom.ALIASES}
 
 
 class _Group(click.Group):
@@ -67,7 +64,16 @@ class _Group(click.Group):
 
 @click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(geom.__version__, prog_name="geom")
-def cli() -> None:
+@click.option(
+    "--error-format",
+    type=click.Choice(ERROR_FORMATS),
+    default="text",
+    show_default=True,
+    envvar="GEOM_ERROR_FORMAT",
+    help="Bad-input errors as a line of text, or as JSON with their fields "
+    "(kind, operand, polygon, ring, vertex, path).",
+)
+def cli(error_format: str) -> None:
     """Polygon boolean operations on GeoJSON files."""
 
 

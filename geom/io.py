@@ -36,14 +36,9 @@ import numpy as np
 import orjson
 from numpy.typing import NDArray
 
-from geom.errors import (
-    GeoJSONError,
-    InvalidGeometryError,
-    format_location,
-    format_path,
-)
+from geom.errors import GeoJSONError, InvalidGeometryError, OperandName
 
-__all__ = ["Layout", "closed_layout", "dumps", "parse_geojson", "to_geojson"]
+__all__ = ["Layout", "closed_layout", "dumps", "json_path", "parse_geojson", "to_geojson"]
 
 JSONPath = tuple[str | int, ...]
 
@@ -83,18 +78,41 @@ class Layout:
     def path_of(
         self, polygon: int | None, ring: int | None = None, vertex: int | None = None
     ) -> list[str | int] | None:
-        """JSON location of a polygon, ring or vertex, or None when unknown."""
-        if polygon is None or not 0 <= polygon < len(self.polygon_paths):
-            return None
-        path: list[str | int] = list(self.polygon_paths[polygon])
-        if ring is not None:
-            path.append(ring)
-            if vertex is not None:
-                path.append(vertex)
-        return path
+        """JSON location of a polygon, ring or vertex, or None when unknown
+        (:func:`json_path` of :attr:`polygon_paths`)."""
+        return json_path(self.polygon_paths, polygon, ring, vertex)
 
 
-def parse_geojson(obj: Any, *, operand: int | None = None, label: str | None = None) -> Layout:
+def json_path(
+    polygon_paths: Sequence[Sequence[str | int]],
+    polygon: int | None,
+    ring: int | None = None,
+    vertex: int | None = None,
+) -> list[str | int] | None:
+    """JSON location of a polygon, ring or vertex, given each polygon's list of rings.
+
+    ``None`` when the polygon is unknown (not from GeoJSON, or out of range).
+
+    Examples
+    --------
+    >>> json_path([("coordinates",)], 0, 1, 3)
+    ['coordinates', 1, 3]
+    >>> json_path([("coordinates",)], 2) is None
+    True
+    """
+    if polygon is None or not 0 <= polygon < len(polygon_paths):
+        return None
+    path: list[str | int] = list(polygon_paths[polygon])
+    if ring is not None:
+        path.append(ring)
+        if vertex is not None:
+            path.append(vertex)
+    return path
+
+
+def parse_geojson(
+    obj: Any, *, operand: OperandName | None = None, label: str | None = None
+) -> Layout:
     """Read a polygonal GeoJSON object into the flat layout.
 
     Parameters
@@ -104,11 +122,11 @@ def parse_geojson(obj: Any, *, operand: int | None = None, label: str | None = N
         FeatureCollection, as a mapping, as JSON text, or as any object with a
         ``__geo_interface__`` (e.g. a shapely geometry). Feature geometries may
         be ``null``; collections may be empty.
-    operand : int, optional
-        Which operand this is (``0`` = ``a``, ``1`` = ``b``); only used to
-        label errors.
+    operand : str or int, optional
+        Which operand this is (``"a"``, ``"b"``, or the position in
+        :func:`geom.union_all`); only used to locate errors.
     label : str, optional
-        How messages name the operand (default ``a``, ``b``, ``operand 2``...).
+        How messages name the operand instead (``feature 3``, say).
 
     Returns
     -------
@@ -141,11 +159,7 @@ def parse_geojson(obj: Any, *, operand: int | None = None, label: str | None = N
         try:
             obj = orjson.loads(obj)
         except orjson.JSONDecodeError as error:
-            prefix = format_location(operand, label=label)
-            message = f"not valid JSON: {error}"
-            raise GeoJSONError(
-                f"{prefix}: {message}" if prefix else message, operand=operand
-            ) from None
+            raise GeoJSONError(f"not valid JSON: {error}", operand=operand, label=label) from None
     elif not isinstance(obj, Mapping) and hasattr(obj, "__geo_interface__"):
         obj = obj.__geo_interface__
     builder = _Builder(operand, label)
@@ -290,14 +304,9 @@ def _is_array(value: Any) -> bool:
 
 
 def _error(
-    message: str, path: Sequence[str | int], operand: int | None, label: str | None = None
+    message: str, path: Sequence[str | int], operand: OperandName | None, label: str | None = None
 ) -> GeoJSONError:
-    where = format_path(path) if path else ""
-    text = f"{where}: {message}" if where else message
-    name = format_location(operand, label=label)
-    if name:
-        text = f"{name}: {text}"
-    return GeoJSONError(text, path=list(path), operand=operand)
+    return GeoJSONError(message, path=list(path), operand=operand, label=label)
 
 
 def _from_shapely(
@@ -335,7 +344,7 @@ def _from_shapely(
 class _Builder:
     """Collects rings while walking a GeoJSON object, then packs the layout."""
 
-    def __init__(self, operand: int | None, label: str | None = None) -> None:
+    def __init__(self, operand: OperandName | None, label: str | None = None) -> None:
         self.operand = operand
         self.label = label
         self.rings: list[NDArray[np.float64]] = []
@@ -532,10 +541,11 @@ class _Builder:
             if first_dim == 0:
                 first_dim = len(row)
             elif len(row) != first_dim:
-                location = format_location(self.operand, polygon, r, v, label=self.label)
                 raise InvalidGeometryError(
-                    f"{location} ({format_path(where)}): mixes 2D and 3D positions "
+                    "mixes 2D and 3D positions "
                     f"(vertex 0 has {first_dim} coordinates, vertex {v} has {len(row)})",
+                    kind="mixed_dimensions",
+                    label=self.label,
                     operand=self.operand,
                     polygon=polygon,
                     ring=r,
@@ -580,11 +590,12 @@ class _Builder:
             for r in range(count):
                 ring = self.rings[index]
                 if ring.shape[0] > 0 and ring.shape[1] != dim:
-                    location = format_location(self.operand, p, r, 0, label=self.label)
                     where = (*self.ring_paths[index], 0)
                     raise InvalidGeometryError(
-                        f"{location} ({format_path(where)}): {ring.shape[1]}D position in a "
+                        f"{ring.shape[1]}D position in a "
                         f"shape whose first ring is {dim}D; all positions must be 2D or all 3D",
+                        kind="mixed_dimensions",
+                        label=self.label,
                         operand=self.operand,
                         polygon=p,
                         ring=r,
@@ -605,7 +616,7 @@ def _check_finite(
     coords: NDArray[np.float64],
     ring_offsets: NDArray[np.int64],
     polygon_offsets: NDArray[np.int64],
-    operand: int | None,
+    operand: OperandName | None,
     label: str | None,
     polygon_paths: Sequence[JSONPath],
 ) -> None:
@@ -618,13 +629,13 @@ def _check_finite(
     ring_in_polygon = ring - int(polygon_offsets[polygon])
     vertex = index - int(ring_offsets[ring])
     values = ", ".join(repr(float(c)) for c in coords[index])
-    location = format_location(operand, polygon, ring_in_polygon, vertex, label=label)
     path: list[str | int] | None = None
     if 0 <= polygon < len(polygon_paths):
         path = [*polygon_paths[polygon], ring_in_polygon, vertex]
-        location += f" ({format_path(path)})"
     raise InvalidGeometryError(
-        f"{location}: non-finite coordinate ({values})",
+        f"non-finite coordinate ({values})",
+        kind="non_finite",
+        label=label,
         operand=operand,
         polygon=polygon,
         ring=ring_in_polygon,

@@ -47,6 +47,7 @@ Examples
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -73,6 +74,7 @@ __all__ = [
     "overlay",
     "problems",
     "read_features",
+    "result_properties",
 ]
 
 OVERLAY_HOWS = ("intersection", "union", "identity", "difference", "xor")
@@ -183,9 +185,10 @@ def _feature_objects(record: Any, first: int) -> Iterable[Any]:
         members = record.get("features")
         if not isinstance(members, list):
             raise GeoJSONError(
-                f"feature {first}: a FeatureCollection needs an array 'features', "
+                "a FeatureCollection needs an array here, "
                 f"got {_json_type(members) if 'features' in record else 'none'}",
                 path=["features"],
+                label=f"feature {first}",
             )
         return members
     return (record,)
@@ -202,8 +205,9 @@ def _read_feature(obj: Any, index: int, fill: str | None) -> Feature:
         raw = obj.get("properties")
         if raw is not None and not isinstance(raw, Mapping):
             raise GeoJSONError(
-                f"{label}: properties must be an object or null, got {_json_type(raw)}",
+                f"must be an object or null, got {_json_type(raw)}",
                 path=["properties"],
+                label=label,
             )
         properties = dict(raw) if raw is not None else None
         identifier = obj.get("id")
@@ -294,7 +298,7 @@ def normalized_shape(
 
 def _normalize(source: Shape, label: str, grid: float | None) -> tuple[Shape, str | None]:
     """The union of ``source`` with nothing, and the degenerate-ring warning."""
-    outcome = _overlay._run("union_all", [source], [label], grid)
+    outcome = _overlay.normalize(source, grid, label)
     warning = outcome.degenerate_warning()
     return outcome.shape, None if warning is None else str(warning)
 
@@ -320,6 +324,25 @@ def problems(feature: Feature, rfc7946: bool = False) -> list[_overlay.Problem]:
         return _overlay.validate(feature.source, rfc7946)
     except InvalidGeometryError as error:
         raise _located(error, f"feature {feature.index}", separator=", ") from None
+
+
+def result_properties(op: str, result: Shape) -> dict[str, Any]:
+    """The properties of the Feature an operation's result is written as, by the CLI
+    and the HTTP service alike: ``op``, ``area``, ``vertices`` and ``grid_unit``.
+
+    Examples
+    --------
+    >>> import geom
+    >>> square = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1]]]}
+    >>> result_properties("union", geom.union(square, square))  # doctest: +ELLIPSIS
+    {'op': 'union', 'area': 1.0, 'vertices': 4, 'grid_unit': ...}
+    """
+    return {
+        "op": op,
+        "area": result.area,
+        "vertices": result.vertex_count,
+        "grid_unit": result.grid_unit,
+    }
 
 
 def feature_geojson(feature: Feature, precision: int | None = None) -> dict[str, Any]:
@@ -482,7 +505,7 @@ def overlay(
         out. Every result has every property column of the sides it can come
         from (nulls where the side does not contribute).
     """
-    kind = {"symmetric_difference": "xor"}.get(how, how)
+    kind = _overlay.ALIASES.get(how, how)
     if kind not in OVERLAY_HOWS:
         raise ValueError(f"how must be one of {', '.join(OVERLAY_HOWS)}; got {how!r}")
     grid = _overlay.check_grid_size(grid_size)
@@ -568,14 +591,12 @@ def _located(
     error: InvalidGeometryError, where: str, separator: str = ": "
 ) -> InvalidGeometryError:
     """The error again, its message prefixed by which features it concerns."""
-    return InvalidGeometryError(
-        f"{where}{separator}{error}",
-        operand=error.operand,
-        polygon=error.polygon,
-        ring=error.ring,
-        vertex=error.vertex,
-        path=error.path,
-    )
+    located = copy.copy(error)
+    if separator == ": ":
+        located.context = where
+    else:  # "feature 3, polygon 0, ...": the feature names the operand
+        located.label = where
+    return located
 
 
 def _minus(a: Shape, others: Sequence[Shape], grid: float | None, where: str) -> Shape:

@@ -43,7 +43,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from geom.errors import InvalidGeometryError, format_location, operand_name
+from geom.errors import InvalidGeometryError, OperandName, operand_name
 
 __all__ = ["DEFAULT_RTOL", "Frame", "check_coplanar", "fit_frame"]
 
@@ -219,7 +219,7 @@ def check_coplanar(
     *,
     frame: Frame | None = None,
     rtol: float = DEFAULT_RTOL,
-    operand_ids: Sequence[int | None] | None = None,
+    operand_ids: Sequence[OperandName | None] | None = None,
     operand_labels: Sequence[str | None] | None = None,
 ) -> Frame:
     """Check that the operands lie on one plane and return its frame.
@@ -234,10 +234,11 @@ def check_coplanar(
     rtol : float, default 1e-9
         Accept vertices within ``rtol * extent`` of the plane, ``extent``
         being the largest side of the operands' joint bounding box.
-    operand_ids : sequence of int or None, optional
-        The operand index to report for each operand (default: position).
+    operand_ids : sequence of str, int or None, optional
+        The operand to report for each (``error.operand``; default ``"a"``, ``"b"`` for
+        two operands, else the positions, as in :func:`geom.union_all`).
     operand_labels : sequence of str or None, optional
-        How messages name each operand (default ``a``, ``b``, ``operand 2``...).
+        How messages name each operand instead of by its id.
 
     Returns
     -------
@@ -265,9 +266,11 @@ def check_coplanar(
     """
     if not (rtol >= 0 and math.isfinite(rtol)):
         raise ValueError(f"rtol must be a finite number >= 0, got {rtol!r}")
-    ids: list[int | None] = (
-        list(operand_ids) if operand_ids is not None else list(range(len(operands)))
-    )
+    ids: list[OperandName | None]
+    if operand_ids is not None:
+        ids = list(operand_ids)
+    else:
+        ids = ["a", "b"] if len(operands) == 2 else list(range(len(operands)))
     labels: list[str | None] = (
         list(operand_labels) if operand_labels is not None else [None] * len(ids)
     )
@@ -352,7 +355,9 @@ def _fit(
     if len(coords) == 0:
         if allow_degenerate:
             return Frame(np.zeros(3), np.eye(3))
-        raise InvalidGeometryError("the rings span no plane: there are no vertices")
+        raise InvalidGeometryError(
+            "the rings span no plane: there are no vertices", kind="no_plane"
+        )
     low, high = coords.min(axis=0), coords.max(axis=0)
     center = (low + high) / 2  # exact for a coordinate that is constant
     extent = float((high - low).max())
@@ -370,7 +375,8 @@ def _fit(
             normal = spread
         elif not allow_degenerate:
             raise InvalidGeometryError(
-                "the rings span no plane: all their vertices are collinear or coincide"
+                "the rings span no plane: all their vertices are collinear or coincide",
+                kind="no_plane",
             )
         else:
             normal = _normal_of_line(coords - center)
@@ -428,7 +434,7 @@ def _fit_operands(parts: Sequence[Operand], *, allow_degenerate: bool) -> Frame:
 
 def _worst_vertex_error(
     part: Operand,
-    operand: int | None,
+    operand: OperandName | None,
     label: str | None,
     frame: Frame,
     tolerance: float,
@@ -443,10 +449,11 @@ def _worst_vertex_error(
     polygon = int(np.searchsorted(polygon_offsets, ring, side="right")) - 1
     ring_in_polygon = ring - int(polygon_offsets[polygon])
     vertex = index - int(ring_offsets[ring])
-    location = format_location(operand, polygon, ring_in_polygon, vertex, label=label)
     return InvalidGeometryError(
-        f"{location}: not coplanar: {float(distances[index]):.6g} off {against} "
+        f"not coplanar: {float(distances[index]):.6g} off {against} "
         f"(tolerance {tolerance:.3g} = {rtol:g} x extent {extent:.6g})",
+        kind="not_coplanar",
+        label=label,
         operand=operand,
         polygon=polygon,
         ring=ring_in_polygon,
@@ -456,7 +463,7 @@ def _worst_vertex_error(
 
 def _diagnose(
     parts: Sequence[Operand],
-    ids: Sequence[int | None],
+    ids: Sequence[OperandName | None],
     labels: Sequence[str | None],
     joint: Frame,
     tolerance: float,
@@ -511,6 +518,7 @@ def _diagnose(
             )
         raise InvalidGeometryError(
             f"{name_a} and {name_b} lie on different planes: {how} (tolerance {tolerance:.3g})",
+            kind="different_planes",
             operand=ids[i],
         )
     return base

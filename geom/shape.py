@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from geom.io import Layout, closed_layout, to_geojson
+from geom.io import Layout, closed_layout, json_path, to_geojson
 from geom.plane import Frame
 
 if TYPE_CHECKING:
@@ -232,24 +232,47 @@ class Shape:
         """The rings as stored (world coordinates)."""
         return (self._coords, self._ring_offsets, self._polygon_offsets)
 
-    def _path_of(
+    @property
+    def input_layout(self) -> Layout:
+        """The rings as given (not normalized), in the flat layout, with the JSON path
+        of each polygon when the shape was read from GeoJSON.
+
+        :attr:`coords` and the offsets are the normalized region's; this is what the
+        shape was made from, as errors and :func:`geom.validate` index it.
+
+        Examples
+        --------
+        >>> import geom
+        >>> bowtie = [[0, 0], [2, 2], [2, 0], [0, 2]]
+        >>> given = geom.shape({"type": "Polygon", "coordinates": [bowtie]}).input_layout
+        >>> len(given.coords), given.ring_offsets.tolist(), given.polygon_paths
+        (4, [0, 4], (('coordinates',),))
+        """
+        coords, ring_offsets, polygon_offsets = self._layout()
+        return Layout(coords, ring_offsets, polygon_offsets, tuple(self._paths or ()))
+
+    def path_of(
         self, polygon: int | None, ring: int | None = None, vertex: int | None = None
     ) -> list[str | int] | None:
-        """JSON location of a polygon/ring/vertex of the GeoJSON this came from."""
-        if self._paths is None or polygon is None or not 0 <= polygon < len(self._paths):
-            return None
-        path: list[str | int] = list(self._paths[polygon])
-        if ring is not None:
-            path.append(ring)
-            if vertex is not None:
-                path.append(vertex)
-        return path
+        """JSON location of a polygon, ring or vertex of the GeoJSON this came from.
+
+        Indices are those of the rings as given (as in errors and
+        :func:`geom.validate`); ``None`` when the shape was not read from GeoJSON.
+
+        Examples
+        --------
+        >>> import geom
+        >>> square = [[0, 0], [1, 0], [1, 1], [0, 1]]
+        >>> geom.shape({"type": "MultiPolygon", "coordinates": [[square]]}).path_of(0, 0, 2)
+        ['coordinates', 0, 0, 2]
+        """
+        return json_path(self._paths or (), polygon, ring, vertex)
 
     def _normalized(self) -> Shape:
         if self._normal_form is None:
             from geom import _overlay  # here: _overlay imports this module
 
-            self._normal_form = _overlay.normalize(self)
+            self._normal_form = _overlay.normalize(self).shape
         return self._normal_form
 
     # ------------------------------------------------------------------ properties

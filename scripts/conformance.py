@@ -9,7 +9,7 @@ The cases are ``../shared/peer-cases/cases.jsonl``; the rule that judges them an
 the list of known exceptions are those of ``tests/peer_cases.py``, the same the
 test suite (``tests/test_peer_cases.py``) applies. Besides the peers' verdicts the
 report compares every result with the exact answer of the rational oracle
-(``tests/oracle.py``), which tells a right answer from one that merely matches a
+(``benchmarks/oracle.py``), which tells a right answer from one that merely matches a
 snap-rounded expectation.
 """
 
@@ -25,7 +25,8 @@ from typing import Any
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from tests import oracle, peer_cases  # noqa: E402  (needs the repository on the path)
+from benchmarks import oracle  # noqa: E402  (needs the repository on the path)
+from tests import peer_cases  # noqa: E402  (needs the repository on the path)
 
 COMMAND = "python scripts/conformance.py"
 EXACT_RELATIVE = 1e-9
@@ -123,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         "  `|A u B| + |A n B| = |A| + |B|`, `|A - B| = |A| - |A n B|`,",
         "  `|A xor B| = |A u B| - |A n B|`.",
         "- *exact*: independent of the peers, `area(R xor T) <= 1e-9 area(R) + 1e-12 s^2` for",
-        "  the true result T, computed in rationals by `tests/oracle.py`.",
+        "  the true result T, computed in rationals by `benchmarks/oracle.py`.",
         "",
         f"Regenerate with `{COMMAND}` (from the repository root).",
         "",

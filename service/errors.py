@@ -47,9 +47,9 @@ __all__ = [
 Loc = list[str | int]
 
 
-def item(loc: Sequence[str | int], msg: str, kind: str, **context: Any) -> dict[str, Any]:
+def item(loc: Sequence[str | int], msg: str, type_: str, **context: Any) -> dict[str, Any]:
     """One entry of ``detail``."""
-    entry: dict[str, Any] = {"loc": list(loc), "msg": msg, "type": kind}
+    entry: dict[str, Any] = {"loc": list(loc), "msg": msg, "type": type_}
     if context:
         entry["ctx"] = context
     return entry
@@ -87,39 +87,26 @@ def kernel_fault(error: Exception) -> ServiceError:
     )
 
 
-def operand_loc(
-    prefix: Sequence[str | int], names: Sequence[str | int], operand: int | None
-) -> Loc:
-    """``prefix`` + the operand's name in the body, when ``operand`` is one of ``names``."""
-    loc: Loc = list(prefix)
-    if operand is not None and 0 <= operand < len(names):
-        loc.append(names[operand])
-    return loc
-
-
 def geometry_detail(
-    error: GeoJSONError | InvalidGeometryError,
-    prefix: Sequence[str | int],
-    names: Sequence[str | int],
+    error: GeoJSONError | InvalidGeometryError, prefix: Sequence[str | int]
 ) -> list[dict[str, Any]]:
     """The 422 detail for a geom input error.
 
     ``prefix`` is where the operands are (``["body"]``, ``["body", "shapes"]``,
-    ``["body", "items", 3]``) and ``names`` their keys there (``["a", "b"]``,
-    or list positions). The error's JSON ``path`` inside the operand follows.
+    ``["body", "items", 3]``); the operand's key there is the error's ``operand``
+    (``"a"``/``"b"``, or the position in ``shapes``), then its JSON ``path`` inside the
+    operand. ``ctx`` holds the error's fields (:meth:`geom.InvalidGeometryError.fields`)
+    that are set: the same ``kind``, ``operand``, ``polygon``, ``ring``, ``vertex`` and
+    ``path`` as in Python and the CLI.
     """
-    loc = operand_loc(prefix, names, error.operand)
-    if len(loc) > len(prefix) and error.path:
-        loc.extend(error.path)
-    kind = "invalid_geometry" if isinstance(error, InvalidGeometryError) else "invalid_geojson"
-    context: dict[str, Any] = {}
-    if isinstance(error, InvalidGeometryError):
-        context = {
-            key: value
-            for key in ("polygon", "ring", "vertex")
-            if (value := getattr(error, key)) is not None
-        }
-    return [item(loc, str(error), kind, **context)]
+    loc: Loc = list(prefix)
+    if error.operand is not None:
+        loc.append(error.operand)
+        if error.path:
+            loc.extend(error.path)
+    type_ = "invalid_geometry" if isinstance(error, InvalidGeometryError) else "invalid_geojson"
+    context = {key: value for key, value in error.fields().items() if value is not None}
+    return [item(loc, str(error), type_, **context)]
 
 
 def validation_detail(error: ValidationError, prefix: Sequence[str | int]) -> list[dict[str, Any]]:

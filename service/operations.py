@@ -7,8 +7,9 @@ happen in a process that can be killed past the time limit, and on as many
 cores as there are workers. They are plain functions of picklable arguments
 and import no web framework.
 
-The geometry itself is :mod:`geom._overlay`, the same code the Python API and
-the CLI call; degenerate input rings are reported in the result's properties.
+The geometry itself is geom's public API (:func:`geom.boolean_outcome`,
+:func:`geom.union_all_outcome`), the same code the Python API and the CLI call;
+degenerate input rings are reported in the result's properties.
 """
 
 from __future__ import annotations
@@ -19,9 +20,10 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from geom import _overlay
+import geom
 from geom.errors import GeoJSONError, InvalidGeometryError, KernelError, format_path
 from geom.io import dumps, to_geojson
+from geom.layer import result_properties
 from service.errors import (
     ServiceError,
     detail_body,
@@ -32,8 +34,6 @@ from service.errors import (
 from service.schemas import BatchItem, BooleanRequest, Options, UnionAllRequest
 
 __all__ = ["Reply", "batch_item", "boolean", "union_all"]
-
-_OPERANDS = ("a", "b")
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,19 +61,16 @@ def union_all(body: bytes, max_vertices: int) -> Reply:
     try:
         request = _validate(UnionAllRequest, body)
         prefix: list[str | int] = ["body", "shapes"]
-        names = range(len(request.shapes))
         vertices = _check_vertices(request.shapes, max_vertices)
         try:
-            shapes = [
-                _overlay.as_shape(obj, request.fill_rule, i, f"shapes[{i}]")
-                for i, obj in enumerate(request.shapes)
-            ]
-            outcome = _overlay.union_all(shapes, request.fill_rule, request.grid_size)
+            outcome = geom.union_all_outcome(
+                request.shapes, fill_rule=request.fill_rule, grid_size=request.grid_size
+            )
         except (GeoJSONError, InvalidGeometryError) as error:
-            raise ServiceError(422, geometry_detail(error, prefix, names)) from None
+            raise ServiceError(422, geometry_detail(error, prefix)) from None
         except KernelError as error:
             raise kernel_fault(error) from None
-        return _feature(outcome, "union_all", request, prefix, names, vertices)
+        return _feature(outcome, "union_all", request, prefix, vertices)
     except ServiceError as error:
         return _error_reply(error)
 
@@ -121,17 +118,15 @@ def _binary(
 ) -> Reply:
     vertices = _check_vertices([a, b], max_vertices)
     try:
-        shapes = [
-            _overlay.as_shape(a, options.fill_rule, 0),
-            _overlay.as_shape(b, options.fill_rule, 1),
-        ]
-        outcome = _overlay.boolean(op, shapes[0], shapes[1], options.fill_rule, options.grid_size)
+        outcome = geom.boolean_outcome(
+            op, a, b, fill_rule=options.fill_rule, grid_size=options.grid_size
+        )
     except (GeoJSONError, InvalidGeometryError) as error:
-        raise ServiceError(422, geometry_detail(error, prefix, _OPERANDS)) from None
+        raise ServiceError(422, geometry_detail(error, prefix)) from None
     except KernelError as error:
         raise kernel_fault(error) from None
-    name = _overlay.check_operation(op)
-    return _feature(outcome, name, options, prefix, _OPERANDS, vertices, index=index)
+    name = geom.operation_name(op)
+    return _feature(outcome, name, options, prefix, vertices, index=index)
 
 
 def _check_vertices(operands: Sequence[Any], limit: int) -> int:
@@ -182,28 +177,20 @@ def _positions(obj: Any) -> int:
 
 
 def _feature(
-    outcome: _overlay.Outcome,
+    outcome: geom.Outcome,
     name: str,
     options: Options,
     prefix: list[str | int],
-    names: Sequence[str | int],
     vertices: int,
     *,
     index: int | None = None,
 ) -> Reply:
     result = outcome.shape
-    properties: dict[str, Any] = {
-        "op": name,
-        "area": result.area,
-        "vertices": result.vertex_count,
-        "grid_unit": result.grid_unit,
-    }
-    if outcome.degenerate:
+    properties = result_properties(name, result)
+    rings = outcome.degenerate_rings()
+    if rings:
         properties["warnings"] = [str(outcome.degenerate_warning())]
-        properties["degenerate_rings"] = [
-            _ring_report(outcome, operand, polygon, ring, prefix, names)
-            for operand, polygon, ring in outcome.degenerate
-        ]
+        properties["degenerate_rings"] = [_ring_report(ring, prefix) for ring in rings]
     # numpy rings: orjson writes them several times faster than nested lists
     geometry = to_geojson(
         result.coords,
@@ -218,24 +205,11 @@ def _feature(
     return Reply(200, dumps(feature), None, vertices, result.vertex_count)
 
 
-def _ring_report(
-    outcome: _overlay.Outcome,
-    operand: int,
-    polygon: int,
-    ring: int,
-    prefix: list[str | int],
-    names: Sequence[str | int],
-) -> dict[str, Any]:
-    name = names[operand] if 0 <= operand < len(names) else operand
-    report: dict[str, Any] = {"operand": name, "polygon": polygon, "ring": ring}
-    path = (
-        outcome.operands[operand]._path_of(polygon, ring)
-        if 0 <= operand < len(outcome.operands)
-        else None
-    )
-    if path is not None:
-        report["loc"] = [*prefix, name, *path]
-        report["path"] = format_path(path)
+def _ring_report(ring: geom.DegenerateRing, prefix: list[str | int]) -> dict[str, Any]:
+    report: dict[str, Any] = {"operand": ring.operand, "polygon": ring.polygon, "ring": ring.ring}
+    if ring.path is not None:
+        report["loc"] = [*prefix, ring.operand, *ring.path]
+        report["path"] = format_path(ring.path)
     return report
 
 

@@ -8,7 +8,7 @@ Two families of generators:
 
 - *exact* cases (:func:`exact_case`): integer or dyadic coordinates (multiples of a
   power of two within a small range), so the input is exactly representable in f64
-  and on any power-of-two grid; judged by the rational oracle in ``tests/oracle.py``.
+  and on any power-of-two grid; judged by the rational oracle in ``benchmarks/oracle.py``.
   They are built to hit the degenerate configurations on purpose: collinear shared
   edges in both directions, shared vertices, vertices on the other's edges, mixed
   windings, overlapping parts of one multipolygon, self-intersecting paths for the
@@ -25,8 +25,10 @@ from __future__ import annotations
 import itertools
 import math
 import random
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from typing import Any
+
+from benchmarks.shapes import _num, multipolygon, polygon, rings_of, rng_for
 
 __all__ = [
     "BOWTIE",
@@ -65,45 +67,6 @@ FILL_RULES = ("evenodd", "nonzero", "positive", "negative")
 # ------------------------------------------------------------------ construction
 
 
-def _close(ring: Sequence[Sequence[float]]) -> RingT:
-    pts = [[_num(x), _num(y)] for x, y in ring]
-    if pts and pts[0] != pts[-1]:
-        pts.append(list(pts[0]))
-    return pts
-
-
-def _num(value: float) -> float:
-    """Plain int when integral (prettier reproducers), else the float itself."""
-    value = float(value)
-    return int(value) if value.is_integer() and abs(value) < 2**53 else value
-
-
-def polygon(shell: Sequence[Sequence[float]], *holes: Sequence[Sequence[float]]) -> Geometry:
-    """GeoJSON Polygon from open or closed rings, taken with the given winding."""
-    return {"type": "Polygon", "coordinates": [_close(shell), *(_close(h) for h in holes)]}
-
-
-def multipolygon(*polygons: Geometry | Sequence[Sequence[Sequence[float]]]) -> Geometry:
-    """GeoJSON MultiPolygon from Polygons (mappings) or lists of rings."""
-    parts = []
-    for part in polygons:
-        if isinstance(part, dict):
-            if part["type"] == "Polygon":
-                parts.append(part["coordinates"])
-            else:
-                parts.extend(part["coordinates"])
-        else:
-            parts.append([_close(r) for r in part])
-    return {"type": "MultiPolygon", "coordinates": parts}
-
-
-def rings_of(geometry: Geometry) -> list[list[RingT]]:
-    """Polygons of closed rings of a Polygon or MultiPolygon mapping."""
-    if geometry["type"] == "Polygon":
-        return [geometry["coordinates"]] if geometry["coordinates"] else []
-    return list(geometry["coordinates"])
-
-
 def reverse_rings(geometry: Geometry, rng: random.Random, p: float = 0.5) -> Geometry:
     """Copy with each ring reversed with probability ``p`` (random windings)."""
     parts = [
@@ -121,11 +84,6 @@ def translate(geometry: Geometry, dx: float, dy: float) -> Geometry:
         "type": geometry["type"],
         "coordinates": parts if geometry["type"] == "MultiPolygon" else parts[0],
     }
-
-
-def rng_for(*key: object) -> random.Random:
-    """A generator seeded from the key's text (stable across runs and platforms)."""
-    return random.Random(":".join(str(k) for k in key))
 
 
 # ------------------------------------------------------------------ canonical shapes

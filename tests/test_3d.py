@@ -204,7 +204,7 @@ def test_vertex_off_the_plane_is_rejected(relative_height: float, which: str) ->
         with pytest.raises(InvalidGeometryError) as caught:
             getattr(geom, op)(a3, b3)
         message = str(caught.value)
-        assert caught.value.operand == (0 if which == "a" else 1), message
+        assert caught.value.operand == which, message
         assert f"operand {which}" in message, message
         # the distance reported is that of the worst vertex from the best-fit plane:
         # the same order as the lift (the plane tilts towards the lifted vertex)

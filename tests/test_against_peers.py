@@ -36,8 +36,8 @@ import shapely
 from shapely.geometry import shape
 
 import geom
-from benchmarks import cross_sections
-from tests import common, oracle
+from benchmarks import cross_sections, oracle
+from tests import common
 
 OPS = ("union", "intersection", "difference", "xor")
 N_CASES = 1000  # per operation
@@ -63,18 +63,6 @@ def _case(case_id: str) -> tuple[dict, dict]:
 def _frame(*geometries: shapely.Geometry) -> tuple[np.ndarray, float]:
     x0, y0, x1, y1 = shapely.total_bounds(list(geometries))
     return np.array([(x0 + x1) / 2, (y0 + y1) / 2]), max(x1 - x0, y1 - y0, 1e-300) / 2
-
-
-def _manifold_op(
-    op: str, a: manifold3d.CrossSection, b: manifold3d.CrossSection
-) -> manifold3d.CrossSection:
-    if op == "union":
-        return a + b
-    if op == "intersection":
-        return a ^ b
-    if op == "difference":
-        return a - b
-    return (a - b) + (b - a)
 
 
 def _cross_section(
@@ -130,7 +118,7 @@ def test_against_shapely_and_manifold(case_id: str, op: str) -> None:
     # manifold3d: the areas agree within its grid
     ma = _cross_section(_oriented_rings(sa), centre, half, "nonzero")
     mb = _cross_section(_oriented_rings(sb), centre, half, "nonzero")
-    manifold_area = _manifold_op(op, ma, mb).area() * half * half
+    manifold_area = cross_sections.boolean(op, ma, mb).area() * half * half
     tolerance = MANIFOLD_GRID * (sa.length + sb.length) * half + 1e-9 * max(r.area, manifold_area)
     if abs(result.area - manifold_area) > tolerance:
         exact = float(oracle.boolean_area(op, a, b))
@@ -193,7 +181,7 @@ def test_fill_rules_against_manifold(case_id: str, op: str) -> None:
     everything = shapely.MultiPoint(np.concatenate(rings_a + rings_b))
     centre, half = _frame(everything)
     manifold_area = (
-        _manifold_op(
+        cross_sections.boolean(
             op,
             _cross_section(rings_a, centre, half, rule),
             _cross_section(rings_b, centre, half, rule),

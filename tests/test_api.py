@@ -209,7 +209,7 @@ def test_geojson_error_names_the_operand_and_path() -> None:
     bad = polygon(UNIT, [[0.2, 0.2], [0.4, "x"], [0.4, 0.4]])
     with pytest.raises(GeoJSONError) as caught:
         geom.union(A, bad)
-    assert caught.value.operand == 1
+    assert caught.value.operand == "b"
     assert caught.value.path == ["coordinates", 1, 1, 1]
     assert str(caught.value).startswith("operand b: coordinates[1][1][1]: expected a number")
 
@@ -220,7 +220,8 @@ def test_non_finite_coordinate_is_located() -> None:
     with pytest.raises(InvalidGeometryError) as caught:
         geom.intersection(bad, B)
     error = caught.value
-    assert (error.operand, error.polygon, error.ring, error.vertex) == (0, 1, 0, 2)
+    assert (error.operand, error.polygon, error.ring, error.vertex) == ("a", 1, 0, 2)
+    assert error.kind == "non_finite"
     assert error.path == ["coordinates", 1, 0, 2]
     assert "operand a, polygon 1, ring 0, vertex 2" in str(error)
     assert "non-finite coordinate (nan, 1.0)" in str(error)
@@ -229,7 +230,7 @@ def test_non_finite_coordinate_is_located() -> None:
 def test_union_all_errors_name_the_position() -> None:
     with pytest.raises(InvalidGeometryError) as caught:
         geom.union_all([A, B, polygon([[0, 0], [1, math.inf], [1, 1]])])
-    assert caught.value.operand == 2
+    assert (caught.value.operand, caught.value.kind) == (2, "non_finite")
     assert str(caught.value).startswith("shapes[2], polygon 0, ring 0, vertex 1")
 
 
@@ -238,7 +239,12 @@ def test_coordinates_too_large_for_the_grid() -> None:
     with pytest.raises(InvalidGeometryError) as caught:
         geom.union(A, far, grid_size=1e-20)
     error = caught.value
-    assert error.operand in (0, 1)  # the extension's "a"/"b" become indices
+    # a kernel error: the operand named as the message names it, the same as over HTTP
+    assert error.operand in ("a", "b")
+    assert error.kind == "too_large"
+    assert str(error).startswith(
+        f"operand {error.operand}, polygon 0, ring 0, vertex {error.vertex} ("
+    )
     assert error.polygon == 0
     assert error.ring == 0
     assert error.vertex is not None
@@ -251,7 +257,7 @@ def test_mixed_2d_and_3d_operands() -> None:
     with pytest.raises(InvalidGeometryError) as caught:
         geom.union(A, square_3d)
     assert str(caught.value) == "b is 3D but a is 2D: operands must both be 2D or both 3D"
-    assert caught.value.operand == 1
+    assert (caught.value.operand, caught.value.kind) == ("b", "different_dimensions")
     with pytest.raises(InvalidGeometryError, match="shapes\\[1\\] is 2D but shapes\\[0\\] is 3D"):
         geom.union_all([square_3d, A])
 
@@ -346,7 +352,7 @@ def test_3d_not_coplanar() -> None:
     with pytest.raises(InvalidGeometryError) as caught:
         geom.union(a, b)
     error = caught.value
-    assert error.operand == 1
+    assert error.operand == "b"
     assert error.polygon == 0
     assert error.ring == 0
     assert error.path is not None
@@ -405,7 +411,16 @@ def test_shapely_agrees() -> None:
 # ----------------------------------------------------------------------------- documentation
 
 
-PUBLIC_MODULES = ["geom", "geom.errors", "geom.io", "geom.plane", "geom.shape", "geom.intervals"]
+PUBLIC_MODULES = [
+    "geom",
+    "geom.errors",
+    "geom.io",
+    "geom.layer",
+    "geom.plane",
+    "geom.shape",
+    "geom.intervals",
+    "geom._overlay",
+]
 
 
 @pytest.mark.parametrize("name", PUBLIC_MODULES)

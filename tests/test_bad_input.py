@@ -1,6 +1,6 @@
 """Input that has no answer raises the documented error, saying where.
 
-The table of cases is ``tests/bad_input_cases.py`` (also the source of the list in
+The table of cases is ``benchmarks/bad_input_cases.py`` (also the source of the list in
 ``docs/robustness.md``): each must raise its class (``GeoJSONError`` for input that is
 not polygonal GeoJSON, ``InvalidGeometryError`` for geometry that has no answer,
 ``ValueError``/``TypeError`` for bad arguments), with the location attributes and the
@@ -15,12 +15,13 @@ import warnings
 from typing import Any
 
 import numpy as np
+import orjson
 import pytest
 import shapely
 
 import geom
+from benchmarks.bad_input_cases import BAD_INPUTS, SQUARE, BadInput
 from geom import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
-from tests.bad_input_cases import BAD_INPUTS, SQUARE, BadInput
 
 
 @pytest.mark.parametrize("case", BAD_INPUTS, ids=[c.name for c in BAD_INPUTS])
@@ -113,7 +114,8 @@ def test_on_degenerate_raise(call: str) -> None:
         f"{name}polygon 0, ring 1 (coordinates[1]): degenerate ring {DEGENERATE_TEXT} "
         "(and 1 more degenerate ring)"
     )
-    assert error.operand == (None if call == "shape" else 1)
+    assert error.operand == {"shape": None, "union_all": 1}.get(call, "b")
+    assert error.kind == "degenerate"
     assert (error.polygon, error.ring, error.vertex) == (0, 1, None)
     assert error.path == ["coordinates", 1]
 
@@ -179,7 +181,7 @@ def test_non_finite_through_numpy_layout() -> None:
     operand = geom.Shape(coords, [0, 3], [0, 1])
     with pytest.raises(InvalidGeometryError) as caught:
         geom.union(operand, SQUARE)
-    assert (caught.value.operand, caught.value.vertex) == (0, 2)
+    assert (caught.value.operand, caught.value.vertex, caught.value.kind) == ("a", 2, "non_finite")
     assert "non-finite coordinate (inf, 1)" in str(caught.value)
 
 
@@ -230,3 +232,142 @@ def test_grid_capacity_message_stays_short() -> None:
     with pytest.raises(InvalidGeometryError, match="too large for the grid") as caught:
         geom.union(huge, SQUARE, grid_size=1e-3)
     assert len(str(caught.value)) < 200, str(caught.value)
+
+
+# ------------------------------------------------------------ the same fields at every door
+
+
+def _square(x: float = 0.0, z: float | None = None, size: float = 1.0) -> list[list[float]]:
+    corners = [[x, 0], [x + size, 0], [x + size, size], [x, size], [x, 0]]
+    return [[*c, z] if z is not None else c for c in corners]
+
+
+def _bent() -> dict[str, Any]:
+    ring = _square(0.5, z=0.0)
+    ring[2][2] = 0.5
+    return {"type": "Polygon", "coordinates": [ring]}
+
+
+DOOR_CASES = {
+    # a kernel error: its operand, polygon, ring and vertex come across the FFI as fields
+    "too_large": (
+        {"type": "Polygon", "coordinates": [_square()]},
+        {"type": "Polygon", "coordinates": [_square(size=1e10)]},
+        1e-9,
+        {
+            "kind": "too_large",
+            "operand": "b",
+            "polygon": 0,
+            "ring": 0,
+            "vertex": 1,
+            "path": ["coordinates", 0, 1],
+        },
+    ),
+    # found in Python by the plane fit, the path traced afterwards
+    "not_coplanar": (
+        {"type": "Polygon", "coordinates": [_square(z=0.0)]},
+        _bent(),
+        None,
+        {
+            "kind": "not_coplanar",
+            "operand": "b",
+            "polygon": 0,
+            "ring": 0,
+            "vertex": 2,
+            "path": ["coordinates", 0, 2],
+        },
+    ),
+    "different_dimensions": (
+        {"type": "Polygon", "coordinates": [_square()]},
+        {"type": "Polygon", "coordinates": [_square(z=1.0)]},
+        None,
+        {"kind": "different_dimensions", "operand": "b"},
+    ),
+    "mixed_dimensions": (
+        {"type": "Polygon", "coordinates": [[[0, 0], [1, 0, 0], [1, 1], [0, 0]]]},
+        {"type": "Polygon", "coordinates": [_square()]},
+        None,
+        {
+            "kind": "mixed_dimensions",
+            "operand": "a",
+            "polygon": 0,
+            "ring": 0,
+            "vertex": 1,
+            "path": ["coordinates", 0, 1],
+        },
+    ),
+    "invalid_geojson": (
+        {"type": "Polygon", "coordinates": [_square()]},
+        {"type": "Polygon", "coordinates": [[[0, 0], [1, "x"], [1, 1]]]},
+        None,
+        {"kind": "invalid_geojson", "operand": "b", "path": ["coordinates", 0, 1, 1]},
+    ),
+}
+
+_FIELDS = ("kind", "operand", "polygon", "ring", "vertex", "path")
+
+
+def _complete(fields: dict[str, Any]) -> dict[str, Any]:
+    return {key: fields.get(key) for key in _FIELDS}
+
+
+def _through_python(a: Any, b: Any, grid_size: float | None) -> dict[str, Any]:
+    with pytest.raises((GeoJSONError, InvalidGeometryError)) as caught:
+        geom.union(a, b, grid_size=grid_size)
+    return {**caught.value.fields(), "message": str(caught.value)}
+
+
+def _through_cli(a: Any, b: Any, grid_size: float | None, tmp_path: Any) -> dict[str, Any]:
+    from click.testing import CliRunner
+
+    from geom.cli import cli
+
+    paths = []
+    for name, obj in (("a", a), ("b", b)):
+        path = tmp_path / f"{name}.geojson"
+        path.write_bytes(orjson.dumps(obj))
+        paths.append(str(path))
+    args = ["--error-format", "json", "union", *paths]
+    if grid_size is not None:
+        args += ["--grid-size", repr(grid_size)]
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code == 2, result.output
+    (line,) = result.stderr.splitlines()
+    record = orjson.loads(line)
+    source = paths["ab".index(record["operand"])]  # the message names the operand's file
+    assert record["file"] == source
+    assert record["error"].startswith(f"{source}: ")
+    return {**record, "message": record["error"].removeprefix(f"{source}: ")}
+
+
+def _through_http(a: Any, b: Any, grid_size: float | None) -> dict[str, Any]:
+    pytest.importorskip("fastapi")
+    from fastapi.testclient import TestClient
+
+    from service.main import create_app
+    from service.settings import Settings
+
+    with TestClient(create_app(Settings(kernel_processes=0))) as client:
+        response = client.post(
+            "/v1/boolean", json={"op": "union", "a": a, "b": b, "grid_size": grid_size}
+        )
+    assert response.status_code == 422
+    (entry,) = response.json()["detail"]
+    context = entry["ctx"]
+    assert entry["loc"] == ["body", context["operand"], *(context.get("path") or [])]
+    return {**context, "message": entry["msg"]}
+
+
+@pytest.mark.parametrize("name", DOOR_CASES)
+def test_python_cli_and_http_report_the_same_fields(name: str, tmp_path: Any) -> None:
+    a, b, grid_size, expected = DOOR_CASES[name]
+    python = _through_python(a, b, grid_size)
+    cli = _through_cli(a, b, grid_size, tmp_path)
+    http = _through_http(a, b, grid_size)
+    for door in (python, cli, http):
+        assert _complete(door) == _complete(expected)
+    # one formatter: the same message at every door (the CLI adds the file in front)
+    assert python["message"] == cli["message"] == http["message"]
+    assert python["message"].startswith(f"operand {expected['operand']}") or name.startswith(
+        "different"
+    )

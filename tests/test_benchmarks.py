@@ -118,8 +118,7 @@ def test_instruction_counts_of_one_build_repeat_exactly() -> None:
 
 
 def test_robustness_projects_3d_cases_as_geom_does() -> None:
-    from benchmarks import robustness
-    from tests import stress_cases
+    from benchmarks import robustness, stress_cases
 
     case = stress_cases.case("tilted_3d", 0, 8)
     a, b = robustness._plane_inputs(case)

@@ -2,7 +2,7 @@
 stdin/stdout, streams, options, 3D, exit codes, serve, and the group itself.
 
 Layer commands are in ``test_cli_layers.py``, validate and info in
-``test_cli_validate.py``, render and bench in ``test_cli_render.py``. Inputs
+``test_cli_validate.py``, render in ``test_cli_render.py``. Inputs
 are the files in ``tests/fixtures/cli/``.
 """
 
@@ -280,10 +280,9 @@ def test_version_and_help(runner: CliRunner) -> None:
         "info",
         "render",
         "serve",
-        "bench",
     ):
         assert f"  {command} " in help_text
-    for command in ("union", "dissolve", "overlay", "validate", "info", "render", "bench"):
+    for command in ("union", "dissolve", "overlay", "validate", "info", "render"):
         assert runner.invoke(cli, [command, "--help"]).exit_code == 0
 
 

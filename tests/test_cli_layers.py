@@ -258,7 +258,7 @@ def test_progress_bar_only_on_a_terminal(
             "bad_mixed_dimensions.geojson",
             "feature 2, polygon 0, ring 0, vertex 1 (geometry.coordinates[0][1]): mixes 2D and 3D",
         ),
-        ("bad_properties.geojson", "feature 2: properties must be an object or null, got array"),
+        ("bad_properties.geojson", "feature 2: properties: must be an object or null, got array"),
         ("bad_not_coplanar.geojson", "feature 2, polygon 0, ring 0, vertex "),
         ("bad_json.geojson", "not valid JSON: unexpected end of data"),
         ("bad_line.ndjson", "line 3: not valid JSON"),

@@ -1,13 +1,11 @@
-"""``geom render`` (SVG and PNG, holes visible) and ``geom bench`` (CliRunner)."""
+"""``geom render`` (SVG and PNG, holes visible), CliRunner; and that ``geom bench`` is gone."""
 
 from __future__ import annotations
 
 import io
 import sys
-import types
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
-from typing import Any
 
 import pytest
 from click.testing import CliRunner
@@ -108,54 +106,8 @@ def test_empty_input_renders_a_blank_picture(runner: CliRunner, tmp_path: Path) 
 # --------------------------------------------------------------------------- bench
 
 
-@pytest.fixture
-def fake_benchmark(monkeypatch: pytest.MonkeyPatch) -> list[list[str]]:
-    """A stand-in for benchmarks.run that records its argv."""
-    calls: list[list[str]] = []
-
-    def main(argv: list[str]) -> int:
-        calls.append(list(argv))
-        if "--repeats" in argv and argv[argv.index("--repeats") + 1] == "0":
-            raise SystemExit("--repeats must be at least 1")
-        return 0
-
-    module: Any = types.ModuleType("benchmarks.run")
-    module.main = main
-    monkeypatch.setitem(sys.modules, "benchmarks.run", module)
-    return calls
-
-
-def test_bench_forwards_its_options_quick_by_default(
-    runner: CliRunner, fake_benchmark: list[list[str]]
-) -> None:
-    assert runner.invoke(cli, ["bench"]).exit_code == 0
-    assert runner.invoke(cli, ["bench", "--ops", "intersection", "--repeats", "3"]).exit_code == 0
-    assert runner.invoke(cli, ["bench", "--full", "--no-memory"]).exit_code == 0
-    assert runner.invoke(cli, ["bench", "--help-benchmark"]).exit_code == 0
-    assert fake_benchmark == [
-        ["--quick"],
-        ["--quick", "--ops", "intersection", "--repeats", "3"],
-        ["--full", "--no-memory"],
-        ["--help"],
-    ]
-    result = runner.invoke(cli, ["bench", "--repeats", "0"])
-    assert result.exit_code == 2
-    assert result.stderr == "geom: error: --repeats must be at least 1\n"
-
-
-def test_bench_without_the_benchmark_exits_1(
-    runner: CliRunner, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    monkeypatch.setitem(sys.modules, "benchmarks.run", None)
+def test_there_is_no_bench_command(runner: CliRunner) -> None:
+    """The benchmark needs its peers and the source tree: python -m benchmarks.run."""
     result = runner.invoke(cli, ["bench"])
-    assert result.exit_code == 1
-    assert result.stderr.startswith("geom: error: the benchmark is not available")
-    assert result.stderr.count("\n") == 1
-
-
-def test_bench_finds_the_real_benchmark() -> None:
-    """From a checkout, benchmarks.run is there and has the main that bench calls."""
-    from geom.commands.bench import _benchmark_main
-
-    pytest.importorskip("benchmarks.run")
-    assert callable(_benchmark_main())
+    assert result.exit_code == 2
+    assert "No such command 'bench'" in result.stderr

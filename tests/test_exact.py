@@ -3,7 +3,7 @@
 Every case's coordinates are integers or multiples of 1/8, exact in f64 and on the
 kernel's power-of-two grid, so the only error left in geom's answer is the rounding
 of new vertices (crossings) to the grid and then to f64. The oracle
-(``tests/oracle.py``, checked against shapely in ``test_oracle.py``) gives the exact
+(``benchmarks/oracle.py``, checked against shapely in ``test_oracle.py``) gives the exact
 area of the true result. Per case and operation:
 
 - ``|area(R) - area(T)| <= 1e-12 * max(area(T), 1e-3 * s^2)``, where R is geom's
@@ -30,8 +30,9 @@ import pytest
 import shapely
 
 import geom
+from benchmarks import oracle
 from geom import _kernel
-from tests import common, oracle
+from tests import common
 
 OPS = ("union", "intersection", "difference", "xor")
 PER_KIND = 30  # x 9 kinds = 270 cases per operation

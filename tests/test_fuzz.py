@@ -7,15 +7,15 @@ Two strategies, as in the cargo-fuzz target (``crates/geom-kernel/fuzz``):
   overlaps, repeated points, spikes and self-crossings are common), mapped by a scale
   (powers of two and non-dyadic factors from 1e-9 to 3.7e12) and an offset (up to
   1e15), some points moved by one ulp, under any fill rule;
-- *structured*: a case of the stress families (``tests/stress_cases.py``) under an
+- *structured*: a case of the stress families (``benchmarks/stress_cases.py``) under an
   exact symmetry (swap of axes, reflection, scaling by a power of two, translation by
   a multiple of a large power of two), so the degeneracies survive the map.
 
 Every example must finish without an exception, give valid output (shapely and geom's
 validator, RFC 7946 winding) for every operation, satisfy the area identities within
-the bound of ``tests/checks.py``, and, when small, match the exact oracle (the area of
+the bound of ``benchmarks/checks.py``, and, when small, match the exact oracle (the area of
 ``result xor truth``). A failure prints the shrunk case as a regression fixture ready
-for ``tests.checks.dump_regression`` (then ``tests/test_regressions.py`` keeps it).
+for ``benchmarks.checks.dump_regression`` (then ``tests/test_regressions.py`` keeps it).
 
 CI runs a bounded, derandomized set. For a longer, random run:
 ``GEOM_FUZZ_EXAMPLES=20000 .venv/bin/python -m pytest -q tests/test_fuzz.py``.
@@ -32,8 +32,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import geom
-from tests import checks, oracle
-from tests import stress_cases as sc
+from benchmarks import checks, oracle
+from benchmarks import stress_cases as sc
 
 EXAMPLES = int(os.environ.get("GEOM_FUZZ_EXAMPLES", "0"))
 SETTINGS = settings(
@@ -118,7 +118,7 @@ def _vertices(*geometries: dict[str, Any]) -> int:
 def _reproducer(a: Any, b: Any, fill_a: str | None, fill_b: str | None, why: str) -> str:
     case = {"name": "fuzz_...", "source": "tests/test_fuzz.py", "op": "all", "a": a, "b": b,
             "fill_a": fill_a, "fill_b": fill_b, "why": why}  # fmt: skip
-    return "save with tests.checks.dump_regression(" + json.dumps(case) + ")"
+    return "save with benchmarks.checks.dump_regression(" + json.dumps(case) + ")"
 
 
 def check_everything(a: Any, b: Any, fill_a: str | None, fill_b: str | None, where: str) -> None:

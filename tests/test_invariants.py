@@ -6,7 +6,7 @@ them to a few vertices), and the seeded generators of ``tests/common.py`` (holes
 multipolygons, shared edges, vertices on edges, mixed windings). Runs are
 derandomized and bounded, so CI sees the same examples every time.
 
-Areas are measured exactly (``tests/oracle.py``): area of a result from its f64
+Areas are measured exactly (``benchmarks/oracle.py``): area of a result from its f64
 coordinates in rationals, and area of the symmetric difference of two results by
 the rational sweep, so the only slack is geom's own rounding. Every output vertex
 is within about one grid unit of the true one, plus half an ulp of the coordinate
@@ -28,7 +28,8 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import geom
-from tests import common, oracle
+from benchmarks import oracle
+from tests import common
 
 OPS = ("union", "intersection", "difference", "xor")
 TOLERANCE_FACTOR = 16

@@ -260,9 +260,9 @@ def test_geojson_error_deep_in_a_feature_collection() -> None:
     bad = polygon(SQUARE, [[0, 0], [1, 0], [1, "x"]])
     collection = {"type": "FeatureCollection", "features": [feature(polygon(SQUARE)), feature(bad)]}
     with pytest.raises(GeoJSONError) as caught:
-        parse_geojson(collection, operand=1)
+        parse_geojson(collection, operand="b")
     assert caught.value.path == ["features", 1, "geometry", "coordinates", 1, 2, 1]
-    assert caught.value.operand == 1
+    assert (caught.value.operand, caught.value.kind) == ("b", "invalid_geojson")
     assert str(caught.value).startswith(
         "operand b: features[1].geometry.coordinates[1][2][1]: expected a number"
     )
@@ -280,9 +280,10 @@ def test_non_finite_coordinate_is_located(bad: float) -> None:
     holed[3] = [bad, 0.25]
     obj = {"type": "MultiPolygon", "coordinates": [[far], [SQUARE, holed]]}
     with pytest.raises(InvalidGeometryError) as caught:
-        parse_geojson(obj, operand=0)
+        parse_geojson(obj, operand="a")
     error = caught.value
-    assert (error.operand, error.polygon, error.ring, error.vertex) == (0, 1, 1, 3)
+    assert (error.operand, error.polygon, error.ring, error.vertex) == ("a", 1, 1, 3)
+    assert (error.kind, error.reason) == ("non_finite", f"non-finite coordinate ({bad!r}, 0.25)")
     assert error.path == ["coordinates", 1, 1, 3]
     assert str(error) == (
         f"operand a, polygon 1, ring 1, vertex 3 (coordinates[1][1][3]): "
@@ -306,21 +307,31 @@ def test_mixed_dimensions_within_a_ring() -> None:
 def test_mixed_dimensions_across_rings() -> None:
     hole3d = [[x, y, 1.0] for x, y in HOLE]
     with pytest.raises(InvalidGeometryError) as caught:
-        parse_geojson(polygon(SQUARE, hole3d), operand=1)
+        parse_geojson(polygon(SQUARE, hole3d), operand="b")
     error = caught.value
-    assert (error.operand, error.polygon, error.ring, error.vertex) == (1, 0, 1, 0)
+    assert (error.operand, error.polygon, error.ring, error.vertex) == ("b", 0, 1, 0)
+    assert error.kind == "mixed_dimensions"
     assert error.path == ["coordinates", 1, 0]
     assert str(error).startswith("operand b, polygon 0, ring 1, vertex 0")
     assert "3D position in a shape whose first ring is 2D" in str(error)
 
 
 def test_errors_survive_pickling() -> None:
-    error = InvalidGeometryError("x", operand=1, polygon=2, ring=3, vertex=4, path=["a", 1])
+    error = InvalidGeometryError(
+        "x", kind="non_finite", operand="b", polygon=2, ring=3, vertex=4, path=["a", 1]
+    )
     copy = pickle.loads(pickle.dumps(error))
-    assert (copy.operand, copy.polygon, copy.ring, copy.vertex, copy.path) == (1, 2, 3, 4, ["a", 1])
-    assert str(copy) == "x"
-    geojson = pickle.loads(pickle.dumps(GeoJSONError("y", path=["type"], operand=0)))
-    assert (geojson.path, geojson.operand, str(geojson)) == (["type"], 0, "y")
+    assert copy.fields() == error.fields()
+    assert (copy.operand, copy.polygon, copy.ring, copy.vertex, copy.path) == (
+        "b",
+        2,
+        3,
+        4,
+        ["a", 1],
+    )
+    assert str(copy) == str(error) == "operand b, polygon 2, ring 3, vertex 4 (a[1]): x"
+    geojson = pickle.loads(pickle.dumps(GeoJSONError("y", path=["type"], operand="a")))
+    assert (geojson.path, geojson.operand, str(geojson)) == (["type"], "a", "operand a: type: y")
 
 
 # ----------------------------------------------------------------------------- writing

@@ -163,11 +163,11 @@ def test_read_features_says_which_feature() -> None:
     ):
         layer.read_features([load("cli/bad_coordinate.geojson")])
     with pytest.raises(
-        GeoJSONError, match=r"^feature 2: properties must be an object or null, got array"
+        GeoJSONError, match=r"^feature 2: properties: must be an object or null, got array"
     ):
         layer.read_features([load("cli/bad_properties.geojson")])
     with pytest.raises(
-        GeoJSONError, match=r"^feature 0: a FeatureCollection needs an array 'features'"
+        GeoJSONError, match=r"^feature 0: features: a FeatureCollection needs an array here"
     ):
         layer.read_features([{"type": "FeatureCollection"}])
     with pytest.raises(GeoJSONError, match=r"^feature 1: expected a GeoJSON Feature, got array"):

@@ -1,4 +1,4 @@
-"""The exact oracle of ``tests/oracle.py`` is checked against shapely (GEOS) and by hand.
+"""The exact oracle of ``benchmarks/oracle.py`` is checked against shapely (GEOS) and by hand.
 
 If the oracle were wrong, ``test_exact.py`` would judge the kernel against a wrong
 answer, so it is validated independently here: known values, shapely's overlay on
@@ -16,7 +16,8 @@ import pytest
 import shapely
 from shapely.geometry import LineString, Polygon, shape
 
-from tests import common, oracle
+from benchmarks import oracle
+from tests import common
 
 OPS = ("union", "intersection", "difference", "xor")
 SHAPELY_OPS = {

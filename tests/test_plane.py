@@ -210,7 +210,8 @@ def test_vertex_off_the_plane_is_located() -> None:
     with pytest.raises(InvalidGeometryError) as caught:
         check_coplanar([a, b])
     error = caught.value
-    assert (error.operand, error.polygon, error.ring, error.vertex) == (1, 0, 1, 2)
+    assert (error.operand, error.polygon, error.ring, error.vertex) == ("b", 0, 1, 2)
+    assert error.kind == "not_coplanar"
     message = str(error)
     assert message.startswith("operand b, polygon 0, ring 1, vertex 2: not coplanar:")
     assert "tolerance 4e-09" in message
@@ -234,7 +235,7 @@ def test_parallel_planes() -> None:
     assert str(caught.value) == (
         "a and b lie on different planes: parallel planes 0.25 apart (tolerance 1e-09)"
     )
-    assert caught.value.operand == 1
+    assert (caught.value.operand, caught.value.kind) == ("b", "different_planes")
 
 
 def test_crossing_planes() -> None:
@@ -260,7 +261,7 @@ def test_collinear_operand_off_the_plane() -> None:
     line = np.array([[0, 0, 1], [1, 0, 1], [2, 0, 1]], dtype=float)
     with pytest.raises(InvalidGeometryError) as caught:
         check_coplanar([a, operand(line)])
-    assert caught.value.operand == 1
+    assert caught.value.operand == "b"
     assert "off the plane of a" in str(caught.value)
 
 

@@ -5,10 +5,10 @@ Each fixture is ``{"name", "source", "op", "a", "b", "fill_a", "fill_b", "why"}`
 reason when it reproduces a known kernel bug). The cargo-fuzz finds of
 ``crates/geom-kernel/tests/regressions.rs`` are mirrored here with their inputs
 decoded exactly as there; every later failure found by the stress suite, the
-hypothesis fuzz or cargo-fuzz becomes one more file (``tests.checks.dump_regression``).
+hypothesis fuzz or cargo-fuzz becomes one more file (``benchmarks.checks.dump_regression``).
 
 Per case and operation: no exception, valid output (shapely and geom's validator,
-RFC 7946 winding), and the exact oracle's area within the bound of ``tests/checks.py``.
+RFC 7946 winding), and the exact oracle's area within the bound of ``benchmarks/checks.py``.
 
 ``tests/fixtures/validator/`` holds cases where geom's own validator is wrong, with
 the truth (``valid``) decided by GEOS and exact rational orientation tests.
@@ -24,8 +24,8 @@ import pytest
 import shapely
 
 import geom
-from tests import checks, oracle
-from tests import stress_cases as sc
+from benchmarks import checks, oracle
+from benchmarks import stress_cases as sc
 
 CASES = checks.load_regressions()
 VALIDATOR_CASES = [

@@ -23,12 +23,12 @@ import pytest
 from fastapi.testclient import TestClient
 
 import geom
+from benchmarks.live_server import HOST, LiveServer, alive
 from geom import _overlay
 from geom.errors import KernelError
 from service.main import create_app
 from service.middleware import decode
 from service.settings import Settings
-from tests.live_server import HOST, LiveServer, alive
 
 UNIT = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
 SHIFTED = [[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]
@@ -217,7 +217,14 @@ def test_invalid_geometry_is_422_with_its_location(client: TestClient) -> None:
     entry = only_error(post(client, op="union", a=mixed), 422)
     assert entry["loc"] == ["body", "a", "coordinates", 0, 1]
     assert entry["type"] == "invalid_geometry"
-    assert entry["ctx"] == {"polygon": 0, "ring": 0, "vertex": 1}
+    assert entry["ctx"] == {
+        "kind": "mixed_dimensions",
+        "operand": "a",
+        "polygon": 0,
+        "ring": 0,
+        "vertex": 1,
+        "path": ["coordinates", 0, 1],
+    }
 
 
 def test_non_finite_coordinate(client: TestClient) -> None:

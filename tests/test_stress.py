@@ -1,6 +1,6 @@
-"""Numerical stress families (``tests/stress_cases.py``) at bounded sizes.
+"""Numerical stress families (``benchmarks/stress_cases.py``) at bounded sizes.
 
-For every case and every operation (see ``tests/checks.py`` for the bound):
+For every case and every operation (see ``benchmarks/checks.py`` for the bound):
 
 - it finishes (a generous wall-clock guard against hangs, never a speed claim: speed
   lives in ``benchmarks/``), without an exception;
@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 
 import geom
-from tests import checks, oracle
-from tests import stress_cases as sc
+from benchmarks import checks, oracle
+from benchmarks import stress_cases as sc
 
 HANG_GUARD = 30.0  # seconds per case, all four operations
 

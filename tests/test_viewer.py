@@ -17,7 +17,7 @@ from typing import Any
 
 import pytest
 
-from tests.live_server import LiveServer
+from benchmarks.live_server import LiveServer
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 CHROMEDRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"

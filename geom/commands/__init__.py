@@ -14,7 +14,6 @@ module                             commands
 :mod:`~geom.commands.validate`     validate
 :mod:`~geom.commands.info`         info
 :mod:`~geom.commands.render`       render
-:mod:`~geom.commands.bench`        bench
 =================================  =====================================
 """
 
@@ -22,7 +21,6 @@ from __future__ import annotations
 
 import click
 
-from geom.commands.bench import bench
 from geom.commands.boolean import COMMANDS as BOOLEAN_COMMANDS
 from geom.commands.dissolve import dissolve
 from geom.commands.info import info
@@ -39,5 +37,4 @@ COMMANDS: list[click.Command] = [
     validate,
     info,
     render,
-    bench,
 ]

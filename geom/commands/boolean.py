@@ -33,13 +33,14 @@ from geom.commands.common import (
     bad_input,
     display_name,
     fail,
+    fail_input,
     one_object,
     progress_bar,
     relay_warnings,
     shared_options,
     write_features,
 )
-from geom.errors import GeoJSONError, GeomError, InvalidGeometryError
+from geom.errors import GeoJSONError, GeomError, InvalidGeometryError, operand_position
 
 __all__ = ["COMMANDS", "binary_command", "union_all_command"]
 
@@ -96,27 +97,22 @@ def _single(op: str, sources: Sequence[str], options: Options) -> None:
                     op, objects[0], objects[1], fill_rule=fill_rule, grid_size=grid_size
                 )
         except (GeoJSONError, InvalidGeometryError) as error:
-            fail(_name_input(error, sources), 2)
+            fail_input(error, _name_input(error, sources))
         except GeomError as error:
             fail(str(error), 1)
-    properties = {
-        "op": op,
-        "area": result.area,
-        "vertices": result.vertex_count,
-        "grid_unit": result.grid_unit,
-    }
     feature = layer.feature_geojson(
-        layer.Feature(0, None, properties, shape=result), options.precision
+        layer.Feature(0, None, layer.result_properties(op, result), shape=result),
+        options.precision,
     )
     write_features(options.output, [feature], options.stream, single=True)
 
 
-def _name_input(error: GeoJSONError | InvalidGeometryError, sources: Sequence[str]) -> str:
-    """The message prefixed with the file the operand came from."""
-    operand = error.operand
-    if operand is None or not 0 <= operand < len(sources):
-        return str(error)
-    return f"{display_name(sources[operand])}: {error}"
+def _name_input(error: GeoJSONError | InvalidGeometryError, sources: Sequence[str]) -> str | None:
+    """The file the error's operand came from."""
+    position = operand_position(error.operand)
+    if position is None or not 0 <= position < len(sources):
+        return None
+    return display_name(sources[position])
 
 
 def _each(op: str, a: str, b: str, options: Options) -> None:

@@ -13,7 +13,10 @@ winding (shells counter-clockwise, holes clockwise), 3D coordinates kept.
 
 Errors are one line on standard error, ``geom: error: FILE: feature N, ...:
 what is wrong``, with exit status 2 for bad input and 1 for anything else;
-warnings (rings that bound nothing) are ``geom: warning: ...`` lines.
+warnings (rings that bound nothing) are ``geom: warning: ...`` lines. With
+``geom --error-format json`` a bad-input error is one JSON object instead, with
+the message, the file and the error's fields (``kind``, ``operand``,
+``polygon``, ``ring``, ``vertex``, ``path``; see :mod:`geom.errors`).
 """
 
 from __future__ import annotations
@@ -41,6 +44,7 @@ __all__ = [
     "Options",
     "bad_input",
     "fail",
+    "fail_input",
     "progress_bar",
     "read_records",
     "relay_warnings",
@@ -59,6 +63,24 @@ def fail(message: str, code: int) -> NoReturn:
     """Print ``geom: error: message`` (on one line) to standard error and exit."""
     click.echo(f"geom: error: {' '.join(message.split())}", err=True)
     sys.exit(code)
+
+
+ERROR_FORMATS = ("text", "json")
+
+
+def fail_input(error: GeoJSONError | InvalidGeometryError, name: str | None = None) -> NoReturn:
+    """Exit 2 for a bad input, naming the file ``name`` it came from.
+
+    One line on standard error: the message, or with ``--error-format json`` a JSON
+    object ``{"error": message, "file": name, "kind": ..., "operand": ..., ...}``.
+    """
+    message = f"{name}: {error}" if name else str(error)
+    context = click.get_current_context(silent=True)
+    if context is not None and context.find_root().params.get("error_format") == "json":
+        record = {"error": message, "file": name, **error.fields()}
+        click.echo(orjson.dumps(record).decode(), err=True)
+        sys.exit(2)
+    fail(message, 2)
 
 
 def warn(message: str) -> None:
@@ -82,7 +104,7 @@ def bad_input(name: str | None = None) -> Iterator[None]:
     try:
         yield
     except (GeoJSONError, InvalidGeometryError) as error:
-        fail(f"{prefix}{error}", 2)
+        fail_input(error, name)
     except GeomError as error:
         fail(str(error), 1)
     except ValueError as error:

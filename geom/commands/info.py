@@ -58,7 +58,8 @@ def describe(features: list[Feature]) -> dict[str, Any]:
         names.update(dict.fromkeys(feature.properties or ()))
         if feature.source is None:
             continue
-        coords, rings, parts = feature.source._layout()  # the rings as given
+        given = feature.source.input_layout  # the rings as given
+        coords, rings, parts = given.coords, given.ring_offsets, given.polygon_offsets
         polygons += len(parts) - 1
         holes += len(rings) - len(parts)
         vertices += len(coords)

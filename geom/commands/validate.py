@@ -24,8 +24,7 @@ from __future__ import annotations
 
 import click
 
-from geom import layer
-from geom._overlay import Problem
+from geom import Problem, layer
 from geom.commands.common import (
     Inputs,
     Options,

@@ -37,6 +37,25 @@ impl Location {
         }
     }
 
+    /// The polygon, ring and vertex indices, by name (the names the FFI passes them by).
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::Location;
+    /// let here = Location::ring(1, 0, 2).with_vertex(5);
+    /// assert_eq!(
+    ///     here.indices(),
+    ///     [("polygon", Some(0)), ("ring", Some(2)), ("vertex", Some(5))]
+    /// );
+    /// ```
+    pub fn indices(&self) -> [(&'static str, Option<usize>); 3] {
+        [
+            ("polygon", self.polygon),
+            ("ring", self.ring),
+            ("vertex", self.vertex),
+        ]
+    }
+
     /// The same location narrowed to one vertex of its ring.
     pub fn with_vertex(self, vertex: usize) -> Self {
         Location {
@@ -46,34 +65,56 @@ impl Location {
     }
 }
 
-impl fmt::Display for Location {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "operand {}", self.operand)?;
-        if let Some(p) = self.polygon {
-            write!(f, ", polygon {p}")?;
+/// What is wrong with an input, as a value a caller can match on (the FFI passes its
+/// [`name`](ErrorKind::name) to Python, which formats the message).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// `grid_size` is not a positive finite number; the location is meaningless.
+    GridSize,
+    /// A coordinate is NaN or infinite.
+    NonFinite,
+    /// A coordinate is beyond the integer grid's capacity.
+    TooLarge,
+    /// The offsets do not describe rings and polygons of the coordinates.
+    Layout,
+}
+
+impl ErrorKind {
+    /// The kind's name across the FFI and in every front-end: `snake_case`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::ErrorKind;
+    /// assert_eq!(ErrorKind::NonFinite.name(), "non_finite");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorKind::GridSize => "grid_size",
+            ErrorKind::NonFinite => "non_finite",
+            ErrorKind::TooLarge => "too_large",
+            ErrorKind::Layout => "layout",
         }
-        if let Some(r) = self.ring {
-            write!(f, ", ring {r}")?;
-        }
-        if let Some(v) = self.vertex {
-            write!(f, ", vertex {v}")?;
-        }
-        Ok(())
     }
 }
 
 /// What can go wrong in the kernel.
 #[derive(Debug, Clone, PartialEq)]
 pub enum GeomError {
-    /// The input has no answer: `reason` says what, `location` where.
-    InvalidInput { location: Location, reason: String },
+    /// The input has no answer: `kind` and `reason` say what, `location` where.
+    InvalidInput {
+        kind: ErrorKind,
+        location: Location,
+        reason: String,
+    },
     /// A kernel invariant failed; this is a bug in geom, never the caller's fault.
     Internal(String),
 }
 
 impl GeomError {
-    pub(crate) fn invalid(location: Location, reason: impl Into<String>) -> Self {
+    pub(crate) fn invalid(kind: ErrorKind, location: Location, reason: impl Into<String>) -> Self {
         GeomError::InvalidInput {
+            kind,
             location,
             reason: reason.into(),
         }
@@ -83,7 +124,23 @@ impl GeomError {
 impl fmt::Display for GeomError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            GeomError::InvalidInput { location, reason } => write!(f, "{location}: {reason}"),
+            // For Rust callers only: across the FFI the fields travel and Python formats them.
+            GeomError::InvalidInput {
+                kind: ErrorKind::GridSize,
+                reason,
+                ..
+            } => write!(f, "{reason}"),
+            GeomError::InvalidInput {
+                location, reason, ..
+            } => {
+                write!(f, "operand {}", location.operand)?;
+                for (name, value) in location.indices() {
+                    if let Some(v) = value {
+                        write!(f, ", {name} {v}")?;
+                    }
+                }
+                write!(f, ": {reason}")
+            }
             GeomError::Internal(msg) => write!(f, "internal kernel error: {msg}"),
         }
     }

@@ -19,7 +19,7 @@
 //! is its validity in `f64`. With a caller's `grid_size` the unit is that size and the
 //! answer is snapped to it.
 
-use crate::error::{GeomError, Location, Result};
+use crate::error::{ErrorKind, GeomError, Location, Result};
 
 /// A point on the grid. Ordered lexicographically by `(x, y)`: the sweep order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
@@ -175,6 +175,7 @@ impl Grid {
             })
         } else {
             Err(GeomError::invalid(
+                ErrorKind::GridSize,
                 Location::default(),
                 format!("grid_size must be a positive finite number, got {size}"),
             ))

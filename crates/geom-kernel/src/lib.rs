@@ -66,7 +66,7 @@ pub mod split;
 mod test_rng;
 pub mod validate;
 
-pub use error::{GeomError, Location, Result};
+pub use error::{ErrorKind, GeomError, Location, Result};
 pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
 pub use shape::{MultiPolygon, RingsView};

@@ -4,7 +4,7 @@
 use crate::assemble::{assemble, Edge, GridPolygons};
 use crate::chains::{node_rings, RingInput};
 use crate::classify::{classify, EdgeClass};
-use crate::error::{GeomError, Location, Result};
+use crate::error::{ErrorKind, GeomError, Location, Result};
 use crate::grid::{Grid, Point, MAX_COORD};
 use crate::orient::{fix_orientation, Role};
 use crate::shape::{MultiPolygon, RingsView};
@@ -143,12 +143,14 @@ fn bad_coordinate(coords: &[[f64; 2]], here: Location, grid: &Grid) -> GeomError
     for (v, &[x, y]) in coords.iter().enumerate() {
         if !(x.is_finite() && y.is_finite()) {
             return GeomError::invalid(
+                ErrorKind::NonFinite,
                 here.with_vertex(v),
                 format!("non-finite coordinate ({}, {})", show(x), show(y)),
             );
         }
         if grid.to_grid(x, y).is_none() {
             return GeomError::invalid(
+                ErrorKind::TooLarge,
                 here.with_vertex(v),
                 format!(
                     "coordinate ({}, {}) is too large for the grid: at most {} units of {:e} from the origin",

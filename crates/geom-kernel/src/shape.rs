@@ -7,7 +7,7 @@
 //! rings `polygon_offsets[p]..polygon_offsets[p + 1]`, shell first).
 
 use crate::bucket::{biased, sort_spread};
-use crate::error::{GeomError, Location, Result};
+use crate::error::{ErrorKind, GeomError, Location, Result};
 use crate::grid::Point;
 use crate::predicates::cross;
 
@@ -67,7 +67,7 @@ impl<'a> RingsView<'a> {
 }
 
 fn check_offsets(offsets: &[i64], len: usize, what: &str, of: &str, here: Location) -> Result<()> {
-    let bad = |msg: String| Err(GeomError::invalid(here, msg));
+    let bad = |msg: String| Err(GeomError::invalid(ErrorKind::Layout, here, msg));
     match (offsets.first(), offsets.last()) {
         (Some(0), Some(&last)) if last as usize == len && last >= 0 => {}
         _ => {

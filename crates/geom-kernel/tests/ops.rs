@@ -2,8 +2,8 @@
 //! union_all, degenerate and bad input, and area identities on seeded random stars.
 
 use geom_kernel::{
-    boolean, union_all, validate, BoolOp, FillRule, GeomError, MultiPolygon, Operand, Options,
-    Output, RingsView,
+    boolean, union_all, validate, BoolOp, ErrorKind, FillRule, GeomError, MultiPolygon, Operand,
+    Options, Output, RingsView,
 };
 
 /// Owned flat buffers of one operand.
@@ -243,7 +243,12 @@ fn bad_input_is_an_error_with_its_location() {
     ]);
     let err = boolean(BoolOp::Union, &a.op(), &a.op(), &Options::default()).unwrap_err();
     match err {
-        GeomError::InvalidInput { location, reason } => {
+        GeomError::InvalidInput {
+            kind,
+            location,
+            reason,
+        } => {
+            assert_eq!(kind, ErrorKind::NonFinite);
             assert_eq!(
                 (location.polygon, location.ring, location.vertex),
                 (Some(1), Some(0), Some(1))
@@ -258,18 +263,33 @@ fn bad_input_is_an_error_with_its_location() {
     };
     let err = boolean(BoolOp::Union, &big.op(), &big.op(), &opts).unwrap_err();
     assert!(err.to_string().contains("too large for the grid"), "{err}");
+    assert!(
+        matches!(
+            err,
+            GeomError::InvalidInput {
+                kind: ErrorKind::TooLarge,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
     let bad_offsets = RingsView {
         coords: &[[0.0, 0.0]],
         ring_offsets: &[0, 5],
         polygon_offsets: &[0, 1],
     };
-    assert!(boolean(
-        BoolOp::Union,
-        &Operand::new(bad_offsets),
-        &a.op(),
-        &Options::default()
-    )
-    .is_err());
+    assert!(matches!(
+        boolean(
+            BoolOp::Union,
+            &Operand::new(bad_offsets),
+            &a.op(),
+            &Options::default()
+        ),
+        Err(GeomError::InvalidInput {
+            kind: ErrorKind::Layout,
+            ..
+        })
+    ));
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 use geom_kernel::{
     boolean_many as kernel_boolean_many, union_all as kernel_union_all,
-    validate as kernel_validate, BoolOp, FillRule, GeomError, IntervalList, Location, Operand,
+    validate as kernel_validate, BoolOp, ErrorKind, FillRule, GeomError, IntervalList, Operand,
     Options, Output, RingsView,
 };
 use numpy::ndarray::Array2;
@@ -69,55 +69,32 @@ fn fill(rule: Option<&str>) -> PyResult<Option<FillRule>> {
     rule.map(parse).transpose()
 }
 
-/// The operand's name in messages: `a`/`b` for the binary operations, the position for
-/// `union_all`.
-#[derive(Clone, Copy)]
-enum Naming {
-    Binary,
-    Positional,
-}
-
-fn to_py_err(py: Python<'_>, err: GeomError, naming: Naming) -> PyErr {
+/// A kernel error as a `geom.errors` exception. Bad input crosses as fields (kind, the
+/// operand's position, polygon, ring, vertex) and the bare reason: `geom.errors` names
+/// the operand and formats the message, so no text is composed here.
+fn to_py_err(py: Python<'_>, err: GeomError) -> PyErr {
     let errors = match py.import("geom.errors") {
         Ok(m) => m,
         Err(e) => return e,
     };
     let build = || -> PyResult<PyErr> {
         match err {
-            GeomError::InvalidInput { location, reason } => {
-                let Location {
-                    operand,
-                    polygon,
-                    ring,
-                    vertex,
-                } = location;
+            GeomError::InvalidInput {
+                kind,
+                location,
+                reason,
+            } => {
                 let kwargs = PyDict::new(py);
-                let mut msg = match naming {
-                    Naming::Binary => {
-                        let name = if operand == 0 { "a" } else { "b" };
-                        kwargs.set_item("operand", name)?;
-                        format!("operand {name}")
-                    }
-                    Naming::Positional => {
-                        kwargs.set_item("operand", operand)?;
-                        format!("shapes[{operand}]")
-                    }
-                };
-                for (key, value) in [("polygon", polygon), ("ring", ring), ("vertex", vertex)] {
-                    kwargs.set_item(key, value)?;
-                    if let Some(v) = value {
-                        msg.push_str(&format!(", {key} {v}"));
-                    }
+                kwargs.set_item("kind", kind.name())?;
+                if kind != ErrorKind::GridSize {
+                    // a grid_size problem is the call's, not an operand's
+                    kwargs.set_item("operand", location.operand)?;
                 }
-                // A grid_size problem has no operand.
-                let whole_call = polygon.is_none() && reason.starts_with("grid_size");
-                let text = if whole_call {
-                    reason
-                } else {
-                    format!("{msg}: {reason}")
-                };
+                for (key, value) in location.indices() {
+                    kwargs.set_item(key, value)?;
+                }
                 let cls = errors.getattr("InvalidGeometryError")?;
-                Ok(PyErr::from_value(cls.call((text,), Some(&kwargs))?))
+                Ok(PyErr::from_value(cls.call((reason,), Some(&kwargs))?))
             }
             GeomError::Internal(msg) => {
                 let cls = errors.getattr("KernelError")?;
@@ -219,7 +196,7 @@ fn boolean_many<'py>(
     });
     match result {
         Ok(outs) => outs.into_iter().map(|out| to_py(py, out)).collect(),
-        Err(e) => Err(to_py_err(py, e, Naming::Binary)),
+        Err(e) => Err(to_py_err(py, e)),
     }
 }
 
@@ -259,7 +236,7 @@ fn union_all<'py>(
     });
     match result {
         Ok(out) => to_py(py, out),
-        Err(e) => Err(to_py_err(py, e, Naming::Positional)),
+        Err(e) => Err(to_py_err(py, e)),
     }
 }
 
@@ -334,7 +311,7 @@ fn validate<'py>(py: Python<'py>, a: PyOperand<'py>, rfc7946: bool) -> PyResult<
             .into_iter()
             .map(|p| (p.polygon, p.ring, p.vertex, p.reason))
             .collect()),
-        Err(e) => Err(to_py_err(py, e, Naming::Binary)),
+        Err(e) => Err(to_py_err(py, e)),
     }
 }
 

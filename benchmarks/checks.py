@@ -3,7 +3,7 @@
 - :func:`problems`: the result is valid by shapely (GEOS) and by geom's own exact
   validator, with RFC 7946 winding (for 3D results, in their plane);
 - :func:`oracle_errors`: the area of the result and of ``result xor truth`` against
-  the exact rational oracle of ``tests/oracle.py``;
+  the exact rational oracle of ``benchmarks/oracle.py``;
 - :func:`identity_errors`: the area identities between the four operations, for cases
   too large for the oracle.
 
@@ -35,7 +35,7 @@ import numpy as np
 import shapely
 
 import geom
-from tests import oracle
+from benchmarks import oracle
 
 __all__ = [
     "FIXTURES",
@@ -58,7 +58,8 @@ OPS = ("union", "intersection", "difference", "xor")
 RELATIVE = 1e-12
 FLOOR = 1e-3  # of s^2
 GRID_FACTOR = 2.0  # of perimeter x grid unit
-FIXTURES = Path(__file__).parent / "fixtures" / "regressions"
+FIXTURES = Path(__file__).resolve().parent.parent / "tests" / "fixtures" / "regressions"
+"""The regression cases: data of the test suite (``tests/test_regressions.py`` runs them)."""
 
 
 def operands(a: Any, b: Any, fill_a: str | None, fill_b: str | None) -> tuple[Any, Any]:

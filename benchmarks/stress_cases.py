@@ -15,7 +15,7 @@ every machine. ``size`` scales the case (vertex count, squares per side, wedges)
 family lists the sizes the tests afford and the larger ones of the benchmark.
 
 Coordinates are plain Python floats (any float64 is an exact rational, so the oracle of
-``tests/oracle.py`` is exact on every case it can afford, which ``Family.oracle_limit``
+``benchmarks/oracle.py`` is exact on every case it can afford, which ``Family.oracle_limit``
 says: the largest ``size`` for which the rational sweep is quick).
 """
 
@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from tests.common import multipolygon, polygon, rings_of, rng_for
+from benchmarks.shapes import multipolygon, polygon, rings_of, rng_for
 
 __all__ = [
     "FAMILIES",

@@ -61,7 +61,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand a, polygon 0, ring 0, vertex 2 (coordinates[0][2]): "
         "non-finite coordinate (nan, 1.0)",
-        {"operand": 0, "polygon": 0, "ring": 0, "vertex": 2, "path": ["coordinates", 0, 2]},
+        {"operand": "a", "polygon": 0, "ring": 0, "vertex": 2, "path": ["coordinates", 0, 2]},
         "geom.union(Polygon with [nan, 1], square)",
     ),
     BadInput(
@@ -78,7 +78,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand b, polygon 0, ring 0, vertex 2 (geometry.coordinates[0][2]): "
         "non-finite coordinate (1.0, inf)",
-        {"operand": 1, "polygon": 0, "ring": 0, "vertex": 2},
+        {"operand": "b", "polygon": 0, "ring": 0, "vertex": 2},
         "geom.intersection(square, Feature with [1, inf])",
     ),
     BadInput(
@@ -117,7 +117,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.GeoJSONError,
         "operand a: not valid JSON: unexpected character, expected a JSON value: "
         "line 1 column 47 (char 46)",
-        {"operand": 0},
+        {"operand": "a"},
         "geom.union('{... [NaN, 1] ...}', square)",
     ),
     # ---------------------------------------------------------------- degenerate rings
@@ -130,7 +130,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand b, polygon 0, ring 1 (coordinates[1]): degenerate ring "
         "(fewer than 3 distinct points on the grid, or all on one line)",
-        {"operand": 1, "polygon": 0, "ring": 1, "vertex": None, "path": ["coordinates", 1]},
+        {"operand": "b", "polygon": 0, "ring": 1, "vertex": None, "path": ["coordinates", 1]},
         "geom.union(square, Polygon with hole [[0.2, 0.2], [0.4, 0.4], [0.2, 0.2]], "
         "on_degenerate='raise')",
     ),
@@ -168,7 +168,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand b, polygon 0, ring 0 (coordinates[0]): degenerate ring "
         "(fewer than 3 distinct points on the grid, or all on one line)",
-        {"operand": 1},
+        {"operand": "b"},
         "geom.xor(square, triangle of side 1e-17 at (2, 2), on_degenerate='raise')",
     ),
     # ---------------------------------------------------------------- nesting
@@ -178,7 +178,7 @@ BAD_INPUTS: list[BadInput] = [
         lambda: geom.union({"type": "Polygon", "coordinates": [[0, 0], [1, 0], [1, 1]]}, SQUARE),
         geom.GeoJSONError,
         "operand a: coordinates[0][0]: expected a position (an array of 2 or 3 numbers), got int",
-        {"operand": 0, "path": ["coordinates", 0, 0]},
+        {"operand": "a", "path": ["coordinates", 0, 0]},
         "geom.union({'type': 'Polygon', 'coordinates': [[0, 0], [1, 0], [1, 1]]}, square)",
     ),
     BadInput(
@@ -189,7 +189,7 @@ BAD_INPUTS: list[BadInput] = [
         ),
         geom.GeoJSONError,
         "operand b: coordinates[0][0][0]: expected a number, got array",
-        {"operand": 1, "path": ["coordinates", 0, 0, 0]},
+        {"operand": "b", "path": ["coordinates", 0, 0, 0]},
         "geom.union(square, Polygon with coordinates [[[[0, 0], [1, 0], [1, 1]]]])",
     ),
     BadInput(
@@ -199,7 +199,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.GeoJSONError,
         "operand b: coordinates[0][0][0]: expected a position (an array of 2 or 3 numbers), "
         "got int",
-        {"operand": 1, "path": ["coordinates", 0, 0, 0]},
+        {"operand": "b", "path": ["coordinates", 0, 0, 0]},
         "geom.union(square, MultiPolygon with a Polygon's coordinates)",
     ),
     BadInput(
@@ -210,7 +210,7 @@ BAD_INPUTS: list[BadInput] = [
         "operand a: "
         + ".".join(["geometries[0]"] * 65)
         + ": GeoJSON objects nested more than 64 levels deep",
-        {"operand": 0},
+        {"operand": "a"},
         "geom.union(100 GeometryCollections nested in each other, square)",
     ),
     # ---------------------------------------------------------------- JSON types and shapes
@@ -220,7 +220,7 @@ BAD_INPUTS: list[BadInput] = [
         lambda: geom.union(_polygon([[0, 0], [1, "1"], [1, 1]]), SQUARE),
         geom.GeoJSONError,
         "operand a: coordinates[0][1][1]: expected a number, got '1' (string)",
-        {"operand": 0, "path": ["coordinates", 0, 1, 1]},
+        {"operand": "a", "path": ["coordinates", 0, 1, 1]},
         "geom.union(Polygon with [1, '1'], square)",
     ),
     BadInput(
@@ -283,7 +283,7 @@ BAD_INPUTS: list[BadInput] = [
         lambda: geom.union(SQUARE, {"type": 3, "coordinates": []}),
         geom.GeoJSONError,
         "operand b: type: 'type' must be a string, got int",
-        {"operand": 1, "path": ["type"]},
+        {"operand": "b", "path": ["type"]},
         "geom.union(square, {'type': 3, 'coordinates': []})",
     ),
     BadInput(
@@ -322,7 +322,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.GeoJSONError,
         "operand a: not valid JSON: unexpected character, expected a string key: "
         "line 1 column 2 (char 1)",
-        {"operand": 0},
+        {"operand": "a"},
         "geom.union('{not json', square)",
     ),
     BadInput(
@@ -331,7 +331,7 @@ BAD_INPUTS: list[BadInput] = [
         lambda: geom.union([[0, 0], [1, 0], [1, 1]], SQUARE),
         geom.GeoJSONError,
         "operand a: expected a GeoJSON object, got array",
-        {"operand": 0, "path": []},
+        {"operand": "a", "path": []},
         "geom.union([[0, 0], [1, 0], [1, 1]], square)",
     ),
     BadInput(
@@ -340,7 +340,7 @@ BAD_INPUTS: list[BadInput] = [
         lambda: geom.union(SQUARE, None),
         geom.GeoJSONError,
         "operand b: expected a GeoJSON object, got None",
-        {"operand": 1},
+        {"operand": "b"},
         "geom.union(square, None)",
     ),
     # ---------------------------------------------------------------- dimensions
@@ -351,7 +351,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand a, polygon 0, ring 0, vertex 1 (coordinates[0][1]): mixes 2D and 3D "
         "positions (vertex 0 has 3 coordinates, vertex 1 has 2)",
-        {"operand": 0, "polygon": 0, "ring": 0, "vertex": 1},
+        {"operand": "a", "polygon": 0, "ring": 0, "vertex": 1},
         "geom.union(Polygon [[0, 0, 0], [1, 0], [1, 1, 0]], square)",
     ),
     BadInput(
@@ -363,7 +363,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand a, polygon 0, ring 1, vertex 0 (coordinates[1][0]): 2D position in a shape "
         "whose first ring is 3D; all positions must be 2D or all 3D",
-        {"operand": 0, "polygon": 0, "ring": 1, "vertex": 0},
+        {"operand": "a", "polygon": 0, "ring": 1, "vertex": 0},
         "geom.union(3D Polygon with a 2D hole, 3D triangle)",
     ),
     BadInput(
@@ -372,7 +372,7 @@ BAD_INPUTS: list[BadInput] = [
         lambda: geom.difference(_TRIANGLE_3D, SQUARE),
         geom.InvalidGeometryError,
         "b is 2D but a is 3D: operands must both be 2D or both 3D",
-        {"operand": 1},
+        {"operand": "b"},
         "geom.difference(3D triangle, square)",
     ),
     BadInput(
@@ -384,7 +384,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand a, polygon 0, ring 0, vertex 0 (coordinates[0][0]): not coplanar: 0.117851 "
         "off the plane of its own rings (tolerance 1e-09 = 1e-09 x extent 1)",
-        {"operand": 0, "polygon": 0, "ring": 0, "vertex": 0},
+        {"operand": "a", "polygon": 0, "ring": 0, "vertex": 0},
         "geom.union(3D square with one corner lifted by 0.5, 3D triangle)",
     ),
     BadInput(
@@ -395,7 +395,7 @@ BAD_INPUTS: list[BadInput] = [
         ),
         geom.InvalidGeometryError,
         "a and b lie on different planes: parallel planes 1 apart (tolerance 1e-09)",
-        {"operand": 1},
+        {"operand": "b"},
         "geom.intersection(triangle at z = 0, triangle at z = 1)",
     ),
     # ---------------------------------------------------------------- capacity and sizes
@@ -407,7 +407,7 @@ BAD_INPUTS: list[BadInput] = [
         "operand a, polygon 0, ring 0, vertex 1 (coordinates[0][1]): coordinate "
         "(1e20, 0) is too large for the grid: at most 1152921504606846976 "
         "units of 1e-3 from the origin",
-        {"operand": 0, "polygon": 0, "ring": 0, "vertex": 1, "path": ["coordinates", 0, 1]},
+        {"operand": "a", "polygon": 0, "ring": 0, "vertex": 1, "path": ["coordinates", 0, 1]},
         "geom.union(triangle of side 1e20, square, grid_size=1e-3)",
     ),
     BadInput(
@@ -456,7 +456,7 @@ BAD_INPUTS: list[BadInput] = [
         geom.InvalidGeometryError,
         "operand a, polygon 0, ring 0 (coordinates[0]): degenerate ring (fewer than 3 distinct "
         "points on the grid, or all on one line) (and 1 more degenerate ring)",
-        {"operand": 0, "polygon": 0, "ring": 0},
+        {"operand": "a", "polygon": 0, "ring": 0},
         "geom.union(square, square, grid_size=1e300, on_degenerate='raise')",
     ),
     BadInput(
