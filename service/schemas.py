@@ -12,6 +12,8 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, SkipValidation
 
 Operation = Literal["union", "intersection", "difference", "xor", "symmetric_difference"]
+"""geom.OPERATIONS and the keys of geom.ALIASES, spelled out for the OpenAPI schema
+(tests/test_service.py holds them equal)."""
 FillRule = Literal["evenodd", "nonzero", "positive", "negative"]
 
 _OPERAND = (

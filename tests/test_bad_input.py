@@ -248,59 +248,48 @@ def _bent() -> dict[str, Any]:
     return {"type": "Polygon", "coordinates": [ring]}
 
 
+def _at(kind: str, operand: str, *where: int, path: list[Any] | None = None) -> dict[str, Any]:
+    """The fields an error must have: ``where`` is polygon, ring, vertex, as far as known."""
+    return {
+        "kind": kind,
+        "operand": operand,
+        **dict(zip(("polygon", "ring", "vertex"), where, strict=False)),
+        "path": path,
+    }
+
+
 DOOR_CASES = {
     # a kernel error: its operand, polygon, ring and vertex come across the FFI as fields
     "too_large": (
         {"type": "Polygon", "coordinates": [_square()]},
         {"type": "Polygon", "coordinates": [_square(size=1e10)]},
         1e-9,
-        {
-            "kind": "too_large",
-            "operand": "b",
-            "polygon": 0,
-            "ring": 0,
-            "vertex": 1,
-            "path": ["coordinates", 0, 1],
-        },
+        _at("too_large", "b", 0, 0, 1, path=["coordinates", 0, 1]),
     ),
     # found in Python by the plane fit, the path traced afterwards
     "not_coplanar": (
         {"type": "Polygon", "coordinates": [_square(z=0.0)]},
         _bent(),
         None,
-        {
-            "kind": "not_coplanar",
-            "operand": "b",
-            "polygon": 0,
-            "ring": 0,
-            "vertex": 2,
-            "path": ["coordinates", 0, 2],
-        },
+        _at("not_coplanar", "b", 0, 0, 2, path=["coordinates", 0, 2]),
     ),
     "different_dimensions": (
         {"type": "Polygon", "coordinates": [_square()]},
         {"type": "Polygon", "coordinates": [_square(z=1.0)]},
         None,
-        {"kind": "different_dimensions", "operand": "b"},
+        _at("different_dimensions", "b"),
     ),
     "mixed_dimensions": (
         {"type": "Polygon", "coordinates": [[[0, 0], [1, 0, 0], [1, 1], [0, 0]]]},
         {"type": "Polygon", "coordinates": [_square()]},
         None,
-        {
-            "kind": "mixed_dimensions",
-            "operand": "a",
-            "polygon": 0,
-            "ring": 0,
-            "vertex": 1,
-            "path": ["coordinates", 0, 1],
-        },
+        _at("mixed_dimensions", "a", 0, 0, 1, path=["coordinates", 0, 1]),
     ),
     "invalid_geojson": (
         {"type": "Polygon", "coordinates": [_square()]},
         {"type": "Polygon", "coordinates": [[[0, 0], [1, "x"], [1, 1]]]},
         None,
-        {"kind": "invalid_geojson", "operand": "b", "path": ["coordinates", 0, 1, 1]},
+        _at("invalid_geojson", "b", path=["coordinates", 0, 1, 1]),
     ),
 }
 

@@ -319,3 +319,13 @@ def test_console_script_pipes() -> None:
     assert bad.returncode == 2
     assert bad.stdout == b""
     assert bad.stderr.decode().count("\n") == 1
+
+
+def test_serve_without_the_service_extra_says_how_to_install_it(
+    runner: CliRunner, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "uvicorn", None)  # import uvicorn raises ImportError
+    result = runner.invoke(cli, ["serve"])
+    assert result.exit_code == 1
+    assert result.stderr.startswith("geom: error: geom serve needs the service extra")
+    assert "pip install 'geom[service]'" in result.stderr

@@ -217,14 +217,13 @@ def test_invalid_geometry_is_422_with_its_location(client: TestClient) -> None:
     entry = only_error(post(client, op="union", a=mixed), 422)
     assert entry["loc"] == ["body", "a", "coordinates", 0, 1]
     assert entry["type"] == "invalid_geometry"
-    assert entry["ctx"] == {
-        "kind": "mixed_dimensions",
-        "operand": "a",
-        "polygon": 0,
-        "ring": 0,
-        "vertex": 1,
-        "path": ["coordinates", 0, 1],
-    }
+    context = entry["ctx"]  # the error's fields (tests/test_bad_input.py: as in Python)
+    assert (context["kind"], context["operand"], context["path"]) == (
+        "mixed_dimensions",
+        "a",
+        ["coordinates", 0, 1],
+    )
+    assert (context["polygon"], context["ring"], context["vertex"]) == (0, 0, 1)
 
 
 def test_non_finite_coordinate(client: TestClient) -> None:
@@ -924,3 +923,11 @@ def test_cpu_time_is_measured_below_a_clock_tick() -> None:
     used = _cpu_seconds(os.getpid()) - before
     assert 0.002 <= used < 0.5
     assert _cpu_seconds(2**22 + 12345) == -1.0  # no such process
+
+
+def test_the_operations_of_the_schema_are_geoms() -> None:
+    from typing import get_args
+
+    from service.schemas import Operation
+
+    assert get_args(Operation) == (*geom.OPERATIONS, *geom.ALIASES)

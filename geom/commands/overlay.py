@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import click
 
+import geom
 from geom import layer
 from geom.commands.common import (
     Inputs,
@@ -45,7 +46,7 @@ __all__ = ["overlay"]
 @click.argument("right", metavar="RIGHT")
 @click.option(
     "--how",
-    type=click.Choice([*layer.OVERLAY_HOWS, "symmetric_difference"]),
+    type=click.Choice([*layer.OVERLAY_HOWS, *geom.ALIASES]),
     default="intersection",
     show_default=True,
     help="Which pieces to keep.",
