@@ -265,7 +265,7 @@ class InvalidGeometryError(_Located):
         self,
         reason: str,
         *,
-        kind: str = "invalid_geometry",
+        kind: str,
         operand: OperandName | None = None,
         polygon: int | None = None,
         ring: int | None = None,

@@ -613,7 +613,9 @@ def _together(shapes: Sequence[Shape]) -> Shape:
         return shapes[0]
     dimension = max(shape.dimension for shape in shapes)
     if any(shape.dimension != dimension for shape in shapes):
-        raise InvalidGeometryError("2D and 3D features cannot be combined")
+        raise InvalidGeometryError(
+            "2D and 3D features cannot be combined", kind="different_dimensions"
+        )
     coords = np.concatenate([shape.coords for shape in shapes])
     ring_offsets = [np.zeros(1, dtype=np.int64)]
     polygon_offsets = [np.zeros(1, dtype=np.int64)]
