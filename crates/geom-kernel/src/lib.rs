@@ -70,7 +70,7 @@ pub use error::{GeomError, Location, Result};
 pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
 pub use shape::{MultiPolygon, RingsView};
-pub use validate::{validate, Problem};
+pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
 use overlay::{max_abs, overlay_grid_many, to_grid, to_multipolygon, union_all_grid, GridOperand};
 use std::str::FromStr;
