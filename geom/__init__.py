@@ -42,12 +42,12 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
 from geom import _overlay, intervals, plane
-from geom._overlay import ON_DEGENERATE, OPERATIONS, OnDegenerate, Problem
+from geom._overlay import ON_DEGENERATE, OPERATIONS, PROBLEM_KINDS, OnDegenerate, Problem, Problems
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
@@ -66,12 +66,14 @@ __all__ = [
     "FILL_RULES",
     "ON_DEGENERATE",
     "OPERATIONS",
+    "PROBLEM_KINDS",
     "DegenerateGeometryWarning",
     "GeoJSONError",
     "GeomError",
     "InvalidGeometryError",
     "KernelError",
     "Problem",
+    "Problems",
     "Shape",
     "__version__",
     "boolean",
@@ -374,39 +376,46 @@ def union_all(
     return _overlay.union_all(shapes, fill_rule, grid_size, on_degenerate).result()
 
 
-def validate(obj: Any, *, rfc7946: bool = False) -> list[Problem]:
+def validate(
+    obj: Any, *, rfc7946: bool = False, max_problems: int | None = None
+) -> Problems:
     """Every reason ``obj`` is not a valid OGC MultiPolygon (empty when it is valid).
 
-    Rings need at least three distinct points and some area, must not cross,
-    overlap or touch themselves or each other except at isolated points, holes
-    must lie inside their shell and polygons must not overlap. Not checked:
-    connectivity of a polygon's interior (holes touching in a chain that cuts it
-    in two). The rings are read as given, shell first, whatever the Shape's fill
-    rule; for 3D shapes, in their plane.
+    Every OGC Simple Features rule for Polygon and MultiPolygon, the set GEOS's
+    ``IsValidOp`` checks: finite coordinates; rings of at least three distinct
+    points that do not cross, overlap or touch themselves; rings of a polygon
+    that meet only at points without crossing, holes inside their shell and not
+    inside each other, and an interior that those touches do not cut in two;
+    polygons that do not overlap, nest, or meet along an edge (only at points).
+    The rings are read as given, shell first, whatever the Shape's fill rule;
+    for 3D shapes, in their plane. An open ring is read as closed by its last
+    edge, except with ``rfc7946=True``, where a GeoJSON ring must repeat its
+    first position (kind ``not_closed``).
 
-    The decisions are exact on the integer grid the kernel fits to ``obj`` alone
-    (a power-of-two unit of about ``2**-60`` of the largest coordinate per
-    axis), and so exact for results of geom operations, whose vertices lie on
-    such a grid. For other input, a coordinate whose own ulp is finer than the
-    unit (possible only below ``2**-7`` of the largest) is first moved to the grid
-    (by up to half a unit), which can change the verdict on a
-    configuration that tight, such as a vertex exactly on another ring's edge
-    (see ``docs/robustness.md``); ``shapely.is_valid`` is a useful second
-    opinion there.
+    Every decision is exact on the float64 coordinates as given (exact
+    orientation predicates, no grid), and every problem is reported (see
+    ``docs/robustness.md``, "Validator"). On a FeatureCollection each feature
+    is checked on its own, as ``geom validate`` does, and each problem names its
+    ``feature``.
 
     Parameters
     ----------
-    obj : shape-like
-        Anything :func:`shape` accepts. Results of operations are valid by
-        construction; checking them is how the tests make sure.
+    obj : shape-like or FeatureCollection
+        Anything :func:`shape` accepts, or a GeoJSON FeatureCollection mapping.
     rfc7946 : bool, default False
-        Also require RFC 7946 winding: shells counter-clockwise, holes clockwise.
+        Also require RFC 7946: shells counter-clockwise, holes clockwise, and
+        GeoJSON rings closed.
+    max_problems : int or None, default None
+        List at most this many problems; ``None`` lists all. The result's
+        ``more`` says how many were left out.
 
     Returns
     -------
-    list of Problem
-        Each with ``polygon``, ``ring``, ``vertex`` (``None`` where not
-        applicable), ``reason`` and the GeoJSON ``path`` when known.
+    Problems
+        A list of :class:`Problem`, each with its ``kind``, ``polygon``, ``ring``,
+        ``vertex``, ``point`` (``None`` where not applicable), ``reason``, the
+        GeoJSON ``path`` when known and the ``feature`` index on a collection;
+        ``more`` counts the problems beyond ``max_problems``.
 
     Raises
     ------
@@ -426,5 +435,30 @@ def validate(obj: Any, *, rfc7946: bool = False) -> list[Problem]:
     >>> clockwise = {"type": "Polygon", "coordinates": [[[0, 0], [0, 1], [1, 1], [1, 0]]]}
     >>> geom.validate(clockwise), [p.reason for p in geom.validate(clockwise, rfc7946=True)]
     ([], ['shell is clockwise; RFC 7946 wants counter-clockwise shells'])
+    >>> diamond = [[0, 5], [5, 10], [10, 5], [5, 0]]
+    >>> cut = {"type": "Polygon", "coordinates": [[[0, 0], [10, 0], [10, 10], [0, 10]], diamond]}
+    >>> [p.kind for p in geom.validate(cut)]
+    ['disconnected_interior']
+    >>> row = {"type": "FeatureCollection", "features": [
+    ...     {"type": "Feature", "properties": {}, "geometry": square}, bowtie]}
+    >>> found = geom.validate(row, max_problems=1)
+    >>> found[0].feature, found[0].path[:2], found.more
+    (1, ['features', 1], 1)
     """
-    return _overlay.validate(obj, rfc7946)
+    if isinstance(obj, Mapping) and obj.get("type") == "FeatureCollection":
+        from geom import layer  # here: geom.layer imports this package's modules
+
+        _overlay._check_limit(max_problems)
+        found: list[Problem] = []
+        more = 0
+        for feature in layer.read_features([obj]):
+            if feature.source is None:
+                continue
+            left = None if max_problems is None else max(max_problems - len(found), 0)
+            some = _overlay.validate(
+                feature.source, rfc7946, left, feature.index, ("features", feature.index)
+            )
+            found.extend(some)
+            more += some.more
+        return Problems(found, more)
+    return _overlay.validate(obj, rfc7946, max_problems)

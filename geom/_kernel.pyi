@@ -48,5 +48,7 @@ def intervals(
     bounds: tuple[float, float] | None = None,
 ) -> NDArray[np.float64]: ...
 def validate(
-    a: Operand, rfc7946: bool = False
-) -> list[tuple[int, int | None, int | None, str]]: ...
+    a: Operand, rfc7946: bool = False, closed: bool = False, max_problems: int | None = None
+) -> tuple[
+    list[tuple[str, int, int | None, int | None, tuple[float, float] | None, str]], int
+]: ...

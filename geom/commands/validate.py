@@ -11,8 +11,11 @@ problem (shown here on two)::
         (geometry.coordinates[1][3]): ring crosses itself
 
 The report goes to ``-o`` (standard output by default). The exit status is 0
-when every feature is valid and 2 (bad input) when some are not, with one line
-on standard error counting them.
+when every feature is valid, with one line on standard error saying so
+(``IN: valid: 96 features``, silenced by ``--quiet``), and 2 (bad input) when
+some are not, with one line on standard error counting them. Every problem is
+listed unless ``--max-problems N`` says otherwise; a report that stops there
+ends with a line saying how many more there were (``IN: and 12 more``).
 
 With ``--fix`` the output is the layer instead, every feature replaced by its
 repaired region (the union of its rings with nothing, under ``--fill-rule``: a
@@ -45,18 +48,36 @@ __all__ = ["validate"]
 @click.argument("source", metavar="IN")
 @click.option("--fix", is_flag=True, help="Write the repaired layer instead of a report.")
 @click.option("--rfc7946", is_flag=True, help="Also require RFC 7946 winding.")
+@click.option(
+    "--max-problems",
+    type=click.IntRange(min=0),
+    default=None,
+    metavar="N",
+    help="List at most N problems (default: all), then say how many more.",
+)
+@click.option("--quiet", "-q", is_flag=True, help="No summary line for a valid layer.")
 @shared_options()
-def validate(source: str, fix: bool, rfc7946: bool, options: Options) -> None:
+def validate(
+    source: str,
+    fix: bool,
+    rfc7946: bool,
+    max_problems: int | None,
+    quiet: bool,
+    options: Options,
+) -> None:
     """Check every feature of IN; with --fix, write the repaired features."""
     name = display_name(source)
     features = Inputs().features(source, options)
     lines: list[str] = []
     invalid = 0
+    count = 0
     with bad_input(name):
         for feature in features:
             found = layer.problems(feature, rfc7946)
             invalid += bool(found)
+            count += len(found)
             lines.extend(f"{name}: {_describe(feature.index, problem)}" for problem in found)
+    listed = lines if fix or max_problems is None else lines[:max_problems]
     if fix:
         for line in lines:
             warn(f"{line} (fixed)")
@@ -66,13 +87,17 @@ def validate(source: str, fix: bool, rfc7946: bool, options: Options) -> None:
         options.write_layer(repaired)
         return
     if lines:
-        write(options.output, "".join(line + "\n" for line in lines).encode())
-        count = len(lines)
+        if len(listed) < count:
+            listed.append(f"{name}: and {count - len(listed)} more")
+        write(options.output, "".join(line + "\n" for line in listed).encode())
         fail(
             f"{name}: {count} problem{'s' if count > 1 else ''} in {invalid} of "
             f"{len(features)} feature{'s' if len(features) > 1 else ''}",
             2,
         )
+    if not quiet:
+        plural = "s" if len(features) != 1 else ""
+        click.echo(f"{name}: valid: {len(features)} feature{plural}", err=True)
 
 
 def _describe(index: int, problem: Problem) -> str:

@@ -155,6 +155,7 @@ pub struct Segment {
 
 impl Segment {
     /// The segment from `p` to `q` run once by operand `operand`, stored in sweep order.
+    #[cfg(test)]
     pub(crate) fn directed(p: Point, q: Point, operand: usize, ring: u32) -> Segment {
         let mut wind = [0; 2];
         if p < q {
@@ -286,6 +287,7 @@ impl Arrangement {
 
     /// A piece's first point.
     #[inline]
+    #[cfg(test)]
     pub(crate) fn first(&self, q: &Piece) -> Point {
         self.pts[q.start as usize]
     }

@@ -231,6 +231,7 @@ pub(crate) fn passes_through_cell(s: &Segment, h: Point) -> bool {
 /// endpoints (a crossing, an endpoint inside the other, a partial collinear overlap),
 /// found by a sweep over x; `segs` must be sorted by `a.x`. The validator's check of
 /// every pair; the overlay finds its pairs chain against chain ([`crate::chains`]).
+#[allow(dead_code)] // no caller: the validator decides on float64 coordinates (validate/)
 pub(crate) fn for_each_meeting(segs: &[Segment], mut f: impl FnMut(u32, u32, Cuts)) {
     // Active entries carry what the scan reads (end x, y range) beside the index, so the
     // scan over a long active list is linear in memory, not a chase through the segment

@@ -4,8 +4,8 @@
 
 use geom_kernel::{
     boolean_many as kernel_boolean_many, union_all as kernel_union_all,
-    validate as kernel_validate, BoolOp, FillRule, GeomError, IntervalList, Location, Operand,
-    Options, Output, RingsView,
+    validate_with as kernel_validate, BoolOp, FillRule, GeomError, IntervalList, Location, Operand,
+    Options, Output, RingsView, ValidateOptions,
 };
 use numpy::ndarray::Array2;
 use numpy::{
@@ -320,20 +320,47 @@ fn intervals<'py>(
         .into_pyarray(py))
 }
 
-/// One validity problem as it crosses back: (polygon, ring, vertex, reason).
-type PyProblem = (usize, Option<usize>, Option<usize>, String);
+/// One validity problem as it crosses back: (kind, polygon, ring, vertex, point, reason),
+/// the kind by its snake-case name (`ProblemKind::name`).
+type PyProblem = (
+    &'static str,
+    usize,
+    Option<usize>,
+    Option<usize>,
+    Option<(f64, f64)>,
+    String,
+);
 
-/// Every reason an operand is not a valid multi-polygon: (polygon, ring, vertex, reason).
+/// Every reason an operand is not a valid multi-polygon, at most `max_problems` of them,
+/// and how many more there were.
 #[pyfunction]
-#[pyo3(signature = (a, rfc7946=false))]
-fn validate<'py>(py: Python<'py>, a: PyOperand<'py>, rfc7946: bool) -> PyResult<Vec<PyProblem>> {
+#[pyo3(signature = (a, rfc7946=false, closed=false, max_problems=None))]
+fn validate<'py>(
+    py: Python<'py>,
+    a: PyOperand<'py>,
+    rfc7946: bool,
+    closed: bool,
+    max_problems: Option<usize>,
+) -> PyResult<(Vec<PyProblem>, usize)> {
     let buffers = buffers(&a, "a")?;
-    let result = compute(py, || kernel_validate(&buffers.view(), rfc7946));
+    let options = ValidateOptions {
+        rfc7946,
+        closed,
+        max_problems,
+    };
+    let result = compute(py, || kernel_validate(&buffers.view(), &options));
     match result {
-        Ok(problems) => Ok(problems
-            .into_iter()
-            .map(|p| (p.polygon, p.ring, p.vertex, p.reason))
-            .collect()),
+        Ok(report) => Ok((
+            report
+                .problems
+                .into_iter()
+                .map(|p| {
+                    let point = p.point.map(|[x, y]| (x, y));
+                    (p.kind.name(), p.polygon, p.ring, p.vertex, point, p.reason)
+                })
+                .collect(),
+            report.more,
+        )),
         Err(e) => Err(to_py_err(py, e, Naming::Binary)),
     }
 }

@@ -188,11 +188,6 @@ pub(crate) fn in_box(a: P, b: P, p: P) -> bool {
         && p[1] <= a[1].max(b[1])
 }
 
-/// Whether `p` lies on the closed segment `a b`.
-pub(crate) fn on_segment(a: P, b: P, p: P) -> bool {
-    in_box(a, b, p) && orient(a, b, p) == Ordering::Equal
-}
-
 /// Angular order of the directions from `center` to `u` and to `v`, counter-clockwise
 /// from the positive x axis; exact (a half-plane test, then one orientation).
 pub(crate) fn angle_cmp(center: P, u: P, v: P) -> Ordering {
