@@ -376,9 +376,7 @@ def union_all(
     return _overlay.union_all(shapes, fill_rule, grid_size, on_degenerate).result()
 
 
-def validate(
-    obj: Any, *, rfc7946: bool = False, max_problems: int | None = None
-) -> Problems:
+def validate(obj: Any, *, rfc7946: bool = False, max_problems: int | None = None) -> Problems:
     """Every reason ``obj`` is not a valid OGC MultiPolygon (empty when it is valid).
 
     Every OGC Simple Features rule for Polygon and MultiPolygon, the set GEOS's

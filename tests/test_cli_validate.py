@@ -28,12 +28,50 @@ def runner() -> CliRunner:
     return CliRunner()
 
 
-def test_valid_layers_say_nothing_and_exit_0(runner: CliRunner) -> None:
-    for source in [PARCELS, fixture("squares.ndjson"), fixture("frame.geojson")]:
+def test_valid_layers_print_a_summary_and_exit_0(runner: CliRunner) -> None:
+    for source, count in [(PARCELS, 3000), (fixture("squares.ndjson"), 3)]:
         result = runner.invoke(cli, ["validate", source])
         assert result.exit_code == 0, result.output
         assert result.stdout == ""
-        assert result.stderr == ""
+        assert result.stderr == f"{source}: valid: {count} features\n"
+    result = runner.invoke(cli, ["validate", fixture("frame.geojson"), "--quiet"])
+    assert result.exit_code == 0, result.output
+    assert result.stdout == result.stderr == ""
+
+
+def _row_of_squares(path: Path, n: int) -> str:
+    squares = [
+        {
+            "type": "Feature",
+            "properties": {},
+            "geometry": {
+                "type": "MultiPolygon",
+                "coordinates": [
+                    [[[x, 0], [x + 1, 0], [x + 1, 1], [x, 1], [x, 0]]] for x in range(n)
+                ],
+            },
+        }
+    ]
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": squares}))
+    return str(path)
+
+
+def test_every_problem_is_listed_unless_limited(runner: CliRunner, tmp_path: Path) -> None:
+    source = _row_of_squares(tmp_path / "row.geojson", 30)
+    result = runner.invoke(cli, ["validate", source])
+    assert result.exit_code == 2
+    lines = result.stdout.splitlines()
+    assert len(lines) == 29
+    assert all("is shared with polygon" in line for line in lines)
+    assert result.stderr == f"geom: error: {source}: 29 problems in 1 of 1 feature\n"
+    limited = runner.invoke(cli, ["validate", source, "--max-problems", "5"])
+    assert limited.exit_code == 2
+    assert limited.stdout.splitlines() == [*lines[:5], f"{source}: and 24 more"]
+    assert limited.stderr == result.stderr
+    everything = runner.invoke(cli, ["validate", source, "--max-problems", "29"])
+    assert everything.stdout == result.stdout
+    bad = runner.invoke(cli, ["validate", source, "--max-problems", "-1"])
+    assert bad.exit_code == 2
 
 
 def test_problems_are_listed_with_feature_ring_vertex_and_reason(runner: CliRunner) -> None:

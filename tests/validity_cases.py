@@ -17,8 +17,9 @@ closed rings, and the family that made it). The families cover every rule of
   coordinates near ``0.1`` on its vertex and edges, exactly or one ulp off;
 - *nudged*: a shape whose vertex touches another ring exactly, moved one ulp either way.
 
-Each template is placed by one of three maps, chosen at random: the identity, a power of
-two scale with an integer offset (exact: every touch stays exact), or a float map per axis
+Each template is placed by one of four maps, chosen at random: the identity, a power of
+two scale with an integer offset (exact: every touch stays exact), a rotation about a
+random offset (rounded: touches inside edges become near-touches), or a float map per axis
 ``x -> ox + sx * x`` with ``ox`` up to ``1e6`` and ``sx`` from ``1e-3`` to ``1e3``, which
 rounds; since rounding is monotone, equal coordinates stay equal and axis-parallel edges
 stay axis-parallel, so touches on them stay exact. The verdict is whatever the final
@@ -111,7 +112,12 @@ def _templates() -> dict[str, Callable[[random.Random], list[Polygon]]]:
             [sq(0, 0, 4), [(1, 1), (2, 2), (1, 2)], [(2, 2), (3, 3), (3, 2)]]
         ],
         "issue_three_holes": lambda r: [
-            [sq(0, 0, 4), [(1, 1), (1, 2), (2, 1)], [(1, 2), (1, 3), (2, 3)], [(2, 3), (3, 3), (3, 2)]]
+            [
+                sq(0, 0, 4),
+                [(1, 1), (1, 2), (2, 1)],
+                [(1, 2), (1, 3), (2, 3)],
+                [(2, 3), (3, 3), (3, 2)],
+            ]
         ],
         "corner_cells": lambda r: [
             [sq(x, y, 1)] for x in range(3) for y in range(3) if (x + y) % 2 == 0
@@ -138,7 +144,12 @@ def _templates() -> dict[str, Callable[[random.Random], list[Polygon]]]:
         "diamond_hole": lambda r: [[sq(0, 0, 10), [(0, 5), (5, 10), (10, 5), (5, 0)]]],
         "hole_touches_twice": lambda r: [[sq(0, 0, 4), [(0, 2), (2, 3), (4, 2), (2, 1)]]],
         "holes_chain_closed": lambda r: [
-            [sq(0, 0, 3), [(1, 0), (2, 1), (1, 1)], [(2, 1), (2, 2), (1, 2)], [(1, 2), (1.5, 2.5), (1, 3)]]
+            [
+                sq(0, 0, 3),
+                [(1, 0), (2, 1), (1, 1)],
+                [(2, 1), (2, 2), (1, 2)],
+                [(1, 2), (1.5, 2.5), (1, 3)],
+            ]
         ],
         "nested_shells": lambda r: [[sq(0, 0, 10)], [sq(2 + r.randint(0, 3), 2, 2)]],
         "nested_shell_touching": lambda r: [[sq(0, 0, 10)], [[(0, 0), (3, 1), (1, 3)]]],
@@ -211,7 +222,7 @@ def _nudged(r: random.Random) -> list[Polygon]:
 
 
 def _place(r: random.Random, polygons: list[Polygon]) -> list[Polygon]:
-    """Move the shape by one of the three maps of the module docs."""
+    """Move the shape by one of the four maps of the module docs."""
     choice = r.random()
     if choice < 0.3:
         return polygons
@@ -224,6 +235,14 @@ def _place(r: random.Random, polygons: list[Polygon]) -> list[Polygon]:
 
         return [[[exact(p) for p in ring] for ring in poly] for poly in polygons]
     ox, oy = r.uniform(-1e6, 1e6), r.uniform(-1e6, 1e6)
+    if choice < 0.75:
+        # a rotation rounds every vertex off its exact touch: near-touches, either way
+        c, s = math.cos(r.uniform(0, 2 * math.pi)), math.sin(r.uniform(0, 2 * math.pi))
+        c, s = c / math.hypot(c, s), s / math.hypot(c, s)
+        return [
+            [[(ox + c * x - s * y, oy + s * x + c * y) for x, y in ring] for ring in poly]
+            for poly in polygons
+        ]
     sx, sy = 10 ** r.uniform(-3, 3), 10 ** r.uniform(-3, 3)
 
     def rounding(p: Point) -> Point:
