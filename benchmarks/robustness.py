@@ -99,6 +99,104 @@ class Tally:
 # ------------------------------------------------------------------ engines
 
 
+# The validator's part (its figure is `python -m tests.validity_cases`'s output).
+VALIDATOR_SECTION = [
+    "## Validator",
+    "",
+    (
+        "`geom.validate` (kernel: `crates/geom-kernel/src/validate/`) checks every OGC Simple "
+        "Features rule for Polygon and MultiPolygon, the set GEOS's `IsValidOp` checks, and "
+        "reports every problem it finds, each with a machine-readable `kind`:"
+    ),
+    "",
+    "| rule | `kind` | GEOS's reason |",
+    "|---|---|---|",
+    (
+        "| a ring has at least 3 distinct points | `too_few_points` | Too few points in "
+        "geometry component |"
+    ),
+    (
+        "| a GeoJSON ring is closed (with `rfc7946=True`; otherwise an open ring is read as "
+        "closed) | `not_closed` | (shapely closes rings) |"
+    ),
+    (
+        "| coordinates are finite (the Python readers refuse them first) | `non_finite` | "
+        "Invalid Coordinate |"
+    ),
+    (
+        "| a ring does not cross, overlap, fold back on or enclose no area | "
+        "`self_intersection` | Self-intersection |"
+    ),
+    (
+        "| a ring does not touch itself (a repeated vertex, a vertex on its own edge) | "
+        "`self_touch` | Ring Self-intersection |"
+    ),
+    (
+        "| the rings of a polygon do not cross or overlap, also not at a shared point | "
+        "`rings_intersect` | Self-intersection |"
+    ),
+    "| every hole lies inside its shell | `hole_outside_shell` | Hole lies outside shell |",
+    "| no hole lies inside another | `nested_holes` | Holes are nested |",
+    "| the interior is connected | `disconnected_interior` | Interior is disconnected |",
+    "| no polygon lies inside another (outside its holes) | `nested_shells` | Nested shells |",
+    "| polygons do not overlap | `overlap` | Self-intersection |",
+    "| polygons meet at points only, never along an edge | `shared_edge` | Self-intersection |",
+    (
+        "| RFC 7946 winding (with `rfc7946=True`) | `shell_clockwise`, `hole_counter_clockwise` "
+        "| — |"
+    ),
+    "",
+    (
+        "- Exactness: every decision is taken on the float64 coordinates as given, with no grid "
+        "and no rounding. Orientations are Shewchuk's exact expansions (a float filter, then "
+        "`two_sum` / `two_product` sums whose sign is that of their largest part); equal points "
+        "are equal doubles; where a ring passes through another ring's vertex the angular order "
+        "of the four edges there is taken exactly too. To keep every product's error term "
+        "exact, all coordinates are first multiplied by one power of two, which changes no sign "
+        "and no equality, so that their nonzero magnitudes lie in `[2^-430, 2^500]`. Input "
+        "whose nonzero magnitudes span more than `2^930` (say `1e-300` beside `1e300`) fits no "
+        "such scale: it is refused with an `InvalidGeometryError` that says so, never judged "
+        "approximately. Deciding it would need arbitrary-precision integers of up to 2,100 "
+        "bits; no result of geom and no real data set comes near. Only the location a problem "
+        "names for a crossing (`near [x, y]`) is rounded."
+    ),
+    (
+        "- Rules, as GEOS has them: a sweep over the edges (by least x, pairs whose boxes meet) "
+        "classifies each meeting exactly: a crossing, an overlap along a stretch, or a touch at "
+        "a point; consecutive edges of a ring may only share their vertex. A touch between two "
+        "rings is then examined at its node: if one ring's neighbours there lie on both sides "
+        "of the other's two edges, the rings cross. The touches that remain link each ring to "
+        "its touch points within its polygon; a cycle in that graph (union-find) means the "
+        "interior is disconnected. For polygons whose rings do not cross, one vertex of each "
+        "ring off the other ring's boundary locates it exactly (crossing number): holes in "
+        "their shell, holes in holes, shells in other shells but not in one of their holes."
+    ),
+    (
+        "- Complexity: sorting and the sweep are `O(n log n + m)` for `m` pairs of edges whose "
+        "boxes meet (consecutive edges and edges that come close; quadratic only for many long "
+        "edges stacked over one another); the graph is linear; a location costs the size of the "
+        "ring located in, and only rings whose boxes nest are located in one another, so a "
+        "polygon with `h` holes costs `O(h * shell)` at worst."
+    ),
+    (
+        "- Every problem is listed (n squares in a row sharing edges: n - 1 shared edges); "
+        "`max_problems` (CLI `--max-problems N`) stops the listing and says how many more there "
+        'were (`Problems.more`, "and N more").'
+    ),
+    (
+        "- Agreement with GEOS: `tests/validity_cases.py` generates 20,000 seeded polygons and "
+        "multipolygons (templates for every rule, random rings on a small grid, star-shaped and "
+        "shuffled rings, fine coordinates beside large ones and vertices one ulp off an edge, "
+        "placed at random offsets and scales, exactly or with rounding): 20000 cases, 20000 "
+        "agree (verdict and reason class) — 9370 Self-intersection, 6899 valid, 1237 Ring "
+        "Self-intersection, 665 Too few points, 656 Interior is disconnected, 619 Hole lies "
+        "outside shell, 386 Nested shells, 168 Holes are nested. Command: `.venv/bin/python -m "
+        "tests.validity_cases`; the test is `tests/test_validity_agreement.py`."
+    ),
+    "",
+]
+
+
 def _rings(geometry: dict[str, Any]) -> list[np.ndarray]:
     polygons = (
         geometry["coordinates"] if geometry["type"] == "MultiPolygon" else [geometry["coordinates"]]
@@ -602,10 +700,10 @@ def write_report(args: argparse.Namespace) -> str:
         "(validity is checked on the exact answer in the plane); a `grid_size` that is not a "
         "power of two makes the float64 output inexact "
         "(`tests/fixtures/regressions/decimal_grid_pushes_a_vertex_inside.json`, an xfail); "
-        "the validator moves coordinates finer than its unit (below 2^-7 of the largest) "
-        "onto its grid, which can turn an exact touch there into a crossing; many edges "
+        "many edges "
         "through one vertex cost more than linear time (the `fan` row of the seconds table).",
         "",
+        *VALIDATOR_SECTION,
         "## Fuzzing",
         "",
         "- cargo-fuzz (`cd crates/geom-kernel && cargo +nightly fuzz run boolean -- "

@@ -1,10 +1,12 @@
 """``geom validate IN [--fix]``: every reason a feature is not a valid polygon.
 
 Each feature is checked on its own by the kernel's exact validator (see
-:func:`geom.validate`): rings with fewer than three distinct points or no
-area, rings that cross, overlap or touch themselves or each other except at
-points, holes outside their shell, overlapping polygons; with ``--rfc7946``
-also the winding (shells counter-clockwise, holes clockwise). One line per
+:func:`geom.validate`), every OGC rule GEOS checks: rings with fewer than
+three distinct points, rings that cross, overlap or touch themselves, rings
+that cross each other, holes outside their shell or inside each other, an
+interior cut in two by touching rings, polygons nested, overlapping or sharing
+an edge; with ``--rfc7946`` also the winding (shells counter-clockwise, holes
+clockwise) and closed rings. One line per
 problem (shown here on two)::
 
     parcels.geojson: feature 17, polygon 0, ring 1, vertex 3
