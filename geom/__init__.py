@@ -430,7 +430,7 @@ def validate(obj: Any, *, rfc7946: bool = False, max_problems: int | None = None
     >>> bowtie = {"type": "Polygon", "coordinates": [[[0, 0], [2, 2], [2, 0], [0, 2]]]}
     >>> [str(problem) for problem in geom.validate(bowtie)]  # doctest: +ELLIPSIS
     ['polygon 0, ring 0...: ring crosses itself...']
-    >>> clockwise = {"type": "Polygon", "coordinates": [[[0, 0], [0, 1], [1, 1], [1, 0]]]}
+    >>> clockwise = {"type": "Polygon", "coordinates": [[[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]]]}
     >>> geom.validate(clockwise), [p.reason for p in geom.validate(clockwise, rfc7946=True)]
     ([], ['shell is clockwise; RFC 7946 wants counter-clockwise shells'])
     >>> diamond = [[0, 5], [5, 10], [10, 5], [5, 0]]

@@ -257,3 +257,34 @@ fn tiny_and_huge_coordinates() {
         "a span over 2^930 is refused"
     );
 }
+
+#[test]
+fn many_holes_and_islands_through_the_bucketed_locator() {
+    // a 64-gon shell (indexed: more than 32 edges, more than 4 holes) with a row of
+    // holes, each with an island; then one hole moved outside and one island unholed
+    let shell: Vec<[f64; 2]> = (0..64)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 64.0;
+            [50.0 + 60.0 * a.cos(), 50.0 + 60.0 * a.sin()]
+        })
+        .collect();
+    let holes: Vec<Vec<[f64; 2]>> = (0..8)
+        .map(|k| square(10.0 * k as f64 + 10.0, 40.0, 8.0))
+        .collect();
+    let islands: Vec<Vec<[f64; 2]>> = (0..8)
+        .map(|k| square(10.0 * k as f64 + 12.0, 42.0, 4.0))
+        .collect();
+    let mut rings: Vec<&[[f64; 2]]> = vec![&shell];
+    rings.extend(holes.iter().map(|h| &h[..]));
+    let mut polygons: Vec<Vec<&[[f64; 2]]>> = vec![rings.clone()];
+    polygons.extend(islands.iter().map(|i| vec![&i[..]]));
+    let view: Vec<&[&[[f64; 2]]]> = polygons.iter().map(|p| &p[..]).collect();
+    assert_eq!(kinds(&view), vec![]);
+    let outside = square(200.0, 40.0, 8.0);
+    rings[3] = &outside;
+    let mut moved = polygons.clone();
+    moved[0] = rings.clone();
+    let view: Vec<&[&[[f64; 2]]]> = moved.iter().map(|p| &p[..]).collect();
+    // hole 3 is outside, and the island that sat in it is now nested in the shell
+    assert_eq!(kinds(&view), vec![HoleOutsideShell, NestedShells]);
+}

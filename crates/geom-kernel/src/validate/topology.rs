@@ -17,14 +17,15 @@ enum Place {
 }
 
 /// Exact crossing-number point location: a ray towards +x, each edge taken half-open in
-/// y so that a vertex on the ray counts once.
-fn locate(ring: &Ring, p: P) -> Place {
+/// y so that a vertex on the ray counts once. Only edges whose y range holds `p` can
+/// touch the ray or hold `p`, so `edges` may be any superset of them.
+fn locate_among(ring: &Ring, edges: impl Iterator<Item = usize>, p: P) -> Place {
     let [x0, y0, x1, y1] = ring.bbox;
     if p[0] < x0 || p[0] > x1 || p[1] < y0 || p[1] > y1 {
         return Place::Outside;
     }
     let mut inside = false;
-    for i in 0..ring.len() {
+    for i in edges {
         let (a, b) = (ring.point(i), ring.point(i + 1));
         if in_box(a, b, p) && orient(a, b, p) == Equal {
             return Place::Boundary;
@@ -43,12 +44,116 @@ fn locate(ring: &Ring, p: P) -> Place {
     }
 }
 
+fn locate(ring: &Ring, p: P) -> Place {
+    locate_among(ring, 0..ring.len(), p)
+}
+
+/// A ring's edges bucketed by y, for many point locations in one ring: a query reads
+/// the edges of its point's bucket only. The bucket of a y is a monotone float function
+/// of y, so an edge whose y range holds a point's y is always in that point's bucket;
+/// the tests on the edges stay exact.
+struct Locator<'a> {
+    ring: &'a Ring,
+    low: f64,
+    height: f64,
+    /// Bucket `k`'s edges are `edges[starts[k]..starts[k + 1]]`.
+    starts: Vec<usize>,
+    edges: Vec<u32>,
+}
+
+impl<'a> Locator<'a> {
+    /// `None` when the buckets would hold more than 16 entries per edge (long edges
+    /// spanning many buckets): a plain scan is then as good.
+    fn new(ring: &'a Ring) -> Option<Locator<'a>> {
+        let n = ring.len();
+        let (low, high) = (ring.bbox[1], ring.bbox[3]);
+        let height = (high - low) / n as f64;
+        if !(height > 0.0 && height.is_finite()) {
+            return None;
+        }
+        let mut locator = Locator {
+            ring,
+            low,
+            height,
+            starts: vec![0; n + 1],
+            edges: Vec::new(),
+        };
+        let span = |l: &Locator<'_>, i: usize| {
+            let (a, b) = (ring.point(i), ring.point(i + 1));
+            l.bucket(a[1].min(b[1]))..=l.bucket(a[1].max(b[1]))
+        };
+        let mut total = 0;
+        for i in 0..n {
+            for k in span(&locator, i) {
+                locator.starts[k + 1] += 1;
+                total += 1;
+            }
+        }
+        if total > 16 * n {
+            return None;
+        }
+        for k in 0..n {
+            locator.starts[k + 1] += locator.starts[k];
+        }
+        let mut fill = locator.starts.clone();
+        locator.edges = vec![0; total];
+        for i in 0..n {
+            for k in span(&locator, i) {
+                locator.edges[fill[k]] = i as u32;
+                fill[k] += 1;
+            }
+        }
+        Some(locator)
+    }
+
+    fn bucket(&self, y: f64) -> usize {
+        // `as` saturates: below the box is bucket 0, NaN cannot occur (finite input).
+        (((y - self.low) / self.height) as usize).min(self.starts.len() - 2)
+    }
+
+    fn locate(&self, p: P) -> Place {
+        let k = self.bucket(p[1]);
+        let edges = self.edges[self.starts[k]..self.starts[k + 1]].iter();
+        locate_among(self.ring, edges.map(|&i| i as usize), p)
+    }
+}
+
+/// How to locate points in one ring: by a scan of its edges, or through a [`Locator`].
+enum Container<'a> {
+    Scan(&'a Ring),
+    Indexed(Locator<'a>),
+}
+
+impl<'a> Container<'a> {
+    /// An index when the ring is to take `queries` locations and is big enough to gain.
+    fn new(ring: &'a Ring, queries: usize) -> Container<'a> {
+        if queries > 4 && ring.len() > 32 {
+            if let Some(locator) = Locator::new(ring) {
+                return Container::Indexed(locator);
+            }
+        }
+        Container::Scan(ring)
+    }
+
+    fn locate(&self, p: P) -> Place {
+        match self {
+            Container::Scan(ring) => locate(ring, p),
+            Container::Indexed(locator) => locator.locate(p),
+        }
+    }
+}
+
 /// Where ring `r` lies with respect to ring `s`, which it does not cross: decided at its
 /// first vertex off `s`, and with the (float) midpoint of an edge when every vertex of
 /// `r` is on `s`. Also returns the vertex index of `r` that decided.
 fn probe(r: &Ring, s: &Ring) -> (Place, usize) {
+    probe_in(r, &Container::Scan(s))
+}
+
+/// [`probe`] with the container ready.
+fn probe_in(r: &Ring, s: &Container<'_>) -> (Place, usize) {
     for i in 0..r.len() {
-        let place = locate(s, r.pts[i]);
+        let place = s.locate(r.pts[i]);
         if place != Place::Boundary {
             return (place, i);
         }
@@ -56,7 +161,7 @@ fn probe(r: &Ring, s: &Ring) -> (Place, usize) {
     for i in 0..r.len() {
         let (a, b) = (r.point(i), r.point(i + 1));
         let mid = [a[0] * 0.5 + b[0] * 0.5, a[1] * 0.5 + b[1] * 0.5];
-        let place = locate(s, mid);
+        let place = s.locate(mid);
         if place != Place::Boundary {
             return (place, i);
         }
@@ -143,8 +248,9 @@ pub(crate) fn check(
             continue;
         };
         let mut inside = Vec::with_capacity(m.holes.len());
+        let container = Container::new(&rings[shell as usize], m.holes.len());
         for &h in &m.holes {
-            let (place, v) = probe(&rings[h as usize], &rings[shell as usize]);
+            let (place, v) = probe_in(&rings[h as usize], &container);
             if place == Place::Outside {
                 let reason = "hole lies outside its polygon's shell".into();
                 checker.push(ProblemKind::HoleOutsideShell, h, v, reason);
@@ -169,23 +275,29 @@ pub(crate) fn check(
         .filter_map(|p| polygons[p].shell)
         .collect();
     let mut nested: HashSet<u32> = HashSet::new();
-    for (outer, inner) in box_nestings(read, &shells) {
-        if nested.contains(&inner) {
-            continue;
-        }
-        let (o, i) = (&rings[outer as usize], &rings[inner as usize]);
-        let (place, v) = probe(i, o);
-        if place != Place::Inside {
-            continue;
-        }
-        let in_a_hole = polygons[&o.polygon]
-            .holes
-            .iter()
-            .any(|&h| probe(i, &rings[h as usize]).0 == Place::Inside);
-        if !in_a_hole {
-            nested.insert(inner);
-            let reason = format!("shell lies inside the shell of polygon {}", o.polygon);
-            checker.push(ProblemKind::NestedShells, inner, v, reason);
+    let pairs = box_nestings(read, &shells);
+    // The pairs come grouped by their outer ring: one container per group.
+    for group in pairs.chunk_by(|x, y| x.0 == y.0) {
+        let o = &rings[group[0].0 as usize];
+        let container = Container::new(o, group.len());
+        for &(_, inner) in group {
+            if nested.contains(&inner) {
+                continue;
+            }
+            let i = &rings[inner as usize];
+            let (place, v) = probe_in(i, &container);
+            if place != Place::Inside {
+                continue;
+            }
+            let in_a_hole = polygons[&o.polygon].holes.iter().any(|&h| {
+                let hole = &rings[h as usize];
+                contains_box(&hole.bbox, &i.bbox) && probe(i, hole).0 == Place::Inside
+            });
+            if !in_a_hole {
+                nested.insert(inner);
+                let reason = format!("shell lies inside the shell of polygon {}", o.polygon);
+                checker.push(ProblemKind::NestedShells, inner, v, reason);
+            }
         }
     }
     disconnected(&mut checker, touches);
