@@ -78,6 +78,9 @@ pub enum ErrorKind {
     TooLarge,
     /// The offsets do not describe rings and polygons of the coordinates.
     Layout,
+    /// The coordinates' magnitudes span more than exact float64 predicates can scale
+    /// into range (the validator's `2^930`).
+    TooWide,
 }
 
 impl ErrorKind {
@@ -94,6 +97,7 @@ impl ErrorKind {
             ErrorKind::NonFinite => "non_finite",
             ErrorKind::TooLarge => "too_large",
             ErrorKind::Layout => "layout",
+            ErrorKind::TooWide => "too_wide",
         }
     }
 }

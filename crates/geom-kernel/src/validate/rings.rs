@@ -3,7 +3,7 @@
 
 use super::exact::{area_sign, Scale, P};
 use super::{Problem, ProblemKind};
-use crate::error::{GeomError, Location, Result};
+use crate::error::{ErrorKind, GeomError, Location, Result};
 use crate::overlay::show;
 use crate::shape::RingsView;
 use std::cmp::Ordering;
@@ -65,6 +65,7 @@ pub(crate) fn read(
     let (min, max) = magnitudes(view);
     let scale = Scale::fit(min, max).ok_or_else(|| {
         GeomError::invalid(
+            ErrorKind::TooWide,
             Location::operand(0),
             format!(
                 "coordinates span {} to {}, more than 2^930 apart: too wide for exact \
