@@ -130,8 +130,8 @@ pub(crate) fn assemble(arr: &Arrangement, edges: Vec<Edge>, vertices: u32) -> Re
     }
 
     let mut used = vec![false; n];
-    let mut shells: Vec<(Vec<Point>, I256)> = Vec::new();
-    let mut holes: Vec<(Vec<Point>, I256)> = Vec::new();
+    let mut shells: Vec<Ring> = Vec::new();
+    let mut holes: Vec<Ring> = Vec::new();
     // One buffer for tracing every ring, sized for the longest possible; each ring is
     // copied out at its exact size (growing a ring by doubling re-copied it, and fresh
     // blocks of a large answer cost page faults).
@@ -139,14 +139,29 @@ pub(crate) fn assemble(arr: &Arrangement, edges: Vec<Edge>, vertices: u32) -> Re
     let mut stack: Vec<Point> = Vec::with_capacity(kept);
     let mut seen: HashMap<Point, usize> = HashMap::new();
     let mut emit = |ring: Vec<Point>| {
-        let ring = drop_collinear(ring);
         if ring.len() < 3 {
             return;
         }
-        let area = doubled_area(&ring);
+        // Taken before collinear vertices go: consecutive traced points are the ends of
+        // one edge of the noded arrangement, so its midpoint is on no other ring. After
+        // `drop_collinear` an edge can span vertices where other rings touch this one.
+        let probe = Probe {
+            x: ring[0].x + ring[1].x,
+            y: ring[0].y + ring[1].y,
+        };
+        let points = drop_collinear(ring);
+        if points.len() < 3 {
+            return;
+        }
+        let area = doubled_area(&points);
+        let ring = Ring {
+            points,
+            area,
+            probe,
+        };
         match area.cmp(&I256::ZERO) {
-            Ordering::Greater => shells.push((ring, area)),
-            Ordering::Less => holes.push((ring, area)),
+            Ordering::Greater => shells.push(ring),
+            Ordering::Less => holes.push(ring),
             Ordering::Equal => {}
         }
     };
@@ -232,22 +247,39 @@ fn drop_collinear(mut ring: Vec<Point>) -> Vec<Point> {
     ring
 }
 
+/// A traced ring after collinear vertices are dropped, with its doubled signed area
+/// and a point on it that lies on no other ring.
+#[derive(Debug, Clone)]
+struct Ring {
+    points: Vec<Point>,
+    area: I256,
+    probe: Probe,
+}
+
+/// A point in doubled coordinates, `(x / 2, y / 2)`: the midpoint of an edge of the
+/// noded arrangement.
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    x: i64,
+    y: i64,
+}
+
 /// Puts each hole in the smallest shell that contains it.
 ///
-/// The probe is the midpoint of a hole edge: it is on no shell's boundary, since in a
-/// noded arrangement no shell edge shares a segment with a hole edge, crosses it or has
-/// a vertex inside it. Shells that contain a hole are nested, so the smallest is the one
-/// it belongs to.
-fn nest(
-    mut shells: Vec<(Vec<Point>, I256)>,
-    holes: Vec<(Vec<Point>, I256)>,
-) -> Result<GridPolygons> {
-    shells.sort_by(|a, b| a.1.cmp(&b.1).then_with(|| a.0.cmp(&b.0)));
-    let boxes: Vec<[i64; 4]> = shells.iter().map(|(r, _)| bbox(r)).collect();
-    let mut polygons: GridPolygons = shells.into_iter().map(|(r, _)| vec![r]).collect();
+/// The probe is the midpoint of an edge of the hole as traced, before collinear
+/// vertices are dropped: it is on no shell's boundary, since in a noded arrangement no
+/// shell edge shares a segment with a hole edge, crosses it or has a vertex inside it
+/// (a hole may touch shells and other holes at vertices, so the midpoint of a merged
+/// edge can be such a vertex, where inside and outside are undecided). A hole lies
+/// inside or outside each shell as its probe does, and shells that contain a hole are
+/// nested, so the smallest is the one it belongs to.
+fn nest(mut shells: Vec<Ring>, holes: Vec<Ring>) -> Result<GridPolygons> {
+    shells.sort_by(|a, b| a.area.cmp(&b.area).then_with(|| a.points.cmp(&b.points)));
+    let boxes: Vec<[i64; 4]> = shells.iter().map(|r| bbox(&r.points)).collect();
+    let mut polygons: GridPolygons = shells.into_iter().map(|r| vec![r.points]).collect();
     let mut candidates: Vec<usize> = Vec::new();
-    for (hole, _) in holes {
-        let hb = bbox(&hole);
+    for hole in holes {
+        let hb = bbox(&hole.points);
         candidates.clear();
         candidates.extend((0..boxes.len()).filter(|&s| {
             let b = boxes[s];
@@ -257,7 +289,7 @@ fn nest(
         // the largest candidate needs no test: a union with one big shell and thousands
         // of holes does no point-in-ring test at all, where testing each hole against
         // the shell was quadratic.
-        let probe = (hole[0].x + hole[1].x, hole[0].y + hole[1].y);
+        let probe = (hole.probe.x, hole.probe.y);
         let owner = match candidates.split_last() {
             Some((&last, rest)) => rest
                 .iter()
@@ -265,14 +297,14 @@ fn nest(
                 .find(|&s| contains_doubled(&polygons[s][0], probe))
                 .unwrap_or(last),
             None => {
-                let p = hole[0];
+                let p = hole.points[0];
                 return Err(GeomError::Internal(format!(
                     "ring assembly: hole at ({}, {}) lies in no shell",
                     p.x, p.y
                 )));
             }
         };
-        polygons[owner].push(hole);
+        polygons[owner].push(hole.points);
     }
     polygons.sort_by(|a, b| a[0][0].cmp(&b[0][0]));
     Ok(polygons)
@@ -386,5 +418,168 @@ mod tests {
         assert_eq!(polys[0].len(), 2, "{polys:?}");
         // The touch point is inside a shell edge: straight on, so no shell vertex.
         assert_eq!(polys[0][0], vec![p(0, 0), p(8, 0), p(8, 8), p(0, 8)]);
+    }
+
+    /// Shells counter-clockwise, holes clockwise, each as given.
+    fn rings(shells: &[&[(i64, i64)]], holes: &[&[(i64, i64)]]) -> Vec<(Point, Point)> {
+        let mut edges = Vec::new();
+        for ring in shells {
+            edges.extend(cycle(ring));
+        }
+        for ring in holes {
+            let reversed: Vec<(i64, i64)> = ring.iter().rev().copied().collect();
+            edges.extend(cycle(&reversed));
+        }
+        edges
+    }
+
+    fn ring(pts: &[(i64, i64)]) -> Vec<Point> {
+        pts.iter().map(|&(x, y)| p(x, y)).collect()
+    }
+
+    #[test]
+    fn hole_around_an_island_goes_to_the_outer_shell() {
+        // Issue 15: four triangles touching at the diamond's corners leave a hole, the
+        // square (1,1)-(3,3), whose merged first edge has its midpoint at the diamond's
+        // vertex (1,2). The diamond is an island of its own.
+        let hole = [
+            (1, 1),
+            (2, 1),
+            (3, 1),
+            (3, 2),
+            (3, 3),
+            (2, 3),
+            (1, 3),
+            (1, 2),
+        ];
+        let edges = rings(
+            &[
+                &[(0, 0), (4, 0), (4, 4), (0, 4)],
+                &[(2, 1), (3, 2), (2, 3), (1, 2)],
+            ],
+            &[&hole],
+        );
+        let polys = assemble_pairs(edges).unwrap();
+        assert_eq!(
+            polys,
+            vec![
+                vec![
+                    ring(&[(0, 0), (4, 0), (4, 4), (0, 4)]),
+                    ring(&[(1, 1), (1, 3), (3, 3), (3, 1)]),
+                ],
+                vec![ring(&[(1, 2), (2, 1), (3, 2), (2, 3)])],
+            ]
+        );
+    }
+
+    #[test]
+    fn hole_in_an_l_box_goes_to_the_shell_around_the_l() {
+        // A square with an L-shaped hole holding an L-shaped island (with a hole of its
+        // own), and a second hole of the square inside the island's box but outside the
+        // island: the island is the smaller candidate for both holes and owns only one.
+        let polys = assemble_pairs(rings(
+            &[
+                &[(0, 0), (24, 0), (24, 24), (0, 24)],
+                &[(4, 4), (20, 4), (20, 8), (8, 8), (8, 20), (4, 20)],
+            ],
+            &[
+                &[(2, 2), (22, 2), (22, 10), (10, 10), (10, 22), (2, 22)],
+                &[(14, 14), (18, 14), (18, 18), (14, 18)],
+                &[(5, 5), (7, 5), (7, 7), (5, 7)],
+            ],
+        ))
+        .unwrap();
+        assert_eq!(polys.len(), 2, "{polys:?}");
+        assert_eq!(polys[0][0][0], p(0, 0));
+        let mut outer_holes: Vec<Point> = polys[0][1..].iter().map(|h| h[0]).collect();
+        outer_holes.sort_unstable();
+        assert_eq!(outer_holes, vec![p(2, 2), p(14, 14)]);
+        assert_eq!(polys[1][0][0], p(4, 4));
+        assert_eq!(polys[1][1..], [ring(&[(5, 5), (5, 7), (7, 7), (7, 5)])]);
+    }
+
+    #[test]
+    fn island_in_the_bay_of_a_c_keeps_its_hole() {
+        // A C (its box holds the bay) with a hole in its back, and an island in the bay
+        // with a hole: both holes are inside the C's box, one inside the island's too.
+        let polys = assemble_pairs(rings(
+            &[
+                &[
+                    (0, 0),
+                    (16, 0),
+                    (16, 4),
+                    (4, 4),
+                    (4, 12),
+                    (16, 12),
+                    (16, 16),
+                    (0, 16),
+                ],
+                &[(6, 6), (11, 6), (11, 10), (6, 10)],
+            ],
+            &[
+                &[(1, 6), (3, 6), (3, 10), (1, 10)],
+                &[(7, 7), (9, 7), (9, 9), (7, 9)],
+            ],
+        ))
+        .unwrap();
+        assert_eq!(polys.len(), 2, "{polys:?}");
+        assert_eq!(polys[0][1..], [ring(&[(1, 6), (1, 10), (3, 10), (3, 6)])]);
+        assert_eq!(polys[1][0][0], p(6, 6));
+        assert_eq!(polys[1][1..], [ring(&[(7, 7), (7, 9), (9, 9), (9, 7)])]);
+    }
+
+    #[test]
+    fn nested_islands_take_the_innermost_shell() {
+        // Square, hole, island, hole, island, hole: every hole's box is inside every
+        // enclosing shell's box, and each belongs to the innermost.
+        let square = |a: i64, b: i64| [(a, a), (b, a), (b, b), (a, b)];
+        let polys = assemble_pairs(rings(
+            &[&square(0, 12), &square(2, 10), &square(4, 8)],
+            &[&square(1, 11), &square(3, 9), &square(5, 7)],
+        ))
+        .unwrap();
+        let owners: Vec<(Point, Vec<Point>)> = polys
+            .iter()
+            .map(|poly| (poly[0][0], poly[1..].iter().map(|h| h[0]).collect()))
+            .collect();
+        assert_eq!(
+            owners,
+            vec![
+                (p(0, 0), vec![p(1, 1)]),
+                (p(2, 2), vec![p(3, 3)]),
+                (p(4, 4), vec![p(5, 5)])
+            ]
+        );
+    }
+
+    #[test]
+    fn pocket_of_a_self_touching_shell_becomes_a_hole() {
+        // One traced boundary that returns to the shell's corner (0, 0) around a pocket:
+        // the OGC form is the square with a hole touching it at that corner.
+        let edges = cycle(&[(0, 0), (1, 3), (3, 1), (0, 0), (6, 0), (6, 6), (0, 6)]);
+        let polys = assemble_pairs(edges).unwrap();
+        assert_eq!(
+            polys,
+            vec![vec![
+                ring(&[(0, 0), (6, 0), (6, 6), (0, 6)]),
+                ring(&[(0, 0), (1, 3), (3, 1)]),
+            ]]
+        );
+    }
+
+    #[test]
+    fn checkerboard_cells_are_separate_polygons_and_holes() {
+        // The four cells of a 2 x 2 board meet at (1, 1): two black cells are two
+        // polygons; the frame around them with the white cells as holes keeps both holes.
+        let cell = |x: i64, y: i64| [(x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1)];
+        let polys = assemble_pairs(rings(&[&cell(0, 0), &cell(1, 1)], &[])).unwrap();
+        assert_eq!(
+            polys,
+            vec![vec![ring(&cell(0, 0))], vec![ring(&cell(1, 1))]]
+        );
+        let frame = [(-1, -1), (3, -1), (3, 3), (-1, 3)];
+        let polys = assemble_pairs(rings(&[&frame], &[&cell(0, 0), &cell(1, 1)])).unwrap();
+        assert_eq!(polys.len(), 1);
+        assert_eq!(polys[0].len(), 3, "{polys:?}");
     }
 }

@@ -81,6 +81,27 @@ fn assert_well_formed(mp: &MultiPolygon) {
     }
 }
 
+/// Each polygon as its shell's area and its holes' areas (unsigned, holes sorted), in
+/// output order: what a structural assertion compares, since the summed area is the same
+/// whichever shell a hole is listed under.
+fn structure(mp: &MultiPolygon) -> Vec<(f64, Vec<f64>)> {
+    let area = |ring: &[[f64; 2]]| {
+        let n = ring.len();
+        let twice: f64 = (0..n)
+            .map(|i| ring[i][0] * ring[(i + 1) % n][1] - ring[(i + 1) % n][0] * ring[i][1])
+            .sum();
+        twice.abs() / 2.0
+    };
+    (0..mp.len())
+        .map(|p| {
+            let rings = mp.polygon(p);
+            let mut holes: Vec<f64> = rings[1..].iter().map(|r| area(r)).collect();
+            holes.sort_by(f64::total_cmp);
+            (area(rings[0]), holes)
+        })
+        .collect()
+}
+
 #[test]
 fn overlapping_rectangles_have_exact_areas() {
     let a = Rings::new(&[&[&rect(0.0, 0.0, 4.0, 3.0)]]);
@@ -130,13 +151,21 @@ fn holes_any_winding_and_islands() {
     let empty = Rings::new(&[]);
     let out = run(BoolOp::Union, &a, &empty);
     assert_eq!(out.polygons.area(), 100.0 - 36.0 + 4.0);
-    assert_eq!(out.polygons.len(), 2);
+    assert_eq!(
+        structure(&out.polygons),
+        [(100.0, vec![36.0]), (4.0, vec![])]
+    );
     assert_well_formed(&out.polygons);
-    // Punch through the ring and the island.
+    // Punch through the ring and the island: four parts, no holes left.
     let b = Rings::new(&[&[&rect(-1.0, 4.5, 11.0, 5.5)]]);
     let cut = run(BoolOp::Difference, &a, &b);
     assert_eq!(cut.polygons.area(), 68.0 - 2.0 * 2.0 - 2.0 * 1.0);
-    assert_eq!(cut.polygons.len(), 4);
+    let mut parts = structure(&cut.polygons);
+    parts.sort_by(|x, y| x.0.total_cmp(&y.0));
+    assert_eq!(
+        parts,
+        [(1.0, vec![]), (1.0, vec![]), (30.0, vec![]), (30.0, vec![])]
+    );
     assert_well_formed(&cut.polygons);
 }
 
@@ -152,10 +181,12 @@ fn overlapping_parts_union_and_overlapping_holes_stay_holes() {
         &rect(1.0, 1.0, 5.0, 5.0),
         &rect(3.0, 3.0, 7.0, 7.0),
     ]]);
-    assert_eq!(
-        run(BoolOp::Union, &holes, &Rings::new(&[])).polygons.area(),
-        100.0 - 28.0
-    );
+    let out = run(BoolOp::Union, &holes, &Rings::new(&[]));
+    assert_eq!(out.polygons.area(), 100.0 - 28.0);
+    // The two holes merge into one hole of eight vertices.
+    assert_eq!(structure(&out.polygons), [(100.0, vec![28.0])]);
+    assert_eq!(out.polygons.polygon(0)[1].len(), 8);
+    assert_well_formed(&out.polygons);
 }
 
 #[test]
@@ -365,6 +396,8 @@ fn a_hole_outside_its_shell_removes_nothing_from_other_parts() {
     let a = Rings::new(&[&[&square], &[&small, &stray]]);
     let out = run(BoolOp::Union, &a, &Rings::new(&[]));
     assert_eq!(out.polygons.area(), 101.0);
+    assert_eq!(structure(&out.polygons), [(100.0, vec![]), (1.0, vec![])]);
+    assert_well_formed(&out.polygons);
     // A hole nested in another hole of its polygon, under another part, likewise.
     let lake = rect(1.0, 1.0, 9.0, 9.0);
     let inner = rect(3.0, 3.0, 5.0, 5.0);
@@ -372,6 +405,34 @@ fn a_hole_outside_its_shell_removes_nothing_from_other_parts() {
     let b = Rings::new(&[&[&square, &lake, &inner], &[&island]]);
     let out = run(BoolOp::Union, &b, &Rings::new(&[]));
     assert_eq!(out.polygons.area(), 100.0 - 64.0 + 16.0);
+    assert_eq!(
+        structure(&out.polygons),
+        [(100.0, vec![64.0]), (16.0, vec![])]
+    );
+    assert_well_formed(&out.polygons);
+}
+
+#[test]
+fn holes_around_an_island_go_to_the_outer_shell() {
+    // Issue 15: three holes of A and the triangle B touch at the diamond's corners; the
+    // difference and the xor have the square (1,1)-(3,3) as a hole of the outer square
+    // and the diamond as a polygon of its own, touching that hole at four points.
+    let a = Rings::new(&[&[
+        &rect(0.0, 0.0, 4.0, 4.0),
+        &[(1.0, 1.0), (1.0, 2.0), (2.0, 1.0)],
+        &[(1.0, 2.0), (1.0, 3.0), (2.0, 3.0)],
+        &[(2.0, 3.0), (3.0, 3.0), (3.0, 2.0)],
+    ]]);
+    let b = Rings::new(&[&[&[(2.0, 1.0), (3.0, 1.0), (3.0, 2.0)]]]);
+    for op in [BoolOp::Difference, BoolOp::Xor] {
+        let out = run(op, &a, &b);
+        assert_eq!(
+            structure(&out.polygons),
+            [(16.0, vec![4.0]), (2.0, vec![])],
+            "{op:?}"
+        );
+        assert_well_formed(&out.polygons);
+    }
 }
 
 #[test]
