@@ -1,7 +1,8 @@
 """What every stress, regression and fuzz case must satisfy, in one place.
 
 - :func:`problems`: the result is valid by shapely (GEOS) and by geom's own exact
-  validator, with RFC 7946 winding (for 3D results, in their plane);
+  validator, with RFC 7946 winding (for 3D results, in their plane), and its structure
+  reads back to its area (:func:`structure_errors`);
 - :func:`oracle_errors`: the area of the result and of ``result xor truth`` against
   the exact rational oracle of ``tests/oracle.py``;
 - :func:`identity_errors`: the area identities between the four operations, for cases
@@ -41,6 +42,7 @@ __all__ = [
     "FIXTURES",
     "OPS",
     "bound",
+    "covered_area",
     "dump_regression",
     "identity_errors",
     "load_regressions",
@@ -52,6 +54,7 @@ __all__ = [
     "rounding_unit",
     "run",
     "side",
+    "structure_errors",
 ]
 
 OPS = ("union", "intersection", "difference", "xor")
@@ -59,6 +62,7 @@ RELATIVE = 1e-12
 FLOOR = 1e-3  # of s^2
 GRID_FACTOR = 2.0  # of perimeter x grid unit
 FIXTURES = Path(__file__).parent / "fixtures" / "regressions"
+STRUCTURE_RELATIVE = 1e-9  # of the summed ring areas: float shoelace vs GEOS's overlay
 
 
 def operands(a: Any, b: Any, fill_a: str | None, fill_b: str | None) -> tuple[Any, Any]:
@@ -127,7 +131,8 @@ def projected(
 
 
 def problems(result: geom.Shape) -> list[str]:
-    """Every reason the result is not valid: shapely's, then geom's (RFC 7946 winding)."""
+    """Every reason the result is not valid: shapely's, then geom's (RFC 7946 winding),
+    then :func:`structure_errors`."""
     found = []
     polygons = plane_polygons(result)
     if polygons:
@@ -135,7 +140,53 @@ def problems(result: geom.Shape) -> list[str]:
         if not shapely.is_valid(flat):
             found.append(f"shapely: {shapely.is_valid_reason(flat)}")
     found.extend(f"geom: {p}" for p in geom.validate(result, rfc7946=True))
+    found.extend(structure_errors(result))
     return found
+
+
+def structure_errors(result: geom.Shape) -> list[str]:
+    """The result read back as written must cover the area it reports (see
+    :func:`covered_area`); 2D results are read from their GeoJSON, 3D ones in their plane.
+
+    The reported area is a signed sum over rings, the same whichever shell a hole is
+    listed under; the point set is not: a hole under a shell that does not contain it
+    subtracts nothing there. So with a validity check (which rejects the hole outside
+    its shell) this catches holes under the wrong shell at any size.
+    """
+    if result.dimension == 2:
+        polygons = [
+            [np.asarray(ring, dtype=np.float64)[:, :2] for ring in poly]
+            for poly in result.to_geojson()["coordinates"]
+        ]
+    else:
+        polygons = plane_polygons(result)
+    covered, scale = covered_area(polygons)
+    if abs(covered - result.area) > STRUCTURE_RELATIVE * scale:
+        return [
+            f"structure: shells minus their own holes cover {covered!r}, area is {result.area!r}"
+        ]
+    return []
+
+
+def covered_area(polygons: Any) -> tuple[float, float]:
+    """``(covered, scale)``: the area of the union over polygons of *shell minus its own
+    holes* as point sets (shapely), and the sum of every ring's unsigned area (the scale
+    of the rounding in ``covered``).
+
+    >>> covered_area([[[(0, 0), (4, 0), (4, 4), (0, 4)], [(1, 1), (1, 2), (2, 2), (2, 1)]]])
+    (15.0, 17.0)
+    >>> square, triangle = [(0, 0), (4, 0), (4, 4), (0, 4)], [(5, 0), (6, 0), (6, 1)]
+    >>> covered_area([[square], [triangle, [(1, 1), (1, 2), (2, 2)]]])  # a stray hole
+    (16.5, 17.0)
+    """
+    covered = 0.0
+    scale = 0.0
+    for poly in polygons:
+        shell = shapely.Polygon(poly[0])
+        holes = [shapely.Polygon(ring) for ring in poly[1:]]
+        scale += shell.area + sum(h.area for h in holes)
+        covered += shapely.difference(shell, shapely.union_all(holes)).area if holes else shell.area
+    return covered, scale
 
 
 def side(*geometries: Any) -> float:
