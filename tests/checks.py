@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,7 @@ from tests import oracle
 __all__ = [
     "FIXTURES",
     "OPS",
+    "ReadBack",
     "bound",
     "covered_area",
     "dump_regression",
@@ -51,6 +53,7 @@ __all__ = [
     "plane_polygons",
     "problems",
     "projected",
+    "region_errors",
     "rounding_unit",
     "run",
     "side",
@@ -145,13 +148,15 @@ def problems(result: geom.Shape) -> list[str]:
 
 
 def structure_errors(result: geom.Shape) -> list[str]:
-    """The result read back as written must cover the area it reports (see
-    :func:`covered_area`); 2D results are read from their GeoJSON, 3D ones in their plane.
+    """The result read back as written, each polygon as the point set *shell minus its
+    own holes*, must cover the area its rings sum to, and (2D) the area it reports.
 
-    The reported area is a signed sum over rings, the same whichever shell a hole is
-    listed under; the point set is not: a hole under a shell that does not contain it
-    subtracts nothing there. So with a validity check (which rejects the hole outside
-    its shell) this catches holes under the wrong shell at any size.
+    2D results are read from their GeoJSON, 3D ones in their plane (the reported area of
+    a 3D result is measured on the lifted points, a rounding away). The reported area is
+    a signed sum over rings, the same whichever shell a hole is listed under; the point
+    set is not: a hole under a shell that does not contain it subtracts nothing there.
+    So with a validity check (which rejects the hole outside its shell) this catches
+    holes under the wrong shell at any size.
     """
     if result.dimension == 2:
         polygons = [
@@ -160,33 +165,75 @@ def structure_errors(result: geom.Shape) -> list[str]:
         ]
     else:
         polygons = plane_polygons(result)
-    covered, scale = covered_area(polygons)
-    if abs(covered - result.area) > STRUCTURE_RELATIVE * scale:
-        return [
-            f"structure: shells minus their own holes cover {covered!r}, area is {result.area!r}"
-        ]
-    return []
+    read = covered_area(polygons)
+    found = []
+    limit = STRUCTURE_RELATIVE * read.scale + read.rounding
+    if abs(read.covered - read.signed) > limit:
+        found.append(
+            f"structure: shells minus their own holes cover {read.covered!r}, "
+            f"the rings sum to {read.signed!r}"
+        )
+    if result.dimension == 2 and abs(read.signed - result.area) > limit:
+        found.append(f"structure: the rings sum to {read.signed!r}, area is {result.area!r}")
+    return found
 
 
-def covered_area(polygons: Any) -> tuple[float, float]:
-    """``(covered, scale)``: the area of the union over polygons of *shell minus its own
-    holes* as point sets (shapely), and the sum of every ring's unsigned area (the scale
-    of the rounding in ``covered``).
+@dataclass(frozen=True)
+class ReadBack:
+    """Areas of polygons read as written: ``covered``, the union over polygons of *shell
+    minus its own holes* as point sets (shapely); ``signed``, each shell's area minus
+    its holes' areas, summed; ``scale``, every ring's area summed; ``rounding``, a bound
+    on the float64 shoelace's error (per vertex a few ulps of the ring's span times its
+    largest coordinate: thin rings far from the origin lose digits to cancellation)."""
+
+    covered: float
+    signed: float
+    scale: float
+    rounding: float
+
+
+def covered_area(polygons: Any) -> ReadBack:
+    """The :class:`ReadBack` of polygons (each a list of rings, shell first).
 
     >>> covered_area([[[(0, 0), (4, 0), (4, 4), (0, 4)], [(1, 1), (1, 2), (2, 2), (2, 1)]]])
-    (15.0, 17.0)
+    ReadBack(covered=15.0, signed=15.0, scale=17.0, rounding=...)
     >>> square, triangle = [(0, 0), (4, 0), (4, 4), (0, 4)], [(5, 0), (6, 0), (6, 1)]
     >>> covered_area([[square], [triangle, [(1, 1), (1, 2), (2, 2)]]])  # a stray hole
-    (16.5, 17.0)
+    ReadBack(covered=16.5, signed=16.0, scale=17.0, rounding=...)
     """
-    covered = 0.0
-    scale = 0.0
+    covered = signed = scale = rounding = 0.0
     for poly in polygons:
+        for ring in poly:
+            points = np.asarray(ring, dtype=np.float64)[:, :2]
+            span = float(np.ptp(points, axis=0).max())
+            rounding += 8 * len(points) * 2.0**-52 * span * (span + float(np.abs(points).max()))
         shell = shapely.Polygon(poly[0])
         holes = [shapely.Polygon(ring) for ring in poly[1:]]
-        scale += shell.area + sum(h.area for h in holes)
+        hole_area = sum(h.area for h in holes)
+        scale += shell.area + hole_area
+        signed += shell.area - hole_area
         covered += shapely.difference(shell, shapely.union_all(holes)).area if holes else shell.area
-    return covered, scale
+    return ReadBack(covered, signed, scale, rounding)
+
+
+def region_errors(result: geom.Shape, expected: Any, tolerance: float) -> list[str]:
+    """:func:`problems` of ``result``, and whether it is the point set ``expected`` (a
+    shapely geometry) to ``tolerance`` in the area of their symmetric difference.
+
+    A point set has one valid OGC form, so a valid result of the right point set has
+    the right polygons and holes: this is a structural comparison, unlike areas.
+
+    >>> square = shapely.box(0, 0, 4, 4).difference(shapely.box(1, 1, 2, 2))
+    >>> region_errors(geom.shape(square), square, 1e-12)
+    []
+    >>> region_errors(geom.shape(shapely.box(0, 0, 4, 4)), square, 1e-12)
+    ['xor with the expected region has area 1.0']
+    """
+    found = problems(result)
+    mismatch = float(shapely.symmetric_difference(result.to_shapely(), expected).area)
+    if mismatch > tolerance:
+        found.append(f"xor with the expected region has area {mismatch!r}")
+    return found
 
 
 def side(*geometries: Any) -> float:

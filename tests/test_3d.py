@@ -19,7 +19,7 @@ import shapely
 
 import geom
 from geom.errors import InvalidGeometryError
-from tests import common
+from tests import checks, common, oracle
 
 OPS = ("union", "intersection", "difference", "xor")
 RELATIVE = 1e-9
@@ -106,16 +106,23 @@ def test_tilted_plane_matches_2d(case_id: str, op: str) -> None:
     flat = getattr(geom, op)(a, b)
     tilted = getattr(geom, op)(a3, b3)
     s = max(_extent(a3), _extent(b3))
-    tolerance = RELATIVE * flat.area + FLOOR * s * s
+    truth = float(oracle.boolean_area(op, a, b))
+    tolerance = RELATIVE * truth + FLOOR * s * s
 
+    assert abs(flat.area - truth) <= tolerance, f"2D area {flat.area!r}, exact {truth!r}"
+    assert checks.problems(flat) == [], where
+    # Valid in the plane's frame: the kernel's exact answer there, before the lift to
+    # float64 3D points (which moves a vertex touching another part's edge by ~1e-16
+    # of the extent, so projecting the lifted points back cannot carry validity).
+    assert checks.problems(tilted) == [], where
     assert tilted.dimension == 3, where
     polygons = tilted.polygons
     assert all(np.asarray(ring).shape[1:] == (3,) for poly in polygons for ring in poly), where
-    assert abs(tilted.area - flat.area) <= tolerance, (
-        f"3D area {tilted.area!r}, 2D {flat.area!r}\n{where}"
+    assert abs(tilted.area - truth) <= tolerance, (
+        f"3D area {tilted.area!r}, exact {truth!r}\n{where}"
     )
-    assert abs(_newell_area(polygons) - flat.area) <= tolerance, (
-        f"Newell area {_newell_area(polygons)!r}, 2D {flat.area!r}\n{where}"
+    assert abs(_newell_area(polygons) - truth) <= tolerance, (
+        f"Newell area {_newell_area(polygons)!r}, exact {truth!r}\n{where}"
     )
 
     if polygons:
@@ -137,11 +144,6 @@ def test_tilted_plane_matches_2d(case_id: str, op: str) -> None:
         f"area(3D result xor 2D result) = {mismatch:.3g} > {tolerance:.3g}\n{where}"
     )
 
-    # Not asserted: OGC validity of ``back``. The kernel's answer is valid in its own
-    # plane coordinates, but lifting to f64 3D and projecting again moves a vertex that
-    # touches another part's edge by ~1e-16 of the extent, enough for GEOS to see a
-    # self-intersection; 3D positions cannot carry planar validity exactly.
-
 
 def test_axis_aligned_plane_is_exact() -> None:
     lifted = {
@@ -157,10 +159,15 @@ def test_axis_aligned_plane_is_exact() -> None:
         ],
     }
     result = geom.union(lifted, other)
-    assert (
-        result.area
-        == geom.union(common.SQUARE_WITH_HOLE, common.translate(common.UNIT_SQUARE, 0.5, 0.5)).area
+    flat = geom.union(common.SQUARE_WITH_HOLE, common.translate(common.UNIT_SQUARE, 0.5, 0.5))
+    truth = oracle.boolean_area(
+        "union", common.SQUARE_WITH_HOLE, common.translate(common.UNIT_SQUARE, 0.5, 0.5)
     )
+    assert result.area == flat.area == truth
+    assert checks.problems(result) == []
+    assert [[r[:, :2].tolist() for r in p] for p in result.polygons] == [
+        [r.tolist() for r in p] for p in flat.polygons
+    ]
     for poly in result.polygons:
         for ring in poly:
             assert (np.asarray(ring)[:, 2] == 5.0).all()
@@ -172,7 +179,10 @@ def test_result_feeds_back_on_its_plane() -> None:
     a3, b3 = placement.lift(a), placement.lift(b)
     first = geom.intersection(a3, b3)
     again = geom.union(first, b3)
-    assert again.area == pytest.approx(geom.union(geom.intersection(a, b), b).area, rel=RELATIVE)
+    # (A n B) u B = B
+    assert again.area == pytest.approx(float(oracle.region_area([b], [None], bool)), rel=RELATIVE)
+    assert checks.problems(first) == []
+    assert checks.problems(again) == []
 
 
 def _lift_one_vertex(geometry: dict, normal: np.ndarray, height: float) -> dict:
@@ -217,7 +227,9 @@ def test_within_tolerance_is_accepted() -> None:
     a, b = common.exact_case("star", 2)
     a3, b3 = placement.lift(a), placement.lift(b)
     a3 = _lift_one_vertex(a3, placement.normal, 1e-12 * _extent(a3))
-    assert geom.union(a3, b3).area == pytest.approx(geom.union(a, b).area, rel=RELATIVE)
+    result = geom.union(a3, b3)
+    assert result.area == pytest.approx(float(oracle.boolean_area("union", a, b)), rel=RELATIVE)
+    assert checks.problems(result) == []
 
 
 def test_parallel_planes_are_rejected() -> None:

@@ -19,6 +19,7 @@ import shapely
 import geom
 from geom import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError, Shape
 from geom.plane import Frame
+from tests import checks
 
 UNIT: list[list[float]] = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
 SHIFTED: list[list[float]] = [[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]
@@ -59,6 +60,7 @@ def test_operations_on_unit_squares(
 ) -> None:
     result = function(A, B)
     assert isinstance(result, Shape)
+    assert checks.problems(result) == []
     assert result.area == area
     assert result.bounds == bounds
     assert len(result) == parts
@@ -95,15 +97,38 @@ def test_difference_makes_a_hole() -> None:
     small = polygon([[1, 1], [3, 1], [3, 3], [1, 3]])
     result = geom.difference(big, small)
     assert result.area == 12.0
-    (rings,) = result.polygons
-    assert len(rings) == 2
-    assert result.to_shapely().is_valid
+    assert checks.problems(result) == []
+    # shell counter-clockwise, hole clockwise, each from its smallest vertex
+    assert [[ring.tolist() for ring in poly] for poly in result.polygons] == [
+        [[[0, 0], [4, 0], [4, 4], [0, 4]], [[1, 1], [1, 3], [3, 3], [3, 1]]]
+    ]
+
+
+@pytest.mark.parametrize("op", ["difference", "xor"])
+def test_holes_around_an_island_stay_with_the_outer_shell(op: str) -> None:
+    """Issue 15: A's three holes and B touch at the diamond's corners. The answer is the
+    square with the hole (1,1)-(3,3), and the diamond as a polygon of its own touching
+    that hole at four points (not the diamond holding the hole)."""
+    a = polygon(
+        [[0, 0], [4, 0], [4, 4], [0, 4], [0, 0]],
+        [[1, 1], [1, 2], [2, 1], [1, 1]],
+        [[1, 2], [1, 3], [2, 3], [1, 2]],
+        [[2, 3], [3, 3], [3, 2], [2, 3]],
+    )
+    b = polygon([[2, 1], [3, 1], [3, 2], [2, 1]])
+    result = getattr(geom, op)(a, b)
+    assert checks.problems(result) == []
+    assert [[ring.tolist() for ring in poly] for poly in result.polygons] == [
+        [[[0, 0], [4, 0], [4, 4], [0, 4]], [[1, 1], [1, 3], [3, 3], [3, 1]]],
+        [[[1, 2], [2, 1], [3, 2], [2, 3]]],
+    ]
 
 
 def test_union_all() -> None:
     squares = [polygon(moved(UNIT, x)) for x in range(4)]
     merged = geom.union_all(squares)
     assert merged.area == 4.0
+    assert checks.problems(merged) == []
     assert len(merged) == 1
     assert merged.vertex_count == 4
     assert geom.union_all(iter(squares)).area == 4.0  # any iterable
@@ -395,11 +420,16 @@ def test_shapely_agrees() -> None:
         ("difference", shapely.difference),
         ("xor", shapely.symmetric_difference),
     ]:
-        ours = geom.boolean(name, a, b).to_shapely()
-        assert ours.is_valid
+        result = geom.boolean(name, a, b)
         expected = reference(a, b)
-        assert ours.area == pytest.approx(expected.area, rel=1e-12)
-        assert ours.symmetric_difference(expected).area < 1e-9
+        assert result.area == pytest.approx(expected.area, rel=1e-12)
+        assert checks.region_errors(result, expected, 1e-9) == []
+        # the same polygons with the same number of holes each
+        ours = shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in result.polygons])
+        theirs = getattr(expected, "geoms", [expected])
+        assert sorted(len(p.interiors) for p in ours.geoms) == sorted(
+            len(p.interiors) for p in theirs
+        ), name
 
 
 # ----------------------------------------------------------------------------- documentation

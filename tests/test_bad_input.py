@@ -81,6 +81,16 @@ def _calls(on_degenerate: str) -> dict[str, Any]:
 
 
 CALLS = list(_calls("warn"))
+EXPECTED_AREA = {
+    "union": 16.0,
+    "intersection": 1.0,
+    "difference": 0.0,
+    "xor": 15.0,
+    "symmetric_difference": 15.0,
+    "boolean": 16.0,
+    "union_all": 16.0,
+    "shape": 16.0,
+}
 
 
 @pytest.mark.parametrize("call", CALLS)
@@ -98,7 +108,8 @@ def test_on_degenerate_warn_is_the_default(call: str) -> None:
     )
     assert record[0].filename == __file__  # attributed to the caller's line
     assert isinstance(result, geom.Shape)
-    assert result.area in (1.0, 0.0, 15.0, 16.0)
+    # HOLED's degenerate holes remove nothing: it is the square [0, 4]^2, SQUARE [0, 1]^2
+    assert result.area == EXPECTED_AREA[call]
 
 
 @pytest.mark.parametrize("call", CALLS)

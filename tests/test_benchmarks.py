@@ -78,9 +78,11 @@ def test_harness_writes_the_report(tmp_path: Path) -> None:
 def test_peak_memory_is_measured_in_a_fresh_process() -> None:
     if not measure.memory_supported():
         pytest.skip("peak memory needs Linux's /proc/self/clear_refs")
-    peaks = measure.fresh_peak_memory("geom", "stars", 100, ["union"])
-    assert set(peaks) == {"union"}
-    assert peaks["union"] >= 0
+    small = measure.fresh_peak_memory("geom", "stars", 100, ["union"])
+    large = measure.fresh_peak_memory("geom", "stars", 1000, ["union"])
+    assert set(small) == set(large) == {"union"}
+    # the call's own data is measured: some, and more for ten times the vertices
+    assert 0 < small["union"] < large["union"]
 
 
 @pytest.mark.parametrize("rule", cross_sections.RULES)

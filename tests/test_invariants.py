@@ -23,12 +23,11 @@ import math
 from fractions import Fraction
 
 import pytest
-import shapely
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import geom
-from tests import common, oracle
+from tests import checks, common, oracle
 
 OPS = ("union", "intersection", "difference", "xor")
 TOLERANCE_FACTOR = 16
@@ -138,9 +137,14 @@ def _xor_area(r: geom.Shape, s: geom.Shape) -> Fraction:
 
 
 def _valid(*results: geom.Shape) -> None:
+    """Valid by shapely and geom, and the structure reads back to the area."""
     for r in results:
-        g = r.to_shapely()
-        assert bool(shapely.is_valid(g)), shapely.is_valid_reason(g)
+        assert checks.problems(r) == []
+
+
+def _exact(a: dict) -> Fraction:
+    """``|A|`` by the rational oracle, not by geom."""
+    return oracle.boolean_area("union", a, None)
 
 
 def _case(a: dict, b: dict) -> str:
@@ -154,10 +158,9 @@ def _case(a: dict, b: dict) -> str:
 @given(shapes, shapes)
 def test_inclusion_exclusion(a: dict, b: dict) -> None:
     union, intersection = geom.union(a, b), geom.intersection(a, b)
-    only_a, only_b = geom.union(a, EMPTY), geom.union(b, EMPTY)
-    _valid(union, intersection, only_a, only_b)
+    _valid(union, intersection)
     lhs = _area(union) + _area(intersection)
-    rhs = _area(only_a) + _area(only_b)
+    rhs = _exact(a) + _exact(b)
     assert abs(lhs - rhs) <= _tolerance(a, b, union, intersection), _case(a, b)
 
 
@@ -170,8 +173,7 @@ def test_difference_is_disjoint_from_b(a: dict, b: dict) -> None:
     assert _area(overlap) <= _tolerance(a, b, difference, overlap), _case(a, b)
     # and A = (A - B) + (A n B), disjointly
     intersection = geom.intersection(a, b)
-    only_a = geom.union(a, EMPTY)
-    assert abs(_area(difference) + _area(intersection) - _area(only_a)) <= _tolerance(
+    assert abs(_area(difference) + _area(intersection) - _exact(a)) <= _tolerance(
         a, b, difference, intersection
     ), _case(a, b)
 
@@ -229,7 +231,7 @@ def test_op_with_empty(a: dict) -> None:
         assert r.is_empty, _case(a, EMPTY)
         assert r.polygons == [], _case(a, EMPTY)
     # resolving one operand alone gives its true area
-    assert abs(_area(itself) - oracle.boolean_area("union", a, None)) <= tolerance, _case(a, EMPTY)
+    assert abs(_area(itself) - _exact(a)) <= tolerance, _case(a, EMPTY)
 
 
 @SETTINGS

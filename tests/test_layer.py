@@ -19,6 +19,7 @@ from shapely.geometry import shape as shapely_shape
 import geom
 from geom import layer
 from geom.errors import GeoJSONError, InvalidGeometryError
+from tests import checks
 
 FIXTURES = Path(__file__).parent / "fixtures"
 
@@ -71,10 +72,17 @@ def test_overlay_matches_geopandas_semantics(how: str, sides: Any) -> None:
     results = layer.overlay(left, right, how)
     expected = oracle(how, left_shapely, right_shapely)
     assert len(results) == len(expected)
-    for result, (_kind, i, j, area) in zip(results, expected, strict=True):
+    right_union, left_union = shapely.union_all(right_shapely), shapely.union_all(left_shapely)
+    for result, (kind, i, j, area) in zip(results, expected, strict=True):
         assert result.shape is not None
         assert result.shape.area == pytest.approx(area, rel=1e-9)
-        assert geom.validate(result.shape, rfc7946=True) == []
+        if kind == "both":
+            region = left_shapely[i].intersection(right_shapely[j])
+        elif kind == "left":
+            region = left_shapely[i].difference(right_union)
+        else:
+            region = right_shapely[j].difference(left_union)
+        assert checks.region_errors(result.shape, region, 1e-9 * area) == []
         properties = result.properties or {}
         if how == "difference":
             assert properties == left[i].properties
@@ -113,14 +121,15 @@ def test_dissolve_by_a_property(sides: Any) -> None:
             g for f, g in zip(left, left_shapely, strict=True) if f.properties["zone"] == value
         ]
         assert feature.shape is not None
-        assert feature.shape.area == pytest.approx(shapely.union_all(members).area, rel=1e-9)
-        assert geom.validate(feature.shape, rfc7946=True) == []
+        expected = shapely.union_all(members)
+        assert feature.shape.area == pytest.approx(expected.area, rel=1e-9)
+        assert checks.region_errors(feature.shape, expected, 1e-9 * expected.area) == []
     everything = layer.dissolve(left)
     assert len(everything) == 1
     assert everything[0].properties == {}
-    assert everything[0].region.area == pytest.approx(
-        shapely.union_all(left_shapely).area, rel=1e-9
-    )
+    expected = shapely.union_all(left_shapely)
+    assert everything[0].region.area == pytest.approx(expected.area, rel=1e-9)
+    assert checks.region_errors(everything[0].region, expected, 1e-9 * expected.area) == []
     with pytest.raises(ValueError, match="no feature has the property 'zones'"):
         layer.dissolve(left, "zones")
 
@@ -152,9 +161,10 @@ def test_each_selects_the_polygons_that_matter(sides: Any) -> None:
         assert [r.properties for r in results] == [f.properties for f in left[:100]]
         assert [r.id for r in results] == list(range(100))
         for result, a in zip(results, left_shapely, strict=False):
-            assert result.region.area == pytest.approx(
-                reference(a, flood).area, rel=1e-9, abs=1e-18
-            )
+            expected = reference(a, flood)
+            assert result.region.area == pytest.approx(expected.area, rel=1e-9, abs=1e-18)
+            tolerance = 1e-9 * expected.area + 1e-18
+            assert checks.region_errors(result.region, expected, tolerance) == []
 
 
 def test_read_features_says_which_feature() -> None:

@@ -116,15 +116,17 @@ def test_structure_check_sees_every_mutant() -> None:
     their own holes cover more than its signed ring areas say."""
     missed = []
     for name, mutant in _mutants():
-        covered, scale = checks.covered_area(mutant)
-        signed = float(oracle.exact_area_of_output(mutant))
-        if abs(covered - signed) <= checks.STRUCTURE_RELATIVE * scale:
+        read = checks.covered_area(mutant)
+        if (
+            abs(read.covered - read.signed)
+            <= checks.STRUCTURE_RELATIVE * read.scale + read.rounding
+        ):
             missed.append(name)
     assert missed == []
 
 
 @pytest.mark.parametrize("name", ["tests.touching_cases", "tests.checks"])
 def test_doctests(name: str) -> None:
-    failures, tried = doctest.testmod(importlib.import_module(name))
+    failures, tried = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
     assert tried > 0
     assert failures == 0
