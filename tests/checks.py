@@ -224,9 +224,9 @@ def region_errors(result: geom.Shape, expected: Any, tolerance: float) -> list[s
     the right polygons and holes: this is a structural comparison, unlike areas.
 
     >>> square = shapely.box(0, 0, 4, 4).difference(shapely.box(1, 1, 2, 2))
-    >>> region_errors(geom.shape(square), square, 1e-12)
+    >>> region_errors(geom.union(square, square), square, 1e-12)
     []
-    >>> region_errors(geom.shape(shapely.box(0, 0, 4, 4)), square, 1e-12)
+    >>> region_errors(geom.union(shapely.box(0, 0, 4, 4), square), square, 1e-12)
     ['xor with the expected region has area 1.0']
     """
     found = problems(result)
