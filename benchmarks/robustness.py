@@ -54,7 +54,7 @@ from shapely.geometry import shape as to_shapely  # noqa: E402
 
 import geom  # noqa: E402
 from benchmarks.cross_sections import cross_section  # noqa: E402
-from tests import checks, oracle  # noqa: E402
+from tests import checks, oracle, touching_cases  # noqa: E402
 from tests import stress_cases as sc  # noqa: E402
 from tests.bad_input_cases import BAD_INPUTS  # noqa: E402
 from tests.test_against_peers import _manifold_op  # noqa: E402
@@ -649,7 +649,8 @@ def main() -> None:
     parser.add_argument("--hypothesis-examples", type=int, default=0)
     parser.add_argument("--output", type=Path, default=ROOT / "docs" / "robustness.md")
     args = parser.parse_args()
-    report = write_report(args)
+    # The validity section is written by tests.touching_cases; keep it.
+    report = touching_cases.keep_section(args.output, write_report(args))
     args.output.write_text(report)
     print(f"wrote {args.output} and {args.output.parent / 'robustness.png'}")
 

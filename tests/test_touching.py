@@ -67,29 +67,16 @@ def test_families_make_assembly_choose() -> None:
 
 
 @functools.cache
-def _mutants() -> list[tuple[str, list[list[list[tuple[float, float]]]]]]:
+def _mutants() -> list[tuple[str, list[list[Any]]]]:
     """Each output with one multi-candidate hole moved to each other candidate shell."""
     found = []
     for c in CASES:
         for op, result in _results(c.id).items():
             polygons = [[[tuple(p) for p in ring] for ring in poly] for poly in result.polygons]
-            for owner, holes in enumerate(tc.candidate_shells(polygons)):
-                for h, shells in enumerate(holes):
-                    for other in shells:
-                        if other == owner:
-                            continue
-                        mutant = [list(poly) for poly in polygons]
-                        hole = mutant[owner].pop(1 + h)
-                        mutant[other].append(hole)
-                        found.append((f"{c.id} {op}: hole {h} of {owner} to {other}", mutant))
+            for m in tc.mutants(polygons):
+                name = f"{c.id} {op}: hole {m.hole} of {m.owner} to {m.to}"
+                found.append((name, m.polygons))
     return found
-
-
-def _mapping(polygons: list[list[list[tuple[float, float]]]]) -> dict[str, Any]:
-    return {
-        "type": "MultiPolygon",
-        "coordinates": [[[*ring, ring[0]] for ring in poly] for poly in polygons],
-    }
 
 
 def test_enough_mutants() -> None:
@@ -107,7 +94,7 @@ def test_shapely_rejects_every_mutant() -> None:
 
 @pytest.mark.skip(reason=VALIDATOR_REWRITE)
 def test_geom_rejects_every_mutant() -> None:
-    accepted = [name for name, mutant in _mutants() if not geom.validate(_mapping(mutant))]
+    accepted = [name for name, mutant in _mutants() if not geom.validate(tc.as_mapping(mutant))]
     assert accepted == []
 
 

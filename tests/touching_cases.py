@@ -6,18 +6,7 @@ under the wrong shell (a signed sum of ring areas is the same either way), so th
 families make the choice hard and the tests judge structure: validity by geom and by
 shapely, and the area of ``result xor truth`` by the exact oracle.
 
-- ``pinched_holes``: a square with lattice triangle and diamond holes that touch each
-  other and the shell at single points; the other operand's triangles fill some gaps.
-- ``hole_chains``: rings of four corner triangles around a diamond, some holes of A and
-  some pieces of B, so that differences and xors close chains of holes around islands
-  (the case of issue 15 is one block of it).
-- ``shells_touching_holes``: holes of A with shapes of B inside them that touch the
-  hole's boundary at vertices.
-- ``checkerboard``: cells touching at corners only, against a frame with cells as holes.
-- ``interlocking``: C- and L-shaped shells with holes, islands in the bays, so shell boxes
-  overlap and holes have several candidate shells.
-- ``islands_in_hole``: one big hole with several islands, each with holes of its own
-  (some with islands again).
+The families and what each exercises are in :data:`FAMILIES`.
 
 All coordinates are lattice points mapped by ``x * scale + offset`` with ``scale = m
 2^e`` (``m`` a small odd integer) and the offset a multiple of ``2^e``: every coordinate
@@ -26,8 +15,9 @@ so at any offset and scale. Inputs are valid (each piece is kept only if shapely
 says so), because the point here is what the kernel does with valid operands.
 
 ``python -m tests.touching_cases --report`` prints the table of ``docs/robustness.md``
-(*Validity*): per family, the outputs, the invalid ones (geom, shapely) and those with a
-hole whose box lies inside two or more shells' boxes.
+(*Validity*; ``--write docs/robustness.md`` rewrites that section): per family, the
+outputs, the invalid ones (geom, shapely), those with a hole whose box lies inside two or
+more shells' boxes, and the mutants that move such a hole.
 """
 
 from __future__ import annotations
@@ -37,6 +27,7 @@ import random
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import shapely
@@ -45,11 +36,17 @@ from tests.common import rng_for
 
 __all__ = [
     "FAMILIES",
+    "Family",
+    "Mutant",
     "TouchingCase",
+    "as_mapping",
     "candidate_shells",
     "case",
     "cases",
+    "keep_section",
     "multi_candidate_holes",
+    "mutants",
+    "write_section",
 ]
 
 Geometry = dict[str, Any]
@@ -295,13 +292,51 @@ def _islands_in_hole(rng: random.Random, size: int) -> tuple[list[LatticePolygon
 
 Maker = Callable[[random.Random, int], tuple[list[LatticePolygon], ...]]
 
-FAMILIES: dict[str, tuple[Maker, tuple[int, ...]]] = {
-    "pinched_holes": (_pinched_holes, (3, 5)),
-    "hole_chains": (_hole_chains, (2, 4)),
-    "shells_touching_holes": (_shells_touching_holes, (2, 3)),
-    "checkerboard": (_checkerboard, (3, 5)),
-    "interlocking": (_interlocking, (1, 2)),
-    "islands_in_hole": (_islands_in_hole, (1, 2)),
+
+@dataclass(frozen=True)
+class Family:
+    """A generator, the sizes the tests run it at, and what it exercises."""
+
+    make: Maker
+    sizes: tuple[int, ...]
+    description: str
+
+
+FAMILIES: dict[str, Family] = {
+    "pinched_holes": Family(
+        _pinched_holes,
+        (3, 5),
+        "a square with lattice triangle, diamond and box holes touching each other and "
+        "the shell at points; the other operand's pieces fill some gaps",
+    ),
+    "hole_chains": Family(
+        _hole_chains,
+        (2, 4),
+        "rings of four corner triangles around a diamond, some holes of A, some pieces of "
+        "B: differences and xors close chains of holes around islands (issue 15's case)",
+    ),
+    "shells_touching_holes": Family(
+        _shells_touching_holes,
+        (2, 3),
+        "holes of A holding shapes of B that touch the hole's boundary at vertices",
+    ),
+    "checkerboard": Family(
+        _checkerboard,
+        (3, 5),
+        "cells touching at corners only, against a frame with cells as holes",
+    ),
+    "interlocking": Family(
+        _interlocking,
+        (1, 2),
+        "C- and L-shaped shells with holes and islands with holes in their bays: shell "
+        "boxes overlap, holes have several candidate shells",
+    ),
+    "islands_in_hole": Family(
+        _islands_in_hole,
+        (1, 2),
+        "one big hole holding several islands, each with a hole, some with an island "
+        "with a hole in it",
+    ),
 }
 COUNT = 10  # cases per family and size in the tests
 
@@ -334,7 +369,7 @@ def case(family: str, index: int, size: int) -> TouchingCase:
     ('MultiPolygon', 'hole_chains-0-n2')
     """
     rng = rng_for("touching", family, index, size)
-    a, b = FAMILIES[family][0](rng, size)
+    a, b = FAMILIES[family].make(rng, size)
     exponent = rng.randint(-30, 20)
     scale = rng.randrange(1, 1000, 2) * 2.0**exponent
     ox, oy = (rng.randint(-(2**40), 2**40) * 2.0**exponent for _ in range(2))
@@ -346,13 +381,13 @@ def case(family: str, index: int, size: int) -> TouchingCase:
 def cases(count: int = COUNT) -> list[TouchingCase]:
     """Every case of the tests: each family at each of its sizes, ``count`` seeds.
 
-    >>> len(cases(1)) == sum(len(sizes) for _, sizes in FAMILIES.values())
+    >>> len(cases(1)) == sum(len(f.sizes) for f in FAMILIES.values())
     True
     """
     return [
         case(family, index, size)
-        for family, (_, sizes) in FAMILIES.items()
-        for size in sizes
+        for family, spec in FAMILIES.items()
+        for size in spec.sizes
         for index in range(count)
     ]
 
@@ -391,6 +426,37 @@ def candidate_shells(polygons: Sequence[Sequence[Any]]) -> list[list[list[int]]]
     return out
 
 
+@dataclass(frozen=True)
+class Mutant:
+    """``polygons`` with hole ``hole`` of polygon ``owner`` moved under polygon ``to``."""
+
+    owner: int
+    hole: int
+    to: int
+    polygons: list[list[Any]]
+
+
+def mutants(polygons: Sequence[Sequence[Any]]) -> list[Mutant]:
+    """Every way to move one hole to another of its candidate shells: each is invalid
+    when ``polygons`` is a valid result (a hole belongs to exactly one shell).
+
+    >>> big, small = [(0, 0), (9, 0), (9, 9), (0, 9)], [(1, 1), (5, 1), (5, 5), (1, 5)]
+    >>> island, tiny = [(2, 2), (4, 2), (4, 4), (2, 4)], [(3, 3), (3, 3.5), (3.5, 3)]
+    >>> moved = mutants([[big, small], [island, tiny]])
+    >>> [(m.owner, m.hole, m.to, len(m.polygons[0])) for m in moved]
+    [(1, 0, 0, 3)]
+    """
+    found = []
+    for owner, holes in enumerate(candidate_shells(polygons)):
+        for h, shells in enumerate(holes):
+            for other in shells:
+                if other != owner:
+                    moved = [list(poly) for poly in polygons]
+                    moved[other].append(moved[owner].pop(1 + h))
+                    found.append(Mutant(owner, h, other, moved))
+    return found
+
+
 def multi_candidate_holes(polygons: Sequence[Sequence[Any]]) -> int:
     """How many holes have two or more candidate shells.
 
@@ -405,19 +471,33 @@ def multi_candidate_holes(polygons: Sequence[Sequence[Any]]) -> int:
 # ------------------------------------------------------------------ report
 
 
-def _report(count: int) -> None:
+SECTION_START = "<!-- validity: written by python -m tests.touching_cases --write -->"
+SECTION_END = "<!-- end of validity -->"
+
+
+def as_mapping(polygons: Sequence[Sequence[Any]]) -> Geometry:
+    """GeoJSON MultiPolygon of polygons of open rings.
+
+    >>> as_mapping([[[(0, 0), (1, 0), (0, 1)]]])["coordinates"]
+    [[[[0, 0], [1, 0], [0, 1], [0, 0]]]]
+    """
+    coordinates = [[[*map(list, ring), list(ring[0])] for ring in poly] for poly in polygons]
+    return {"type": "MultiPolygon", "coordinates": coordinates}
+
+
+def _table(count: int) -> tuple[list[str], int, int]:
+    """The report's table lines, the outputs with a multi-candidate hole, the mutants."""
     import geom
     from tests import checks
 
     columns = ["outputs", "invalid (geom)", "invalid (shapely)"]
     columns += [f"invalid {op}s" for op in ("difference", "xor")]
-    columns += ["with a multi-candidate hole"]
-    print("| family | " + " | ".join(columns) + " |")
-    print("|---|" + "---:|" * len(columns))
+    columns += ["with a multi-candidate hole", "mutants", "mutants geom accepts"]
+    lines = ["| family | " + " | ".join(columns) + " |", "|---|" + "---:|" * len(columns)]
     totals = [0] * len(columns)
-    for family, (_, sizes) in FAMILIES.items():
+    for family, spec in FAMILIES.items():
         row = [0] * len(columns)
-        for size in sizes:
+        for size in spec.sizes:
             for index in range(count):
                 c = case(family, index, size)
                 for op in checks.OPS:
@@ -431,23 +511,102 @@ def _report(count: int) -> None:
                     row[3] += invalid and op == "difference"
                     row[4] += invalid and op == "xor"
                     row[5] += multi_candidate_holes(polygons) > 0
-        print(f"| {family} | " + " | ".join(str(v) for v in row) + " |")
+                    moved = mutants(polygons)
+                    row[6] += len(moved)
+                    row[7] += sum(not geom.validate(as_mapping(m.polygons)) for m in moved)
+        lines.append(f"| {family} | " + " | ".join(str(v) for v in row) + " |")
         totals = [t + v for t, v in zip(totals, row, strict=True)]
-    print("| all | " + " | ".join(str(v) for v in totals) + " |")
+    lines.append("| all | " + " | ".join(str(v) for v in totals) + " |")
+    return lines, totals[5], totals[6]
+
+
+def section(count: int) -> str:
+    """The *Validity* section of ``docs/robustness.md``, measured now."""
+    table, multi, moved = _table(count)
+    families = "\n".join(f"- `{name}`: {f.description}" for name, f in FAMILIES.items())
+    return "\n".join(
+        [
+            SECTION_START,
+            "## Validity: rings that touch",
+            "",
+            f"Command: `.venv/bin/python -m tests.touching_cases --write docs/robustness.md` "
+            f"(`--count {count}` seeds per family and size; `tests/test_touching.py` runs the "
+            "same cases). Inputs whose rings touch at points, on a lattice mapped by a random "
+            "exact scale and offset, all valid, where ring assembly has to split rings at "
+            "pinch points and choose a shell for each hole:",
+            "",
+            families,
+            "",
+            "Every operation's raw output is checked by geom's validator and by shapely's "
+            "`is_valid`, its structure read back (each polygon as shell minus its own holes "
+            "covers the reported area, `tests/checks.py`), and its area and `area(result xor "
+            "truth)` against the exact rational oracle. A hole has several candidate shells "
+            "when its box lies inside two or more shells' boxes; a mutant moves one such hole "
+            "to another candidate (shapely must reject each; so must geom's validator).",
+            "",
+            *table,
+            "",
+            f"{multi} outputs have a multi-candidate hole and there are {moved} mutants "
+            "(the tests assert stated minimums of both). Ring assembly probes each hole at "
+            "the midpoint of an edge of the noded arrangement, a point on no other ring; the "
+            "midpoint of an edge merged over collinear vertices can be a vertex where another "
+            "ring touches, where inside and outside are undecided, and put holes under the "
+            "wrong shell in these families. The last column counts mutants that geom's "
+            "validator still accepts (a hole outside its shell or nested in another hole).",
+            SECTION_END,
+            "",
+        ]
+    )
+
+
+def keep_section(path: Path, text: str) -> str:
+    """``text`` with the validity section of the file at ``path`` (when it has one), so
+    that a regenerated document keeps it.
+
+    >>> keep_section(Path("no such file"), "# Doc")
+    '# Doc'
+    """
+    previous = path.read_text() if path.exists() else ""
+    if SECTION_START not in previous or SECTION_END not in previous:
+        return text
+    start = previous.index(SECTION_START)
+    end = previous.index(SECTION_END) + len(SECTION_END)
+    return write_section(text, previous[start:end] + "\n")
+
+
+def write_section(text: str, new: str) -> str:
+    """``text`` with its validity section replaced by ``new`` (appended when absent).
+
+    >>> new = SECTION_START + " A " + SECTION_END
+    >>> write_section("# Doc", new).endswith(new)
+    True
+    >>> write_section(write_section("# Doc", new), new).count(SECTION_START)
+    1
+    """
+    if SECTION_START in text and SECTION_END in text:
+        head, rest = text.split(SECTION_START, 1)
+        tail = rest.split(SECTION_END, 1)[1].lstrip("\n")
+        return head + new + tail
+    return text.rstrip("\n") + "\n\n" + new
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Print the report table (``--report``); without it, do nothing.
+    """Print the table (``--report``) or write the section into a file (``--write``).
 
     >>> main([])
     0
     """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--report", action="store_true", help="print the validity table")
+    parser.add_argument("--write", type=Path, help="write the Validity section into this file")
     parser.add_argument("--count", type=int, default=COUNT, help="seeds per family and size")
     args = parser.parse_args(argv)
     if args.report:
-        _report(args.count)
+        print("\n".join(_table(args.count)[0]))
+    if args.write:
+        previous = args.write.read_text() if args.write.exists() else ""
+        args.write.write_text(write_section(previous, section(args.count)))
+        print(f"wrote the validity section of {args.write}")
     return 0
 
 
