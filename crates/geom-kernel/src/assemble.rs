@@ -11,11 +11,14 @@
 //! holes touching their shell or each other only at points. Shells (positive area) are
 //! counter-clockwise and holes clockwise, RFC 7946's right-hand rule.
 
+mod shell_index;
+
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{angle_cmp, doubled_area, orient};
 use crate::shape::Arrangement;
 use ethnum::I256;
+use shell_index::ShellIndex;
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
@@ -272,19 +275,18 @@ struct Probe {
 /// (a hole may touch shells and other holes at vertices, so the midpoint of a merged
 /// edge can be such a vertex, where inside and outside are undecided). A hole lies
 /// inside or outside each shell as its probe does, and shells that contain a hole are
-/// nested, so the smallest is the one it belongs to.
+/// nested, so the smallest is the one it belongs to. Candidates are the shells whose
+/// box contains the hole's box, found in a [`ShellIndex`] of the shell boxes.
 fn nest(mut shells: Vec<Ring>, holes: Vec<Ring>) -> Result<GridPolygons> {
     shells.sort_by(|a, b| a.area.cmp(&b.area).then_with(|| a.points.cmp(&b.points)));
-    let boxes: Vec<[i64; 4]> = shells.iter().map(|r| bbox(&r.points)).collect();
+    let index = ShellIndex::new(shells.iter().map(|r| bbox(&r.points)).collect());
     let mut polygons: GridPolygons = shells.into_iter().map(|r| vec![r.points]).collect();
     let mut candidates: Vec<usize> = Vec::new();
     for hole in holes {
-        let hb = bbox(&hole.points);
         candidates.clear();
-        candidates.extend((0..boxes.len()).filter(|&s| {
-            let b = boxes[s];
-            b[0] <= hb[0] && b[1] <= hb[1] && b[2] >= hb[2] && b[3] >= hb[3]
-        }));
+        index.containing(&bbox(&hole.points), &mut candidates);
+        // Smallest shell first (shells are sorted by area).
+        candidates.sort_unstable();
         // Every hole lies in some shell (the unbounded face is outside the result), so
         // the largest candidate needs no test: a union with one big shell and thousands
         // of holes does no point-in-ring test at all, where testing each hole against
