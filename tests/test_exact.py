@@ -13,7 +13,8 @@ area of the true result. Per case and operation:
   area by about ``1e-15 s^2``;
 - the same bound on ``area(R xor T)``, exactly: a wrong piece of R cannot hide
   behind a compensating one;
-- R is valid (shapely), shells are counter-clockwise and holes clockwise.
+- R is valid (shapely and geom, ``tests/checks.py``), shells are counter-clockwise and
+  holes clockwise.
 
 Cases are seeded (``tests/common.py``), so an id like ``on_edges-17-difference``
 names one reproducible case; the assertion message carries it as GeoJSON.
@@ -27,11 +28,10 @@ from fractions import Fraction
 from functools import cache
 
 import pytest
-import shapely
 
 import geom
 from geom import _kernel
-from tests import common, oracle
+from tests import checks, common, oracle
 
 OPS = ("union", "intersection", "difference", "xor")
 PER_KIND = 30  # x 9 kinds = 270 cases per operation
@@ -93,9 +93,7 @@ def check(op: str, a: dict, b: dict, fill_rule: str | None, expected: Fraction) 
         f"(error {float(error):.3g} > {tolerance:.3g})\n{where}"
     )
 
-    assert bool(shapely.is_valid(result.to_shapely())), (
-        f"invalid output: {shapely.is_valid_reason(result.to_shapely())}\n{where}"
-    )
+    assert checks.problems(result) == [], where
     for p, polygon in enumerate(result.polygons):
         for r, ring in enumerate(polygon):
             area = _signed_area(ring)

@@ -276,7 +276,7 @@ struct Probe {
 /// edge can be such a vertex, where inside and outside are undecided). A hole lies
 /// inside or outside each shell as its probe does, and shells that contain a hole are
 /// nested, so the smallest is the one it belongs to. Candidates are the shells whose
-/// box contains the hole's box, found in a [`ShellIndex`] of the shell boxes.
+/// box contains the hole's box, found in a `ShellIndex` of the shell boxes.
 fn nest(mut shells: Vec<Ring>, holes: Vec<Ring>) -> Result<GridPolygons> {
     shells.sort_by(|a, b| a.area.cmp(&b.area).then_with(|| a.points.cmp(&b.points)));
     let index = ShellIndex::new(shells.iter().map(|r| bbox(&r.points)).collect());
