@@ -1,7 +1,8 @@
 """What every stress, regression and fuzz case must satisfy, in one place.
 
 - :func:`problems`: the result is valid by shapely (GEOS) and by geom's own exact
-  validator, with RFC 7946 winding (for 3D results, in their plane);
+  validator, with RFC 7946 winding (for 3D results, in their plane), and its structure
+  reads back to its area (:func:`structure_errors`);
 - :func:`oracle_errors`: the area of the result and of ``result xor truth`` against
   the exact rational oracle of ``benchmarks/oracle.py``;
 - :func:`identity_errors`: the area identities between the four operations, for cases
@@ -27,6 +28,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -40,7 +42,9 @@ from benchmarks import oracle
 __all__ = [
     "FIXTURES",
     "OPS",
+    "ReadBack",
     "bound",
+    "covered_area",
     "dump_regression",
     "identity_errors",
     "load_regressions",
@@ -49,9 +53,11 @@ __all__ = [
     "plane_polygons",
     "problems",
     "projected",
+    "region_errors",
     "rounding_unit",
     "run",
     "side",
+    "structure_errors",
 ]
 
 OPS = ("union", "intersection", "difference", "xor")
@@ -60,6 +66,7 @@ FLOOR = 1e-3  # of s^2
 GRID_FACTOR = 2.0  # of perimeter x grid unit
 FIXTURES = Path(__file__).resolve().parent.parent / "tests" / "fixtures" / "regressions"
 """The regression cases: data of the test suite (``tests/test_regressions.py`` runs them)."""
+STRUCTURE_RELATIVE = 1e-9  # of the summed ring areas: float shoelace vs GEOS's overlay
 
 
 def operands(a: Any, b: Any, fill_a: str | None, fill_b: str | None) -> tuple[Any, Any]:
@@ -128,7 +135,8 @@ def projected(
 
 
 def problems(result: geom.Shape) -> list[str]:
-    """Every reason the result is not valid: shapely's, then geom's (RFC 7946 winding)."""
+    """Every reason the result is not valid: shapely's, then geom's (RFC 7946 winding),
+    then :func:`structure_errors`."""
     found = []
     polygons = plane_polygons(result)
     if polygons:
@@ -136,6 +144,96 @@ def problems(result: geom.Shape) -> list[str]:
         if not shapely.is_valid(flat):
             found.append(f"shapely: {shapely.is_valid_reason(flat)}")
     found.extend(f"geom: {p}" for p in geom.validate(result, rfc7946=True))
+    found.extend(structure_errors(result))
+    return found
+
+
+def structure_errors(result: geom.Shape) -> list[str]:
+    """The result read back as written, each polygon as the point set *shell minus its
+    own holes*, must cover the area its rings sum to, and (2D) the area it reports.
+
+    2D results are read from their GeoJSON, 3D ones in their plane (the reported area of
+    a 3D result is measured on the lifted points, a rounding away). The reported area is
+    a signed sum over rings, the same whichever shell a hole is listed under; the point
+    set is not: a hole under a shell that does not contain it subtracts nothing there.
+    So with a validity check (which rejects the hole outside its shell) this catches
+    holes under the wrong shell at any size.
+    """
+    if result.dimension == 2:
+        polygons = [
+            [np.asarray(ring, dtype=np.float64)[:, :2] for ring in poly]
+            for poly in result.to_geojson()["coordinates"]
+        ]
+    else:
+        polygons = plane_polygons(result)
+    read = covered_area(polygons)
+    found = []
+    limit = STRUCTURE_RELATIVE * read.scale + read.rounding
+    if abs(read.covered - read.signed) > limit:
+        found.append(
+            f"structure: shells minus their own holes cover {read.covered!r}, "
+            f"the rings sum to {read.signed!r}"
+        )
+    if result.dimension == 2 and abs(read.signed - result.area) > limit:
+        found.append(f"structure: the rings sum to {read.signed!r}, area is {result.area!r}")
+    return found
+
+
+@dataclass(frozen=True)
+class ReadBack:
+    """Areas of polygons read as written: ``covered``, the union over polygons of *shell
+    minus its own holes* as point sets (shapely); ``signed``, each shell's area minus
+    its holes' areas, summed; ``scale``, every ring's area summed; ``rounding``, a bound
+    on the float64 shoelace's error (per vertex a few ulps of the ring's span times its
+    largest coordinate: thin rings far from the origin lose digits to cancellation)."""
+
+    covered: float
+    signed: float
+    scale: float
+    rounding: float
+
+
+def covered_area(polygons: Any) -> ReadBack:
+    """The :class:`ReadBack` of polygons (each a list of rings, shell first).
+
+    >>> covered_area([[[(0, 0), (4, 0), (4, 4), (0, 4)], [(1, 1), (1, 2), (2, 2), (2, 1)]]])
+    ReadBack(covered=15.0, signed=15.0, scale=17.0, rounding=...)
+    >>> square, triangle = [(0, 0), (4, 0), (4, 4), (0, 4)], [(5, 0), (6, 0), (6, 1)]
+    >>> covered_area([[square], [triangle, [(1, 1), (1, 2), (2, 2)]]])  # a stray hole
+    ReadBack(covered=16.5, signed=16.0, scale=17.0, rounding=...)
+    """
+    covered = signed = scale = rounding = 0.0
+    for poly in polygons:
+        for ring in poly:
+            points = np.asarray(ring, dtype=np.float64)[:, :2]
+            span = float(np.ptp(points, axis=0).max())
+            rounding += 8 * len(points) * 2.0**-52 * span * (span + float(np.abs(points).max()))
+        shell = shapely.Polygon(poly[0])
+        holes = [shapely.Polygon(ring) for ring in poly[1:]]
+        hole_area = sum(h.area for h in holes)
+        scale += shell.area + hole_area
+        signed += shell.area - hole_area
+        covered += shapely.difference(shell, shapely.union_all(holes)).area if holes else shell.area
+    return ReadBack(covered, signed, scale, rounding)
+
+
+def region_errors(result: geom.Shape, expected: Any, tolerance: float) -> list[str]:
+    """:func:`problems` of ``result``, and whether it is the point set ``expected`` (a
+    shapely geometry) to ``tolerance`` in the area of their symmetric difference.
+
+    A point set has one valid OGC form, so a valid result of the right point set has
+    the right polygons and holes: this is a structural comparison, unlike areas.
+
+    >>> square = shapely.box(0, 0, 4, 4).difference(shapely.box(1, 1, 2, 2))
+    >>> region_errors(geom.union(square, square), square, 1e-12)
+    []
+    >>> region_errors(geom.union(shapely.box(0, 0, 4, 4), square), square, 1e-12)
+    ['xor with the expected region has area 1.0']
+    """
+    found = problems(result)
+    mismatch = float(shapely.symmetric_difference(result.to_shapely(), expected).area)
+    if mismatch > tolerance:
+        found.append(f"xor with the expected region has area {mismatch!r}")
     return found
 
 

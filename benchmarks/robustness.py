@@ -61,6 +61,7 @@ from benchmarks import (  # noqa: E402
 from benchmarks import stress_cases as sc  # noqa: E402
 from benchmarks.bad_input_cases import BAD_INPUTS  # noqa: E402
 from benchmarks.cross_sections import cross_section  # noqa: E402
+from benchmarks import touching_cases  # noqa: E402
 
 ENGINES = ("geom", "shapely", "manifold3d", "manifold3d centred")
 OPS = checks.OPS
@@ -750,7 +751,8 @@ def main() -> None:
     parser.add_argument("--hypothesis-examples", type=int, default=0)
     parser.add_argument("--output", type=Path, default=ROOT / "docs" / "robustness.md")
     args = parser.parse_args()
-    report = write_report(args)
+    # The validity section is written by benchmarks.touching_cases; keep it.
+    report = touching_cases.keep_section(args.output, write_report(args))
     args.output.write_text(report)
     print(f"wrote {args.output} and {args.output.parent / 'robustness.png'}")
 

@@ -13,7 +13,8 @@ area of the true result. Per case and operation:
   area by about ``1e-15 s^2``;
 - the same bound on ``area(R xor T)``, exactly: a wrong piece of R cannot hide
   behind a compensating one;
-- R is valid (shapely), shells are counter-clockwise and holes clockwise.
+- R is valid (shapely and geom, ``tests/checks.py``), shells are counter-clockwise and
+  holes clockwise.
 
 Cases are seeded (``tests/common.py``), so an id like ``on_edges-17-difference``
 names one reproducible case; the assertion message carries it as GeoJSON.
@@ -27,11 +28,11 @@ from fractions import Fraction
 from functools import cache
 
 import pytest
-import shapely
 
 import geom
 from benchmarks import oracle
 from geom import _kernel
+from benchmarks import checks
 from tests import common
 
 OPS = ("union", "intersection", "difference", "xor")
@@ -94,9 +95,7 @@ def check(op: str, a: dict, b: dict, fill_rule: str | None, expected: Fraction) 
         f"(error {float(error):.3g} > {tolerance:.3g})\n{where}"
     )
 
-    assert bool(shapely.is_valid(result.to_shapely())), (
-        f"invalid output: {shapely.is_valid_reason(result.to_shapely())}\n{where}"
-    )
+    assert checks.problems(result) == [], where
     for p, polygon in enumerate(result.polygons):
         for r, ring in enumerate(polygon):
             area = _signed_area(ring)
