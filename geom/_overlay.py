@@ -170,6 +170,47 @@ def check_grid_size(grid_size: object) -> float | None:
     return value
 
 
+def precision_grid(precision: object) -> float:
+    """The grid spacing ``10**-precision`` that ``precision`` output is computed on.
+
+    The nearest ``float`` to the decimal, so that the kernel treats it as a decimal
+    grid (points come back as the correctly rounded ``i / 10**precision``).
+
+    Examples
+    --------
+    >>> precision_grid(3), precision_grid(0), precision_grid(-2)
+    (0.001, 1.0, 100.0)
+    >>> precision_grid(2.5)
+    Traceback (most recent call last):
+    ...
+    TypeError: precision must be an int or None, got 2.5
+    """
+    if isinstance(precision, bool) or not isinstance(precision, int):
+        raise TypeError(f"precision must be an int or None, got {precision!r}")
+    return 1.0 / 10**precision if precision >= 0 else float(10**-precision)
+
+
+def at_precision(shape: Shape, precision: int, on_degenerate: str = "warn") -> Outcome:
+    """``shape`` computed again on the grid ``10**-precision``: snap-rounded and re-noded.
+
+    The result is valid and its coordinates are the ones to write: the short decimals
+    of at most ``precision`` places, but for the rare vertices the kernel's last
+    re-node adds or moves by a few ulps (see docs/robustness.md). Rings that collapse
+    at that precision are the :class:`Outcome`'s degenerate rings. A 3D shape is
+    returned as it is (its grid lives in its plane, not in the written coordinates),
+    and so is a shape whose largest coordinate is ``2**59`` grid units or more: the
+    kernel's grid cannot hold it, and ``float64`` is coarser than ``10**-precision``
+    there anyway.
+    """
+    grid = precision_grid(precision)
+    policy = check_on_degenerate(on_degenerate)
+    coords = shape._layout()[0]
+    too_fine = len(coords) > 0 and float(np.abs(coords).max()) / grid >= 2.0**59
+    if shape.dimension == 3 or too_fine:
+        return Outcome(shape, [], [None], [shape], policy, anonymous=True)
+    return _run("union_all", [shape], [None], grid, labels_in_errors=False, on_degenerate=policy)
+
+
 def as_shape(
     obj: Any, fill_rule: str | None, operand: int | None = None, label: str | None = None
 ) -> Shape:

@@ -171,8 +171,12 @@ def to_geojson(
     coords, ring_offsets, polygon_offsets : ndarray
         The layout, rings open (the closing vertex is added here).
     precision : int, optional
-        Round coordinates to this many decimal places. Rounding moves vertices
-        and can, at coarse precision, make thin parts collapse.
+        Compute the rings again on the grid ``10**-precision`` (snap rounding and
+        re-noding, see :func:`geom.Shape.to_geojson`) and write that: valid output
+        whose coordinates have at most ``precision`` decimals (but for the rare
+        vertices a re-node adds, a few ulps from the grid). Rings that collapse warn
+        with :class:`~geom.DegenerateGeometryWarning`. 3D rings are rounded as they
+        are: their grid is in their plane.
     arrays : bool, default False
         Give each ring as a (k, 2) or (k, 3) numpy array instead of nested lists:
         several times faster to serialize with :func:`dumps` (orjson), for large
@@ -197,6 +201,15 @@ def to_geojson(
     coords = np.asarray(coords, dtype=np.float64)
     ring_offsets = np.asarray(ring_offsets, dtype=np.int64)
     polygon_offsets = np.asarray(polygon_offsets, dtype=np.int64)
+    if precision is not None and coords.ndim == 2 and coords.shape[1] == 2:
+        # The layer below the kernel seam: imported here, where it is needed.
+        from geom import _overlay
+        from geom.shape import Shape
+
+        outcome = _overlay.at_precision(Shape(coords, ring_offsets, polygon_offsets), precision)
+        snapped = outcome.result()
+        coords, ring_offsets, polygon_offsets = snapped._layout()
+        precision = None
     rings = _closed_rings(coords, ring_offsets, precision, arrays)
     starts = polygon_offsets.tolist()
     polygons = [rings[starts[p] : starts[p + 1]] for p in range(len(starts) - 1)]

@@ -48,6 +48,7 @@ Examples
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -57,7 +58,7 @@ import orjson
 from numpy.typing import NDArray
 
 from geom import _overlay
-from geom.errors import GeoJSONError, InvalidGeometryError
+from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
 from geom.index import BoxIndex
 from geom.io import to_geojson
 from geom.shape import Shape, check_fill_rule
@@ -325,7 +326,20 @@ def problems(feature: Feature, rfc7946: bool = False) -> list[_overlay.Problem]:
 def feature_geojson(feature: Feature, precision: int | None = None) -> dict[str, Any]:
     """A GeoJSON Feature mapping: the normalized region as a MultiPolygon.
 
-    Coordinates are numpy arrays (serialize with :func:`geom.io.dumps`).
+    Coordinates are numpy arrays (serialize with :func:`geom.io.dumps`). With
+    ``precision`` the region is computed again on the grid ``10**-precision``
+    (:meth:`geom.Shape.at_precision`) and written as that; rings that collapse
+    warn with :class:`~geom.DegenerateGeometryWarning`, naming the feature.
+
+    Examples
+    --------
+    >>> sliver = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [0.04, 0.03]]]}
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     out = feature_geojson(normalized(read_features([sliver]))[0][0], precision=1)
+    >>> out["geometry"]["coordinates"], str(caught[0].message)[:33]
+    ([], 'feature 0: 1 degenerate ring (few')
     """
     out: dict[str, Any] = {"type": "Feature"}
     if feature.id is not None:
@@ -333,11 +347,18 @@ def feature_geojson(feature: Feature, precision: int | None = None) -> dict[str,
     geometry = None
     if feature.source is not None or feature.shape is not None:
         region = feature.region
+        if precision is not None:
+            snapped = _overlay.at_precision(region, precision, on_degenerate="ignore")
+            collapsed = snapped.degenerate_warning()
+            if collapsed is not None:
+                message = f"feature {feature.index}: {collapsed}"
+                warnings.warn(DegenerateGeometryWarning(message, snapped.degenerate), stacklevel=2)
+            region = snapped.shape
         geometry = to_geojson(
             region.coords,
             region.ring_offsets,
             region.polygon_offsets,
-            precision=precision,
+            precision=precision if region.dimension == 3 else None,
             arrays=True,
         )
     out["geometry"] = geometry

@@ -404,7 +404,15 @@ class Shape:
         Parameters
         ----------
         precision : int, optional
-            Round coordinates to this many decimal places.
+            Write the shape computed again on the grid ``10**-precision``: its
+            rings snap-rounded to that grid and re-noded by the kernel, never
+            rounded after the fact, so the output is valid and its area is that
+            of the coordinates written (:meth:`at_precision` gives that shape).
+            Coordinates have at most ``precision`` decimals, but for the rare
+            vertices the kernel's last re-node adds or moves by a few ulps where
+            the decimals alone would make rings cross. Rings that collapse
+            disappear with a :class:`~geom.DegenerateGeometryWarning`. 3D shapes
+            are rounded as they are (their grid is in their plane).
 
         Returns
         -------
@@ -418,11 +426,52 @@ class Shape:
         >>> out = triangle.to_geojson()  # closed, and counter-clockwise now
         >>> out["type"], out["coordinates"]
         ('MultiPolygon', [[[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]]])
+
+        At one decimal the sliver's tip lands on the square's corner, which the
+        result then has as a vertex; the area is that of the written rings:
+
+        >>> sliver = geom.shape({"type": "MultiPolygon", "coordinates": [
+        ...     [[[0, 0], [1, 0], [1, 1], [0, 1]]],
+        ...     [[[1.04, 1.02], [2, 1.3], [2, 1.7]]]]})
+        >>> out = sliver.to_geojson(precision=1)
+        >>> out["coordinates"][1]
+        [[[1.0, 1.0], [2.0, 1.3], [2.0, 1.7], [1.0, 1.0]]]
+        >>> round(sliver.at_precision(1).area, 12)
+        1.2
         """
         normal = self._normalized()
+        if precision is not None and self.dimension == 2:
+            normal = self.at_precision(precision, stacklevel=2)
+            precision = None
         return to_geojson(
             normal._coords, normal._ring_offsets, normal._polygon_offsets, precision=precision
         )
+
+    def at_precision(self, precision: int, *, stacklevel: int = 1) -> Shape:
+        """The shape computed again on the grid ``10**-precision``: what
+        ``to_geojson(precision=precision)`` writes.
+
+        Snap rounding to that grid and re-noding, in the kernel: valid, with
+        coordinates of at most ``precision`` decimals (but for the rare vertices a
+        re-node adds, a few ulps from the grid), and :attr:`area` the area of those
+        coordinates. A ring that collapses at that precision disappears with a
+        :class:`~geom.DegenerateGeometryWarning`. A 3D shape is returned as it is.
+
+        Examples
+        --------
+        >>> import geom
+        >>> thin = geom.shape({"type": "MultiPolygon", "coordinates": [
+        ...     [[[0, 0], [1, 0], [1, 1], [0, 1]]], [[[3, 0], [3.04, 0], [3, 2]]]]})
+        >>> import warnings
+        >>> with warnings.catch_warnings(record=True) as caught:
+        ...     warnings.simplefilter("always")
+        ...     snapped = thin.at_precision(1)
+        >>> snapped.area, len(snapped), caught[0].category.__name__
+        (1.0, 1, 'DegenerateGeometryWarning')
+        """
+        from geom import _overlay  # the kernel seam imports this module
+
+        return _overlay.at_precision(self, precision).result(depth=stacklevel)
 
     def to_shapely(self) -> shapely.MultiPolygon:
         """The shape as a ``shapely.MultiPolygon`` (with z for 3D shapes).

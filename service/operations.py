@@ -192,6 +192,15 @@ def _feature(
     index: int | None = None,
 ) -> Reply:
     result = outcome.shape
+    warnings: list[str] = []
+    if options.precision is not None:
+        # Computed again on the grid 10^-precision: the area and vertices below are
+        # those of the coordinates written, and the rings are valid as written.
+        snapped = _overlay.at_precision(result, options.precision, on_degenerate="ignore")
+        result = snapped.shape
+        collapsed = snapped.degenerate_warning()
+        if collapsed is not None:
+            warnings.append(f"at precision {options.precision}: {collapsed}")
     properties: dict[str, Any] = {
         "op": name,
         "area": result.area,
@@ -199,19 +208,15 @@ def _feature(
         "grid_unit": result.grid_unit,
     }
     if outcome.degenerate:
-        properties["warnings"] = [str(outcome.degenerate_warning())]
+        warnings.insert(0, str(outcome.degenerate_warning()))
         properties["degenerate_rings"] = [
             _ring_report(outcome, operand, polygon, ring, prefix, names)
             for operand, polygon, ring in outcome.degenerate
         ]
+    if warnings:
+        properties["warnings"] = warnings
     # numpy rings: orjson writes them several times faster than nested lists
-    geometry = to_geojson(
-        result.coords,
-        result.ring_offsets,
-        result.polygon_offsets,
-        precision=options.precision,
-        arrays=True,
-    )
+    geometry = to_geojson(result.coords, result.ring_offsets, result.polygon_offsets, arrays=True)
     feature: dict[str, Any] = {"type": "Feature", "geometry": geometry, "properties": properties}
     if index is not None:
         feature = {"index": index, **feature}

@@ -40,7 +40,13 @@ class Options(BaseModel):
         description="Spacing of the integer grid; null = fitted to the operands.",
     )
     precision: int | None = Field(
-        default=None, ge=0, le=17, description="Round output coordinates to this many decimals."
+        default=None,
+        ge=0,
+        le=17,
+        description=(
+            "Compute the output on the grid 10^-precision and write it with that many"
+            " decimals: valid as written; area and vertices are those written."
+        ),
     )
 
 

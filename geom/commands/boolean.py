@@ -99,15 +99,17 @@ def _single(op: str, sources: Sequence[str], options: Options) -> None:
             fail(_name_input(error, sources), 2)
         except GeomError as error:
             fail(str(error), 1)
+    if options.precision is not None:
+        # The area and vertices written are those of the coordinates written.
+        with relay_warnings():
+            result = result.at_precision(options.precision)
     properties = {
         "op": op,
         "area": result.area,
         "vertices": result.vertex_count,
         "grid_unit": result.grid_unit,
     }
-    feature = layer.feature_geojson(
-        layer.Feature(0, None, properties, shape=result), options.precision
-    )
+    feature = layer.feature_geojson(layer.Feature(0, None, properties, shape=result))
     write_features(options.output, [feature], options.stream, single=True)
 
 

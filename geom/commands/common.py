@@ -251,8 +251,11 @@ def write_features(
 def write_layer(
     target: str, features: Sequence[Feature], stream: str | None, precision: int | None
 ) -> None:
-    """Write a layer (results) in the form the options ask for."""
-    write_features(target, [layer.feature_geojson(f, precision) for f in features], stream)
+    """Write a layer (results) in the form the options ask for; rings that collapse at
+    ``precision`` are reported on standard error."""
+    with relay_warnings():
+        written = [layer.feature_geojson(f, precision) for f in features]
+    write_features(target, written, stream)
 
 
 # --------------------------------------------------------------------------- options
@@ -300,7 +303,7 @@ _STREAM = [
         type=click.IntRange(min=0, max=17),
         default=None,
         metavar="N",
-        help="Round output coordinates to N decimals.",
+        help="Compute the output on the grid 10^-N and write it with N decimals (valid as written).",
     ),
     click.option(
         "--seq",

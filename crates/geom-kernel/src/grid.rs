@@ -18,6 +18,16 @@
 //! grid point is then exactly `i · unit` in `f64`, and the answer's validity on the grid
 //! is its validity in `f64`. With a caller's `grid_size` the unit is that size and the
 //! answer is snapped to it.
+//!
+//! A *decimal* `grid_size` — the `f64` nearest to `1 / s` for an integer `s` (0.1, 0.05,
+//! 0.01, 1e-6) — is not a power of two, so `i · size` in `f64` is not the grid point:
+//! `19 * 0.1` is `1.9000000000000001`. On such a grid coordinates snap to
+//! `round(x · s)` and go back as the correctly rounded `i / s`, the double a reader
+//! gets from the short decimal (`1.9`), as GEOS's fixed precision model writes it.
+//! Either way the `f64` image of a grid that is not a power of two is no longer an
+//! affine image of the grid, so a touch decided on the integers can become a crossing
+//! in `f64`; [`Grid::is_exact`] says when the image is exact after all, and otherwise
+//! the kernel re-nodes its `f64` answer (see [`crate::boolean`]).
 
 use crate::error::{GeomError, Location, Result};
 
@@ -83,9 +93,12 @@ pub fn is_representable(v: i64) -> bool {
 pub struct Grid {
     unit_x: f64,
     unit_y: f64,
-    /// `1 / unit` per axis where exact, else 0 (see [`snap`]).
+    /// `1 / unit` per axis where exact, or the integer scale `s` of a decimal grid
+    /// (`unit` the `f64` nearest to `1 / s`), else 0 (see [`snap`]).
     inv_x: f64,
     inv_y: f64,
+    /// The integer scale `s` of a decimal grid (points go back as `i / s`), else 0.
+    decimal: f64,
 }
 
 /// The smallest power of two `u` with `max_abs / u < 2^60` (1 for no coordinates), or the
@@ -130,6 +143,27 @@ pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
     (r, g.abs() <= MAX_COORD as f64)
 }
 
+/// The integer `s >= 2` whose inverse rounds to `size` (`size` = 0.1, 0.05, 1e-6 ...),
+/// when `size` is not a power of two; else `None`.
+fn decimal_scale(size: f64) -> Option<f64> {
+    let s = (1.0 / size).round();
+    let power_of_two = size.to_bits() & ((1u64 << 52) - 1) == 0;
+    (!power_of_two && (2.0..=2f64.powi(53)).contains(&s) && 1.0 / s == size).then_some(s)
+}
+
+/// The odd integer `m` with `unit = m · 2^k`: `i · unit` is exact in `f64` while
+/// `|i| · m < 2^53`.
+fn odd_mantissa(unit: f64) -> u64 {
+    let bits = unit.to_bits();
+    let fraction = bits & ((1u64 << 52) - 1);
+    let m = if unit.is_normal() {
+        fraction | (1u64 << 52)
+    } else {
+        fraction
+    };
+    m >> m.trailing_zeros().min(63)
+}
+
 /// `1 / unit` when it is exact and finite (powers of two within range), else 0.
 fn exact_inverse(unit: f64) -> f64 {
     let inv = 1.0 / unit;
@@ -161,17 +195,34 @@ impl Grid {
             unit_y,
             inv_x: exact_inverse(unit_x),
             inv_y: exact_inverse(unit_y),
+            decimal: 0.0,
         }
     }
 
     /// A square grid of the caller's spacing `size` (> 0, finite).
+    ///
+    /// A decimal size (the `f64` nearest to `1 / s` for an integer `s`) snaps
+    /// coordinates to `round(x · s)` and gives points back as the correctly rounded
+    /// `i / s`: the short decimals, not `i · size`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::{Grid, Point};
+    /// let grid = Grid::with_size(0.1).unwrap();
+    /// assert_eq!(grid.to_grid(1.9, 2.66), Some(Point { x: 19, y: 27 }));
+    /// assert_eq!(grid.to_xy(Point { x: 19, y: 27 }), [1.9, 2.7]);
+    /// assert_ne!(19.0 * 0.1, 1.9);
+    /// ```
     pub fn with_size(size: f64) -> Result<Grid> {
         if size.is_finite() && size > 0.0 {
+            let decimal = decimal_scale(size);
+            let inv = decimal.unwrap_or_else(|| exact_inverse(size));
             Ok(Grid {
                 unit_x: size,
                 unit_y: size,
-                inv_x: exact_inverse(size),
-                inv_y: exact_inverse(size),
+                inv_x: inv,
+                inv_y: inv,
+                decimal: decimal.unwrap_or(0.0),
             })
         } else {
             Err(GeomError::invalid(
@@ -211,10 +262,36 @@ impl Grid {
     /// The `f64` coordinates of grid point `p`: the nearest `f64` to `p · unit`, exact for
     /// a power-of-two unit and representable coordinates ([`is_representable`]), which
     /// are all the kernel makes. (Any other integer beyond `2^53` rounds to 53 bits
-    /// first.)
+    /// first.) On a decimal grid of scale `s`, the nearest `f64` to `p / s`.
     #[inline]
     pub fn to_xy(&self, p: Point) -> [f64; 2] {
+        if self.decimal != 0.0 {
+            // Both operands exact (|p| <= 2^53 or representable, s <= 2^53): one
+            // correctly rounded division.
+            return [p.x as f64 / self.decimal, p.y as f64 / self.decimal];
+        }
         [p.x as f64 * self.unit_x, p.y as f64 * self.unit_y]
+    }
+
+    /// Whether [`Grid::to_xy`] is exact — an affine image of the grid, which keeps every
+    /// orientation sign — for the representable grid points with `|x|, |y| <= max`:
+    /// always on a power-of-two grid; on a grid `m · 2^k` (`m` odd, 3 say) while
+    /// `max · m < 2^53`; never on a decimal grid.
+    ///
+    /// # Examples
+    /// ```
+    /// use geom_kernel::Grid;
+    /// assert!(Grid::fitted(1.0, 1.0).is_exact(1 << 60));
+    /// assert!(Grid::with_size(3.0).unwrap().is_exact(1 << 50));
+    /// assert!(!Grid::with_size(3.0).unwrap().is_exact(1 << 52));
+    /// assert!(!Grid::with_size(0.1).unwrap().is_exact(1));
+    /// ```
+    pub fn is_exact(&self, max: u64) -> bool {
+        if self.decimal != 0.0 {
+            return false;
+        }
+        let m = odd_mantissa(self.unit_x).max(odd_mantissa(self.unit_y));
+        m == 1 || max.checked_mul(m).is_some_and(|v| v < 1 << 53)
     }
 }
 

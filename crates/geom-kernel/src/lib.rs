@@ -72,7 +72,9 @@ pub use intervals::IntervalList;
 pub use shape::{MultiPolygon, RingsView};
 pub use validate::{validate, Problem};
 
-use overlay::{max_abs, overlay_grid_many, to_grid, to_multipolygon, union_all_grid, GridOperand};
+use overlay::{
+    max_abs, overlay_grid_many, to_grid, to_valid_multipolygon, union_all_grid, GridOperand,
+};
 use std::str::FromStr;
 
 /// The four boolean operations.
@@ -290,14 +292,16 @@ pub fn boolean_many(
         .try_into()
         .map_err(|_| GeomError::Internal("two operands expected".into()))?;
     let results = overlay_grid_many(ops, [a, b])?;
-    Ok(results
+    results
         .iter()
-        .map(|polys| Output {
-            polygons: to_multipolygon(polys, &grid),
-            grid_unit: grid.unit(),
-            degenerate: degenerate.clone(),
+        .map(|polys| {
+            Ok(Output {
+                polygons: to_valid_multipolygon(polys, &grid)?,
+                grid_unit: grid.unit(),
+                degenerate: degenerate.clone(),
+            })
         })
-        .collect())
+        .collect()
 }
 
 /// The union of any number of operands, by a balanced pairwise reduction.
@@ -318,7 +322,7 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
     let (ops, degenerate) = on_grid(operands, &grid)?;
     let polys = union_all_grid(ops)?;
     Ok(Output {
-        polygons: to_multipolygon(&polys, &grid),
+        polygons: to_valid_multipolygon(&polys, &grid)?,
         grid_unit: grid.unit(),
         degenerate,
     })
