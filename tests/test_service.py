@@ -20,6 +20,7 @@ from typing import Any
 import httpx
 import orjson
 import pytest
+import shapely
 from fastapi.testclient import TestClient
 
 import geom
@@ -152,6 +153,17 @@ def test_fill_rule_grid_size_and_precision(client: TestClient) -> None:
     assert values == {0.0, 0.33}
     response = post(client, op="intersection", grid_size=0.25)
     assert response.json()["properties"]["grid_unit"] == 0.25
+
+
+def test_precision_is_valid_and_states_the_written_area(client: TestClient) -> None:
+    """Two squares 0.0006 apart share an edge at precision 2: one polygon, area 2."""
+    a = polygon([[0, 0], [1.004, 0], [1.004, 1], [0, 1]])
+    b = polygon([[1.0046, 0], [2, 0], [2, 1.0004], [1.0046, 1]])
+    feature = post(client, op="union", a=a, b=b, precision=2).json()
+    written = shapely.geometry.shape(feature["geometry"])
+    assert shapely.is_valid(written)
+    assert len(feature["geometry"]["coordinates"]) == 1
+    assert feature["properties"]["area"] == pytest.approx(written.area, rel=1e-15) == 2.0
 
 
 def test_feature_collection_operand(client: TestClient) -> None:

@@ -303,7 +303,7 @@ _STREAM = [
         type=click.IntRange(min=0, max=17),
         default=None,
         metavar="N",
-        help="Compute the output on the grid 10^-N and write it with N decimals (valid as written).",
+        help="Compute the output on the grid 10^-N and write that (valid as written).",
     ),
     click.option(
         "--seq",
