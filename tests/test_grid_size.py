@@ -6,12 +6,13 @@ edges, edges overlap collinearly and vertices sit a fraction of a unit from long
 edges: the spots where the float64 image of a decimal grid (the correctly rounded
 ``i / s``) can cross where the integers only touched. Every raw output passes
 shapely's ``is_valid`` and geom's validator, and its coordinates are grid points:
-``i / s`` exactly, or within a few ulps of the axis maximum where the kernel's last
+``i / s`` exactly, or within a few ulps of the largest coordinate where the kernel's last
 re-node moved a small coordinate or added a vertex (docs/robustness.md).
 """
 
 from __future__ import annotations
 
+import math
 import random
 from typing import Any
 
@@ -75,13 +76,14 @@ def grid_case(grid: float, index: int) -> tuple[dict[str, Any], dict[str, Any]]:
 
 def off_grid(result: geom.Shape, grid: float) -> float:
     """The largest distance of a coordinate from its grid point, in ulps of the
-    largest coordinate of its axis."""
+    largest coordinate (of either axis: a crossing the re-node adds on an edge of
+    slope 1 moves y as far as x)."""
     coords = result.coords
     if len(coords) == 0:
         return 0.0
     s = scale_of(grid)
     back = np.round(coords * s) / s if s else np.round(coords / grid) * grid
-    spacing = np.spacing(np.abs(coords).max(axis=0))
+    spacing = np.spacing(np.abs(coords).max())
     return float((np.abs(coords - back) / spacing).max())
 
 
@@ -102,6 +104,51 @@ def test_generated_cases_are_valid_and_on_the_grid(grid: float) -> None:
                 total += len(result.coords)
     # The re-node moves only small coordinates and near-degenerate spots.
     assert exact >= 0.9 * total, (exact, total)
+
+
+def star(
+    rng: random.Random, center: tuple[float, float], r0: float, r1: float
+) -> list[list[float]]:
+    angles = sorted(rng.uniform(0, 2 * math.pi) for _ in range(rng.randint(3, 12)))
+    return [
+        [
+            center[0] + rng.uniform(r0, r1) * math.cos(t),
+            center[1] + rng.uniform(r0, r1) * math.sin(t),
+        ]
+        for t in angles
+    ]
+
+
+def holed_star(rng: random.Random, origin: tuple[float, float], scale: float) -> dict[str, Any]:
+    """A star off the grid (snap rounding moves every vertex), with a hole half the time."""
+    for _ in range(200):
+        center = (origin[0] + rng.uniform(-1, 1) * scale, origin[1] + rng.uniform(-1, 1) * scale)
+        rings = [star(rng, center, 0.6 * scale, 1.2 * scale)]
+        if rng.random() < 0.5:
+            rings.append(star(rng, center, 0.1 * scale, 0.5 * scale)[::-1])
+        candidate = polygon(*rings)
+        if shapely.is_valid(shapely.geometry.shape(candidate)):
+            return candidate
+    raise RuntimeError("no valid star in 200 tries")
+
+
+@pytest.mark.parametrize("grid", GRIDS)
+def test_snap_rounded_stars_and_union_all_are_valid(grid: float) -> None:
+    rng = random.Random(f"grid-size-stars-{grid}")
+    for index in range(20):
+        origin = (
+            rng.choice([0, 1e3, 1e6, -1e8]) * rng.random(),
+            rng.choice([0, 1e3]) * rng.random(),
+        )
+        scale = grid * rng.choice([3, 10, 100, 1e4])
+        a, b = holed_star(rng, origin, scale), holed_star(rng, origin, scale)
+        results = [
+            geom.boolean(op, a, b, grid_size=grid, on_degenerate="ignore") for op in checks.OPS
+        ]
+        results.append(geom.union_all([a, b, a], grid_size=grid, on_degenerate="ignore"))
+        for result in results:
+            assert checks.problems(result) == [], (grid, index, a, b)
+            assert off_grid(result, grid) <= 64, (grid, index)
 
 
 def test_integer_grid_is_exact() -> None:

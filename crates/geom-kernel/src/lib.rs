@@ -38,7 +38,10 @@
 //! that is an `f64` — half a grid unit at most per coordinate (about `2^-61` of the
 //! largest coordinate by default, at most `2^-60`), or where that is coarser, half the
 //! gap between the doubles there — so the output coordinates are exact and its validity
-//! holds in `f64`.
+//! holds in `f64`. On a caller's grid whose points are not all doubles (a decimal
+//! `grid_size` such as 0.1, whose points go back as the correctly rounded `i / s`) the
+//! `f64` answer is re-noded once more on a power-of-two grid, so it is valid in `f64`
+//! too (see [`Grid::is_exact`]).
 //!
 //! # Performance
 //! Rings are cut into monotone chains; chain pairs come from a banded sweep over x and
