@@ -309,7 +309,8 @@ def test_degenerate_rings_are_warnings_naming_the_feature(
     ],
 )
 def test_layer_commands_take_grid_size_and_precision(runner: CliRunner, command: list[str]) -> None:
-    # a quadrilateral with vertices off the 0.25 grid: snapped, then rounded to 1 decimal
+    # a quadrilateral with vertices off the 0.25 grid: snapped, then computed again on the
+    # grid 0.1 (the kernel's snap rounds halves away from zero: 0.25 -> 0.3)
     result = runner.invoke(cli, [*command, "--grid-size", "0.25", "--ndjson"])
     (feature,) = features(result.stdout)
     assert feature["geometry"]["coordinates"][0][0] == [
@@ -321,7 +322,7 @@ def test_layer_commands_take_grid_size_and_precision(runner: CliRunner, command:
     ]
     result = runner.invoke(cli, [*command, "--grid-size", "0.25", "--precision", "1", "--ndjson"])
     (feature,) = features(result.stdout)
-    assert feature["geometry"]["coordinates"][0][0] == [[0, 0], [1, 0.2], [0.8, 1], [0, 1], [0, 0]]
+    assert feature["geometry"]["coordinates"][0][0] == [[0, 0], [1, 0.3], [0.8, 1], [0, 1], [0, 0]]
 
 
 @pytest.mark.parametrize(
