@@ -377,6 +377,32 @@ mod tests {
         assert!(!snap(-(2f64.powi(63)), 1.0, 1.0).1);
     }
 
+    /// A decimal grid gives back the double a reader gets from the short decimal, and
+    /// takes it in again to the same integer; a power of two is not a decimal grid.
+    #[test]
+    fn decimal_grids_round_trip_the_short_decimals() {
+        for (size, scale) in [(0.1, 10.0), (0.05, 20.0), (0.01, 100.0), (1e-6, 1e6)] {
+            assert_eq!(decimal_scale(size), Some(scale), "{size}");
+            let grid = Grid::with_size(size).unwrap();
+            for i in (-2000i64..2000).chain([123_456_789_012, -(1 << 52)]) {
+                let p = Point { x: i, y: -i };
+                let [x, y] = grid.to_xy(p);
+                assert_eq!([x, y], [i as f64 / scale, -i as f64 / scale]);
+                assert_eq!(grid.to_grid(x, y), Some(p), "{i} / {scale}");
+            }
+        }
+        for size in [0.5, 0.25, 1.0, 3.0, 0.3, 2f64.powi(-40)] {
+            assert_eq!(decimal_scale(size), None, "{size}");
+        }
+        assert_eq!(odd_mantissa(3.0), 3);
+        assert_eq!(odd_mantissa(0.75), 3);
+        assert_eq!(odd_mantissa(2f64.powi(-1070)), 1);
+        assert!(Grid::with_size(0.5).unwrap().is_exact(1 << 60));
+        // 1 · 0.3 is exact; 2 · 0.3 needs 54 bits.
+        assert!(Grid::with_size(0.3).unwrap().is_exact(1));
+        assert!(!Grid::with_size(0.3).unwrap().is_exact(2));
+    }
+
     #[test]
     fn coordinates_beyond_capacity_are_refused() {
         let grid = Grid::with_size(1e-10).unwrap();
