@@ -702,8 +702,12 @@ def write_report(args: argparse.Namespace) -> str:
         "that of float64 there (the `2 P u` term of the bound; both geom and GEOS sit on it in "
         "`huge_offset`); 3D results are lifted to float64 points within an ulp of the plane "
         "(validity is checked on the exact answer in the plane); a `grid_size` that is not a "
-        "power of two makes the float64 output inexact "
-        "(`tests/fixtures/regressions/decimal_grid_pushes_a_vertex_inside.json`, an xfail); "
+        "power of two (0.1, 1e-6, `precision=N`) gives the correctly rounded decimals `i / s`, "
+        "re-noded once more on a power-of-two grid so that the float64 output is valid "
+        "(docs/algorithm.md): coordinates below 2^-7 of their axis maximum move by up to "
+        "2^-61 of it there, and where the decimals alone would cross the re-node adds "
+        "vertices a few ulps from the grid (`tests/test_grid_size.py` checks at most 64 ulps "
+        "of the largest coordinate, and at least 90% of coordinates exactly `i / s`); "
         "many edges "
         "through one vertex cost more than linear time (the `fan` row of the seconds table).",
         "",

@@ -15,13 +15,20 @@ degenerate input rings are reported in the result's properties.
 from __future__ import annotations
 
 from collections.abc import Sequence
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
 from pydantic import ValidationError
 
 import geom
-from geom.errors import GeoJSONError, InvalidGeometryError, KernelError, format_path
+from geom.errors import (
+    DegenerateGeometryWarning,
+    GeoJSONError,
+    InvalidGeometryError,
+    KernelError,
+    format_path,
+)
 from geom.io import dumps, to_geojson
 from geom.layer import result_properties
 from service.errors import (
@@ -186,19 +193,27 @@ def _feature(
     index: int | None = None,
 ) -> Reply:
     result = outcome.shape
+    notes: list[str] = []
+    if options.precision is not None:
+        # Computed again on the grid 10^-precision: the area and vertices below are
+        # those of the coordinates written, and the rings are valid as written.
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", DegenerateGeometryWarning)
+            result = result.at_precision(options.precision)
+        notes.extend(
+            f"at precision {options.precision}: {w.message}"
+            for w in caught
+            if issubclass(w.category, DegenerateGeometryWarning)
+        )
     properties = result_properties(name, result)
     rings = outcome.degenerate_rings()
     if rings:
-        properties["warnings"] = [str(outcome.degenerate_warning())]
+        notes.insert(0, str(outcome.degenerate_warning()))
         properties["degenerate_rings"] = [_ring_report(ring, prefix) for ring in rings]
+    if notes:
+        properties["warnings"] = notes
     # numpy rings: orjson writes them several times faster than nested lists
-    geometry = to_geojson(
-        result.coords,
-        result.ring_offsets,
-        result.polygon_offsets,
-        precision=options.precision,
-        arrays=True,
-    )
+    geometry = to_geojson(result.coords, result.ring_offsets, result.polygon_offsets, arrays=True)
     feature: dict[str, Any] = {"type": "Feature", "geometry": geometry, "properties": properties}
     if index is not None:
         feature = {"index": index, **feature}

@@ -100,9 +100,12 @@ def _single(op: str, sources: Sequence[str], options: Options) -> None:
             fail_input(error, _name_input(error, sources))
         except GeomError as error:
             fail(str(error), 1)
+    if options.precision is not None:
+        # The area and vertices written are those of the coordinates written.
+        with relay_warnings():
+            result = result.at_precision(options.precision)
     feature = layer.feature_geojson(
-        layer.Feature(0, None, layer.result_properties(op, result), shape=result),
-        options.precision,
+        layer.Feature(0, None, layer.result_properties(op, result), shape=result)
     )
     write_features(options.output, [feature], options.stream, single=True)
 

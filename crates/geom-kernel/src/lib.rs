@@ -38,7 +38,10 @@
 //! that is an `f64` — half a grid unit at most per coordinate (about `2^-61` of the
 //! largest coordinate by default, at most `2^-60`), or where that is coarser, half the
 //! gap between the doubles there — so the output coordinates are exact and its validity
-//! holds in `f64`.
+//! holds in `f64`. On a caller's grid whose points are not all doubles (a decimal
+//! `grid_size` such as 0.1, whose points go back as the correctly rounded `i / s`) the
+//! `f64` answer is re-noded once more on a power-of-two grid, so it is valid in `f64`
+//! too (see [`Grid::is_exact`]).
 //!
 //! # Performance
 //! Rings are cut into monotone chains; chain pairs come from a banded sweep over x and
@@ -72,7 +75,9 @@ pub use intervals::IntervalList;
 pub use shape::{MultiPolygon, RingsView};
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
-use overlay::{max_abs, overlay_grid_many, to_grid, to_multipolygon, union_all_grid, GridOperand};
+use overlay::{
+    max_abs, overlay_grid_many, to_grid, to_valid_multipolygon, union_all_grid, GridOperand,
+};
 use std::str::FromStr;
 
 /// The four boolean operations.
@@ -290,14 +295,16 @@ pub fn boolean_many(
         .try_into()
         .map_err(|_| GeomError::Internal("two operands expected".into()))?;
     let results = overlay_grid_many(ops, [a, b])?;
-    Ok(results
+    results
         .iter()
-        .map(|polys| Output {
-            polygons: to_multipolygon(polys, &grid),
-            grid_unit: grid.unit(),
-            degenerate: degenerate.clone(),
+        .map(|polys| {
+            Ok(Output {
+                polygons: to_valid_multipolygon(polys, &grid)?,
+                grid_unit: grid.unit(),
+                degenerate: degenerate.clone(),
+            })
         })
-        .collect())
+        .collect()
 }
 
 /// The union of any number of operands, by a balanced pairwise reduction.
@@ -318,7 +325,7 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
     let (ops, degenerate) = on_grid(operands, &grid)?;
     let polys = union_all_grid(ops)?;
     Ok(Output {
-        polygons: to_multipolygon(&polys, &grid),
+        polygons: to_valid_multipolygon(&polys, &grid)?,
         grid_unit: grid.unit(),
         degenerate,
     })
