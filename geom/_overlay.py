@@ -230,8 +230,8 @@ def at_precision(shape: Shape, precision: int, on_degenerate: str = "warn") -> O
     coords = shape._layout()[0]
     too_fine = len(coords) > 0 and float(np.abs(coords).max()) / grid >= 2.0**59
     if shape.dimension == 3 or too_fine:
-        return Outcome(shape, [], [None], [shape], policy, anonymous=True)
-    return _run("union_all", [shape], [None], grid, labels_in_errors=False, on_degenerate=policy)
+        return Outcome(shape, [], [None], [None], [shape], policy)
+    return _run("union_all", [shape], [None], [None], grid, on_degenerate=policy)
 
 
 def as_shape(

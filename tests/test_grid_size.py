@@ -21,7 +21,7 @@ import pytest
 import shapely
 
 import geom
-from tests import checks
+from benchmarks import checks
 from tests.common import lattice_ring, polygon
 
 GRIDS = (0.1, 0.05, 0.01, 1e-6, 3.0)

@@ -23,7 +23,7 @@ import geom
 from geom import layer
 from geom.cli import cli
 from geom.io import to_geojson
-from tests import checks
+from benchmarks import checks
 from tests.common import polygon
 
 PARCELS = Path(__file__).parent / "fixtures" / "parcels.geojson"
