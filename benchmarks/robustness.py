@@ -57,11 +57,11 @@ from benchmarks import (  # noqa: E402
     checks,
     cross_sections,
     oracle,
+    touching_cases,
 )
 from benchmarks import stress_cases as sc  # noqa: E402
 from benchmarks.bad_input_cases import BAD_INPUTS  # noqa: E402
 from benchmarks.cross_sections import cross_section  # noqa: E402
-from benchmarks import touching_cases  # noqa: E402
 
 ENGINES = ("geom", "shapely", "manifold3d", "manifold3d centred")
 OPS = checks.OPS

@@ -14,8 +14,8 @@ degenerate input rings are reported in the result's properties.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 

@@ -18,8 +18,8 @@ import pytest
 import shapely
 
 import geom
-from geom.errors import InvalidGeometryError
 from benchmarks import checks, oracle
+from geom.errors import InvalidGeometryError
 from tests import common
 
 OPS = ("union", "intersection", "difference", "xor")

@@ -17,9 +17,9 @@ import pytest
 import shapely
 
 import geom
+from benchmarks import checks
 from geom import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError, Shape
 from geom.plane import Frame
-from benchmarks import checks
 
 UNIT: list[list[float]] = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
 SHIFTED: list[list[float]] = [[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]

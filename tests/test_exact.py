@@ -30,9 +30,8 @@ from functools import cache
 import pytest
 
 import geom
-from benchmarks import oracle
+from benchmarks import checks, oracle
 from geom import _kernel
-from benchmarks import checks
 from tests import common
 
 OPS = ("union", "intersection", "difference", "xor")

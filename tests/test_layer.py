@@ -17,9 +17,9 @@ import shapely
 from shapely.geometry import shape as shapely_shape
 
 import geom
+from benchmarks import checks
 from geom import layer
 from geom.errors import GeoJSONError, InvalidGeometryError
-from benchmarks import checks
 
 FIXTURES = Path(__file__).parent / "fixtures"
 

@@ -20,10 +20,10 @@ import shapely
 from click.testing import CliRunner
 
 import geom
+from benchmarks import checks
 from geom import layer
 from geom.cli import cli
 from geom.io import to_geojson
-from benchmarks import checks
 from tests.common import polygon
 
 PARCELS = Path(__file__).parent / "fixtures" / "parcels.geojson"
