@@ -55,7 +55,7 @@ KINDS: dict[str, str] = {
     "too_large": "a coordinate is beyond the integer grid's capacity",
     "grid_size": "grid_size is not a positive finite number",
     "layout": "offsets that do not describe rings and polygons of the coordinates",
-    "too_wide": "coordinates whose magnitudes span more than 2^930 (geom.validate's exact predicates)",
+    "too_wide": "magnitudes spanning more than 2^930 (geom.validate's exact predicates)",
     "degenerate": "a ring bounds nothing on the grid (with on_degenerate='raise')",
     "mixed_dimensions": "2D and 3D positions in one shape",
     "different_dimensions": "a 2D and a 3D operand",
