@@ -5,14 +5,14 @@
 //!
 //! The algorithm is the classic coplanar polygon boolean, on an integer grid:
 //!
-//! 1. [`orient`]: orientation fixing (shells counter-clockwise, holes clockwise);
-//! 2. [`chains`] and [`split`]: parametric split of crossing edges, found monotone
-//!    chain against monotone chain and repeated on rounded fragments until the
-//!    arrangement is noded, then cut into pieces that meet only at their ends;
-//! 3. [`overlap`]: collinear overlaps resolved with [`intervals`] booleans into shared
+//! 1. `orient`: orientation fixing (shells counter-clockwise, holes clockwise);
+//! 2. `noding` and `pair_predicates`: parametric split of crossing edges, found
+//!    monotone chain against monotone chain and repeated on rounded fragments until
+//!    the arrangement is noded, then cut into pieces that meet only at their ends;
+//! 3. `overlap`: collinear overlaps resolved with [`intervals`] booleans into shared
 //!    pieces carrying both operands' windings;
 //! 4. [`classify`]: every fragment classified inside/outside each operand in one sweep;
-//! 5. selection per operation ([`BoolOp::keeps`]) and [`assemble`]: closed, simple,
+//! 5. selection per operation ([`BoolOp::keeps`]) and `assemble`: closed, simple,
 //!    nested rings — a valid OGC multi-polygon with RFC 7946 winding.
 //!
 //! Every decision takes the sign of an exact integer determinant ([`predicates`]); the
@@ -47,24 +47,29 @@
 //! piece (a maximal untouched run of a chain), not per edge. `docs/benchmarks.md` has
 //! the figures against GEOS and Clipper2.
 
-pub mod assemble;
+mod assemble;
 mod bits;
 mod bucket;
-pub mod chains;
 pub mod classify;
 pub mod error;
 pub mod grid;
 pub mod intervals;
-pub mod orient;
-pub mod overlap;
-pub mod overlay;
+mod noding;
+mod orient;
+mod overlap;
+mod overlay;
+mod pair_predicates;
 pub mod predicates;
 mod search;
 pub mod shape;
-pub mod split;
 #[cfg(test)]
 mod test_rng;
 pub mod validate;
+
+// The paths `crate::chains` and `crate::split` that `overlay.rs` and `validate.rs`
+// import from, until they name `noding` and `pair_predicates`.
+use noding as chains;
+use pair_predicates as split;
 
 pub use error::{GeomError, Location, Result};
 pub use grid::{Grid, Point};

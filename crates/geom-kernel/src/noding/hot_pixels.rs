@@ -1,110 +1,18 @@
-//! Step 2, parametric split: where two edges must be cut so that they meet only at
-//! common endpoints, and snap rounding's hot pixels.
-//!
-//! Every crossing of two edges is stored on both edges and each edge is split into
-//! fragments between consecutive parameters.
-//!
-//! On the grid a crossing's parameter `alpha = num / den` is exact, but the point it
-//! names must be rounded to the grid — to the nearest grid point whose coordinates are
-//! `f64`s ([`crate::grid::gap_above`]) — which moves it by up to half a unit (half the
-//! gap between neighbouring doubles, beyond `2^53` units). The rounded fragments can
-//! then cross other edges, or pass through other vertices, where the exact ones did not;
-//! so the split is repeated on the new fragments until the arrangement is *noded*: any
-//! two segments meet only at common endpoints or coincide. Those are the consistency
-//! conditions of snap rounding (Hobby, "Practical segment intersection with finite
-//! precision output", 1999): every segment through a rounded crossing's cell (a hot
-//! pixel: the points that round to it) is cut at that point too, no vertex lies inside a
-//! segment, and no two segments cross. Hot pixels keep nearly parallel segments from
-//! walking: without them a rounded crossing can make a new crossing one unit along, pass
-//! after pass. In practice the repetition ends after one extra pass over the few new
-//! fragments.
-//!
-//! This module decides for one pair (`pair_cuts`) and one cell (`passes_through_cell`);
-//! [`crate::chains`] finds the pairs and cells and repeats the passes.
+//! Snap rounding's hot pixels: the cell of a rounded crossing (the points that round
+//! to it), whether an edge passes through it, and the hot points kept in columns so an
+//! edge finds those near it.
 
+use super::build::Bounds;
 use crate::grid::{gap_above, gap_below, Point};
-use crate::overlap::collinear_cuts;
-use crate::predicates::{crossing_point, orient};
-use crate::shape::Segment;
-use std::cmp::Ordering::{self, Equal};
-
-/// Up to two cut points for each of two segments.
-pub(crate) type Cuts = ([Option<Point>; 2], [Option<Point>; 2]);
-
-/// Whether two segments share exactly one end and are not collinear: then they meet
-/// there and nowhere else, which cuts neither (and makes no node: the point is an end
-/// of both).
-pub(crate) fn meet_only_at_a_shared_end((a, b): (Point, Point), (c, d): (Point, Point)) -> bool {
-    let other = if c == a || c == b {
-        d
-    } else if d == a || d == b {
-        c
-    } else {
-        return false;
-    };
-    orient(a, b, other) != Equal
-}
-
-/// Where `s` and `t` must be cut so that they meet only at common endpoints; `None` when
-/// they already do.
-pub(crate) fn pair_cuts(s: &Segment, t: &Segment) -> Option<Cuts> {
-    pair_cuts_oriented(s, t, orient(s.a, s.b, t.a), orient(s.a, s.b, t.b))
-}
-
-/// [`pair_cuts`] given the orientations of `t`'s ends on `s`'s line (`o1` of `t.a`,
-/// `o2` of `t.b`), for a caller that has them.
-#[inline]
-pub(crate) fn pair_cuts_oriented(
-    s: &Segment,
-    t: &Segment,
-    o1: Ordering,
-    o2: Ordering,
-) -> Option<Cuts> {
-    if (s.a, s.b) == (t.a, t.b) {
-        // Coincident: already a whole piece of each (shared edges of neighbours).
-        return None;
-    }
-    // `t` strictly on one side of `s`'s line: they do not meet. Most pairs whose boxes
-    // meet (a spike of a star over the edges of holes it passes).
-    if o1 == o2 && o1 != Equal {
-        return None;
-    }
-    // One end shared and the other off the line (neighbours in a ring, fragments of one
-    // pass meeting at a cut): they meet there only ([`meet_only_at_a_shared_end`], from
-    // the orientations at hand).
-    if (t.a == s.a || t.a == s.b) && o2 != Equal || (t.b == s.a || t.b == s.b) && o1 != Equal {
-        return None;
-    }
-    if o1 == Equal && o2 == Equal {
-        let cuts = collinear_cuts(s, t);
-        return (cuts != ([None; 2], [None; 2])).then_some(cuts);
-    }
-    // From here `t`'s ends are on different sides of `s`'s line, or one on it.
-    let o3 = orient(t.a, t.b, s.a);
-    let o4 = orient(t.a, t.b, s.b);
-    if o3 == o4 {
-        return None;
-    }
-    let on = |p: Point, seg: &Segment| (p != seg.a && p != seg.b).then_some(p);
-    let cuts = if o1 != Equal && o2 != Equal && o3 != Equal && o4 != Equal {
-        // A proper crossing: the rounded crossing point cuts both.
-        let x = crossing_point(s.a, s.b, t.a, t.b);
-        ([on(x, s), None], [on(x, t), None])
-    } else {
-        // An endpoint of one lies on the other (the lines meet there, and the other
-        // segment reaches it because its ends are not strictly on one side).
-        let in_s = [(o1, t.a), (o2, t.b)].map(|(o, p)| if o == Equal { on(p, s) } else { None });
-        let in_t = [(o3, s.a), (o4, s.b)].map(|(o, p)| if o == Equal { on(p, t) } else { None });
-        (in_s, in_t)
-    };
-    (cuts != ([None; 2], [None; 2])).then_some(cuts)
-}
+use crate::predicates::orient;
+use std::cmp::Ordering::Equal;
 
 /// Hot points in vertical columns, each sorted by y, so a segment finds the hot points
 /// near it by walking the columns it spans and searching each for the y-range the
-/// segment covers there — not by scanning every hot point under its x-range, which for
-/// long edges among many crossings (spiky stars) is quadratic.
-pub(crate) struct HotColumns {
+/// segment covers there, not by scanning every hot point under its x-range: a long edge
+/// among many crossings (a spike of a star) then reads only the points near its line,
+/// and the work is about the number of points found, not edges times points.
+pub(super) struct HotColumns {
     x0: i64,
     width: i64,
     /// Per column, the hot points sorted by y.
@@ -112,7 +20,7 @@ pub(crate) struct HotColumns {
 }
 
 impl HotColumns {
-    pub(crate) fn new(hot: &[Point]) -> Self {
+    pub(super) fn new(hot: &[Point]) -> Self {
         let x0 = hot.iter().map(|p| p.x).min().unwrap_or(0);
         let x1 = hot.iter().map(|p| p.x).max().unwrap_or(0);
         let count = (hot.len() as f64).sqrt().ceil().max(1.0) as i64;
@@ -135,13 +43,13 @@ impl HotColumns {
     }
 
     /// How many columns the x-range `x0..=x1` spans.
-    pub(crate) fn span(&self, x0: i64, x1: i64) -> usize {
+    pub(super) fn span(&self, x0: i64, x1: i64) -> usize {
         self.column(x1) - self.column(x0) + 1
     }
 
     /// Pushes every hot point in the closed box `[x0, y0, x1, y1]`: a binary search for
     /// the y-range in each column the box spans.
-    pub(crate) fn in_box(&self, [x0, y0, x1, y1]: [i64; 4], out: &mut Vec<Point>) {
+    pub(super) fn in_box(&self, Bounds { x0, y0, x1, y1 }: Bounds, out: &mut Vec<Point>) {
         for column in &self.columns[self.column(x0)..=self.column(x1)] {
             let first = column.partition_point(|p| p.y < y0);
             out.extend(
@@ -155,24 +63,24 @@ impl HotColumns {
 
     /// Pushes every hot point whose cell segment `s` may pass through (a superset,
     /// filtered exactly by the caller).
-    pub(crate) fn near(&self, s: &Segment, out: &mut Vec<Point>) {
+    pub(super) fn near(&self, (a, b): (Point, Point), out: &mut Vec<Point>) {
         // How far a cell reaches past its point in x, at most: half a gap (see
         // `passes_through_cell`), which grows with the magnitude, and no hot point the
         // segment can meet is farther from the origin than its farther end.
-        let reach = 1 + gap_above(s.a.x.abs().max(s.b.x.abs())) / 2;
-        let (c0, c1) = (self.column(s.a.x - reach), self.column(s.b.x + reach));
+        let reach = 1 + gap_above(a.x.abs().max(b.x.abs())) / 2;
+        let (c0, c1) = (self.column(a.x - reach), self.column(b.x + reach));
         let right = self.x0 + self.columns.len() as i64 * self.width;
-        if s.b.x < self.x0 - reach || s.a.x > right + reach {
+        if b.x < self.x0 - reach || a.x > right + reach {
             return;
         }
-        let (dx, dy) = ((s.b.x - s.a.x) as f64, (s.b.y - s.a.y) as f64);
+        let (dx, dy) = ((b.x - a.x) as f64, (b.y - a.y) as f64);
         for c in c0 as i64..=c1 as i64 {
             // The segment's y over this column's x-range widened by a cell's reach each
             // side, plus a margin for the float rounding and the cell's height (which is
             // at most 2^-52 of |y| plus one, inside the relative part); the exact test
             // follows.
-            let lo_x = (self.x0 + c * self.width - reach).max(s.a.x);
-            let hi_x = (self.x0 + (c + 1) * self.width + reach).min(s.b.x);
+            let lo_x = (self.x0 + c * self.width - reach).max(a.x);
+            let hi_x = (self.x0 + (c + 1) * self.width + reach).min(b.x);
             // Both in [a.x, b.x]. The offset from a.x is taken in integers before the
             // conversion: beyond 2^53 the column bounds are not all doubles, and
             // converting x and a.x separately could lose the whole of a short dx. So every
@@ -180,13 +88,13 @@ impl HotColumns {
             // is off by less than 1e-15 (|a.y| + |dy|), well inside the margin.
             let y_at = |x: i64| {
                 if dx == 0.0 {
-                    s.a.y as f64
+                    a.y as f64
                 } else {
-                    s.a.y as f64 + dy * ((x - s.a.x) as f64 / dx)
+                    a.y as f64 + dy * ((x - a.x) as f64 / dx)
                 }
             };
             let (ya, yb) = if dx == 0.0 {
-                (s.a.y as f64, s.b.y as f64)
+                (a.y as f64, b.y as f64)
             } else {
                 (y_at(lo_x.min(hi_x)), y_at(hi_x.max(lo_x)))
             };
@@ -207,12 +115,12 @@ impl HotColumns {
 /// representable coordinates on each side ([`gap_above`], [`gap_below`]), so the unit
 /// cell centred on `h` up to 2^53 units, wider beyond (128 units just below 2^60; the
 /// doubled corners stay below 2^62 and their cross products inside `i128`).
-pub(crate) fn passes_through_cell(s: &Segment, h: Point) -> bool {
+pub(super) fn passes_through_cell((a, b): (Point, Point), h: Point) -> bool {
     let double = |p: Point| Point {
         x: 2 * p.x,
         y: 2 * p.y,
     };
-    let (a, b) = (double(s.a), double(s.b));
+    let (a, b) = (double(a), double(b));
     let (x0, x1) = (2 * h.x - gap_below(h.x), 2 * h.x + gap_above(h.x));
     let (y0, y1) = (2 * h.y - gap_below(h.y), 2 * h.y + gap_above(h.y));
     let mut sides = [false; 2];
@@ -227,81 +135,10 @@ pub(crate) fn passes_through_cell(s: &Segment, h: Point) -> bool {
     sides[0] && sides[1]
 }
 
-/// Calls `f(i, j, cuts)` for every pair of segments that meet other than at common
-/// endpoints (a crossing, an endpoint inside the other, a partial collinear overlap),
-/// found by a sweep over x; `segs` must be sorted by `a.x`. The validator's check of
-/// every pair; the overlay finds its pairs chain against chain ([`crate::chains`]).
-pub(crate) fn for_each_meeting(segs: &[Segment], mut f: impl FnMut(u32, u32, Cuts)) {
-    // Active entries carry what the scan reads (end x, y range) beside the index, so the
-    // scan over a long active list is linear in memory, not a chase through the segment
-    // array.
-    struct Active {
-        end_x: i64,
-        y0: i64,
-        y1: i64,
-        index: u32,
-    }
-    let mut active: Vec<Active> = Vec::new();
-    for (i, s) in segs.iter().enumerate() {
-        let i = i as u32;
-        let (sy0, sy1) = (s.a.y.min(s.b.y), s.a.y.max(s.b.y));
-        let mut k = 0;
-        while k < active.len() {
-            let t = &active[k];
-            if t.end_x < s.a.x {
-                active.swap_remove(k);
-                continue;
-            }
-            k += 1;
-            if t.y1 < sy0 || sy1 < t.y0 {
-                continue;
-            }
-            if let Some(cuts) = pair_cuts(s, &segs[t.index as usize]) {
-                f(i, t.index, cuts);
-            }
-        }
-        active.push(Active {
-            end_x: s.b.x,
-            y0: sy0,
-            y1: sy1,
-            index: i,
-        });
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn seg(ax: i64, ay: i64, bx: i64, by: i64) -> Segment {
-        Segment::directed(Point { x: ax, y: ay }, Point { x: bx, y: by }, 0, 0)
-    }
-
-    #[test]
-    fn a_proper_crossing_cuts_both_at_the_rounded_point() {
-        let (cs, ct) = pair_cuts(&seg(0, 0, 4, 3), &seg(0, 3, 4, 0)).unwrap();
-        // The exact crossing is (2, 1.5); halves round away from zero.
-        assert_eq!(cs, [Some(Point { x: 2, y: 2 }), None]);
-        assert_eq!(ct, cs);
-    }
-
-    #[test]
-    fn an_endpoint_inside_the_other_cuts_only_the_other() {
-        let (cs, ct) = pair_cuts(&seg(0, 0, 4, 0), &seg(2, 0, 2, 5)).unwrap();
-        assert_eq!((cs, ct), ([Some(Point { x: 2, y: 0 }), None], [None, None]));
-    }
-
-    #[test]
-    fn common_endpoints_and_coincident_segments_need_no_cut() {
-        assert!(pair_cuts(&seg(0, 0, 4, 0), &seg(4, 0, 6, 5)).is_none());
-        assert!(pair_cuts(&seg(0, 0, 4, 0), &seg(4, 0, 0, 0)).is_none());
-        assert!(pair_cuts(&seg(0, 0, 1, 1), &seg(3, 3, 5, 5)).is_none());
-    }
-}
-
-#[cfg(test)]
-mod hot_column_tests {
-    use super::*;
+    use crate::shape::Segment;
 
     /// Checks that the column search finds every hot point a brute-force scan finds, on
     /// random points of a 200 x 200 lattice (segments reach 10 beyond it) mapped by `map`.
@@ -331,11 +168,11 @@ mod hot_column_tests {
                         && h.x <= s.b.x
                         && h.y >= y0
                         && h.y <= y1
-                        && passes_through_cell(&s, h)
+                        && passes_through_cell((s.a, s.b), h)
                 })
                 .collect();
             let mut near = Vec::new();
-            columns.near(&s, &mut near);
+            columns.near((s.a, s.b), &mut near);
             for h in brute {
                 assert!(near.contains(&h), "{s:?} misses {h:?}");
                 found += 1;
@@ -365,7 +202,12 @@ mod hot_column_tests {
                 // Boxes from a point to a few columns wide (a column is about 10 wide).
                 let (x, y) = (next(220) - 10, next(220) - 10);
                 let (a, b) = (map(x, y), map(x + next(60), y + next(60)));
-                let bbox = [a.x, a.y, b.x, b.y];
+                let bbox = Bounds {
+                    x0: a.x,
+                    y0: a.y,
+                    x1: b.x,
+                    y1: b.y,
+                };
                 let mut found = Vec::new();
                 columns.in_box(bbox, &mut found);
                 found.sort_unstable();
@@ -373,11 +215,11 @@ mod hot_column_tests {
                     .iter()
                     .copied()
                     .filter(|h| {
-                        h.x >= bbox[0] && h.x <= bbox[2] && h.y >= bbox[1] && h.y <= bbox[3]
+                        h.x >= bbox.x0 && h.x <= bbox.x1 && h.y >= bbox.y0 && h.y <= bbox.y1
                     })
                     .collect();
                 assert_eq!(found, want, "{bbox:?}");
-                spans.insert(columns.span(bbox[0], bbox[2]));
+                spans.insert(columns.span(bbox.x0, bbox.x1));
             }
             assert!(
                 spans.contains(&1) && spans.iter().any(|&k| k > 2),
