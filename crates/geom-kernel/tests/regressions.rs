@@ -1,5 +1,7 @@
 //! Regression cases found by the fuzzer (`fuzz/fuzz_targets/boolean.rs`), named after
-//! what broke. Each must give a valid answer.
+//! what broke, decoded from the crash inputs (the target reads coordinates as small
+//! integers times a scale). Each must give a valid answer. The crash inputs themselves
+//! are kept among the fuzzer's seeds (`fuzz/seeds/boolean/`).
 
 use geom_kernel::{boolean, validate, BoolOp, FillRule, Operand, Options, RingsView};
 
@@ -66,7 +68,8 @@ fn nearly_parallel_crossings_walking_along_an_edge() {
 
 /// A ring touching another ring inside an edge is valid (OGC allows rings to touch at
 /// points); the validator once called it a crossing (fuzz crash-67340f3f: one
-/// self-crossing ring against nothing, union).
+/// self-crossing ring against nothing, union; these are the fuzz input's coordinates
+/// exactly, as the target decodes its bytes).
 #[test]
 fn touch_inside_an_edge_after_collinear_vertex_removal() {
     let b: Vec<[f64; 2]> = [(0, 1), (1, 5), (0, 0), (1, 15), (3, 5), (0, 5)]
@@ -109,4 +112,30 @@ fn snapped_spike_shell_with_hole_and_self_crossing_part() {
         polygon_offsets: &[0, 2, 3],
     };
     assert_valid_for_every_op(vb, None, RingsView::EMPTY, None);
+}
+
+/// The fuzz input of crash-1eb03c86 itself: the coordinates as the fuzz target makes
+/// them (small integers times `1e-9`, so `11e-9` is `1.1000000000000001e-08`, not the
+/// literal `1.1e-08` of the reduced case above, and lands on other grid points).
+#[test]
+fn nearly_parallel_crossings_walking_along_an_edge_as_fuzzed() {
+    let scaled = |v: &[(i32, i32)]| -> Vec<[f64; 2]> {
+        v.iter()
+            .map(|&(x, y)| [x as f64 * 1e-9, y as f64 * 1e-9])
+            .collect()
+    };
+    let a = scaled(&[(11, 12), (9, 11), (12, 11), (0, 8), (0, 4)]);
+    let b = scaled(&[(11, 12), (9, 11), (12, 11), (0, 8), (8, 0)]);
+    let va = RingsView {
+        coords: &a,
+        ring_offsets: &[0, 5],
+        polygon_offsets: &[0, 1],
+    };
+    // b's second polygon is one empty ring, as the fuzz target decodes it.
+    let vb = RingsView {
+        coords: &b,
+        ring_offsets: &[0, 5, 5],
+        polygon_offsets: &[0, 1, 2],
+    };
+    assert_valid_for_every_op(va, None, vb, Some(FillRule::Negative));
 }

@@ -2,7 +2,8 @@
 //! panic, must answer valid input with valid output (its own exact validator, RFC 7946
 //! winding included), and the area identities must hold.
 //!
-//! Run: `cargo +nightly fuzz run boolean -- -max_total_time=60` in crates/geom-kernel.
+//! Run: `cargo +nightly fuzz run boolean fuzz/corpus/boolean fuzz/seeds/boolean --
+//! -max_total_time=60` in crates/geom-kernel (see `fuzz/README.md`).
 #![no_main]
 
 use geom_kernel::{boolean, validate, BoolOp, FillRule, Operand, Options, RingsView};
