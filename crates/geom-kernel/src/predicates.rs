@@ -8,8 +8,8 @@
 //! 2^127) evaluates the orientation determinant exactly — the integer counterpart of
 //! Shewchuk's adaptive predicates ("Adaptive Precision Floating-Point Arithmetic and Fast
 //! Robust Geometric Predicates", 1997), with no filter needed. Callers that double
-//! coordinates (hot-pixel corners in [`crate::split`], point-in-ring probes in
-//! [`crate::assemble`]) pass points up to 2^61 + 1: differences up to 2^62 + 2 (still an
+//! coordinates (hot-pixel corners in `noding::hot_pixels`, point-in-ring probes in
+//! `assemble`) pass points up to 2^61 + 1: differences up to 2^62 + 2 (still an
 //! `i64`), products up to about 2^124 and cross products up to about 2^125, still exact.
 //! Intersection points are exact rationals `p + (num/den)(q - p)` rounded to the nearest
 //! grid point whose coordinates are `f64`s: a floating point estimate of the quotient,
@@ -126,9 +126,8 @@ struct Quotient {
 
 /// `delta · num / den` (`0 < den <= 2^123`, `|num| <= den`, `|delta| <= 2^62`) as floor
 /// and remainder, from `t`, the floating point value of `num / den`: the estimate
-/// `delta · t` corrected by the exact remainder. A 256-bit division (two per coordinate,
-/// in a first version) was a tenth of a rough input's whole call: a disc with holes
-/// against a spiky star rounds 5,000 crossings.
+/// `delta · t` corrected by the exact remainder, so that the usual case needs no
+/// 256-bit division (every crossing is rounded this way, two coordinates each).
 ///
 /// `t` is within a relative `3 · 2^-53` of `num / den` and the product adds two more
 /// roundings, so the estimate is within `|delta| 2^-50 + 1` of the floor, and the
@@ -238,7 +237,7 @@ mod tests {
         );
     }
 
-    /// The rounding by 256-bit division that `quotient` replaced: the reference.
+    /// The rounding by 256-bit division, plain and slow: the reference.
     fn by_division(n: I256, d: I256) -> i64 {
         let negative = n < I256::ZERO;
         let m = if negative { -n } else { n };
