@@ -53,13 +53,20 @@ fn nearly_parallel_crossings_walking_along_an_edge() {
         [0.0, 8e-09],
         [8e-09, 0.0],
     ];
+    assert_walking_case_valid(&a, &b);
+}
+
+/// The operands of crash-1eb03c86 (five points each) as its input has them: `a` one
+/// ring, `b` one ring and a second polygon of one empty ring; `b` under the negative
+/// fill rule.
+fn assert_walking_case_valid(a: &[[f64; 2]], b: &[[f64; 2]]) {
     let va = RingsView {
-        coords: &a,
+        coords: a,
         ring_offsets: &[0, 5],
         polygon_offsets: &[0, 1],
     };
     let vb = RingsView {
-        coords: &b,
+        coords: b,
         ring_offsets: &[0, 5, 5],
         polygon_offsets: &[0, 1, 2],
     };
@@ -126,16 +133,5 @@ fn nearly_parallel_crossings_walking_along_an_edge_as_fuzzed() {
     };
     let a = scaled(&[(11, 12), (9, 11), (12, 11), (0, 8), (0, 4)]);
     let b = scaled(&[(11, 12), (9, 11), (12, 11), (0, 8), (8, 0)]);
-    let va = RingsView {
-        coords: &a,
-        ring_offsets: &[0, 5],
-        polygon_offsets: &[0, 1],
-    };
-    // b's second polygon is one empty ring, as the fuzz target decodes it.
-    let vb = RingsView {
-        coords: &b,
-        ring_offsets: &[0, 5, 5],
-        polygon_offsets: &[0, 1, 2],
-    };
-    assert_valid_for_every_op(va, None, vb, Some(FillRule::Negative));
+    assert_walking_case_valid(&a, &b);
 }

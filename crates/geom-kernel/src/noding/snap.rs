@@ -14,6 +14,15 @@ use crate::bucket::{biased, sort_spread};
 use crate::grid::Point;
 use crate::search::gallop;
 
+/// Whether hot point `h` is in the box of the edge `a..b` (in sweep order) and not one
+/// of its ends: an edge passes through a cell only if its box holds the cell's point
+/// (the box's corners are representable), and an edge is not cut at its own ends.
+#[inline]
+fn in_box_off_ends((a, b): (Point, Point), h: Point) -> bool {
+    let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
+    h.x >= a.x && h.x <= b.x && h.y >= y0 && h.y <= y1 && h != a && h != b
+}
+
 /// Cuts every edge passing through the cell of a hot point of `found.hot` there, found
 /// by a search over all chains.
 ///
@@ -49,16 +58,7 @@ pub(super) fn snap_to_hot_pixels(pts: &[Point], chains: &[Chain], found: &mut Fo
         let p = &pts[ch.start as usize..ch.end as usize];
         let mut test = |i: usize, h: Point| {
             let (a, b) = (p[i], p[i + 1]);
-            let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
-            // Only cells the edge's box meets, and not at its own ends.
-            if h.x >= a.x
-                && h.x <= b.x
-                && h.y >= y0
-                && h.y <= y1
-                && h != a
-                && h != b
-                && passes_through_cell((a, b), h)
-            {
+            if in_box_off_ends((a, b), h) && passes_through_cell((a, b), h) {
                 found.cuts.push(EdgeCut::new(c, i, h));
             }
         };
@@ -150,16 +150,10 @@ pub(super) fn snap_from_near_pairs(
     let mut test = |edge: EdgeRef, from: usize| {
         let e = at(edge);
         let (a, b) = (pts[e], pts[e + 1]);
-        let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
         let (own0, own1) = on(e);
         let (h0, h1) = on(from);
         for &h in &hot[h0..h1] {
-            if h.x >= a.x
-                && h.x <= b.x
-                && h.y >= y0
-                && h.y <= y1
-                && h != a
-                && h != b
+            if in_box_off_ends((a, b), h)
                 && !hot[own0..own1].contains(&h)
                 && passes_through_cell((a, b), h)
             {
