@@ -119,8 +119,9 @@ impl<'a> CutIndex<'a> {
         (u.min(v), u.max(v))
     }
 
-    /// [`Self::project`], from `spans` where the edge has them.
-    #[inline]
+    /// [`Self::project`], from `spans` where the edge has them. Inlined into the
+    /// searches, where it is read at every step.
+    #[inline(always)]
     fn span(&self, e: usize, k: u32) -> (i128, i128) {
         let cut = &self.cut_edges[e];
         if cut.count > FEW {
