@@ -6,7 +6,7 @@
 //! `S ∩ T` becomes one piece of the arrangement, the remainders `S \ T` and `T \ S` stay
 //! ordinary fragments. The pieces are cut at the ends of the shared interval; once both
 //! are cut, the shared piece is the same segment twice and the noder
-//! ([`crate::chains`]) keeps it once with both operands' windings — *shared, same direction* when the two windings
+//! ([`crate::noding`]) keeps it once with both operands' windings — *shared, same direction* when the two windings
 //! have the same sign, *shared, opposite direction* when they differ.
 
 use crate::grid::Point;

@@ -2,7 +2,7 @@
 //! selection per operation and ring assembly.
 
 use crate::assemble::{assemble, Edge, GridPolygons};
-use crate::chains::{node_rings, RingInput};
+use crate::noding::{node_rings, RingInput};
 use crate::classify::{classify, EdgeClass};
 use crate::error::{ErrorKind, GeomError, Location, Result};
 use crate::grid::{Grid, Point, MAX_COORD};

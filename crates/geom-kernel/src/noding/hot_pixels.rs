@@ -1,0 +1,267 @@
+//! Snap rounding's hot pixels: the cell of a rounded crossing (the points that round
+//! to it), whether an edge passes through it, and the hot points kept in columns so an
+//! edge finds those near it.
+
+use super::build::Bounds;
+use crate::grid::{gap_above, gap_below, Point};
+use crate::predicates::orient;
+use std::cmp::Ordering::Equal;
+
+/// Hot points in vertical columns, each sorted by y, so a segment finds the hot points
+/// near it by walking the columns it spans and searching each for the y-range the
+/// segment covers there, not by scanning every hot point under its x-range: a long edge
+/// among many crossings (a spike of a star) then reads only the points near its line,
+/// and the work is about the number of points found, not edges times points.
+pub(super) struct HotColumns {
+    x0: i64,
+    width: i64,
+    /// Per column, the hot points sorted by y.
+    columns: Vec<Vec<Point>>,
+}
+
+impl HotColumns {
+    pub(super) fn new(hot: &[Point]) -> Self {
+        let x0 = hot.iter().map(|p| p.x).min().unwrap_or(0);
+        let x1 = hot.iter().map(|p| p.x).max().unwrap_or(0);
+        let count = (hot.len() as f64).sqrt().ceil().max(1.0) as i64;
+        let width = ((x1 - x0) / count).max(1);
+        let n = ((x1 - x0) / width + 1) as usize;
+        let mut columns = vec![Vec::new(); n];
+        for &p in hot {
+            columns[((p.x - x0) / width) as usize].push(p);
+        }
+        for c in &mut columns {
+            c.sort_unstable_by_key(|p| (p.y, p.x));
+        }
+        HotColumns { x0, width, columns }
+    }
+
+    /// The column holding x (clamped to the columns there are).
+    fn column(&self, x: i64) -> usize {
+        let last = self.columns.len() as i64 - 1;
+        ((x - self.x0).div_euclid(self.width)).clamp(0, last.max(0)) as usize
+    }
+
+    /// How many columns the x-range `x0..=x1` spans.
+    pub(super) fn span(&self, x0: i64, x1: i64) -> usize {
+        self.column(x1) - self.column(x0) + 1
+    }
+
+    /// Pushes every hot point in the closed box `[x0, y0, x1, y1]`: a binary search for
+    /// the y-range in each column the box spans.
+    pub(super) fn in_box(&self, Bounds { x0, y0, x1, y1 }: Bounds, out: &mut Vec<Point>) {
+        for column in &self.columns[self.column(x0)..=self.column(x1)] {
+            let first = column.partition_point(|p| p.y < y0);
+            out.extend(
+                column[first..]
+                    .iter()
+                    .take_while(|p| p.y <= y1)
+                    .filter(|p| p.x >= x0 && p.x <= x1),
+            );
+        }
+    }
+
+    /// Pushes every hot point whose cell segment `s` may pass through (a superset,
+    /// filtered exactly by the caller).
+    pub(super) fn near(&self, (a, b): (Point, Point), out: &mut Vec<Point>) {
+        // How far a cell reaches past its point in x, at most: half a gap (see
+        // `passes_through_cell`), which grows with the magnitude, and no hot point the
+        // segment can meet is farther from the origin than its farther end.
+        let reach = 1 + gap_above(a.x.abs().max(b.x.abs())) / 2;
+        let (c0, c1) = (self.column(a.x - reach), self.column(b.x + reach));
+        let right = self.x0 + self.columns.len() as i64 * self.width;
+        if b.x < self.x0 - reach || a.x > right + reach {
+            return;
+        }
+        let (dx, dy) = ((b.x - a.x) as f64, (b.y - a.y) as f64);
+        for c in c0 as i64..=c1 as i64 {
+            // The segment's y over this column's x-range widened by a cell's reach each
+            // side, plus a margin for the float rounding and the cell's height (which is
+            // at most 2^-52 of |y| plus one, inside the relative part); the exact test
+            // follows.
+            let lo_x = (self.x0 + c * self.width - reach).max(a.x);
+            let hi_x = (self.x0 + (c + 1) * self.width + reach).min(b.x);
+            // Both in [a.x, b.x]. The offset from a.x is taken in integers before the
+            // conversion: beyond 2^53 the column bounds are not all doubles, and
+            // converting x and a.x separately could lose the whole of a short dx. So every
+            // factor has a relative error of a few 2^-53 and `t` is in [0, 1]; the result
+            // is off by less than 1e-15 (|a.y| + |dy|), well inside the margin.
+            let y_at = |x: i64| {
+                if dx == 0.0 {
+                    a.y as f64
+                } else {
+                    a.y as f64 + dy * ((x - a.x) as f64 / dx)
+                }
+            };
+            let (ya, yb) = if dx == 0.0 {
+                (a.y as f64, b.y as f64)
+            } else {
+                (y_at(lo_x.min(hi_x)), y_at(hi_x.max(lo_x)))
+            };
+            let margin = 2.0 + 1e-9 * (ya.abs() + yb.abs() + dy.abs());
+            let (ylo, yhi) = (ya.min(yb) - margin, ya.max(yb) + margin);
+            let column = &self.columns[c as usize];
+            let first = column.partition_point(|p| (p.y as f64) < ylo);
+            out.extend(column[first..].iter().take_while(|p| (p.y as f64) <= yhi));
+        }
+    }
+}
+
+/// Whether the segment's line passes through the closed cell of `h` (the boxes are
+/// known to overlap): not all four corners strictly on one side. Exact, on doubled
+/// coordinates.
+///
+/// The cell is the set of points that round to `h`: half-way to the neighbouring
+/// representable coordinates on each side ([`gap_above`], [`gap_below`]), so the unit
+/// cell centred on `h` up to 2^53 units, wider beyond (128 units just below 2^60; the
+/// doubled corners stay below 2^62 and their cross products inside `i128`).
+pub(super) fn passes_through_cell((a, b): (Point, Point), h: Point) -> bool {
+    let double = |p: Point| Point {
+        x: 2 * p.x,
+        y: 2 * p.y,
+    };
+    let (a, b) = (double(a), double(b));
+    let (x0, x1) = (2 * h.x - gap_below(h.x), 2 * h.x + gap_above(h.x));
+    let (y0, y1) = (2 * h.y - gap_below(h.y), 2 * h.y + gap_above(h.y));
+    let mut sides = [false; 2];
+    for (x, y) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
+        let corner = Point { x, y };
+        match orient(a, b, corner) {
+            std::cmp::Ordering::Greater => sides[0] = true,
+            std::cmp::Ordering::Less => sides[1] = true,
+            Equal => return true,
+        }
+    }
+    sides[0] && sides[1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shape::Segment;
+
+    /// Checks that the column search finds every hot point a brute-force scan finds, on
+    /// random points of a 200 x 200 lattice (segments reach 10 beyond it) mapped by `map`.
+    fn check_columns_against_a_scan(map: impl Fn(i64, i64) -> Point) -> usize {
+        let mut next = crate::test_rng::uniform(12345);
+        let hot: Vec<Point> = (0..400).map(|_| map(next(200), next(200))).collect();
+        let mut sorted = hot.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        let columns = HotColumns::new(&sorted);
+        let mut found = 0;
+        for _ in 0..2000 {
+            let (p, q) = (
+                map(next(220) - 10, next(220) - 10),
+                map(next(220) - 10, next(220) - 10),
+            );
+            if p == q {
+                continue;
+            }
+            let s = Segment::directed(p, q, 0, 0);
+            let (y0, y1) = (s.a.y.min(s.b.y), s.a.y.max(s.b.y));
+            let brute: Vec<Point> = sorted
+                .iter()
+                .copied()
+                .filter(|&h| {
+                    h.x >= s.a.x
+                        && h.x <= s.b.x
+                        && h.y >= y0
+                        && h.y <= y1
+                        && passes_through_cell((s.a, s.b), h)
+                })
+                .collect();
+            let mut near = Vec::new();
+            columns.near((s.a, s.b), &mut near);
+            for h in brute {
+                assert!(near.contains(&h), "{s:?} misses {h:?}");
+                found += 1;
+            }
+        }
+        found
+    }
+
+    /// `in_box` finds exactly the hot points in a box, boxes within one column and
+    /// across several, on the lattice and near the grid's limit; `span` counts the
+    /// columns it reads.
+    #[test]
+    fn in_box_finds_the_points_in_the_box() {
+        let m = crate::grid::MAX_COORD;
+        let maps: [&dyn Fn(i64, i64) -> Point; 2] = [&|x, y| Point { x, y }, &|x, y| Point {
+            x: m - 128 * (300 - x),
+            y: 128 * y,
+        }];
+        for map in maps {
+            let mut next = crate::test_rng::uniform(99);
+            let mut hot: Vec<Point> = (0..400).map(|_| map(next(200), next(200))).collect();
+            hot.sort_unstable();
+            hot.dedup();
+            let columns = HotColumns::new(&hot);
+            let mut spans = std::collections::BTreeSet::new();
+            for _ in 0..500 {
+                // Boxes from a point to a few columns wide (a column is about 10 wide).
+                let (x, y) = (next(220) - 10, next(220) - 10);
+                let (a, b) = (map(x, y), map(x + next(60), y + next(60)));
+                let bbox = Bounds {
+                    x0: a.x,
+                    y0: a.y,
+                    x1: b.x,
+                    y1: b.y,
+                };
+                let mut found = Vec::new();
+                columns.in_box(bbox, &mut found);
+                found.sort_unstable();
+                let want: Vec<Point> = hot
+                    .iter()
+                    .copied()
+                    .filter(|h| {
+                        h.x >= bbox.x0 && h.x <= bbox.x1 && h.y >= bbox.y0 && h.y <= bbox.y1
+                    })
+                    .collect();
+                assert_eq!(found, want, "{bbox:?}");
+                spans.insert(columns.span(bbox.x0, bbox.x1));
+            }
+            assert!(
+                spans.contains(&1) && spans.iter().any(|&k| k > 2),
+                "{spans:?}"
+            );
+        }
+    }
+
+    /// The column search finds every hot point a brute-force scan finds, steep and
+    /// shallow segments alike, near column boundaries included.
+    #[test]
+    fn columns_find_what_a_scan_finds() {
+        assert!(check_columns_against_a_scan(|x, y| Point { x, y }) > 100);
+    }
+
+    /// The same near the grid's limit: x within a few hundred units below 2^60, y spread
+    /// over the whole range, so segments are steep and short in x. Converting x and a.x
+    /// to floats separately (not all integers there are doubles) lost the short dx, and
+    /// the search missed hot points.
+    #[test]
+    fn columns_find_what_a_scan_finds_at_the_grid_limit() {
+        let m = crate::grid::MAX_COORD;
+        let found = check_columns_against_a_scan(|x, y| Point {
+            x: m - 300 + x,
+            y: (y - 105) * (1 << 52) + 3 * x,
+        });
+        assert!(found > 100, "{found}");
+    }
+
+    /// Near the limit on the representable coordinates the kernel uses there: doubles 128
+    /// apart, cells 128 units wide.
+    #[test]
+    fn columns_find_what_a_scan_finds_among_wide_cells() {
+        let m = crate::grid::MAX_COORD;
+        let found = check_columns_against_a_scan(|x, y| {
+            let p = Point {
+                x: m - 128 * (300 - x),
+                y: (y - 105) * (1 << 52) + 128 * x,
+            };
+            assert!(crate::grid::is_representable(p.x) && crate::grid::is_representable(p.y));
+            p
+        });
+        assert!(found > 100, "{found}");
+    }
+}
