@@ -5,7 +5,7 @@ Usage (from the repository root)::
     python scripts/conformance.py            # writes docs/conformance.md
     python scripts/conformance.py --check    # also exits 1 when an unlisted case fails
 
-The cases are ``../shared/peer-cases/cases.jsonl``; the rule that judges them and
+The cases are ``$GEOM_PEER_CASES/cases.jsonl`` (see ``tests/peer_cases.py``); the rule that judges them and
 the list of known exceptions are those of ``tests/peer_cases.py``, the same the
 test suite (``tests/test_peer_cases.py``) applies. Besides the peers' verdicts the
 report compares every result with the exact answer of the rational oracle
@@ -110,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
     lines = [
         "# Conformance on the peer cases",
         "",
-        "geom on the 1,509 polygon boolean cases of `../shared/peer-cases/` (from the test",
+        "geom on the 1,509 polygon boolean cases of the peer-case corpus (from the test",
         "suites of polygon-clipping, martinez and iOverlay), judged by the rule of that",
         "folder's README (implemented in `tests/peer_cases.py`, also run by",
         "`tests/test_peer_cases.py`):",

@@ -1,8 +1,8 @@
-"""The peer cases of ``../shared/peer-cases/`` and the rule that judges geom on them.
+"""The peer cases (1,509 third-party cases, read from ``$GEOM_PEER_CASES``) and the rule that judges geom on them.
 
 Shared by ``tests/test_peer_cases.py`` (one test per case) and
 ``scripts/conformance.py`` (which writes ``docs/conformance.md``), so both apply
-the same rule, the one of ``../shared/peer-cases/README.md``:
+the same rule, the one of the corpus' README:
 
 - a case with an expectation E (``expected``, or any of
   ``notes.expected_alternatives``) passes when geom's result R is valid and, for
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,7 +39,9 @@ from geom.errors import DegenerateGeometryWarning
 __all__ = ["CASES_PATH", "KNOWN_EXCEPTIONS", "Verdict", "has_expectation", "judge", "load_cases"]
 
 REPO = Path(__file__).resolve().parent.parent
-CASES_PATH = REPO.parent / "shared" / "peer-cases" / "cases.jsonl"
+CASES_PATH = Path(os.environ.get("GEOM_PEER_CASES", REPO / "peer-cases")) / "cases.jsonl"
+"""The corpus file: in the folder ``$GEOM_PEER_CASES`` (``scripts/test`` sets it when
+the corpus sits beside the checkout), else ``peer-cases/`` in the repository."""
 
 RELATIVE = 1e-9
 FLOOR = 1e-12  # of s^2

@@ -1,6 +1,6 @@
 """Smoke test of the benchmark harness (``benchmarks/``): it runs and writes its report.
 
-No timing is asserted (design.md §6: speed lives in ``benchmarks/``, never in a test);
+No timing is asserted (speed lives in ``benchmarks/``, never in a test);
 this only checks that every family generates valid operands, that the harness runs the
 smallest size of each family once, and that the report, its tables and plots appear.
 Engines that are not installed (the ``bench`` extra) are left out by the harness.

@@ -1,4 +1,4 @@
-"""geom on the 1,509 peer cases of ``../shared/peer-cases/`` (skipped when absent).
+"""geom on the 1,509 peer cases of ``$GEOM_PEER_CASES`` (skipped when absent).
 
 One test per case, named by the case id (``polygon-clipping:...``, ``martinez:...``,
 ``ioverlay:...``); the rule is in ``tests/peer_cases.py``. Cases geom is known to

@@ -437,7 +437,7 @@ pub(crate) fn overlay_grid_many(
 /// Step 5a, selection: whether the result lies on the left (`Some(true)`) or the right
 /// (`Some(false)`) of a segment of class `c`, or on neither or both (`None`: not kept).
 ///
-/// This one rule is the table of design.md: for a fragment of A (A's bits differ across
+/// This one rule is the selection table of docs/algorithm.md (step 5): for a fragment of A (A's bits differ across
 /// it) that B leaves uniform, union keeps it when B is outside, intersection when B is
 /// inside, difference when B is outside, xor always — reversed where B is inside, since
 /// the result then lies on A's outer side; for a shared fragment the bits of both
