@@ -250,3 +250,13 @@ def test_union_all_matches_pairwise_union(a: dict, b: dict) -> None:
     pairwise = geom.union(a, b)
     _valid(together)
     assert _xor_area(together, pairwise) <= _tolerance(a, b, together, pairwise), _case(a, b)
+
+
+@SETTINGS
+@given(shapes, shapes, st.lists(st.integers(0, 1), min_size=1, max_size=5))
+def test_union_all_with_repeated_operands_is_union_all(a: dict, b: dict, extra: list[int]) -> None:
+    # one overlay over all operands: repeating one adds no crossing and moves no vertex
+    once = geom.union_all([a, b])
+    again = geom.union_all([a, b] + [(a, b)[k] for k in extra])
+    _valid(once, again)
+    assert again.__geo_interface__ == once.__geo_interface__, _case(a, b)

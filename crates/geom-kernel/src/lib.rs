@@ -300,7 +300,9 @@ pub fn boolean_many(
         .collect())
 }
 
-/// The union of any number of operands, by a balanced pairwise reduction.
+/// The union of any number of operands, in one overlay: all operands' polygons are the
+/// parts of one operand, so every crossing is computed once from the input edges and a
+/// repeated operand changes nothing (`union_all([z, a, z])` is `union_all([z, a])`).
 ///
 /// # Examples
 /// ```

@@ -471,42 +471,36 @@ pub(crate) fn to_multipolygon(polys: &GridPolygons, grid: &Grid) -> MultiPolygon
     out
 }
 
-/// Unions operands on the grid by a balanced pairwise reduction: `O(log k)` levels, each
-/// one overlay of disjoint pairs, instead of a fold that re-reads the growing result.
-pub(crate) fn union_all_grid(mut level: Vec<GridOperand>) -> Result<GridPolygons> {
-    if level.is_empty() {
-        return Ok(Vec::new());
-    }
-    while level.len() > 1 {
-        let mut next = Vec::with_capacity(level.len().div_ceil(2));
-        let mut it = level.into_iter();
-        while let Some(a) = it.next() {
-            match it.next() {
-                Some(b) => next.push(GridOperand::from_polygons(overlay_grid(
-                    BoolOp::Union,
-                    [a, b],
-                )?)),
-                None => next.push(a),
-            }
-        }
-        level = next;
-    }
-    let last = level.pop().unwrap_or_default();
-    if last.valid {
-        // Already a kernel result.
-        return Ok(polygons_of(last));
-    }
-    overlay_grid(BoolOp::Union, [last, GridOperand::default()])
-}
-
-fn polygons_of(op: GridOperand) -> GridPolygons {
-    let mut polys: GridPolygons = Vec::new();
-    for r in op.rings {
-        if r.ring == 0 {
-            polys.push(vec![r.pts]);
-        } else if let Some(p) = polys.last_mut() {
-            p.push(r.pts);
+/// Unions operands on the grid in one overlay: every operand's polygons become parts of
+/// one operand of polygon structure, which is resolved alone (overlapping parts union;
+/// stray holes and self-crossing rings are resolved by the pipeline's own steps).
+///
+/// One pass computes every crossing once, from the input edges: a pairwise reduction
+/// rounds the crossings of one level and re-nodes the rounded edges at the next, so
+/// repeated operands came back with extra vertices a rounding apart (a drift that one
+/// pass cannot have), and the arrangement is swept once instead of `log k` times.
+/// An operand under an explicit fill rule is first resolved alone (its rings mean
+/// something only under its own rule); its region then joins as oriented parts.
+pub(crate) fn union_all_grid(operands: Vec<GridOperand>) -> Result<GridPolygons> {
+    let mut merged = GridOperand::default();
+    let mut next_polygon = 0;
+    for operand in operands {
+        let parts = if operand.fill.is_some() {
+            GridOperand::from_polygons(overlay_grid(
+                BoolOp::Union,
+                [operand, GridOperand::default()],
+            )?)
+        } else {
+            operand
+        };
+        // Polygon numbers stay increasing and distinct across operands: the entangled
+        // test groups rings by them.
+        let base = next_polygon;
+        for mut ring in parts.rings {
+            ring.polygon += base;
+            next_polygon = next_polygon.max(ring.polygon + 1);
+            merged.rings.push(ring);
         }
     }
-    polys
+    overlay_grid(BoolOp::Union, [merged, GridOperand::default()])
 }
