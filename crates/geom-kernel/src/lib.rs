@@ -53,6 +53,7 @@ mod bucket;
 pub mod chains;
 pub mod classify;
 pub mod error;
+mod focus;
 pub mod grid;
 pub mod intervals;
 pub mod orient;
@@ -284,8 +285,63 @@ pub fn boolean_many(
     options: &Options,
 ) -> Result<Vec<Output>> {
     let operands = [*subject, *clip];
+    if options.grid_size.is_none() && ops.iter().all(|&op| op == BoolOp::Intersection) {
+        if let Some(d) = focus::intersection_focus(&subject.rings, &clip.rings) {
+            return focused_intersection(ops, &operands, &d);
+        }
+    }
     let grid = grid_for(&operands, options)?;
     let (grid_ops, degenerate) = on_grid(&operands, &grid)?;
+    overlay_outputs(ops, grid_ops, &grid, &degenerate)
+}
+
+/// The intersection computed on the grid of the box `d` around the operands' common box
+/// (see [`focus`]): both operands clipped to `d` first. Degenerate rings are those the
+/// whole operands have; a ring that only the cut leaves without area is not reported.
+fn focused_intersection(
+    ops: &[BoolOp],
+    operands: &[Operand<'_>; 2],
+    d: &focus::Bounds,
+) -> Result<Vec<Output>> {
+    let cut = operands.map(|o| focus::clip_to(&o.rings, d));
+    let focused = [0, 1].map(|k| Operand {
+        rings: cut[k].view(),
+        fill: operands[k].fill,
+    });
+    let grid = grid_for(&focused, &Options::default())?;
+    let (grid_ops, degenerate) = on_grid(&focused, &grid)?;
+    let whole = grid_for(operands, &Options::default())?;
+    let mut really = Vec::new();
+    for here in degenerate {
+        if let (Some(p), Some(r)) = (here.polygon, here.ring) {
+            let rings = &operands[here.operand].rings;
+            let ring = rings.polygon_offsets[p] as usize + r;
+            let (s, e) = (
+                rings.ring_offsets[ring] as usize,
+                rings.ring_offsets[ring + 1] as usize,
+            );
+            let alone = RingsView {
+                coords: &rings.coords[s..e],
+                ring_offsets: &[0, (e - s) as i64],
+                polygon_offsets: &[0, 1],
+            };
+            let (_, d) = to_grid(&alone, here.operand, operands[here.operand].fill, &whole)?;
+            if d.is_empty() {
+                continue;
+            }
+        }
+        really.push(here);
+    }
+    overlay_outputs(ops, grid_ops, &grid, &really)
+}
+
+/// The operations asked for on two operands on `grid`, as outputs.
+fn overlay_outputs(
+    ops: &[BoolOp],
+    grid_ops: Vec<GridOperand>,
+    grid: &Grid,
+    degenerate: &[Location],
+) -> Result<Vec<Output>> {
     let [a, b]: [GridOperand; 2] = grid_ops
         .try_into()
         .map_err(|_| GeomError::Internal("two operands expected".into()))?;
@@ -293,9 +349,9 @@ pub fn boolean_many(
     Ok(results
         .iter()
         .map(|polys| Output {
-            polygons: to_multipolygon(polys, &grid),
+            polygons: to_multipolygon(polys, grid),
             grid_unit: grid.unit(),
-            degenerate: degenerate.clone(),
+            degenerate: degenerate.to_vec(),
         })
         .collect())
 }

@@ -1,0 +1,280 @@
+//! Focus: cut the operands down to the region where the answer can be, before the grid
+//! is fitted, so that small features beside huge coordinates keep their precision.
+//!
+//! One grid spans everything it is fitted to (its unit is `2^-60` of the largest
+//! coordinate, see [`crate::grid`]): a unit square beside a vertex at `1e300` collapses
+//! to a point. An intersection lies inside `C = box(A) ∩ box(B)`, so only the operands
+//! inside a box `D` around `C` matter. Each ring is clipped to `D` (Sutherland–Hodgman,
+//! one half-plane at a time), the grid is fitted to what remains, and the answer is
+//! computed there.
+//!
+//! Why the answer inside `C` is the operands' own:
+//! - Clipping a closed ring to a half-plane keeps the winding number of every point
+//!   inside it (the excursion it replaces, closed by the cut, lies in the other
+//!   half-plane, whose complement it cannot wind around), so four half-planes keep it
+//!   inside `D`, under any fill rule and for polygon structure alike (a cut ring may
+//!   run back along `D`'s edge over itself; the pipeline resolves such rings).
+//! - A cut vertex is computed in `f64` from the edge's endpoint inside the half-plane,
+//!   so it is off the true edge by about an ulp of `D`'s coordinates. `D` is `C` grown
+//!   by `2^7` per axis: inside `C` the edge from that vertex to a vertex in `C` deviates
+//!   by that error times `|C| / |D|` (similar triangles), about an ulp of `C`'s own
+//!   coordinates. An edge with both ends far beyond `D` is placed as well as its far
+//!   ends' own ulps allow, no better (the deviation is then an ulp of those ends).
+//! - The answer never reaches `D`'s edges (it lies in `C`), so no cut vertex is output.
+
+use crate::grid::Grid;
+use crate::shape::RingsView;
+
+/// `log2` of how much larger than `C` the clip box `D` is along each axis.
+const GROWTH_BITS: i32 = 7;
+
+/// An axis-aligned box in `f64`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Bounds {
+    pub x0: f64,
+    pub y0: f64,
+    pub x1: f64,
+    pub y1: f64,
+}
+
+impl Bounds {
+    /// The box of every coordinate of `view`, or `None` when it has none or any is not
+    /// finite (the ordinary path then reports it).
+    pub fn of(view: &RingsView<'_>) -> Option<Bounds> {
+        let mut b = Bounds {
+            x0: f64::INFINITY,
+            y0: f64::INFINITY,
+            x1: f64::NEG_INFINITY,
+            y1: f64::NEG_INFINITY,
+        };
+        for &[x, y] in view.coords {
+            if !(x.is_finite() && y.is_finite()) {
+                return None;
+            }
+            b.x0 = b.x0.min(x);
+            b.y0 = b.y0.min(y);
+            b.x1 = b.x1.max(x);
+            b.y1 = b.y1.max(y);
+        }
+        (b.x0 <= b.x1).then_some(b)
+    }
+
+    /// The common part of two boxes, `None` when it has no area.
+    fn meet(&self, other: &Bounds) -> Option<Bounds> {
+        let b = Bounds {
+            x0: self.x0.max(other.x0),
+            y0: self.y0.max(other.y0),
+            x1: self.x1.min(other.x1),
+            y1: self.y1.min(other.y1),
+        };
+        (b.x0 < b.x1 && b.y0 < b.y1).then_some(b)
+    }
+
+    /// The box with the same centre, each half-side `2^GROWTH_BITS` times as long.
+    fn grown(&self) -> Bounds {
+        let scale = f64::from(1 << GROWTH_BITS);
+        let (cx, cy) = (self.x0 / 2.0 + self.x1 / 2.0, self.y0 / 2.0 + self.y1 / 2.0);
+        let (hx, hy) = (
+            (self.x1 - self.x0) / 2.0 * scale,
+            (self.y1 - self.y0) / 2.0 * scale,
+        );
+        Bounds {
+            x0: cx - hx,
+            y0: cy - hy,
+            x1: cx + hx,
+            y1: cy + hy,
+        }
+    }
+
+    fn union(&self, other: &Bounds) -> Bounds {
+        Bounds {
+            x0: self.x0.min(other.x0),
+            y0: self.y0.min(other.y0),
+            x1: self.x1.max(other.x1),
+            y1: self.y1.max(other.y1),
+        }
+    }
+
+    /// The grid fitted to this box's largest coordinates.
+    fn grid(&self) -> Grid {
+        Grid::fitted(
+            self.x0.abs().max(self.x1.abs()),
+            self.y0.abs().max(self.y1.abs()),
+        )
+    }
+}
+
+/// Where an intersection of `a` and `b` is worth computing on a grid of its own: the box
+/// `D` around `box(a) ∩ box(b)`, when the grid fitted to `D` is finer than the one
+/// fitted to both operands (otherwise `None`, and nothing changes). Boxes that do not
+/// overlap give `None` too: the ordinary path finds the empty answer and still reports
+/// what is wrong with the input.
+pub(crate) fn intersection_focus(a: &RingsView<'_>, b: &RingsView<'_>) -> Option<Bounds> {
+    let (ba, bb) = (Bounds::of(a)?, Bounds::of(b)?);
+    let d = ba.meet(&bb)?.grown();
+    let whole = ba.union(&bb).grid().units();
+    let focused = d.grid().units();
+    (focused.0 < whole.0 || focused.1 < whole.1).then_some(d)
+}
+
+/// Rings of the flat layout, owned (see [`RingsView`]).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct OwnedRings {
+    pub coords: Vec<[f64; 2]>,
+    pub ring_offsets: Vec<i64>,
+    pub polygon_offsets: Vec<i64>,
+}
+
+impl OwnedRings {
+    pub fn view(&self) -> RingsView<'_> {
+        RingsView {
+            coords: &self.coords,
+            ring_offsets: &self.ring_offsets,
+            polygon_offsets: &self.polygon_offsets,
+        }
+    }
+}
+
+/// Every ring of `view` clipped to `d`, in the same polygons and rings (a ring wholly
+/// outside comes out empty, so every location still names the input's ring).
+pub(crate) fn clip_to(view: &RingsView<'_>, d: &Bounds) -> OwnedRings {
+    let mut out = OwnedRings {
+        coords: Vec::with_capacity(view.coords.len()),
+        ring_offsets: vec![0],
+        polygon_offsets: view.polygon_offsets.to_vec(),
+    };
+    let (mut ring, mut scratch) = (Vec::new(), Vec::new());
+    for w in view.ring_offsets.windows(2) {
+        ring.clear();
+        ring.extend_from_slice(&view.coords[w[0] as usize..w[1] as usize]);
+        for side in [Side::Left, Side::Right, Side::Bottom, Side::Top] {
+            clip_half_plane(&ring, side, d, &mut scratch);
+            std::mem::swap(&mut ring, &mut scratch);
+        }
+        out.coords.extend_from_slice(&ring);
+        out.ring_offsets.push(out.coords.len() as i64);
+    }
+    out
+}
+
+/// One of the four half-planes whose common part is a box.
+#[derive(Debug, Clone, Copy)]
+enum Side {
+    Left,
+    Right,
+    Bottom,
+    Top,
+}
+
+/// Sutherland–Hodgman against one half-plane of `d`: the ring's vertices inside, and
+/// where an edge crosses the half-plane's line, the crossing.
+fn clip_half_plane(ring: &[[f64; 2]], side: Side, d: &Bounds, out: &mut Vec<[f64; 2]>) {
+    out.clear();
+    // (coordinate across the line, along it) and the line's position; x for Left/Right.
+    let (axis, limit, keep_greater) = match side {
+        Side::Left => (0, d.x0, true),
+        Side::Right => (0, d.x1, false),
+        Side::Bottom => (1, d.y0, true),
+        Side::Top => (1, d.y1, false),
+    };
+    let inside = |p: &[f64; 2]| {
+        if keep_greater {
+            p[axis] >= limit
+        } else {
+            p[axis] <= limit
+        }
+    };
+    let Some(&last) = ring.last() else {
+        return;
+    };
+    let mut prev = last;
+    for &p in ring {
+        match (inside(&prev), inside(&p)) {
+            (true, true) => out.push(p),
+            (true, false) => out.push(crossing(prev, p, axis, limit)),
+            (false, true) => {
+                out.push(crossing(p, prev, axis, limit));
+                out.push(p);
+            }
+            (false, false) => {}
+        }
+        prev = p;
+    }
+}
+
+/// Where the edge from `inner` (inside the half-plane) to `outer` meets the line
+/// `coordinate[axis] = limit`, computed from `inner` so that the error scales with the
+/// distance from it, and kept between the endpoints.
+fn crossing(inner: [f64; 2], outer: [f64; 2], axis: usize, limit: f64) -> [f64; 2] {
+    let other = 1 - axis;
+    let t = (limit - inner[axis]) / (outer[axis] - inner[axis]);
+    let v = inner[other] + t * (outer[other] - inner[other]);
+    let (lo, hi) = if inner[other] <= outer[other] {
+        (inner[other], outer[other])
+    } else {
+        (outer[other], inner[other])
+    };
+    let mut p = [0.0; 2];
+    p[axis] = limit;
+    p[other] = v.clamp(lo, hi);
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn view<'a>(coords: &'a [[f64; 2]], rings: &'a [i64]) -> RingsView<'a> {
+        RingsView {
+            coords,
+            ring_offsets: rings,
+            polygon_offsets: &[0, 1],
+        }
+    }
+
+    #[test]
+    fn a_huge_triangle_is_cut_to_the_box_around_a_unit_square() {
+        let triangle = [[0.0, 0.0], [1e300, 0.0], [0.0, 1e300]];
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let (a, b) = (view(&triangle, &[0, 3]), view(&square, &[0, 4]));
+        let d = intersection_focus(&a, &b).unwrap();
+        assert_eq!(
+            d,
+            Bounds {
+                x0: -63.5,
+                y0: -63.5,
+                x1: 64.5,
+                y1: 64.5
+            }
+        );
+        let cut = clip_to(&a, &d);
+        // The hypotenuse is far beyond D: the cut triangle is D's first quadrant.
+        assert_eq!(
+            cut.coords,
+            vec![[0.0, 64.5], [0.0, 0.0], [64.5, 0.0], [64.5, 64.5]]
+        );
+    }
+
+    #[test]
+    fn no_focus_when_it_would_not_change_the_grid() {
+        let big = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
+        let small = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
+        let (a, b) = (view(&big, &[0, 4]), view(&small, &[0, 3]));
+        assert_eq!(intersection_focus(&a, &b), None);
+        let apart = [[10.0, 10.0], [11.0, 10.0], [11.0, 11.0]];
+        assert_eq!(intersection_focus(&a, &view(&apart, &[0, 3])), None);
+    }
+
+    #[test]
+    fn a_ring_outside_the_box_comes_out_empty() {
+        let ring = [[100.0, 0.0], [101.0, 0.0], [101.0, 1.0]];
+        let d = Bounds {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 10.0,
+            y1: 10.0,
+        };
+        let cut = clip_to(&view(&ring, &[0, 3]), &d);
+        assert_eq!(cut.ring_offsets, vec![0, 0]);
+    }
+}
