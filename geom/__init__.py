@@ -346,7 +346,11 @@ def union_all(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
 ) -> Shape:
-    """The union of any number of operands, by a balanced pairwise reduction.
+    """The union of any number of operands, in one overlay.
+
+    All operands' polygons are resolved together, so every crossing is computed
+    once from the input edges: repeating or regrouping operands changes nothing
+    (``union_all([z, a, z])`` is ``union_all([z, a])``, coordinate for coordinate).
 
     Parameters
     ----------

@@ -106,15 +106,24 @@ impl Bounds {
 
 /// Where an intersection of `a` and `b` is worth computing on a grid of its own: the box
 /// `D` around `box(a) ∩ box(b)`, when the grid fitted to `D` is finer than the one
-/// fitted to both operands (otherwise `None`, and nothing changes). Boxes that do not
+/// fitted to both operands by more than `2^7` (see [`pays`]; otherwise `None`, and
+/// nothing changes). Boxes that do not
 /// overlap give `None` too: the ordinary path finds the empty answer and still reports
 /// what is wrong with the input.
 pub(crate) fn intersection_focus(a: &RingsView<'_>, b: &RingsView<'_>) -> Option<Bounds> {
     let (ba, bb) = (Bounds::of(a)?, Bounds::of(b)?);
     let d = ba.meet(&bb)?.grown();
-    let whole = ba.union(&bb).grid().units();
-    let focused = d.grid().units();
-    (focused.0 < whole.0 || focused.1 < whole.1).then_some(d)
+    let whole = ba.union(&bb).grid();
+    pays(&d.grid(), &whole).then_some(d)
+}
+
+/// Whether computing on `part` instead of `whole` keeps bits that `whole` loses: the
+/// fitted grid converts every coordinate within `2^-7` of its largest exactly (see
+/// [`crate::grid`]), so a part's grid must be finer by more than that to matter.
+fn pays(part: &Grid, whole: &Grid) -> bool {
+    let (p, w) = (part.units(), whole.units());
+    let scale = f64::from(1 << GROWTH_BITS);
+    p.0 * scale < w.0 || p.1 * scale < w.1
 }
 
 /// Rings of the flat layout, owned (see [`RingsView`]).
@@ -218,6 +227,141 @@ fn crossing(inner: [f64; 2], outer: [f64; 2], axis: usize, limit: f64) -> [f64; 
     p[axis] = limit;
     p[other] = v.clamp(lo, hi);
     p
+}
+
+/// The polygons of both operands split into groups whose boxes are apart: groups are
+/// split where the boxes' projections on an axis leave a gap, recursively on both axes.
+/// Boxes of two groups never meet (groups may hold boxes that do not meet either: a
+/// coarsening of the connected parts is all the split needs).
+///
+/// `None` unless it pays: at least two groups, and one of them on a grid finer than the
+/// grid fitted to everything by more than `2^7` (a small part far from a huge one; see
+/// [`pays`]). Otherwise nothing changes.
+pub(crate) fn groups(operands: [&RingsView<'_>; 2]) -> Option<Vec<Group>> {
+    let mut parts = Vec::new();
+    for (k, view) in operands.iter().enumerate() {
+        for p in 0..view.polygon_offsets.len().saturating_sub(1) {
+            let (r0, r1) = (
+                view.polygon_offsets[p] as usize,
+                view.polygon_offsets[p + 1] as usize,
+            );
+            let (s, e) = (
+                *view.ring_offsets.get(r0)? as usize,
+                *view.ring_offsets.get(r1)? as usize,
+            );
+            let rings = RingsView {
+                coords: view.coords.get(s..e)?,
+                ring_offsets: &[],
+                polygon_offsets: &[],
+            };
+            // Empty polygons take no part; a non-finite one leaves it to the ordinary path.
+            if s < e {
+                parts.push(Part {
+                    operand: k,
+                    polygon: p,
+                    bounds: Bounds::of(&rings)?,
+                });
+            }
+        }
+    }
+    let mut done = Vec::new();
+    let mut todo = vec![(parts, 0usize)];
+    while let Some((mut group, axis)) = todo.pop() {
+        let lo = |b: &Bounds| if axis == 0 { b.x0 } else { b.y0 };
+        let hi = |b: &Bounds| if axis == 0 { b.x1 } else { b.y1 };
+        group.sort_unstable_by(|p, q| lo(&p.bounds).total_cmp(&lo(&q.bounds)));
+        let mut pieces: Vec<Vec<Part>> = Vec::new();
+        let mut reach = f64::NEG_INFINITY;
+        for part in group {
+            if lo(&part.bounds) > reach || pieces.is_empty() {
+                pieces.push(Vec::new());
+            }
+            reach = reach.max(hi(&part.bounds));
+            if let Some(last) = pieces.last_mut() {
+                last.push(part);
+            }
+        }
+        let split = pieces.len() > 1;
+        for piece in pieces {
+            match (split, axis) {
+                // Split on this axis: each piece may split again on the other.
+                (true, _) => todo.push((piece, 1 - axis)),
+                // No gap on x: try y once; no gap on y either (after a split on x, or
+                // at the start): the group stays whole.
+                (false, 0) => todo.push((piece, 1)),
+                (false, _) => done.push(piece),
+            }
+        }
+    }
+    if done.len() < 2 {
+        return None;
+    }
+    let box_of = |group: &[Part]| {
+        group
+            .iter()
+            .map(|p| p.bounds)
+            .reduce(|a, b| a.union(&b))
+            .unwrap_or(Bounds {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 0.0,
+                y1: 0.0,
+            })
+    };
+    let boxes: Vec<Bounds> = done.iter().map(|g| box_of(g)).collect();
+    let whole = boxes.iter().copied().reduce(|a, b| a.union(&b))?.grid();
+    let finer = boxes.iter().any(|b| pays(&b.grid(), &whole));
+    finer.then(|| {
+        done.into_iter()
+            .map(|parts| {
+                let mut g = Group::default();
+                for p in parts {
+                    g.polygons[p.operand].push(p.polygon);
+                }
+                g.polygons.iter_mut().for_each(|v| v.sort_unstable());
+                g
+            })
+            .collect()
+    })
+}
+
+/// One polygon of one operand and its box.
+#[derive(Debug, Clone, Copy)]
+struct Part {
+    operand: usize,
+    polygon: usize,
+    bounds: Bounds,
+}
+
+/// Polygons of each operand (indices, increasing) whose boxes meet no other group's.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Group {
+    pub polygons: [Vec<usize>; 2],
+}
+
+/// The polygons `polygons` of `view` (in that order) as rings of their own.
+pub(crate) fn select(view: &RingsView<'_>, polygons: &[usize]) -> OwnedRings {
+    let mut out = OwnedRings {
+        coords: Vec::new(),
+        ring_offsets: vec![0],
+        polygon_offsets: vec![0],
+    };
+    for &p in polygons {
+        let (r0, r1) = (
+            view.polygon_offsets[p] as usize,
+            view.polygon_offsets[p + 1] as usize,
+        );
+        for r in r0..r1 {
+            let (s, e) = (
+                view.ring_offsets[r] as usize,
+                view.ring_offsets[r + 1] as usize,
+            );
+            out.coords.extend_from_slice(&view.coords[s..e]);
+            out.ring_offsets.push(out.coords.len() as i64);
+        }
+        out.polygon_offsets.push(out.ring_offsets.len() as i64 - 1);
+    }
+    out
 }
 
 #[cfg(test)]
