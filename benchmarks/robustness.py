@@ -605,6 +605,24 @@ def write_report(args: argparse.Namespace) -> str:
         "the validator moves coordinates finer than its unit (below 2^-7 of the largest) "
         "onto its grid, which can turn an exact touch there into a crossing; many edges "
         "through one vertex cost more than linear time (the `fan` row of the seconds table).",
+        "- Small features beside huge coordinates (`tests/test_scale.py`, `focus.rs`): "
+        "polygons whose boxes are apart from a huge part are computed on their own grid, "
+        "and an intersection is computed on the grid of a box 2^7 times its operands' "
+        "common box (both clipped to it), so a unit square inside a triangle reaching "
+        "1e300 keeps its precision (the intersection is the square, area 1 by the exact "
+        "oracle). What remains: union, difference and xor of operands whose boxes overlap "
+        "a huge operand's are still computed on the grid fitted to the huge one (small "
+        "features there round to 2^-60 of it); the splice that would clip them to that "
+        "box and put the operand's own boundary back beyond it is not built. An edge with "
+        "both ends far beyond the box is cut in float64, so it is placed only as well as "
+        "its far ends' ulps allow. `geom.validate` fits one grid to a whole shape, so on "
+        "an answer mixing a part at 1e300 with one at 1 it rounds the small part away "
+        "(shapely judges such answers valid). Vertices finer than the grid unit (an ulp "
+        "below it) are still rounded onto the grid: the answer's vertices are input "
+        "vertices bit for bit only where the input is exact on the grid (within 2^-7 of "
+        "the largest coordinate, or dyadic), and `union(result, part)` is `result` only "
+        "where `result` has no rounded crossing (a rounded one leaves `part` poking out "
+        "by a sliver under a unit wide).",
         "",
         "## Fuzzing",
         "",

@@ -260,3 +260,43 @@ def test_union_all_with_repeated_operands_is_union_all(a: dict, b: dict, extra: 
     again = geom.union_all([a, b] + [(a, b)[k] for k in extra])
     _valid(once, again)
     assert again.__geo_interface__ == once.__geo_interface__, _case(a, b)
+
+
+def _vertices(shape: geom.Shape) -> set[tuple[float, float]]:
+    return {(float(x), float(y)) for poly in shape.polygons for ring in poly for x, y in ring}
+
+
+@SETTINGS
+@given(shapes, shapes, st.sampled_from(OPS))
+def test_an_operand_that_changes_nothing_comes_back_unchanged(a: dict, b: dict, op: str) -> None:
+    # union(result, part) for a part of result: result itself for any op, and A and B
+    # when result = A u B has no rounded crossing (every vertex one of the inputs', so
+    # result covers A and B exactly): the answer is result, coordinate for coordinate
+    # (a resolved shape is its own normal form). Where a crossing was rounded, A or B
+    # pokes out of result by a sliver under a unit wide, and the answer is not result
+    result = getattr(geom, op)(a, b)
+    parts = [result]
+    inputs = {
+        (float(x), float(y)) for g in (a, b) for p in common.rings_of(g) for r in p for x, y in r
+    }
+    if op == "union" and _vertices(result) <= inputs:
+        parts += [a, b]
+    for part in parts:
+        again = geom.union(result, part)
+        _valid(again)
+        assert again.__geo_interface__ == result.__geo_interface__, _case(a, b)
+
+
+@SETTINGS
+@given(shapes)
+def test_union_with_itself_gives_the_resolved_shape_back(a: dict) -> None:
+    # union(A, A) is union(A) (A resolved alone), coordinate for coordinate, and every
+    # vertex that no crossing touches is one of A's own, bit for bit (these operands'
+    # coordinates are exact on the grid)
+    resolved = geom.union(a, EMPTY)
+    twice = geom.union(a, a)
+    _valid(twice)
+    assert twice.__geo_interface__ == resolved.__geo_interface__, _case(a, a)
+    own = {(float(x), float(y)) for poly in common.rings_of(a) for ring in poly for x, y in ring}
+    if shapely.is_valid(shapely.geometry.shape(a)):
+        assert _vertices(twice) <= own, _case(a, a)
