@@ -30,7 +30,6 @@ import random
 from typing import Any
 
 import pytest
-import shapely
 
 import geom
 from tests import checks, common, oracle
@@ -174,44 +173,3 @@ def test_a_degenerate_ring_is_still_reported_when_focused() -> None:
     assert len(caught) == 1
     assert "polygon 1" not in str(caught[0].message)
     assert result.area == 4.0
-
-
-def _near_part(result: geom.Shape, big: float) -> list[list[Any]]:
-    """The answer's polygons near the origin (the far square's are beyond big / 2)."""
-    return [
-        [ring.tolist() for ring in poly]
-        for poly in result.polygons
-        if float(abs(poly[0]).max()) < big / 2
-    ]
-
-
-@pytest.mark.parametrize("exponent", [12, 100, 300])
-@pytest.mark.parametrize("op", OPS)
-def test_parts_apart_from_a_huge_one_are_computed_on_their_own_grid(exponent: int, op: str) -> None:
-    # A: a small star plus a square at 10^exponent; B: a small star beside A's. The far
-    # square's box meets nothing: it passes through as given (union, xor, difference)
-    # or goes (intersection), and the small parts keep their own precision
-    rng = common.rng_for("scale", "apart", exponent, op)
-    big = 10.0**exponent
-    far = [[big, big], [2 * big, big], [2 * big, 2 * big], [big, 2 * big], [big, big]]
-    small_a = [_star(rng, (0.0, 0.0), 1.0)]
-    b = {"type": "Polygon", "coordinates": [_star(rng, (0.5, 0.25), 1.0)]}
-    a = {"type": "MultiPolygon", "coordinates": [small_a, [far]]}
-    result = getattr(geom, op)(a, b)
-    flat = shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in result.polygons])
-    assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
-    far_kept = [p for p in result.polygons if float(abs(p[0]).max()) >= big / 2]
-    if op == "intersection":
-        assert far_kept == []
-    else:
-        assert len(far_kept) == 1
-        assert sorted(map(tuple, far_kept[0][0].tolist())) == sorted(map(tuple, far[:-1]))
-    near = _near_part(result, big)
-    small = {"type": "Polygon", "coordinates": small_a}
-    truth = oracle.boolean_area(op, small, b)
-    error = abs(oracle.exact_area_of_output(near) - truth)
-    assert error <= FACTOR * (_perimeter(small) + _perimeter(b)) * 2.0**-52
-    if exponent <= 12:
-        # geom's validator fits one grid to the whole answer: it resolves the small
-        # parts while they are above 2^-60 of the largest coordinate
-        assert geom.validate(result, rfc7946=True) == []

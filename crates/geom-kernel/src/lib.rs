@@ -285,14 +285,6 @@ pub fn boolean_many(
     options: &Options,
 ) -> Result<Vec<Output>> {
     let operands = [*subject, *clip];
-    if options.grid_size.is_none() {
-        // The offsets are checked before the groups index by them.
-        let _ = subject.rings.rings(0)?;
-        let _ = clip.rings.rings(1)?;
-        if let Some(groups) = focus::groups([&subject.rings, &clip.rings]) {
-            return grouped(ops, &operands, &groups);
-        }
-    }
     if options.grid_size.is_none() && ops.iter().all(|&op| op == BoolOp::Intersection) {
         if let Some(d) = focus::intersection_focus(&subject.rings, &clip.rings) {
             return focused_intersection(ops, &operands, &d);
@@ -301,61 +293,6 @@ pub fn boolean_many(
     let grid = grid_for(&operands, options)?;
     let (grid_ops, degenerate) = on_grid(&operands, &grid)?;
     overlay_outputs(ops, grid_ops, &grid, &degenerate)
-}
-
-/// The operations computed group by group (see [`focus::groups`]), each group on the
-/// grid fitted to it: groups' boxes are apart, so their answers are too, and together
-/// they are the answer. Locations name the whole operands' polygons.
-fn grouped(
-    ops: &[BoolOp],
-    operands: &[Operand<'_>; 2],
-    groups: &[focus::Group],
-) -> Result<Vec<Output>> {
-    let mut outs: Vec<Output> = ops
-        .iter()
-        .map(|_| Output {
-            polygons: MultiPolygon {
-                coords: Vec::new(),
-                ring_offsets: vec![0],
-                polygon_offsets: vec![0],
-            },
-            grid_unit: 0.0,
-            degenerate: Vec::new(),
-        })
-        .collect();
-    for group in groups {
-        let rings = [0, 1].map(|k| focus::select(&operands[k].rings, &group.polygons[k]));
-        let [a, b] = [0, 1].map(|k| Operand {
-            rings: rings[k].view(),
-            fill: operands[k].fill,
-        });
-        for (out, part) in outs
-            .iter_mut()
-            .zip(boolean_many(ops, &a, &b, &Options::default())?)
-        {
-            let polygons = &mut out.polygons;
-            let (points, rings) = (
-                polygons.coords.len() as i64,
-                polygons.ring_offsets.len() as i64 - 1,
-            );
-            polygons.coords.extend_from_slice(&part.polygons.coords);
-            polygons
-                .ring_offsets
-                .extend(part.polygons.ring_offsets[1..].iter().map(|&o| o + points));
-            polygons.polygon_offsets.extend(
-                part.polygons.polygon_offsets[1..]
-                    .iter()
-                    .map(|&o| o + rings),
-            );
-            out.grid_unit = out.grid_unit.max(part.grid_unit);
-            out.degenerate
-                .extend(part.degenerate.iter().map(|&here| Location {
-                    polygon: here.polygon.map(|p| group.polygons[here.operand][p]),
-                    ..here
-                }));
-        }
-    }
-    Ok(outs)
 }
 
 /// The intersection computed on the grid of the box `d` around the operands' common box
