@@ -303,6 +303,10 @@ fn focused_intersection(
     operands: &[Operand<'_>; 2],
     d: &focus::Bounds,
 ) -> Result<Vec<Output>> {
+    // The offsets are checked before the clip indexes by them.
+    for (k, o) in operands.iter().enumerate() {
+        let _ = o.rings.rings(k)?;
+    }
     let cut = operands.map(|o| focus::clip_to(&o.rings, d));
     let focused = [0, 1].map(|k| Operand {
         rings: cut[k].view(),

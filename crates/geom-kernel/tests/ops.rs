@@ -435,3 +435,30 @@ fn spiral_of_many_turns_keeps_its_orientation() {
         assert_eq!(out.polygons.len(), 1);
     }
 }
+
+/// The intersection focus (a unit square inside a triangle reaching 1e300) clips by the
+/// offsets: bad offsets are an input error there too, not a panic.
+#[test]
+fn focused_intersection_checks_the_offsets_first() {
+    let triangle = [[0.0, 0.0], [1e300, 0.0], [0.0, 1e300]];
+    let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let a = Operand::new(RingsView {
+        coords: &triangle,
+        ring_offsets: &[0, 3],
+        polygon_offsets: &[0, 1],
+    });
+    let good = Operand::new(RingsView {
+        coords: &square,
+        ring_offsets: &[0, 4],
+        polygon_offsets: &[0, 1],
+    });
+    let out = boolean(BoolOp::Intersection, &a, &good, &Options::default()).unwrap();
+    assert_eq!(out.polygons.area(), 1.0);
+    let bad = Operand::new(RingsView {
+        coords: &square,
+        ring_offsets: &[0, 9],
+        polygon_offsets: &[0, 1],
+    });
+    let err = boolean(BoolOp::Intersection, &a, &bad, &Options::default()).unwrap_err();
+    assert!(matches!(err, GeomError::InvalidInput { .. }), "{err:?}");
+}
