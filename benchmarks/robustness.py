@@ -710,6 +710,25 @@ def write_report(args: argparse.Namespace) -> str:
         "of the largest coordinate, and at least 90% of coordinates exactly `i / s`); "
         "many edges "
         "through one vertex cost more than linear time (the `fan` row of the seconds table).",
+        "- Small features beside huge coordinates (`tests/test_scale.py`, `focus.rs`): an "
+        "intersection is computed on the grid of a box 2^7 times its operands' common box "
+        "(both clipped to it), so a unit square inside a triangle reaching 1e300 keeps "
+        "its precision (the intersection is the square, area 1 by the exact oracle), and "
+        "parts far from the common box are dropped before the grid is fitted. What "
+        "remains: union, difference and xor use one grid for the whole answer, fitted to "
+        "its largest coordinate (small features beside a huge part round to 2^-60 of it). "
+        "Computing box-apart groups of polygons on grids of their own, and the splice "
+        "that would clip operands overlapping a huge one to a box and put the operand's "
+        "own boundary back beyond it, both give answers that mix a part at 1e15 with one "
+        "at 1e-6; `geom.validate` fits one grid to a whole shape and rounds the small "
+        "part away (shapely judges them valid), so they wait for a validator that judges "
+        "box-apart parts on their own grids. An edge with both ends far beyond the box is "
+        "cut in float64, so it is placed only as well as its far ends' ulps allow. "
+        "Vertices finer than the grid unit (an ulp below it) are still rounded onto the "
+        "grid: the answer's vertices are input vertices bit for bit only where the input "
+        "is exact on the grid (within 2^-7 of the largest coordinate, or dyadic), and "
+        "`union(result, part)` is `result` only where `result` has no rounded crossing (a "
+        "rounded one leaves `part` poking out by a sliver under a unit wide).",
         "",
         *VALIDATOR_SECTION,
         "## Fuzzing",

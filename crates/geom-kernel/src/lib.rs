@@ -55,6 +55,7 @@ mod bits;
 mod bucket;
 pub mod classify;
 pub mod error;
+mod focus;
 pub mod grid;
 pub mod intervals;
 mod noding;
@@ -289,8 +290,67 @@ pub fn boolean_many(
     options: &Options,
 ) -> Result<Vec<Output>> {
     let operands = [*subject, *clip];
+    if options.grid_size.is_none() && ops.iter().all(|&op| op == BoolOp::Intersection) {
+        if let Some(d) = focus::intersection_focus(&subject.rings, &clip.rings) {
+            return focused_intersection(ops, &operands, &d);
+        }
+    }
     let grid = grid_for(&operands, options)?;
     let (grid_ops, degenerate) = on_grid(&operands, &grid)?;
+    overlay_outputs(ops, grid_ops, &grid, &degenerate)
+}
+
+/// The intersection computed on the grid of the box `d` around the operands' common box
+/// (see [`focus`]): both operands clipped to `d` first. Degenerate rings are those the
+/// whole operands have; a ring that only the cut leaves without area is not reported.
+fn focused_intersection(
+    ops: &[BoolOp],
+    operands: &[Operand<'_>; 2],
+    d: &focus::Bounds,
+) -> Result<Vec<Output>> {
+    // The offsets are checked before the clip indexes by them.
+    for (k, o) in operands.iter().enumerate() {
+        let _ = o.rings.rings(k)?;
+    }
+    let cut = operands.map(|o| focus::clip_to(&o.rings, d));
+    let focused = [0, 1].map(|k| Operand {
+        rings: cut[k].view(),
+        fill: operands[k].fill,
+    });
+    let grid = grid_for(&focused, &Options::default())?;
+    let (grid_ops, degenerate) = on_grid(&focused, &grid)?;
+    let whole = grid_for(operands, &Options::default())?;
+    let mut really = Vec::new();
+    for here in degenerate {
+        if let (Some(p), Some(r)) = (here.polygon, here.ring) {
+            let rings = &operands[here.operand].rings;
+            let ring = rings.polygon_offsets[p] as usize + r;
+            let (s, e) = (
+                rings.ring_offsets[ring] as usize,
+                rings.ring_offsets[ring + 1] as usize,
+            );
+            let alone = RingsView {
+                coords: &rings.coords[s..e],
+                ring_offsets: &[0, (e - s) as i64],
+                polygon_offsets: &[0, 1],
+            };
+            let (_, d) = to_grid(&alone, here.operand, operands[here.operand].fill, &whole)?;
+            if d.is_empty() {
+                continue;
+            }
+        }
+        really.push(here);
+    }
+    overlay_outputs(ops, grid_ops, &grid, &really)
+}
+
+/// The operations asked for on two operands on `grid`, as outputs.
+fn overlay_outputs(
+    ops: &[BoolOp],
+    grid_ops: Vec<GridOperand>,
+    grid: &Grid,
+    degenerate: &[Location],
+) -> Result<Vec<Output>> {
     let [a, b]: [GridOperand; 2] = grid_ops
         .try_into()
         .map_err(|_| GeomError::Internal("two operands expected".into()))?;
@@ -299,15 +359,17 @@ pub fn boolean_many(
         .iter()
         .map(|polys| {
             Ok(Output {
-                polygons: to_valid_multipolygon(polys, &grid)?,
+                polygons: to_valid_multipolygon(polys, grid)?,
                 grid_unit: grid.unit(),
-                degenerate: degenerate.clone(),
+                degenerate: degenerate.to_vec(),
             })
         })
         .collect()
 }
 
-/// The union of any number of operands, by a balanced pairwise reduction.
+/// The union of any number of operands, in one overlay: all operands' polygons are the
+/// parts of one operand, so every crossing is computed once from the input edges and a
+/// repeated operand changes nothing (`union_all([z, a, z])` is `union_all([z, a])`).
 ///
 /// # Examples
 /// ```
