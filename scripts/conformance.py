@@ -5,7 +5,7 @@ Usage (from the repository root)::
     python scripts/conformance.py            # writes docs/conformance.md
     python scripts/conformance.py --check    # also exits 1 when an unlisted case fails
 
-The cases are ``$GEOM_PEER_CASES/cases.jsonl`` (see ``tests/peer_cases.py``); the rule that judges them and
+The cases are ``$GEOM_PEER_CASES/cases.jsonl``; the rule that judges them and
 the list of known exceptions are those of ``tests/peer_cases.py``, the same the
 test suite (``tests/test_peer_cases.py``) applies. Besides the peers' verdicts the
 report compares every result with the exact answer of the rational oracle

@@ -1,4 +1,5 @@
-"""The peer cases (1,509 third-party cases, read from ``$GEOM_PEER_CASES``) and the rule that judges geom on them.
+"""The peer cases (1,509 third-party cases, read from ``$GEOM_PEER_CASES``) and the
+rule that judges geom on them.
 
 Shared by ``tests/test_peer_cases.py`` (one test per case) and
 ``scripts/conformance.py`` (which writes ``docs/conformance.md``), so both apply

@@ -24,7 +24,8 @@ import shapely
 from shapely.geometry import shape as shapely_shape
 
 import geom
-from tests import checks, common
+from benchmarks import checks
+from tests import common
 
 FIXTURES = Path(__file__).parent / "fixtures"
 

@@ -23,6 +23,7 @@ import math
 from fractions import Fraction
 
 import pytest
+import shapely
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 

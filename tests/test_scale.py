@@ -32,7 +32,8 @@ from typing import Any
 import pytest
 
 import geom
-from tests import checks, common, oracle
+from benchmarks import checks, oracle
+from tests import common
 
 RATIOS = (1e-6, 1e-8, 1e-10, 1e-12)
 KINDS = ("hole", "spike", "far part")
