@@ -13,7 +13,7 @@ import importlib
 import itertools
 import json
 import shutil
-import time
+import types
 from pathlib import Path
 
 import numpy as np
@@ -175,21 +175,24 @@ def test_compare_builds_reports_builds_that_disagree() -> None:
 
 
 @pytest.mark.parametrize("power", [1.0, 1.5])
-def test_interleaved_slope_reads_the_cost_of_an_operation(power: float) -> None:
-    # An engine whose operation busy-waits for a time proportional to vertices**power:
-    # the slope read is that power, and every size is called once a round.
+def test_interleaved_slope_reads_the_cost_of_an_operation(
+    power: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # An engine whose operation costs vertices**power on a clock of the test's own: the
+    # slope read is that power, and every size is called once a round. (A real clock
+    # would read the machine's load: a busy-wait overshoots when it is descheduled.)
     calls: list[int] = []
+    now = [0.0]
 
     def operate(op: str, native: int) -> None:
         calls.append(native)
-        end = time.perf_counter() + 2e-8 * native**power
-        while time.perf_counter() < end:
-            pass
+        now[0] += 2e-8 * native**power
 
+    monkeypatch.setattr(measure, "time", types.SimpleNamespace(perf_counter=lambda: now[0]))
     fake = engines.Engine(
         "fake",
         "fake",
-        "busy-waits",
+        "costs vertices**power",
         lambda a, b: len(a.coords) + len(b.coords),
         operate,
         lambda result, native: None,  # type: ignore[arg-type,return-value]
