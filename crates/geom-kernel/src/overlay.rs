@@ -2,10 +2,10 @@
 //! selection per operation and ring assembly.
 
 use crate::assemble::{assemble, Edge, GridPolygons};
-use crate::noding::{node_rings, RingInput};
 use crate::classify::{classify, EdgeClass};
 use crate::error::{ErrorKind, GeomError, Location, Result};
 use crate::grid::{Grid, Point, MAX_COORD};
+use crate::noding::{node_rings, RingInput};
 use crate::orient::{fix_orientation, Role};
 use crate::shape::{MultiPolygon, RingsView};
 use crate::{BoolOp, FillRule};
