@@ -116,8 +116,8 @@ def projected(
     a: dict[str, Any], b: dict[str, Any], frame: Any
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """Two 3D mappings' rings in the plane coordinates of ``frame``, snapped as geom snaps
-    them (``geom._overlay._snap``, one unit for both operands): what the kernel sees."""
-    from geom import _overlay
+    them (``geom.core.lift.snap``, one unit for both operands): what the kernel sees."""
+    from geom.core import lift
 
     rings = [
         [[np.asarray(ring, dtype=np.float64) for ring in poly] for poly in _polygons(g)]
@@ -125,8 +125,8 @@ def projected(
     ]
     points = [ring for g in rings for poly in g for ring in poly]
     planes = [frame.project(ring) for ring in points]
-    unit = _overlay._projection_unit(planes, points)
-    snapped = iter(_overlay._snap(plane, unit).tolist() for plane in planes)
+    unit = lift.projection_unit(planes, points)
+    snapped = iter(lift.snap(plane, unit).tolist() for plane in planes)
     parts = [[[next(snapped) for _ring in poly] for poly in g] for g in rings]
     return (
         {"type": "MultiPolygon", "coordinates": parts[0]},

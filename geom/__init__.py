@@ -46,9 +46,10 @@ from collections.abc import Iterable, Mapping
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
-from geom import _overlay, intervals, plane
-from geom._overlay import (
+from geom import intervals, plane
+from geom.core import (
     ALIASES,
+    FILL_RULES,
     ON_DEGENERATE,
     OPERATIONS,
     PROBLEM_KINDS,
@@ -57,6 +58,10 @@ from geom._overlay import (
     Outcome,
     Problem,
     Problems,
+    Shape,
+    check_limit,
+    check_operation,
+    operations,
 )
 from geom.errors import (
     DegenerateGeometryWarning,
@@ -65,7 +70,6 @@ from geom.errors import (
     InvalidGeometryError,
     KernelError,
 )
-from geom.shape import FILL_RULES, Shape
 
 try:
     __version__ = version("geom")
@@ -165,7 +169,7 @@ def shape(obj: Any, *, fill_rule: str | None = None, on_degenerate: OnDegenerate
     ...
     geom.errors.InvalidGeometryError: polygon 0, ring 0 (coordinates[0]): degenerate ring (...)
     """
-    return _overlay.shape(obj, fill_rule, on_degenerate).result()
+    return operations.shape(obj, fill_rule, on_degenerate).result()
 
 
 def boolean(
@@ -237,7 +241,7 @@ def boolean(
     ...
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
-    return _overlay.boolean(op, a, b, fill_rule, grid_size, on_degenerate).result()
+    return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def boolean_outcome(
@@ -264,7 +268,7 @@ def boolean_outcome(
     >>> outcome.shape.area, outcome.degenerate_rings()[0].location()
     (1.0, 'operand b, polygon 0, ring 0 (coordinates[0])')
     """
-    return _overlay.boolean(op, a, b, fill_rule, grid_size, "ignore")
+    return operations.boolean(op, a, b, fill_rule, grid_size, "ignore")
 
 
 def union_all_outcome(
@@ -279,7 +283,7 @@ def union_all_outcome(
     >>> geom.union_all_outcome([needle]).degenerate_rings()[0].operand
     0
     """
-    return _overlay.union_all(shapes, fill_rule, grid_size, "ignore")
+    return operations.union_all(shapes, fill_rule, grid_size, "ignore")
 
 
 def operation_name(op: str) -> str:
@@ -293,7 +297,7 @@ def operation_name(op: str) -> str:
     >>> geom.operation_name("symmetric_difference"), geom.operation_name("union")
     ('xor', 'union')
     """
-    return _overlay.check_operation(op)
+    return check_operation(op)
 
 
 def union(
@@ -317,7 +321,7 @@ def union(
     >>> u.area, u.bounds, len(u)
     (1.5, (0.0, 0.0, 1.5, 1.0), 1)
     """
-    return _overlay.boolean("union", a, b, fill_rule, grid_size, on_degenerate).result()
+    return operations.boolean("union", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def intersection(
@@ -341,7 +345,7 @@ def intersection(
     >>> i.area, i.bounds
     (0.5, (0.5, 0.0, 1.0, 1.0))
     """
-    return _overlay.boolean("intersection", a, b, fill_rule, grid_size, on_degenerate).result()
+    return operations.boolean("intersection", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def difference(
@@ -365,7 +369,7 @@ def difference(
     >>> d.area, d.bounds
     (0.5, (0.0, 0.0, 0.5, 1.0))
     """
-    return _overlay.boolean("difference", a, b, fill_rule, grid_size, on_degenerate).result()
+    return operations.boolean("difference", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def xor(
@@ -390,7 +394,7 @@ def xor(
     >>> x.area, len(x)
     (1.0, 2)
     """
-    return _overlay.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
+    return operations.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def symmetric_difference(
@@ -410,7 +414,7 @@ def symmetric_difference(
     >>> geom.symmetric_difference(a, a).is_empty
     True
     """
-    return _overlay.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
+    return operations.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
 
 
 def union_all(
@@ -445,7 +449,7 @@ def union_all(
     >>> merged.area, len(merged), merged.vertex_count
     (3.0, 1, 4)
     """
-    return _overlay.union_all(shapes, fill_rule, grid_size, on_degenerate).result()
+    return operations.union_all(shapes, fill_rule, grid_size, on_degenerate).result()
 
 
 def validate(obj: Any, *, rfc7946: bool = False, max_problems: int | None = None) -> Problems:
@@ -518,17 +522,17 @@ def validate(obj: Any, *, rfc7946: bool = False, max_problems: int | None = None
     if isinstance(obj, Mapping) and obj.get("type") == "FeatureCollection":
         from geom import layer  # here: geom.layer imports this package's modules
 
-        _overlay._check_limit(max_problems)
+        check_limit(max_problems)
         found: list[Problem] = []
         more = 0
         for feature in layer.read_features([obj]):
             if feature.source is None:
                 continue
             left = None if max_problems is None else max(max_problems - len(found), 0)
-            some = _overlay.validate(
+            some = operations.validate(
                 feature.source, rfc7946, left, feature.index, ("features", feature.index)
             )
             found.extend(some)
             more += some.more
         return Problems(found, more)
-    return _overlay.validate(obj, rfc7946, max_problems)
+    return operations.validate(obj, rfc7946, max_problems)

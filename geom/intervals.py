@@ -43,12 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-try:
-    from geom import _kernel
-except ImportError as _error:  # pragma: no cover - only without a build
-    raise ImportError(
-        "the Rust extension geom._kernel is not built: run scripts/setup (or pip install -e .)"
-    ) from _error
+from geom.core import kernel
 
 __all__ = ["IntervalList"]
 
@@ -120,7 +115,7 @@ class IntervalList:
         if isinstance(intervals, IntervalList) or len(array) == 0:
             self._data = array if len(array) else _EMPTY
             return
-        self._data = _wrap(_kernel.intervals("union", array, _EMPTY, None))._data
+        self._data = _wrap(kernel.intervals("union", array, _EMPTY, None))._data
 
     @classmethod
     def _normalized(cls, array: NDArray[np.float64]) -> IntervalList:
@@ -140,7 +135,7 @@ class IntervalList:
         >>> IntervalList([]).negation((0, 1))
         IntervalList([(0.0, 1.0)])
         """
-        return _wrap(_kernel.intervals("negation", self._data, None, _bounds(bounds)))
+        return _wrap(kernel.intervals("negation", self._data, None, _bounds(bounds)))
 
     def intersection(self, other: IntervalList | Iterable[tuple[float, float]]) -> IntervalList:
         """Points in both lists.
@@ -189,7 +184,7 @@ class IntervalList:
 
     def _binary(self, op: str, other: IntervalList | Iterable[tuple[float, float]]) -> IntervalList:
         other_data = _pairs(other)
-        return _wrap(_kernel.intervals(op, self._data, other_data, None))
+        return _wrap(kernel.intervals(op, self._data, other_data, None))
 
     def __and__(self, other: object) -> IntervalList:
         if not isinstance(other, IntervalList):

@@ -216,13 +216,16 @@ def to_geojson(
     ring_offsets = np.asarray(ring_offsets, dtype=np.int64)
     polygon_offsets = np.asarray(polygon_offsets, dtype=np.int64)
     if precision is not None and coords.ndim == 2 and coords.shape[1] == 2:
-        # The layer below the kernel seam: imported here, where it is needed.
-        from geom import _overlay
-        from geom.shape import Shape
+        # The core builds on this module: imported here, where it is needed.
+        from geom.core import Shape
 
-        outcome = _overlay.at_precision(Shape(coords, ring_offsets, polygon_offsets), precision)
-        snapped = outcome.result()
-        coords, ring_offsets, polygon_offsets = snapped._layout()
+        snapped = Shape(coords, ring_offsets, polygon_offsets).at_precision(precision, stacklevel=2)
+        stored = snapped.input_layout
+        coords, ring_offsets, polygon_offsets = (
+            stored.coords,
+            stored.ring_offsets,
+            stored.polygon_offsets,
+        )
         precision = None
     rings = _closed_rings(coords, ring_offsets, precision, arrays)
     starts = polygon_offsets.tolist()

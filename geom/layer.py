@@ -58,11 +58,11 @@ import numpy as np
 import orjson
 from numpy.typing import NDArray
 
-from geom import _overlay
+from geom import core
+from geom.core import Shape, check_fill_rule
 from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
 from geom.index import BoxIndex
 from geom.io import to_geojson
-from geom.shape import Shape, check_fill_rule
 
 __all__ = [
     "OVERLAY_HOWS",
@@ -217,8 +217,8 @@ def _read_feature(obj: Any, index: int, fill: str | None) -> Feature:
     elif kind not in _GEOMETRIES:
         properties = {}
     # the parser says what is wrong with anything else (a Point, a missing member...)
-    source = _overlay.as_shape(obj, fill, None, label)
-    return Feature(index, source, properties, identifier, vertices=len(source._layout()[0]))
+    source = core.as_shape(obj, fill, None, label)
+    return Feature(index, source, properties, identifier, vertices=len(source.input_layout.coords))
 
 
 def _json_type(value: Any) -> str:
@@ -262,7 +262,7 @@ def normalized(
         A feature cannot be normalized (3D rings not on one plane, a coordinate
         too large for the grid); the message starts with ``feature N``.
     """
-    grid = _overlay.check_grid_size(grid_size)
+    grid = core.check_grid_size(grid_size)
     out: list[Feature] = []
     messages: list[str] = []
     for done, feature in enumerate(features, 1):
@@ -293,18 +293,18 @@ def normalized_shape(
     >>> shape.area, warning  # doctest: +ELLIPSIS
     (1.0, '1 degenerate ring (...) contributed nothing: b, polygon 0, ring 1 (coordinates[1])')
     """
-    source = _overlay.as_shape(obj, check_fill_rule(fill_rule), None, label)
-    return _normalize(source, label, _overlay.check_grid_size(grid_size))
+    source = core.as_shape(obj, check_fill_rule(fill_rule), None, label)
+    return _normalize(source, label, core.check_grid_size(grid_size))
 
 
 def _normalize(source: Shape, label: str, grid: float | None) -> tuple[Shape, str | None]:
     """The union of ``source`` with nothing, and the degenerate-ring warning."""
-    outcome = _overlay.normalize(source, grid, label)
+    outcome = core.normalize(source, grid, label)
     warning = outcome.degenerate_warning()
     return outcome.shape, None if warning is None else str(warning)
 
 
-def problems(feature: Feature, rfc7946: bool = False) -> list[_overlay.Problem]:
+def problems(feature: Feature, rfc7946: bool = False) -> list[core.Problem]:
     """Every reason the feature's rings (as given) are not valid; see :func:`geom.validate`.
 
     Raises
@@ -322,7 +322,7 @@ def problems(feature: Feature, rfc7946: bool = False) -> list[_overlay.Problem]:
     if feature.source is None:
         return []
     try:
-        return _overlay.validate(feature.source, rfc7946)
+        return core.validate(feature.source, rfc7946)
     except InvalidGeometryError as error:
         raise _located(error, f"feature {feature.index}", separator=", ") from None
 
@@ -371,7 +371,7 @@ def feature_geojson(feature: Feature, precision: int | None = None) -> dict[str,
     if feature.source is not None or feature.shape is not None:
         region = feature.region
         if precision is not None:
-            snapped = _overlay.at_precision(region, precision, on_degenerate="ignore")
+            snapped = core.at_precision(region, precision, on_degenerate="ignore")
             collapsed = snapped.degenerate_warning()
             if collapsed is not None:
                 message = f"feature {feature.index}: {collapsed}"
@@ -415,8 +415,8 @@ def each(
     >>> [f.shape.area for f in each("difference", features, b)]
     [2.0]
     """
-    name = _overlay.check_operation(op)
-    grid = _overlay.check_grid_size(grid_size)
+    name = core.check_operation(op)
+    grid = core.check_grid_size(grid_size)
     selective = name in ("intersection", "difference")
     index = BoxIndex(_polygon_boxes(b)) if selective else None
     out: list[Feature] = []
@@ -464,7 +464,7 @@ def dissolve(
     >>> [(f.properties, f.shape.area, len(f.shape)) for f in dissolve(layer, "kind")]
     [({'kind': 'a'}, 2.0, 1), ({'kind': 'b'}, 1.0, 1)]
     """
-    grid = _overlay.check_grid_size(grid_size)
+    grid = core.check_grid_size(grid_size)
     groups: dict[bytes, tuple[Any, list[Shape]]] = {}
     found = by is None
     for feature in features:
@@ -479,7 +479,7 @@ def dissolve(
     out: list[Feature] = []
     for done, (value, shapes) in enumerate(groups.values(), 1):
         try:
-            union = _overlay.union_all([s for s in shapes if not s.is_empty], None, grid).shape
+            union = core.union_all([s for s in shapes if not s.is_empty], None, grid).shape
         except InvalidGeometryError as error:
             where = f"the features with {by} = {value!r}" if by is not None else "the features"
             raise _located(error, where) from None
@@ -526,10 +526,10 @@ def overlay(
         out. Every result has every property column of the sides it can come
         from (nulls where the side does not contribute).
     """
-    kind = _overlay.ALIASES.get(how, how)
+    kind = core.ALIASES.get(how, how)
     if kind not in OVERLAY_HOWS:
         raise ValueError(f"how must be one of {', '.join(OVERLAY_HOWS)}; got {how!r}")
-    grid = _overlay.check_grid_size(grid_size)
+    grid = core.check_grid_size(grid_size)
     left_columns, right_columns = _columns(left), _columns(right)
     if kind == "difference":
         left_names = {column: column for column in left_columns}
@@ -603,7 +603,7 @@ def _columns(features: Iterable[Feature]) -> list[str]:
 
 def _apply(op: str, a: Shape, b: Shape, grid: float | None, where: str) -> Shape:
     try:
-        return _overlay.boolean(op, a, b, None, grid).shape
+        return core.boolean(op, a, b, None, grid).shape
     except InvalidGeometryError as error:
         raise _located(error, where) from None
 

@@ -447,9 +447,18 @@ PUBLIC_MODULES = [
     "geom.io",
     "geom.layer",
     "geom.plane",
-    "geom.shape",
     "geom.intervals",
-    "geom._overlay",
+    "geom.core",
+    "geom.core.checks",
+    "geom.core.degenerate",
+    "geom.core.kernel",
+    "geom.core.layout",
+    "geom.core.lift",
+    "geom.core.locate",
+    "geom.core.operations",
+    "geom.core.pipeline",
+    "geom.core.problems",
+    "geom.core.shape",
 ]
 
 

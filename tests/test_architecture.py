@@ -1,6 +1,8 @@
 """The package's boundaries, checked on the source: the front-ends (the CLI and the
-HTTP service) use only geom's public API, only the core talks to the Rust extension,
-and ``import geom`` loads none of the service's dependencies."""
+HTTP service) use only geom's public API, only the core's seam (``geom/core/kernel.py``)
+talks to the Rust extension, nothing outside the core uses a private name of it, the
+core's modules import one way, and ``import geom`` loads none of the service's
+dependencies."""
 
 from __future__ import annotations
 
@@ -18,9 +20,25 @@ FRONT_ENDS = sorted(
     + [*(ROOT / "service").glob("*.py")]
 )
 
-CORE = {"geom/_overlay.py", "geom/shape.py", "geom/intervals.py"}
-"""The modules that may import ``geom._kernel``: the operations and validation
-(``_overlay``, ``shape``) and the 1-D interval booleans (``intervals``)."""
+SEAM = "geom/core/kernel.py"
+"""The one module that may import ``geom._kernel``."""
+
+CORE = ROOT / "geom" / "core"
+
+CORE_ORDER = [
+    "kernel",
+    "layout",
+    "checks",
+    "lift",
+    "locate",
+    "pipeline",
+    "degenerate",
+    "shape",
+    "problems",
+    "operations",
+]
+"""The core's modules, each importing only those before it (the order of
+``geom/core/__init__.py``'s docstring)."""
 
 
 def _private(name: str) -> bool:
@@ -35,8 +53,8 @@ def private_uses(source: str) -> list[str]:
     """Every private name of geom a module imports, and every private attribute it
     reads off anything but ``self``/``cls`` (a Shape's ``_layout``, say).
 
-    >>> private_uses("from geom import _overlay\\nimport geom._kernel\\nx = s._paths")
-    ['from geom import _overlay', 'import geom._kernel', 's._paths']
+    >>> private_uses("from geom import _kernel\\nimport geom._kernel\\nx = s._paths")
+    ['from geom import _kernel', 'import geom._kernel', 's._paths']
     >>> private_uses("from geom.io import dumps\\nself._cache = 1\\nx = a.__class__")
     []
     """
@@ -54,6 +72,79 @@ def private_uses(source: str) -> list[str]:
             base = node.value
             if not (isinstance(base, ast.Name) and base.id in ("self", "cls")):
                 found.append(ast.unparse(node))
+    return found
+
+
+def defined_private_names(source: str) -> set[str]:
+    """The private names a module defines: top-level and nested functions and classes,
+    the attributes it sets or reads on ``self``/``cls``, and ``__slots__`` entries.
+
+    >>> sorted(defined_private_names("class A:\\n  __slots__ = ('_b',)\\n  def _c(self): self._d"))
+    ['_b', '_c', '_d']
+    """
+    names = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.FunctionDef | ast.ClassDef) and _private(node.name):
+            names.add(node.name)
+        elif isinstance(node, ast.Attribute) and _private(node.attr):
+            if isinstance(node.value, ast.Name) and node.value.id in ("self", "cls"):
+                names.add(node.attr)
+        elif (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, str)
+            and _private(node.value)
+            and node.value.isidentifier()
+        ):
+            names.add(node.value)
+    return names
+
+
+def core_private_names() -> set[str]:
+    """The private names the core defines (a Shape's ``_coords``, ``_operand``, ...)."""
+    return set().union(*(defined_private_names(p.read_text()) for p in CORE.glob("*.py")))
+
+
+def core_private_uses(source: str, private: set[str]) -> list[str]:
+    """Every private name of the core a module outside it uses: imported from a core
+    module, or read as an attribute (off anything but ``self``/``cls``).
+
+    >>> core_private_uses("from geom.core.shape import _x\\nn = s._coords", {"_coords"})
+    ['from geom.core.shape import _x', 's._coords']
+    >>> core_private_uses("from geom.core import Shape\\nn = self._coords", {"_coords"})
+    []
+    """
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            if node.module.startswith("geom.core") and (
+                any(_private(p) for p in node.module.split("."))
+                or any(_private(a.name) for a in node.names)
+            ):
+                found.append(ast.unparse(node))
+        elif isinstance(node, ast.Attribute) and node.attr in private:
+            base = node.value
+            if not (isinstance(base, ast.Name) and base.id in ("self", "cls")):
+                found.append(ast.unparse(node))
+    return found
+
+
+def core_imports(source: str) -> set[str]:
+    """The core modules a module imports (by their short names).
+
+    >>> sorted(core_imports("from geom.core import kernel, lift\\nfrom geom.core.shape import S"))
+    ['kernel', 'lift', 'shape']
+    """
+    found = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom) and node.module == "geom.core":
+            found |= {alias.name for alias in node.names if alias.name in CORE_ORDER}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            if node.module.startswith("geom.core."):
+                found.add(node.module.split(".")[2])
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("geom.core."):
+                    found.add(alias.name.split(".")[2])
     return found
 
 
@@ -79,19 +170,48 @@ def test_front_ends_use_only_the_public_api(path: Path) -> None:
     assert private_uses(path.read_text()) == []
 
 
-def test_only_the_core_imports_the_kernel() -> None:
+def test_only_the_seam_imports_the_kernel() -> None:
     sources = [*(ROOT / "geom").rglob("*.py"), *(ROOT / "service").rglob("*.py")]
     importers = {
         str(path.relative_to(ROOT)) for path in sources if kernel_imports(path.read_text())
     }
-    assert importers <= CORE
-    assert "geom/_overlay.py" in importers  # the check sees the imports it is about
+    assert importers == {SEAM}  # the check sees the import it is about
+
+
+OUTSIDE_CORE = sorted(
+    path
+    for path in [*(ROOT / "geom").rglob("*.py"), *(ROOT / "service").rglob("*.py")]
+    if CORE not in path.parents
+)
+
+
+@pytest.mark.parametrize("path", OUTSIDE_CORE, ids=lambda p: str(p.relative_to(ROOT)))
+def test_nothing_outside_the_core_uses_its_private_names(path: Path) -> None:
+    source = path.read_text()
+    # a name the module defines itself is its own (IntervalList._normalized, say)
+    private = core_private_names() - defined_private_names(source)
+    assert core_private_uses(source, private) == []
+
+
+def test_the_core_imports_one_way() -> None:
+    assert sorted(p.stem for p in CORE.glob("*.py") if p.stem != "__init__") == sorted(CORE_ORDER)
+    for position, name in enumerate(CORE_ORDER):
+        imported = core_imports((CORE / f"{name}.py").read_text())
+        assert imported <= set(CORE_ORDER[:position]), name
+    # every import at the top of the module: no lazy import hides a cycle
+    for path in CORE.glob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                assert not core_imports(ast.unparse(node)), f"{path.name}: {node.name}"
 
 
 def test_the_checks_see_a_violation() -> None:
-    assert private_uses("from geom._overlay import Problem") == [
-        "from geom._overlay import Problem"
+    assert private_uses("from geom._kernel import validate") == [
+        "from geom._kernel import validate"
     ]
+    assert {"_coords", "_operand", "_normal_form"} <= core_private_names()
+    assert core_imports("from geom.core import operations") == {"operations"}
     assert private_uses("n = feature.source._layout()") == ["feature.source._layout"]
     assert kernel_imports("import geom._kernel")
 

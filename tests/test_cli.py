@@ -18,8 +18,8 @@ import pytest
 from click.testing import CliRunner
 
 import geom
-from geom import _overlay
 from geom.cli import cli, main
+from geom.core import kernel
 from geom.errors import KernelError
 
 FIXTURES = Path(__file__).parent / "fixtures" / "cli"
@@ -227,7 +227,7 @@ def test_kernel_error_exits_1(runner: CliRunner, monkeypatch: pytest.MonkeyPatch
         def boolean(*args: Any) -> Any:
             raise KernelError("internal kernel error: invariant broken")
 
-    monkeypatch.setattr(_overlay, "_kernel", Broken)
+    monkeypatch.setattr(kernel, "_kernel", Broken)
     result = runner.invoke(cli, ["union", A, B])
     assert result.exit_code == 1
     assert result.stderr == "geom: error: internal kernel error: invariant broken\n"

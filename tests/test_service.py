@@ -25,7 +25,7 @@ from fastapi.testclient import TestClient
 
 import geom
 from benchmarks.live_server import HOST, LiveServer, alive
-from geom import _overlay
+from geom.core import kernel
 from geom.errors import KernelError
 from service.main import create_app
 from service.middleware import decode
@@ -290,7 +290,7 @@ def test_kernel_error_is_500(client: TestClient, monkeypatch: pytest.MonkeyPatch
         def boolean(*args: Any) -> Any:
             raise KernelError("internal kernel error: invariant broken")
 
-    monkeypatch.setattr(_overlay, "_kernel", Broken)
+    monkeypatch.setattr(kernel, "_kernel", Broken)
     entry = only_error(post(client, op="union"), 500)
     assert entry["type"] == "kernel_error"
     assert "invariant broken" in entry["msg"]

@@ -27,8 +27,8 @@ import click
 import numpy as np
 from numpy.typing import NDArray
 
+from geom import Shape
 from geom.commands.common import Inputs, Options, display_name, fail, shared_options, write
-from geom.shape import Shape
 
 __all__ = ["COLOURS", "png", "render", "svg"]
 

@@ -1,7 +1,8 @@
 """The :class:`Shape` type: a polygonal region in 2D, or on a plane in 3D.
 
 A Shape stores polygons in the flat layout of the kernel (``coords``,
-``ring_offsets``, ``polygon_offsets``; see :mod:`geom.io`). It is immutable.
+``ring_offsets``, ``polygon_offsets``; see :mod:`geom.core.layout`). It is immutable,
+but for the normal form it computes once and keeps.
 
 There are two kinds of Shape, and they behave the same from the outside:
 
@@ -31,47 +32,38 @@ Fill rules (``fill_rule``):
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from geom.core import kernel, lift, locate, pipeline
+from geom.core.checks import FILL_RULES, check_fill_rule, precision_grid
+from geom.core.degenerate import degenerate_warning, located
+from geom.core.layout import Operand, check_offsets, read_only, shoelace_area
+from geom.errors import InvalidGeometryError
 from geom.io import Layout, closed_layout, json_path, to_geojson
 from geom.plane import Frame
 
 if TYPE_CHECKING:
     import shapely
 
-__all__ = ["FILL_RULES", "Shape", "check_fill_rule"]
-
-FILL_RULES = ("evenodd", "nonzero", "positive", "negative")
-"""The explicit fill rules; ``None`` means polygon structure."""
+__all__ = [
+    "FILL_RULES",
+    "Shape",
+    "check_fill_rule",
+    "from_layout",
+    "from_result",
+    "is_normal_form",
+    "kernel_problems",
+    "normalize_input",
+    "operand_of",
+    "snap_rounded",
+]
 
 Polygon = list[NDArray[np.float64]]
-
-
-def check_fill_rule(fill_rule: object) -> str | None:
-    """Return a valid fill rule or raise ``ValueError`` naming the allowed values.
-
-    Examples
-    --------
-    >>> check_fill_rule("evenodd") is None, check_fill_rule(None)
-    (False, None)
-    >>> check_fill_rule("odd")  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    ValueError: fill_rule must be None or one of 'evenodd', 'nonzero', ...; got 'odd'
-    """
-    if fill_rule is None or (isinstance(fill_rule, str) and fill_rule in FILL_RULES):
-        return fill_rule
-    allowed = ", ".join(repr(rule) for rule in FILL_RULES)
-    raise ValueError(f"fill_rule must be None or one of {allowed}; got {fill_rule!r}")
-
-
-def _read_only(array: NDArray[Any]) -> NDArray[Any]:
-    array.setflags(write=False)
-    return array
 
 
 class Shape:
@@ -142,16 +134,16 @@ class Shape:
             points = points.reshape(0, points.shape[1] if points.ndim == 2 else 2)
         if points.ndim != 2 or points.shape[1] not in (2, 3):
             raise ValueError(f"coords must have shape (n, 2) or (n, 3), got {points.shape}")
-        rings = _offsets(ring_offsets, "ring_offsets", len(points))
-        polygons = _offsets(polygon_offsets, "polygon_offsets", len(rings) - 1)
+        rings = check_offsets(ring_offsets, "ring_offsets", len(points))
+        polygons = check_offsets(polygon_offsets, "polygon_offsets", len(rings) - 1)
         if frame is not None and points.shape[1] != 3:
             raise ValueError("a frame is only meaningful for 3D coords")
         if frame is not None and not isinstance(frame, Frame):
             raise TypeError(f"frame must be a geom.plane.Frame, got {type(frame).__name__}")
         self._init(
-            _read_only(np.ascontiguousarray(points)),
-            _read_only(rings),
-            _read_only(polygons),
+            read_only(np.ascontiguousarray(points)),
+            read_only(rings),
+            read_only(polygons),
             fill_rule=check_fill_rule(fill_rule),
             frame=frame,
         )
@@ -180,57 +172,26 @@ class Shape:
         self._paths = paths
         self._area = None
 
-    # ------------------------------------------------------------------ building
-
-    @classmethod
-    def _from_layout(cls, layout: Layout, fill_rule: str | None) -> Shape:
-        shape = cls.__new__(cls)
-        shape._init(
-            _read_only(layout.coords),
-            _read_only(layout.ring_offsets),
-            _read_only(layout.polygon_offsets),
-            fill_rule=fill_rule,
-            paths=layout.polygon_paths,
-        )
-        return shape
-
-    @classmethod
-    def _from_result(
-        cls,
-        coords: NDArray[np.float64],
-        ring_offsets: NDArray[np.int64],
-        polygon_offsets: NDArray[np.int64],
-        grid_unit: float,
-        frame: Frame | None = None,
-    ) -> Shape:
-        """Wrap a kernel result (2D plane coordinates, lifted when a frame is given)."""
-        plane = _read_only(np.ascontiguousarray(coords, dtype=np.float64).reshape(-1, 2))
-        world = plane if frame is None else _read_only(frame.lift(plane))
-        shape = cls.__new__(cls)
-        shape._init(
-            world,
-            _read_only(np.asarray(ring_offsets, dtype=np.int64)),
-            _read_only(np.asarray(polygon_offsets, dtype=np.int64)),
-            frame=frame,
-            grid_unit=float(grid_unit),
-            normalized=True,
-            plane_coords=plane if frame is not None else None,
-        )
-        return shape
-
     # ------------------------------------------------------------------ kernel side
 
-    @property
-    def _is_normalized(self) -> bool:
-        return self._normal_form is self
+    def _operand(self) -> Operand:
+        """The rings as stored (world coordinates), as an operation reads them."""
+        return Operand(
+            self._coords,
+            self._ring_offsets,
+            self._polygon_offsets,
+            fill_rule=None if self._normal_form is self else self._fill_rule,
+            frame=self._frame,
+            plane_coords=self._plane_coords,
+            paths=self._paths,
+        )
 
-    @property
-    def _kernel_fill(self) -> str | None:
-        return None if self._is_normalized else self._fill_rule
-
-    def _layout(self) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
-        """The rings as stored (world coordinates)."""
-        return (self._coords, self._ring_offsets, self._polygon_offsets)
+    def _normalize(self) -> list[kernel.DroppedRing]:
+        """Compute the normal form (the union of the rings with nothing) and keep it;
+        the rings it dropped as degenerate."""
+        computed = pipeline.run("union_all", [self._operand()], [None], [None], None)
+        self._normal_form = from_result(computed)
+        return computed.overlay.dropped
 
     @property
     def input_layout(self) -> Layout:
@@ -248,8 +209,9 @@ class Shape:
         >>> len(given.coords), given.ring_offsets.tolist(), given.polygon_paths
         (4, [0, 4], (('coordinates',),))
         """
-        coords, ring_offsets, polygon_offsets = self._layout()
-        return Layout(coords, ring_offsets, polygon_offsets, tuple(self._paths or ()))
+        return Layout(
+            self._coords, self._ring_offsets, self._polygon_offsets, tuple(self._paths or ())
+        )
 
     def path_of(
         self, polygon: int | None, ring: int | None = None, vertex: int | None = None
@@ -270,9 +232,8 @@ class Shape:
 
     def _normalized(self) -> Shape:
         if self._normal_form is None:
-            from geom import _overlay  # here: _overlay imports this module
-
-            self._normal_form = _overlay.normalize(self).shape
+            self._normalize()
+        assert self._normal_form is not None
         return self._normal_form
 
     # ------------------------------------------------------------------ properties
@@ -337,9 +298,7 @@ class Shape:
         >>> geom.union(bowtie, bowtie, fill_rule="evenodd").is_valid
         True
         """
-        from geom import _overlay  # here: _overlay imports this module
-
-        return not _overlay.validate(self, False)
+        return not kernel_problems(self, False).problems
 
     @property
     def is_empty(self) -> bool:
@@ -362,7 +321,7 @@ class Shape:
         normal = self._normalized()
         if normal._area is None:
             plane = normal._plane_coords if normal._plane_coords is not None else normal._coords
-            normal._area = _area(plane, normal._ring_offsets)
+            normal._area = shoelace_area(plane, normal._ring_offsets)
         return normal._area
 
     @property
@@ -492,9 +451,15 @@ class Shape:
         >>> snapped.area, len(snapped), caught[0].category.__name__
         (1.0, 1, 'DegenerateGeometryWarning')
         """
-        from geom import _overlay  # the kernel seam imports this module
-
-        return _overlay.at_precision(self, precision).result(depth=stacklevel)
+        computed = snap_rounded(self, precision)
+        if computed is None:
+            return self
+        dropped = [(d.operand, d.polygon, d.ring) for d in computed.overlay.dropped]
+        warning = degenerate_warning(dropped, located(dropped, [None], [None], [self._operand()]))
+        if warning is not None:
+            # warn() -> at_precision() -> stacklevel frames -> the line to blame
+            warnings.warn(warning, stacklevel=1 + stacklevel)
+        return from_result(computed)
 
     def to_shapely(self) -> shapely.MultiPolygon:
         """The shape as a ``shapely.MultiPolygon`` (with z for 3D shapes).
@@ -539,43 +504,143 @@ class Shape:
         )
 
 
-def _offsets(values: ArrayLike, name: str, end: int) -> NDArray[np.int64]:
-    array = np.array(values, dtype=np.int64).reshape(-1)
-    if len(array) == 0 or array[0] != 0:
-        raise ValueError(f"{name} must start with 0")
-    if array[-1] != end:
-        raise ValueError(f"{name} must end with {end}, got {int(array[-1])}")
-    # Slices, not np.diff: this runs for every Shape built, and np.diff's overhead was a
-    # tenth of a boolean call on a pair of 100-vertex stars.
-    if (array[1:] < array[:-1]).any():
-        raise ValueError(f"{name} must be non-decreasing")
-    return array
+def from_layout(layout: Layout, fill_rule: str | None) -> Shape:
+    """An input Shape of parsed rings (kept as given, with their JSON paths).
 
-
-def _area(coords: NDArray[np.float64], ring_offsets: NDArray[np.int64]) -> float:
-    """Signed shoelace sum over all rings (shells CCW, holes CW: holes subtract).
-
-    Each ring is measured about its first vertex, which keeps the products small
-    when the shape is far from the origin. Huge coordinates are first scaled by a
-    power of two (exact), so that only a truly unrepresentable area overflows, to
-    ``inf`` rather than ``nan``.
+    Examples
+    --------
+    >>> from geom.io import parse_geojson
+    >>> given = from_layout(parse_geojson(
+    ...     {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1]]]}), None)
+    >>> given.path_of(0, 0), given.area
+    (['coordinates', 0], 0.5)
     """
-    if len(coords) == 0:
-        return 0.0
-    largest = float(np.abs(coords).max())
-    scale = 1.0
-    if largest > 2.0**500:
-        scale = math.ldexp(1.0, math.frexp(largest)[1] - 1)  # coords / scale < 2
-        coords = coords / scale
-    lengths = np.diff(ring_offsets)
-    ring_of = np.repeat(np.arange(len(lengths)), lengths)
-    local = coords - coords[ring_offsets[:-1][ring_of]]
-    following = np.arange(1, len(coords) + 1)
-    nonempty = lengths > 0
-    following[ring_offsets[1:][nonempty] - 1] = ring_offsets[:-1][nonempty]
-    x, y = local[:, 0], local[:, 1]
-    area = float(np.sum(x * y[following] - x[following] * y) / 2.0)
-    if scale != 1.0:
-        with np.errstate(over="ignore"):
-            area = float(np.float64(area) * scale * scale)
-    return area
+    shape = Shape.__new__(Shape)
+    shape._init(
+        read_only(layout.coords),
+        read_only(layout.ring_offsets),
+        read_only(layout.polygon_offsets),
+        fill_rule=fill_rule,
+        paths=layout.polygon_paths,
+    )
+    return shape
+
+
+def from_result(computed: pipeline.Computed) -> Shape:
+    """The Shape of a kernel result (2D plane coordinates, lifted when it has a frame).
+
+    Examples
+    --------
+    >>> square = Operand(np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]), np.array([0, 4]),
+    ...                  np.array([0, 1]))
+    >>> result = from_result(pipeline.run("union_all", [square], [None], [None], None))
+    >>> result.area, is_normal_form(result)
+    (1.0, True)
+    """
+    overlay, frame = computed.overlay, computed.frame
+    plane = read_only(np.ascontiguousarray(overlay.coords, dtype=np.float64).reshape(-1, 2))
+    world = plane if frame is None else read_only(frame.lift(plane))
+    shape = Shape.__new__(Shape)
+    shape._init(
+        world,
+        read_only(np.asarray(overlay.ring_offsets, dtype=np.int64)),
+        read_only(np.asarray(overlay.polygon_offsets, dtype=np.int64)),
+        frame=frame,
+        grid_unit=float(overlay.grid_unit),
+        normalized=True,
+        plane_coords=plane if frame is not None else None,
+    )
+    return shape
+
+
+def operand_of(shape: Shape) -> Operand:
+    """``shape``'s rings as stored, as an operation reads them.
+
+    Examples
+    --------
+    >>> square = Shape(np.array([[0, 0], [1, 0], [1, 1]]), [0, 3], [0, 1], fill_rule="nonzero")
+    >>> operand_of(square).fill_rule, len(operand_of(square).coords)
+    ('nonzero', 3)
+    """
+    return shape._operand()
+
+
+def is_normal_form(shape: Shape) -> bool:
+    """Whether ``shape`` is its own normal form (a result of an operation).
+
+    Examples
+    --------
+    >>> is_normal_form(Shape(np.array([[0, 0], [1, 0], [1, 1]]), [0, 3], [0, 1]))
+    False
+    """
+    return shape._normal_form is shape
+
+
+def normalize_input(shape: Shape) -> list[kernel.DroppedRing]:
+    """Compute ``shape``'s normal form now (kept for every geometric view of it), and
+    return the rings it dropped as degenerate.
+
+    Examples
+    --------
+    >>> needle = Shape(np.array([[0, 0], [1, 0], [2, 0]]), [0, 3], [0, 1])
+    >>> normalize_input(needle), needle.is_empty
+    ([DroppedRing(operand=0, polygon=0, ring=0)], True)
+    """
+    return shape._normalize()
+
+
+def kernel_problems(
+    shape: Shape, rfc7946: bool, max_problems: int | None = None
+) -> kernel.Validation:
+    """The kernel's validator on the rings as given (a 3D shape in its plane).
+
+    Examples
+    --------
+    >>> bowtie = Shape(np.array([[0, 0], [2, 2], [2, 0], [0, 2]]), [0, 4], [0, 1])
+    >>> sorted({problem.kind for problem in kernel_problems(bowtie, False).problems})
+    ['self_intersection']
+    """
+    operand = shape._operand()
+    coords = operand.coords
+    if shape.dimension == 3:
+        if operand.plane_coords is not None:
+            coords = operand.plane_coords
+        elif len(coords):
+            frame = shape.frame
+            assert frame is not None  # a 3D shape with vertices has one (or raised)
+            coords = lift.flatten(coords, frame)
+        else:
+            coords = np.empty((0, 2))
+    # GeoJSON rings keep their closing position; other layouts store rings open.
+    closed = rfc7946 and operand.paths is not None
+    arrays = (np.ascontiguousarray(coords), operand.ring_offsets, operand.polygon_offsets)
+    try:
+        return kernel.validate(arrays, rfc7946, closed, max_problems)
+    except InvalidGeometryError as error:
+        locate.locate(error, [operand], [None], [None])
+        raise
+
+
+def snap_rounded(shape: Shape, precision: int) -> pipeline.Computed | None:
+    """``shape`` computed again on the grid ``10**-precision``: snap-rounded and re-noded.
+
+    The result is valid and its coordinates are the ones to write: the short decimals
+    of at most ``precision`` places, but for the rare vertices the kernel's last
+    re-node adds or moves by a few ulps (see docs/robustness.md). ``None`` when the
+    shape stays as it is: a 3D shape (its grid lives in its plane, not in the written
+    coordinates), and a shape whose largest coordinate is ``2**59`` grid units or
+    more (the kernel's grid cannot hold it, and ``float64`` is coarser than
+    ``10**-precision`` there anyway).
+
+    Examples
+    --------
+    >>> square = Shape(np.array([[0, 0], [1.04, 0], [1, 1], [0, 1]]), [0, 4], [0, 1])
+    >>> snap_rounded(square, 1).overlay.coords.max(axis=0).tolist()
+    [1.0, 1.0]
+    """
+    grid = precision_grid(precision)
+    coords = shape._coords
+    too_fine = len(coords) > 0 and float(np.abs(coords).max()) / grid >= 2.0**59
+    if shape.dimension == 3 or too_fine:
+        return None
+    return pipeline.run("union_all", [shape._operand()], [None], [None], grid)

@@ -1,0 +1,150 @@
+"""The seam to the Rust extension: the only module of geom that imports ``geom._kernel``.
+
+Plain functions on flat arrays (see docs/kernel-ffi.md) that return named records; no
+:class:`~geom.Shape` here. Kernel input errors come out as raised, with the operand as
+the kernel's position; :mod:`geom.core.locate` names and locates them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+try:
+    from geom import _kernel
+except ImportError as _error:  # pragma: no cover - only without a build
+    raise ImportError(
+        "the Rust extension geom._kernel is not built: run scripts/setup (or pip install -e .)"
+    ) from _error
+
+__all__ = [
+    "Arrays",
+    "DroppedRing",
+    "KernelProblem",
+    "Overlay",
+    "Validation",
+    "boolean",
+    "intervals",
+    "union_all",
+    "validate",
+]
+
+Arrays = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]
+"""One operand as the kernel reads it: 2D coords (C-contiguous), ring and polygon offsets."""
+
+
+@dataclass(frozen=True, slots=True)
+class DroppedRing:
+    """An input ring the kernel dropped as degenerate: its operand's position, polygon, ring."""
+
+    operand: int
+    polygon: int
+    ring: int
+
+
+@dataclass(frozen=True, slots=True)
+class Overlay:
+    """A kernel result: 2D coords in the flat layout, the grid unit, the dropped rings."""
+
+    coords: NDArray[np.float64]
+    ring_offsets: NDArray[np.int64]
+    polygon_offsets: NDArray[np.int64]
+    grid_unit: float
+    dropped: list[DroppedRing]
+
+
+@dataclass(frozen=True, slots=True)
+class KernelProblem:
+    """One validity problem as the kernel's validator reports it."""
+
+    kind: str
+    polygon: int
+    ring: int | None
+    vertex: int | None
+    point: tuple[float, float] | None
+    reason: str
+
+
+@dataclass(frozen=True, slots=True)
+class Validation:
+    """The validator's problems, and how many more it found beyond the limit."""
+
+    problems: list[KernelProblem]
+    more: int
+
+
+def _overlay_of(result: tuple[object, ...]) -> Overlay:
+    coords, ring_offsets, polygon_offsets, grid_unit, degenerate = result
+    return Overlay(
+        coords,  # type: ignore[arg-type]
+        ring_offsets,  # type: ignore[arg-type]
+        polygon_offsets,  # type: ignore[arg-type]
+        float(grid_unit),  # type: ignore[arg-type]
+        [DroppedRing(*d) for d in degenerate],  # type: ignore[attr-defined]
+    )
+
+
+def boolean(
+    op: str,
+    a: Arrays,
+    b: Arrays,
+    fill_a: str | None,
+    fill_b: str | None,
+    grid_size: float | None,
+) -> Overlay:
+    """``op(a, b)`` in the kernel; ``op`` is one of the kernel's four names.
+
+    Examples
+    --------
+    >>> square = (np.array([[0.0, 0], [2, 0], [2, 2], [0, 2]]), np.array([0, 4]), np.array([0, 1]))
+    >>> shifted = (square[0] + 1, square[1], square[2])
+    >>> out = boolean("intersection", square, shifted, None, None, None)
+    >>> out.coords.tolist(), out.dropped
+    ([[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]], [])
+    """
+    return _overlay_of(_kernel.boolean(op, a, b, fill_a, fill_b, grid_size))
+
+
+def union_all(operands: list[Arrays], fills: list[str | None], grid_size: float | None) -> Overlay:
+    """The union of any number of operands in the kernel (one operand: its normal form).
+
+    Examples
+    --------
+    >>> needle = (np.array([[0.0, 0], [1, 0], [2, 0]]), np.array([0, 3]), np.array([0, 1]))
+    >>> out = union_all([needle], [None], None)
+    >>> len(out.coords), out.dropped
+    (0, [DroppedRing(operand=0, polygon=0, ring=0)])
+    """
+    return _overlay_of(_kernel.union_all(operands, fills, grid_size))
+
+
+def validate(operand: Arrays, rfc7946: bool, closed: bool, max_problems: int | None) -> Validation:
+    """The kernel's exact validator on one operand (``closed``: rings repeat their first
+    position).
+
+    Examples
+    --------
+    >>> bowtie = (np.array([[0.0, 0], [2, 2], [2, 0], [0, 2]]), np.array([0, 4]), np.array([0, 1]))
+    >>> sorted({problem.kind for problem in validate(bowtie, False, False, None).problems})
+    ['self_intersection']
+    """
+    found, more = _kernel.validate(operand, rfc7946, closed, max_problems)
+    return Validation([KernelProblem(*problem) for problem in found], more)
+
+
+def intervals(
+    op: str,
+    a: NDArray[np.float64],
+    b: NDArray[np.float64] | None,
+    bounds: tuple[float, float] | None,
+) -> NDArray[np.float64]:
+    """A 1-D interval-list boolean in the kernel, on ``(n, 2)`` arrays of ``[start, end]``.
+
+    Examples
+    --------
+    >>> intervals("union", np.array([[0.0, 2.0]]), np.array([[1.0, 3.0]]), None).tolist()
+    [[0.0, 3.0]]
+    """
+    return _kernel.intervals(op, a, b, bounds)

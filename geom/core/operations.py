@@ -1,0 +1,262 @@
+"""The operations behind the public API: operands checked and converted to
+:class:`~geom.Shape`, run through the kernel (:mod:`geom.core.pipeline`), and returned
+with the degenerate-ring report (:class:`Outcome`). The ``on_degenerate`` policy of the
+public functions is applied here, once, by :meth:`Outcome.result`; the HTTP service and
+the CLI read the report themselves. :func:`validate` is the thin layer over the kernel's
+exact validator.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from geom.core import checks, pipeline
+from geom.core.checks import OnDegenerate
+from geom.core.degenerate import DegenerateRing, degenerate_error, degenerate_warning, located
+from geom.core.problems import Problem, Problems
+from geom.core.shape import (
+    Shape,
+    from_layout,
+    from_result,
+    is_normal_form,
+    kernel_problems,
+    normalize_input,
+    operand_of,
+    snap_rounded,
+)
+from geom.errors import (
+    DegenerateGeometryWarning,
+    GeoJSONError,
+    InvalidGeometryError,
+    OperandName,
+)
+from geom.io import parse_geojson
+
+__all__ = [
+    "Outcome",
+    "as_shape",
+    "at_precision",
+    "boolean",
+    "normalize",
+    "shape",
+    "union_all",
+    "validate",
+]
+
+
+@dataclass(frozen=True, slots=True)
+class Outcome:
+    """A result with the input rings the kernel dropped as degenerate.
+
+    ``degenerate`` holds ``(position, polygon, ring)`` of each dropped ring;
+    ``names`` says how errors name the operand at each position (``"a"``/``"b"``,
+    the position in ``union_all``, ``None`` for a single shape, where "operand a"
+    would mislead) and ``labels`` names it verbatim instead, when given.
+    ``on_degenerate`` is the caller's policy for them, applied by :meth:`result`.
+    """
+
+    shape: Shape
+    degenerate: list[tuple[int, int, int]]
+    names: list[OperandName | None]
+    labels: list[str | None]
+    operands: list[Shape]
+    on_degenerate: OnDegenerate = "warn"
+
+    def degenerate_rings(self) -> list[DegenerateRing]:
+        """The dropped rings, located as errors are (operand name, indices, JSON path)."""
+        operands = [operand_of(operand) for operand in self.operands]
+        return located(self.degenerate, self.names, self.labels, operands)
+
+    def degenerate_warning(self) -> DegenerateGeometryWarning | None:
+        """The warning to emit for the dropped rings, if any."""
+        if not self.degenerate:
+            return None
+        return degenerate_warning(self.degenerate, self.degenerate_rings())
+
+    def degenerate_error(self) -> InvalidGeometryError | None:
+        """The error ``on_degenerate="raise"`` raises: the first dropped ring, located."""
+        if not self.degenerate:
+            return None
+        return degenerate_error(self.degenerate_rings())
+
+    def result(self, depth: int = 1) -> Shape:
+        """The result, after applying the ``on_degenerate`` policy to the dropped rings.
+
+        ``"warn"`` emits a :class:`DegenerateGeometryWarning` attributed to the code
+        ``depth`` frames above the caller of this method (1: the caller's caller,
+        the user of a public function); ``"raise"`` raises
+        :class:`InvalidGeometryError` for the first dropped ring; ``"ignore"``
+        returns the result quietly.
+        """
+        if self.on_degenerate == "warn":
+            warning = self.degenerate_warning()
+            if warning is not None:
+                # warn() -> result() -> depth frames -> the line to blame
+                warnings.warn(warning, stacklevel=2 + depth)
+        elif self.on_degenerate == "raise":
+            error = self.degenerate_error()
+            if error is not None:
+                raise error
+        return self.shape
+
+
+def at_precision(shape: Shape, precision: int, on_degenerate: str = "warn") -> Outcome:
+    """``shape`` computed again on the grid ``10**-precision``: snap-rounded and re-noded.
+
+    See :func:`geom.core.shape.snap_rounded`; rings that collapse at that precision
+    are the :class:`Outcome`'s degenerate rings, and a shape that stays as it is comes
+    back itself.
+    """
+    checks.precision_grid(precision)
+    policy = checks.check_on_degenerate(on_degenerate)
+    computed = snap_rounded(shape, precision)
+    if computed is None:
+        return Outcome(shape, [], [None], [None], [shape], policy)
+    return _outcome(computed, [None], [None], [shape], policy)
+
+
+def as_shape(
+    obj: Any,
+    fill_rule: str | None,
+    operand: OperandName | None = None,
+    label: str | None = None,
+) -> Shape:
+    """A Shape as is; anything else parsed as GeoJSON with ``fill_rule``.
+
+    ``operand`` and ``label`` locate its errors (see :mod:`geom.errors`).
+    """
+    if isinstance(obj, Shape):
+        return obj
+    if obj is None:
+        raise GeoJSONError(
+            "expected a GeoJSON object, got None",
+            operand=operand,
+            label=label if label is not None or operand is not None else "shape",
+        )
+    layout = parse_geojson(obj, operand=operand, label=label)
+    return from_layout(layout, fill_rule)
+
+
+def shape(obj: Any, fill_rule: str | None, on_degenerate: str = "warn") -> Outcome:
+    """``obj`` as a Shape; see :func:`geom.shape`.
+
+    Unless the policy is ``"ignore"`` (or ``obj`` is a Shape already), the
+    normalized form is computed now, so that degenerate rings are found: it is
+    the form every geometric view of the Shape reads, and is kept.
+    """
+    policy = checks.check_on_degenerate(on_degenerate)
+    fill = checks.check_fill_rule(fill_rule)
+    result = as_shape(obj, fill)
+    if policy == "ignore" or result is obj or is_normal_form(result):
+        return Outcome(result, [], [None], [None], [result], policy)
+    dropped = normalize_input(result)
+    degenerate = [(d.operand, d.polygon, d.ring) for d in dropped]
+    return Outcome(result, degenerate, [None], [None], [result], policy)
+
+
+def boolean(
+    op: str,
+    a: Any,
+    b: Any,
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: str = "warn",
+) -> Outcome:
+    """``op(a, b)`` with argument checking; see :func:`geom.boolean`."""
+    name = checks.check_operation(op)
+    fill = checks.check_fill_rule(fill_rule)
+    grid = checks.check_grid_size(grid_size)
+    policy = checks.check_on_degenerate(on_degenerate)
+    operands = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
+    return _run(name, operands, ["a", "b"], [None, None], grid, policy)
+
+
+def union_all(
+    shapes: Iterable[Any],
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: str = "warn",
+) -> Outcome:
+    """The union of any number of operands; see :func:`geom.union_all`."""
+    if isinstance(shapes, str | bytes | dict | Shape):
+        raise TypeError("union_all takes an iterable of shapes, not a single shape")
+    fill = checks.check_fill_rule(fill_rule)
+    grid = checks.check_grid_size(grid_size)
+    policy = checks.check_on_degenerate(on_degenerate)
+    operands = [as_shape(obj, fill, i) for i, obj in enumerate(shapes)]
+    positions: list[OperandName | None] = list(range(len(operands)))
+    return _run("union_all", operands, positions, [None] * len(operands), grid, policy)
+
+
+def normalize(shape: Shape, grid_size: float | None = None, label: str | None = None) -> Outcome:
+    """The normalized form of an input shape (its union with nothing), with its
+    dropped rings; ``label`` names the shape in errors and warnings.
+
+    Examples
+    --------
+    >>> square = as_shape({"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1]]]}, None)
+    >>> normalize(square, label="b").shape.area
+    0.5
+    """
+    return _run("union_all", [shape], [None], [label], grid_size)
+
+
+def _run(
+    op: str,
+    operands: list[Shape],
+    names: list[OperandName | None],
+    labels: list[str | None],
+    grid_size: float | None,
+    on_degenerate: OnDegenerate = "warn",
+) -> Outcome:
+    stored = [operand_of(operand) for operand in operands]
+    computed = pipeline.run(op, stored, names, labels, grid_size)
+    return _outcome(computed, names, labels, operands, on_degenerate)
+
+
+def _outcome(
+    computed: pipeline.Computed,
+    names: list[OperandName | None],
+    labels: list[str | None],
+    operands: list[Shape],
+    on_degenerate: OnDegenerate,
+) -> Outcome:
+    degenerate = [(d.operand, d.polygon, d.ring) for d in computed.overlay.dropped]
+    result = from_result(computed)
+    return Outcome(result, degenerate, names, labels, operands, on_degenerate)
+
+
+def validate(
+    obj: Any,
+    rfc7946: bool,
+    max_problems: int | None = None,
+    feature: int | None = None,
+    path_prefix: Sequence[str | int] = (),
+) -> Problems:
+    """Every reason ``obj`` is not a valid multipolygon; see :func:`geom.validate`."""
+    if not isinstance(rfc7946, bool):
+        raise TypeError(f"rfc7946 must be a bool, got {rfc7946!r}")
+    checks.check_limit(max_problems)
+    target = as_shape(obj, None)
+    validation = kernel_problems(target, rfc7946, max_problems)
+    problems = []
+    for found in validation.problems:
+        path = target.path_of(found.polygon, found.ring, found.vertex)
+        if path is not None and path_prefix:
+            path = [*path_prefix, *path]
+        problems.append(
+            Problem(
+                found.polygon,
+                found.ring,
+                found.vertex,
+                found.reason,
+                path,
+                found.kind,
+                found.point,
+                feature,
+            )
+        )
+    return Problems(problems, validation.more)

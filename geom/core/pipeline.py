@@ -1,0 +1,104 @@
+"""Running the kernel on operands: their common dimension, the 3D projection, the
+kernel call and its errors located; no Shape here (:mod:`geom.core.shape` wraps the
+result).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from geom.core import kernel, lift, locate
+from geom.core.layout import Operand
+from geom.errors import InvalidGeometryError, OperandName, operand_name
+from geom.plane import Frame
+
+__all__ = ["Computed", "common_dimension", "run"]
+
+
+@dataclass(frozen=True, slots=True)
+class Computed:
+    """A kernel result and the plane frame it is in (``None`` in 2D)."""
+
+    overlay: kernel.Overlay
+    frame: Frame | None
+
+
+def run(
+    op: str,
+    operands: Sequence[Operand],
+    names: Sequence[OperandName | None],
+    labels: Sequence[str | None],
+    grid_size: float | None,
+) -> Computed:
+    """``op`` (a kernel name, or ``"union_all"``) on the operands, errors located.
+
+    ``names`` and ``labels`` say how the call names each operand in errors.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> square = Operand(np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]), np.array([0, 4]),
+    ...                  np.array([0, 1]))
+    >>> computed = run("union_all", [square], [None], [None], None)
+    >>> computed.overlay.coords.tolist(), computed.frame
+    ([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], None)
+    """
+    frame: Frame | None = None
+    if common_dimension(operands, names, labels) == 3:
+        try:
+            projection = lift.project(operands, names, labels)
+        except InvalidGeometryError as error:
+            locate.trace(error, operands, names)
+            raise
+        frame, arrays = projection.frame, projection.operands
+    else:
+        arrays = [(o.coords, o.ring_offsets, o.polygon_offsets) for o in operands]
+    fills = [o.fill_rule for o in operands]
+    try:
+        if op == "union_all":
+            overlay = kernel.union_all(arrays, fills, grid_size)
+        else:
+            overlay = kernel.boolean(op, arrays[0], arrays[1], fills[0], fills[1], grid_size)
+    except InvalidGeometryError as error:
+        locate.locate(error, operands, names, labels)
+        raise
+    return Computed(overlay, frame)
+
+
+def common_dimension(
+    operands: Sequence[Operand],
+    names: Sequence[OperandName | None],
+    labels: Sequence[str | None],
+) -> int:
+    """2 or 3; every operand that has vertices must agree.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> flat = Operand(np.zeros((0, 2)), np.array([0]), np.array([0]))
+    >>> common_dimension([flat], [None], [None])
+    2
+    """
+    first: int | None = None
+    for i, operand in enumerate(operands):
+        if len(operand.coords) == 0:
+            continue
+        if first is None:
+            first = i
+        elif _dimension(operand) != _dimension(operands[first]):
+            name_first = labels[first] or operand_name(names[first]) or f"operand {first}"
+            name = labels[i] or operand_name(names[i]) or f"operand {i}"
+            raise InvalidGeometryError(
+                f"{name} is {_dimension(operand)}D but {name_first} is "
+                f"{_dimension(operands[first])}D: operands must both be 2D or both 3D",
+                kind="different_dimensions",
+                operand=names[i],
+            )
+    if first is not None:
+        return _dimension(operands[first])
+    return 3 if any(_dimension(operand) == 3 for operand in operands) else 2
+
+
+def _dimension(operand: Operand) -> int:
+    return int(operand.coords.shape[1])
