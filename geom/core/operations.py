@@ -109,6 +109,14 @@ def at_precision(shape: Shape, precision: int, on_degenerate: str = "warn") -> O
     See :func:`geom.core.shape.snap_rounded`; rings that collapse at that precision
     are the :class:`Outcome`'s degenerate rings, and a shape that stays as it is comes
     back itself.
+
+    Examples
+    --------
+    >>> thin = as_shape({"type": "MultiPolygon", "coordinates": [
+    ...     [[[0, 0], [1, 0], [1, 1], [0, 1]]], [[[3, 0], [3.04, 0], [3, 2]]]]}, None)
+    >>> outcome = at_precision(thin, 1, on_degenerate="ignore")
+    >>> outcome.shape.area, outcome.degenerate
+    (1.0, [(0, 1, 0)])
     """
     checks.precision_grid(precision)
     policy = checks.check_on_degenerate(on_degenerate)
