@@ -13,10 +13,10 @@
 
 mod shell_index;
 
+use crate::arrangement::Arrangement;
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{angle_cmp, doubled_area, orient};
-use crate::shape::Arrangement;
 use ethnum::I256;
 use shell_index::ShellIndex;
 use std::cmp::Ordering;
@@ -351,7 +351,7 @@ pub(crate) fn contains_doubled(ring: &[Point], (qx, qy): (i64, i64)) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shape::Piece;
+    use crate::arrangement::Piece;
 
     fn p(x: i64, y: i64) -> Point {
         Point { x, y }

@@ -14,11 +14,11 @@
 //! The classes are the bits of [`EdgeClass`]: the step's "outside B / inside B" for a
 //! fragment of A is its B bits, and its own A bits say which side A fills.
 
+use crate::arrangement::{Arrangement, Piece};
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use crate::predicates::{cross, orient};
 use crate::search::gallop;
-use crate::shape::{Arrangement, Piece};
 use crate::FillRule;
 use std::cmp::Ordering;
 
@@ -257,7 +257,7 @@ pub(crate) fn classify(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shape::Segment;
+    use crate::arrangement::Segment;
 
     fn seg(p: (i64, i64), q: (i64, i64), op: usize) -> Segment {
         Segment::directed(Point { x: p.0, y: p.1 }, Point { x: q.0, y: q.1 }, op, 0)

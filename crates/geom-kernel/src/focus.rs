@@ -23,7 +23,7 @@
 //! - The answer never reaches `D`'s edges (it lies in `C`), so no cut vertex is output.
 
 use crate::grid::Grid;
-use crate::shape::RingsView;
+use crate::layout::RingsView;
 
 /// `log2` of how much larger than `C` the clip box `D` is along each axis.
 const GROWTH_BITS: i32 = 7;

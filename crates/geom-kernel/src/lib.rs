@@ -3,17 +3,31 @@
 //! Robust boolean operations — union, intersection, difference, xor — on polygons with
 //! holes and many parts, any winding, under polygon structure or an explicit fill rule.
 //!
-//! The algorithm is the classic coplanar polygon boolean, on an integer grid:
+//! The algorithm is the classic coplanar polygon boolean, on an integer grid. The
+//! modules, in the order an operation runs them:
 //!
-//! 1. `orient`: orientation fixing (shells counter-clockwise, holes clockwise);
-//! 2. `noding` and `pair_predicates`: parametric split of crossing edges, found
-//!    monotone chain against monotone chain and repeated on rounded fragments until
-//!    the arrangement is noded, then cut into pieces that meet only at their ends;
-//! 3. `overlap`: collinear overlaps resolved with [`intervals`] booleans into shared
-//!    pieces carrying both operands' windings;
-//! 4. [`classify`]: every fragment classified inside/outside each operand in one sweep;
-//! 5. selection per operation ([`BoolOp::keeps`]) and `assemble`: closed, simple,
-//!    nested rings — a valid OGC multi-polygon with RFC 7946 winding.
+//! - [`layout`]: the flat buffers (coordinates, ring and polygon offsets) that cross the
+//!   boundary, in and out, offsets checked before any ring is read;
+//! - [`grid`] and `overlay::operand`: `f64` input mapped to integer grid points, rings
+//!   that bound nothing reported; `focus` picks a finer grid for small intersections
+//!   beside huge coordinates;
+//! - `overlay::normalize`: the parts of polygon structure that summed windings cannot
+//!   take as given (entangled polygons with holes, self-crossing rings) replaced by their
+//!   own region;
+//! - `overlay::pipeline`, which runs the steps:
+//!   1. `orient`: orientation fixing (shells counter-clockwise, holes clockwise);
+//!   2. `noding` and `pair_predicates`: parametric split of crossing edges, found
+//!      monotone chain against monotone chain and repeated on rounded fragments until
+//!      the arrangement is noded, then cut into the `arrangement`'s pieces that meet only
+//!      at their ends;
+//!   3. `collinear`: collinear overlaps resolved with [`intervals`] booleans into shared
+//!      pieces carrying both operands' windings;
+//!   4. [`classify`]: every fragment classified inside/outside each operand in one sweep;
+//!   5. selection per operation ([`BoolOp::keeps`]) and `assemble`: closed, simple,
+//!      nested rings — a valid OGC multi-polygon with RFC 7946 winding;
+//! - `overlay::output`: the grid polygons back to the flat `f64` layout, valid in `f64`;
+//! - [`validate`]: the exact validity check of any multi-polygon, independent of the
+//!   pipeline.
 //!
 //! Every decision takes the sign of an exact integer determinant ([`predicates`]); the
 //! [`grid`] maps `f64` input to integers and back.
@@ -50,22 +64,23 @@
 //! piece (a maximal untouched run of a chain), not per edge. `docs/benchmarks.md` has
 //! the figures against GEOS and Clipper2.
 
+mod arrangement;
 mod assemble;
 mod bits;
 mod bucket;
 pub mod classify;
+mod collinear;
 pub mod error;
 mod focus;
 pub mod grid;
 pub mod intervals;
+pub mod layout;
 mod noding;
 mod orient;
-mod overlap;
 mod overlay;
 mod pair_predicates;
 pub mod predicates;
 mod search;
-pub mod shape;
 #[cfg(test)]
 mod test_rng;
 pub mod validate;
@@ -73,7 +88,7 @@ pub mod validate;
 pub use error::{ErrorKind, GeomError, Location, Result};
 pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
-pub use shape::{MultiPolygon, RingsView};
+pub use layout::{MultiPolygon, RingsView};
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
 use overlay::{

@@ -16,10 +16,10 @@
 //! This module decides for one pair ([`pair_cuts`]); [`crate::noding`] finds the pairs
 //! and the hot pixels and repeats the passes.
 
+use crate::arrangement::Segment;
+use crate::collinear::collinear_cuts;
 use crate::grid::Point;
-use crate::overlap::collinear_cuts;
 use crate::predicates::{crossing_point, orient};
-use crate::shape::Segment;
 use std::cmp::Ordering::{self, Equal};
 
 /// Up to two cut points for each of two segments.

@@ -4,8 +4,8 @@
 
 use geom_kernel::{
     boolean_many as kernel_boolean_many, union_all as kernel_union_all,
-    validate_with as kernel_validate, BoolOp, ErrorKind, FillRule, GeomError, IntervalList, Operand,
-    Options, Output, RingsView, ValidateOptions,
+    validate_with as kernel_validate, BoolOp, ErrorKind, FillRule, GeomError, IntervalList,
+    Operand, Options, Output, RingsView, ValidateOptions,
 };
 use numpy::ndarray::Array2;
 use numpy::{

@@ -18,11 +18,11 @@ use super::contacts::{compare, Found, Marks, NoRecord, Pass};
 use super::cut::CutEdge;
 use super::near::{far_beside, NearPairs};
 use super::pairs::{boxes_meet, EdgePair, EdgeRef};
+use crate::arrangement::Segment;
 use crate::bits::Bits;
 use crate::grid::Point;
 use crate::pair_predicates::pair_cuts;
 use crate::predicates::{dot, line_cross};
-use crate::shape::Segment;
 
 /// Up to this many fragments of a cut edge are all tested against a segment near it;
 /// beyond, only those whose projection on the edge overlaps the segment's.

@@ -5,11 +5,11 @@
 use super::build::{is_junction, Chain};
 use super::near::{far_beside, many_cuts, NearPairs};
 use super::pairs::{boxes_meet, chain_pairs, edge_pairs, EdgePair, EdgeRef};
+use crate::arrangement::Segment;
 use crate::bits::Bits;
 use crate::grid::Point;
 use crate::pair_predicates::pair_cuts_oriented;
 use crate::predicates::line_cross;
-use crate::shape::Segment;
 use std::cmp::Ordering;
 
 /// Chains of up to this many points are compared edge against edge in [`compare`]: the

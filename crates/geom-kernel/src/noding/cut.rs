@@ -5,11 +5,11 @@
 use super::build::{bbox_of, x0_order, Chain, DERIVED};
 use super::contacts::EdgeCut;
 use super::pairs::EdgeRef;
+use crate::arrangement::{Arrangement, Piece};
 use crate::bits::Bits;
 use crate::bucket::sort_spread;
 use crate::grid::Point;
 use crate::predicates::dot;
-use crate::shape::{Arrangement, Piece};
 
 /// A cut edge and its fragments, `pts[start + 2k] .. pts[start + 2k + 1]` for
 /// `k < count`, in order along the edge.

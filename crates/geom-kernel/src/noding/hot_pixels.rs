@@ -138,7 +138,7 @@ pub(super) fn passes_through_cell((a, b): (Point, Point), h: Point) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shape::Segment;
+    use crate::arrangement::Segment;
 
     /// Checks that the column search finds every hot point a brute-force scan finds, on
     /// random points of a 200 x 200 lattice (segments reach 10 beyond it) mapped by `map`.

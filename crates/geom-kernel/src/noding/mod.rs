@@ -36,9 +36,9 @@ mod snap;
 #[cfg(test)]
 mod tests;
 
+use crate::arrangement::Arrangement;
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
-use crate::shape::Arrangement;
 use build::{build_chains, Chain};
 use certificate::{agrees_with_full_pass, certify_cuts};
 use contacts::{compare, Found, Marks, NoRecord, Pass};

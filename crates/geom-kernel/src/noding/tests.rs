@@ -6,9 +6,9 @@ mod certificate;
 use super::build::{bbox_of, build_chains, is_junction, Chain, DERIVED};
 use super::pairs::chain_pairs;
 use super::{node_rings, NodedPieces, RingInput};
+use crate::arrangement::{Arrangement, Piece, Segment};
 use crate::grid::Point;
 use crate::predicates::orient;
-use crate::shape::{Arrangement, Piece, Segment};
 use std::cmp::Ordering;
 
 fn p(x: i64, y: i64) -> Point {

@@ -27,7 +27,7 @@ mod tests;
 mod topology;
 
 use crate::error::Result;
-use crate::shape::RingsView;
+use crate::layout::RingsView;
 
 /// What rule a [`Problem`] breaks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -4,8 +4,8 @@
 use super::exact::{area_sign, Scale, P};
 use super::{Problem, ProblemKind};
 use crate::error::{ErrorKind, GeomError, Location, Result};
+use crate::layout::RingsView;
 use crate::overlay::show;
-use crate::shape::RingsView;
 use std::cmp::Ordering;
 
 /// One ring, cleaned: consecutive repeats and the closing point dropped.

@@ -9,9 +9,9 @@
 //! ([`crate::noding`]) keeps it once with both operands' windings — *shared, same direction* when the two windings
 //! have the same sign, *shared, opposite direction* when they differ.
 
+use crate::arrangement::Segment;
 use crate::grid::Point;
 use crate::intervals::IntervalList;
-use crate::shape::Segment;
 
 /// Where two collinear segments must be cut so that their common part is a whole piece
 /// of each: up to two points inside `s`, up to two inside `t`.

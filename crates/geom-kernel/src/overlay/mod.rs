@@ -1,0 +1,19 @@
+//! The overlay: two operands on the integer grid in, their boolean operations out.
+//!
+//! One file a job, in the order an operation runs: [`operand`] converts the `f64` rings
+//! to grid operands (and says which coordinate is bad or which ring bounds nothing),
+//! [`normalize`] replaces the parts of polygon structure the summed windings cannot take
+//! as given (entangled polygons with holes, rings that cross themselves) by their own
+//! region, [`pipeline`] runs orientation fixing, the noder, classification, selection
+//! and assembly, and [`output`] brings the grid polygons back to the flat `f64` layout,
+//! valid in `f64`. The grid polygons every step hands on are the kernel's own answer:
+//! simple rings in the orientation convention, holes nested in their shells.
+
+mod normalize;
+mod operand;
+mod output;
+mod pipeline;
+
+pub(crate) use operand::{max_abs, show, to_grid, GridOperand};
+pub(crate) use output::to_valid_multipolygon;
+pub(crate) use pipeline::{overlay_grid_many, union_all_grid};
