@@ -26,7 +26,7 @@
 //!   5. selection per operation ([`BoolOp::keeps`]) and `assemble`: closed, simple,
 //!      nested rings — a valid OGC multi-polygon with RFC 7946 winding;
 //! - `overlay::output`: the grid polygons back to the flat `f64` layout, valid in `f64`;
-//! - [`validate`]: the exact validity check of any multi-polygon, independent of the
+//! - [`mod@validate`]: the exact validity check of any multi-polygon, independent of the
 //!   pipeline.
 //!
 //! Every decision takes the sign of an exact integer determinant ([`predicates`]); the
