@@ -4,8 +4,10 @@
 //! vertex: `coords` (every ring's vertices, ring after ring), `ring_offsets` (ring `r` is
 //! `coords[ring_offsets[r]..ring_offsets[r + 1]]`) and `polygon_offsets` (polygon `p` is
 //! rings `polygon_offsets[p]..polygon_offsets[p + 1]`, shell first). The invariant: no
-//! ring or polygon is read before its offsets are checked (start at 0, never decrease,
-//! end at the length they index), so a bad layout is an input error, never a slice panic.
+//! input ring is read before its operand's offsets are checked ([`RingsView`]'s `rings`:
+//! they start at 0, never decrease and end at the length they index), so a bad layout is
+//! an input error, never a slice panic; a [`MultiPolygon`] the kernel writes holds it by
+//! construction.
 
 use crate::error::{ErrorKind, GeomError, Location, Result};
 
