@@ -29,7 +29,9 @@ import math
 import random
 from typing import Any
 
+import numpy as np
 import pytest
+import shapely
 
 import geom
 from benchmarks import checks, oracle
@@ -174,3 +176,111 @@ def test_a_degenerate_ring_is_still_reported_when_focused() -> None:
     assert len(caught) == 1
     assert "polygon 1" not in str(caught[0].message)
     assert result.area == 4.0
+
+
+def _near_part(result: geom.Shape, big: float) -> list[list[Any]]:
+    """The answer's polygons near the origin (the far square's are beyond big / 2)."""
+    return [
+        [ring.tolist() for ring in poly]
+        for poly in result.polygons
+        if float(abs(poly[0]).max()) < big / 2
+    ]
+
+
+def _as_shape(polygons: list[list[Any]]) -> dict[str, Any]:
+    return {"type": "MultiPolygon", "coordinates": [[[*r, r[0]] for r in p] for p in polygons]}
+
+
+def _assert_valid(result: geom.Shape, big: float) -> None:
+    """The answer is valid by shapely and geom; where its magnitudes span more than the
+    exact validator's ``2^930``, geom refuses it as ``too_wide`` and judges its near and
+    far parts (boxes apart, so the whole is valid when both are) on their own."""
+    try:
+        assert checks.problems(result) == []
+    except geom.InvalidGeometryError as error:
+        assert error.kind == "too_wide", error
+        magnitudes = abs(np.concatenate([r for p in result.polygons for r in p]))
+        nonzero = magnitudes[magnitudes > 0]
+        assert math.log2(nonzero.max() / nonzero.min()) > 930
+        near = _near_part(result, big)
+        far = [[r.tolist() for r in p] for p in result.polygons if float(abs(p[0]).max()) >= big / 2]
+        assert near and far
+        for part in (near, far):
+            assert geom.validate(_as_shape(part), rfc7946=True) == []
+        flat = shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in result.polygons])
+        assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
+
+
+@pytest.mark.parametrize("exponent", [12, 100, 300])
+@pytest.mark.parametrize("op", OPS)
+def test_parts_apart_from_a_huge_one_are_computed_on_their_own_grid(exponent: int, op: str) -> None:
+    # A: a small star plus a square at 10^exponent; B: a small star beside A's. The far
+    # square's box meets nothing: it passes through as given (union, xor, difference)
+    # or goes (intersection), and the small parts keep their own precision
+    rng = common.rng_for("scale", "apart", exponent, op)
+    big = 10.0**exponent
+    far = [[big, big], [2 * big, big], [2 * big, 2 * big], [big, 2 * big], [big, big]]
+    small_a = [_star(rng, (0.0, 0.0), 1.0)]
+    b = {"type": "Polygon", "coordinates": [_star(rng, (0.5, 0.25), 1.0)]}
+    a = {"type": "MultiPolygon", "coordinates": [small_a, [far]]}
+    result = getattr(geom, op)(a, b)
+    _assert_valid(result, big)
+    far_kept = [p for p in result.polygons if float(abs(p[0]).max()) >= big / 2]
+    if op == "intersection":
+        assert far_kept == []
+    else:
+        assert len(far_kept) == 1
+        assert sorted(map(tuple, far_kept[0][0].tolist())) == sorted(map(tuple, far[:-1]))
+    near = _near_part(result, big)
+    small = {"type": "Polygon", "coordinates": small_a}
+    truth = oracle.boolean_area(op, small, b)
+    error = abs(oracle.exact_area_of_output(near) - truth)
+    assert error <= FACTOR * (_perimeter(small) + _perimeter(b)) * 2.0**-52
+
+
+FAR_CASES = [(index, ratio) for kind, index, ratio in CASES if kind == "far part"]
+
+
+@pytest.mark.parametrize(("index", "ratio"), FAR_CASES)
+@pytest.mark.parametrize("op", OPS)
+def test_a_small_feature_beside_a_far_part_keeps_its_own_precision(
+    index: int, ratio: float, op: str
+) -> None:
+    # the family's far part: A's small star and B at size s, A's far triangle at s / ratio.
+    # Every operation's answer, far triangle included, is within the bound of the small
+    # stars' own coordinates of the exact truth (one grid for everything would give
+    # ratio^-1 times that)
+    a, b = _case("far part", index, ratio)
+    result = getattr(geom, op)(a, b)
+    assert checks.problems(result) == [], (index, op)
+    error, mismatch, _ = checks.oracle_errors(op, result, a, b)
+    small = {"type": "Polygon", "coordinates": a["coordinates"][0]}
+    largest = max(abs(v) for g in (small, b) for ring in g["coordinates"] for p in ring for v in p)
+    bound = FACTOR * (_perimeter(small) + _perimeter(b)) * math.ldexp(largest, -52)
+    assert error <= bound, (index, op, float(error), bound)
+    assert mismatch <= bound, (index, op, float(mismatch), bound)
+    far = a["coordinates"][1][0]
+    kept = [p for p in result.polygons if float(abs(p[0]).max()) >= abs(far[0][0]) / 2]
+    if op == "intersection":
+        assert kept == []
+    else:
+        # the far triangle passes through as given, bit for bit
+        assert [sorted(map(tuple, p[0].tolist())) for p in kept] == [sorted(map(tuple, far[:-1]))]
+
+
+@pytest.mark.parametrize("exponent", [12, 300])
+def test_union_all_keeps_a_small_part_beside_a_far_one(exponent: int) -> None:
+    # union_all([star, far square, star]): the stars' union on their own grid, the far
+    # square as given
+    rng = common.rng_for("scale", "union_all apart", exponent)
+    big = 10.0**exponent
+    far = [[big, big], [2 * big, big], [2 * big, 2 * big], [big, 2 * big], [big, big]]
+    stars = [{"type": "Polygon", "coordinates": [_star(rng, c, 1.0)]} for c in ((0, 0), (0.5, 0))]
+    square = {"type": "Polygon", "coordinates": [far]}
+    result = geom.union_all([stars[0], square, stars[1]])
+    _assert_valid(result, big)
+    near = _near_part(result, big)
+    error = abs(oracle.exact_area_of_output(near) - oracle.boolean_area("union", *stars))
+    assert error <= FACTOR * (_perimeter(stars[0]) + _perimeter(stars[1])) * 2.0**-52
+    kept = [sorted(map(tuple, p[0].tolist())) for p in result.polygons if float(abs(p[0]).max()) >= big / 2]
+    assert kept == [sorted(map(tuple, far[:-1]))]

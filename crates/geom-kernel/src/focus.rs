@@ -21,6 +21,11 @@
 //!   coordinates. An edge with both ends far beyond `D` is placed as well as its far
 //!   ends' own ulps allow, no better (the deviation is then an ulp of those ends).
 //! - The answer never reaches `D`'s edges (it lies in `C`), so no cut vertex is output.
+//!
+//! Every operation (and `union_all`) also splits the operands' polygons into [`groups`]
+//! whose boxes are apart: the answer of each group lies in its box, so each is computed
+//! on the grid fitted to it and the answers are put together; a polygon whose box meets
+//! nothing else passes through on its own grid, or goes, as the operation keeps it.
 
 use crate::grid::Grid;
 use crate::shape::RingsView;
@@ -229,6 +234,144 @@ fn crossing(inner: [f64; 2], outer: [f64; 2], axis: usize, limit: f64) -> [f64; 
     p
 }
 
+/// The polygons of every operand split into groups whose boxes are apart: groups are
+/// split where the boxes' projections on an axis leave a gap, recursively on both axes.
+/// Boxes of two groups never meet (groups may hold boxes that do not meet either: a
+/// coarsening of the connected parts is all the split needs).
+///
+/// `None` unless it pays: at least two groups, and one of them on a grid finer than the
+/// grid fitted to everything by more than `2^7` (a small part far from a huge one; see
+/// [`pays`]). Otherwise nothing changes.
+pub(crate) fn groups(operands: &[RingsView<'_>]) -> Option<Vec<Group>> {
+    let mut parts = Vec::new();
+    for (k, view) in operands.iter().enumerate() {
+        for p in 0..view.polygon_offsets.len().saturating_sub(1) {
+            let (r0, r1) = (
+                view.polygon_offsets[p] as usize,
+                view.polygon_offsets[p + 1] as usize,
+            );
+            let (s, e) = (
+                *view.ring_offsets.get(r0)? as usize,
+                *view.ring_offsets.get(r1)? as usize,
+            );
+            let rings = RingsView {
+                coords: view.coords.get(s..e)?,
+                ring_offsets: &[],
+                polygon_offsets: &[],
+            };
+            // Empty polygons take no part; a non-finite one leaves it to the ordinary path.
+            if s < e {
+                parts.push(Part {
+                    operand: k,
+                    polygon: p,
+                    bounds: Bounds::of(&rings)?,
+                });
+            }
+        }
+    }
+    let mut done = Vec::new();
+    let mut todo = vec![(parts, 0usize)];
+    while let Some((mut group, axis)) = todo.pop() {
+        let lo = |b: &Bounds| if axis == 0 { b.x0 } else { b.y0 };
+        let hi = |b: &Bounds| if axis == 0 { b.x1 } else { b.y1 };
+        group.sort_unstable_by(|p, q| lo(&p.bounds).total_cmp(&lo(&q.bounds)));
+        let mut pieces: Vec<Vec<Part>> = Vec::new();
+        let mut reach = f64::NEG_INFINITY;
+        for part in group {
+            if lo(&part.bounds) > reach || pieces.is_empty() {
+                pieces.push(Vec::new());
+            }
+            reach = reach.max(hi(&part.bounds));
+            if let Some(last) = pieces.last_mut() {
+                last.push(part);
+            }
+        }
+        let split = pieces.len() > 1;
+        for piece in pieces {
+            match (split, axis) {
+                // Split on this axis: each piece may split again on the other.
+                (true, _) => todo.push((piece, 1 - axis)),
+                // No gap on x: try y once; no gap on y either (after a split on x, or
+                // at the start): the group stays whole.
+                (false, 0) => todo.push((piece, 1)),
+                (false, _) => done.push(piece),
+            }
+        }
+    }
+    if done.len() < 2 {
+        return None;
+    }
+    let box_of = |group: &[Part]| {
+        group
+            .iter()
+            .map(|p| p.bounds)
+            .reduce(|a, b| a.union(&b))
+            .unwrap_or(Bounds {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 0.0,
+                y1: 0.0,
+            })
+    };
+    let boxes: Vec<Bounds> = done.iter().map(|g| box_of(g)).collect();
+    let whole = boxes.iter().copied().reduce(|a, b| a.union(&b))?.grid();
+    let finer = boxes.iter().any(|b| pays(&b.grid(), &whole));
+    finer.then(|| {
+        done.into_iter()
+            .map(|parts| {
+                let mut g = Group {
+                    polygons: vec![Vec::new(); operands.len()],
+                };
+                for p in parts {
+                    g.polygons[p.operand].push(p.polygon);
+                }
+                g.polygons.iter_mut().for_each(|v| v.sort_unstable());
+                g
+            })
+            .collect()
+    })
+}
+
+/// One polygon of one operand and its box.
+#[derive(Debug, Clone, Copy)]
+struct Part {
+    operand: usize,
+    polygon: usize,
+    bounds: Bounds,
+}
+
+/// Polygons of each operand (indices, increasing) whose boxes meet no other group's.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Group {
+    /// `polygons[k]`: the polygons of operand `k` in this group.
+    pub polygons: Vec<Vec<usize>>,
+}
+
+/// The polygons `polygons` of `view` (in that order) as rings of their own.
+pub(crate) fn select(view: &RingsView<'_>, polygons: &[usize]) -> OwnedRings {
+    let mut out = OwnedRings {
+        coords: Vec::new(),
+        ring_offsets: vec![0],
+        polygon_offsets: vec![0],
+    };
+    for &p in polygons {
+        let (r0, r1) = (
+            view.polygon_offsets[p] as usize,
+            view.polygon_offsets[p + 1] as usize,
+        );
+        for r in r0..r1 {
+            let (s, e) = (
+                view.ring_offsets[r] as usize,
+                view.ring_offsets[r + 1] as usize,
+            );
+            out.coords.extend_from_slice(&view.coords[s..e]);
+            out.ring_offsets.push(out.coords.len() as i64);
+        }
+        out.polygon_offsets.push(out.ring_offsets.len() as i64 - 1);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -285,5 +428,64 @@ mod tests {
         };
         let cut = clip_to(&view(&ring, &[0, 3]), &d);
         assert_eq!(cut.ring_offsets, vec![0, 0]);
+    }
+
+    /// Two polygons in one operand: a unit square at the origin and a square at `far`.
+    const SQUARES: [i64; 3] = [0, 4, 8];
+
+    fn squares(far: f64) -> [[f64; 2]; 8] {
+        [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [far, far],
+            [2.0 * far, far],
+            [2.0 * far, 2.0 * far],
+            [far, 2.0 * far],
+        ]
+    }
+
+    #[test]
+    fn a_square_far_from_a_small_one_is_a_group_of_its_own() {
+        let coords = squares(1e300);
+        let a = RingsView {
+            coords: &coords,
+            ring_offsets: &SQUARES,
+            polygon_offsets: &[0, 1, 2],
+        };
+        let triangle = [[0.5, 0.5], [3.0, 0.5], [0.5, 3.0]];
+        let b = view(&triangle, &[0, 3]);
+        let mut found = groups(&[a, b]).unwrap();
+        found.sort_by_key(|g| g.polygons[0].clone());
+        let want = [vec![vec![0], vec![0]], vec![vec![1], vec![]]];
+        assert_eq!(found.iter().map(|g| &g.polygons).collect::<Vec<_>>(), want.iter().collect::<Vec<_>>());
+        let picked = select(&a, &found[1].polygons[0]);
+        assert_eq!(picked.coords, coords[4..].to_vec());
+        assert_eq!((picked.ring_offsets, picked.polygon_offsets), (vec![0, 4], vec![0, 1]));
+    }
+
+    #[test]
+    fn no_groups_when_the_grid_would_not_change_or_nothing_is_apart() {
+        // Apart, but the far square at 100 leaves the unit square's grid within 2^7.
+        let near = squares(100.0);
+        let a = RingsView {
+            coords: &near,
+            ring_offsets: &SQUARES,
+            polygon_offsets: &[0, 1, 2],
+        };
+        assert_eq!(groups(&[a]), None);
+        // Far, but a huge triangle's box holds both squares: one group.
+        let far = squares(1e300);
+        let a = RingsView {
+            coords: &far,
+            ring_offsets: &SQUARES,
+            polygon_offsets: &[0, 1, 2],
+        };
+        let huge = [[-1.0, -1.0], [1e301, -1.0], [-1.0, 1e301]];
+        assert_eq!(groups(&[a, view(&huge, &[0, 3])]), None);
+        // A non-finite coordinate is left to the ordinary path, which reports it.
+        let nan = [[f64::NAN, 0.0], [1.0, 0.0], [1.0, 1.0]];
+        assert_eq!(groups(&[a, view(&nan, &[0, 3])]), None);
     }
 }

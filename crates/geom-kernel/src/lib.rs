@@ -290,6 +290,11 @@ pub fn boolean_many(
     options: &Options,
 ) -> Result<Vec<Output>> {
     let operands = [*subject, *clip];
+    if let Some(groups) = groups_of(&operands, options)? {
+        return grouped(&operands, &groups, ops.len(), |group| {
+            boolean_many(ops, &group[0], &group[1], &Options::default())
+        });
+    }
     if options.grid_size.is_none() && ops.iter().all(|&op| op == BoolOp::Intersection) {
         if let Some(d) = focus::intersection_focus(&subject.rings, &clip.rings) {
             return focused_intersection(ops, &operands, &d);
@@ -298,6 +303,81 @@ pub fn boolean_many(
     let grid = grid_for(&operands, options)?;
     let (grid_ops, degenerate) = on_grid(&operands, &grid)?;
     overlay_outputs(ops, grid_ops, &grid, &degenerate)
+}
+
+/// Each group's polygons (see [`focus::groups`]) as operands of their own, given to
+/// `compute`, and its `answers` answers put together: groups' boxes are apart, so their
+/// answers are too, and together they are the answer. Each group is computed on the grid
+/// fitted to it; locations name the whole operands' polygons.
+fn grouped(
+    operands: &[Operand<'_>],
+    groups: &[focus::Group],
+    answers: usize,
+    compute: impl Fn(&[Operand<'_>]) -> Result<Vec<Output>>,
+) -> Result<Vec<Output>> {
+    let mut outs: Vec<Output> = (0..answers)
+        .map(|_| Output {
+            polygons: MultiPolygon {
+                coords: Vec::new(),
+                ring_offsets: vec![0],
+                polygon_offsets: vec![0],
+            },
+            grid_unit: 0.0,
+            degenerate: Vec::new(),
+        })
+        .collect();
+    for group in groups {
+        let rings: Vec<focus::OwnedRings> = operands
+            .iter()
+            .zip(&group.polygons)
+            .map(|(o, polygons)| focus::select(&o.rings, polygons))
+            .collect();
+        let parts: Vec<Operand<'_>> = rings
+            .iter()
+            .zip(operands)
+            .map(|(r, o)| Operand {
+                rings: r.view(),
+                fill: o.fill,
+            })
+            .collect();
+        for (out, part) in outs.iter_mut().zip(compute(&parts)?) {
+            let polygons = &mut out.polygons;
+            let (points, rings) = (
+                polygons.coords.len() as i64,
+                polygons.ring_offsets.len() as i64 - 1,
+            );
+            polygons.coords.extend_from_slice(&part.polygons.coords);
+            polygons
+                .ring_offsets
+                .extend(part.polygons.ring_offsets[1..].iter().map(|&o| o + points));
+            polygons.polygon_offsets.extend(
+                part.polygons.polygon_offsets[1..]
+                    .iter()
+                    .map(|&o| o + rings),
+            );
+            out.grid_unit = out.grid_unit.max(part.grid_unit);
+            out.degenerate
+                .extend(part.degenerate.iter().map(|&here| Location {
+                    polygon: here.polygon.map(|p| group.polygons[here.operand][p]),
+                    ..here
+                }));
+        }
+    }
+    Ok(outs)
+}
+
+/// The groups of box-apart polygons worth computing on grids of their own (see
+/// [`focus::groups`]), after the offsets they index by are checked; `None` on a given
+/// grid.
+fn groups_of(operands: &[Operand<'_>], options: &Options) -> Result<Option<Vec<focus::Group>>> {
+    if options.grid_size.is_some() {
+        return Ok(None);
+    }
+    for (k, o) in operands.iter().enumerate() {
+        let _ = o.rings.rings(k)?;
+    }
+    let views: Vec<RingsView<'_>> = operands.iter().map(|o| o.rings).collect();
+    Ok(focus::groups(&views))
 }
 
 /// The intersection computed on the grid of the box `d` around the operands' common box
@@ -383,6 +463,14 @@ fn overlay_outputs(
 /// assert_eq!(out.polygons.len(), 1);
 /// ```
 pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> {
+    if let Some(groups) = groups_of(operands, options)? {
+        let mut outs = grouped(operands, &groups, 1, |group| {
+            Ok(vec![union_all(group, &Options::default())?])
+        })?;
+        return outs
+            .pop()
+            .ok_or_else(|| GeomError::Internal("one result expected".into()));
+    }
     let grid = grid_for(operands, options)?;
     let (ops, degenerate) = on_grid(operands, &grid)?;
     let polys = union_all_grid(ops)?;
