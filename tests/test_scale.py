@@ -191,24 +191,32 @@ def _as_shape(polygons: list[list[Any]]) -> dict[str, Any]:
     return {"type": "MultiPolygon", "coordinates": [[[*r, r[0]] for r in p] for p in polygons]}
 
 
+def _span_bits(result: geom.Shape) -> float:
+    """``log2`` of the answer's largest nonzero coordinate magnitude over its smallest."""
+    magnitudes = np.abs(np.concatenate([r for p in result.polygons for r in p]))
+    nonzero = magnitudes[magnitudes > 0]
+    return math.log2(float(nonzero.max()) / float(nonzero.min()))
+
+
 def _assert_valid(result: geom.Shape, big: float) -> None:
     """The answer is valid by shapely and geom; where its magnitudes span more than the
-    exact validator's ``2^930``, geom refuses it as ``too_wide`` and judges its near and
-    far parts (boxes apart, so the whole is valid when both are) on their own."""
-    try:
+    exact validator's ``2^930`` (the cases here are far from that edge), geom refuses it
+    as ``too_wide`` and judges its near and far parts (boxes apart, so the whole is
+    valid when both are) on their own."""
+    if _span_bits(result) < 929:
         assert checks.problems(result) == []
-    except geom.InvalidGeometryError as error:
-        assert error.kind == "too_wide", error
-        magnitudes = abs(np.concatenate([r for p in result.polygons for r in p]))
-        nonzero = magnitudes[magnitudes > 0]
-        assert math.log2(nonzero.max() / nonzero.min()) > 930
-        near = _near_part(result, big)
-        far = [[r.tolist() for r in p] for p in result.polygons if float(abs(p[0]).max()) >= big / 2]
-        assert near and far
-        for part in (near, far):
-            assert geom.validate(_as_shape(part), rfc7946=True) == []
-        flat = shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in result.polygons])
-        assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
+        return
+    with pytest.raises(geom.InvalidGeometryError, match="too wide") as caught:
+        geom.validate(result)
+    assert caught.value.kind == "too_wide"
+    near = _near_part(result, big)
+    far = [[r.tolist() for r in p] for p in result.polygons if float(abs(p[0]).max()) >= big / 2]
+    assert near, "the near part is there"
+    assert far, "the far part is there"
+    for part in (near, far):
+        assert geom.validate(_as_shape(part), rfc7946=True) == []
+    flat = shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in result.polygons])
+    assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
 
 
 @pytest.mark.parametrize("exponent", [12, 100, 300])
@@ -243,25 +251,29 @@ FAR_CASES = [(index, ratio) for kind, index, ratio in CASES if kind == "far part
 
 @pytest.mark.parametrize(("index", "ratio"), FAR_CASES)
 @pytest.mark.parametrize("op", OPS)
+@pytest.mark.parametrize("far_in", ["a", "b"])
 def test_a_small_feature_beside_a_far_part_keeps_its_own_precision(
-    index: int, ratio: float, op: str
+    index: int, ratio: float, op: str, far_in: str
 ) -> None:
-    # the family's far part: A's small star and B at size s, A's far triangle at s / ratio.
-    # Every operation's answer, far triangle included, is within the bound of the small
-    # stars' own coordinates of the exact truth (one grid for everything would give
-    # ratio^-1 times that)
-    a, b = _case("far part", index, ratio)
+    # the family's far part: one operand a small star plus a far triangle at s / ratio,
+    # the other a small star of size s. Every operation's answer, far triangle included,
+    # is within the bound of the small stars' own coordinates of the exact truth (one
+    # grid for everything would give 1 / ratio times that)
+    with_far, other = _case("far part", index, ratio)
+    a, b = (with_far, other) if far_in == "a" else (other, with_far)
     result = getattr(geom, op)(a, b)
     assert checks.problems(result) == [], (index, op)
     error, mismatch, _ = checks.oracle_errors(op, result, a, b)
-    small = {"type": "Polygon", "coordinates": a["coordinates"][0]}
-    largest = max(abs(v) for g in (small, b) for ring in g["coordinates"] for p in ring for v in p)
-    bound = FACTOR * (_perimeter(small) + _perimeter(b)) * math.ldexp(largest, -52)
+    small = {"type": "Polygon", "coordinates": with_far["coordinates"][0]}
+    largest = max(
+        abs(v) for g in (small, other) for ring in g["coordinates"] for p in ring for v in p
+    )
+    bound = FACTOR * (_perimeter(small) + _perimeter(other)) * math.ldexp(largest, -52)
     assert error <= bound, (index, op, float(error), bound)
     assert mismatch <= bound, (index, op, float(mismatch), bound)
-    far = a["coordinates"][1][0]
+    far = with_far["coordinates"][1][0]
     kept = [p for p in result.polygons if float(abs(p[0]).max()) >= abs(far[0][0]) / 2]
-    if op == "intersection":
+    if op == "intersection" or (op == "difference" and far_in == "b"):
         assert kept == []
     else:
         # the far triangle passes through as given, bit for bit
@@ -282,5 +294,9 @@ def test_union_all_keeps_a_small_part_beside_a_far_one(exponent: int) -> None:
     near = _near_part(result, big)
     error = abs(oracle.exact_area_of_output(near) - oracle.boolean_area("union", *stars))
     assert error <= FACTOR * (_perimeter(stars[0]) + _perimeter(stars[1])) * 2.0**-52
-    kept = [sorted(map(tuple, p[0].tolist())) for p in result.polygons if float(abs(p[0]).max()) >= big / 2]
+    kept = [
+        sorted(map(tuple, p[0].tolist()))
+        for p in result.polygons
+        if float(abs(p[0]).max()) >= big / 2
+    ]
     assert kept == [sorted(map(tuple, far[:-1]))]

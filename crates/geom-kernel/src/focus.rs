@@ -459,10 +459,16 @@ mod tests {
         let mut found = groups(&[a, b]).unwrap();
         found.sort_by_key(|g| g.polygons[0].clone());
         let want = [vec![vec![0], vec![0]], vec![vec![1], vec![]]];
-        assert_eq!(found.iter().map(|g| &g.polygons).collect::<Vec<_>>(), want.iter().collect::<Vec<_>>());
+        assert_eq!(
+            found.iter().map(|g| &g.polygons).collect::<Vec<_>>(),
+            want.iter().collect::<Vec<_>>()
+        );
         let picked = select(&a, &found[1].polygons[0]);
         assert_eq!(picked.coords, coords[4..].to_vec());
-        assert_eq!((picked.ring_offsets, picked.polygon_offsets), (vec![0, 4], vec![0, 1]));
+        assert_eq!(
+            (picked.ring_offsets, picked.polygon_offsets),
+            (vec![0, 4], vec![0, 1])
+        );
     }
 
     #[test]
