@@ -430,8 +430,15 @@ mod tests {
         assert_eq!(cut.ring_offsets, vec![0, 0]);
     }
 
-    /// Two polygons in one operand: a unit square at the origin and a square at `far`.
-    const SQUARES: [i64; 3] = [0, 4, 8];
+    /// Two polygons in one operand: a unit square at the origin and a square at `far`
+    /// (the coordinates of [`squares`]).
+    fn two_squares(coords: &[[f64; 2]; 8]) -> RingsView<'_> {
+        RingsView {
+            coords,
+            ring_offsets: &[0, 4, 8],
+            polygon_offsets: &[0, 1, 2],
+        }
+    }
 
     fn squares(far: f64) -> [[f64; 2]; 8] {
         [
@@ -449,11 +456,7 @@ mod tests {
     #[test]
     fn a_square_far_from_a_small_one_is_a_group_of_its_own() {
         let coords = squares(1e300);
-        let a = RingsView {
-            coords: &coords,
-            ring_offsets: &SQUARES,
-            polygon_offsets: &[0, 1, 2],
-        };
+        let a = two_squares(&coords);
         let triangle = [[0.5, 0.5], [3.0, 0.5], [0.5, 3.0]];
         let b = view(&triangle, &[0, 3]);
         let mut found = groups(&[a, b]).unwrap();
@@ -475,19 +478,11 @@ mod tests {
     fn no_groups_when_the_grid_would_not_change_or_nothing_is_apart() {
         // Apart, but the far square at 100 leaves the unit square's grid within 2^7.
         let near = squares(100.0);
-        let a = RingsView {
-            coords: &near,
-            ring_offsets: &SQUARES,
-            polygon_offsets: &[0, 1, 2],
-        };
+        let a = two_squares(&near);
         assert_eq!(groups(&[a]), None);
         // Far, but a huge triangle's box holds both squares: one group.
         let far = squares(1e300);
-        let a = RingsView {
-            coords: &far,
-            ring_offsets: &SQUARES,
-            polygon_offsets: &[0, 1, 2],
-        };
+        let a = two_squares(&far);
         let huge = [[-1.0, -1.0], [1e301, -1.0], [-1.0, 1e301]];
         assert_eq!(groups(&[a, view(&huge, &[0, 3])]), None);
         // A non-finite coordinate is left to the ordinary path, which reports it.
