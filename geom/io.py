@@ -185,12 +185,12 @@ def to_geojson(
     coords, ring_offsets, polygon_offsets : ndarray
         The layout, rings open (the closing vertex is added here).
     precision : int, optional
-        Compute the rings again on the grid ``10**-precision`` (snap rounding and
-        re-noding, see :func:`geom.Shape.to_geojson`) and write that: valid output
-        whose coordinates have at most ``precision`` decimals (but for the rare
-        vertices a re-node adds, a few ulps from the grid). Rings that collapse warn
-        with :class:`~geom.DegenerateGeometryWarning`. 3D rings are rounded as they
-        are: their grid is in their plane.
+        3D rings only: coordinates rounded to ``precision`` decimals (their grid is
+        in their plane). 2D rings at a precision are computed again by the kernel on
+        the grid ``10**-precision`` so that they stay valid: that is
+        :meth:`geom.Shape.to_geojson` (or :meth:`geom.Shape.at_precision`), and here
+        it is a ``ValueError`` that says so, since this module sits below the kernel's
+        seam.
     arrays : bool, default False
         Give each ring as a (k, 2) or (k, 3) numpy array instead of nested lists:
         several times faster to serialize with :func:`dumps` (orjson), for large
@@ -206,9 +206,9 @@ def to_geojson(
     >>> coords = np.array([[0, 0], [1, 0], [1, 1]], dtype=float)
     >>> to_geojson(coords, np.array([0, 3]), np.array([0, 1]))
     {'type': 'MultiPolygon', 'coordinates': [[[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 0.0]]]]}
-    >>> to_geojson(np.array([[0.123, 0.0], [1, 0], [1, 1]]), np.array([0, 3]),
+    >>> to_geojson(np.array([[0.123, 0.0, 2.0], [1, 0, 2], [1, 1, 2]]), np.array([0, 3]),
     ...            np.array([0, 1]), precision=1)["coordinates"][0][0][0]
-    [0.1, 0.0]
+    [0.1, 0.0, 2.0]
     """
     if precision is not None and (isinstance(precision, bool) or not isinstance(precision, int)):
         raise TypeError(f"precision must be an int or None, got {precision!r}")
@@ -216,17 +216,11 @@ def to_geojson(
     ring_offsets = np.asarray(ring_offsets, dtype=np.int64)
     polygon_offsets = np.asarray(polygon_offsets, dtype=np.int64)
     if precision is not None and coords.ndim == 2 and coords.shape[1] == 2:
-        # The core builds on this module: imported here, where it is needed.
-        from geom.core import Shape
-
-        snapped = Shape(coords, ring_offsets, polygon_offsets).at_precision(precision, stacklevel=2)
-        stored = snapped.input_layout
-        coords, ring_offsets, polygon_offsets = (
-            stored.coords,
-            stored.ring_offsets,
-            stored.polygon_offsets,
+        raise ValueError(
+            "precision on 2D rings is computed by the kernel, so that the rings written "
+            "stay valid: use geom.Shape(coords, ring_offsets, polygon_offsets)"
+            f".to_geojson(precision={precision})"
         )
-        precision = None
     rings = _closed_rings(coords, ring_offsets, precision, arrays)
     starts = polygon_offsets.tolist()
     polygons = [rings[starts[p] : starts[p + 1]] for p in range(len(starts) - 1)]

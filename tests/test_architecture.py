@@ -240,3 +240,27 @@ def test_benchmarks_do_not_import_the_tests() -> None:
                 modules = [alias.name for alias in node.names]
             for module in modules:
                 assert module.split(".")[0] != "tests", f"{path.name}: {ast.unparse(node)}"
+
+
+#: The modules the core builds on: they import no part of geom but ``geom.errors``.
+FOUNDATIONS = ["geom/errors.py", "geom/io.py", "geom/plane.py", "geom/index.py"]
+
+
+def geom_imports(source: str) -> set[str]:
+    """Every ``geom`` module a module imports, anywhere in it (functions included).
+
+    >>> sorted(geom_imports("from geom.errors import E\\ndef f():\\n import geom.core"))
+    ['geom.core', 'geom.errors']
+    """
+    found = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("geom"):
+            found.add(node.module)
+        elif isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.split(".")[0] == "geom"}
+    return found
+
+
+@pytest.mark.parametrize("path", FOUNDATIONS)
+def test_the_foundations_import_nothing_above_them(path: str) -> None:
+    assert geom_imports((ROOT / path).read_text()) <= {"geom.errors"}, path

@@ -356,13 +356,16 @@ def test_to_geojson_closes_rings_and_nests_polygons() -> None:
 
 
 def test_to_geojson_precision_and_negative_zero() -> None:
-    coords = np.array([[-0.0001, 0.123456], [1.98765, 0.0], [1.0, 1.0]])
+    coords = np.array([[-0.0001, 0.123456, 1.0], [1.98765, 0.0, 1.0], [1.0, 1.0, 1.0]])
     out = to_geojson(coords, np.array([0, 3]), np.array([0, 1]), precision=2)
     ring = out["coordinates"][0][0]
-    assert ring == [[0.0, 0.12], [1.99, 0.0], [1.0, 1.0], [0.0, 0.12]]
+    assert ring == [[0.0, 0.12, 1.0], [1.99, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 0.12, 1.0]]
     assert math.copysign(1.0, ring[0][0]) == 1.0  # no "-0.0" in the output
     with pytest.raises(TypeError):
         to_geojson(coords, np.array([0, 3]), np.array([0, 1]), precision=1.5)  # type: ignore[arg-type]
+    # 2D rings at a precision are the kernel's to compute (Shape.to_geojson), never rounded
+    with pytest.raises(ValueError, match=r"Shape\(coords, ring_offsets, polygon_offsets\)"):
+        to_geojson(coords[:, :2], np.array([0, 3]), np.array([0, 1]), precision=2)
 
 
 def test_to_geojson_empty_and_3d() -> None:
@@ -386,8 +389,8 @@ def test_round_trip() -> None:
 def test_to_geojson_arrays_serialize_the_same() -> None:
     coords = np.array([[0, 0], [4, 0], [4, 4], [0, 4], [1, 1], [1, 3], [3, 3]], dtype=float)
     rings, polygons = np.array([0, 4, 7]), np.array([0, 2])
-    as_lists = to_geojson(coords, rings, polygons, precision=3)
-    as_arrays = to_geojson(coords, rings, polygons, precision=3, arrays=True)
+    as_lists = to_geojson(coords, rings, polygons)
+    as_arrays = to_geojson(coords, rings, polygons, arrays=True)
     assert all(isinstance(r, np.ndarray) for r in as_arrays["coordinates"][0])
     assert dumps(as_arrays) == dumps(as_lists)
     assert orjson.loads(dumps(as_arrays)) == as_lists

@@ -1,10 +1,10 @@
 """``precision=N``: computed on the grid 10^-N, valid as written, area of what is written.
 
 Every door: :meth:`geom.Shape.to_geojson` / :meth:`geom.Shape.at_precision`,
-:func:`geom.io.to_geojson`, the layer writer of the CLI (``--precision``) and the
-single-result features of the CLI and the service. The written GeoJSON is read back
-with shapely, independently of geom: it must be valid, and its area must be the
-``area`` reported.
+:func:`geom.io.to_geojson` (3D only; for 2D it names the Shape call), the layer
+writer of the CLI (``--precision``) and the single-result features of the CLI and the
+service. The written GeoJSON is read back with shapely, independently of geom: it
+must be valid, and its area must be the ``area`` reported.
 """
 
 from __future__ import annotations
@@ -97,8 +97,8 @@ def test_to_geojson_computes_on_the_decimal_grid() -> None:
     assert len(out["coordinates"]) == 1
     assert a.at_precision(2).area == pytest.approx(shape.area, rel=1e-15) == 2.0
     flat = a.at_precision(2)
-    via_io = to_geojson(flat.coords, flat.ring_offsets, flat.polygon_offsets, precision=2)
-    assert via_io == flat.to_geojson()
+    # what is written is the snapped shape's own coordinates
+    assert to_geojson(flat.coords, flat.ring_offsets, flat.polygon_offsets) == out
 
 
 def test_a_collapsing_ring_warns() -> None:
