@@ -92,8 +92,7 @@ def plane_polygons(result: geom.Shape) -> list[list[np.ndarray]]:
     coordinate once more: a sub-ulp sliver cannot survive that exactly)."""
     if result.dimension == 2:
         return result.polygons
-    normal = result._normalized()
-    plane, rings, polys = normal._plane_coords, normal._ring_offsets, normal._polygon_offsets
+    plane, rings, polys = result.plane_coordinates, result.ring_offsets, result.polygon_offsets
     assert plane is not None, "a 3D result keeps its plane coordinates"
     return [
         [plane[rings[r] : rings[r + 1]] for r in range(polys[p], polys[p + 1])]

@@ -194,6 +194,33 @@ class Shape:
         return computed.overlay.dropped
 
     @property
+    def plane_coordinates(self) -> NDArray[np.float64] | None:
+        """For a 3D shape, the normalized rings' coordinates in its plane frame, ``(n, 2)``
+        and aligned with :attr:`coords` (for a result, the kernel's exact answer in the
+        plane, before the lift to 3D rounds it); ``None`` for a 2D shape.
+
+        Examples
+        --------
+        >>> import geom
+        >>> square = [[0, 0, 5], [1, 0, 5], [1, 1, 5], [0, 1, 5]]
+        >>> flat = geom.shape({"type": "Polygon", "coordinates": [square]}).plane_coordinates
+        >>> flat.shape
+        (4, 2)
+        >>> triangle = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1]]]}
+        >>> geom.shape(triangle).plane_coordinates is None
+        True
+        """
+        if self.dimension == 2:
+            return None
+        normal = self._normalized()
+        if normal._plane_coords is not None:
+            return normal._plane_coords
+        frame = normal.frame
+        if frame is None or not len(normal._coords):
+            return np.empty((0, 2))
+        return lift.flatten(normal._coords, frame)
+
+    @property
     def input_layout(self) -> Layout:
         """The rings as given (not normalized), in the flat layout, with the JSON path
         of each polygon when the shape was read from GeoJSON.
