@@ -403,10 +403,8 @@ fn focused_intersection(
     operands: &[Operand<'_>; 2],
     d: &focus::Bounds,
 ) -> Result<Vec<Output>> {
-    // The offsets are checked before the clip indexes by them.
-    for (k, o) in operands.iter().enumerate() {
-        let _ = o.rings.rings(k)?;
-    }
+    // The clip indexes by the offsets: `groups_of`, which `boolean_many` runs first on
+    // the same operands whenever it can come here (no grid size), has checked them.
     let cut = operands.map(|o| focus::clip_to(&o.rings, d));
     let focused = [0, 1].map(|k| Operand {
         rings: cut[k].view(),
