@@ -49,11 +49,15 @@ fn to_multipolygon(polys: &GridPolygons, grid: &Grid) -> MultiPolygon {
 /// fitted unit (`2^-61` of the maximum, see [`crate::grid`]); where a sign changed it
 /// nodes the spot, with new vertices within an ulp of the old.
 pub(crate) fn to_valid_multipolygon(polys: &GridPolygons, grid: &Grid) -> Result<MultiPolygon> {
-    let max = polys.iter().flatten().flatten().fold(0u64, |m, p| {
-        m.max(p.x.unsigned_abs()).max(p.y.unsigned_abs())
-    });
     let image = to_multipolygon(polys, grid);
-    if grid.is_exact(max) {
+    // A power-of-two grid is exact at any size, so only other grids read the answer's
+    // largest coordinate (a pass over every point the default grid need not make).
+    let largest = || {
+        polys.iter().flatten().flatten().fold(0u64, |m, p| {
+            m.max(p.x.unsigned_abs()).max(p.y.unsigned_abs())
+        })
+    };
+    if grid.is_exact(u64::MAX) || grid.is_exact(largest()) {
         return Ok(image);
     }
     let view = RingsView {
