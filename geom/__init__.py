@@ -96,9 +96,11 @@ __all__ = [
     "boolean",
     "boolean_outcome",
     "difference",
+    "dissolve",
     "intersection",
     "intervals",
     "operation_name",
+    "overlay",
     "plane",
     "shape",
     "symmetric_difference",
@@ -283,7 +285,16 @@ def union_all_outcome(
     >>> geom.union_all_outcome([needle]).degenerate_rings()[0].operand
     0
     """
-    return operations.union_all(shapes, fill_rule, grid_size, "ignore")
+    return operations.union_all(_geometries(shapes), fill_rule, grid_size, "ignore")
+
+
+def _geometries(shapes: Iterable[Any]) -> Iterable[Any]:
+    """A GeoDataFrame's geometry column (iterating a frame gives its column names);
+    anything else (a GeoSeries, a shapely array, a list) as it is."""
+    if hasattr(shapes, "columns") and hasattr(shapes, "geometry"):
+        geometry: Iterable[Any] = shapes.geometry
+        return geometry
+    return shapes
 
 
 def operation_name(op: str) -> str:
@@ -433,8 +444,10 @@ def union_all(
     Parameters
     ----------
     shapes : iterable of shape-like
-        Anything :func:`shape` accepts, each. An empty iterable gives an
-        empty Shape. Errors name the operand by its position (``shapes[2]``).
+        Anything :func:`shape` accepts, each: a list, a ``geopandas.GeoSeries``
+        or an array of shapely geometries (a GeoDataFrame gives its geometry
+        column). An empty iterable gives an empty Shape. Errors name the
+        operand by its position (``shapes[2]``).
     fill_rule, grid_size, on_degenerate
         As in :func:`boolean`; a degenerate ring's ``error.operand`` is its
         position in ``shapes``.
@@ -453,7 +466,7 @@ def union_all(
     >>> merged.area, len(merged), merged.vertex_count
     (3.0, 1, 4)
     """
-    return operations.union_all(shapes, fill_rule, grid_size, on_degenerate).result()
+    return operations.union_all(_geometries(shapes), fill_rule, grid_size, on_degenerate).result()
 
 
 def validate(obj: Any, *, rfc7946: bool = False, max_problems: int | None = None) -> Problems:
@@ -540,3 +553,49 @@ def validate(obj: Any, *, rfc7946: bool = False, max_problems: int | None = None
             more += some.more
         return Problems(found, more)
     return operations.validate(obj, rfc7946, max_problems)
+
+
+def overlay(df1: Any, df2: Any, how: str = "intersection", **options: Any) -> Any:
+    """Overlay two GeoDataFrames of polygons, as ``geopandas.overlay`` does, computed by geom.
+
+    The same ``how`` values, columns, suffixes, row order and index as geopandas;
+    every piece valid. Needs ``pip install 'geom[geopandas]'``; see
+    :func:`geom.frames.overlay` for the options. For GeoJSON feature lists, see
+    :func:`geom.layer.overlay`.
+
+    Examples
+    --------
+    >>> import geom, geopandas
+    >>> from shapely.geometry import box
+    >>> a = geopandas.GeoDataFrame({"v": [1]}, geometry=[box(0, 0, 2, 2)])
+    >>> b = geopandas.GeoDataFrame({"v": [2]}, geometry=[box(1, 1, 3, 3)])
+    >>> out = geom.overlay(a, b, how="intersection")
+    >>> out[["v_1", "v_2"]].values.tolist(), out.area.tolist()
+    ([[1, 2]], [1.0])
+    """
+    from geom import frames  # geopandas is optional: imported on first use
+
+    return frames.overlay(df1, df2, how, **options)
+
+
+def dissolve(df: Any, by: Any = None, aggfunc: Any = "first", **options: Any) -> Any:
+    """Dissolve a GeoDataFrame by group, as ``GeoDataFrame.dissolve`` does, computed by geom.
+
+    The other columns are aggregated by ``aggfunc`` as pandas does (the names of
+    :mod:`geom.aggregate`, ``"list"`` included); each group's geometry is the
+    :func:`union_all` of its rows. Needs ``pip install 'geom[geopandas]'``; see
+    :func:`geom.frames.dissolve` for the options.
+
+    Examples
+    --------
+    >>> import geom, geopandas
+    >>> from shapely.geometry import box
+    >>> df = geopandas.GeoDataFrame({"zone": ["a", "a"], "pop": [2, 3]},
+    ...     geometry=[box(0, 0, 1, 1), box(1, 0, 2, 1)])
+    >>> out = geom.dissolve(df, by="zone", aggfunc="sum")
+    >>> out["pop"].tolist(), out.area.tolist()
+    ([5], [2.0])
+    """
+    from geom import frames
+
+    return frames.dissolve(df, by, aggfunc, **options)

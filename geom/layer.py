@@ -13,7 +13,7 @@ Operations, all returning a new layer:
     feature's properties and id kept (one result per feature, empty or not).
 :func:`dissolve`
     The union of all features, or of the features with the same value of a
-    property.
+    property, the other properties aggregated (:mod:`geom.aggregate`).
 :func:`overlay`
     Feature by feature, like ``geopandas.overlay``: ``intersection`` (the
     pairwise intersections, properties of both), ``union`` (those, plus the
@@ -59,6 +59,7 @@ import orjson
 from numpy.typing import NDArray
 
 from geom import core
+from geom.aggregate import Aggregation, aggregate
 from geom.core import Shape, check_fill_rule
 from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
 from geom.index import BoxIndex
@@ -442,30 +443,42 @@ def dissolve(
     features: Sequence[Feature],
     by: str | None = None,
     *,
+    agg: Aggregation | None = None,
     grid_size: float | None = None,
     on_progress: Progress | None = None,
 ) -> list[Feature]:
-    """The union of all features, or one union per value of property ``by``.
+    """The union of all features, or one union per value of property ``by``,
+    with the other properties aggregated, as ``GeoDataFrame.dissolve`` does.
 
-    Groups come in the order their values first appear; features without the
-    property (or with ``null``) form the group of ``null``. Each result's
-    properties are ``{by: value}`` (``{}`` without ``by``).
+    Groups are sorted by their value (numbers, then strings, then other JSON
+    values by their text); features without the property (or with ``null``)
+    form the group of ``null``, last. Each result's properties are ``{by:
+    value}`` followed by every other property of the layer (in order of first
+    appearance), aggregated over the group by ``agg`` (default: the first
+    value that is not null; see :mod:`geom.aggregate`).
 
     Raises
     ------
     ValueError
-        No feature has the property ``by`` (a misspelt name, most likely).
+        No feature has the property ``by`` (a misspelt name, most likely); an
+        aggregation does not apply to a group's values (the message names the
+        property and the group).
 
     Examples
     --------
-    >>> square = lambda x, kind: {"type": "Feature", "properties": {"kind": kind}, "geometry": {
-    ...     "type": "Polygon", "coordinates": [[[x, 0], [x + 1, 0], [x + 1, 1], [x, 1]]]}}
-    >>> layer, _ = normalized(read_features([square(0, "a"), square(1, "a"), square(5, "b")]))
+    >>> square = lambda x, kind, pop: {"type": "Feature", "properties": {"kind": kind, "pop": pop},
+    ...     "geometry": {"type": "Polygon",
+    ...                  "coordinates": [[[x, 0], [x + 1, 0], [x + 1, 1], [x, 1]]]}}
+    >>> rows = [square(5, "b", 1), square(0, "a", 2), square(1, "a", 3)]
+    >>> layer, _ = normalized(read_features(rows))
     >>> [(f.properties, f.shape.area, len(f.shape)) for f in dissolve(layer, "kind")]
-    [({'kind': 'a'}, 2.0, 1), ({'kind': 'b'}, 1.0, 1)]
+    [({'kind': 'a', 'pop': 2}, 2.0, 1), ({'kind': 'b', 'pop': 1}, 1.0, 1)]
+    >>> [f.properties for f in dissolve(layer, "kind", agg=Aggregation.parse(["pop=sum"]))]
+    [{'kind': 'a', 'pop': 5}, {'kind': 'b', 'pop': 1}]
     """
     grid = core.check_grid_size(grid_size)
-    groups: dict[bytes, tuple[Any, list[Shape]]] = {}
+    spec = agg if agg is not None else Aggregation()
+    groups: dict[bytes, tuple[Any, list[Feature]]] = {}
     found = by is None
     for feature in features:
         value = None
@@ -473,21 +486,42 @@ def dissolve(
             value = feature.properties[by]
             found = True
         key = orjson.dumps(value, option=orjson.OPT_SORT_KEYS)
-        groups.setdefault(key, (value, []))[1].append(feature.region)
+        groups.setdefault(key, (value, []))[1].append(feature)
     if not found:
         raise ValueError(f"no feature has the property {by!r}")
+    columns = [column for column in _columns(features) if column != by]
+    ordered = sorted(groups.items(), key=lambda item: _group_order(item[1][0], item[0]))
     out: list[Feature] = []
-    for done, (value, shapes) in enumerate(groups.values(), 1):
+    for done, (_, (value, members)) in enumerate(ordered, 1):
+        where = f"the features with {by} = {value!r}" if by is not None else "the features"
+        shapes = [f.region for f in members if not f.region.is_empty]
         try:
-            union = core.union_all([s for s in shapes if not s.is_empty], None, grid).shape
+            union = core.union_all(shapes, None, grid).shape
         except InvalidGeometryError as error:
-            where = f"the features with {by} = {value!r}" if by is not None else "the features"
             raise _located(error, where) from None
         properties = {by: value} if by is not None else {}
+        for column in columns:
+            values = [(f.properties or {}).get(column) for f in members]
+            try:
+                properties[column] = aggregate(spec.name_for(column), values)
+            except ValueError as error:
+                raise ValueError(f"property {column!r} of {where}: {error}") from None
         out.append(Feature(done - 1, None, properties, shape=union))
         if on_progress is not None:
             on_progress(done, len(groups))
     return out
+
+
+def _group_order(value: Any, key: bytes) -> tuple[int, Any]:
+    """Where a group goes: numbers by value, then strings, then other values by their
+    JSON text, then null (pandas puts missing keys last too, with ``dropna=False``)."""
+    if value is None:
+        return (3, b"")
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return (0, value)
+    if isinstance(value, str):
+        return (1, value)
+    return (2, key)
 
 
 def overlay(

@@ -109,11 +109,58 @@ def test_dissolve(runner: CliRunner) -> None:
     result = runner.invoke(cli, ["dissolve", SQUARES])
     assert result.exit_code == 0, result.output
     (merged,) = features(result.stdout)
-    assert merged["properties"] == {}
+    assert merged["properties"] == {"name": "s0", "kind": "x"}  # the first values
     assert area(merged) == 8.0
     result = runner.invoke(cli, ["dissolve", SQUARES, "--by", "kind", "--ndjson"])
     out = features(result.stdout)
-    assert [(f["properties"], area(f)) for f in out] == [({"kind": "x"}, 7.0), ({"kind": "y"}, 1.0)]
+    assert [(f["properties"], area(f)) for f in out] == [
+        ({"kind": "x", "name": "s0"}, 7.0),
+        ({"kind": "y", "name": "s2"}, 1.0),
+    ]
+
+
+@pytest.mark.parametrize(
+    ("agg", "names"),
+    [
+        (["list"], [["s0", "s1"], ["s2"]]),
+        (["count"], [2, 1]),
+        (["sum", "name=max"], ["s1", "s2"]),
+        (["name=min"], ["s0", "s2"]),
+    ],
+)
+def test_dissolve_aggregates_with_agg(runner: CliRunner, agg: list[str], names: list[Any]) -> None:
+    options = [option for name in agg for option in ("--agg", name)]
+    result = runner.invoke(cli, ["dissolve", SQUARES, "--by", "kind", *options])
+    assert result.exit_code == 0, result.output
+    assert [f["properties"] for f in features(result.stdout)] == [
+        {"kind": "x", "name": names[0]},
+        {"kind": "y", "name": names[1]},
+    ]
+
+
+def test_dissolve_the_parcels_with_agg_as_geopandas(runner: CliRunner) -> None:
+    geopandas = pytest.importorskip("geopandas")
+    options = ["--agg", "value=sum", "--agg", "year=mean", "--agg", "parcel_id=count"]
+    result = runner.invoke(cli, ["dissolve", PARCELS, "--by", "zone", *options])
+    assert result.exit_code == 0, result.output
+    out = features(result.stdout)
+    frame = geopandas.GeoDataFrame.from_features(layers.parcels()["features"])
+    aggfunc = {"value": "sum", "year": "mean", "parcel_id": "count", "block": "first"}
+    theirs = frame.dissolve(by="zone", aggfunc=aggfunc).reset_index()
+    theirs = theirs[["zone", "parcel_id", "block", "year", "value"]]
+    assert [f["properties"] for f in out] == theirs.to_dict("records")
+
+
+def test_dissolve_with_a_bad_agg_exits_2(runner: CliRunner) -> None:
+    result = runner.invoke(cli, ["dissolve", SQUARES, "--agg", "name=median"])
+    assert result.exit_code == 2
+    assert "--agg name=median: median is not one of first, sum, mean" in result.stderr
+    result = runner.invoke(cli, ["dissolve", SQUARES, "--by", "kind", "--agg", "sum"])
+    assert result.exit_code == 2
+    assert result.stderr == (
+        f"geom: error: {SQUARES}: property 'name' of the features with kind = 'x': "
+        "sum needs numbers, got 's0'\n"
+    )
 
 
 def test_dissolve_the_parcels_by_zone(runner: CliRunner) -> None:
@@ -121,8 +168,15 @@ def test_dissolve_the_parcels_by_zone(runner: CliRunner) -> None:
     assert result.exit_code == 0, result.output
     out = features(result.stdout)
     parcels = json.loads(Path(PARCELS).read_text())["features"]
-    zones = list(dict.fromkeys(f["properties"]["zone"] for f in parcels))
-    assert [f["properties"] for f in out] == [{"zone": z} for z in zones]
+    zones = sorted({f["properties"]["zone"] for f in parcels})
+    assert [f["properties"]["zone"] for f in out] == zones
+    for feature in out:  # every other property: the group's first value
+        first = next(
+            p
+            for p in (f["properties"] for f in parcels)
+            if p["zone"] == feature["properties"]["zone"]
+        )
+        assert feature["properties"] == first
     total = geom.shape(Path(PARCELS).read_text()).area
     assert sum(area(f) for f in out) == pytest.approx(total, rel=1e-6)
     for feature in out:  # shared edges dissolved: few parts, each valid and RFC 7946

@@ -19,6 +19,7 @@ from shapely.geometry import shape as shapely_shape
 import geom
 from benchmarks import checks
 from geom import layer
+from geom.aggregate import Aggregation
 from geom.errors import GeoJSONError, InvalidGeometryError
 
 FIXTURES = Path(__file__).parent / "fixtures"
@@ -113,8 +114,12 @@ def test_overlay_options() -> None:
 def test_dissolve_by_a_property(sides: Any) -> None:
     left, _, left_shapely, _ = sides
     zones = layer.dissolve(left, "zone")
-    values = list(dict.fromkeys(f.properties["zone"] for f in left if f.properties))
-    assert [f.properties for f in zones] == [{"zone": value} for value in values]
+    values = sorted({f.properties["zone"] for f in left if f.properties})
+    firsts = {}  # geopandas' aggfunc="first": each column's first value in the group
+    for f in left:
+        firsts.setdefault((f.properties or {})["zone"], f.properties)
+    assert [f.properties for f in zones] == [{**firsts[value], "zone": value} for value in values]
+    assert [next(iter(f.properties or {})) for f in zones] == ["zone"] * len(values)
     for feature in zones:
         value = (feature.properties or {})["zone"]
         members = [
@@ -126,7 +131,7 @@ def test_dissolve_by_a_property(sides: Any) -> None:
         assert checks.region_errors(feature.shape, expected, 1e-9 * expected.area) == []
     everything = layer.dissolve(left)
     assert len(everything) == 1
-    assert everything[0].properties == {}
+    assert everything[0].properties == left[0].properties
     expected = shapely.union_all(left_shapely)
     assert everything[0].region.area == pytest.approx(expected.area, rel=1e-9)
     assert checks.region_errors(everything[0].region, expected, 1e-9 * expected.area) == []
@@ -138,14 +143,45 @@ def test_dissolve_groups_missing_values_as_null() -> None:
     features, _ = layer.normalized(layer.read_features([load("cli/invalid.geojson")]))
     features[0] = layer.Feature(0, features[0].source, {}, shape=features[0].shape)
     groups = layer.dissolve(features, "name")
+    # sorted by value, the group of null last
     assert [g.properties for g in groups] == [
-        {"name": None},
         {"name": "bowtie"},
-        {"name": "stray hole"},
         {"name": "clockwise"},
         {"name": "nothing"},
+        {"name": "stray hole"},
+        {"name": None},
     ]
-    assert groups[-1].region.is_empty  # a null geometry unions to nothing
+    assert groups[2].region.is_empty  # a null geometry unions to nothing
+
+
+def test_dissolve_aggregates_the_other_properties() -> None:
+    def square(x: int, **properties: Any) -> dict[str, Any]:
+        ring = [[x, 0], [x + 1, 0], [x + 1, 1], [x, 1]]
+        geometry = {"type": "Polygon", "coordinates": [ring]}
+        return {"type": "Feature", "properties": properties, "geometry": geometry}
+
+    features, _ = layer.normalized(
+        layer.read_features(
+            [
+                square(0, zone=2, pop=None, name="a"),
+                square(1, zone=1, pop=3, name="b"),
+                square(2, zone=2, pop=4.5, name=None),
+                square(5, zone=2, pop=1, name="c"),
+            ]
+        )
+    )
+    spec = Aggregation.parse(["list", "pop=sum"])
+    assert [
+        (g.properties, g.region.area, len(g.region))
+        for g in layer.dissolve(features, "zone", agg=spec)
+    ] == [
+        ({"zone": 1, "pop": 3, "name": ["b"]}, 1.0, 1),
+        ({"zone": 2, "pop": 5.5, "name": ["a", None, "c"]}, 3.0, 3),
+    ]
+    (everything,) = layer.dissolve(features, agg=Aggregation.parse(["count", "zone=max"]))
+    assert everything.properties == {"zone": 2, "pop": 3, "name": 3}
+    with pytest.raises(ValueError, match="property 'name' of the features with zone = 1: sum"):
+        layer.dissolve(features, "zone", agg=Aggregation("sum"))
 
 
 def test_each_selects_the_polygons_that_matter(sides: Any) -> None:
