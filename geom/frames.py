@@ -46,7 +46,7 @@ from geom.core import Shape
 from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
 from geom.layer import Feature
 
-__all__ = ["HOWS", "dissolve", "from_geometries", "overlay", "to_geometries"]
+__all__ = ["HOWS", "dissolve", "each", "from_geometries", "overlay", "to_geometries"]
 
 HOWS = ("intersection", "union", "identity", "symmetric_difference", "difference")
 """geopandas' ``how`` values (geom's ``xor`` is accepted for ``symmetric_difference``)."""
@@ -115,6 +115,27 @@ def to_geometries(shapes: Sequence[Shape]) -> Any:
         geometry = shape.to_shapely()
         out[position] = geometry.geoms[0] if len(geometry.geoms) == 1 else geometry
     return out
+
+
+def each(op: str, geometries: Any, b: Any, grid_size: float | None = None) -> list[Shape]:
+    """``op(geometry, b)`` for every geometry of a GeoSeries (an empty shape where it
+    is missing), with :func:`geom.layer.each` (only the polygons of ``b`` near each
+    geometry take part).
+
+    Examples
+    --------
+    >>> from shapely.geometry import box
+    >>> [s.area for s in each("intersection", [box(0, 0, 2, 2), None], box(1, 1, 3, 3))]
+    [1.0, 0.0]
+    """
+    operand = core.union_all([core.as_shape(b, None, "b")], None, grid_size).shape
+    features = [
+        Feature(position, shape) for position, shape in enumerate(from_geometries(geometries))
+    ]
+    normalized, messages = layer.normalized(features, grid_size)
+    for message in messages:
+        warnings.warn(DegenerateGeometryWarning(message), stacklevel=2)
+    return [f.region for f in layer.each(op, normalized, operand, grid_size=grid_size)]
 
 
 def _layer(frame: Any, name: str, grid_size: float | None) -> list[Feature]:
