@@ -293,20 +293,30 @@ def union_all(layer: Any, *, npartitions: int | None = None) -> Any:
     """
     layer = _as_layer(layer, "layer")
     parts = spatial(layer, npartitions)
-    partials = [dask.delayed(_shape_union)(f.geometry) for f in parts.frames]
+    partials = [dask.delayed(_geometry_union)(f.geometry) for f in parts.frames]
     while len(partials) > 1:
         partials = [
-            dask.delayed(_shape_union)(partials[k : k + FAN_IN])
+            dask.delayed(_geometry_union)(partials[k : k + FAN_IN])
             for k in range(0, len(partials), FAN_IN)
         ]
-    return partials[0] if partials else dask.delayed(geom.union_all)([])
+    whole = partials[0] if partials else []
+    return dask.delayed(_shape_of)(whole)
 
 
-def _shape_union(shapes: Any) -> Any:
-    """The union of a partition's geometries (a GeoSeries) or of partial unions (Shapes)."""
-    if not isinstance(shapes, list):
-        shapes = [s for s in frames.from_geometries(shapes) if s is not None]
-    return geom.union_all(shapes)
+def _geometry_union(geometries: Any) -> Any:
+    """The union of some geometries (a partition's GeoSeries, or partial unions), as a
+    shapely geometry: what travels between workers is shapely's (WKB), whose arrays
+    arrive aligned, not a Shape's raw buffers."""
+    shapes = [s for s in frames.from_geometries(geometries) if s is not None]
+    return frames.to_geometries([geom.union_all(shapes)])[0]
+
+
+def _shape_of(geometry: Any) -> Any:
+    """The Shape of the final union (its normalized form: already valid)."""
+    if isinstance(geometry, list):
+        return geom.union_all([])
+    (shape,) = frames.from_geometries([geometry])
+    return geom.union_all([shape])
 
 
 def _each(op: str, shape: Any, frame: Any) -> Any:
