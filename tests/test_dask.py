@@ -237,3 +237,94 @@ def test_from_features_and_files_per_partition(tmp_path: Path) -> None:
     assert all(geom.validate(f["geometry"]) == [] for f in written)
     single = geom.dissolve(geopandas.GeoDataFrame.from_features(features), by="block")
     assert_same_answer(dissolved.compute(scheduler="sync"), single)
+
+
+# --------------------------------------------------------------------------- the CLI
+
+
+def cli_features(output: str) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in output.splitlines() if line.strip()]
+
+
+def same_features(ours: list[dict[str, Any]], theirs: list[dict[str, Any]]) -> None:
+    """The same features, in any order: properties exact, areas within 1e-12."""
+
+    def key(feature: dict[str, Any]) -> str:
+        return json.dumps(feature["properties"], sort_keys=True)
+
+    assert sorted(map(key, ours)) == sorted(map(key, theirs))
+    areas = {key(f): geom.shape(f["geometry"]).area for f in theirs}
+    total = sum(areas.values())
+    for feature in ours:
+        assert geom.validate(feature["geometry"], rfc7946=True) == []
+        assert abs(geom.shape(feature["geometry"]).area - areas[key(feature)]) <= 1e-12 * total
+
+
+@pytest.fixture(scope="module")
+def ndjson(tmp_path_factory: pytest.TempPathFactory) -> tuple[str, str]:
+    folder = tmp_path_factory.mktemp("cli")
+    parcels, flood = folder / "parcels.ndjson", folder / "flood.ndjson"
+    parcels.write_text("".join(json.dumps(f) + "\n" for f in feature_lines(480)))
+    flood.write_text("".join(json.dumps(f) + "\n" for f in layers.flood()["features"]))
+    return str(parcels), str(flood)
+
+
+def test_cli_dissolve_and_overlay_with_dask_locally(ndjson: tuple[str, str]) -> None:
+    from click.testing import CliRunner
+
+    from geom.cli import cli
+
+    runner = CliRunner()
+    parcels, flood = ndjson
+    for command in (
+        ["dissolve", parcels, "--by", "zone", "--agg", "value=sum", "--agg", "list"],
+        ["dissolve", parcels],
+        ["overlay", parcels, flood, "--how", "identity"],
+    ):
+        single = runner.invoke(cli, [*command, "--ndjson"])
+        assert single.exit_code == 0, single.output
+        ours = runner.invoke(cli, [*command, "--ndjson", "--dask", "--partitions", "3"])
+        assert ours.exit_code == 0, ours.output
+        assert "% Completed" in ours.stderr  # dask.diagnostics' progress bar
+        if command[0] == "dissolve":  # groups sorted, as single-process
+            properties = [f["properties"] for f in cli_features(ours.stdout)]
+            assert properties == [f["properties"] for f in cli_features(single.stdout)]
+        same_features(cli_features(ours.stdout), cli_features(single.stdout))
+
+
+def test_cli_with_a_scheduler_address(client: Any, ndjson: tuple[str, str]) -> None:
+    from click.testing import CliRunner
+
+    from geom.cli import cli
+
+    parcels, flood = ndjson
+    address = client.scheduler.address
+    runner = CliRunner()
+    single = runner.invoke(cli, ["overlay", parcels, flood, "--how", "union", "--ndjson"])
+    ours = runner.invoke(
+        cli,
+        ["overlay", parcels, flood, "--how", "union", "--ndjson", "--dask", "--scheduler", address],
+    )
+    assert ours.exit_code == 0, ours.output
+    same_features(cli_features(ours.stdout), cli_features(single.stdout))
+
+
+def test_cli_dask_usage_errors(ndjson: tuple[str, str]) -> None:
+    from click.testing import CliRunner
+
+    from geom.cli import cli
+
+    parcels, flood = ndjson
+    runner = CliRunner()
+    for command, message in (
+        (["dissolve", parcels, "--partitions", "2"], "--scheduler and --partitions go with --dask"),
+        (["dissolve", parcels, "--dask", "--grid-size", "1"], "no --fill-rule or --grid-size"),
+        (["dissolve", "-", "--dask"], "--dask reads files, not standard input"),
+        (["overlay", parcels, flood, "--dask", "--suffixes", "a", "b"], "suffixes _1 and _2"),
+    ):
+        result = runner.invoke(cli, command)
+        assert result.exit_code == 2, result.output
+        assert message in result.stderr
+    result = runner.invoke(cli, ["dissolve", parcels, "--dask", "--by", "colour"])
+    assert result.exit_code == 2
+    assert result.stderr.endswith("no feature has the property 'colour'\n")

@@ -16,11 +16,14 @@ The semantics of ``geopandas.overlay`` (see :func:`geom.layer.overlay`):
     the parts of each side that the other does not cover.
 
 Property names used by both layers get ``--suffixes`` (``_1`` and ``_2``).
-Pairs whose bounds are disjoint are skipped through a spatial index.
+Pairs whose bounds are disjoint are skipped through a spatial index. With
+``--dask`` (``--scheduler``, ``--partitions``) the work runs on Dask; see
+:mod:`geom.commands.on_dask`.
 
 ::
 
     geom overlay parcels.geojson flood.geojson --how intersection --ndjson
+    geom overlay big.ndjson flood.geojson --how identity --dask --partitions 16 --ndjson
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ import click
 
 import geom
 from geom import layer
+from geom.commands import on_dask
 from geom.commands.common import (
     Inputs,
     Options,
@@ -59,9 +63,25 @@ __all__ = ["overlay"]
     metavar="LEFT RIGHT",
     help="Appended to property names both layers use.",
 )
+@on_dask.dask_options
 @shared_options()
-def overlay(left: str, right: str, how: str, suffixes: tuple[str, str], options: Options) -> None:
+def overlay(
+    left: str,
+    right: str,
+    how: str,
+    suffixes: tuple[str, str],
+    use_dask: bool,
+    scheduler: str | None,
+    partitions: int | None,
+    options: Options,
+) -> None:
     """Overlay the features of LEFT and RIGHT, as geopandas.overlay does."""
+    on_dask.check(options, scheduler, partitions, use_dask)
+    if use_dask:
+        if suffixes != ("_1", "_2"):
+            raise click.UsageError("--dask uses geopandas' suffixes _1 and _2")
+        options.write_layer(_on_dask(left, right, how, scheduler, partitions))
+        return
     inputs = Inputs()
     left_features = inputs.layer(left, options)
     right_features = inputs.layer(right, options)
@@ -77,3 +97,17 @@ def overlay(left: str, right: str, how: str, suffixes: tuple[str, str], options:
             on_progress=step,
         )
     options.write_layer(results)
+
+
+def _on_dask(
+    left: str, right: str, how: str, scheduler: str | None, partitions: int | None
+) -> list[layer.Feature]:
+    dask_api = on_dask.modules()
+
+    def build() -> object:
+        a, b = on_dask.read(left), on_dask.read(right)
+        return dask_api.overlay(a, b, how=how, npartitions=partitions)
+
+    with bad_input():
+        frame = on_dask.compute(build, scheduler)
+    return on_dask.features_of(frame)
