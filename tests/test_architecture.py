@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 FRONT_ENDS = sorted(
     [ROOT / "geom" / "cli.py", *(ROOT / "geom" / "commands").glob("*.py")]
-    + [*(ROOT / "service").glob("*.py")]
+    + [*(ROOT / "service").glob("*.py"), *(ROOT / "geom" / "dask").glob("*.py")]
 )
 
 SEAM = "geom/core/kernel.py"
@@ -264,3 +264,18 @@ def geom_imports(source: str) -> set[str]:
 @pytest.mark.parametrize("path", FOUNDATIONS)
 def test_the_foundations_import_nothing_above_them(path: str) -> None:
     assert geom_imports((ROOT / path).read_text()) <= {"geom.errors"}, path
+
+
+def test_import_geom_loads_neither_geopandas_nor_dask() -> None:
+    """geopandas and Dask are optional extras: ``geom.overlay``/``geom.dissolve`` and the
+    CLI's ``--dask`` import them on first use."""
+    code = (
+        "import sys, geom, geom.cli\n"
+        "loaded = sorted(m for m in ('geopandas', 'pandas', 'dask', 'distributed',"
+        " 'dask_geopandas', 'geom.frames', 'geom.dask') if m in sys.modules)\n"
+        "print(','.join(loaded))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    assert out.stdout.strip() == ""

@@ -1,0 +1,227 @@
+"""Dissolve and overlay of generated parcel layers: one process, Dask, dask-geopandas.
+
+    .venv/bin/python -m benchmarks.scale --features 100000 --partitions 16
+
+The layer: ``features`` parcels on a jittered grid (neighbours share their corner
+vertices exactly, as a cadastre's do), a zone per 10 x 10 block of cells with one
+parcel in twelve differing, and flood zones (24-gon blobs, one per 400 parcels)
+overlapping them and each other. Timed, each on the same frames:
+
+* ``geom``: :func:`geom.dissolve` by zone and :func:`geom.overlay` intersection
+  with the flood zones, in this process;
+* ``geom.dask``: the same through :mod:`geom.dask` on a ``distributed.LocalCluster``
+  of ``--workers`` processes (one thread each);
+* ``dask-geopandas``: its ``dissolve`` by zone, and the overlay as users write it
+  there (``sjoin`` of the parcels with the flood zones, then GEOS's intersection of
+  each pair), on the same cluster (GEOS, the peer: not geom's answer).
+
+Also: peak resident memory of this process and of each worker, and the scaling
+with workers projected from the task stream: the busy time of all tasks over ``P``
+workers, plus the reduction's critical path and the partitioning pass, for ``P``
+up to 32 (the machine has 2 cores, so beyond that it is a projection). Results go
+to standard output as JSON and, with ``--markdown``, as the table of docs/scale.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import resource
+import time
+from typing import Any
+
+import numpy as np
+
+ZONES = ("residential", "commercial", "industrial", "park", "agricultural", "mixed")
+
+
+def parcels(count: int, seed: int = 1) -> Any:
+    """About ``count`` quadrilateral parcels tiling a jittered grid, with zones."""
+    import geopandas
+    import shapely
+
+    rng = np.random.default_rng(seed)
+    columns = max(1, round(math.sqrt(count * 1.25)))
+    rows = max(1, math.ceil(count / columns))
+    nodes = np.stack(np.meshgrid(np.arange(columns + 1), np.arange(rows + 1), indexing="ij"), -1)
+    nodes = nodes + rng.uniform(-0.25, 0.25, nodes.shape)
+    i, j = np.meshgrid(np.arange(columns), np.arange(rows), indexing="ij")
+    i, j = i.ravel()[:count], j.ravel()[:count]
+    corners = [nodes[i, j], nodes[i + 1, j], nodes[i + 1, j + 1], nodes[i, j + 1], nodes[i, j]]
+    rings = np.stack(corners, axis=1)  # (count, 5, 2), counter-clockwise, closed
+    geometry = shapely.polygons(rings)
+    block_zone = rng.integers(0, len(ZONES), size=(columns // 10 + 1, rows // 10 + 1))
+    zone = block_zone[i // 10, j // 10]
+    odd = rng.random(count) < 1 / 12
+    zone[odd] = rng.integers(0, len(ZONES), size=int(odd.sum()))
+    return geopandas.GeoDataFrame(
+        {
+            "parcel": np.arange(count),
+            "zone": np.array(ZONES)[zone],
+            "value": rng.integers(50, 5000, count) * 1000,
+        },
+        geometry=geometry,
+    )
+
+
+def flood(count: int, extent: tuple[float, float, float, float], seed: int = 2) -> Any:
+    """``count`` wavy 24-gon flood zones over ``extent``."""
+    import geopandas
+    import shapely
+
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = extent
+    angles = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    shapes = []
+    for _ in range(count):
+        cx, cy = rng.uniform(x0, x1), rng.uniform(y0, y1)
+        radius = rng.uniform(2, 6) * (1 + 0.2 * np.sin(rng.integers(2, 6) * angles))
+        shapes.append(
+            shapely.Polygon(
+                np.column_stack([cx + radius * np.cos(angles), cy + radius * np.sin(angles)])
+            )
+        )
+    return geopandas.GeoDataFrame(
+        {"name": [f"F{k}" for k in range(count)], "risk": rng.integers(1, 4, count)},
+        geometry=shapes,
+    )
+
+
+def timed(function: Any) -> tuple[float, Any]:
+    start = time.perf_counter()
+    out = function()
+    return time.perf_counter() - start, out
+
+
+def peak_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _peer_overlay(left: Any, right: Any) -> Any:
+    """dask-geopandas' overlay as users write it: sjoin, then GEOS's pairwise intersection."""
+    import dask_geopandas
+    import geopandas
+    import shapely
+
+    from geom.dask import partition
+
+    pairs = dask_geopandas.sjoin(left, right, predicate="intersects")
+
+    def intersect(frame: Any, others: Any) -> Any:
+        other = others.geometry.to_numpy()[frame["index_right"].to_numpy()]
+        pieces = shapely.intersection(frame.geometry.to_numpy(), other)
+        out = frame.drop(columns="index_right")
+        out = out.set_geometry(geopandas.GeoSeries(pieces, index=frame.index))
+        return out[~out.is_empty]
+
+    meta = partition.meta_of(pairs).drop(columns="index_right")
+    return pairs.map_partitions(intersect, right, meta=meta)
+
+
+def projection(stream: list[dict[str, Any]], wall: float, workers: int) -> dict[str, float]:
+    """Wall time projected for more workers: all tasks' busy time shared among them,
+    never below the longest task (the last reduction is one task)."""
+    busy = [
+        sum(s["stop"] - s["start"] for s in task["startstops"] if s["action"] == "compute")
+        for task in stream
+    ]
+    total, longest = sum(busy), max(busy, default=0.0)
+    overhead = max(wall - total / workers, 0.0)  # partitioning pass, scheduling, transfer
+    return {str(p): round(max(total / p, longest) + overhead, 2) for p in (1, 2, 4, 8, 16, 32)}
+
+
+def run(features: int, partitions: int, workers: int, peers: bool) -> dict[str, Any]:
+    import dask_geopandas
+    import distributed
+
+    import geom
+    import geom.dask
+
+    layer = parcels(features)
+    zones = flood(max(4, features // 400), tuple(layer.total_bounds))
+    results: dict[str, Any] = {
+        "features": len(layer),
+        "flood_zones": len(zones),
+        "partitions": partitions,
+        "workers": workers,
+        "runs": {},
+    }
+    runs = results["runs"]
+    seconds, single_dissolve = timed(lambda: geom.dissolve(layer, by="zone"))
+    runs["geom dissolve"] = {"seconds": round(seconds, 2)}
+    seconds, single_overlay = timed(lambda: geom.overlay(layer, zones, how="intersection"))
+    runs["geom overlay"] = {"seconds": round(seconds, 2), "pieces": len(single_overlay)}
+    results["process_peak_mb"] = round(peak_mb())
+    with (
+        distributed.LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        client.run(lambda: __import__("geom.dask"))
+        lazy = dask_geopandas.from_geopandas(layer, npartitions=partitions)
+        flood_lazy = dask_geopandas.from_geopandas(zones, npartitions=1)
+        for name, build in (
+            ("geom.dask dissolve", lambda: geom.dask.dissolve(lazy, by="zone")),
+            ("geom.dask overlay", lambda: geom.dask.overlay(lazy, flood_lazy, "intersection")),
+        ):
+            with distributed.get_task_stream(client) as stream:
+                seconds, out = timed(lambda build=build: build().compute())
+            runs[name] = {
+                "seconds": round(seconds, 2),
+                "rows": len(out),
+                "projected_seconds_by_workers": projection(stream.data, seconds, workers),
+            }
+        if peers:
+            seconds, out = timed(lambda: lazy.dissolve(by="zone").compute())
+            runs["dask-geopandas dissolve"] = {"seconds": round(seconds, 2), "rows": len(out)}
+            seconds, out = timed(lambda: _peer_overlay(lazy, zones).compute())
+            runs["dask-geopandas sjoin+intersection"] = {
+                "seconds": round(seconds, 2),
+                "pieces": len(out),
+            }
+        peaks = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+        results["worker_peak_mb"] = sorted(round(v) for v in peaks.values())
+    area = float(single_dissolve.area.sum())
+    results["dissolved_area"] = area
+    return results
+
+
+def markdown(results: dict[str, Any]) -> str:
+    lines = [
+        f"{results['features']} parcels, {results['flood_zones']} flood zones, "
+        f"{results['partitions']} partitions, {results['workers']} workers",
+        "",
+        "| run | seconds | rows | projected seconds for 1 / 2 / 4 / 8 / 16 / 32 workers |",
+        "|---|---:|---:|---|",
+    ]
+    for name, run in results["runs"].items():
+        rows = run.get("rows", run.get("pieces", ""))
+        projected = run.get("projected_seconds_by_workers")
+        cells = " / ".join(str(v) for v in projected.values()) if projected else ""
+        lines.append(f"| {name} | {run['seconds']} | {rows} | {cells} |")
+    lines += [
+        "",
+        f"Peak memory: this process {results['process_peak_mb']} MB; "
+        f"workers {', '.join(str(m) for m in results['worker_peak_mb'])} MB.",
+    ]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--features", type=int, default=100_000)
+    parser.add_argument("--partitions", type=int, default=16)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--no-peers", action="store_true", help="Skip dask-geopandas' runs.")
+    parser.add_argument("--markdown", action="store_true")
+    args = parser.parse_args()
+    results = run(args.features, args.partitions, args.workers, not args.no_peers)
+    print(json.dumps(results, indent=2))
+    if args.markdown:
+        print(markdown(results))
+
+
+if __name__ == "__main__":
+    main()
