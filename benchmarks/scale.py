@@ -29,6 +29,7 @@ import json
 import math
 import resource
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -95,6 +96,12 @@ def timed(function: Any) -> tuple[float, Any]:
 
 
 def peak_mb() -> float:
+    """This process's peak resident memory: VmHWM, the high-water mark of its own
+    address space (ru_maxrss would carry over the parent's from before the exec of a
+    spawned worker)."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
@@ -181,7 +188,7 @@ def run(features: int, partitions: int, workers: int, peers: bool) -> dict[str, 
                 "seconds": round(seconds, 2),
                 "pieces": len(out),
             }
-        peaks = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+        peaks = client.run(peak_mb)
         results["worker_peak_mb"] = sorted(round(v) for v in peaks.values())
     area = float(single_dissolve.area.sum())
     results["dissolved_area"] = area

@@ -355,7 +355,8 @@ def dissolve(
             return core.union_all(shapes, None, core.check_grid_size(grid_size)).shape
         except InvalidGeometryError as error:
             located = copy.copy(error)
-            located.context = f"df rows {rows}"
+            shown = ", ".join(map(str, rows[:5])) + (", ..." if len(rows) > 5 else "")
+            located.context = f"the group of df rows {shown}"
             raise located from None
 
     unions = to_geometries([union(rows) for rows in members])

@@ -216,11 +216,27 @@ def test_the_checks_see_a_violation() -> None:
     assert kernel_imports("import geom._kernel")
 
 
-def test_import_geom_loads_no_service_dependency() -> None:
+@pytest.mark.parametrize(
+    "modules",
+    [
+        ("fastapi", "uvicorn", "prometheus_client", "starlette", "service"),
+        # optional extras: geom.overlay/geom.dissolve and the CLI's --dask import them on use
+        (
+            "geopandas",
+            "pandas",
+            "dask",
+            "distributed",
+            "dask_geopandas",
+            "geom.frames",
+            "geom.dask",
+        ),
+    ],
+    ids=["service", "geopandas and dask"],
+)
+def test_import_geom_loads_no_optional_dependency(modules: tuple[str, ...]) -> None:
     code = (
         "import sys, geom, geom.cli\n"
-        "loaded = sorted(m for m in ('fastapi', 'uvicorn', 'prometheus_client', 'starlette',"
-        " 'service') if m in sys.modules)\n"
+        f"loaded = sorted(m for m in {modules!r} if m in sys.modules)\n"
         "print(','.join(loaded))\n"
     )
     out = subprocess.run(
@@ -264,18 +280,3 @@ def geom_imports(source: str) -> set[str]:
 @pytest.mark.parametrize("path", FOUNDATIONS)
 def test_the_foundations_import_nothing_above_them(path: str) -> None:
     assert geom_imports((ROOT / path).read_text()) <= {"geom.errors"}, path
-
-
-def test_import_geom_loads_neither_geopandas_nor_dask() -> None:
-    """geopandas and Dask are optional extras: ``geom.overlay``/``geom.dissolve`` and the
-    CLI's ``--dask`` import them on first use."""
-    code = (
-        "import sys, geom, geom.cli\n"
-        "loaded = sorted(m for m in ('geopandas', 'pandas', 'dask', 'distributed',"
-        " 'dask_geopandas', 'geom.frames', 'geom.dask') if m in sys.modules)\n"
-        "print(','.join(loaded))\n"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
-    )
-    assert out.stdout.strip() == ""

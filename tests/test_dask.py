@@ -178,10 +178,19 @@ def test_a_worker_killed_mid_run_changes_nothing(client: Any, parcels: Any, floo
     client.wait_for_workers(2, timeout=30)
 
 
+def peak_memory() -> int:
+    """The peak resident memory of this process's own address space (VmHWM; ru_maxrss
+    would count the parent's from before a spawned worker's exec)."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) * 1024
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
 def test_peak_memory_per_worker(client: Any, parcels: Any) -> None:
     layer = dask_geopandas.from_geopandas(parcels, npartitions=3)
     geom.dask.dissolve(layer, by="zone", npartitions=6).compute()
-    peaks = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+    peaks = client.run(peak_memory)
     assert len(peaks) == 2
     assert all(0 < peak < PEAK_MEMORY for peak in peaks.values()), peaks
 

@@ -111,6 +111,14 @@ def test_overlay_keeps_the_crs_and_a_named_index_is_replaced() -> None:
         assert_same_frames(ours, geopandas_overlay(left, right, how))
 
 
+def test_overlay_and_dissolve_with_other_geometry_column_names() -> None:
+    left = scattered(13, 10, "a").rename_geometry("geom")
+    right = scattered(14, 10, "b").rename_geometry("shape")
+    for how in HOWS:  # geopandas names the result's column "geometry", but for difference
+        assert_same_frames(geom.overlay(left, right, how=how), geopandas_overlay(left, right, how))
+    assert_same_frames(geom.dissolve(left, by="value"), left.dissolve(by="value"))
+
+
 def test_overlay_of_layers_that_do_not_meet_is_empty_with_the_columns() -> None:
     left, right = scattered(5, 5, "a"), scattered(6, 5, "b")
     right = right.set_geometry(right.translate(100, 100))

@@ -156,11 +156,10 @@ def overlay(a: Any, b: Any, how: str = "intersection", *, npartitions: int | Non
     return dd.from_delayed(tasks, meta=meta, verify_meta=False)
 
 
-def _group_unions(by: Any, level: Any, dropna: bool, frame: Any) -> Any:
+def _group_unions(by: Any, dropna: bool, frame: Any) -> Any:
     """Each group's union in one partition: a frame of geometries indexed by group."""
     keyed = frame[[frame.geometry.name]].copy()
-    keys = _keys(frame, by)
-    return geom.dissolve(keyed, by=keys, level=level, dropna=dropna, sort=False)
+    return geom.dissolve(keyed, by=_keys(frame, by), dropna=dropna, sort=False)
 
 
 def _keys(frame: Any, by: Any) -> Any:
@@ -244,8 +243,7 @@ def dissolve(
         meta_frame, by=by, aggfunc=agg, sort=sort, dropna=dropna, as_index=as_index
     )
     parts = spatial(layer, npartitions)
-    level = None
-    partials = [dask.delayed(_group_unions)(by, level, dropna, f) for f in parts.frames]
+    partials = [dask.delayed(_group_unions)(by, dropna, f) for f in parts.frames]
     while len(partials) > 1:
         partials = [
             dask.delayed(_merged)(*partials[k : k + FAN_IN])
