@@ -67,7 +67,8 @@ def from_geometries(geometries: Any, label: str = "row") -> list[Shape | None]:
     Raises
     ------
     GeoJSONError
-        A geometry is not polygonal (``label N: Point is not polygonal``).
+        A geometry is not polygonal (``label N: Point is not polygonal``, N its
+        index label in a GeoSeries, else its position).
 
     Examples
     --------
@@ -77,9 +78,12 @@ def from_geometries(geometries: Any, label: str = "row") -> list[Shape | None]:
     """
     values = np.asarray(getattr(geometries, "values", geometries), dtype=object)
     kinds = shapely.get_type_id(values)
+    index = getattr(geometries, "index", None)
     for position, kind in enumerate(kinds.tolist()):
         if kind not in _POLYGONAL:
-            raise GeoJSONError(f"{label} {position}: {values[position].geom_type} is not polygonal")
+            name = position if index is None else index[position]
+            shown = repr(name) if isinstance(name, str) else str(name)
+            raise GeoJSONError(f"{label} {shown}: {values[position].geom_type} is not polygonal")
     if not len(values):
         return []
     kind, coords, offsets = shapely.to_ragged_array(values, include_z=None)

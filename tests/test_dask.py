@@ -334,6 +334,11 @@ def test_cli_dask_usage_errors(ndjson: tuple[str, str]) -> None:
         result = runner.invoke(cli, command)
         assert result.exit_code == 2, result.output
         assert message in result.stderr
+    result = runner.invoke(cli, ["dissolve", parcels + ".missing", "--dask"])
+    assert result.exit_code == 2
+    assert (
+        result.stderr == f"geom: error: cannot read {parcels}.missing: No such file or directory\n"
+    )
     result = runner.invoke(cli, ["dissolve", parcels, "--dask", "--by", "colour"])
     assert result.exit_code == 2
     assert result.stderr.endswith("no feature has the property 'colour'\n")

@@ -80,6 +80,11 @@ def read(source: str) -> Any:
     """An input file as a lazy Dask layer."""
     if source == "-":
         raise click.UsageError("--dask reads files, not standard input")
+    try:
+        with open(source, "rb"):
+            pass
+    except OSError as error:
+        fail(f"cannot read {source}: {error.strerror or error}", 2)
     return modules().read(source)
 
 
