@@ -560,7 +560,7 @@ def overlay(df1: Any, df2: Any, how: str = "intersection", **options: Any) -> An
 
     The same ``how`` values, columns, suffixes, row order and index as geopandas;
     every piece valid. Needs ``pip install 'geom[geopandas]'``; see
-    :func:`geom.frames.overlay` for the options. For GeoJSON feature lists, see
+    :func:`geom.dataframes.overlay` for the options. For GeoJSON feature lists, see
     :func:`geom.layer.overlay`.
 
     Examples
@@ -573,9 +573,9 @@ def overlay(df1: Any, df2: Any, how: str = "intersection", **options: Any) -> An
     >>> out[["v_1", "v_2"]].values.tolist(), out.area.tolist()
     ([[1, 2]], [1.0])
     """
-    from geom import frames  # geopandas is optional: imported on first use
+    from geom import dataframes  # geopandas is optional: imported on first use
 
-    return frames.overlay(df1, df2, how, **options)
+    return dataframes.overlay(df1, df2, how, **options)
 
 
 def dissolve(df: Any, by: Any = None, aggfunc: Any = "first", **options: Any) -> Any:
@@ -584,7 +584,7 @@ def dissolve(df: Any, by: Any = None, aggfunc: Any = "first", **options: Any) ->
     The other columns are aggregated by ``aggfunc`` as pandas does (the names of
     :mod:`geom.aggregate`, ``"list"`` included); each group's geometry is the
     :func:`union_all` of its rows. Needs ``pip install 'geom[geopandas]'``; see
-    :func:`geom.frames.dissolve` for the options.
+    :func:`geom.dataframes.dissolve` for the options.
 
     Examples
     --------
@@ -596,6 +596,6 @@ def dissolve(df: Any, by: Any = None, aggfunc: Any = "first", **options: Any) ->
     >>> out["pop"].tolist(), out.area.tolist()
     ([5], [2.0])
     """
-    from geom import frames
+    from geom import dataframes
 
-    return frames.dissolve(df, by, aggfunc, **options)
+    return dataframes.dissolve(df, by, aggfunc, **options)

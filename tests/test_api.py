@@ -447,7 +447,7 @@ PUBLIC_MODULES = [
     "geom.io",
     "geom.layer",
     "geom.aggregate",
-    "geom.frames",
+    "geom.dataframes",
     "geom.dask",
     "geom.dask.hilbert",
     "geom.dask.partition",

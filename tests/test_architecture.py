@@ -227,7 +227,7 @@ def test_the_checks_see_a_violation() -> None:
             "dask",
             "distributed",
             "dask_geopandas",
-            "geom.frames",
+            "geom.dataframes",
             "geom.dask",
         ),
     ],

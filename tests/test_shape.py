@@ -254,3 +254,28 @@ def test_empty_3d_shape_stays_3d() -> None:
     assert empty.is_empty
     assert empty.coords.shape == (0, 3)
     assert len(empty.bounds) == 6
+
+
+def unaligned(values: Any) -> np.ndarray:
+    """``values`` as float64 in a buffer one byte off alignment (as unpickling can leave it)."""
+    data = np.asarray(values, dtype=np.float64)
+    buffer = bytearray(data.nbytes + 1)
+    array = np.frombuffer(buffer, dtype=np.float64, count=data.size, offset=1)
+    array[:] = data.ravel()
+    return array.reshape(data.shape)
+
+
+def test_unaligned_buffers_reach_the_kernel() -> None:
+    from geom.core import kernel
+
+    coords = unaligned(BIG)
+    assert not coords.flags["ALIGNED"]
+    square = (coords, np.array([0, 4]), np.array([0, 1]))
+    moved = (np.asarray(BIG, dtype=float) + 2, np.array([0, 4]), np.array([0, 1]))
+    assert kernel.boolean("intersection", square, moved, None, None, None).coords.tolist() == [
+        [2.0, 2.0], [4.0, 2.0], [4.0, 4.0], [2.0, 4.0]
+    ]
+    assert kernel.union_all([square], [None], None).coords.tolist() == BIG
+    assert kernel.validate(square, False, False, None).problems == []
+    shape = Shape(unaligned(BIG), [0, 4], [0, 1])
+    assert geom.union(shape, pickle.loads(pickle.dumps(shape))).area == 16.0

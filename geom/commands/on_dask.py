@@ -128,7 +128,7 @@ def features_of(frame: Any) -> list[layer.Feature]:
     """A computed GeoDataFrame as result features (nulls for missing values; a float
     column of whole numbers, which is what pandas makes of an integer column with
     nulls, as integers)."""
-    from geom import frames
+    from geom import dataframes
 
     name = frame.geometry.name
     data = frame.drop(columns=name)
@@ -140,7 +140,7 @@ def features_of(frame: Any) -> list[layer.Feature]:
             data[column] = values.astype("Int64")
     data = data.astype(object)
     data = data.where(data.notna(), None)
-    shapes = frames.from_geometries(frame.geometry)
+    shapes = dataframes.from_geometries(frame.geometry)
     records = data.to_dict("records")
     features = [
         layer.Feature(k, shape, {str(c): v for c, v in record.items()})

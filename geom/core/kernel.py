@@ -75,6 +75,18 @@ class Validation:
     more: int
 
 
+def _readable(operand: Arrays) -> Arrays:
+    # The kernel borrows the buffers as Rust slices, which must be C-contiguous and
+    # aligned; buffers rebuilt by pickling (dask.distributed ships shapes that way)
+    # can be unaligned, and are copied here rather than refused.
+    coords, ring_offsets, polygon_offsets = operand
+    return (
+        np.require(coords, np.float64, ["C", "A"]),
+        np.require(ring_offsets, np.int64, ["C", "A"]),
+        np.require(polygon_offsets, np.int64, ["C", "A"]),
+    )
+
+
 def _overlay_of(result: tuple[object, ...]) -> Overlay:
     coords, ring_offsets, polygon_offsets, grid_unit, degenerate = result
     return Overlay(
@@ -104,7 +116,7 @@ def boolean(
     >>> out.coords.tolist(), out.dropped
     ([[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]], [])
     """
-    return _overlay_of(_kernel.boolean(op, a, b, fill_a, fill_b, grid_size))
+    return _overlay_of(_kernel.boolean(op, _readable(a), _readable(b), fill_a, fill_b, grid_size))
 
 
 def union_all(operands: list[Arrays], fills: list[str | None], grid_size: float | None) -> Overlay:
@@ -117,7 +129,7 @@ def union_all(operands: list[Arrays], fills: list[str | None], grid_size: float 
     >>> len(out.coords), out.dropped
     (0, [DroppedRing(operand=0, polygon=0, ring=0)])
     """
-    return _overlay_of(_kernel.union_all(operands, fills, grid_size))
+    return _overlay_of(_kernel.union_all([_readable(o) for o in operands], fills, grid_size))
 
 
 def validate(operand: Arrays, rfc7946: bool, closed: bool, max_problems: int | None) -> Validation:
@@ -130,7 +142,7 @@ def validate(operand: Arrays, rfc7946: bool, closed: bool, max_problems: int | N
     >>> sorted({problem.kind for problem in validate(bowtie, False, False, None).problems})
     ['self_intersection']
     """
-    found, more = _kernel.validate(operand, rfc7946, closed, max_problems)
+    found, more = _kernel.validate(_readable(operand), rfc7946, closed, max_problems)
     return Validation([KernelProblem(*problem) for problem in found], more)
 
 

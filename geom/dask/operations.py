@@ -44,7 +44,7 @@ import numpy as np
 import pandas as pd
 
 import geom
-from geom import frames
+from geom import dataframes
 from geom.aggregate import AGGREGATIONS, for_pandas
 from geom.dask.partition import meeting, meta_of, spatial
 
@@ -136,8 +136,8 @@ def overlay(a: Any, b: Any, how: str = "intersection", *, npartitions: int | Non
     ([[1, 3]], [1.0])
     """
     kind = "symmetric_difference" if how == "xor" else how
-    if kind not in frames.HOWS:
-        raise ValueError(f"how must be one of {', '.join(frames.HOWS)}; got {how!r}")
+    if kind not in dataframes.HOWS:
+        raise ValueError(f"how must be one of {', '.join(dataframes.HOWS)}; got {how!r}")
     left, right = _as_layer(a, "a"), _as_layer(b, "b")
     meta = geom.overlay(meta_of(left), meta_of(right), how=kind)
     columns = list(meta.columns)
@@ -305,15 +305,15 @@ def _geometry_union(geometries: Any) -> Any:
     """The union of some geometries (a partition's GeoSeries, or partial unions), as a
     shapely geometry: what travels between workers is shapely's (WKB), whose arrays
     arrive aligned, not a Shape's raw buffers."""
-    shapes = [s for s in frames.from_geometries(geometries) if s is not None]
-    return frames.to_geometries([geom.union_all(shapes)])[0]
+    shapes = [s for s in dataframes.from_geometries(geometries) if s is not None]
+    return dataframes.to_geometries([geom.union_all(shapes)])[0]
 
 
 def _shape_of(geometry: Any) -> Any:
     """The Shape of the final union (its normalized form: already valid)."""
     if isinstance(geometry, list):
         return geom.union_all([])
-    (shape,) = frames.from_geometries([geometry])
+    (shape,) = dataframes.from_geometries([geometry])
     return geom.union_all([shape])
 
 
@@ -321,10 +321,10 @@ def _each(op: str, shape: Any, frame: Any) -> Any:
     """``op(feature, shape)`` of every feature of a partition; empty results dropped."""
     if not len(frame):
         return frame
-    results = frames.each(op, frame.geometry, shape)
+    results = dataframes.each(op, frame.geometry, shape)
     out = frame.copy()
     out[frame.geometry.name] = geopandas.GeoSeries(
-        frames.to_geometries(results), index=frame.index, crs=frame.crs
+        dataframes.to_geometries(results), index=frame.index, crs=frame.crs
     )
     return out[[not r.is_empty for r in results]]
 
