@@ -273,7 +273,10 @@ def test_unaligned_buffers_reach_the_kernel() -> None:
     square = (coords, np.array([0, 4]), np.array([0, 1]))
     moved = (np.asarray(BIG, dtype=float) + 2, np.array([0, 4]), np.array([0, 1]))
     assert kernel.boolean("intersection", square, moved, None, None, None).coords.tolist() == [
-        [2.0, 2.0], [4.0, 2.0], [4.0, 4.0], [2.0, 4.0]
+        [2.0, 2.0],
+        [4.0, 2.0],
+        [4.0, 4.0],
+        [2.0, 4.0],
     ]
     assert kernel.union_all([square], [None], None).coords.tolist() == BIG
     assert kernel.validate(square, False, False, None).problems == []
