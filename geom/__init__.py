@@ -46,7 +46,7 @@ from collections.abc import Iterable, Mapping
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
-from geom import intervals, plane
+from geom import curves, intervals, plane
 from geom.core import (
     ALIASES,
     FILL_RULES,
@@ -95,10 +95,12 @@ __all__ = [
     "__version__",
     "boolean",
     "boolean_outcome",
+    "curves",
     "difference",
     "intersection",
     "intervals",
     "operation_name",
+    "path",
     "plane",
     "shape",
     "symmetric_difference",
@@ -180,6 +182,7 @@ def boolean(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """Apply the boolean operation named ``op`` to ``a`` and ``b``.
 
@@ -203,6 +206,13 @@ def boolean(
         :class:`DegenerateGeometryWarning`, raise
         :class:`InvalidGeometryError` naming the first one, or drop them
         quietly.
+    tolerance : float, optional
+        For curved operands (:func:`path`, :mod:`geom.curves` shapes, or
+        ``{"type": "Path", "d": ...}`` mappings): the largest distance between
+        a curve and the chords it is flattened to, absolute, in coordinate
+        units; default ``geom.curves.DEFAULT_TOLERANCE`` (``1e-3``). See
+        :func:`geom.curves.boolean` for the area bound and the flattening
+        report.
 
     Returns
     -------
@@ -241,7 +251,7 @@ def boolean(
     ...
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
-    return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean(op, a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def boolean_outcome(
@@ -251,6 +261,7 @@ def boolean_outcome(
     *,
     fill_rule: str | None = None,
     grid_size: float | None = None,
+    tolerance: float | None = None,
 ) -> Outcome:
     """:func:`boolean` with the dropped input rings reported instead of warned about.
 
@@ -268,7 +279,7 @@ def boolean_outcome(
     >>> outcome.shape.area, outcome.degenerate_rings()[0].location()
     (1.0, 'operand b, polygon 0, ring 0 (coordinates[0])')
     """
-    return operations.boolean(op, a, b, fill_rule, grid_size, "ignore")
+    return _boolean(op, a, b, fill_rule, grid_size, "ignore", tolerance)
 
 
 def union_all_outcome(
@@ -284,6 +295,60 @@ def union_all_outcome(
     0
     """
     return operations.union_all(shapes, fill_rule, grid_size, "ignore")
+
+
+def path(data: str | list[Any], *, fill_rule: str = "nonzero") -> curves.CurvedShape:
+    """A curved shape from SVG path data, or from its JSON form (a list of segments).
+
+    Parameters
+    ----------
+    data : str or list
+        SVG path data (every command, absolute and relative, implicit repeats,
+        arc flags), or ``[["M", x, y], ["C", x1, y1, x2, y2, x, y], ..., ["Z"]]``.
+    fill_rule : {"nonzero", "evenodd"}
+        How overlapping subpaths fill (SVG's ``fill-rule``).
+
+    Raises
+    ------
+    geom.curves.PathDataError
+        A :class:`GeoJSONError` whose ``offset`` is the character (or list
+        item) that could not be read.
+
+    Examples
+    --------
+    >>> import geom
+    >>> drop = geom.path("M0 0 C 0 2 2 2 2 0 Z")
+    >>> round(drop.signed_area(), 12)
+    -2.4
+    >>> round(geom.union(drop, geom.path("M0 0 h2 v-1 h-2 z"), tolerance=1e-6).area, 5)
+    4.4
+    """
+    if isinstance(data, str):
+        return curves.read(data, fill_rule)
+    return curves.read_json(data, fill_rule)
+
+
+def _boolean(
+    op: str,
+    a: Any,
+    b: Any,
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: OnDegenerate,
+    tolerance: float | None,
+) -> Outcome:
+    """The operation, with curved operands flattened first when there are any."""
+    if tolerance is not None or curves.is_curved(a) or curves.is_curved(b):
+        return curves.boolean(
+            op,
+            a,
+            b,
+            tolerance=tolerance,
+            fill_rule=fill_rule,
+            grid_size=grid_size,
+            on_degenerate=on_degenerate,
+        ).outcome
+    return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate)
 
 
 def operation_name(op: str) -> str:
@@ -307,6 +372,7 @@ def union(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by ``a`` or ``b``.
 
@@ -321,7 +387,7 @@ def union(
     >>> u.area, u.bounds, len(u)
     (1.5, (0.0, 0.0, 1.5, 1.0), 1)
     """
-    return operations.boolean("union", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("union", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def intersection(
@@ -331,6 +397,7 @@ def intersection(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by both ``a`` and ``b``.
 
@@ -345,7 +412,7 @@ def intersection(
     >>> i.area, i.bounds
     (0.5, (0.5, 0.0, 1.0, 1.0))
     """
-    return operations.boolean("intersection", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def difference(
@@ -355,6 +422,7 @@ def difference(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by ``a`` but not by ``b``.
 
@@ -369,7 +437,7 @@ def difference(
     >>> d.area, d.bounds
     (0.5, (0.0, 0.0, 0.5, 1.0))
     """
-    return operations.boolean("difference", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("difference", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def xor(
@@ -379,6 +447,7 @@ def xor(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by exactly one of ``a`` and ``b``.
 
@@ -394,7 +463,7 @@ def xor(
     >>> x.area, len(x)
     (1.0, 2)
     """
-    return operations.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def symmetric_difference(
@@ -404,6 +473,7 @@ def symmetric_difference(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """Alias of :func:`xor`.
 
@@ -414,7 +484,7 @@ def symmetric_difference(
     >>> geom.symmetric_difference(a, a).is_empty
     True
     """
-    return operations.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def union_all(

@@ -1,0 +1,250 @@
+"""Curved shapes: closed paths of lines, Bézier curves and arcs, with a fill rule,
+flattened to polygons on demand.
+
+Examples
+--------
+>>> import math
+>>> from geom.curves.arc import circle
+>>> disc = CurvedShape([Subpath(circle((0, 0), 1))])
+>>> round(disc.signed_area() / math.pi, 12)
+1.0
+>>> shape = disc.flatten(1e-3)
+>>> bool(abs(shape.area - math.pi) < 2 * math.pi * 1e-3)
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from geom.core import Shape
+from geom.curves import flatten as flattening
+from geom.curves.arc import Arc
+from geom.curves.bezier import Bezier, Line
+from geom.curves.box import Box
+from geom.curves.points import to_float
+
+__all__ = ["CurvedShape", "Flattened", "Segment", "Subpath", "segment_end", "segment_start"]
+
+Segment = Bezier | Arc
+"""One piece of a path: a :class:`~geom.curves.bezier.Bezier` (lines included) or an
+:class:`~geom.curves.arc.Arc`."""
+
+
+def segment_start(segment: Segment) -> NDArray[np.float64]:
+    """The first point of a segment, in float64.
+
+    Examples
+    --------
+    >>> segment_start(Line([(1, 2), (3, 4)])).tolist()
+    [1.0, 2.0]
+    """
+    return np.asarray(to_float(segment.start[None]))[0] if isinstance(segment, Bezier) else segment.start
+
+
+def segment_end(segment: Segment) -> NDArray[np.float64]:
+    """The last point of a segment, in float64.
+
+    Examples
+    --------
+    >>> segment_end(Line([(1, 2), (3, 4)])).tolist()
+    [3.0, 4.0]
+    """
+    return np.asarray(to_float(segment.end[None]))[0] if isinstance(segment, Bezier) else segment.end
+
+
+@dataclass(frozen=True)
+class Subpath:
+    """A chain of segments, each starting where the previous ends.
+
+    Filled shapes read every subpath as closed: an open one is closed by a
+    straight line back to its start (as SVG fills do).
+
+    Examples
+    --------
+    >>> Subpath([Line([(0, 0), (1, 0)]), Line([(1, 0), (0, 1)])]).closed
+    True
+    """
+
+    segments: Sequence[Segment]
+    closed: bool = True
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "segments", tuple(self.segments))
+
+    def closing(self) -> Line | None:
+        """The line from the last point back to the first, when they differ.
+
+        Examples
+        --------
+        >>> Subpath([Line([(0, 0), (1, 0)])]).closing()
+        Line([[1.0, 0.0], [0.0, 0.0]])
+        """
+        if not self.segments:
+            return None
+        first, last = segment_start(self.segments[0]), segment_end(self.segments[-1])
+        if (first == last).all():
+            return None
+        return Line([last, first])
+
+    def filled_segments(self) -> list[Segment]:
+        """The segments with the closing line, if any: the boundary a fill reads."""
+        closing = self.closing()
+        return [*self.segments, closing] if closing is not None else list(self.segments)
+
+
+@dataclass(frozen=True)
+class Flattened:
+    """A shape's flattening: rings, and for each ring vertex the segment and
+    parameter it came from (for fitting curves back onto results).
+
+    ``segment[i]`` indexes :meth:`CurvedShape.all_segments`; ``parameter[i]`` is
+    the curve parameter of vertex ``i``. ``segments`` counts the chords made,
+    ``unsplit`` the curves left as one chord because their boxes miss the
+    region of interest.
+    """
+
+    rings: list[NDArray[np.float64]]
+    segment: list[NDArray[np.int64]]
+    parameter: list[NDArray[np.float64]]
+    segments: int
+    unsplit: int
+
+
+@dataclass(frozen=True)
+class CurvedShape:
+    """A region bounded by curved closed paths, filled by ``fill_rule``.
+
+    Parameters
+    ----------
+    subpaths : sequence of Subpath
+    fill_rule : {"nonzero", "evenodd"}
+        SVG's ``fill-rule``; ``"nonzero"`` is SVG's default.
+
+    Examples
+    --------
+    >>> square = CurvedShape([Subpath([Line([(0, 0), (1, 0)]), Line([(1, 0), (1, 1)]),
+    ...                                Line([(1, 1), (0, 1)])])])
+    >>> square.signed_area(), square.bounds()
+    (1.0, Box(xmin=0.0, ymin=0.0, xmax=1.0, ymax=1.0))
+    """
+
+    subpaths: Sequence[Subpath]
+    fill_rule: str = "nonzero"
+    _segments: list[Segment] = field(default_factory=list, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.fill_rule not in ("nonzero", "evenodd"):
+            raise ValueError(f"fill_rule must be 'nonzero' or 'evenodd', got {self.fill_rule!r}")
+        object.__setattr__(self, "subpaths", tuple(self.subpaths))
+        self._segments.extend(s for p in self.subpaths for s in p.filled_segments())
+
+    def all_segments(self) -> list[Segment]:
+        """Every boundary segment, closing lines included, subpath after subpath."""
+        return list(self._segments)
+
+    def __iter__(self) -> Iterator[Subpath]:
+        return iter(self.subpaths)
+
+    def __len__(self) -> int:
+        return len(self.subpaths)
+
+    def signed_area(self) -> Any:
+        """The sum of the closed subpaths' signed areas (Green's theorem, exact).
+
+        Positive for counter-clockwise paths; for non-overlapping subpaths
+        with holes wound opposite to their shells it is the filled area.
+        """
+        return sum((s.area() for s in self._segments), 0.0)
+
+    def bounds(self) -> Box:
+        """The tight box of all segments."""
+        if not self._segments:
+            raise ValueError("an empty curved shape has no bounds")
+        return _box(self._segments)
+
+    def length(self, tolerance: float = 1e-10) -> float:
+        """The total length of the boundary (closing lines included)."""
+        return float(sum(s.length(tolerance) for s in self._segments))
+
+    def flattened(self, tolerance: float, region: Box | None = None) -> Flattened:
+        """Rings within ``tolerance`` of the boundary; curves whose boxes miss
+        ``region`` (when given) become single chords.
+
+        Replacing a curve by its chord changes the filled region only inside
+        the curve's convex hull, which its box holds; so where the box misses
+        ``region`` the shape inside ``region`` is unchanged.
+        """
+        tolerance = flattening.check_tolerance(tolerance)
+        rings, owners, parameters = [], [], []
+        made = unsplit = 0
+        index = 0
+        for subpath in self.subpaths:
+            points, owner, params = [], [], []
+            filled = subpath.filled_segments()
+            if region is not None and filled and not _box(filled).intersects(region):
+                # the whole ring lies outside: it bounds nothing of the answer
+                unsplit += sum(not isinstance(s, Line) for s in filled)
+                index += len(filled)
+                continue
+            for segment in filled:
+                if region is not None and not isinstance(segment, Line):
+                    skip = not segment.bounds().intersects(region)
+                else:
+                    skip = False
+                if skip:
+                    ts = np.array([0.0, 1.0])
+                    unsplit += 1
+                else:
+                    ts = segment.flatten_parameters(tolerance)
+                made += len(ts) - 1
+                points.append(segment.points_at(ts[:-1]))
+                owner.append(np.full(len(ts) - 1, index, dtype=np.int64))
+                params.append(ts[:-1])
+                index += 1
+            if points:
+                rings.append(np.concatenate(points))
+                owners.append(np.concatenate(owner))
+                parameters.append(np.concatenate(params))
+        return Flattened(rings, owners, parameters, made, unsplit)
+
+    def flatten(self, tolerance: float) -> Shape:
+        """The shape as a polygonal :class:`~geom.Shape` within ``tolerance`` of it.
+
+        The rings keep this shape's fill rule, so the Shape is the region the
+        paths fill, for any winding or overlap.
+        """
+        return polygon_shape(self.flattened(tolerance).rings, self.fill_rule)
+
+    def to_svg_path(self, precision: int | None = None) -> str:
+        """SVG path data of the shape (see :func:`geom.curves.svg.write`)."""
+        from geom.curves.svg import write
+
+        return write(self, precision)
+
+
+def _box(segments: Sequence[Segment]) -> Box:
+    out = segments[0].bounds()
+    for segment in segments[1:]:
+        out = out.union(segment.bounds())
+    return out
+
+
+def polygon_shape(rings: list[NDArray[np.float64]], fill_rule: str) -> Shape:
+    """A Shape of ``rings``, all read together under ``fill_rule``.
+
+    Examples
+    --------
+    >>> polygon_shape([np.array([[0.0, 0], [2, 0], [0, 2]])], "nonzero").area
+    2.0
+    """
+    kept = [ring for ring in rings if len(ring)]
+    if not kept:
+        return Shape(np.zeros((0, 2)), [0], [0], fill_rule=fill_rule)
+    offsets = np.cumsum([0] + [len(r) for r in kept])
+    return Shape(np.concatenate(kept), offsets, [0, len(kept)], fill_rule=fill_rule)
