@@ -6,7 +6,7 @@ Hausdorff bound; SVG path data; and booleans on curved shapes.
 
 Every curve has ``points_at`` (evaluation), a derivative, ``split`` at ``t``,
 ``bounds`` (tight, from the derivative's roots), ``length`` (adaptive
-Gauss–Legendre) and ``area`` (its exact Green's-theorem contribution); see
+Gauss-Legendre) and ``area`` (its exact Green's-theorem contribution); see
 ``docs/curves.md``.
 
 Examples
@@ -23,7 +23,16 @@ True
 from __future__ import annotations
 
 from geom.curves.arc import Arc, circle
-from geom.curves.basis import BEZIER, BEZIER2, BSPLINE, BSPLINE2, CATMULL_ROM, HERMITE, Basis, convert
+from geom.curves.basis import (
+    BEZIER,
+    BEZIER2,
+    BSPLINE,
+    BSPLINE2,
+    CATMULL_ROM,
+    HERMITE,
+    Basis,
+    convert,
+)
 from geom.curves.bezier import Bezier, CubicBezier, Line, QuadraticBezier, bezier
 from geom.curves.booleans import (
     DEFAULT_TOLERANCE,

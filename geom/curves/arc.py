@@ -155,7 +155,7 @@ class Arc:
         >>> Arc((1, 1), 1, 1, 0, 0, math.pi).point(0.5).round(12).tolist()
         [1.0, 2.0]
         """
-        return self.points_at([t])[0]
+        return np.asarray(self.points_at([t])[0], dtype=np.float64)
 
     @property
     def start(self) -> Floats:
@@ -260,7 +260,7 @@ class Arc:
         return Box.of_points(np.round(self.points_at(ts), 15))
 
     def length(self, tolerance: float = 1e-10) -> float:
-        """Arc length: ``r |sweep|`` for a circle, adaptive Gauss–Legendre for an ellipse.
+        """Arc length: ``r |sweep|`` for a circle, adaptive Gauss-Legendre for an ellipse.
 
         Examples
         --------
@@ -375,10 +375,10 @@ def _from_svg(
     p0 = np.array(start, dtype=np.float64)
     p1 = np.array(end, dtype=np.float64)
     if (p0 == p1).all():
-        return Line([p0, p1])
+        return Line(np.array([p0, p1]))
     rx, ry = abs(rx), abs(ry)
     if rx == 0 or ry == 0:
-        return Line([p0, p1])  # F.6.6: zero radius means a straight line
+        return Line(np.array([p0, p1]))  # F.6.6: zero radius means a straight line
     phi = math.radians(rotation_degrees % 360)
     c, s = math.cos(phi), math.sin(phi)
     dx, dy = (p0 - p1) / 2
@@ -406,4 +406,3 @@ def _from_svg(
     elif not sweep_flag and sweep > 0:
         sweep -= 2 * math.pi
     return Arc(center, rx, ry, phi, theta, sweep, p0, p1)
-

@@ -11,7 +11,8 @@ Examples
 >>> bspline = [(F(0), F(0)), (F(6), F(6)), (F(12), F(0)), (F(18), F(6))]
 >>> convert(bspline, BSPLINE, BEZIER).tolist()[0]
 [Fraction(6, 1), Fraction(4, 1)]
->>> convert(convert(bspline, BSPLINE, BEZIER), BEZIER, BSPLINE).tolist() == [list(p) for p in bspline]
+>>> back = convert(convert(bspline, BSPLINE, BEZIER), BEZIER, BSPLINE)
+>>> back.tolist() == [list(p) for p in bspline]
 True
 """
 
@@ -69,9 +70,7 @@ BEZIER = Basis("bezier", _matrix([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 3, 0, 0], 
 HERMITE = Basis("hermite", _matrix([[2, -2, 1, 1], [-3, 3, -2, -1], [0, 0, 1, 0], [1, 0, 0, 0]]))
 """Cubic Hermite; geometry ``P0, P1, T0, T1`` (end points, then end tangents)."""
 
-BSPLINE = Basis(
-    "bspline", _matrix([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 0, 3, 0], [1, 4, 1, 0]], 6)
-)
+BSPLINE = Basis("bspline", _matrix([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 0, 3, 0], [1, 4, 1, 0]], 6))
 """Uniform cubic B-spline; geometry four consecutive control points."""
 
 CATMULL_ROM = Basis(
@@ -87,7 +86,7 @@ BSPLINE2 = Basis("bspline2", _matrix([[1, -2, 1], [-2, 2, 0], [1, 1, 0]], 2))
 
 
 def inverse(matrix: Matrix) -> Matrix:
-    """The exact inverse of a square Fraction matrix (Gauss–Jordan).
+    """The exact inverse of a square Fraction matrix (Gauss-Jordan).
 
     Examples
     --------
@@ -112,7 +111,9 @@ def inverse(matrix: Matrix) -> Matrix:
 
 def _product(a: Matrix, b: Matrix) -> Matrix:
     return tuple(
-        tuple(sum((a[i][k] * b[k][j] for k in range(len(b))), Fraction(0)) for j in range(len(b[0])))
+        tuple(
+            sum((a[i][k] * b[k][j] for k in range(len(b))), Fraction(0)) for j in range(len(b[0]))
+        )
         for i in range(len(a))
     )
 
@@ -139,6 +140,8 @@ def convert(geometry: Any, source: Basis, target: Basis) -> Points:
         out = np.empty_like(given)
         for i, row in enumerate(change):
             for axis in (0, 1):
-                out[i, axis] = sum((w * g[axis] for w, g in zip(row, given, strict=True)), Fraction(0))
+                out[i, axis] = sum(
+                    (w * g[axis] for w, g in zip(row, given, strict=True)), Fraction(0)
+                )
         return out
     return as_points(np.array(change, dtype=np.float64) @ given)

@@ -21,6 +21,7 @@ Fraction(-4, 3)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 from typing import Any, ClassVar
 
 import numpy as np
@@ -84,12 +85,12 @@ class Bezier:
     @property
     def start(self) -> Points:
         """``B(0) = P_0``."""
-        return self.points[0]
+        return np.asarray(self.points[0])
 
     @property
     def end(self) -> Points:
         """``B(1) = P_n``."""
-        return self.points[-1]
+        return np.asarray(self.points[-1])
 
     def point(self, t: Any) -> Points:
         """``B(t)`` by de Casteljau's algorithm (exact for Fraction points and ``t``).
@@ -101,8 +102,8 @@ class Bezier:
         """
         level = list(self.points)
         while len(level) > 1:
-            level = [(1 - t) * a + t * b for a, b in zip(level[:-1], level[1:], strict=True)]
-        return level[0]
+            level = [(1 - t) * a + t * b for a, b in pairwise(level)]
+        return np.asarray(level[0])
 
     def points_at(self, ts: Any) -> NDArray[np.float64]:
         """``B(t)`` at each parameter of ``ts``, in float64 (vectorised).
@@ -147,7 +148,7 @@ class Bezier:
         level = list(self.points)
         left, right = [level[0]], [level[-1]]
         while len(level) > 1:
-            level = [(1 - t) * a + t * b for a, b in zip(level[:-1], level[1:], strict=True)]
+            level = [(1 - t) * a + t * b for a, b in pairwise(level)]
             left.append(level[0])
             right.append(level[-1])
         kind = type(self)
@@ -211,7 +212,7 @@ class Bezier:
         return Box.of_points(self.points_at(ts))
 
     def length(self, tolerance: float = 1e-10) -> float:
-        """Arc length ``integral_0^1 |B'(t)| dt`` by adaptive Gauss–Legendre to ``tolerance``.
+        """Arc length ``integral_0^1 |B'(t)| dt`` by adaptive Gauss-Legendre to ``tolerance``.
 
         Examples
         --------

@@ -73,9 +73,7 @@ def is_curved(obj: Any) -> bool:
     >>> is_curved({"type": "Path", "d": "M0 0 L1 0 L0 1 Z"}), is_curved({"type": "Polygon"})
     (True, False)
     """
-    return isinstance(obj, CurvedShape) or (
-        isinstance(obj, Mapping) and obj.get("type") == "Path"
-    )
+    return isinstance(obj, CurvedShape) or (isinstance(obj, Mapping) and obj.get("type") == "Path")
 
 
 def curved_operand(obj: Any, operand: OperandName | None = None) -> CurvedShape:
@@ -235,7 +233,9 @@ def boolean(
         label: OperandName = "ab"[position]
         if is_curved(obj):
             curved = curved_operand(obj, label)
-            operands.append(_Operand(Shape(np.zeros((0, 2)), [0], [0]), curved, None, _curved_box(curved)))
+            operands.append(
+                _Operand(Shape(np.zeros((0, 2)), [0], [0]), curved, None, _curved_box(curved))
+            )
         else:
             shape = operations.as_shape(obj, checks_fill, label)
             operands.append(_Operand(shape, None, None, _box_of(shape)))
@@ -304,7 +304,8 @@ def _on_curve(
     with the parameters at both ends."""
     flat = operands[place.operand].flat
     curved = operands[place.operand].curved
-    assert flat is not None and curved is not None
+    assert flat is not None
+    assert curved is not None
     ring = flat.rings[place.ring]
     i, j = place.index, (place.index + step) % len(ring)
     lo = i if step > 0 else j
@@ -312,7 +313,9 @@ def _on_curve(
     segments = curved.all_segments()
     t_lo = float(flat.parameter[place.ring][lo])
     hi = (lo + 1) % len(ring)
-    t_hi = float(flat.parameter[place.ring][hi]) if int(flat.segment[place.ring][hi]) == owner else 1.0
+    t_hi = (
+        float(flat.parameter[place.ring][hi]) if int(flat.segment[place.ring][hi]) == owner else 1.0
+    )
     if t_hi <= t_lo:
         t_hi = 1.0
     t_i, t_j = (t_lo, t_hi) if step > 0 else (t_hi, t_lo)
@@ -376,7 +379,7 @@ def _fit(answer: Shape, operands: list[_Operand]) -> CurvedShape:
                 run_end += 1
             first, last = ring[k], ring[(start + run_end + 1) % n]
             if piece is None:
-                segments.append(Line([first, last]))
+                segments.append(Line(np.array([first, last])))
             else:
                 t_end = pieces[(start + run_end) % n].t1  # type: ignore[union-attr]
                 segments.append(_sub_curve(piece.curve, piece.t0, t_end, first, last))

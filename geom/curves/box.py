@@ -11,8 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from geom.curves.points import scalar
 
 __all__ = ["Box"]
@@ -79,6 +77,7 @@ class Box:
 
         Examples
         --------
+        >>> import numpy as np
         >>> Box.of_points(np.array([[0.0, 1.0], [2.0, -1.0]]))
         Box(xmin=0.0, ymin=-1.0, xmax=2.0, ymax=1.0)
         """

@@ -134,7 +134,9 @@ class BSpline:
             raise ValueError("a multiplicity is at least 1")
         p = self.control_points
         repeated = np.repeat(p[index : index + 1], count, axis=0)
-        return BSpline(np.concatenate([p[:index], repeated, p[index + 1 :]]), self.degree, self.closed)
+        return BSpline(
+            np.concatenate([p[:index], repeated, p[index + 1 :]]), self.degree, self.closed
+        )
 
     def points_at(self, ts: Any) -> Any:
         """Points at parameters in ``[0, segments]`` (segment ``k`` covers ``[k, k + 1]``).

@@ -4,7 +4,7 @@ forms cusps or self-intersections inside a segment; Yuksel, Schaefer and Keyser,
 "Parameterization and applications of Catmull-Rom curves", 2011).
 
 Each segment from ``P_i`` to ``P_{i+1}`` is a cubic Bézier; the tangent at
-``P_i`` is that of the Barry–Goldman pyramid on knots ``t_{i-1}..t_{i+2}``,
+``P_i`` is that of the Barry-Goldman pyramid on knots ``t_{i-1}..t_{i+2}``,
 which for uniform knots is ``(P_{i+1} - P_{i-1}) / 2``. An open spline passes
 through every point: phantom ends ``2 P_0 - P_1`` and ``2 P_m - P_{m-1}`` supply
 the missing neighbours.
@@ -92,4 +92,4 @@ class CatmullRom:
         # Barry-Goldman tangents at P1 and P2, scaled to the segment's knot span d1
         m1 = (p[1] - p[0]) / d0 - (p[2] - p[0]) / (d0 + d1) + (p[2] - p[1]) / d1
         m2 = (p[2] - p[1]) / d1 - (p[3] - p[1]) / (d1 + d2) + (p[3] - p[2]) / d2
-        return CubicBezier([p[1], p[1] + m1 * d1 / 3, p[2] - m2 * d1 / 3, p[2]])
+        return CubicBezier(np.array([p[1], p[1] + m1 * d1 / 3, p[2] - m2 * d1 / 3, p[2]]))

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 from typing import Any
 
 from geom.curves.bezier import Bezier
@@ -109,7 +110,9 @@ def join(a: Bezier, b: Bezier, tolerance: float = 0.0) -> Continuity:
     return Continuity(c0, c1, c2, g1, bool(g2))
 
 
-def joins(segments: Sequence[Bezier], closed: bool = False, tolerance: float = 0.0) -> list[Continuity]:
+def joins(
+    segments: Sequence[Bezier], closed: bool = False, tolerance: float = 0.0
+) -> list[Continuity]:
     """The continuity at every join of a chain of segments (and the closing join).
 
     Examples
@@ -119,7 +122,7 @@ def joins(segments: Sequence[Bezier], closed: bool = False, tolerance: float = 0
     >>> [c.order() for c in joins(spline.segments(), tolerance=1e-12)]
     ['C2']
     """
-    pairs = list(zip(segments[:-1], segments[1:], strict=True))
+    pairs = list(pairwise(segments))
     if closed and segments:
         pairs.append((segments[-1], segments[0]))
     return [join(a, b, tolerance) for a, b in pairs]

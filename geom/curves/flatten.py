@@ -23,8 +23,9 @@ The first guess is what makes the count small:
 Examples
 --------
 >>> import numpy as np
->>> ts = quadratic_parameters(np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 0.0]]), 0.01)
->>> len(ts) - 1, float(chord_errors(np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 0.0]]), ts).max()) <= 0.01
+>>> arch = np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 0.0]])
+>>> ts = quadratic_parameters(arch, 0.01)
+>>> len(ts) - 1, float(chord_errors(arch, ts).max()) <= 0.01
 (9, True)
 """
 
@@ -136,7 +137,7 @@ def chord_errors(points: Floats, ts: Floats) -> Floats:
             tight = _cubic_offset_max(perpendicular[:, 1], perpendicular[:, 2])
         else:
             tight = np.abs(perpendicular).max(axis=1)
-    return np.where(monotone, tight, parametric)
+    return np.asarray(np.where(monotone, tight, parametric), dtype=np.float64)
 
 
 def _cubic_offset_max(a: Floats, b: Floats) -> Floats:
@@ -187,7 +188,7 @@ def _parabola_inverse(x: Floats) -> Floats:
     return x * (1 - b + np.sqrt(b * b + 0.25 * x * x))
 
 
-def _levien(quads: Floats, sqrt_tol: float) -> tuple[Floats, Floats, Floats, Floats]:
+def _levien(quads: Floats, sqrt_tol: float) -> tuple[Floats, Floats, Floats, Floats, Floats]:
     """Per quadratic: its integral ends ``a0, a2``, ``u0``, ``1 / (u2 - u0)`` and count value."""
     p0, p1, p2 = quads[:, 0], quads[:, 1], quads[:, 2]
     d01, d12 = p1 - p0, p2 - p1
@@ -209,7 +210,7 @@ def _levien(quads: Floats, sqrt_tol: float) -> tuple[Floats, Floats, Floats, Flo
         value = np.where(np.isfinite(scale) & np.isfinite(value), value, 0.0)
         u0, u2 = _parabola_inverse(a0), _parabola_inverse(a2)
         uscale = 1 / (u2 - u0)
-    return a0, a2, u0, uscale, value  # type: ignore[return-value]
+    return a0, a2, u0, uscale, value
 
 
 def _levien_parameters(quads: Floats, tolerance: float) -> Floats:

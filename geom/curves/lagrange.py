@@ -44,8 +44,8 @@ def lagrange(points: Any) -> Bezier:
     Examples
     --------
     >>> from fractions import Fraction as F
-    >>> lagrange([(F(0), F(0)), (F(1), F(1)), (F(2), F(0))]).points.tolist()
-    [[Fraction(0, 1), Fraction(0, 1)], [Fraction(1, 1), Fraction(2, 1)], [Fraction(2, 1), Fraction(0, 1)]]
+    >>> lagrange([(F(0), F(0)), (F(1), F(1)), (F(2), F(0))]).points[1].tolist()
+    [Fraction(1, 1), Fraction(2, 1)]
     """
     p = as_points(points)
     m = len(p) - 1

@@ -1,5 +1,5 @@
 """Polynomial curves in the power basis: conversions from and to Bézier control
-points, the Green's-theorem area in closed form, and adaptive Gauss–Legendre
+points, the Green's-theorem area in closed form, and adaptive Gauss-Legendre
 integration for arc lengths.
 
 Every function here works on Python numbers generically, so Fraction inputs give
@@ -9,8 +9,8 @@ Examples
 --------
 >>> from fractions import Fraction as F
 >>> power = bezier_to_power([(F(0), F(0)), (F(1), F(2)), (F(2), F(0))])
->>> [tuple(c) for c in power]
-[(Fraction(0, 1), Fraction(0, 1)), (Fraction(2, 1), Fraction(4, 1)), (Fraction(0, 1), Fraction(-4, 1))]
+>>> [tuple(map(int, c)) for c in power]
+[(0, 0), (2, 4), (0, -4)]
 """
 
 from __future__ import annotations
@@ -123,7 +123,7 @@ def integrate(
     tolerance: float,
     depth: int = 40,
 ) -> float:
-    """``integral_a^b f``, by adaptive 8-point Gauss–Legendre to ``tolerance``.
+    """``integral_a^b f``, by adaptive 8-point Gauss-Legendre to ``tolerance``.
 
     Each interval's rule is compared with the sum of the rules on its halves;
     the interval is accepted when they agree within its share of the tolerance

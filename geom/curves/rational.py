@@ -64,4 +64,4 @@ class RationalQuadratic:
         >>> RationalQuadratic([(0, 0), (1, 1), (2, 0)], 1.0).point(0).tolist()
         [0.0, 0.0]
         """
-        return self.points_at([t])[0]
+        return np.asarray(self.points_at([t])[0], dtype=np.float64)

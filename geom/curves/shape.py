@@ -44,7 +44,11 @@ def segment_start(segment: Segment) -> NDArray[np.float64]:
     >>> segment_start(Line([(1, 2), (3, 4)])).tolist()
     [1.0, 2.0]
     """
-    return np.asarray(to_float(segment.start[None]))[0] if isinstance(segment, Bezier) else segment.start
+    return (
+        np.asarray(to_float(segment.start[None]))[0]
+        if isinstance(segment, Bezier)
+        else segment.start
+    )
 
 
 def segment_end(segment: Segment) -> NDArray[np.float64]:
@@ -55,7 +59,9 @@ def segment_end(segment: Segment) -> NDArray[np.float64]:
     >>> segment_end(Line([(1, 2), (3, 4)])).tolist()
     [3.0, 4.0]
     """
-    return np.asarray(to_float(segment.end[None]))[0] if isinstance(segment, Bezier) else segment.end
+    return (
+        np.asarray(to_float(segment.end[None]))[0] if isinstance(segment, Bezier) else segment.end
+    )
 
 
 @dataclass(frozen=True)
@@ -90,7 +96,7 @@ class Subpath:
         first, last = segment_start(self.segments[0]), segment_end(self.segments[-1])
         if (first == last).all():
             return None
-        return Line([last, first])
+        return Line(np.array([last, first]))
 
     def filled_segments(self) -> list[Segment]:
         """The segments with the closing line, if any: the boundary a fill reads."""

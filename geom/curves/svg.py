@@ -124,7 +124,9 @@ def commands(text: str) -> Iterator[Command]:
             i = _skip(text, i)
             if upper == "A" and k in (3, 4):
                 if i >= len(text) or text[i] not in "01":
-                    raise PathDataError("expected an arc flag (0 or 1)", offset=i, text=_near(text, i))
+                    raise PathDataError(
+                        "expected an arc flag (0 or 1)", offset=i, text=_near(text, i)
+                    )
                 numbers.append(float(text[i]))
                 i += 1
                 continue
@@ -209,21 +211,21 @@ class _Builder:
                 end = np.array([self.point[0], n[0] + (self.point[1] if relative else 0)])
             else:
                 end = base + n
-            self.add(Line([self.point, end]))
+            self.add(Line(np.array([self.point, end])))
         elif upper in "CS":
             if upper == "C":
                 c1, c2, end = base + n[0:2], base + n[2:4], base + n[4:6]
             else:
                 c1 = self._reflected("CS")
                 c2, end = base + n[0:2], base + n[2:4]
-            self.add(CubicBezier([self.point, c1, c2, end]))
+            self.add(CubicBezier(np.array([self.point, c1, c2, end])))
             control = c2
         elif upper in "QT":
             if upper == "Q":
                 c1, end = base + n[0:2], base + n[2:4]
             else:
                 c1, end = self._reflected("QT"), base + n[0:2]
-            self.add(QuadraticBezier([self.point, c1, end]))
+            self.add(QuadraticBezier(np.array([self.point, c1, end])))
             control = c1
         else:  # A
             end = base + n[5:7]
@@ -290,7 +292,7 @@ def _number(value: float, precision: int | None) -> str:
     return "0" if text == "-0" else text
 
 
-def _join(values: Sequence[float], precision: int | None) -> str:
+def _join(values: Any, precision: int | None) -> str:
     return " ".join(_number(float(v), precision) for v in values)
 
 
