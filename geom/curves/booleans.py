@@ -276,15 +276,35 @@ class _Place:
     index: int
 
 
-def _vertex_places(operands: list[_Operand]) -> dict[tuple[float, float], list[_Place]]:
-    places: dict[tuple[float, float], list[_Place]] = {}
-    for k, operand in enumerate(operands):
-        if operand.flat is None:
-            continue
-        for r, ring in enumerate(operand.flat.rings):
-            for i, (x, y) in enumerate(ring.tolist()):
-                places.setdefault((x, y), []).append(_Place(k, r, i))
-    return places
+class _Places:
+    """Flattened vertices by grid cell: the kernel returns an input vertex rounded to
+    its grid, so an answer vertex is looked up in its cell and the cells around it."""
+
+    def __init__(self, operands: list[_Operand], unit: float | None) -> None:
+        self.unit = unit if unit else 0.0
+        self.cells: dict[tuple[float, float], list[_Place]] = {}
+        for k, operand in enumerate(operands):
+            if operand.flat is None:
+                continue
+            for r, ring in enumerate(operand.flat.rings):
+                for i, point in enumerate(ring):
+                    self.cells.setdefault(self._cell(point), []).append(_Place(k, r, i))
+
+    def _cell(self, point: NDArray[np.float64]) -> tuple[float, float]:
+        if not self.unit:
+            return (float(point[0]), float(point[1]))
+        return (round(float(point[0]) / self.unit), round(float(point[1]) / self.unit))
+
+    def near(self, point: NDArray[np.float64]) -> list[_Place]:
+        """The flattened vertices at ``point``, up to the grid's rounding."""
+        x, y = self._cell(point)
+        if not self.unit:
+            return self.cells.get((x, y), [])
+        found = []
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                found.extend(self.cells.get((x + dx, y + dy), []))
+        return found
 
 
 @dataclass(frozen=True, slots=True)
@@ -324,14 +344,14 @@ def _on_curve(
 
 def _edge_piece(
     operands: list[_Operand],
-    places: dict[tuple[float, float], list[_Place]],
+    places: _Places,
     p: NDArray[np.float64],
     q: NDArray[np.float64],
 ) -> _Piece | None:
     """The input curve an answer edge ``p -> q`` lies on, when one of its ends is a
     flattened vertex and the edge runs along a chord next to it."""
     for here, there, forward in ((p, q, True), (q, p, False)):
-        for place in places.get((float(here[0]), float(here[1])), []):
+        for place in places.near(here):
             ring = operands[place.operand].flat.rings[place.ring]  # type: ignore[union-attr]
             for step in (1, -1):
                 neighbour = ring[(place.index + step) % len(ring)]
@@ -356,7 +376,7 @@ def _edge_piece(
 
 def _fit(answer: Shape, operands: list[_Operand]) -> CurvedShape:
     """The answer with runs of edges on one input curve replaced by that curve's piece."""
-    places = _vertex_places(operands)
+    places = _Places(operands, answer.grid_unit)
     coords, rings = answer.coords, answer.ring_offsets
     subpaths = []
     for r in range(len(rings) - 1):

@@ -133,7 +133,10 @@ def commands(text: str) -> Iterator[Command]:
             match = _NUMBER.match(text, i)
             if match is None:
                 raise PathDataError("expected a number", offset=i, text=_near(text, i))
-            numbers.append(float(match.group()))
+            value = float(match.group())
+            if not np.isfinite(value):
+                raise PathDataError("numbers must be finite", offset=i, text=_near(text, i))
+            numbers.append(value)
             i = match.end()
         yield Command(letter, tuple(numbers), start)
         if letter == "M":
