@@ -37,8 +37,12 @@ def test_two_discs_against_the_exact_lens(tolerance: float) -> None:
     a, b = geom.path(disc(0, 0, 1)), geom.path(disc(1, 0, 1))
     lens = lens_area(1, 1)
     union = 2 * math.pi - lens
-    expected = {"intersection": lens, "union": union, "difference": math.pi - lens,
-                "xor": union - lens}  # fmt: skip
+    expected = {
+        "intersection": lens,
+        "union": union,
+        "difference": math.pi - lens,
+        "xor": union - lens,
+    }
     for op, exact in expected.items():
         outcome = curves.boolean(op, a, b, tolerance=tolerance)
         shape = outcome.shape
@@ -101,8 +105,9 @@ def test_report_skips_curves_far_from_the_other_operand() -> None:
     outcome = curves.boolean("intersection", shapes, small, tolerance=1e-6)
     assert outcome.report.unsplit == 4  # both arcs of the two far circles
     assert outcome.report.curves == 6
-    near = curves.boolean("intersection", CurvedShape([Subpath(circle((0, 0), 1))]), small,
-                          tolerance=1e-6)  # fmt: skip
+    near = curves.boolean(
+        "intersection", CurvedShape([Subpath(circle((0, 0), 1))]), small, tolerance=1e-6
+    )
     assert outcome.report.segments == near.report.segments
     assert outcome.shape.area == pytest.approx(1.0)
     # union needs every curve

@@ -20,6 +20,7 @@ Fraction(-4, 3)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from itertools import pairwise
 from typing import Any, ClassVar
@@ -190,15 +191,19 @@ class Bezier:
         power = bezier_to_power(to_float(self.derivative().points))
         found: set[float] = set()
         for axis in (0, 1):
-            coefficients = [float(c[axis]) for c in power][::-1]
-            while coefficients and coefficients[0] == 0:
-                coefficients.pop(0)
-            if len(coefficients) < 2:
-                continue
-            for root in np.roots(coefficients):
-                if abs(root.imag) < 1e-12 and 0 < root.real < 1:
-                    found.add(float(root.real))
+            coefficients = [float(c[axis]) for c in power]
+            found.update(t for t in _roots(coefficients) if 0 < t < 1)
         return sorted(found)
+
+    def control_box(self) -> Box:
+        """The box of the control points: it holds the curve (convex hull property).
+
+        Examples
+        --------
+        >>> QuadraticBezier([(0, 0), (1, 2), (2, 0)]).control_box().ymax
+        2.0
+        """
+        return Box.of_points(to_float(self.points))
 
     def bounds(self) -> Box:
         """The tight axis-aligned box: the end points and the extrema of ``x`` and ``y``.
@@ -268,6 +273,26 @@ class Bezier:
     def exact(self) -> bool:
         """Whether the control points are Fractions."""
         return is_exact(self.points)
+
+
+def _roots(coefficients: list[float]) -> list[float]:
+    """Real roots of ``sum c_k t^k``: closed form up to degree 2, numpy beyond."""
+    while coefficients and coefficients[-1] == 0:
+        coefficients = coefficients[:-1]
+    if len(coefficients) <= 1:
+        return []
+    if len(coefficients) == 2:
+        return [-coefficients[0] / coefficients[1]]
+    if len(coefficients) == 3:
+        c, b, a = coefficients
+        disc = b * b - 4 * a * c
+        if disc < 0:
+            return []
+        root = math.sqrt(disc)
+        # the stable pair: q = -(b + sign(b) root) / 2, roots q / a and c / q
+        q = -(b + math.copysign(root, b)) / 2
+        return [q / a] + ([c / q] if q != 0 else [])
+    return [float(r.real) for r in np.roots(coefficients[::-1]) if abs(r.imag) < 1e-12]
 
 
 class Line(Bezier):

@@ -15,7 +15,7 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -193,14 +193,14 @@ class CurvedShape:
         for subpath in self.subpaths:
             points, owner, params = [], [], []
             filled = subpath.filled_segments()
-            if region is not None and filled and not _box(filled).intersects(region):
+            if region is not None and filled and not _box(filled, _quick_box).intersects(region):
                 # the whole ring lies outside: it bounds nothing of the answer
                 unsplit += sum(not isinstance(s, Line) for s in filled)
                 index += len(filled)
                 continue
             for segment in filled:
                 if region is not None and not isinstance(segment, Line):
-                    skip = not segment.bounds().intersects(region)
+                    skip = not _quick_box(segment).intersects(region)
                 else:
                     skip = False
                 if skip:
@@ -234,10 +234,16 @@ class CurvedShape:
         return write(self, precision)
 
 
-def _box(segments: Sequence[Segment]) -> Box:
-    out = segments[0].bounds()
+def _quick_box(segment: Segment) -> Box:
+    """A box holding the segment: a Bézier's control points' (no root finding)."""
+    return segment.control_box() if isinstance(segment, Bezier) else segment.bounds()
+
+
+def _box(segments: Sequence[Segment], box: Callable[[Segment], Box] | None = None) -> Box:
+    measure = box or (lambda segment: segment.bounds())
+    out: Box = measure(segments[0])
     for segment in segments[1:]:
-        out = out.union(segment.bounds())
+        out = out.union(measure(segment))
     return out
 
 
