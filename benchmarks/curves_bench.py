@@ -299,8 +299,49 @@ def main(argv: list[str] | None = None) -> None:
                 for e, runs in row["engines"].items()
             },
         )
-    print(json.dumps(segment_counts))
+    print(summary(data))
 
 
 if __name__ == "__main__":
     main()
+
+
+def summary(data: dict[str, Any]) -> str:
+    """Markdown tables: per case, skia-pathops against geom's fastest answer at equal
+    or smaller error; and the segment counts against kurbo and lyon.
+
+    >>> summary({"time_error": {"cases": []}, "counts": {"tolerances": [], "curves": {}}})
+    ... # doctest: +ELLIPSIS
+    '| case | skia-pathops ...'
+    """
+    lines = [
+        "| case | skia-pathops ms | skia error | geom ms at <= that error | geom tolerance "
+        "(of size) | geom / skia time |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in data["time_error"]["cases"]:
+        skia = row["engines"]["skia-pathops"][0]
+        good = [r for r in row["engines"]["geom"] if r["error"] <= skia["error"]]
+        if good:
+            best = min(good, key=lambda r: r["seconds"])
+            lines.append(
+                f"| {row['name']} | {skia['seconds'] * 1e3:.2f} | {skia['error']:.1e} | "
+                f"{best['seconds'] * 1e3:.2f} | {best['tolerance']:.0e} | "
+                f"{best['seconds'] / skia['seconds']:.1f} |"
+            )
+        else:
+            lines.append(
+                f"| {row['name']} | {skia['seconds'] * 1e3:.2f} | {skia['error']:.1e} | "
+                "not reached | | |"
+            )
+    counts = data["counts"]
+    lines += ["", "| curve | " + " | ".join(f"tol {t:g}" for t in counts["tolerances"]) + " |"]
+    lines.append("|---" * (len(counts["tolerances"]) + 1) + "|")
+    for name, series in counts["curves"].items():
+        cells = []
+        for k in range(len(counts["tolerances"])):
+            cells.append(
+                " / ".join(str(series[e][k]) for e in ("geom", "kurbo", "lyon") if e in series)
+            )
+        lines.append(f"| {name} (geom / kurbo / lyon) | " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -264,3 +264,14 @@ def geom_imports(source: str) -> set[str]:
 @pytest.mark.parametrize("path", FOUNDATIONS)
 def test_the_foundations_import_nothing_above_them(path: str) -> None:
     assert geom_imports((ROOT / path).read_text()) <= {"geom.errors"}, path
+
+
+def test_the_curves_subsystem_builds_on_the_public_core() -> None:
+    """geom.curves (a subsystem: curve types, flattening, SVG paths) uses the core's
+    exported names and geom.errors only: no front-end, no core submodule but
+    ``geom.core`` itself, nothing of the package's top level (which imports it)."""
+    allowed = {"geom.core", "geom.errors"}
+    for path in sorted((ROOT / "geom" / "curves").glob("*.py")):
+        imported = geom_imports(path.read_text())
+        outside = {m for m in imported if not m.startswith("geom.curves")}
+        assert outside <= allowed, (path.name, outside)
