@@ -49,6 +49,7 @@ MODULES = [
     "geom.curves.bspline",
     "geom.curves.catmull_rom",
     "geom.curves.continuity",
+    "geom.curves.document",
     "geom.curves.flatten",
     "geom.curves.hermite",
     "geom.curves.lagrange",

@@ -1,7 +1,8 @@
 """``geom union|intersection|difference|xor A B`` and ``geom union_all FILES...``.
 
 A and B are GeoJSON inputs; a FeatureCollection (or a stream of features) is
-one shape, all its polygons together. The result is one Feature whose
+one shape, all its polygons together; an SVG file (``.svg``) is the region its
+paths and shapes fill, flattened to ``--tolerance``. The result is one Feature whose
 geometry is the result MultiPolygon and whose properties are ``op``, ``area``,
 ``vertices`` and ``grid_unit`` (the Feature the HTTP service returns).
 
@@ -14,6 +15,7 @@ feature's take part.
 ::
 
     geom intersection parcels.geojson flood.geojson --each --ndjson
+    geom union a.svg b.svg -o out.svg --tolerance 0.01
     geom union a.geojson - < b.geojson
     geom union_all parts/*.geojson --precision 6
 """
@@ -38,6 +40,7 @@ from geom.commands.common import (
     progress_bar,
     relay_warnings,
     shared_options,
+    write,
     write_features,
 )
 from geom.errors import GeoJSONError, GeomError, InvalidGeometryError, operand_position
@@ -66,12 +69,19 @@ def binary_command(op: str) -> click.Command:
     @click.option(
         "--each", is_flag=True, help="One result per feature of A (a layer), properties kept."
     )
+    @click.option(
+        "--tolerance",
+        type=click.FloatRange(min=0, min_open=True),
+        default=None,
+        help="Largest distance from curves (SVG inputs) to their chords, in input units "
+        f"(default {geom.curves.DEFAULT_TOLERANCE:g}).",
+    )
     @shared_options()
-    def command(a: str, b: str, each: bool, options: Options) -> None:
+    def command(a: str, b: str, each: bool, tolerance: float | None, options: Options) -> None:
         if each:
             _each(op, a, b, options)
         else:
-            _single(op, [a, b], options)
+            _single(op, [a, b], options, tolerance)
 
     return command
 
@@ -84,17 +94,24 @@ def union_all_command(sources: tuple[str, ...], options: Options) -> None:
     _single("union_all", sources, options)
 
 
-def _single(op: str, sources: Sequence[str], options: Options) -> None:
+def _single(
+    op: str, sources: Sequence[str], options: Options, tolerance: float | None = None
+) -> None:
     inputs = Inputs()
-    objects = [one_object(inputs.records(source)) for source in sources]
     fill_rule, grid_size = options.fill_rule, options.grid_size
     with relay_warnings():
         try:
+            objects = [_operand(inputs, source, tolerance) for source in sources]
             if op == "union_all":
                 result = geom.union_all(objects, fill_rule=fill_rule, grid_size=grid_size)
             else:
                 result = geom.boolean(
-                    op, objects[0], objects[1], fill_rule=fill_rule, grid_size=grid_size
+                    op,
+                    objects[0],
+                    objects[1],
+                    fill_rule=fill_rule,
+                    grid_size=grid_size,
+                    tolerance=tolerance,
                 )
         except (GeoJSONError, InvalidGeometryError) as error:
             fail_input(error, _name_input(error, sources))
@@ -104,10 +121,23 @@ def _single(op: str, sources: Sequence[str], options: Options) -> None:
         # The area and vertices written are those of the coordinates written.
         with relay_warnings():
             result = result.at_precision(options.precision)
+    if options.output.lower().endswith(".svg"):
+        write(options.output, geom.curves.svg_document(result).encode())
+        return
     feature = layer.feature_geojson(
         layer.Feature(0, None, layer.result_properties(op, result), shape=result)
     )
     write_features(options.output, [feature], options.stream, single=True)
+
+
+def _operand(inputs: Inputs, source: str, tolerance: float | None) -> Any:
+    """One input: GeoJSON as one object, or an SVG file's filled region."""
+    if source.lower().endswith(".svg"):
+        data = inputs.read(source)
+        with bad_input(display_name(source)):
+            tol = geom.curves.DEFAULT_TOLERANCE if tolerance is None else tolerance
+            return geom.curves.read_svg(data, tol)
+    return one_object(inputs.records(source))
 
 
 def _name_input(error: GeoJSONError | InvalidGeometryError, sources: Sequence[str]) -> str | None:

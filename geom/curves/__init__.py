@@ -46,6 +46,7 @@ from geom.curves.box import Box
 from geom.curves.bspline import BSpline
 from geom.curves.catmull_rom import CatmullRom
 from geom.curves.continuity import Continuity, join, joins
+from geom.curves.document import element_paths, read_svg, svg_document
 from geom.curves.hermite import Hermite
 from geom.curves.lagrange import lagrange
 from geom.curves.natural import natural_spline
@@ -83,6 +84,7 @@ __all__ = [
     "circle",
     "convert",
     "curved_operand",
+    "element_paths",
     "is_curved",
     "join",
     "joins",
@@ -90,5 +92,7 @@ __all__ = [
     "natural_spline",
     "read",
     "read_json",
+    "read_svg",
+    "svg_document",
     "write",
 ]
