@@ -81,9 +81,9 @@ def _element_data(element: ElementTree.Element) -> str | None:
     w, h = _number(element, "width"), _number(element, "height")
     if w <= 0 or h <= 0:
         return None
-    rx, ry = element.get("rx"), element.get("ry")
-    rxv = _number(element, "rx") if rx is not None else None
-    ryv = _number(element, "ry") if ry is not None else None
+    given_rx: float | None = _number(element, "rx") if element.get("rx") is not None else None
+    given_ry: float | None = _number(element, "ry") if element.get("ry") is not None else None
+    rxv, ryv = given_rx, given_ry
     rxv = rxv if rxv is not None else (ryv or 0.0)
     ryv = ryv if ryv is not None else rxv
     rxv, ryv = min(rxv, w / 2), min(ryv, h / 2)
@@ -163,6 +163,7 @@ def svg_document(shape: Shape | CurvedShape, precision: int | None = None) -> st
     >>> svg_document(square)  # doctest: +ELLIPSIS
     '<svg ... viewBox="0 0 1 1"><path d="M0 0L1 0L1 1L0 1Z"/></svg>\\n'
     """
+    bounds: tuple[float, ...]
     if isinstance(shape, CurvedShape):
         data = shape.to_svg_path(precision)
         box = shape.bounds() if shape.all_segments() else None
