@@ -117,7 +117,41 @@ class Arc:
         >>> type(Arc.from_svg((0, 0), (2, 0), 0, 1, 0, False, False)).__name__
         'Line'
         """
-        return _from_svg(start, end, rx, ry, rotation_degrees, large_arc, sweep_flag)
+        # the endpoint-to-centre conversion of SVG 1.1, appendix F.6.5 and F.6.6
+        p0 = np.array(start, dtype=np.float64)
+        p1 = np.array(end, dtype=np.float64)
+        if (p0 == p1).all():
+            return Line(np.array([p0, p1]))
+        rx, ry = abs(rx), abs(ry)
+        if rx == 0 or ry == 0:
+            return Line(np.array([p0, p1]))  # F.6.6: zero radius means a straight line
+        phi = math.radians(rotation_degrees % 360)
+        c, s = math.cos(phi), math.sin(phi)
+        dx, dy = (p0 - p1) / 2
+        x1 = c * dx + s * dy
+        y1 = -s * dx + c * dy
+        # F.6.6 step 3: radii too small for the end points are scaled up just enough
+        scale = (x1 / rx) ** 2 + (y1 / ry) ** 2
+        if scale > 1:
+            root = math.sqrt(scale)
+            rx, ry = rx * root, ry * root
+        numerator = max(rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1, 0.0)
+        denominator = rx * rx * y1 * y1 + ry * ry * x1 * x1
+        factor = math.sqrt(numerator / denominator)
+        if large_arc == sweep_flag:
+            factor = -factor
+        cx1 = factor * rx * y1 / ry
+        cy1 = -factor * ry * x1 / rx
+        mid = (p0 + p1) / 2
+        center = np.array([c * cx1 - s * cy1, s * cx1 + c * cy1]) + mid
+        theta = math.atan2((y1 - cy1) / ry, (x1 - cx1) / rx)
+        theta_end = math.atan2((-y1 - cy1) / ry, (-x1 - cx1) / rx)
+        sweep = theta_end - theta
+        if sweep_flag and sweep < 0:
+            sweep += 2 * math.pi
+        elif not sweep_flag and sweep > 0:
+            sweep -= 2 * math.pi
+        return Arc(center, rx, ry, phi, theta, sweep, p0, p1)
 
     @property
     def _axes(self) -> Floats:
@@ -360,49 +394,3 @@ def circle(center: Any, radius: float, clockwise: bool = False) -> list[Arc]:
         Arc(center, radius, radius, 0.0, 0.0, sweep),
         Arc(center, radius, radius, 0.0, sweep, sweep),
     ]
-
-
-def _from_svg(
-    start: Any,
-    end: Any,
-    rx: float,
-    ry: float,
-    rotation_degrees: float,
-    large_arc: bool,
-    sweep_flag: bool,
-) -> Arc | Line:
-    """The SVG endpoint-to-centre conversion (SVG 1.1, appendix F.6.5 and F.6.6)."""
-    p0 = np.array(start, dtype=np.float64)
-    p1 = np.array(end, dtype=np.float64)
-    if (p0 == p1).all():
-        return Line(np.array([p0, p1]))
-    rx, ry = abs(rx), abs(ry)
-    if rx == 0 or ry == 0:
-        return Line(np.array([p0, p1]))  # F.6.6: zero radius means a straight line
-    phi = math.radians(rotation_degrees % 360)
-    c, s = math.cos(phi), math.sin(phi)
-    dx, dy = (p0 - p1) / 2
-    x1 = c * dx + s * dy
-    y1 = -s * dx + c * dy
-    # F.6.6 step 3: radii too small for the end points are scaled up just enough
-    scale = (x1 / rx) ** 2 + (y1 / ry) ** 2
-    if scale > 1:
-        root = math.sqrt(scale)
-        rx, ry = rx * root, ry * root
-    numerator = max(rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1, 0.0)
-    denominator = rx * rx * y1 * y1 + ry * ry * x1 * x1
-    factor = math.sqrt(numerator / denominator)
-    if large_arc == sweep_flag:
-        factor = -factor
-    cx1 = factor * rx * y1 / ry
-    cy1 = -factor * ry * x1 / rx
-    mid = (p0 + p1) / 2
-    center = np.array([c * cx1 - s * cy1, s * cx1 + c * cy1]) + mid
-    theta = math.atan2((y1 - cy1) / ry, (x1 - cx1) / rx)
-    theta_end = math.atan2((-y1 - cy1) / ry, (-x1 - cx1) / rx)
-    sweep = theta_end - theta
-    if sweep_flag and sweep < 0:
-        sweep += 2 * math.pi
-    elif not sweep_flag and sweep > 0:
-        sweep -= 2 * math.pi
-    return Arc(center, rx, ry, phi, theta, sweep, p0, p1)

@@ -27,7 +27,6 @@ from geom.curves import flatten as flattening
 from geom.curves.arc import Arc
 from geom.curves.bezier import Bezier, Line
 from geom.curves.box import Box
-from geom.curves.points import to_float
 
 __all__ = ["CurvedShape", "Flattened", "Segment", "Subpath", "segment_end", "segment_start"]
 
@@ -44,11 +43,7 @@ def segment_start(segment: Segment) -> NDArray[np.float64]:
     >>> segment_start(Line([(1, 2), (3, 4)])).tolist()
     [1.0, 2.0]
     """
-    return (
-        np.asarray(to_float(segment.start[None]))[0]
-        if isinstance(segment, Bezier)
-        else segment.start
-    )
+    return np.asarray(segment.points_at([0.0])[0], dtype=np.float64)
 
 
 def segment_end(segment: Segment) -> NDArray[np.float64]:
@@ -59,9 +54,7 @@ def segment_end(segment: Segment) -> NDArray[np.float64]:
     >>> segment_end(Line([(1, 2), (3, 4)])).tolist()
     [3.0, 4.0]
     """
-    return (
-        np.asarray(to_float(segment.end[None]))[0] if isinstance(segment, Bezier) else segment.end
-    )
+    return np.asarray(segment.points_at([1.0])[0], dtype=np.float64)
 
 
 @dataclass(frozen=True)
