@@ -38,7 +38,7 @@ from service.errors import (
     kernel_fault,
     validation_detail,
 )
-from service.schemas import BatchItem, BooleanRequest, Options, UnionAllRequest
+from service.schemas import BatchItem, BooleanRequest, Options, PathOperand, UnionAllRequest
 
 __all__ = ["Reply", "batch_item", "boolean", "union_all"]
 
@@ -124,9 +124,20 @@ def _binary(
     index: int | None = None,
 ) -> Reply:
     vertices = _check_vertices([a, b], max_vertices)
+    for name, operand in (("a", a), ("b", b)):
+        if isinstance(operand, dict) and operand.get("type") == "Path":
+            try:
+                PathOperand.model_validate(operand)
+            except ValidationError as error:
+                raise ServiceError(422, validation_detail(error, [*prefix, name])) from None
     try:
         outcome = geom.boolean_outcome(
-            op, a, b, fill_rule=options.fill_rule, grid_size=options.grid_size
+            op,
+            a,
+            b,
+            fill_rule=options.fill_rule,
+            grid_size=options.grid_size,
+            tolerance=getattr(options, "tolerance", None),
         )
     except (GeoJSONError, InvalidGeometryError) as error:
         raise ServiceError(422, geometry_detail(error, prefix)) from None

@@ -52,6 +52,20 @@ class Options(BaseModel):
     )
 
 
+class PathOperand(BaseModel):
+    """A curved operand: SVG path data (``d``) or its JSON form (``segments``), flattened
+    to the request's ``tolerance`` before the operation."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    type: Literal["Path"]
+    d: str | None = Field(default=None, description="SVG path data, e.g. 'M0 0 C 0 2 2 2 2 0 Z'.")
+    segments: list[list[Any]] | None = Field(
+        default=None, description='The JSON form: [["M", 0, 0], ["L", 1, 0], ["Z"]].'
+    )
+    fill_rule: Literal["nonzero", "evenodd"] = "nonzero"
+
+
 class BooleanRequest(Options):
     """``POST /v1/boolean``: apply ``op`` to ``a`` and ``b``."""
 
@@ -71,6 +85,13 @@ class BooleanRequest(Options):
     op: Operation
     a: dict[str, Any] = Field(description=_OPERAND)
     b: dict[str, Any] = Field(description=_OPERAND)
+    tolerance: float | None = Field(
+        default=None,
+        gt=0,
+        allow_inf_nan=False,
+        description="For Path operands (see PathOperand): the largest distance between a "
+        "curve and its chords, in coordinate units; null = 1e-3.",
+    )
 
 
 class UnionAllRequest(Options):
