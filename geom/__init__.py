@@ -46,7 +46,7 @@ from collections.abc import Iterable, Mapping
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
-from geom import intervals, plane
+from geom import curves, intervals, plane
 from geom.core import (
     ALIASES,
     FILL_RULES,
@@ -95,12 +95,14 @@ __all__ = [
     "__version__",
     "boolean",
     "boolean_outcome",
+    "curves",
     "difference",
     "dissolve",
     "intersection",
     "intervals",
     "operation_name",
     "overlay",
+    "path",
     "plane",
     "shape",
     "symmetric_difference",
@@ -182,6 +184,7 @@ def boolean(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """Apply the boolean operation named ``op`` to ``a`` and ``b``.
 
@@ -205,6 +208,13 @@ def boolean(
         :class:`DegenerateGeometryWarning`, raise
         :class:`InvalidGeometryError` naming the first one, or drop them
         quietly.
+    tolerance : float, optional
+        For curved operands (:func:`path`, :mod:`geom.curves` shapes, or
+        ``{"type": "Path", "d": ...}`` mappings): the largest distance between
+        a curve and the chords it is flattened to, absolute, in coordinate
+        units; default ``geom.curves.DEFAULT_TOLERANCE`` (``1e-3``). See
+        :func:`geom.curves.boolean` for the area bound and the flattening
+        report.
 
     Returns
     -------
@@ -243,7 +253,7 @@ def boolean(
     ...
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
-    return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean(op, a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def boolean_outcome(
@@ -253,6 +263,7 @@ def boolean_outcome(
     *,
     fill_rule: str | None = None,
     grid_size: float | None = None,
+    tolerance: float | None = None,
 ) -> Outcome:
     """:func:`boolean` with the dropped input rings reported instead of warned about.
 
@@ -270,7 +281,7 @@ def boolean_outcome(
     >>> outcome.shape.area, outcome.degenerate_rings()[0].location()
     (1.0, 'operand b, polygon 0, ring 0 (coordinates[0])')
     """
-    return operations.boolean(op, a, b, fill_rule, grid_size, "ignore")
+    return _boolean(op, a, b, fill_rule, grid_size, "ignore", tolerance)
 
 
 def union_all_outcome(
@@ -297,6 +308,60 @@ def _geometries(shapes: Iterable[Any]) -> Iterable[Any]:
     return shapes
 
 
+def path(data: str | list[Any], *, fill_rule: str = "nonzero") -> curves.CurvedShape:
+    """A curved shape from SVG path data, or from its JSON form (a list of segments).
+
+    Parameters
+    ----------
+    data : str or list
+        SVG path data (every command, absolute and relative, implicit repeats,
+        arc flags), or ``[["M", x, y], ["C", x1, y1, x2, y2, x, y], ..., ["Z"]]``.
+    fill_rule : {"nonzero", "evenodd"}
+        How overlapping subpaths fill (SVG's ``fill-rule``).
+
+    Raises
+    ------
+    geom.curves.PathDataError
+        A :class:`GeoJSONError` whose ``offset`` is the character (or list
+        item) that could not be read.
+
+    Examples
+    --------
+    >>> import geom
+    >>> drop = geom.path("M0 0 C 0 2 2 2 2 0 Z")
+    >>> round(drop.signed_area(), 12)
+    -2.4
+    >>> round(geom.union(drop, geom.path("M0 0 h2 v-1 h-2 z"), tolerance=1e-6).area, 5)
+    4.4
+    """
+    if isinstance(data, str):
+        return curves.read(data, fill_rule)
+    return curves.read_json(data, fill_rule)
+
+
+def _boolean(
+    op: str,
+    a: Any,
+    b: Any,
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: OnDegenerate,
+    tolerance: float | None,
+) -> Outcome:
+    """The operation, with curved operands flattened first when there are any."""
+    if tolerance is not None or curves.is_curved(a) or curves.is_curved(b):
+        return curves.boolean(
+            op,
+            a,
+            b,
+            tolerance=tolerance,
+            fill_rule=fill_rule,
+            grid_size=grid_size,
+            on_degenerate=on_degenerate,
+        ).outcome
+    return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate)
+
+
 def operation_name(op: str) -> str:
     """The operation an ``op`` names, its aliases (:data:`ALIASES`) resolved.
 
@@ -318,6 +383,7 @@ def union(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by ``a`` or ``b``.
 
@@ -332,7 +398,7 @@ def union(
     >>> u.area, u.bounds, len(u)
     (1.5, (0.0, 0.0, 1.5, 1.0), 1)
     """
-    return operations.boolean("union", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("union", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def intersection(
@@ -342,6 +408,7 @@ def intersection(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by both ``a`` and ``b``.
 
@@ -356,7 +423,7 @@ def intersection(
     >>> i.area, i.bounds
     (0.5, (0.5, 0.0, 1.0, 1.0))
     """
-    return operations.boolean("intersection", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def difference(
@@ -366,6 +433,7 @@ def difference(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by ``a`` but not by ``b``.
 
@@ -380,7 +448,7 @@ def difference(
     >>> d.area, d.bounds
     (0.5, (0.0, 0.0, 0.5, 1.0))
     """
-    return operations.boolean("difference", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("difference", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def xor(
@@ -390,6 +458,7 @@ def xor(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """The region covered by exactly one of ``a`` and ``b``.
 
@@ -405,7 +474,7 @@ def xor(
     >>> x.area, len(x)
     (1.0, 2)
     """
-    return operations.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def symmetric_difference(
@@ -415,6 +484,7 @@ def symmetric_difference(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    tolerance: float | None = None,
 ) -> Shape:
     """Alias of :func:`xor`.
 
@@ -425,7 +495,7 @@ def symmetric_difference(
     >>> geom.symmetric_difference(a, a).is_empty
     True
     """
-    return operations.boolean("xor", a, b, fill_rule, grid_size, on_degenerate).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
 
 
 def union_all(

@@ -38,7 +38,7 @@ from service.errors import (
     kernel_fault,
     validation_detail,
 )
-from service.schemas import BatchItem, BooleanRequest, Options, UnionAllRequest
+from service.schemas import BatchItem, BooleanRequest, Options, PathOperand, UnionAllRequest
 
 __all__ = ["Reply", "batch_item", "boolean", "union_all"]
 
@@ -123,10 +123,22 @@ def _binary(
     *,
     index: int | None = None,
 ) -> Reply:
-    vertices = _check_vertices([a, b], max_vertices)
+    tolerance = getattr(options, "tolerance", None)
+    for name, operand in (("a", a), ("b", b)):
+        if isinstance(operand, dict) and operand.get("type") == "Path":
+            try:
+                PathOperand.model_validate(operand)
+            except ValidationError as error:
+                raise ServiceError(422, validation_detail(error, [*prefix, name])) from None
+    vertices = _check_vertices([a, b], max_vertices, tolerance, prefix)
     try:
         outcome = geom.boolean_outcome(
-            op, a, b, fill_rule=options.fill_rule, grid_size=options.grid_size
+            op,
+            a,
+            b,
+            fill_rule=options.fill_rule,
+            grid_size=options.grid_size,
+            tolerance=tolerance,
         )
     except (GeoJSONError, InvalidGeometryError) as error:
         raise ServiceError(422, geometry_detail(error, prefix)) from None
@@ -136,9 +148,24 @@ def _binary(
     return _feature(outcome, name, options, prefix, vertices, index=index)
 
 
-def _check_vertices(operands: Sequence[Any], limit: int) -> int:
-    """Input vertices of the operands; 413 over the limit, before they are even read."""
-    total = sum(_positions(obj) for obj in operands)
+def _check_vertices(
+    operands: Sequence[Any],
+    limit: int,
+    tolerance: float | None = None,
+    prefix: Sequence[str | int] = ("body",),
+) -> int:
+    """Input vertices of the operands; 413 over the limit, before they are even read.
+
+    A Path operand counts the chords its flattening at ``tolerance`` can make (an
+    estimate from its control points), so a fine tolerance cannot make unbounded work.
+    """
+    total = 0
+    for position, obj in enumerate(operands):
+        if isinstance(obj, dict) and obj.get("type") == "Path":
+            name = "ab"[position] if len(operands) == 2 else position
+            total += _path_chords(obj, tolerance, [*prefix, name])
+        else:
+            total += _positions(obj)
     if total > limit:
         raise ServiceError.one(
             413,
@@ -149,6 +176,18 @@ def _check_vertices(operands: Sequence[Any], limit: int) -> int:
             vertices=total,
         )
     return total
+
+
+def _path_chords(obj: dict[str, Any], tolerance: float | None, where: list[str | int]) -> int:
+    try:
+        curved = geom.path(obj["d"] if obj.get("d") is not None else obj.get("segments") or [])
+        return curved.segment_bound(
+            geom.curves.DEFAULT_TOLERANCE if tolerance is None else tolerance
+        )
+    except (GeoJSONError, InvalidGeometryError, ValueError) as error:
+        if isinstance(error, GeoJSONError | InvalidGeometryError):
+            raise ServiceError(422, geometry_detail(error, where)) from None
+        raise ServiceError.one(422, where, str(error), "invalid_tolerance") from None
 
 
 def _positions(obj: Any) -> int:

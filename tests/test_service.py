@@ -811,6 +811,7 @@ def test_openapi_schema(client: TestClient) -> None:
         "fill_rule",
         "grid_size",
         "precision",
+        "tolerance",
     }
     assert "application/geo+json" in paths["/v1/boolean"]["post"]["responses"]["200"]["content"]
     assert client.get("/docs").status_code == 200
