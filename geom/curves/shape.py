@@ -16,7 +16,6 @@ True
 from __future__ import annotations
 
 import math
-
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
