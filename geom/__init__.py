@@ -63,6 +63,7 @@ from geom.core import (
     check_operation,
     operations,
 )
+from geom.formats import read
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
@@ -100,6 +101,7 @@ __all__ = [
     "intervals",
     "operation_name",
     "plane",
+    "read",
     "shape",
     "symmetric_difference",
     "union",

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -117,10 +118,12 @@ def parse_geojson(
 
     Parameters
     ----------
-    obj : mapping, str, bytes or object with ``__geo_interface__``
+    obj : mapping, str, bytes, path-like or object with ``__geo_interface__``
         A GeoJSON Polygon, MultiPolygon, GeometryCollection, Feature or
-        FeatureCollection, as a mapping, as JSON text, or as any object with a
-        ``__geo_interface__`` (e.g. a shapely geometry). Feature geometries may
+        FeatureCollection, as a mapping, as JSON text, as a ``pathlib.Path`` to
+        a ``.geojson`` file, or as any object with a ``__geo_interface__``
+        (e.g. a shapely geometry). A string is always JSON text; one that looks
+        like a file name gets an error saying so. Feature geometries may
         be ``null``; collections may be empty.
     operand : str or int, optional
         Which operand this is (``"a"``, ``"b"``, or the position in
@@ -155,16 +158,57 @@ def parse_geojson(
         builder = _Builder(operand, label)
         builder.add_arrays(*fast)
         return builder.finish()
-    if isinstance(obj, str | bytes | bytearray | memoryview):
+    if isinstance(obj, os.PathLike):
+        obj = _read_path(obj, operand, label)
+    elif isinstance(obj, str | bytes | bytearray | memoryview):
         try:
             obj = orjson.loads(obj)
         except orjson.JSONDecodeError as error:
-            raise GeoJSONError(f"not valid JSON: {error}", operand=operand, label=label) from None
+            hint = _path_hint(obj)
+            raise GeoJSONError(
+                f"not valid JSON: {error}{hint}", operand=operand, label=label
+            ) from None
     elif not isinstance(obj, Mapping) and hasattr(obj, "__geo_interface__"):
         obj = obj.__geo_interface__
     builder = _Builder(operand, label)
     builder.add_object(obj, ())
     return builder.finish()
+
+
+_GEOJSON_SUFFIXES = (".geojson", ".json")
+_FILE_SUFFIXES = (*_GEOJSON_SUFFIXES, ".geojsons", ".ndjson", ".shp", ".gpkg", ".fgb", ".parquet")
+
+
+def _read_path(path: os.PathLike[str], operand: OperandName | None, label: str | None) -> Any:
+    """The GeoJSON object in the file ``path`` (one text: a layer is one shape)."""
+    suffix = os.path.splitext(os.fspath(path))[1].lower()
+    if suffix not in _GEOJSON_SUFFIXES:
+        raise GeoJSONError(
+            f"{os.fspath(path)!r} is not a .geojson or .json file: read other formats and "
+            "streams with geom.read(path)",
+            operand=operand,
+            label=label,
+        )
+    with open(path, "rb") as file:
+        data = file.read()
+    try:
+        return orjson.loads(data)
+    except orjson.JSONDecodeError as error:
+        raise GeoJSONError(
+            f"{os.fspath(path)}: not valid JSON: {error}", operand=operand, label=label
+        ) from None
+
+
+def _path_hint(text: str | bytes | bytearray | memoryview) -> str:
+    """What to say when text that is not JSON looks like a file name instead."""
+    if not isinstance(text, str) or len(text) > 4096 or text.lstrip()[:1] in ("{", "["):
+        return ""
+    if text.lower().endswith(_FILE_SUFFIXES) or os.path.exists(text):
+        return (
+            f" ({text!r} looks like a file path: a string is read as GeoJSON text; "
+            f"pass pathlib.Path({text!r}) or geom.read({text!r}))"
+        )
+    return ""
 
 
 def to_geojson(

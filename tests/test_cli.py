@@ -9,6 +9,7 @@ are the files in ``tests/fixtures/cli/``.
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -192,33 +193,65 @@ def test_missing_file_exits_2(runner: CliRunner, tmp_path: Path) -> None:
     [
         (
             "bad_coordinate.geojson",
-            "operand b: features[2].geometry.coordinates[0][1][1]: "
-            "expected a number, got 'x' (string)",
+            "feature 2: geometry.coordinates[0][1][1]: expected a number, got 'x' (string)",
         ),
-        ("bad_point.geojson", "operand b: features[2].geometry.type: Point is not polygonal"),
+        ("bad_point.geojson", "feature 2: geometry.type: Point is not polygonal"),
         (
             "bad_mixed_dimensions.geojson",
-            "operand b, polygon 2, ring 0, vertex 1 (features[2].geometry.coordinates[0][1]): "
+            "feature 2, polygon 0, ring 0, vertex 1 (geometry.coordinates[0][1]): "
             "mixes 2D and 3D positions",
         ),
         ("bad_json.geojson", "not valid JSON: unexpected end of data"),
         ("bad_line.ndjson", "line 3: not valid JSON"),
-        ("bad_not_coplanar.geojson", "operand b, polygon 2, ring 0, vertex "),
+        ("bad_not_coplanar.geojson", "feature 2, polygon 0, ring 0, vertex "),
     ],
 )
-def test_bad_input_exits_2_naming_the_file(runner: CliRunner, name: str, message: str) -> None:
+@pytest.mark.parametrize("command", ["union", "union_all", "difference --each", "dissolve"])
+def test_bad_input_exits_2_naming_the_file(
+    runner: CliRunner, name: str, message: str, command: str
+) -> None:
+    """Every command words the place one way: the file, then the feature (the README's)."""
     a = fixture("tilted_a.geojson") if "coplanar" in name else A
-    result = runner.invoke(cli, ["union", a, fixture(name)])
+    args = [*command.split(), fixture(name)] if command == "dissolve" else [command, a, fixture(name)]
+    if command == "difference --each":
+        args = ["difference", fixture(name), a, "--each"]
+    result = runner.invoke(cli, args)
     assert result.exit_code == 2
     assert result.stderr.startswith(f"geom: error: {fixture(name)}: {message}"), result.stderr
     assert result.stderr.count("\n") == 1
+
+
+def test_errors_of_the_whole_shape_name_the_feature(runner: CliRunner, tmp_path: Path) -> None:
+    """Two features each on a plane, but not one plane: found only when the file is one
+    shape, and still reported at the feature (and its own polygon) the error is in."""
+    tilted = json.loads(Path(fixture("tilted_a.geojson")).read_text())
+    other = json.loads(json.dumps(tilted))
+    for ring in other["coordinates"] if other["type"] == "Polygon" else []:
+        for position in ring:
+            position[2] += 5.0
+    assert tilted["type"] == "Polygon", "the fixture is one polygon"
+    layer = {
+        "type": "FeatureCollection",
+        "features": [
+            {"type": "Feature", "properties": {}, "geometry": g} for g in (tilted, other)
+        ],
+    }
+    path = tmp_path / "two_planes.geojson"
+    path.write_text(json.dumps(layer))
+    result = runner.invoke(cli, ["union", fixture("tilted_b.geojson"), str(path)])
+    assert result.exit_code == 2
+    pattern = rf"geom: error: {re.escape(str(path))}: feature [01], polygon 0, ring 0, vertex \d"
+    assert re.match(pattern, result.stderr), result.stderr
+    assert re.search(r"\(geometry\.coordinates\[0\]\[\d\]\): not coplanar", result.stderr)
 
 
 def test_bad_geometry_from_stdin_exits_2(runner: CliRunner) -> None:
     mixed = Path(fixture("bad_mixed_dimensions.geojson")).read_text()
     result = runner.invoke(cli, ["union", "-", A], input=mixed)
     assert result.exit_code == 2
-    assert result.stderr.startswith("geom: error: <stdin>: operand a, polygon 2, ring 0, vertex 1")
+    assert result.stderr.startswith(
+        "geom: error: <stdin>: feature 2, polygon 0, ring 0, vertex 1 (geometry.coordinates[0][1])"
+    )
 
 
 def test_kernel_error_exits_1(runner: CliRunner, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -248,7 +281,8 @@ def test_degenerate_warning_goes_to_stderr(runner: CliRunner, tmp_path: Path) ->
     )
     result = runner.invoke(cli, ["union", A, str(sliver)])
     assert result.exit_code == 0
-    assert result.stderr.startswith("geom: warning: 1 degenerate ring")
+    assert result.stderr.startswith(f"geom: warning: {sliver}: 1 degenerate ring")
+    assert result.stderr.endswith("contributed nothing: feature 0, polygon 0, ring 1 (coordinates[1])\n")
     assert json.loads(result.stdout)["properties"]["area"] == 1.5
 
 
@@ -292,7 +326,7 @@ def test_main_turns_unexpected_errors_into_one_line(
     def explode(*args: Any, **kwargs: Any) -> Any:
         raise MemoryError("out of memory")
 
-    monkeypatch.setattr(geom, "boolean", explode)
+    monkeypatch.setattr(geom, "boolean_outcome", explode)
     with pytest.raises(SystemExit) as caught:
         main(["union", A, B])
     assert caught.value.code == 1

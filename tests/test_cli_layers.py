@@ -8,12 +8,13 @@ import json
 from pathlib import Path
 from typing import Any
 
+import click._termui_impl
 import pytest
 from click.testing import CliRunner
 
 import geom
 from geom.cli import cli
-from geom.commands import progress
+from geom.commands import common
 from tests import layers
 
 FIXTURES = Path(__file__).parent / "fixtures"
@@ -63,13 +64,39 @@ def test_committed_layers_are_what_the_generator_makes() -> None:
     ],
 )
 def test_each_gives_one_result_per_feature(runner: CliRunner, op: str, areas: list[float]) -> None:
-    result = runner.invoke(cli, [op, SQUARES, BARS, "--each"])
+    result = runner.invoke(cli, [op, SQUARES, BARS, "--each", "--keep-empty"])
     assert result.exit_code == 0, result.output
     out = features(result.stdout)
     assert [area(f) for f in out] == areas
     assert [f["id"] for f in out] == ["s0", "s1", "s2"]
     assert [f["properties"]["name"] for f in out] == ["s0", "s1", "s2"]
     assert all(f["geometry"]["type"] == "MultiPolygon" for f in out)
+    # by default the empty results are left out, as geopandas' overlay leaves them out
+    kept = features(runner.invoke(cli, [op, SQUARES, BARS, "--each"]).stdout)
+    assert [f["id"] for f in kept] == [f["id"] for f in out if area(f) > 0]
+    assert all(f["geometry"]["coordinates"] for f in kept)
+
+
+def test_keep_empty_needs_each(runner: CliRunner) -> None:
+    result = runner.invoke(cli, ["intersection", SQUARES, BARS, "--keep-empty"])
+    assert result.exit_code == 2
+    assert "--keep-empty applies to --each only" in result.stderr
+
+
+@pytest.mark.parametrize("flags", [["--seq", "--ndjson"], ["--rs", "--ndjson"]])
+def test_two_stream_forms_are_a_usage_error(runner: CliRunner, flags: list[str]) -> None:
+    for command in (["intersection", SQUARES, BARS], ["dissolve", SQUARES]):
+        result = runner.invoke(cli, [*command, *flags])
+        assert result.exit_code == 2
+        assert result.stdout == ""
+        assert "--seq and --ndjson are two forms of output: give one" in result.stderr
+
+
+def test_rs_is_seq(runner: CliRunner) -> None:
+    """fio's --rs (cligj's option) writes the RFC 8142 sequence --seq writes."""
+    seq = runner.invoke(cli, ["difference", SQUARES, BARS, "--each", "--seq"]).stdout
+    assert seq.count("\x1e") == 3
+    assert runner.invoke(cli, ["difference", SQUARES, BARS, "--each", "--rs"]).stdout == seq
 
 
 @pytest.mark.parametrize("source", ["squares.geojsons", "squares.ndjson"])
@@ -93,8 +120,10 @@ def test_each_on_the_parcels(runner: CliRunner, tmp_path: Path) -> None:
     )
     assert result.exit_code == 0, result.output
     out = features(target.read_text())
-    assert len(out) == 3000
-    assert [f["id"] for f in out] == list(range(3000))
+    assert 0 < len(out) < 3000  # the dry parcels are left out
+    assert all(f["geometry"]["coordinates"] for f in out)
+    ids = [f["id"] for f in out]
+    assert ids == sorted(ids)
     flood = geom.shape(Path(FLOOD).read_text())
     parcels = geom.shape(Path(PARCELS).read_text())
     assert sum(area(f) for f in out) == pytest.approx(
@@ -233,14 +262,16 @@ def test_progress_bar_only_on_a_terminal(
 ) -> None:
     args = ["overlay", SQUARES, BARS, "--how", "union", "-o", "/dev/null"]
     assert runner.invoke(cli, args).stderr == ""
-    monkeypatch.setattr(progress, "is_terminal", lambda: True)
+    monkeypatch.setattr(common, "is_terminal", lambda: True)
+    # click draws its bar only on a terminal too: the runner's stream stands in for one
+    monkeypatch.setattr(click._termui_impl, "isatty", lambda stream: True)
     result = runner.invoke(cli, args)
     assert result.exit_code == 0
-    assert "\roverlay union [" in result.stderr
-    assert "100% 5/5" in result.stderr
+    assert "overlay union  [" in result.stderr
+    assert "100%" in result.stderr
     assert result.stderr.endswith("\n")
     result = runner.invoke(cli, ["dissolve", SQUARES, "--by", "kind", "-o", "/dev/null"])
-    assert "\rdissolve [" in result.stderr
+    assert "dissolve  [" in result.stderr
 
 
 # --------------------------------------------------------------------------- bad input

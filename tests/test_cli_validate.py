@@ -182,12 +182,25 @@ def test_info_on_the_parcels(runner: CliRunner) -> None:
         for ring in polygon
         for p in ring
     ]
+    closing = sum(
+        ring[0] == ring[-1]
+        for f in layer["features"]
+        for polygon in (
+            [f["geometry"]["coordinates"]]
+            if f["geometry"]["type"] == "Polygon"
+            else f["geometry"]["coordinates"]
+        )
+        for ring in polygon
+    )
+    assert closing > 3000  # the file's rings are closed: the closing positions are not counted
     xs, ys = [p[0] for p in positions], [p[1] for p in positions]
     assert summary["file"] == PARCELS
     assert summary["features"] == 3000
     assert summary["null_geometries"] == 0
     assert summary["dimension"] == 2
-    assert summary["vertices"] == len(positions)
+    assert summary["vertices"] == len(positions) - closing
+    assert summary["crs"] is None
+    assert summary["area_units"] == "square degrees"
     assert summary["polygons"] > 3000  # some parcels are MultiPolygons
     assert summary["holes"] > 100
     assert summary["bounds"] == [min(xs), min(ys), max(xs), max(ys)]
@@ -216,3 +229,38 @@ def test_info_on_invalid_3d_and_streamed_input(runner: CliRunner, tmp_path: Path
     target = tmp_path / "info.json"
     assert runner.invoke(cli, ["info", fixture("squares.ndjson"), "-o", str(target)]).exit_code == 0
     assert json.loads(target.read_text())["features"] == 3
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_vertices_mean_one_thing(runner: CliRunner, tmp_path: Path, closed: bool) -> None:
+    """info, a result's properties and the viewer count a ring's vertices without the
+    position that repeats the first: a square has 4, written closed or open."""
+    ring = [[0, 0], [3, 0], [3, 3], [0, 3]] + ([[0, 0]] if closed else [])
+    path = tmp_path / "square.geojson"
+    path.write_text(json.dumps({"type": "Polygon", "coordinates": [ring]}))
+    assert info(runner, str(path))["vertices"] == 4
+    result = runner.invoke(cli, ["union", str(path), str(path)])
+    assert json.loads(result.stdout)["properties"]["vertices"] == 4
+
+
+def test_info_says_the_units_of_areas_and_keeps_the_crs(runner: CliRunner, tmp_path: Path) -> None:
+    crs = {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::2056"}}
+    square = [[2600000, 1200000], [2600100, 1200000], [2600100, 1200100], [2600000, 1200100]]
+    layer = {
+        "type": "FeatureCollection",
+        "crs": crs,
+        "features": [
+            {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [square]}}
+        ],
+    }
+    path = tmp_path / "swiss.geojson"
+    path.write_text(json.dumps(layer))
+    summary = info(runner, str(path))
+    assert summary["crs"] == crs
+    assert summary["area"] == 10000.0
+    assert summary["area_units"] == "square units of urn:ogc:def:crs:EPSG::2056"
+    del layer["crs"]
+    path.write_text(json.dumps(layer))
+    assert info(runner, str(path))["area_units"] == (
+        "square units of the coordinates (no crs member, and not longitude/latitude)"
+    )

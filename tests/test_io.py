@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import json
 import math
 import pickle
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import orjson
 import pytest
 import shapely
+
+import geom
 
 from geom.errors import GeoJSONError, InvalidGeometryError
 from geom.io import dumps, parse_geojson, to_geojson
@@ -398,3 +402,40 @@ def test_to_geojson_arrays_serialize_the_same() -> None:
 
 def test_dumps_is_compact_json_with_numpy() -> None:
     assert dumps({"a": np.array([1.5, 2.0])}) == b'{"a":[1.5,2.0]}'
+
+
+# --------------------------------------------------------------------------- paths
+
+
+def test_a_path_is_read_as_the_geojson_file_it_names(tmp_path: Path) -> None:
+    square = {"type": "Polygon", "coordinates": [[[0, 0], [2, 0], [2, 2], [0, 2], [0, 0]]]}
+    path = tmp_path / "square.geojson"
+    path.write_text(json.dumps(square))
+    assert geom.intersection(path, square).area == 4.0
+    assert geom.read(path).area == geom.read(str(path)).area == 4.0
+    assert geom.union_all([path, path]).area == 4.0
+
+
+def test_a_string_that_looks_like_a_path_says_so(tmp_path: Path) -> None:
+    square = {"type": "Polygon", "coordinates": [[[0, 0], [2, 0], [2, 2], [0, 2], [0, 0]]]}
+    with pytest.raises(geom.GeoJSONError) as caught:
+        geom.intersection("layer.geojson", square)
+    message = str(caught.value)
+    assert message.startswith("operand a: not valid JSON: ")
+    assert "'layer.geojson' looks like a file path: a string is read as GeoJSON text" in message
+    assert "pass pathlib.Path('layer.geojson') or geom.read('layer.geojson')" in message
+    # text that is not JSON and no path gets no hint
+    with pytest.raises(geom.GeoJSONError) as caught:
+        geom.intersection("{not json", square)
+    assert "looks like a file path" not in str(caught.value)
+
+
+def test_a_path_to_another_format_points_to_geom_read(tmp_path: Path) -> None:
+    with pytest.raises(geom.GeoJSONError, match=r"is not a \.geojson or \.json file: read other"):
+        geom.shape(tmp_path / "layer.gpkg")
+    broken = tmp_path / "broken.geojson"
+    broken.write_text("{")
+    with pytest.raises(geom.GeoJSONError, match="broken.geojson: not valid JSON"):
+        geom.shape(broken)
+    with pytest.raises(geom.GeoJSONError, match="broken.geojson: not valid JSON"):
+        geom.read(broken)

@@ -216,7 +216,8 @@ def test_3d_layers_keep_their_plane() -> None:
         "geom.index",
         "geom.layer",
         "geom.commands.common",
-        "geom.commands.progress",
+        "geom.commands.locations",
+        "geom.formats",
         "geom.commands.render",
     ],
 )

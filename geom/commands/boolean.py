@@ -7,7 +7,8 @@ geometry is the result MultiPolygon and whose properties are ``op``, ``area``,
 
 With ``--each``, the operation is applied to every feature of A on its own
 (B still one shape), and the output is a layer with one result per feature of
-A, in order, the feature's ``id`` and properties kept (a result may be empty).
+A, in order, the feature's ``id`` and properties kept; features whose result is
+empty are left out, as geopandas' overlay leaves them out, unless ``--keep-empty``.
 For intersection and difference only the polygons of B whose bounds meet the
 feature's take part.
 
@@ -28,19 +29,17 @@ import click
 import geom
 from geom import layer
 from geom.commands.common import (
+    Crs,
     Inputs,
     Options,
     bad_input,
+    compute,
     display_name,
-    fail,
-    fail_input,
-    one_object,
     progress_bar,
     relay_warnings,
     shared_options,
     write_features,
 )
-from geom.errors import GeoJSONError, GeomError, InvalidGeometryError, operand_position
 
 __all__ = ["COMMANDS", "binary_command", "union_all_command"]
 
@@ -57,7 +56,8 @@ def binary_command(op: str) -> click.Command:
 
     @click.command(
         name=op,
-        help=f"{SUMMARIES[op]}\n\nA and B are GeoJSON files, '-' for standard input; "
+        help=f"{SUMMARIES[op]}\n\nA and B are GeoJSON files (or, with geom[formats], "
+        "Shapefile, GeoPackage, FlatGeobuf or GeoParquet), '-' for standard input; "
         "a FeatureCollection is one shape unless --each asks for one result per "
         "feature of A.",
     )
@@ -66,10 +66,18 @@ def binary_command(op: str) -> click.Command:
     @click.option(
         "--each", is_flag=True, help="One result per feature of A (a layer), properties kept."
     )
+    @click.option(
+        "--keep-empty",
+        is_flag=True,
+        help="With --each, keep the features whose result is empty (dropped by default, "
+        "as geopandas' overlay drops them).",
+    )
     @shared_options()
-    def command(a: str, b: str, each: bool, options: Options) -> None:
+    def command(a: str, b: str, each: bool, keep_empty: bool, options: Options) -> None:
+        if keep_empty and not each:
+            raise click.UsageError("--keep-empty applies to --each only")
         if each:
-            _each(op, a, b, options)
+            _each(op, a, b, keep_empty, options)
         else:
             _single(op, [a, b], options)
 
@@ -86,20 +94,19 @@ def union_all_command(sources: tuple[str, ...], options: Options) -> None:
 
 def _single(op: str, sources: Sequence[str], options: Options) -> None:
     inputs = Inputs()
-    objects = [one_object(inputs.records(source)) for source in sources]
-    fill_rule, grid_size = options.fill_rule, options.grid_size
-    with relay_warnings():
-        try:
-            if op == "union_all":
-                result = geom.union_all(objects, fill_rule=fill_rule, grid_size=grid_size)
-            else:
-                result = geom.boolean(
-                    op, objects[0], objects[1], fill_rule=fill_rule, grid_size=grid_size
-                )
-        except (GeoJSONError, InvalidGeometryError) as error:
-            fail_input(error, _name_input(error, sources))
-        except GeomError as error:
-            fail(str(error), 1)
+    shapes = inputs.shapes(sources, options)
+    grid_size = options.grid_size
+    if op == "union_all":
+        outcome = compute(
+            sources, shapes, lambda: geom.union_all_outcome(shapes, grid_size=grid_size)
+        )
+    else:
+        outcome = compute(
+            sources,
+            shapes,
+            lambda: geom.boolean_outcome(op, shapes[0], shapes[1], grid_size=grid_size),
+        )
+    result = outcome.shape
     if options.precision is not None:
         # The area and vertices written are those of the coordinates written.
         with relay_warnings():
@@ -107,24 +114,18 @@ def _single(op: str, sources: Sequence[str], options: Options) -> None:
     feature = layer.feature_geojson(
         layer.Feature(0, None, layer.result_properties(op, result), shape=result)
     )
-    write_features(options.output, [feature], options.stream, single=True)
+    write_features(options.output, [feature], options.stream, single=True, crs=Crs.of(inputs))
 
 
-def _name_input(error: GeoJSONError | InvalidGeometryError, sources: Sequence[str]) -> str | None:
-    """The file the error's operand came from."""
-    position = operand_position(error.operand)
-    if position is None or not 0 <= position < len(sources):
-        return None
-    return display_name(sources[position])
-
-
-def _each(op: str, a: str, b: str, options: Options) -> None:
+def _each(op: str, a: str, b: str, keep_empty: bool, options: Options) -> None:
     inputs = Inputs()
     features = inputs.layer(a, options)
-    other = inputs.shape(b, options, "b")
+    other = inputs.normalized_shape(b, options)
     with bad_input(display_name(a)), progress_bar(op) as step:
         results = layer.each(op, features, other, grid_size=options.grid_size, on_progress=step)
-    options.write_layer(results)
+    if not keep_empty:
+        results = [feature for feature in results if not feature.region.is_empty]
+    options.write_layer(results, Crs.of(inputs))
 
 
 COMMANDS: list[Any] = [*(binary_command(op) for op in SUMMARIES), union_all_command]

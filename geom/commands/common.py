@@ -30,12 +30,13 @@ from dataclasses import dataclass
 from typing import Any, NoReturn, TypeVar
 
 import click
+import cligj
 import orjson
 
 import geom
-from geom import layer
-from geom.commands.progress import bar as progress_bar
-from geom.errors import GeoJSONError, GeomError, InvalidGeometryError
+from geom import formats, layer
+from geom.commands.locations import feature_location
+from geom.errors import GeoJSONError, GeomError, InvalidGeometryError, operand_position
 from geom.io import dumps
 from geom.layer import Feature
 
@@ -43,10 +44,10 @@ __all__ = [
     "Inputs",
     "Options",
     "bad_input",
+    "compute",
     "fail",
     "fail_input",
     "progress_bar",
-    "read_records",
     "relay_warnings",
     "shared_options",
     "warn",
@@ -68,13 +69,20 @@ def fail(message: str, code: int) -> NoReturn:
 ERROR_FORMATS = ("text", "json")
 
 
-def fail_input(error: GeoJSONError | InvalidGeometryError, name: str | None = None) -> NoReturn:
+def fail_input(
+    error: GeoJSONError | InvalidGeometryError,
+    name: str | None = None,
+    text: str | None = None,
+) -> NoReturn:
     """Exit 2 for a bad input, naming the file ``name`` it came from.
 
-    One line on standard error: the message, or with ``--error-format json`` a JSON
-    object ``{"error": message, "file": name, "kind": ..., "operand": ..., ...}``.
+    One line on standard error: the message (``text`` instead of the error's
+    own, where the command words the location itself), or with
+    ``--error-format json`` a JSON object ``{"error": message, "file": name,
+    "kind": ..., "operand": ..., ...}``.
     """
-    message = f"{name}: {error}" if name else str(error)
+    text = str(error) if text is None else text
+    message = f"{name}: {text}" if name else text
     context = click.get_current_context(silent=True)
     if context is not None and context.find_root().params.get("error_format") == "json":
         record = {"error": message, "file": name, **error.fields()}
@@ -121,11 +129,54 @@ def relay_warnings(name: str | None = None) -> Iterator[None]:
         warn(f"{name}: {warning.message}" if name else str(warning.message))
 
 
+def is_terminal() -> bool:
+    """Whether standard error is a terminal (where a progress bar is shown)."""
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):  # closed or replaced by something without isatty
+        return False
+
+
+@contextlib.contextmanager
+def progress_bar(label: str) -> Iterator[Callable[[int, int], None] | None]:
+    """A ``(done, total)`` callback drawing a :func:`click.progressbar` on standard error
+    when it is a terminal; ``None`` otherwise (a pipe, a log file, a test).
+
+    Examples
+    --------
+    >>> with progress_bar("dissolve") as step:  # standard error is no terminal here
+    ...     step is None
+    True
+    """
+    if not is_terminal():
+        yield None
+        return
+    with contextlib.ExitStack() as stack:
+        shown = [0]
+        bars: list[Any] = []
+
+        def step(done: int, total: int) -> None:
+            if not bars:  # the total is known at the first step
+                bars.append(
+                    stack.enter_context(click.progressbar(length=total, label=label, file=sys.stderr))
+                )
+            bars[0].update(done - shown[0])
+            shown[0] = done
+
+        yield step
+
+
 class Inputs:
-    """Reads a command's inputs, allowing ``-`` (standard input) once."""
+    """Reads a command's inputs, allowing ``-`` (standard input) once.
+
+    Remembers the first ``crs`` member an input has (:attr:`crs`, with the
+    input it came from), so that the output can keep it.
+    """
 
     def __init__(self) -> None:
         self._stdin_used = False
+        self.crs: Any = None
+        self.crs_source: str | None = None
 
     def read(self, source: str) -> bytes:
         """The bytes of a file, or of standard input for ``-``."""
@@ -133,18 +184,37 @@ class Inputs:
             if self._stdin_used:
                 fail("only one input can be '-' (standard input)", 2)
             self._stdin_used = True
-            return sys.stdin.buffer.read()
         try:
-            with open(source, "rb") as file:
-                return file.read()
+            with click.open_file(source, "rb") as file:
+                data: bytes = file.read()
+                return data
         except OSError as error:
             fail(f"cannot read {source}: {error.strerror or error}", 2)
 
     def records(self, source: str) -> list[Any]:
-        """The GeoJSON texts of an input (see :func:`read_records`)."""
-        data = self.read(source)
-        with bad_input(display_name(source)):
-            return read_records(data)
+        """The GeoJSON texts of an input (see :func:`geom.formats.read_records`); a
+        Shapefile, GeoPackage, FlatGeobuf or GeoParquet file is one FeatureCollection."""
+        name = display_name(source)
+        kind = formats.format_of(source)
+        if kind == "GeoJSON":
+            data = self.read(source)
+            with bad_input(name):
+                records = formats.read_records(data)
+        else:
+            try:
+                records = formats.read_layer(source)
+            except formats.FormatsMissingError as error:
+                fail(f"{name}: {error}", 1)
+            except OSError as error:
+                fail(f"cannot read {source}: {error.strerror or error}", 2)
+            except (GeoJSONError, InvalidGeometryError) as error:
+                fail_input(error, name)
+            except Exception as error:  # GDAL's own errors (a corrupt file, say)
+                fail(f"cannot read {source}: {' '.join(str(error).split())}", 2)
+        for record in records:
+            if self.crs is None and isinstance(record, dict) and record.get("crs") is not None:
+                self.crs, self.crs_source = record["crs"], name
+        return records
 
     def features(self, source: str, options: Options) -> list[Feature]:
         """The features of an input, as read (not normalized)."""
@@ -162,66 +232,83 @@ class Inputs:
             warn(f"{name}: {message}")
         return features
 
-    def shape(self, source: str, options: Options, label: str) -> geom.Shape:
-        """An input read as one shape (all its features together), normalized."""
-        name = display_name(source)
-        obj = one_object(self.records(source))
-        with bad_input(name):
-            shape, message = layer.normalized_shape(
-                obj, options.fill_rule, options.grid_size, label
+    def shapes(self, sources: Sequence[str], options: Options) -> list[geom.Shape]:
+        """Inputs read as one shape each (see :meth:`shape`), all read before any is parsed."""
+        records = [self.records(source) for source in sources]
+        return [self.shape(s, options, r) for s, r in zip(sources, records, strict=True)]
+
+    def shape(self, source: str, options: Options, records: list[Any] | None = None) -> geom.Shape:
+        """An input read as one shape (all its features together), not yet normalized.
+
+        Every feature is read on its own first, so that a bad one is reported
+        as ``FILE: feature N, ...``, as the layer commands report it.
+        ``records``: the input's, when already read.
+        """
+        if records is None:
+            records = self.records(source)
+        with bad_input(display_name(source)):
+            layer.read_features(records, options.fill_rule)
+            return geom.shape(
+                one_object(records), fill_rule=options.fill_rule, on_degenerate="ignore"
             )
-        if message is not None:
-            warn(f"{name}: {message}")
-        return shape
+
+    def normalized_shape(self, source: str, options: Options) -> geom.Shape:
+        """An input read as one shape and normalized, dropped rings reported as warnings."""
+        shape = self.shape(source, options)
+        outcome = compute([source], [shape], lambda: geom.union_all_outcome(
+            [shape], grid_size=options.grid_size
+        ))
+        return outcome.shape
 
 
-def read_records(data: bytes) -> list[Any]:
-    """The JSON texts in ``data``: one text, an RFC 8142 sequence, or one text a line.
+def compute(
+    sources: Sequence[str], shapes: Sequence[geom.Shape], run: Callable[[], geom.Outcome]
+) -> geom.Outcome:
+    """Run an operation on whole-file shapes, its errors and dropped rings located as
+    ``FILE: feature N, polygon p, ring r ...`` (see :mod:`geom.commands.locations`).
 
-    Raises
-    ------
-    GeoJSONError
-        A text is not valid JSON (the message says which record or line).
-
-    Examples
-    --------
-    >>> read_records(b'{"type": "Polygon", "coordinates": []}')
-    [{'type': 'Polygon', 'coordinates': []}]
-    >>> read_records(b'\\x1e{"a": 1}\\n\\x1e{"a": 2}\\n')
-    [{'a': 1}, {'a': 2}]
-    >>> read_records(b'{"a": 1}\\n{"a": 2}\\n')
-    [{'a': 1}, {'a': 2}]
+    ``shapes`` are the operands, read from ``sources``, in the order the
+    operation names them (``a``, ``b``, or positions).
     """
-    start = data.lstrip()
-    if start.startswith(RECORD_SEPARATOR):
-        # RFC 8142: every text follows a record separator and ends with a line feed
-        records = []
-        for number, chunk in enumerate(start.split(RECORD_SEPARATOR)[1:]):
-            if chunk.strip():
-                records.append(_loads(chunk, f"record {number}"))
-        return records
-    try:
-        return [orjson.loads(data)]
-    except orjson.JSONDecodeError as error:
-        whole = error
-    lines = [line for line in data.splitlines() if line.strip()]
-    if len(lines) > 1:
-        try:
-            first = orjson.loads(lines[0])
-        except orjson.JSONDecodeError:
-            first = None
-        if isinstance(first, dict):  # newline-delimited, so every line must be a text
-            return [first] + [
-                _loads(line, f"line {number}") for number, line in enumerate(lines[1:], 2)
-            ]
-    raise GeoJSONError(f"not valid JSON: {whole}") from None
 
+    def where(operand: Any, polygon: int | None, ring: int | None, vertex: int | None) -> Any:
+        position = operand_position(operand)
+        if position is None or not 0 <= position < len(shapes):
+            return None, None
+        paths = shapes[position].input_layout.polygon_paths
+        return display_name(sources[position]), feature_location(paths, polygon, ring, vertex)
 
-def _loads(text: bytes, where: str) -> Any:
     try:
-        return orjson.loads(text)
-    except orjson.JSONDecodeError as error:
-        raise GeoJSONError(f"{where}: not valid JSON: {error}") from None
+        outcome = run()
+    except (GeoJSONError, InvalidGeometryError) as error:
+        name, location = where(
+            error.operand,
+            getattr(error, "polygon", None),
+            getattr(error, "ring", None),
+            getattr(error, "vertex", None),
+        )
+        if location is None:
+            fail_input(error, name)
+        fail_input(error, name, f"{location}: {error.reason}")
+    except GeomError as error:
+        fail(str(error), 1)
+    warning = outcome.degenerate_warning()
+    if warning is not None:
+        reason = str(warning).split(" contributed nothing: ")[0]
+        total = len(outcome.degenerate_rings())
+        dropped: dict[int | None, tuple[str | None, list[str]]] = {}
+        for ring in outcome.degenerate_rings():
+            name, location = where(ring.operand, ring.polygon, ring.ring, None)
+            entry = dropped.setdefault(operand_position(ring.operand), (name, []))
+            entry[1].append(location or ring.location())
+        for name, locations in dropped.values():
+            # the count and noun of the core's wording, for this input's rings
+            head = reason.replace(f"{total} ", f"{len(locations)} ", 1)
+            if len(locations) == 1:
+                head = head.replace(" rings ", " ring ", 1)
+            text = f"{head} contributed nothing: {'; '.join(locations)}"
+            warn(f"{name}: {text}" if name else text)
+    return outcome
 
 
 def one_object(records: Sequence[Any]) -> Any:
@@ -239,45 +326,92 @@ def one_object(records: Sequence[Any]) -> Any:
 
 def write(target: str, data: bytes) -> None:
     """Write bytes to a file, or to standard output for ``-``."""
-    if target == "-":
-        stream = sys.stdout.buffer
-        stream.write(data)
-        stream.flush()
-        return
     try:
-        with open(target, "wb") as file:
+        with click.open_file(target, "wb") as file:
             file.write(data)
+            file.flush()
     except OSError as error:
         fail(f"cannot write {target}: {error.strerror or error}", 1)
 
 
+@dataclass(frozen=True, slots=True)
+class Crs:
+    """The coordinate system an output keeps: a GeoJSON ``crs`` member and the input
+    it was read from (``member`` None: RFC 7946's WGS 84 longitude/latitude)."""
+
+    member: Any = None
+    source: str | None = None
+
+    @staticmethod
+    def of(inputs: Inputs) -> Crs:
+        """The first ``crs`` member the inputs had."""
+        return Crs(inputs.crs, inputs.crs_source)
+
+
 def write_features(
-    target: str, features: Sequence[dict[str, Any]], stream: str | None, single: bool = False
+    target: str,
+    features: Sequence[dict[str, Any]],
+    stream: str | None,
+    single: bool = False,
+    crs: Crs = Crs(),  # noqa: B008 - frozen, so one shared default is safe
 ) -> None:
-    """Write GeoJSON Feature mappings as a collection, a sequence or lines.
+    """Write GeoJSON Feature mappings as a collection, a sequence or lines, or to a
+    Shapefile, GeoPackage, FlatGeobuf or GeoParquet file when ``target`` says so.
 
     ``single``: one result, written as a bare Feature (not in a collection)
-    unless a stream form is asked for.
+    unless a stream form is asked for. ``crs`` is kept as the collection's
+    ``crs`` member (or the file's CRS), with a warning when it makes the output
+    other than RFC 7946 GeoJSON; a stream or a bare Feature, which have no
+    place for it, warn that it is left out.
     """
+    kind = formats.format_of(target)
+    if kind != "GeoJSON":
+        if stream is not None:
+            fail(f"--{stream} writes GeoJSON, not {kind} ({target})", 2)
+        try:
+            formats.write_layer(target, features, crs.member)
+        except formats.FormatsMissingError as error:
+            fail(str(error), 1)
+        except OSError as error:
+            fail(f"cannot write {target}: {error.strerror or error}", 1)
+        return
+    collection = not (stream or (single and len(features) == 1))
+    if crs.member is not None:
+        name = formats.crs_name(crs.member) or orjson.dumps(crs.member).decode()
+        if not collection:
+            warn(f"{crs.source}: crs {name} not written: a Feature or a stream has no crs member")
+        elif not formats.is_wgs84(crs.member):
+            warn(
+                f"{crs.source}: crs {name} kept in the output, which is therefore not "
+                "RFC 7946 GeoJSON (WGS 84 longitude/latitude, no crs member)"
+            )
     if stream == "seq":
         data = b"".join(RECORD_SEPARATOR + dumps(feature) + b"\n" for feature in features)
     elif stream == "ndjson":
         data = b"".join(dumps(feature) + b"\n" for feature in features)
-    elif single and len(features) == 1:
+    elif not collection:
         data = dumps(features[0]) + b"\n"
     else:
-        data = dumps({"type": "FeatureCollection", "features": list(features)}) + b"\n"
+        out: dict[str, Any] = {"type": "FeatureCollection"}
+        if crs.member is not None:
+            out["crs"] = crs.member
+        out["features"] = list(features)
+        data = dumps(out) + b"\n"
     write(target, data)
 
 
 def write_layer(
-    target: str, features: Sequence[Feature], stream: str | None, precision: int | None
+    target: str,
+    features: Sequence[Feature],
+    stream: str | None,
+    precision: int | None,
+    crs: Crs = Crs(),  # noqa: B008 - frozen
 ) -> None:
     """Write a layer (results) in the form the options ask for; rings that collapse at
     ``precision`` are reported on standard error."""
     with relay_warnings():
         written = [layer.feature_geojson(f, precision) for f in features]
-    write_features(target, written, stream)
+    write_features(target, written, stream, crs=crs)
 
 
 # --------------------------------------------------------------------------- options
@@ -293,9 +427,9 @@ class Options:
     precision: int | None = None
     stream: str | None = None  # None (a collection, or one Feature), "seq" or "ndjson"
 
-    def write_layer(self, features: Sequence[Feature]) -> None:
+    def write_layer(self, features: Sequence[Feature], crs: Crs = Crs()) -> None:  # noqa: B008
         """Write result features to the output in the form asked for."""
-        write_layer(self.output, features, self.stream, self.precision)
+        write_layer(self.output, features, self.stream, self.precision, crs)
 
 
 _OUTPUT = click.option(
@@ -329,18 +463,25 @@ _STREAM = [
     ),
     click.option(
         "--seq",
-        "stream",
-        flag_value="seq",
-        default=None,
-        help="Write an RFC 8142 GeoJSON text sequence of Features.",
+        is_flag=True,
+        help="Write an RFC 8142 GeoJSON text sequence of Features (fio's --rs is the same).",
     ),
+    cligj.use_rs_opt,
     click.option(
         "--ndjson",
-        "stream",
-        flag_value="ndjson",
+        is_flag=True,
         help="Write newline-delimited GeoJSON: one Feature a line.",
     ),
 ]
+
+
+def _stream(seq: bool, use_rs: bool, ndjson: bool) -> str | None:
+    """The stream form the flags ask for; both forms at once is a usage error."""
+    if (seq or use_rs) and ndjson:
+        raise click.UsageError("--seq and --ndjson are two forms of output: give one")
+    if seq or use_rs:
+        return "seq"
+    return "ndjson" if ndjson else None
 
 
 def shared_options(*, output: bool = True, stream: bool = True) -> Callable[[F], F]:
@@ -355,13 +496,16 @@ def shared_options(*, output: bool = True, stream: bool = True) -> Callable[[F],
         *(["output"] if output else []),
         "fill_rule",
         "grid_size",
-        *(["precision", "stream"] if stream else []),
+        *(["precision"] if stream else []),
     ]
 
     def decorate(function: F) -> F:
         @functools.wraps(function)
         def callback(**kwargs: Any) -> Any:
             fields = {name: kwargs.pop(name) for name in names}
+            if stream:
+                flags = (kwargs.pop(name) for name in ("seq", "use_rs", "ndjson"))
+                fields["stream"] = _stream(*flags)
             return function(options=Options(**fields), **kwargs)
 
         wrapped: Any = callback

@@ -16,6 +16,7 @@ import click
 
 from geom import layer
 from geom.commands.common import (
+    Crs,
     Inputs,
     Options,
     bad_input,
@@ -33,7 +34,8 @@ __all__ = ["dissolve"]
 @shared_options()
 def dissolve(source: str, by: str | None, options: Options) -> None:
     """The union of all features of IN, or of those with the same value of PROPERTY."""
-    features = Inputs().layer(source, options)
+    inputs = Inputs()
+    features = inputs.layer(source, options)
     with bad_input(display_name(source)), progress_bar("dissolve") as step:
         results = layer.dissolve(features, by, grid_size=options.grid_size, on_progress=step)
-    options.write_layer(results)
+    options.write_layer(results, Crs.of(inputs))

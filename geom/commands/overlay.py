@@ -30,6 +30,7 @@ import click
 import geom
 from geom import layer
 from geom.commands.common import (
+    Crs,
     Inputs,
     Options,
     bad_input,
@@ -76,4 +77,4 @@ def overlay(left: str, right: str, how: str, suffixes: tuple[str, str], options:
             names=names,
             on_progress=step,
         )
-    options.write_layer(results)
+    options.write_layer(results, Crs.of(inputs))

@@ -6,7 +6,8 @@ three distinct points, rings that cross, overlap or touch themselves, rings
 that cross each other, holes outside their shell or inside each other, an
 interior cut in two by touching rings, polygons nested, overlapping or sharing
 an edge; with ``--rfc7946`` also the winding (shells counter-clockwise, holes
-clockwise) and closed rings. One line per
+clockwise) and closed rings, and a warning when the file has a ``crs`` member
+other than WGS 84's. One line per
 problem (shown here on two)::
 
     parcels.geojson: feature 17, polygon 0, ring 1, vertex 3
@@ -29,8 +30,9 @@ from __future__ import annotations
 
 import click
 
-from geom import Problem, layer
+from geom import Problem, formats, layer
 from geom.commands.common import (
+    Crs,
     Inputs,
     Options,
     bad_input,
@@ -68,7 +70,13 @@ def validate(
 ) -> None:
     """Check every feature of IN; with --fix, write the repaired features."""
     name = display_name(source)
-    features = Inputs().features(source, options)
+    inputs = Inputs()
+    features = inputs.features(source, options)
+    if rfc7946 and not formats.is_wgs84(inputs.crs):
+        warn(
+            f"{name}: crs {formats.crs_name(inputs.crs)}: RFC 7946 GeoJSON is WGS 84 "
+            "longitude/latitude, without a crs member"
+        )
     lines: list[str] = []
     invalid = 0
     count = 0
@@ -85,7 +93,7 @@ def validate(
         with bad_input(name):
             # degenerate rings are among the problems just reported: no second warning
             repaired, _ = layer.normalized(features, options.grid_size)
-        options.write_layer(repaired)
+        options.write_layer(repaired, Crs.of(inputs))
         return
     if lines:
         if len(listed) < count:
