@@ -63,7 +63,6 @@ from geom.core import (
     check_operation,
     operations,
 )
-from geom.formats import read
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
@@ -71,6 +70,7 @@ from geom.errors import (
     InvalidGeometryError,
     KernelError,
 )
+from geom.formats import read
 
 try:
     __version__ = version("geom")

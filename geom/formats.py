@@ -1,8 +1,8 @@
 """Reading and writing layers in the formats GIS tools use, as GeoJSON mappings.
 
 GeoJSON (any file not named as one of the others: ``.geojson``, ``.json``, the
-streams ``.geojsons``/``.ndjson``, ``-``) needs nothing beyond geom itself. Shapefile (``.shp``), GeoPackage (``.gpkg``) and
-FlatGeobuf (``.fgb``) go through `pyogrio <https://pyogrio.readthedocs.io>`_
+streams ``.geojsons``/``.ndjson``, ``-``) needs nothing beyond geom itself.
+Shapefile (``.shp``), GeoPackage (``.gpkg``) and FlatGeobuf (``.fgb``) go through `pyogrio <https://pyogrio.readthedocs.io>`_
 (GDAL), GeoParquet (``.parquet``, ``.geoparquet``) through pyarrow with pyogrio
 converting its WKB geometries: the extra ``geom[formats]``.
 
@@ -308,7 +308,8 @@ def _write_geoparquet(
     column: dict[str, Any] = {"encoding": "WKB", "geometry_types": ["MultiPolygon"]}
     if crs is not None and not is_wgs84(crs):
         authority, _, code = crs.partition(":")
-        column["crs"] = {"id": {"authority": authority, "code": int(code) if code.isdigit() else code}}
+        number = int(code) if code.isdigit() else code
+        column["crs"] = {"id": {"authority": authority, "code": number}}
     geo = {"version": "1.1.0", "primary_column": "geometry", "columns": {"geometry": column}}
     table = arrow.table(columns).replace_schema_metadata({"geo": orjson.dumps(geo)})
     parquet.write_table(table, path)

@@ -212,9 +212,12 @@ def test_bad_input_exits_2_naming_the_file(
 ) -> None:
     """Every command words the place one way: the file, then the feature (the README's)."""
     a = fixture("tilted_a.geojson") if "coplanar" in name else A
-    args = [*command.split(), fixture(name)] if command == "dissolve" else [command, a, fixture(name)]
-    if command == "difference --each":
-        args = ["difference", fixture(name), a, "--each"]
+    args = {
+        "union": ["union", a, fixture(name)],
+        "union_all": ["union_all", a, fixture(name)],
+        "difference --each": ["difference", fixture(name), a, "--each"],
+        "dissolve": ["dissolve", fixture(name)],
+    }[command]
     result = runner.invoke(cli, args)
     assert result.exit_code == 2
     assert result.stderr.startswith(f"geom: error: {fixture(name)}: {message}"), result.stderr
@@ -232,9 +235,7 @@ def test_errors_of_the_whole_shape_name_the_feature(runner: CliRunner, tmp_path:
     assert tilted["type"] == "Polygon", "the fixture is one polygon"
     layer = {
         "type": "FeatureCollection",
-        "features": [
-            {"type": "Feature", "properties": {}, "geometry": g} for g in (tilted, other)
-        ],
+        "features": [{"type": "Feature", "properties": {}, "geometry": g} for g in (tilted, other)],
     }
     path = tmp_path / "two_planes.geojson"
     path.write_text(json.dumps(layer))
@@ -282,7 +283,9 @@ def test_degenerate_warning_goes_to_stderr(runner: CliRunner, tmp_path: Path) ->
     result = runner.invoke(cli, ["union", A, str(sliver)])
     assert result.exit_code == 0
     assert result.stderr.startswith(f"geom: warning: {sliver}: 1 degenerate ring")
-    assert result.stderr.endswith("contributed nothing: feature 0, polygon 0, ring 1 (coordinates[1])\n")
+    assert result.stderr.endswith(
+        "contributed nothing: feature 0, polygon 0, ring 1 (coordinates[1])\n"
+    )
     assert json.loads(result.stdout)["properties"]["area"] == 1.5
 
 

@@ -250,7 +250,11 @@ def test_info_says_the_units_of_areas_and_keeps_the_crs(runner: CliRunner, tmp_p
         "type": "FeatureCollection",
         "crs": crs,
         "features": [
-            {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": [square]}}
+            {
+                "type": "Feature",
+                "properties": {},
+                "geometry": {"type": "Polygon", "coordinates": [square]},
+            }
         ],
     }
     path = tmp_path / "swiss.geojson"

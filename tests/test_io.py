@@ -14,7 +14,6 @@ import pytest
 import shapely
 
 import geom
-
 from geom.errors import GeoJSONError, InvalidGeometryError
 from geom.io import dumps, parse_geojson, to_geojson
 
@@ -435,7 +434,7 @@ def test_a_path_to_another_format_points_to_geom_read(tmp_path: Path) -> None:
         geom.shape(tmp_path / "layer.gpkg")
     broken = tmp_path / "broken.geojson"
     broken.write_text("{")
-    with pytest.raises(geom.GeoJSONError, match="broken.geojson: not valid JSON"):
+    with pytest.raises(geom.GeoJSONError, match=r"broken\.geojson: not valid JSON"):
         geom.shape(broken)
-    with pytest.raises(geom.GeoJSONError, match="broken.geojson: not valid JSON"):
+    with pytest.raises(geom.GeoJSONError, match=r"broken\.geojson: not valid JSON"):
         geom.read(broken)

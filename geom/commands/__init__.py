@@ -2,8 +2,9 @@
 
 :mod:`geom.cli` builds the group from :data:`COMMANDS`; what the commands
 share (options, reading and writing GeoJSON streams, errors and exit codes)
-is in :mod:`geom.commands.common`, the progress bar in
-:mod:`geom.commands.progress`, and the work on layers in :mod:`geom.layer`.
+is in :mod:`geom.commands.common`, how a place in a file is worded in
+:mod:`geom.commands.locations`, the formats in :mod:`geom.formats`, and the work
+on layers in :mod:`geom.layer`.
 
 =================================  =====================================
 module                             commands

@@ -157,9 +157,8 @@ def progress_bar(label: str) -> Iterator[Callable[[int, int], None] | None]:
 
         def step(done: int, total: int) -> None:
             if not bars:  # the total is known at the first step
-                bars.append(
-                    stack.enter_context(click.progressbar(length=total, label=label, file=sys.stderr))
-                )
+                bar = click.progressbar(length=total, label=label, file=sys.stderr)
+                bars.append(stack.enter_context(bar))
             bars[0].update(done - shown[0])
             shown[0] = done
 
@@ -255,9 +254,9 @@ class Inputs:
     def normalized_shape(self, source: str, options: Options) -> geom.Shape:
         """An input read as one shape and normalized, dropped rings reported as warnings."""
         shape = self.shape(source, options)
-        outcome = compute([source], [shape], lambda: geom.union_all_outcome(
-            [shape], grid_size=options.grid_size
-        ))
+        outcome = compute(
+            [source], [shape], lambda: geom.union_all_outcome([shape], grid_size=options.grid_size)
+        )
         return outcome.shape
 
 
@@ -353,7 +352,7 @@ def write_features(
     features: Sequence[dict[str, Any]],
     stream: str | None,
     single: bool = False,
-    crs: Crs = Crs(),  # noqa: B008 - frozen, so one shared default is safe
+    crs: Crs = Crs(),
 ) -> None:
     """Write GeoJSON Feature mappings as a collection, a sequence or lines, or to a
     Shapefile, GeoPackage, FlatGeobuf or GeoParquet file when ``target`` says so.
@@ -405,7 +404,7 @@ def write_layer(
     features: Sequence[Feature],
     stream: str | None,
     precision: int | None,
-    crs: Crs = Crs(),  # noqa: B008 - frozen
+    crs: Crs = Crs(),
 ) -> None:
     """Write a layer (results) in the form the options ask for; rings that collapse at
     ``precision`` are reported on standard error."""
@@ -427,7 +426,7 @@ class Options:
     precision: int | None = None
     stream: str | None = None  # None (a collection, or one Feature), "seq" or "ndjson"
 
-    def write_layer(self, features: Sequence[Feature], crs: Crs = Crs()) -> None:  # noqa: B008
+    def write_layer(self, features: Sequence[Feature], crs: Crs = Crs()) -> None:
         """Write result features to the output in the form asked for."""
         write_layer(self.output, features, self.stream, self.precision, crs)
 

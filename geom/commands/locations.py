@@ -55,9 +55,7 @@ def feature_location(
     if len(path) >= 2 and path[0] == "features" and isinstance(path[1], int):
         feature, head = path[1], 2
     first = next(
-        index
-        for index, other in enumerate(polygon_paths)
-        if list(other[:head]) == path[:head]
+        index for index, other in enumerate(polygon_paths) if list(other[:head]) == path[:head]
     )
     inner = path[head:]
     if ring is not None:
