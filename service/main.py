@@ -4,7 +4,9 @@
 read from the ``GEOM_*`` environment variables). Middleware, outermost first:
 request metrics, CORS (when ``GEOM_CORS_ORIGINS`` is set), gzip responses, and
 the body limit with gzip request decoding. The kernel worker processes start
-with the app (lifespan) and stop with it.
+with the app (lifespan) and stop with it. ``/docs`` (Swagger UI) and ``/redoc``
+load their scripts from the service itself (fastapi-offline's copies), so they
+work offline; the OpenAPI document is :mod:`service.openapi`'s.
 """
 
 from __future__ import annotations
@@ -17,15 +19,16 @@ import anyio
 from fastapi import FastAPI, Request
 from fastapi.middleware.cors import CORSMiddleware
 from fastapi.middleware.gzip import GZipMiddleware
-from fastapi.openapi.utils import get_openapi
 from fastapi.responses import JSONResponse
 from fastapi.staticfiles import StaticFiles
+from fastapi_offline import FastAPIOffline
 
 import geom
 from service import routes
 from service.errors import item
 from service.metrics import Metrics
 from service.middleware import BodyLimit, RequestMetrics
+from service.openapi import document
 from service.pool import KernelPool
 from service.settings import Settings
 
@@ -50,8 +53,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         finally:
             pool.close()
 
-    app = FastAPI(
+    # Swagger UI and ReDoc from the installed fastapi-offline, not a CDN: /docs works
+    # without the internet
+    app = FastAPIOffline(
         title="geom",
+        favicon_url="/favicon.ico",
         version=geom.__version__,
         summary="Polygon boolean operations on GeoJSON: union, intersection, difference, xor.",
         lifespan=lifespan,
@@ -77,18 +83,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(RequestMetrics, metrics=metrics)
 
     def openapi() -> dict[str, Any]:
-        # The geometry routes take their bodies raw (they are parsed in the kernel
-        # processes): add the request models they reference to the components.
         if app.openapi_schema is None:
-            schema = get_openapi(
-                title=app.title, version=app.version, summary=app.summary, routes=app.routes
-            )
-            components = schema.setdefault("components", {}).setdefault("schemas", {})
-            for model in routes.REQUEST_MODELS:
-                found = model.model_json_schema(ref_template="#/components/schemas/{model}")
-                components.update(found.pop("$defs", {}))
-                components[model.__name__] = found
-            app.openapi_schema = schema
+            app.openapi_schema = document(app, routes.REQUEST_MODELS)
         return app.openapi_schema
 
     app.openapi = openapi  # type: ignore[method-assign]

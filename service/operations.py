@@ -85,8 +85,9 @@ def union_all(body: bytes, max_vertices: int) -> Reply:
 def batch_item(op: str, options: dict[str, Any], item: Any, index: int, max_vertices: int) -> Reply:
     """One item of ``POST /v1/batch`` (``options``: the batch's fill rule, grid, precision).
 
-    The reply body is the item's entry of the results, with its ``index``: the
-    Feature, or ``{"index": i, "error": {"status": ..., "detail": [...]}}``.
+    The reply body is the item's Feature in the FeatureCollection answered, ``id``
+    and property ``index`` its position: the result, or for an item that failed
+    ``geometry: null`` and the property ``error`` (``{"status": ..., "detail": [...]}``).
     """
     prefix: list[str | int] = ["body", "items", index]
     try:
@@ -101,8 +102,17 @@ def batch_item(op: str, options: dict[str, Any], item: Any, index: int, max_vert
 
 
 def error_entry(error: ServiceError, index: int) -> Reply:
-    """A batch result that is an error (also made by the server for timeouts)."""
-    entry = {"index": index, "error": {"status": error.status, "detail": error.detail}}
+    """A batch item that failed (also made by the server for timeouts): a Feature
+    without geometry, the error among its properties, ``id`` its index."""
+    entry = {
+        "type": "Feature",
+        "id": index,
+        "geometry": None,
+        "properties": {
+            "index": index,
+            "error": {"status": error.status, "detail": error.detail},
+        },
+    }
     return Reply(error.status, dumps(entry), error.kind)
 
 
@@ -215,8 +225,13 @@ def _feature(
     # numpy rings: orjson writes them several times faster than nested lists
     geometry = to_geojson(result.coords, result.ring_offsets, result.polygon_offsets, arrays=True)
     feature: dict[str, Any] = {"type": "Feature", "geometry": geometry, "properties": properties}
-    if index is not None:
-        feature = {"index": index, **feature}
+    if index is not None:  # a batch item: its position is the Feature's id and a property
+        feature = {
+            "type": "Feature",
+            "id": index,
+            "geometry": geometry,
+            "properties": {"index": index, **properties},
+        }
     return Reply(200, dumps(feature), None, vertices, result.vertex_count)
 
 

@@ -30,6 +30,9 @@ from service.metrics import Metrics
 from service.operations import Reply
 from service.pool import KernelPool, KernelTimeout, PoolBusy, PoolClosed
 from service.schemas import (
+    BEYOND_SCHEMA,
+    REFERENCE_MARK,
+    BatchItem,
     BatchRequest,
     BatchResponse,
     BooleanRequest,
@@ -74,12 +77,17 @@ def _request_body(model: type[Any]) -> dict[str, Any]:
 
 _ERRORS: dict[int | str, dict[str, Any]] = {
     413: {"model": ErrorResponse, "description": "Body or operands over the limits"},
-    422: {"model": ErrorResponse, "description": "Invalid request, GeoJSON or geometry"},
+    422: {
+        "model": ErrorResponse,
+        "description": "Invalid request, GeoJSON or geometry. A request this document "
+        "allows is a 422 only for what a schema cannot say: `type` invalid_geometry, "
+        f"`ctx.kind` one of {', '.join(BEYOND_SCHEMA)}.",
+    },
     500: {"model": ErrorResponse, "description": "Internal kernel error (a bug in geom)"},
     503: {"model": ErrorResponse, "description": "Every kernel process busy, or shutting down"},
     504: {"model": ErrorResponse, "description": "Past the time limit (the work was stopped)"},
 }
-REQUEST_MODELS = (BooleanRequest, UnionAllRequest, BatchRequest)
+REQUEST_MODELS = (BooleanRequest, UnionAllRequest, BatchRequest, BatchItem)
 
 
 def _state(request: Request) -> tuple[Settings, KernelPool, Metrics]:
@@ -179,25 +187,33 @@ def union_all(request: Request, body: Body) -> Response:
 @router.post(
     "/v1/batch",
     summary="One operation on many pairs of operands",
+    response_class=GeoJSONResponse,
     openapi_extra=_request_body(BatchRequest),
     responses={
         200: {
             "model": BatchResponse,
-            "content": {NDJSON: {"schema": {"type": "string", "description": "one result a line"}}},
-            "description": "Results aligned with the items; NDJSON lines when the request "
-            "says `Accept: application/x-ndjson`",
+            "content": {
+                GEOJSON: {},
+                NDJSON: {"schema": {REFERENCE_MARK: "BatchFeature"}},
+            },
+            "description": "A FeatureCollection, one Feature per item in item order; with "
+            "`Accept: application/x-ndjson`, those Features one a line (each line one "
+            "`BatchFeature`). A failed item is a Feature with `geometry: null` and an "
+            "`error` property; the status stays 200.",
         },
         **_ERRORS,
     },
 )
 def batch(request: Request, body: Body) -> Response:
-    """Apply ``op`` to every item's ``a`` and ``b``.
+    """Apply ``op`` to every item's ``a`` and ``b``: a GeoJSON FeatureCollection.
 
-    ``results[i]`` is item ``i``'s Feature (as ``/v1/boolean`` returns it) or
-    ``{"index": i, "error": {"status": ..., "detail": [...]}}``: a bad item does
-    not fail the batch. With ``Accept: application/x-ndjson`` the results are
-    streamed, one JSON object a line, in item order, each as soon as it and
-    those before it are done. Items run in parallel on the kernel processes;
+    ``features[i]`` is item ``i``'s Feature, ``id`` ``i``: the Feature
+    ``/v1/boolean`` returns, with ``index`` ``i`` among its properties, or for an
+    item that failed ``{"type": "Feature", "id": i, "geometry": null,
+    "properties": {"index": i, "error": {"status": ..., "detail": [...]}}}``: a
+    bad item does not fail the batch. With ``Accept: application/x-ndjson``
+    the Features are streamed, one a line, in item order, each as soon as it
+    and those before it are done. Items run in parallel on the kernel processes;
     each has the time limit of one operation, and the batch as a whole
     ``GEOM_BATCH_TIMEOUT_SECONDS``.
     """
@@ -228,7 +244,8 @@ def batch(request: Request, body: Body) -> Response:
     results = _batch_results(envelope, settings, pool, metrics)
     if NDJSON in request.headers.get("accept", ""):
         return StreamingResponse((line + b"\n" for line in results), media_type=NDJSON)
-    return Response(b'{"results":[' + b",".join(results) + b"]}", media_type="application/json")
+    collection = b'{"type":"FeatureCollection","features":[' + b",".join(results) + b"]}"
+    return GeoJSONResponse(collection)
 
 
 def _batch_results(
@@ -315,7 +332,14 @@ def metrics(request: Request) -> Response:
     return Response(registry.exposition(), media_type=METRICS_CONTENT_TYPE)
 
 
-@router.get("/", include_in_schema=False)
+@router.api_route("/", methods=["GET", "HEAD"], include_in_schema=False)
 def viewer() -> FileResponse:
-    """The viewer page: draw or paste two shapes, run an operation, see the result."""
+    """The viewer page: draw or paste two shapes, run an operation, see the result
+    (``HEAD /`` too, as link checkers and uptime probes ask)."""
     return FileResponse(STATIC / "index.html", media_type="text/html")
+
+
+@router.api_route("/favicon.ico", methods=["GET", "HEAD"], include_in_schema=False)
+def favicon() -> FileResponse:
+    """The icon browsers ask for: A and B overlapping."""
+    return FileResponse(STATIC / "favicon.ico", media_type="image/vnd.microsoft.icon")

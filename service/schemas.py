@@ -7,28 +7,169 @@ the kernel worker processes, straight from the JSON bytes
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, SkipValidation
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    SkipValidation,
+    WithJsonSchema,
+)
 
 Operation = Literal["union", "intersection", "difference", "xor", "symmetric_difference"]
 """geom.OPERATIONS and the keys of geom.ALIASES, spelled out for the OpenAPI schema
 (tests/test_service.py holds them equal)."""
 FillRule = Literal["evenodd", "nonzero", "positive", "negative"]
 
+BEYOND_SCHEMA = (
+    "mixed_dimensions",
+    "different_dimensions",
+    "not_coplanar",
+    "different_planes",
+    "no_plane",
+    "too_large",
+    "too_wide",
+)
+"""The ``ctx.kind`` of the 422s (``type: invalid_geometry``) that a request the schema
+allows can still get: what JSON Schema cannot say (every position of a request with the
+same number of coordinates, 3D rings on one plane, coordinates within the grid's reach)."""
+
 _OPERAND = (
     "A GeoJSON Polygon, MultiPolygon, GeometryCollection of those, Feature or "
-    "FeatureCollection (2D, or coplanar 3D positions). Rings may be open or closed."
+    "FeatureCollection. Rings may be open or closed, in any winding. Every position of a "
+    "request has the same number of coordinates (2, or 3 on one plane), and coordinates "
+    "fit the grid (at most 2^60 grid units from the origin): otherwise the answer is a 422 "
+    f"of type invalid_geometry, ctx.kind one of {', '.join(BEYOND_SCHEMA)}."
 )
+
+# --------------------------------------------------------------------------- GeoJSON operands
+# What the operands may be, for the OpenAPI document: the request models take them as
+# plain objects (geom's parser reads them, in the kernel processes, and says where a
+# problem is), and declare this schema for them.
+
+Position = Annotated[
+    list[float],
+    Field(min_length=2, max_length=3, description="x, y (and z): finite numbers."),
+]
+Ring = Annotated[list[Position], Field(description="A ring: open or closed.")]
+
+
+class _GeoJSON(BaseModel):
+    """Foreign members (``bbox``, ...) are allowed, as RFC 7946 allows them."""
+
+    model_config = ConfigDict(extra="allow")
+
+
+class Polygon(_GeoJSON):
+    """A GeoJSON Polygon: the exterior ring, then the holes."""
+
+    type: Literal["Polygon"]
+    coordinates: list[Ring]
+
+
+class MultiPolygon(_GeoJSON):
+    """A GeoJSON MultiPolygon: its polygons' rings."""
+
+    type: Literal["MultiPolygon"]
+    coordinates: list[list[Ring]]
+
+
+class GeometryCollection(_GeoJSON):
+    """A GeoJSON GeometryCollection of polygonal geometries (nested at most 64 deep)."""
+
+    type: Literal["GeometryCollection"]
+    geometries: list[
+        Annotated[Polygon | MultiPolygon | GeometryCollection, Field(discriminator="type")]
+    ]
+
+
+Geometry = Annotated[Polygon | MultiPolygon | GeometryCollection, Field(discriminator="type")]
+
+
+class Feature(_GeoJSON):
+    """A GeoJSON Feature with a polygonal geometry, or none."""
+
+    type: Literal["Feature"]
+    geometry: Geometry | None
+    properties: Any = Field(default=None, description="Not read: any value.")
+    id: Any = Field(default=None, description="Not read: any value.")
+
+
+class FeatureCollection(_GeoJSON):
+    """A GeoJSON FeatureCollection: all its features' polygons are one operand."""
+
+    type: Literal["FeatureCollection"]
+    features: list[Feature]
+
+
+OPERAND_MODELS: list[type[BaseModel]] = [
+    Polygon,
+    MultiPolygon,
+    GeometryCollection,
+    Feature,
+    FeatureCollection,
+]
+"""The kinds of operand, one model each, told apart by ``type``: the ``Operand`` of the
+OpenAPI document is the union of them (a new kind of operand is one more model here)."""
+
+REFERENCE_MARK = "x-geom-ref"
+"""Marks where the OpenAPI document references a component by name: pydantic resolves a
+``$ref`` it is given against its own definitions, so the document puts it in instead."""
+
+Operand = Annotated[dict[str, Any], WithJsonSchema({REFERENCE_MARK: "Operand"})]
+"""An operand as the request models take it: any object, declared as ``Operand``."""
+
+
+def operand_schemas() -> dict[str, Any]:
+    """The OpenAPI components of the operands: each model, and ``Operand``, their union.
+
+    Examples
+    --------
+    >>> schemas = operand_schemas()
+    >>> [one["$ref"] for one in schemas["Operand"]["oneOf"]][:2]
+    ['#/components/schemas/Polygon', '#/components/schemas/MultiPolygon']
+    """
+    components: dict[str, Any] = {}
+    refs = []
+    for model in OPERAND_MODELS:
+        schema = model.model_json_schema(ref_template="#/components/schemas/{model}")
+        components.update(schema.pop("$defs", {}))
+        components[model.__name__] = schema
+        refs.append({"$ref": f"#/components/schemas/{model.__name__}"})
+    mapping = {
+        model.model_fields["type"].annotation.__args__[0]: ref["$ref"]  # type: ignore[union-attr]
+        for model, ref in zip(OPERAND_MODELS, refs, strict=True)
+    }
+    components["Operand"] = {
+        "oneOf": refs,
+        "discriminator": {"propertyName": "type", "mapping": mapping},
+        "description": _OPERAND,
+    }
+    return components
+
+
 # the examples of the OpenAPI docs
 _A: Any = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]]}
 _B: Any = {"type": "Polygon", "coordinates": [[[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1], [0.5, 0]]]}
 
 
-class Options(BaseModel):
-    """Options shared by every operation."""
+def _integral(value: Any) -> Any:
+    """A float with no fraction (``10.0``) is the integer JSON Schema says it is."""
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
 
-    model_config = ConfigDict(extra="forbid")
+
+class Options(BaseModel):
+    """Options shared by every operation.
+
+    Strict, as the OpenAPI document says: ``"precision": false`` or ``"2"`` is a 422,
+    not a number.
+    """
+
+    model_config = ConfigDict(extra="forbid", strict=True)
 
     fill_rule: FillRule | None = Field(
         default=None,
@@ -41,10 +182,8 @@ class Options(BaseModel):
         allow_inf_nan=False,
         description="Spacing of the integer grid; null = fitted to the operands.",
     )
-    precision: int | None = Field(
+    precision: Annotated[int, Field(ge=0, le=17), BeforeValidator(_integral)] | None = Field(
         default=None,
-        ge=0,
-        le=17,
         description=(
             "Compute the output on the grid 10^-precision and write it with that many"
             " decimals: valid as written; area and vertices are those written."
@@ -57,6 +196,7 @@ class BooleanRequest(Options):
 
     model_config = ConfigDict(
         extra="forbid",
+        strict=True,
         json_schema_extra={
             "examples": [
                 {
@@ -69,8 +209,8 @@ class BooleanRequest(Options):
     )
 
     op: Operation
-    a: dict[str, Any] = Field(description=_OPERAND)
-    b: dict[str, Any] = Field(description=_OPERAND)
+    a: Operand
+    b: Operand
 
 
 class UnionAllRequest(Options):
@@ -78,6 +218,7 @@ class UnionAllRequest(Options):
 
     model_config = ConfigDict(
         extra="forbid",
+        strict=True,
         json_schema_extra={
             "examples": [
                 {
@@ -90,7 +231,7 @@ class UnionAllRequest(Options):
         },
     )
 
-    shapes: list[dict[str, Any]] = Field(description=f"The operands. {_OPERAND}")
+    shapes: list[Operand] = Field(description="The operands.")
 
 
 class BatchItem(BaseModel):
@@ -98,8 +239,8 @@ class BatchItem(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    a: dict[str, Any] = Field(description=_OPERAND)
-    b: dict[str, Any] = Field(description=_OPERAND)
+    a: Operand
+    b: Operand
 
 
 class BatchRequest(Options):
@@ -111,6 +252,7 @@ class BatchRequest(Options):
 
     model_config = ConfigDict(
         extra="forbid",
+        strict=True,
         json_schema_extra={
             "examples": [
                 {
@@ -127,7 +269,23 @@ class BatchRequest(Options):
     )
 
     op: Operation
-    items: list[SkipValidation[BatchItem]]
+    items: list[
+        Annotated[
+            SkipValidation[BatchItem],
+            WithJsonSchema(
+                {
+                    "anyOf": [
+                        {REFERENCE_MARK: "BatchItem"},
+                        {"description": "Anything else: the item's Feature is an error."},
+                    ]
+                }
+            ),
+        ]
+    ] = Field(
+        description="The pairs of operands. Each is read on its own: one that is not a "
+        "BatchItem, or that fails, is answered by an error Feature in its place, and the "
+        "others still run."
+    )
 
 
 class ResultProperties(BaseModel):
@@ -146,7 +304,9 @@ class ResultProperties(BaseModel):
     )
 
 
-class MultiPolygon(BaseModel):
+class ResultGeometry(BaseModel):
+    """A result's geometry: a MultiPolygon (none, one or more parts), RFC 7946 winding."""
+
     type: Literal["MultiPolygon"]
     coordinates: list[list[list[list[float]]]]
 
@@ -159,7 +319,7 @@ class BooleanResponse(BaseModel):
     """
 
     type: Literal["Feature"]
-    geometry: MultiPolygon
+    geometry: ResultGeometry
     properties: ResultProperties
 
 
@@ -177,24 +337,55 @@ class ErrorResponse(BaseModel):
 
 
 class BatchError(BaseModel):
+    """Why an item has no result, as the error response of that item alone would say."""
+
     status: int = Field(description="The HTTP status the item alone would have had.")
     detail: list[ErrorItem]
 
 
-class BatchResult(BaseModel):
-    """One item's result: a Feature as ``/v1/boolean`` returns it, or an error."""
+class BatchResultProperties(ResultProperties):
+    """A result's properties, with the position of its item."""
 
-    index: int
-    type: Literal["Feature"] | None = None
-    geometry: MultiPolygon | None = None
-    properties: ResultProperties | None = None
-    error: BatchError | None = None
+    index: int = Field(description="The item's position in ``items``.")
+
+
+class BatchErrorProperties(BaseModel):
+    """The properties of an item that has no result."""
+
+    index: int = Field(description="The item's position in ``items``.")
+    error: BatchError
+
+
+class BatchResultFeature(BaseModel):
+    """An item's result: the Feature ``/v1/boolean`` returns, ``id`` its index."""
+
+    type: Literal["Feature"]
+    id: int
+    geometry: ResultGeometry
+    properties: BatchResultProperties
+
+
+class BatchErrorFeature(BaseModel):
+    """An item that failed (bad operands, over a limit, past the time limit): a Feature
+    without geometry, the error in its properties; the other items still run."""
+
+    type: Literal["Feature"]
+    id: int
+    geometry: None
+    properties: BatchErrorProperties
+
+
+BatchFeature = BatchResultFeature | BatchErrorFeature
+"""One item's Feature (also each line of the NDJSON answer)."""
 
 
 class BatchResponse(BaseModel):
-    """Results aligned with the items (as NDJSON lines with ``Accept: application/x-ndjson``)."""
+    """A FeatureCollection, one Feature per item in item order (media type
+    ``application/geo+json``; NDJSON lines of the same Features with
+    ``Accept: application/x-ndjson``)."""
 
-    results: list[BatchResult]
+    type: Literal["FeatureCollection"]
+    features: list[BatchFeature]
 
 
 class Health(BaseModel):

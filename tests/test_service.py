@@ -360,15 +360,23 @@ BATCH = {
 
 
 def check_batch(results: list[dict[str, Any]]) -> None:
-    assert [r["index"] for r in results] == [0, 1, 2, 3]
-    assert results[0]["type"] == "Feature"
+    """The Features of BATCH's answer: in item order, index as id and property, the
+    failed items Features without geometry, with an error property."""
+    assert [r["id"] for r in results] == [0, 1, 2, 3]
+    assert [r["properties"]["index"] for r in results] == [0, 1, 2, 3]
+    assert all(r["type"] == "Feature" for r in results)
+    assert [r["geometry"] is None for r in results] == [False, True, True, False]
+    for result in results:
+        if result["geometry"] is not None:
+            assert not geom.validate(result["geometry"], rfc7946=True)
+            assert shapely.geometry.shape(result["geometry"]).is_valid
     assert results[0]["properties"]["area"] == 0.5
     assert results[0]["geometry"]["type"] == "MultiPolygon"
-    assert results[1]["error"]["status"] == 422
-    (entry,) = results[1]["error"]["detail"]
+    assert results[1]["properties"]["error"]["status"] == 422
+    (entry,) = results[1]["properties"]["error"]["detail"]
     assert entry["loc"] == ["body", "items", 1, "b", "coordinates", 0, 1, 1]
     assert entry["type"] == "invalid_geojson"
-    assert results[2]["error"]["detail"][0]["loc"] == ["body", "items", 2, "b"]
+    assert results[2]["properties"]["error"]["detail"][0]["loc"] == ["body", "items", 2, "b"]
     assert results[3]["properties"]["area"] == 1.0
 
 
@@ -377,8 +385,11 @@ def test_batch_results_are_aligned_and_a_bad_item_does_not_fail_the_batch(
 ) -> None:
     response = client.post("/v1/batch", json=BATCH)
     assert response.status_code == 200
-    assert response.headers["content-type"] == "application/json"
-    check_batch(response.json()["results"])
+    assert response.headers["content-type"] == "application/geo+json"
+    collection = response.json()
+    assert collection["type"] == "FeatureCollection"
+    assert set(collection) == {"type", "features"}
+    check_batch(collection["features"])
 
 
 def test_batch_streams_ndjson(client: TestClient) -> None:
@@ -394,7 +405,7 @@ def test_batch_streams_ndjson(client: TestClient) -> None:
 def test_batch_options_apply_to_every_item(client: TestClient) -> None:
     bowtie = polygon([[0, 0], [2, 2], [2, 0], [0, 2]])
     body = {"op": "union", "fill_rule": "evenodd", "items": [{"a": bowtie, "b": polygon(UNIT)}]}
-    (result,) = client.post("/v1/batch", json=body).json()["results"]
+    (result,) = client.post("/v1/batch", json=body).json()["features"]
     assert result["properties"]["area"] == 2.5
 
 
@@ -421,9 +432,9 @@ def test_batch_item_over_the_vertex_limit_is_its_own_error() -> None:
     body = {"op": "union", "items": [{"a": polygon(UNIT), "b": polygon(UNIT)}, BATCH["items"][0]]}
     body["items"][0]["a"] = star(20, 0.0)
     with app_client(max_vertices=12) as client:
-        results = client.post("/v1/batch", json=body).json()["results"]
-    assert results[0]["error"]["status"] == 413
-    assert results[0]["error"]["detail"][0]["type"] == "too_many_vertices"
+        results = client.post("/v1/batch", json=body).json()["features"]
+    assert results[0]["properties"]["error"]["status"] == 413
+    assert results[0]["properties"]["error"]["detail"][0]["type"] == "too_many_vertices"
     assert results[1]["properties"]["area"] == 1.5  # the union of UNIT and SHIFTED
 
 
@@ -589,10 +600,10 @@ def test_timeout_is_504_and_the_work_is_stopped(pooled: TestClient) -> None:
 
 def test_batch_item_past_the_time_limit_fails_alone(pooled: TestClient) -> None:
     body = {"op": "intersection", "items": [BATCH["items"][0], SLOW_PAIR, BATCH["items"][0]]}
-    results = pooled.post("/v1/batch", json=body).json()["results"]
+    results = pooled.post("/v1/batch", json=body).json()["features"]
     assert results[0]["properties"]["area"] == 0.5
-    assert results[1]["error"]["status"] == 504
-    assert results[1]["error"]["detail"][0]["type"] == "timeout"
+    assert results[1]["properties"]["error"]["status"] == 504
+    assert results[1]["properties"]["error"]["detail"][0]["type"] == "timeout"
     assert results[2]["properties"]["area"] == 0.5
 
 
@@ -600,15 +611,16 @@ def test_batch_time_limit() -> None:
     items = [BATCH["items"][0]] * 3
     with app_client(kernel_processes=1, timeout_seconds=0.2, batch_timeout_seconds=0.3) as client:
         body = {"op": "intersection", "items": [SLOW_PAIR, *items]}
-        results = client.post("/v1/batch", json=body).json()["results"]
-    assert results[0]["error"]["status"] == 504
+        results = client.post("/v1/batch", json=body).json()["features"]
+    assert results[0]["properties"]["error"]["status"] == 504
     # the rest either ran in the remaining 0.1 s or were not started — past the batch's
     # deadline (504) or, while the killed worker is being replaced, found no worker in
     # time (503 overloaded); none ran past it
     for result in results[1:]:
-        assert "properties" in result or result["error"]["status"] in (503, 504), result
-        if "error" in result and result["error"]["status"] == 503:
-            assert result["error"]["detail"][0]["type"] == "overloaded"
+        properties = result["properties"]
+        assert "area" in properties or properties["error"]["status"] in (503, 504), result
+        if "error" in properties and properties["error"]["status"] == 503:
+            assert result["properties"]["error"]["detail"][0]["type"] == "overloaded"
 
 
 def test_worker_crash_is_500_and_the_worker_is_replaced() -> None:
@@ -732,8 +744,8 @@ def test_busy_pool_is_503_with_retry_after(monkeypatch: pytest.MonkeyPatch) -> N
         assert response.headers["retry-after"] == "1"
         (result,) = client.post(
             "/v1/batch", json={"op": "union", "items": BATCH["items"][:1]}
-        ).json()["results"]
-        assert result["error"]["status"] == 503
+        ).json()["features"]
+        assert result["properties"]["error"]["status"] == 503
 
 
 def test_readyz_is_503_when_the_pool_is_closed() -> None:
