@@ -1,4 +1,3 @@
-# syntax=docker/dockerfile:1
 # The geom HTTP service.
 #
 #   docker build -t geom .
@@ -6,27 +5,37 @@
 #   docker run --rm -p 8000:8000 -e GEOM_TIMEOUT_SECONDS=5 geom --workers 2
 #
 # Arguments after the image name go to `geom serve`; limits and options are GEOM_*
-# environment variables (docs/service.md).
+# environment variables (docs/service.md). What the image installs is pinned: the base
+# images to a minor version, the Rust crates by Cargo.lock, the Python packages by
+# docker/service.lock (with their hashes; regenerate it with the command at its top).
 
 # ---------------------------------------------------------------- builder
 # The Rust kernel compiled by maturin into a wheel (abi3: any CPython >= 3.11).
-FROM rust:1-slim-bookworm AS builder
+FROM rust:1.95-slim-bookworm AS builder
 
 RUN apt-get update \
     && apt-get install -y --no-install-recommends python3 python3-venv \
     && rm -rf /var/lib/apt/lists/*
 RUN python3 -m venv /opt/maturin \
-    && /opt/maturin/bin/pip install --no-cache-dir "maturin>=1.5,<2"
+    && /opt/maturin/bin/pip install --no-cache-dir "maturin==1.16.0"
 
 WORKDIR /src
-# manifests first, so that the dependency download is cached across source changes
+# The crates are downloaded from the manifests alone, so that this layer is kept until
+# a manifest or Cargo.lock changes: cargo reads every target a manifest declares, so
+# empty ones stand in for the sources, which the next COPY puts in their place.
 COPY Cargo.toml Cargo.lock ./
+COPY crates/geom-kernel/Cargo.toml crates/geom-kernel/
+COPY crates/geom-py/Cargo.toml crates/geom-py/
+RUN mkdir -p crates/geom-kernel/src crates/geom-kernel/benches crates/geom-py/src \
+    && touch crates/geom-kernel/src/lib.rs crates/geom-kernel/benches/families.rs \
+        crates/geom-py/src/lib.rs \
+    && cargo fetch --locked
 COPY crates ./crates
-RUN cargo fetch --locked
 COPY pyproject.toml README.md ./
 COPY geom ./geom
 COPY service ./service
-RUN /opt/maturin/bin/maturin build --release --locked --out /dist
+# --strip: the kernel without its symbols and line tables (7.5 MB -> 1.1 MB)
+RUN /opt/maturin/bin/maturin build --release --locked --strip --out /dist
 
 # ---------------------------------------------------------------- runtime
 FROM python:3.12-slim-bookworm AS runtime
@@ -41,10 +50,17 @@ RUN apt-get update \
     && apt-get install -y --no-install-recommends tini \
     && rm -rf /var/lib/apt/lists/*
 
+# the service extra's packages, exactly as locked (every file's hash checked), then the
+# wheel alone
+COPY docker/service.lock /tmp/service.lock
+RUN pip install --require-hashes --no-deps -r /tmp/service.lock \
+    && rm /tmp/service.lock
 COPY --from=builder /dist/*.whl /tmp/wheels/
-# the wheel's `service` extra: FastAPI, uvicorn, prometheus-client
-RUN for wheel in /tmp/wheels/*.whl; do pip install "${wheel}[service]"; done \
-    && rm -rf /tmp/wheels
+RUN pip install --no-deps /tmp/wheels/*.whl \
+    && rm -rf /tmp/wheels \
+    && pip check
+
+COPY docker/healthcheck.py /usr/local/lib/geom-healthcheck.py
 
 RUN useradd --system --uid 10001 --no-create-home --home-dir /nonexistent \
         --shell /usr/sbin/nologin geom
@@ -55,7 +71,8 @@ ENV GEOM_HOST=0.0.0.0 \
     GEOM_PORT=8000
 EXPOSE 8000
 
+# /healthz on the port the server listens on: --port among its arguments, else GEOM_PORT
 HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
-    CMD ["python", "-c", "import os, urllib.request; urllib.request.urlopen('http://127.0.0.1:%s/healthz' % os.environ.get('GEOM_PORT', '8000'), timeout=4)"]
+    CMD ["python", "/usr/local/lib/geom-healthcheck.py"]
 
 ENTRYPOINT ["tini", "--", "geom", "serve"]

@@ -111,3 +111,59 @@ def test_there_is_no_bench_command(runner: CliRunner) -> None:
     result = runner.invoke(cli, ["bench"])
     assert result.exit_code == 2
     assert "No such command 'bench'" in result.stderr
+
+
+def path_extent(svg_text: str) -> tuple[float, float]:
+    """Width and height of everything the picture's paths draw."""
+    root = ElementTree.fromstring(svg_text)
+    numbers = [
+        float(n)
+        for path in root.iter(f"{SVG}path")
+        for n in path.get("d", "").replace("M", " ").replace("L", " ").replace("Z", " ").split()
+    ]
+    xs, ys = numbers[0::2], numbers[1::2]
+    return max(xs) - min(xs), max(ys) - min(ys)
+
+
+@pytest.mark.parametrize(
+    ("ring", "crs", "aspect"),
+    [
+        # a 1 x 1 degree cell at 46-47 N: as wide as high on the ground times cos(46.5 deg)
+        ([[7, 46], [8, 46], [8, 47], [7, 47]], None, 0.6883545756937539),
+        # the same numbers in a projected crs are drawn as they are
+        (
+            [[7, 46], [8, 46], [8, 47], [7, 47]],
+            {"type": "name", "properties": {"name": "EPSG:2056"}},
+            1.0,
+        ),
+        # metres: 1:1
+        (
+            [[2600000, 1200000], [2601000, 1200000], [2601000, 1201000], [2600000, 1201000]],
+            None,
+            1.0,
+        ),
+    ],
+)
+def test_longitude_latitude_is_drawn_at_the_aspect_of_its_latitude(
+    runner: CliRunner, tmp_path: Path, ring: list[list[float]], crs: object, aspect: float
+) -> None:
+    import json
+
+    layer: dict[str, object] = {
+        "type": "FeatureCollection",
+        "features": [
+            {
+                "type": "Feature",
+                "properties": {},
+                "geometry": {"type": "Polygon", "coordinates": [ring]},
+            }
+        ],
+    }
+    if crs is not None:
+        layer["crs"] = crs
+    source = tmp_path / "cell.geojson"
+    source.write_text(json.dumps(layer))
+    result = runner.invoke(cli, ["render", str(source), "-o", "-", "--width", "400"])
+    assert result.exit_code == 0, result.output
+    width, height = path_extent(result.stdout)
+    assert width / height == pytest.approx(aspect, rel=2e-3)

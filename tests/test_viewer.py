@@ -36,7 +36,7 @@ CHROMIUM_FLAGS = [
     "--disable-sync",
     "--no-first-run",
     "--disable-dev-shm-usage",
-    "--window-size=1200,900",
+    "--window-size=1280,900",  # a laptop's screen: the status line must be in sight
 ]
 
 
@@ -208,15 +208,162 @@ def test_fill_rule_is_respected(page: Any) -> None:
 def test_errors_are_shown_with_their_location(page: Any) -> None:
     from selenium.webdriver.common.by import By
 
-    bad = {"type": "Polygon", "coordinates": [[[0, 0], [1, "x"], [1, 1]]]}
+    # what only the service can tell: 2D and 3D positions mixed
+    bad = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0, 0], [1, 1]]]}
     before = run_state(page)[0]
     set_operand(page, "b", bad)
     page.find_element(By.ID, "run").click()
     assert wait_for_run(page, before) == "error"
     message = run_state(page)[2]
     assert "422" in message
-    assert "body.b.coordinates.0.1.1" in message
+    assert "mixes 2D and 3D positions" in message
+    assert "body.b.coordinates.0.1" in message
     assert page.find_element(By.ID, "download").get_attribute("disabled") is not None
+    assert_status_in_sight(page)
+
+
+def paths(driver: Any) -> dict[str, str]:
+    """The ``d`` of every path of the drawing."""
+    return dict(
+        driver.execute_script(
+            "return [...document.querySelectorAll('#canvas path')]"
+            ".map((p) => [p.id, p.getAttribute('d') || '']);"
+        )
+    )
+
+
+def assert_status_in_sight(driver: Any) -> None:
+    """The status line is within the window as the page opens (scrolled to the top)."""
+    top, bottom, height, scrolled = driver.execute_script(
+        "window.scrollTo(0, 0);"
+        "const r = document.getElementById('status').getBoundingClientRect();"
+        "return [r.top, r.bottom, window.innerHeight, window.scrollY];"
+    )
+    assert scrolled == 0
+    assert 0 <= top < bottom <= height, (top, bottom, height)
+
+
+def test_the_status_line_is_in_sight_at_1280_by_900(page: Any) -> None:
+    width, height = page.execute_script("return [window.outerWidth, window.outerHeight];")
+    assert (width, height) == (1280, 900)
+    assert_status_in_sight(page)
+    assert run_state(page)[2]  # the example's result is described there
+
+
+@pytest.mark.parametrize(
+    ("position", "message"),
+    [
+        ([1, "x"], 'B: coordinates[0][1][1]: expected a number, got "x"'),
+        ([1, None], "B: coordinates[0][1][1]: expected a number, got null"),
+        ([1], "B: coordinates[0][1]: a position has 2 or 3 numbers, got 1"),
+    ],
+)
+def test_a_bad_coordinate_is_an_error_never_nan(page: Any, position: Any, message: str) -> None:
+    from selenium.webdriver.common.by import By
+
+    bad = {"type": "Polygon", "coordinates": [[[0, 0], position, [1, 1]]]}
+    before = run_state(page)[0]
+    set_operand(page, "b", bad)
+    assert run_state(page)[1] == "error"
+    assert run_state(page)[2] == message
+    page.find_element(By.ID, "run").click()
+    assert wait_for_run(page, before) == "error"
+    assert run_state(page)[2] == message
+    drawn = paths(page)
+    assert drawn["a-rings"]  # A is still drawn
+    assert not any("NaN" in d for d in drawn.values()), drawn
+    assert_status_in_sight(page)
+
+
+def drawing(driver: Any) -> bool:
+    return bool(driver.execute_script("return state.drawing !== null;"))
+
+
+def click_canvas(driver: Any, fractions: list[tuple[float, float]]) -> None:
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    canvas = driver.find_element(By.ID, "canvas")
+    size = canvas.size
+    actions = ActionChains(driver)
+    for fx, fy in fractions:
+        dx, dy = round((fx - 0.5) * size["width"]), round((fy - 0.5) * size["height"])
+        actions.move_to_element_with_offset(canvas, dx, dy).click().pause(0.1)
+    actions.perform()
+
+
+def test_enter_and_run_end_drawing(page: Any) -> None:
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    triangle = [(0.3, 0.3), (0.6, 0.3), (0.3, 0.6)]
+    # Enter closes the ring, ends drawing and runs
+    page.find_element(By.ID, "a-clear").click()
+    page.find_element(By.ID, "a-draw").click()
+    assert drawing(page)
+    before = run_state(page)[0]
+    click_canvas(page, triangle)
+    ActionChains(page).send_keys(Keys.ENTER).perform()
+    assert wait_for_run(page, before) == "done"
+    assert not drawing(page)
+    assert page.find_element(By.ID, "drawing-help").get_attribute("hidden") is not None
+    assert "active" not in (page.find_element(By.ID, "a-draw").get_attribute("class") or "")
+    ((ring,),) = json.loads(page.find_element(By.ID, "a-input").get_attribute("value"))[
+        "coordinates"
+    ]
+    assert len(ring) == 4
+    # Run closes the ring in progress and ends drawing too
+    page.find_element(By.ID, "b-clear").click()
+    page.find_element(By.ID, "b-draw").click()
+    click_canvas(page, [(0.5, 0.5), (0.8, 0.5), (0.5, 0.8)])
+    before = run_state(page)[0]
+    page.find_element(By.ID, "run").click()
+    assert wait_for_run(page, before) == "done"
+    assert not drawing(page)
+    b = json.loads(page.find_element(By.ID, "b-input").get_attribute("value"))
+    assert len(b["coordinates"]) == 1
+    assert float(text_of(page, "b-area")) > 0
+
+
+def screen_box(driver: Any, path_id: str) -> tuple[float, float]:
+    """Width and height of a drawn path on the screen."""
+    box = driver.execute_script(
+        "const b = document.getElementById(arguments[0]).getBBox(); return [b.width, b.height];",
+        path_id,
+    )
+    return float(box[0]), float(box[1])
+
+
+def test_longitude_latitude_is_drawn_at_the_aspect_of_its_latitude(page: Any) -> None:
+    """A 1 x 1 degree cell at 46-47 N is cos(46.5 deg) as wide as high on the screen, as on
+    the ground; the same square in metres stays square."""
+    import math
+
+    cell = {"type": "Polygon", "coordinates": [[[7, 46], [8, 46], [8, 47], [7, 47], [7, 46]]]}
+    metres = {
+        "type": "Polygon",
+        "coordinates": [
+            [
+                [2600000, 1200000],
+                [2601000, 1200000],
+                [2601000, 1201000],
+                [2600000, 1201000],
+                [2600000, 1200000],
+            ]
+        ],
+    }
+    for shape, aspect in [(cell, math.cos(math.radians(46.5))), (metres, 1.0)]:
+        before = run_state(page)[0]
+        set_operand(page, "a", shape)
+        set_operand(page, "b", shape)
+        page.find_element("id", "run").click()
+        assert wait_for_run(page, before) == "done"
+        width, height = screen_box(page, "result-path")
+        assert width / height == pytest.approx(aspect, rel=1e-3)
+        # and a point drawn there maps back to where it is
+        x, y = page.execute_script("return toData(state.view, toScreen(state.view, [7.25, 46.5]));")
+        assert (x, y) == pytest.approx((7.25, 46.5))
 
 
 def test_upload_draw_and_download(page: Any, tmp_path: Path, downloads: Path) -> None:

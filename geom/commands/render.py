@@ -11,7 +11,10 @@ SVG is written directly: each feature is a path whose rings are subpaths,
 filled with ``fill-rule="evenodd"``, so holes are holes whatever the
 renderer. PNG needs matplotlib (``pip install 'geom[render]'``) and draws the
 same paths with its Agg backend, without touching pyplot's global state. 3D
-inputs are drawn from above (x, y). The format is the output's suffix, or
+inputs are drawn from above (x, y). Longitude/latitude (an extent within
+[-180, 180] x [-90, 90], and no other ``crs``) is drawn with x scaled by the
+cosine of the middle latitude, so that shapes look as they do on the ground
+there. The format is the output's suffix, or
 ``--format`` (needed for ``-o -``, which writes SVG unless told otherwise).
 """
 
@@ -20,6 +23,7 @@ from __future__ import annotations
 import io
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -27,10 +31,10 @@ import click
 import numpy as np
 from numpy.typing import NDArray
 
-from geom import Shape
+from geom import Shape, formats
 from geom.commands.common import Inputs, Options, display_name, fail, shared_options, write
 
-__all__ = ["COLOURS", "png", "render", "svg"]
+__all__ = ["COLOURS", "Frame", "is_geographic", "png", "render", "svg"]
 
 COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2")
 """Fill and outline colours of the inputs, in order (then again from the start)."""
@@ -76,10 +80,11 @@ def render(
         features = inputs.layer(source, options)
         shapes = [f.region for f in features if not f.region.is_empty]
         layers.append((display_name(source), shapes))
+    geographic = is_geographic(_extent(layers), inputs.crs)
     if kind == "svg":
-        write(output, svg(layers, width).encode())
+        write(output, svg(layers, width, geographic).encode())
     else:
-        write(output, png(layers, width))
+        write(output, png(layers, width, geographic))
 
 
 def _format_of(output: str) -> str:
@@ -112,15 +117,62 @@ def _extent(layers: Sequence[Layer]) -> tuple[float, float, float, float]:
     )
 
 
-def _frame(layers: Sequence[Layer], width: int) -> tuple[float, float, float, float, int]:
-    """Scale, x and y of the origin in pixels, the data's top, and the picture's height."""
-    minx, miny, maxx, maxy = _extent(layers)
-    span_x, span_y = maxx - minx, maxy - miny
+@dataclass(frozen=True, slots=True)
+class Frame:
+    """Where the data goes in the picture.
+
+    Attributes
+    ----------
+    scale_x, scale_y : float
+        Pixels per unit of x and of y. For longitude/latitude ``scale_x`` is
+        ``scale_y`` times the cosine of the middle latitude, so that shapes have
+        their shape on the ground there (as mapshaper draws them).
+    minx, maxy : float
+        The data's left and top.
+    plot_height : float
+        Pixels of the data's part of the picture.
+    height : int
+        Pixels of the picture, legend included.
+    """
+
+    scale_x: float
+    scale_y: float
+    minx: float
+    maxy: float
+    plot_height: float
+    height: int
+
+
+def is_geographic(extent: tuple[float, float, float, float], crs: Any = None) -> bool:
+    """Whether data with this extent (and ``crs`` member) looks like longitude/latitude:
+    no crs other than WGS 84's, and within [-180, 180] x [-90, 90].
+
+    Examples
+    --------
+    >>> is_geographic((7.0, 46.0, 8.0, 47.0)), is_geographic((2.6e6, 1.2e6, 2.7e6, 1.3e6))
+    (True, False)
+    >>> is_geographic((7.0, 46.0, 8.0, 47.0), {"type": "name", "properties": {"name": "EPSG:2056"}})
+    False
+    """
+    minx, miny, maxx, maxy = extent
+    inside = -180 <= minx <= maxx <= 180 and -90 <= miny <= maxy <= 90
+    return inside and formats.is_wgs84(crs)
+
+
+def _frame(layers: Sequence[Layer], width: int, geographic: bool | None = None) -> Frame:
+    """The frame of the layers in a picture ``width`` pixels wide (``geographic``: None
+    to tell by the extent)."""
+    extent = _extent(layers)
+    minx, miny, maxx, maxy = extent
+    if geographic is None:
+        geographic = is_geographic(extent)
+    aspect = math.cos(math.radians((miny + maxy) / 2)) if geographic else 1.0
+    span_x, span_y = (maxx - minx) * aspect, maxy - miny
     span = max(span_x, span_y) or 1.0
     scale = (width - 2 * MARGIN) / (span_x or span)
     plot_height = max(1, math.ceil((span_y or span) * scale))
     height = plot_height + 2 * MARGIN + LEGEND_LINE * len(layers)
-    return scale, minx, maxy, float(plot_height), height
+    return Frame(scale * aspect, scale, minx, maxy, float(plot_height), height)
 
 
 def _rings(shape: Shape) -> list[NDArray[np.float64]]:
@@ -128,8 +180,12 @@ def _rings(shape: Shape) -> list[NDArray[np.float64]]:
     return [coords[int(rings[r]) : int(rings[r + 1]), :2] for r in range(len(rings) - 1)]
 
 
-def svg(layers: Sequence[Layer], width: int = 800) -> str:
+def svg(layers: Sequence[Layer], width: int = 800, geographic: bool | None = None) -> str:
     """The SVG picture of named layers (lists of shapes).
+
+    ``geographic``: whether x and y are longitude and latitude (None: as
+    :func:`is_geographic` tells by the extent); x is then scaled by the cosine of
+    the middle latitude.
 
     Examples
     --------
@@ -140,7 +196,8 @@ def svg(layers: Sequence[Layer], width: int = 800) -> str:
     >>> 'fill-rule="evenodd"' in text, text.count("<path"), text.count(" Z")
     (True, 1, 2)
     """
-    scale, minx, maxy, _, height = _frame(layers, width)
+    frame = _frame(layers, width, geographic)
+    height = frame.height
     out = [
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
         f'viewBox="0 0 {width} {height}">',
@@ -153,8 +210,8 @@ def svg(layers: Sequence[Layer], width: int = 800) -> str:
         for shape in shapes:
             parts = []
             for ring in _rings(shape):
-                x = MARGIN + (ring[:, 0] - minx) * scale
-                y = MARGIN + (maxy - ring[:, 1]) * scale
+                x = MARGIN + (ring[:, 0] - frame.minx) * frame.scale_x
+                y = MARGIN + (frame.maxy - ring[:, 1]) * frame.scale_y
                 points = " L".join(f"{a:.2f} {b:.2f}" for a, b in zip(x, y, strict=True))
                 parts.append(f"M{points} Z")
             out.append(f'<path d="{" ".join(parts)}"/>')
@@ -180,8 +237,9 @@ def _escape(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-def png(layers: Sequence[Layer], width: int = 800) -> bytes:
-    """The PNG picture of named layers, drawn by matplotlib's Agg backend."""
+def png(layers: Sequence[Layer], width: int = 800, geographic: bool | None = None) -> bytes:
+    """The PNG picture of named layers, drawn by matplotlib's Agg backend (``geographic``
+    as in :func:`svg`)."""
     try:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.collections import PathCollection
@@ -190,11 +248,12 @@ def png(layers: Sequence[Layer], width: int = 800) -> bytes:
         from matplotlib.path import Path as MplPath
     except ImportError:
         fail("PNG output needs matplotlib: pip install 'geom[render]' (or write .svg)", 1)
-    scale, minx, maxy, plot_height, height = _frame(layers, width)
+    frame = _frame(layers, width, geographic)
+    plot_height, height = frame.plot_height, frame.height
     dpi = 100
     figure = Figure(figsize=(width / dpi, height / dpi), dpi=dpi, facecolor="white")
     FigureCanvasAgg(figure)
-    # axes placed so that one data unit is `scale` pixels, as in the SVG
+    # axes placed so that one data unit is `scale_x` and `scale_y` pixels, as in the SVG
     axes = figure.add_axes(
         (
             MARGIN / width,
@@ -204,8 +263,8 @@ def png(layers: Sequence[Layer], width: int = 800) -> bytes:
         )
     )
     axes.set_axis_off()
-    axes.set_xlim(minx, minx + (width - 2 * MARGIN) / scale)
-    axes.set_ylim(maxy - plot_height / scale, maxy)
+    axes.set_xlim(frame.minx, frame.minx + (width - 2 * MARGIN) / frame.scale_x)
+    axes.set_ylim(frame.maxy - plot_height / frame.scale_y, frame.maxy)
     handles: list[Any] = []
     for number, (name, shapes) in enumerate(layers):
         colour = COLOURS[number % len(COLOURS)]

@@ -55,6 +55,56 @@ function polygonsOf(obj, out = []) {
   return out;
 }
 
+/** Where the first position that is not two or three finite numbers is, as an Error
+ * ("B: coordinates[0][1][1]: expected a number, got "x""), or null when every one is.
+ * Drawing such a position would put NaN into an SVG path. */
+function positionError(name, obj) {
+  const label = name.toUpperCase();
+  const walk = (node, path, depth) => {
+    if (node === null || typeof node !== "object") return null;
+    const kinds = { Polygon: 2, MultiPolygon: 3 };
+    if (node.type in kinds) {
+      return checkArrays(node.coordinates, [...path, "coordinates"], kinds[node.type]);
+    }
+    const members = { GeometryCollection: "geometries", FeatureCollection: "features" };
+    if (node.type in members && Array.isArray(node[members[node.type]])) {
+      const key = members[node.type];
+      for (const [i, part] of node[key].entries()) {
+        const found = walk(part, [...path, key, i], depth + 1);
+        if (found) return found;
+      }
+    }
+    if (node.type === "Feature") return walk(node.geometry, [...path, "geometry"], depth + 1);
+    return null;
+  };
+  // nesting: 2 (Polygon: rings of positions) or 3 (MultiPolygon: polygons of rings)
+  const checkArrays = (node, path, nesting) => {
+    if (!Array.isArray(node)) return `${where(path)}: expected an array, got ${typeName(node)}`;
+    if (nesting === 0) return checkPosition(node, path);
+    for (const [i, item] of node.entries()) {
+      const found = checkArrays(item, [...path, i], nesting - 1);
+      if (found) return found;
+    }
+    return null;
+  };
+  const checkPosition = (position, path) => {
+    if (position.length < 2 || position.length > 3) {
+      return `${where(path)}: a position has 2 or 3 numbers, got ${position.length}`;
+    }
+    for (const [i, value] of position.entries()) {
+      if (typeof value !== "number" || !Number.isFinite(value)) {
+        return `${where([...path, i])}: expected a number, got ${JSON.stringify(value)}`;
+      }
+    }
+    return null;
+  };
+  const where = (path) =>
+    path.map((part, i) => (typeof part === "number" ? `[${part}]` : i ? `.${part}` : part)).join("");
+  const typeName = (value) => (value === null ? "null" : Array.isArray(value) ? "array" : typeof value);
+  const found = walk(obj, [], 0);
+  return found ? new Error(`${label}: ${found}`) : null;
+}
+
 /** Vertices of the rings as given, a repeated closing vertex not counted. */
 function vertexCount(polygons) {
   let count = 0;
@@ -68,15 +118,18 @@ function vertexCount(polygons) {
   return count;
 }
 
-/** The operand's text as GeoJSON: null when empty, an Error when it does not parse. */
+/** The operand's text as GeoJSON: null when empty, an Error when it does not parse or
+ * a position is not numbers. */
 function readOperand(name) {
   const text = $(`${name}-input`).value.trim();
   if (!text) return null;
+  let obj;
   try {
-    return JSON.parse(text);
+    obj = JSON.parse(text);
   } catch (error) {
     return new Error(`${name.toUpperCase()} is not valid JSON: ${error.message}`);
   }
+  return positionError(name, obj) || obj;
 }
 
 function writeOperand(name, obj) {
@@ -107,34 +160,51 @@ function boundsOf(polygonLists) {
   return { minX, minY, maxX, maxY };
 }
 
+/** Whether bounds look like longitude/latitude (as mapshaper guesses): within
+ * [-180, 180] x [-90, 90]. */
+function isGeographic(bounds) {
+  return bounds.minX >= -180 && bounds.maxX <= 180 && bounds.minY >= -90 && bounds.maxY <= 90;
+}
+
+/** The view of the bounds: y up, and for longitude/latitude x shrunk by the cosine of the
+ * latitude of the view's centre, so that a degree of longitude there is as long as it is
+ * on the ground (a country at 46°N is not drawn 1.44 times too wide). */
 function fit(bounds) {
-  const width = bounds.maxX - bounds.minX, height = bounds.maxY - bounds.minY;
+  const aspect = isGeographic(bounds)
+    ? Math.cos((((bounds.minY + bounds.maxY) / 2) * Math.PI) / 180)
+    : 1;
+  const width = (bounds.maxX - bounds.minX) * aspect, height = bounds.maxY - bounds.minY;
   const scale = (SIZE - 2 * PAD) / Math.max(width, height);
   return {
     minX: bounds.minX,
     minY: bounds.minY,
-    scale,
+    scale, // screen units per unit of y
+    scaleX: scale * aspect, // screen units per unit of x
+    aspect,
     offsetX: (SIZE - width * scale) / 2,
     offsetY: (SIZE - height * scale) / 2,
   };
 }
 
 const toScreen = (v, p) => [
-  (p[0] - v.minX) * v.scale + v.offsetX,
+  (p[0] - v.minX) * v.scaleX + v.offsetX,
   SIZE - ((p[1] - v.minY) * v.scale + v.offsetY), // y up
 ];
 const toData = (v, q) => [
-  (q[0] - v.offsetX) / v.scale + v.minX,
+  (q[0] - v.offsetX) / v.scaleX + v.minX,
   (SIZE - q[1] - v.offsetY) / v.scale + v.minY,
 ];
 
-/** SVG path data: one subpath per ring, so that holes show through under evenodd. */
+/** SVG path data: one subpath per ring, so that holes show through under evenodd.
+ * Operands are checked first (readOperand); a position that is not finite is left out
+ * all the same, so that no path ever holds NaN. */
 function pathData(polygons, view) {
   const parts = [];
   for (const polygon of polygons) {
     for (const ring of polygon) {
-      if (ring.length === 0) continue;
-      const points = ring.map((p) => toScreen(view, p).map((c) => c.toFixed(2)).join(" "));
+      const screen = ring.map((p) => toScreen(view, p)).filter((q) => q.every(Number.isFinite));
+      if (screen.length === 0) continue;
+      const points = screen.map((q) => q.map((c) => c.toFixed(2)).join(" "));
       parts.push(`M${points.join("L")}Z`);
     }
   }
@@ -188,6 +258,8 @@ function drawInputs({ refit = true } = {}) {
   $("b-rings").setAttribute("d", pathData(polygonsB, state.view));
   $("a-vertices").textContent = a instanceof Error || a === null ? "–" : vertexCount(polygonsA);
   $("b-vertices").textContent = b instanceof Error || b === null ? "–" : vertexCount(polygonsB);
+  const bad = [a, b].find((operand) => operand instanceof Error);
+  if (bad) setStatus("error", bad.message);
   return { a, b };
 }
 
@@ -233,6 +305,9 @@ async function run() {
   const { a, b } = drawInputs({ refit: false });
   for (const operand of [a, b]) {
     if (operand instanceof Error) {
+      state.result = null;
+      clearRegions();
+      $("download").disabled = true;
       setStatus("error", operand.message);
       return;
     }
@@ -387,15 +462,16 @@ function addPoint(event) {
   renderDrawing();
 }
 
-/** Add the drawn ring to its operand: a new polygon, or a hole of the last one. */
-function closeRing() {
+/** Add the drawn ring to its operand: a new polygon, or a hole of the last one; then
+ * run, unless ``andRun`` is false. */
+function closeRing({ andRun = true } = {}) {
   const drawing = state.drawing;
   if (!drawing) return;
   if (drawing.points.length < 3) {
     setStatus("error", "A ring needs at least 3 vertices.");
     return;
   }
-  const digits = Math.max(0, Math.ceil(-Math.log10(1 / state.view.scale)) + 1);
+  const digits = Math.max(0, Math.ceil(-Math.log10(1 / Math.max(state.view.scale, state.view.scaleX))) + 1);
   const ring = drawing.points.map((p) => p.map((c) => Number(c.toFixed(digits))));
   ring.push(ring[0]);
   const current = readOperand(drawing.operand);
@@ -409,7 +485,7 @@ function closeRing() {
   drawing.points = [];
   renderDrawing();
   drawInputs({ refit: false });
-  run();
+  if (andRun) run();
 }
 
 // ------------------------------------------------------------------ wiring
@@ -419,6 +495,11 @@ function init() {
   writeOperand("b", EXAMPLE_B);
   $("controls").addEventListener("submit", (event) => {
     event.preventDefault();
+    // Run ends drawing: a ring in progress is closed (if it has 3 vertices) first
+    if (state.drawing) {
+      if (state.drawing.points.length >= 3) closeRing({ andRun: false });
+      stopDrawing();
+    }
     run();
   });
   $("download").addEventListener("click", download);
@@ -448,20 +529,25 @@ function init() {
   canvas.addEventListener("click", addPoint);
   canvas.addEventListener("dblclick", (event) => {
     event.preventDefault();
-    closeRing();
+    if (state.drawing) closeRing();
   });
   canvas.addEventListener("mousemove", (event) => {
     if (!state.view) return;
     const [x, y] = toData(state.view, svgPoint(event));
     $("cursor").textContent = `x ${formatNumber(Number(x.toPrecision(5)))}, y ${formatNumber(Number(y.toPrecision(5)))}`;
   });
-  $("draw-done").addEventListener("click", closeRing);
+  $("draw-done").addEventListener("click", () => closeRing());
   document.addEventListener("keydown", (event) => {
     if (!state.drawing) return;
     if (event.key === "Escape") stopDrawing();
     else if (event.key === "Enter" && event.target.tagName !== "TEXTAREA") {
+      // Enter finishes: the ring is closed and drawing ends (a click on the first vertex
+      // or a double-click closes a ring and keeps drawing)
       event.preventDefault();
-      closeRing();
+      const closing = state.drawing.points.length >= 3;
+      if (closing) closeRing({ andRun: false });
+      stopDrawing();
+      if (closing) run();
     }
   });
   drawInputs();
