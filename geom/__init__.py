@@ -6,7 +6,10 @@ predicates.
 
 Operands are anything :func:`shape` accepts: GeoJSON mappings (Polygon,
 MultiPolygon, GeometryCollection, Feature, FeatureCollection), GeoJSON text,
-objects with ``__geo_interface__`` (shapely geometries), and :class:`Shape`.
+a ``pathlib.Path`` to a GeoJSON file, objects with ``__geo_interface__``
+(shapely geometries), and :class:`Shape`; :func:`read` reads a file of any
+format (GeoJSON, and with ``geom[formats]`` Shapefile, GeoPackage,
+FlatGeobuf, GeoParquet) as one shape.
 Results are :class:`Shape` objects: valid OGC MultiPolygons with RFC 7946
 winding (shells counter-clockwise, holes clockwise).
 

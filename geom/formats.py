@@ -34,6 +34,7 @@ from typing import Any
 
 import orjson
 
+from geom.core import Shape, operations
 from geom.errors import GeoJSONError, InvalidGeometryError
 from geom.io import dumps
 
@@ -113,7 +114,7 @@ def crs_name(crs: Any) -> str | None:
     return None
 
 
-def read(path: str | os.PathLike[str], *, fill_rule: str | None = None) -> Any:
+def read(path: str | os.PathLike[str], *, fill_rule: str | None = None) -> Shape:
     """A file as one :class:`geom.Shape`: all polygons of all its features.
 
     Parameters
@@ -145,12 +146,11 @@ def read(path: str | os.PathLike[str], *, fill_rule: str | None = None) -> Any:
     >>> geom.read(path).area
     0.5
     """
-    from geom import shape  # the public API builds the shape; it does not import this module
-
     try:
         records = read_layer(path)
         collection = {"type": "FeatureCollection", "features": records}
-        return shape(records[0] if len(records) == 1 else collection, fill_rule=fill_rule)
+        obj = records[0] if len(records) == 1 else collection
+        return operations.shape(obj, fill_rule).result()
     except (GeoJSONError, InvalidGeometryError) as error:
         error.context = str(path) if error.context is None else f"{path}: {error.context}"
         raise

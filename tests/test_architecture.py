@@ -220,7 +220,7 @@ def test_import_geom_loads_no_service_dependency() -> None:
     code = (
         "import sys, geom, geom.cli\n"
         "loaded = sorted(m for m in ('fastapi', 'uvicorn', 'prometheus_client', 'starlette',"
-        " 'service') if m in sys.modules)\n"
+        " 'service', 'fastapi_offline', 'pyogrio', 'pyarrow') if m in sys.modules)\n"
         "print(','.join(loaded))\n"
     )
     out = subprocess.run(
