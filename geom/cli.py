@@ -17,9 +17,11 @@ Each command is a module of :mod:`geom.commands` (Fiona ``fio`` style), with
 the shared options ``-o/--output``, ``--fill-rule``, ``--grid-size``,
 ``--precision N``, and ``--seq`` (RFC 8142 text sequence) or ``--ndjson``
 for the features written. Inputs may be a GeoJSON text, a text sequence or
-newline-delimited GeoJSON; outputs have RFC 7946 winding and keep 3D
-coordinates. Long layer work shows a progress bar when standard error is a
-terminal. The benchmark is not a command: it needs the peers it compares with
+newline-delimited GeoJSON, or with ``geom[formats]`` a Shapefile, GeoPackage,
+FlatGeobuf or GeoParquet file (told by the suffix, also for ``-o``); outputs
+have RFC 7946 winding, keep 3D coordinates and the input's ``crs`` member.
+Long layer work shows a progress bar when standard error is a terminal. The
+benchmark is not a command: it needs the peers it compares with
 and lives in the source tree (``python -m benchmarks.run``).
 
 Aliases: ``clip`` = intersection, ``erase`` = difference,

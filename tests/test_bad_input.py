@@ -314,7 +314,7 @@ def _complete(fields: dict[str, Any]) -> dict[str, Any]:
 def _through_python(a: Any, b: Any, grid_size: float | None) -> dict[str, Any]:
     with pytest.raises((GeoJSONError, InvalidGeometryError)) as caught:
         geom.union(a, b, grid_size=grid_size)
-    return {**caught.value.fields(), "message": str(caught.value)}
+    return {**caught.value.fields(), "message": str(caught.value), "reason": caught.value.reason}
 
 
 def _through_cli(a: Any, b: Any, grid_size: float | None, tmp_path: Any) -> dict[str, Any]:
@@ -366,8 +366,14 @@ def test_python_cli_and_http_report_the_same_fields(name: str, tmp_path: Any) ->
     http = _through_http(a, b, grid_size)
     for door in (python, cli, http):
         assert _complete(door) == _complete(expected)
-    # one formatter: the same message at every door (the CLI adds the file in front)
-    assert python["message"] == cli["message"] == http["message"]
+    # one formatter: the same message in Python and HTTP; the CLI names the place as all
+    # its commands do (the file, then the feature and what is in it), with the same reason
+    assert python["message"] == http["message"]
+    if name.startswith("different"):
+        assert cli["message"] == python["message"]
+    else:
+        assert cli["message"].startswith("feature 0")
+        assert cli["message"].endswith(f": {python['reason']}")
     assert python["message"].startswith(f"operand {expected['operand']}") or name.startswith(
         "different"
     )

@@ -171,8 +171,8 @@ def info(runner: CliRunner, *args: str, **kwargs: Any) -> dict[str, Any]:
 def test_info_on_the_parcels(runner: CliRunner) -> None:
     summary = info(runner, PARCELS)
     layer = json.loads(Path(PARCELS).read_text())
-    positions = [
-        p
+    rings = [
+        ring
         for f in layer["features"]
         for polygon in (
             [f["geometry"]["coordinates"]]
@@ -180,18 +180,9 @@ def test_info_on_the_parcels(runner: CliRunner) -> None:
             else f["geometry"]["coordinates"]
         )
         for ring in polygon
-        for p in ring
     ]
-    closing = sum(
-        ring[0] == ring[-1]
-        for f in layer["features"]
-        for polygon in (
-            [f["geometry"]["coordinates"]]
-            if f["geometry"]["type"] == "Polygon"
-            else f["geometry"]["coordinates"]
-        )
-        for ring in polygon
-    )
+    positions = [p for ring in rings for p in ring]
+    closing = sum(ring[0] == ring[-1] for ring in rings)
     assert closing > 3000  # the file's rings are closed: the closing positions are not counted
     xs, ys = [p[0] for p in positions], [p[1] for p in positions]
     assert summary["file"] == PARCELS

@@ -94,17 +94,22 @@ def union_all_command(sources: tuple[str, ...], options: Options) -> None:
 
 def _single(op: str, sources: Sequence[str], options: Options) -> None:
     inputs = Inputs()
-    shapes = inputs.shapes(sources, options)
-    grid_size = options.grid_size
+    files = inputs.objects(sources)
+    objects = [whole.object for whole in files]
+    fill_rule, grid_size = options.fill_rule, options.grid_size
     if op == "union_all":
         outcome = compute(
-            sources, shapes, lambda: geom.union_all_outcome(shapes, grid_size=grid_size)
+            files,
+            options,
+            lambda: geom.union_all_outcome(objects, fill_rule=fill_rule, grid_size=grid_size),
         )
     else:
         outcome = compute(
-            sources,
-            shapes,
-            lambda: geom.boolean_outcome(op, shapes[0], shapes[1], grid_size=grid_size),
+            files,
+            options,
+            lambda: geom.boolean_outcome(
+                op, objects[0], objects[1], fill_rule=fill_rule, grid_size=grid_size
+            ),
         )
     result = outcome.shape
     if options.precision is not None:

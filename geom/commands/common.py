@@ -4,7 +4,8 @@ Inputs are files or ``-`` (standard input, for at most one input of a
 command) holding GeoJSON: one text (a Geometry, Feature or FeatureCollection),
 an RFC 8142 text sequence (each text after a record separator, ``0x1E``), or
 newline-delimited GeoJSON (one text a line). The form is recognized, not
-declared.
+declared. Shapefile, GeoPackage, FlatGeobuf and GeoParquet files (by their
+suffix) are read and written through :mod:`geom.formats`.
 
 Outputs go to ``-o FILE`` (``-``, standard output, by default): a layer as one
 FeatureCollection, or with ``--seq`` as an RFC 8142 sequence, with
@@ -12,7 +13,9 @@ FeatureCollection, or with ``--seq`` as an RFC 8142 sequence, with
 winding (shells counter-clockwise, holes clockwise), 3D coordinates kept.
 
 Errors are one line on standard error, ``geom: error: FILE: feature N, ...:
-what is wrong``, with exit status 2 for bad input and 1 for anything else;
+what is wrong`` (in every command, also those that read a file as one shape:
+:mod:`geom.commands.locations`), with exit status 2 for bad input and 1 for
+anything else;
 warnings (rings that bound nothing) are ``geom: warning: ...`` lines. With
 ``geom --error-format json`` a bad-input error is one JSON object instead, with
 the message, the file and the error's fields (``kind``, ``operand``,
@@ -231,64 +234,80 @@ class Inputs:
             warn(f"{name}: {message}")
         return features
 
-    def shapes(self, sources: Sequence[str], options: Options) -> list[geom.Shape]:
-        """Inputs read as one shape each (see :meth:`shape`), all read before any is parsed."""
-        records = [self.records(source) for source in sources]
-        return [self.shape(s, options, r) for s, r in zip(sources, records, strict=True)]
-
-    def shape(self, source: str, options: Options, records: list[Any] | None = None) -> geom.Shape:
-        """An input read as one shape (all its features together), not yet normalized.
-
-        Every feature is read on its own first, so that a bad one is reported
-        as ``FILE: feature N, ...``, as the layer commands report it.
-        ``records``: the input's, when already read.
-        """
-        if records is None:
-            records = self.records(source)
-        with bad_input(display_name(source)):
-            layer.read_features(records, options.fill_rule)
-            return geom.shape(
-                one_object(records), fill_rule=options.fill_rule, on_degenerate="ignore"
-            )
+    def objects(self, sources: Sequence[str]) -> list[WholeFile]:
+        """Inputs read as one GeoJSON object each (all read before any is parsed)."""
+        return [WholeFile(source, self.records(source)) for source in sources]
 
     def normalized_shape(self, source: str, options: Options) -> geom.Shape:
         """An input read as one shape and normalized, dropped rings reported as warnings."""
-        shape = self.shape(source, options)
+        (whole,) = self.objects([source])
         outcome = compute(
-            [source], [shape], lambda: geom.union_all_outcome([shape], grid_size=options.grid_size)
+            [whole],
+            options,
+            lambda: geom.union_all_outcome(
+                [whole.object], fill_rule=options.fill_rule, grid_size=options.grid_size
+            ),
         )
         return outcome.shape
 
 
+@dataclass(frozen=True, slots=True)
+class WholeFile:
+    """An input read as one operand: its source and GeoJSON records."""
+
+    source: str
+    records: list[Any]
+
+    @property
+    def object(self) -> Any:
+        """The records as one GeoJSON object (see :func:`one_object`)."""
+        return one_object(self.records)
+
+    @property
+    def name(self) -> str:
+        """How messages name the input."""
+        return display_name(self.source)
+
+
 def compute(
-    sources: Sequence[str], shapes: Sequence[geom.Shape], run: Callable[[], geom.Outcome]
+    inputs: Sequence[WholeFile], options: Options, run: Callable[[], geom.Outcome]
 ) -> geom.Outcome:
-    """Run an operation on whole-file shapes, its errors and dropped rings located as
+    """Run an operation on whole-file operands, its errors and dropped rings located as
     ``FILE: feature N, polygon p, ring r ...`` (see :mod:`geom.commands.locations`).
 
-    ``shapes`` are the operands, read from ``sources``, in the order the
-    operation names them (``a``, ``b``, or positions).
+    ``inputs`` are the operands in the order the operation names them (``a``,
+    ``b``, or positions). The error's fields stay those of the operation (the
+    operand, and the polygon and path in it), as Python and HTTP report them;
+    the message says the place as every command says it.
     """
+    shapes: dict[int, geom.Shape | None] = {}
 
-    def where(operand: Any, polygon: int | None, ring: int | None, vertex: int | None) -> Any:
+    def shape_of(position: int) -> geom.Shape | None:
+        if position not in shapes:
+            try:
+                shapes[position] = geom.shape(
+                    inputs[position].object, fill_rule=options.fill_rule, on_degenerate="ignore"
+                )
+            except (GeoJSONError, InvalidGeometryError):
+                shapes[position] = None
+        return shapes[position]
+
+    def where(
+        operand: Any, polygon: int | None, ring: int | None, vertex: int | None
+    ) -> tuple[str | None, str | None]:
         position = operand_position(operand)
-        if position is None or not 0 <= position < len(shapes):
+        if position is None or not 0 <= position < len(inputs):
             return None, None
-        paths = shapes[position].input_layout.polygon_paths
-        return display_name(sources[position]), feature_location(paths, polygon, ring, vertex)
+        shape = shape_of(position)
+        if shape is None:
+            return inputs[position].name, None
+        paths = shape.input_layout.polygon_paths
+        return inputs[position].name, feature_location(paths, polygon, ring, vertex)
 
     try:
         outcome = run()
     except (GeoJSONError, InvalidGeometryError) as error:
-        name, location = where(
-            error.operand,
-            getattr(error, "polygon", None),
-            getattr(error, "ring", None),
-            getattr(error, "vertex", None),
-        )
-        if location is None:
-            fail_input(error, name)
-        fail_input(error, name, f"{location}: {error.reason}")
+        fail_input(error, *_feature_message(error, inputs, options, where))
     except GeomError as error:
         fail(str(error), 1)
     warning = outcome.degenerate_warning()
@@ -308,6 +327,33 @@ def compute(
             text = f"{head} contributed nothing: {'; '.join(locations)}"
             warn(f"{name}: {text}" if name else text)
     return outcome
+
+
+def _feature_message(
+    error: GeoJSONError | InvalidGeometryError,
+    inputs: Sequence[WholeFile],
+    options: Options,
+    where: Callable[..., tuple[str | None, str | None]],
+) -> tuple[str | None, str | None]:
+    """The file an operation's error is in, and its message in the layer's wording.
+
+    A feature that is bad on its own is reported as the layer commands report it
+    (its features read one by one find the same, first, problem); an error of
+    the whole file (a coordinate too large for the grid, features on two
+    planes) is placed by the polygon's path.
+    """
+    position = operand_position(error.operand)
+    if position is None or not 0 <= position < len(inputs):
+        return None, None
+    try:
+        layer.read_features(inputs[position].records, options.fill_rule)
+    except (GeoJSONError, InvalidGeometryError) as found:
+        return inputs[position].name, str(found)
+    fields = error.fields()
+    name, location = where(error.operand, fields["polygon"], fields["ring"], fields["vertex"])
+    if location is None:
+        return name, None
+    return name, f"{location}: {error.reason}"
 
 
 def one_object(records: Sequence[Any]) -> Any:
