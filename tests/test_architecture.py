@@ -219,7 +219,8 @@ def test_the_checks_see_a_violation() -> None:
 @pytest.mark.parametrize(
     "modules",
     [
-        ("fastapi", "uvicorn", "prometheus_client", "starlette", "service"),
+        ("fastapi", "uvicorn", "prometheus_client", "starlette", "service", "fastapi_offline"),
+        ("pyogrio", "pyarrow"),
         # optional extras: geom.overlay/geom.dissolve and the CLI's --dask import them on use
         (
             "geopandas",
@@ -231,7 +232,7 @@ def test_the_checks_see_a_violation() -> None:
             "geom.dask",
         ),
     ],
-    ids=["service", "geopandas and dask"],
+    ids=["service", "formats", "geopandas and dask"],
 )
 def test_import_geom_loads_no_optional_dependency(modules: tuple[str, ...]) -> None:
     code = (

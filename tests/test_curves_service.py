@@ -41,6 +41,12 @@ def test_bad_path_operands(client: TestClient) -> None:
     )
     assert response.status_code == 422
     assert "offset 7" in response.text
+    (problem,) = response.json()["detail"]
+    assert (problem["type"], problem["loc"], problem["ctx"]["offset"]) == (
+        "invalid_path",
+        ["body", "a"],
+        7,
+    )
     response = client.post(
         "/v1/boolean", json={"op": "union", "a": SQUARE, "b": {"type": "Path", "dee": "M0 0"}}
     )

@@ -28,6 +28,7 @@ from geom import layer
 from geom.aggregate import AGGREGATIONS, Aggregation
 from geom.commands import on_dask
 from geom.commands.common import (
+    Crs,
     Inputs,
     Options,
     bad_input,
@@ -70,12 +71,13 @@ def dissolve(
     if use_dask:
         options.write_layer(_on_dask(source, by, agg, scheduler, partitions))
         return
-    features = Inputs().layer(source, options)
+    inputs = Inputs()
+    features = inputs.layer(source, options)
     with bad_input(display_name(source)), progress_bar("dissolve") as step:
         results = layer.dissolve(
             features, by, agg=agg, grid_size=options.grid_size, on_progress=step
         )
-    options.write_layer(results)
+    options.write_layer(results, Crs.of(inputs))
 
 
 def _on_dask(

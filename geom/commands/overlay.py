@@ -34,6 +34,7 @@ import geom
 from geom import layer
 from geom.commands import on_dask
 from geom.commands.common import (
+    Crs,
     Inputs,
     Options,
     bad_input,
@@ -96,7 +97,7 @@ def overlay(
             names=names,
             on_progress=step,
         )
-    options.write_layer(results)
+    options.write_layer(results, Crs.of(inputs))
 
 
 def _on_dask(

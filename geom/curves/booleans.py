@@ -48,7 +48,7 @@ from geom.curves.bezier import Bezier, Line
 from geom.curves.box import Box
 from geom.curves.shape import CurvedShape, Flattened, Segment, Subpath, polygon_shape
 from geom.curves.svg import read, read_json
-from geom.errors import GeoJSONError, OperandName
+from geom.errors import GeoJSONError, InvalidGeometryError, OperandName
 
 __all__ = [
     "DEFAULT_TOLERANCE",
@@ -167,7 +167,11 @@ def _box_of(shape: Shape) -> Box | None:
     if len(coords) == 0:
         return None
     if coords.shape[1] != 2:
-        raise GeoJSONError("curved shapes are 2D; the other operand is 3D")
+        raise InvalidGeometryError(
+            "a curved operand is 2D but the other operand is 3D: operands must both be 2D "
+            "or both 3D",
+            kind="different_dimensions",
+        )
     low, high = coords.min(axis=0), coords.max(axis=0)
     return Box(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
 
