@@ -67,7 +67,8 @@ def test_solve_3x3_exact(a, b, c, d) -> None:
     found = intersect.solve_3x3(a, b, c, d)
     assert found.determinant == round(np.linalg.det(np.array([a, b, c], dtype=float)))
     if found.kind == "singular":
-        assert found.determinant == 0 and found.solution is None
+        assert found.determinant == 0
+        assert found.solution is None
         return
     x, y, z = found.solution
     assert tuple(x * p + y * q + z * r for p, q, r in zip(a, b, c, strict=True)) == d
@@ -92,7 +93,8 @@ def test_line_line_2d(p, r, q, s) -> None:
     elif cross2(sub(q, p), r) == 0:
         assert found.kind == "coincident"
     else:
-        assert found.kind == "parallel" and found.point is None
+        assert found.kind == "parallel"
+        assert found.point is None
 
 
 @given(V3, NONZERO3, V3, NONZERO3)
@@ -195,7 +197,8 @@ def test_plane_plane(first, second) -> None:
         assert (found.kind == "coincident") == on_plane(second, point)
         return
     assert found.kind == "line"
-    assert on_plane(first, found.point) and on_plane(second, found.point)
+    assert on_plane(first, found.point)
+    assert on_plane(second, found.point)
     assert dot(found.direction, first.normal) == dot(found.direction, second.normal) == 0
     assert dot(found.point, found.direction) == 0  # the point nearest the origin
 
@@ -233,7 +236,8 @@ def test_segment_plane(start, end, plane) -> None:
         assert 0 <= found.parameter <= 1
         assert s0 * s1 <= 0
     elif found.kind == "miss":
-        assert s0 * s1 > 0 and s0 != s1
+        assert s0 * s1 > 0
+        assert s0 != s1
     elif found.kind == "contained":
         assert s0 == s1 == 0
     else:
@@ -262,7 +266,8 @@ def test_ray_triangle_against_plane_and_areas(origin, direction, a, b, c) -> Non
     expected = meet.parameter >= 0 and _inside_triangle(meet.point, a, b, c)
     assert (found.kind == "hit") == expected
     if expected:
-        assert found.point == meet.point and found.t == meet.parameter
+        assert found.point == meet.point
+        assert found.t == meet.parameter
         u, v = found.u, found.v
         assert found.point == tuple(
             x + u * (y - x) + v * (z - x) for x, y, z in zip(a, b, c, strict=True)
@@ -286,7 +291,8 @@ def test_ray_sphere(origin, direction, center, radius) -> None:
         assert (found.kind == "tangent") == (squared == radius**2)
     else:
         assert found.kind == "behind"
-        assert foot < 0 and not inside
+        assert foot < 0
+        assert not inside
 
 
 BOX_TRIANGLES = [
@@ -325,10 +331,13 @@ def test_ray_box_parallel_outside_misses() -> None:
     assert intersect.ray_box((0, 5, 0), (1, 0, 0), (0, 0, 0), (1, 1, 1)).kind == "miss"
     assert intersect.ray_box((2, 0.5, 0.5), (1, 0, 0), (0, 0, 0), (1, 1, 1)).kind == "miss"
     touching = intersect.ray_box((0, 1, 0.5), (1, 0, 0), (0, 0, 0), (1, 1, 1))
-    assert touching.kind == "hit" and touching.t_enter == 0 and touching.t_exit == 1
+    assert touching.kind == "hit"
+    assert touching.t_enter == 0
+    assert touching.t_exit == 1
 
 
 def test_float_inputs_give_floats() -> None:
     found = intersect.line_line_3d((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.5, 1.0, 2.0), (0, 1, 0))
-    assert found.kind == "skew" and found.distance == 2.0
+    assert found.kind == "skew"
+    assert found.distance == 2.0
     assert all(isinstance(x, float) for x in found.closest_first)
