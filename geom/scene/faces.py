@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from geom.core import Shape
+from geom.errors import GeoJSONError
 from geom.io import parse_geojson, to_geojson
 from geom.scene.planes import ScenePlane
 
@@ -66,8 +67,9 @@ class Face:
     ----------
     id : str or int
     shape : geom.Shape
-        The face's region, a 3D Shape on ``plane.frame`` (its ``area``,
-        ``polygons`` and validity are geom's).
+        The face's region, a 3D Shape on ``plane.frame``: a kernel result for faces
+        an operation computed, the rings as given for faces read (whose ``area``,
+        ``polygons`` and :meth:`to_feature` are of geom's valid normal form).
     plane : ScenePlane
     facing : {1, -1}
         ``1`` when the face's own normal (right-hand rule on its shells) is the
@@ -153,6 +155,9 @@ def _reversed_rings(coords: NDArray[np.float64], ring_offsets: NDArray[np.int64]
 def read_faces(items: Iterable[Any]) -> Iterator[FaceRings]:
     """The faces of every item (see the module docs), in order.
 
+    A face without an id of its own is named by its record's position: the
+    position among the items, a FeatureCollection counting as its features.
+
     Examples
     --------
     >>> square = [[0, 0, 0], [1, 0, 0], [1, 1, 0]]
@@ -161,11 +166,19 @@ def read_faces(items: Iterable[Any]) -> Iterator[FaceRings]:
     >>> [(f.id, dict(f.properties), len(f.coords)) for f in read_faces([two])]
     [('roof.0', {'color': 'red'}, 3), ('roof.1', {'color': 'red'}, 3)]
     """
-    position = 0
+    for position, record in enumerate(_records(items)):
+        yield from _faces_of(record, position)
+
+
+def _records(items: Iterable[Any]) -> Iterator[Any]:
     for item in items:
-        for face in _faces_of(item, position):
-            position += 1
-            yield face
+        if isinstance(item, Mapping) and item.get("type") == "FeatureCollection":
+            features = item.get("features")
+            if not isinstance(features, list):
+                raise GeoJSONError("a FeatureCollection needs a list of features", path=[])
+            yield from features
+        else:
+            yield item
 
 
 def _faces_of(item: Any, position: int) -> Iterator[FaceRings]:
@@ -175,13 +188,6 @@ def _faces_of(item: Any, position: int) -> Iterator[FaceRings]:
     if isinstance(item, Shape):
         layout = item.input_layout
         yield _face(position, {}, layout.coords, layout.ring_offsets, layout.polygon_offsets)
-        return
-    if isinstance(item, Mapping) and item.get("type") == "FeatureCollection":
-        features = item.get("features")
-        if not isinstance(features, list):
-            raise ValueError("a FeatureCollection needs a list of features")
-        for offset, feature in enumerate(features):
-            yield from _faces_of(feature, position + offset)
         return
     identity: FaceId = position
     properties: Mapping[str, Any] = {}
