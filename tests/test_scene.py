@@ -116,14 +116,14 @@ def test_features_keep_ids_and_properties_and_multipolygons_split() -> None:
 
 def test_non_planar_face_is_an_error_naming_it() -> None:
     bent = {"type": "Polygon", "coordinates": [[[0, 0, 0], [1, 0, 0], [1, 1, 0.5], [0, 1, 0]]]}
-    with pytest.raises(InvalidGeometryError, match="face 1.*not planar") as caught:
+    with pytest.raises(InvalidGeometryError, match=r"face 1.*not planar") as caught:
         Scene([square(0, 0, 0), bent])
     assert caught.value.kind == "not_coplanar"
 
 
 def test_collinear_face_is_dropped_with_a_warning() -> None:
     needle = {"type": "Polygon", "coordinates": [[[0, 0, 0], [1, 1, 1], [2, 2, 2]]]}
-    with pytest.warns(DegenerateGeometryWarning, match="span no plane.*1"):
+    with pytest.warns(DegenerateGeometryWarning, match=r"span no plane.*1"):
         scene = Scene([square(0, 0, 0), needle])
     assert len(scene) == 1
 
