@@ -8,11 +8,15 @@ Its operations skip what cannot matter and count it in :attr:`Scene.stats`:
   (:mod:`geom.scene.booleans`);
 * :meth:`Scene.merge_coplanar` unions each plane's faces;
 * :meth:`Scene.section` cuts the faces with a plane (:mod:`geom.scene.section`);
-* :meth:`Scene.pick` finds the first face a ray hits (:mod:`geom.scene.picking`).
+* :meth:`Scene.pick` finds the first face a ray hits (:mod:`geom.scene.picking`);
+* :meth:`Scene.project`, :meth:`Scene.visible` and :meth:`Scene.render` show it
+  through a :class:`geom.frames.Camera`, hidden parts removed by geom's 2D booleans
+  (:mod:`geom.scene.projection`, :mod:`geom.scene.render`).
 
 Modules: ``faces`` (the Face record, reading), ``planes`` (same-plane grouping),
 ``grouping`` (a scene's construction), ``bounds`` (boxes and spheres that skip),
-``booleans``, ``section``, ``picking``, ``stats``, ``scene``.
+``booleans``, ``section``, ``picking``, ``projection``, ``render``, ``stats``,
+``scene``.
 
 Examples
 --------
@@ -29,6 +33,7 @@ Examples
 from geom.scene.faces import Face, FaceRings, read_faces
 from geom.scene.picking import Hit
 from geom.scene.planes import ScenePlane
+from geom.scene.projection import ProjectedFace
 from geom.scene.scene import Scene
 from geom.scene.section import Polyline, Section
 from geom.scene.stats import SceneStats
@@ -38,6 +43,7 @@ __all__ = [
     "FaceRings",
     "Hit",
     "Polyline",
+    "ProjectedFace",
     "Scene",
     "ScenePlane",
     "SceneStats",

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 import geom
+from geom.frames import Camera
 from geom.plane import DEFAULT_RTOL
 from geom.scene.booleans import boolean_faces, merge_faces
 from geom.scene.bounds import FaceBounds
@@ -16,6 +18,8 @@ from geom.scene.faces import Face, read_faces
 from geom.scene.grouping import Grouped, group_faces, renumber
 from geom.scene.picking import Hit, pick_face
 from geom.scene.planes import ScenePlane
+from geom.scene.projection import ProjectedFace, project_faces, visible_faces
+from geom.scene.render import write_png, write_svg
 from geom.scene.section import Section, cutting_plane, section_faces
 from geom.scene.stats import SceneStats
 
@@ -234,6 +238,73 @@ class Scene:
         hit, stats = pick_face(self._faces, self._face_bounds(), start, toward)
         self.stats = stats
         return hit
+
+    def project(self, camera: Camera) -> list[ProjectedFace]:
+        """Every face's polygon on the camera's screen (2D, valid), hidden parts kept.
+
+        Parts nearer than the screen are cut away; faces seen edge-on are left out
+        (see :mod:`geom.scene.projection`).
+
+        Examples
+        --------
+        >>> from geom.scene import Scene
+        >>> from geom.frames import Camera
+        >>> ring = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]
+        >>> scene = Scene([{"type": "Polygon", "coordinates": [ring]}])
+        >>> camera = Camera.looking_at((0, 0, 4), (0, 0, 0), up=(0, 1, 0), distance=2)
+        >>> [seen.polygon.area for seen in scene.project(camera)]
+        [1.0]
+        """
+        seen, stats = project_faces(self._faces, camera)
+        self.stats = stats
+        return seen
+
+    def visible(self, camera: Camera) -> list[ProjectedFace]:
+        """The visible part of each face on the camera's screen, nearest first: each
+        face minus the faces in front of it, by geom's own 2D booleans.
+
+        Examples
+        --------
+        >>> from geom.scene import Scene
+        >>> from geom.frames import Camera
+        >>> def square(side, z):
+        ...     ring = [[-side, -side, z], [side, -side, z], [side, side, z], [-side, side, z]]
+        ...     return {"type": "Polygon", "coordinates": [ring]}
+        >>> camera = Camera.looking_at((0, 0, 10), (0, 0, 0), up=(0, 1, 0), distance=5)
+        >>> [(seen.face.id, seen.polygon.area) for seen in Scene([square(2, 0), square(0.5, 5)])
+        ...  .visible(camera)]
+        [(1, 1.0), (0, 3.0)]
+        """
+        seen, stats = project_faces(self._faces, camera)
+        stats.operation = "render"
+        found = visible_faces(seen, camera, stats)
+        self.stats = stats
+        return found
+
+    def render(self, camera: Camera, path: str | Path, *, width: int = 800) -> None:
+        """Draw what ``camera`` sees to ``path`` (``.svg``, or ``.png`` with matplotlib),
+        hidden parts removed (:meth:`visible`).
+
+        Examples
+        --------
+        >>> import os, tempfile
+        >>> from geom.scene import Scene
+        >>> from geom.frames import Camera
+        >>> ring = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]
+        >>> target = os.path.join(tempfile.mkdtemp(), "view.svg")
+        >>> Scene([{"type": "Polygon", "coordinates": [ring]}]).render(
+        ...     Camera.looking_at((0, 0, 4), (0, 0, 0), up=(0, 1, 0)), target)
+        >>> open(target).read().count("<path")
+        1
+        """
+        suffix = Path(path).suffix.lower()
+        if suffix not in (".svg", ".png"):
+            raise ValueError(f"render writes .svg or .png, got {str(path)!r}")
+        found = self.visible(camera)
+        if suffix == ".svg":
+            write_svg(found, camera, path, width=width)
+        else:
+            write_png(found, camera, path, width=width)
 
     # ------------------------------------------------------------------ output
 
