@@ -22,7 +22,7 @@ from fastapi.responses import JSONResponse
 from fastapi.staticfiles import StaticFiles
 
 import geom
-from service import routes
+from service import routes, scene_routes
 from service.errors import item
 from service.metrics import Metrics
 from service.middleware import BodyLimit, RequestMetrics
@@ -60,6 +60,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.pool = pool
     app.state.metrics = metrics
     app.include_router(routes.router)
+    app.include_router(scene_routes.router)
     app.mount("/static", StaticFiles(directory=routes.STATIC), name="static")
     _install_error_handlers(app)
 

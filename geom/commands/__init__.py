@@ -14,6 +14,7 @@ module                             commands
 :mod:`~geom.commands.validate`     validate
 :mod:`~geom.commands.info`         info
 :mod:`~geom.commands.render`       render
+:mod:`~geom.commands.scene`        scene merge, section, boolean, render
 =================================  =====================================
 """
 
@@ -26,6 +27,7 @@ from geom.commands.dissolve import dissolve
 from geom.commands.info import info
 from geom.commands.overlay import overlay
 from geom.commands.render import render
+from geom.commands.scene import scene
 from geom.commands.validate import validate
 
 __all__ = ["COMMANDS"]
@@ -37,4 +39,5 @@ COMMANDS: list[click.Command] = [
     validate,
     info,
     render,
+    scene,
 ]

@@ -37,7 +37,16 @@ from numpy.typing import NDArray
 import geom
 from geom.core import Shape
 
-__all__ = ["read_obj", "read_ply", "read_scene_file", "write_obj", "write_scene_file"]
+__all__ = [
+    "obj_text",
+    "read_obj",
+    "read_ply",
+    "read_scene_file",
+    "scene_bytes",
+    "scene_items",
+    "write_obj",
+    "write_scene_file",
+]
 
 Feature = dict[str, Any]
 
@@ -247,6 +256,18 @@ def read_scene_file(path: str | Path | IO[bytes]) -> list[Feature]:
     """
     name = str(getattr(path, "name", path))
     data = Path(path).read_bytes() if isinstance(path, str | Path) else path.read()
+    return scene_items(data, name)
+
+
+def scene_items(data: bytes, name: str) -> list[Feature]:
+    """The faces in the bytes of a scene file called ``name`` (its suffix says the format;
+    no suffix, or ``-``, is GeoJSON).
+
+    Examples
+    --------
+    >>> len(scene_items(b"v 0 0 0\\nv 1 0 0\\nv 0 1 0\\nf 1 2 3\\n", "tri.obj"))
+    1
+    """
     suffix = Path(name).suffix.lower()
     if suffix == ".obj":
         return read_obj(data.decode("utf-8", errors="replace"))
@@ -293,8 +314,7 @@ def _single(rings: list[NDArray[np.float64]]) -> Shape:
 
 
 def write_obj(scene: Any, path: str | Path) -> None:
-    """Write a scene's faces as OBJ polygons (holes cut open, see the module docs),
-    vertices shared where equal; each face is a group named by its id.
+    """Write :func:`obj_text` of a scene to ``path``.
 
     Examples
     --------
@@ -307,6 +327,25 @@ def write_obj(scene: Any, path: str | Path) -> None:
     >>> again = Scene(read_obj(open(target).read()))
     >>> len(again), again.merge_coplanar().faces[0].area
     (2, 12.0)
+    """
+    Path(path).write_text(obj_text(scene), encoding="utf-8")
+
+
+def obj_text(scene: Any) -> str:
+    """A scene's faces as OBJ polygons (holes cut open, see the module docs), vertices
+    shared where equal; each face is a group named by its id.
+
+    Examples
+    --------
+    >>> from geom.scene import Scene
+    >>> print(obj_text(Scene([{"type": "Polygon", "coordinates": [[[0, 0, 0], [1, 0, 0],
+    ...                                                             [0, 1, 0]]]}])), end="")
+    # written by geom.scene
+    v 0.0 0.0 0.0
+    v 1.0 0.0 0.0
+    v 0.0 1.0 0.0
+    g 0
+    f 1 2 3
     """
     index: dict[tuple[float, float, float], int] = {}
     vertex_lines: list[str] = []
@@ -329,9 +368,7 @@ def write_obj(scene: Any, path: str | Path) -> None:
                     vertex_lines.append(f"v {key[0]!r} {key[1]!r} {key[2]!r}")
                 refs.append(str(index[key]))
             face_lines.append("f " + " ".join(refs))
-    Path(path).write_text(
-        "# written by geom.scene\n" + "\n".join(vertex_lines + face_lines) + "\n", encoding="utf-8"
-    )
+    return "# written by geom.scene\n" + "\n".join(vertex_lines + face_lines) + "\n"
 
 
 def write_scene_file(scene: Any, path: str | Path) -> None:
@@ -347,10 +384,22 @@ def write_scene_file(scene: Any, path: str | Path) -> None:
     >>> len(read_scene_file(target)[0]["features"])
     1
     """
-    suffix = Path(path).suffix.lower()
+    Path(path).write_bytes(scene_bytes(scene, str(path)))
+
+
+def scene_bytes(scene: Any, name: str) -> bytes:
+    """A scene as the bytes of a file called ``name``: OBJ for ``.obj``, else GeoJSON
+    (``.geojson``, ``.json``, or ``-`` for standard output).
+
+    Examples
+    --------
+    >>> from geom.scene import Scene
+    >>> scene_bytes(Scene([]), "-")
+    b'{"type":"FeatureCollection","features":[]}'
+    """
+    suffix = Path(name).suffix.lower()
     if suffix == ".obj":
-        write_obj(scene, path)
-    elif suffix in (".geojson", ".json"):
-        Path(path).write_bytes(orjson.dumps(scene.to_geojson()))
-    else:
-        raise ValueError(f"scenes are written as .obj, .geojson or .json, got {str(path)!r}")
+        return obj_text(scene).encode("utf-8")
+    if suffix in (".geojson", ".json") or name == "-":
+        return orjson.dumps(scene.to_geojson())
+    raise ValueError(f"scenes are written as .obj, .geojson or .json, got {name!r}")

@@ -1,0 +1,171 @@
+"""HTTP routes for 3D scenes: ``POST /v1/scene/boolean`` and ``POST /v1/scene/merge``.
+
+Bodies are JSON with 3D GeoJSON scenes: a FeatureCollection, one geometry or
+Feature, or a list of them (see :class:`geom.scene.Scene`). The answer is a GeoJSON
+FeatureCollection of the result's faces (each with its ``id``, ``properties``,
+``plane`` and ``facing``) and a foreign member ``stats``: what the operation
+computed and skipped. The work runs in the service's kernel processes under its
+time limit, like ``/v1/boolean``; errors have the service's shape (422 with the
+location of the bad operand, 413 over the vertex limit, 504 past the time limit).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from fastapi import APIRouter, Request
+from fastapi.responses import Response
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+import geom
+from geom.errors import GeoJSONError, InvalidGeometryError, KernelError
+from geom.io import dumps
+from geom.plane import DEFAULT_RTOL
+from geom.scene import Scene
+from service.errors import ServiceError, detail_body, geometry_detail, item, validation_detail
+from service.operations import Reply
+from service.pool import KernelTimeout, PoolBusy, PoolClosed
+from service.routes import Body, GeoJSONResponse
+
+__all__ = ["SceneBooleanRequest", "SceneMergeRequest", "router", "scene_boolean", "scene_merge"]
+
+router = APIRouter()
+
+_SCENE = "A 3D GeoJSON scene: a FeatureCollection, a geometry or Feature, or a list of them."
+_SQUARE: dict[str, Any] = {
+    "type": "Polygon",
+    "coordinates": [[[0, 0, 1], [2, 0, 1], [2, 2, 1], [0, 2, 1], [0, 0, 1]]],
+}
+
+
+class SceneBooleanRequest(BaseModel):
+    """``POST /v1/scene/boolean``: ``op`` of the scenes ``a`` and ``b``, plane by plane."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={"examples": [{"op": "difference", "a": [_SQUARE], "b": [_SQUARE]}]},
+    )
+
+    op: str = Field(description="union, intersection, difference, xor or symmetric_difference")
+    a: list[Any] | dict[str, Any] = Field(description=_SCENE)
+    b: list[Any] | dict[str, Any] = Field(description=_SCENE)
+    rtol: float = Field(DEFAULT_RTOL, ge=0, description="The same-plane tolerance.")
+
+
+class SceneMergeRequest(BaseModel):
+    """``POST /v1/scene/merge``: the union of each plane's faces."""
+
+    model_config = ConfigDict(
+        extra="forbid", json_schema_extra={"examples": [{"scene": [_SQUARE, _SQUARE]}]}
+    )
+
+    scene: list[Any] | dict[str, Any] = Field(description=_SCENE)
+    rtol: float = Field(DEFAULT_RTOL, ge=0, description="The same-plane tolerance.")
+
+
+def _items(value: list[Any] | dict[str, Any]) -> list[Any]:
+    return value if isinstance(value, list) else [value]
+
+
+def _read(value: list[Any] | dict[str, Any], name: str, rtol: float, limit: int) -> Scene:
+    try:
+        found = Scene(_items(value), rtol=rtol)
+    except (GeoJSONError, InvalidGeometryError) as error:
+        raise ServiceError(422, geometry_detail(error, ["body", name])) from None
+    vertices = sum(len(face.shape.input_layout.coords) for face in found.faces)
+    if vertices > limit:
+        raise ServiceError.one(
+            413,
+            ["body", name],
+            f"the scene has {vertices:,} vertices; the limit is {limit:,}",
+            "too_many_vertices",
+            limit=limit,
+            vertices=vertices,
+        )
+    return found
+
+
+def _answer(result: Scene, stats: Any) -> Reply:
+    body = {**result.to_geojson(), "stats": dataclasses.asdict(stats)}
+    vertices = sum(len(face.shape.coords) for face in result.faces)
+    return Reply(200, dumps(body), result_vertices=vertices)
+
+
+def _kernel_reply(error: KernelError) -> Reply:
+    message = f"internal error in the geometry kernel (a bug in geom): {error}"
+    return Reply(500, detail_body([item([], message, "kernel_error")]), "kernel_error")
+
+
+def _guarded(work: Any) -> Reply:
+    try:
+        return work()  # type: ignore[no-any-return]
+    except ServiceError as error:
+        return Reply(error.status, detail_body(error.detail), error.kind)
+    except KernelError as error:
+        return _kernel_reply(error)
+
+
+def scene_boolean(body: bytes, max_vertices: int) -> Reply:
+    """The work of ``POST /v1/scene/boolean`` (run in a kernel process)."""
+
+    def work() -> Reply:
+        try:
+            request = SceneBooleanRequest.model_validate_json(body)
+        except ValidationError as error:
+            raise ServiceError(422, validation_detail(error, ["body"])) from None
+        try:
+            op = geom.operation_name(request.op)
+        except ValueError as error:
+            raise ServiceError.one(422, ["body", "op"], str(error), "value_error") from None
+        a = _read(request.a, "a", request.rtol, max_vertices)
+        b = _read(request.b, "b", request.rtol, max_vertices)
+        result = a.boolean(op, b)
+        return _answer(result, a.stats)
+
+    return _guarded(work)
+
+
+def scene_merge(body: bytes, max_vertices: int) -> Reply:
+    """The work of ``POST /v1/scene/merge`` (run in a kernel process)."""
+
+    def work() -> Reply:
+        try:
+            request = SceneMergeRequest.model_validate_json(body)
+        except ValidationError as error:
+            raise ServiceError(422, validation_detail(error, ["body"])) from None
+        scene = _read(request.scene, "scene", request.rtol, max_vertices)
+        merged = scene.merge_coplanar()
+        return _answer(merged, scene.stats)
+
+    return _guarded(work)
+
+
+def _run(request: Request, body: bytes, work: Any) -> Response:
+    state = request.app.state
+    limit = state.settings.timeout_seconds
+    try:
+        reply: Reply = state.pool.call(work, (body, state.settings.max_vertices), limit)
+    except KernelTimeout:
+        message = f"the operation did not finish within the time limit of {limit:g} s"
+        reply = Reply(504, detail_body([item([], message, "timeout")]), "timeout")
+    except (PoolBusy, PoolClosed):
+        message = "every kernel process is busy, or the service is shutting down; retry later"
+        reply = Reply(503, detail_body([item([], message, "unavailable")]), "unavailable")
+    except KernelError as error:
+        reply = _kernel_reply(error)
+    if reply.error is not None:
+        return Response(reply.body, status_code=reply.status, media_type="application/json")
+    return GeoJSONResponse(reply.body, status_code=reply.status)
+
+
+@router.post("/v1/scene/boolean", response_class=GeoJSONResponse, summary="Boolean of 3D scenes")
+def boolean(request: Request, body: Body) -> Response:
+    """``op`` of the scenes ``a`` and ``b`` on each plane they share (a FeatureCollection)."""
+    return _run(request, body, scene_boolean)
+
+
+@router.post("/v1/scene/merge", response_class=GeoJSONResponse, summary="Merge coplanar faces")
+def merge(request: Request, body: Body) -> Response:
+    """The union of the faces of each plane of ``scene`` (a FeatureCollection)."""
+    return _run(request, body, scene_merge)
