@@ -348,7 +348,8 @@ class Camera:
         """
         local = self.view(points)
         depth = -local[:, 2]
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # a point at (almost) the observer's depth maps to infinity, not an error
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             scale = np.where(depth > 0, self.distance / depth, np.nan)
         return Projected(local[:, :2] * scale[:, None], depth)
 

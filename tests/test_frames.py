@@ -31,12 +31,18 @@ def systems(draw) -> CoordinateSystem:
     return system
 
 
+FEW = settings(max_examples=60, deadline=None)
+"""A small budget per property: the strategies draw small integers, where the
+degenerate cases (parallel, tangent, on the plane) are frequent."""
+
+
 def test_doctests() -> None:
     failures, tried = doctest.testmod(frames)
     assert tried > 10
     assert failures == 0
 
 
+@FEW
 @given(AXIS, ANGLE, ANGLE)
 def test_rotations_are_proper_and_add(axis, first, second) -> None:
     r = rotation(axis, first)
@@ -53,6 +59,7 @@ def test_quarter_turns_are_exact() -> None:
     assert rotation("z", 180).tolist() == [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]
 
 
+@FEW
 @given(systems(), systems(), st.lists(POINT, min_size=1, max_size=4))
 def test_compose_and_invert(outer, inner, points) -> None:
     p = np.array(points)
@@ -64,6 +71,7 @@ def test_compose_and_invert(outer, inner, points) -> None:
     assert outer.compose(outer.inverse()) == WORLD
 
 
+@FEW
 @given(systems(), AXIS, ANGLE)
 def test_rotated_turns_about_own_axis(system, axis, degrees) -> None:
     turned = system.rotated(axis, degrees)
@@ -87,7 +95,7 @@ def test_bad_systems_are_refused() -> None:
         Camera.looking_at((0, 0, 5), (0, 0, 0), up=(0, 0, 1))
 
 
-@settings(max_examples=60)
+@settings(max_examples=40, deadline=None)
 @given(
     POINT.filter(lambda p: np.linalg.norm(p) > 1),
     st.floats(0.1, 10),

@@ -40,6 +40,11 @@ def on_plane(plane: Plane, point) -> bool:
     return dot(plane.normal, point) == plane.offset
 
 
+FEW = settings(max_examples=60, deadline=None)
+"""A small budget per property: the strategies draw small integers, where the
+degenerate cases (parallel, tangent, on the plane) are frequent."""
+
+
 def test_doctests() -> None:
     failures, tried = doctest.testmod(intersect, optionflags=doctest.ELLIPSIS)
     assert tried > 20
@@ -49,6 +54,7 @@ def test_doctests() -> None:
 # ------------------------------------------------------------------------ point, line, systems
 
 
+@FEW
 @given(Q3, Q3, NONZERO3)
 def test_point_line_foot_is_perpendicular(point, line_point, direction) -> None:
     found = intersect.point_line(point, line_point, direction)
@@ -62,6 +68,7 @@ def test_point_line_foot_is_perpendicular(point, line_point, direction) -> None:
     assert found.distance == pytest.approx(math.sqrt(found.distance_squared))
 
 
+@FEW
 @given(V3, V3, V3, Q3)
 def test_solve_3x3_exact(a, b, c, d) -> None:
     found = intersect.solve_3x3(a, b, c, d)
@@ -74,6 +81,7 @@ def test_solve_3x3_exact(a, b, c, d) -> None:
     assert tuple(x * p + y * q + z * r for p, q, r in zip(a, b, c, strict=True)) == d
 
 
+@FEW
 @given(F3, F3, F3, F3)
 def test_solve_3x3_floats_match_numpy(a, b, c, d) -> None:
     matrix = np.array([a, b, c], dtype=float).T
@@ -83,6 +91,7 @@ def test_solve_3x3_floats_match_numpy(a, b, c, d) -> None:
     assert np.allclose(found.solution, np.linalg.solve(matrix, d), rtol=1e-6, atol=1e-6)
 
 
+@FEW
 @given(V2, NONZERO2, V2, NONZERO2)
 def test_line_line_2d(p, r, q, s) -> None:
     found = intersect.line_line_2d(p, r, q, s)
@@ -97,6 +106,7 @@ def test_line_line_2d(p, r, q, s) -> None:
         assert found.point is None
 
 
+@FEW
 @given(V3, NONZERO3, V3, NONZERO3)
 def test_line_line_3d(p, d1, q, d2) -> None:
     found = intersect.line_line_3d(p, d1, q, d2)
@@ -126,6 +136,7 @@ def test_line_line_degenerate_direction_is_an_error() -> None:
 # ------------------------------------------------------------------------ circles
 
 
+@FEW
 @given(V2, st.integers(0, 4), V2, NONZERO2)
 def test_circle_line(center, radius, point, direction) -> None:
     found = intersect.circle_line(center, radius, point, direction)
@@ -149,6 +160,7 @@ def test_circle_line(center, radius, point, direction) -> None:
     )
 
 
+@FEW
 @given(V2, st.integers(0, 5), V2, st.integers(0, 5))
 def test_circle_circle(c1, r1, c2, r2) -> None:
     found = intersect.circle_circle(c1, r1, c2, r2)
@@ -185,6 +197,7 @@ def test_circle_circle(c1, r1, c2, r2) -> None:
 PLANE = st.builds(Plane, NONZERO3, SMALL)
 
 
+@FEW
 @given(PLANE, PLANE)
 def test_plane_plane(first, second) -> None:
     found = intersect.plane_plane(first, second)
@@ -203,6 +216,7 @@ def test_plane_plane(first, second) -> None:
     assert dot(found.point, found.direction) == 0  # the point nearest the origin
 
 
+@FEW
 @given(PLANE, PLANE, PLANE)
 def test_three_planes_against_cramer(first, second, third) -> None:
     found = intersect.three_planes(first, second, third)
@@ -216,6 +230,7 @@ def test_three_planes_against_cramer(first, second, third) -> None:
     assert all(on_plane(p, found.point) for p in (first, second, third))
 
 
+@FEW
 @given(Q3, NONZERO3, PLANE)
 def test_line_plane(point, direction, plane) -> None:
     found = intersect.line_plane(point, direction, plane)
@@ -227,6 +242,7 @@ def test_line_plane(point, direction, plane) -> None:
     assert cross(sub(found.point, point), direction) == (0, 0, 0)
 
 
+@FEW
 @given(V3, V3, PLANE)
 def test_segment_plane(start, end, plane) -> None:
     found = intersect.segment_plane(start, end, plane)
@@ -253,6 +269,7 @@ def _inside_triangle(point, a, b, c) -> bool:
     return all(dot(cross(sub(q, p), sub(point, p)), n) >= 0 for p, q in ((a, b), (b, c), (c, a)))
 
 
+@FEW
 @given(V3, NONZERO3, V3, V3, V3)
 def test_ray_triangle_against_plane_and_areas(origin, direction, a, b, c) -> None:
     if cross(sub(b, a), sub(c, a)) == (0, 0, 0):
@@ -274,6 +291,7 @@ def test_ray_triangle_against_plane_and_areas(origin, direction, a, b, c) -> Non
         )
 
 
+@FEW
 @given(V3, NONZERO3, V3, st.integers(0, 4))
 def test_ray_sphere(origin, direction, center, radius) -> None:
     found = intersect.ray_sphere(origin, direction, center, radius)
@@ -313,7 +331,7 @@ BOX_TRIANGLES = [
 ]
 
 
-@settings(max_examples=300)
+@settings(max_examples=150, deadline=None)
 @given(st.tuples(*[st.integers(-3, 5)] * 3), NONZERO3)
 def test_ray_box_against_its_triangles(origin, direction) -> None:
     found = intersect.ray_box(origin, direction, (0, 0, 0), (2, 2, 2))

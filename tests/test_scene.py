@@ -31,6 +31,9 @@ MODULES = [
     "geom.scene.booleans",
     "geom.scene.section",
     "geom.scene.picking",
+    "geom.scene.projection",
+    "geom.scene.render",
+    "geom.scene.meshes",
     "geom.scene.stats",
     "geom.scene.scene",
 ]

@@ -250,7 +250,7 @@ def read_scene_file(path: str | Path | IO[bytes]) -> list[Feature]:
     --------
     >>> import os, tempfile
     >>> target = os.path.join(tempfile.mkdtemp(), "tri.obj")
-    >>> _ = open(target, "w").write("v 0 0 0\\nv 1 0 0\\nv 0 1 0\\nf 1 2 3\\n")
+    >>> _ = Path(target).write_text("v 0 0 0\\nv 1 0 0\\nv 0 1 0\\nf 1 2 3\\n")
     >>> len(read_scene_file(target))
     1
     """
@@ -324,7 +324,7 @@ def write_obj(scene: Any, path: str | Path) -> None:
     >>> hole = [[1, 1, 0], [1, 3, 0], [3, 3, 0], [3, 1, 0]]
     >>> target = os.path.join(tempfile.mkdtemp(), "frame.obj")
     >>> write_obj(Scene([{"type": "Polygon", "coordinates": [outer, hole]}]), target)
-    >>> again = Scene(read_obj(open(target).read()))
+    >>> again = Scene(read_obj(Path(target).read_text()))
     >>> len(again), again.merge_coplanar().faces[0].area
     (2, 12.0)
     """

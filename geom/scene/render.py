@@ -67,7 +67,7 @@ def write_svg(
     >>> import tempfile, os
     >>> target = os.path.join(tempfile.mkdtemp(), "empty.svg")
     >>> write_svg([], Camera.looking_at((0, 0, 1), (0, 0, 0), up=(0, 1, 0)), target)
-    >>> open(target).read().startswith("<svg")
+    >>> Path(target).read_text().startswith("<svg")
     True
     """
     x0, y0, x1, y1 = _extent(visible)

@@ -294,7 +294,7 @@ class Scene:
         >>> target = os.path.join(tempfile.mkdtemp(), "view.svg")
         >>> Scene([{"type": "Polygon", "coordinates": [ring]}]).render(
         ...     Camera.looking_at((0, 0, 4), (0, 0, 0), up=(0, 1, 0)), target)
-        >>> open(target).read().count("<path")
+        >>> Path(target).read_text().count("<path")
         1
         """
         suffix = Path(path).suffix.lower()
