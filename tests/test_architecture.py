@@ -264,3 +264,31 @@ def geom_imports(source: str) -> set[str]:
 @pytest.mark.parametrize("path", FOUNDATIONS)
 def test_the_foundations_import_nothing_above_them(path: str) -> None:
     assert geom_imports((ROOT / path).read_text()) <= {"geom.errors"}, path
+
+
+#: The 3D helpers under the scenes: plain arithmetic, no part of geom.
+STANDALONE = ["geom/frames.py", "geom/intersect.py"]
+
+
+@pytest.mark.parametrize("path", STANDALONE)
+def test_frames_and_intersect_import_nothing_of_geom(path: str) -> None:
+    assert geom_imports((ROOT / path).read_text()) == set(), path
+
+
+def test_scenes_use_no_front_end() -> None:
+    """geom.scene sits under the CLI and the service: it imports neither."""
+    for path in sorted((ROOT / "geom" / "scene").glob("*.py")):
+        imported = geom_imports(path.read_text())
+        assert not any(m.startswith("geom.commands") or m == "geom.cli" for m in imported), path
+        tree = ast.parse(path.read_text())
+        modules = {
+            alias.name
+            for node in ast.walk(tree)
+            if isinstance(node, ast.Import)
+            for alias in node.names
+        } | {
+            node.module
+            for node in ast.walk(tree)
+            if isinstance(node, ast.ImportFrom) and node.module
+        }
+        assert not any(m.split(".")[0] == "service" for m in modules), path
