@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 from geom.core import Shape
 from geom.errors import GeoJSONError
 from geom.io import parse_geojson, to_geojson
+from geom.plane import Frame
 from geom.scene.planes import ScenePlane
 
 __all__ = ["Face", "FaceId", "FaceRings", "read_faces"]
@@ -45,6 +46,9 @@ class FaceRings:
     properties : mapping
     coords : ndarray, shape (n, 3)
     ring_offsets, polygon_offsets : ndarray of int64
+    fitted : geom.plane.Frame or None
+        The plane the rings were already found on (for a face of a scene), so that
+        grouping them again need not fit and check them again.
     """
 
     id: FaceId
@@ -52,6 +56,7 @@ class FaceRings:
     coords: NDArray[np.float64]
     ring_offsets: NDArray[np.int64]
     polygon_offsets: NDArray[np.int64]
+    fitted: Frame | None = None
 
     def rings(self) -> list[NDArray[np.float64]]:
         """Every ring's vertices, shape (k, 3) each."""
@@ -121,7 +126,12 @@ class Face:
         """The rings as given (what the face was read from)."""
         layout = self.shape.input_layout
         return FaceRings(
-            self.id, self.properties, layout.coords, layout.ring_offsets, layout.polygon_offsets
+            self.id,
+            self.properties,
+            layout.coords,
+            layout.ring_offsets,
+            layout.polygon_offsets,
+            self.plane.oriented(self.facing),
         )
 
     def to_feature(self, precision: int | None = None) -> dict[str, Any]:

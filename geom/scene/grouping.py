@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from geom.core import Shape
 from geom.errors import DegenerateGeometryWarning, InvalidGeometryError
-from geom.plane import fit_frame
+from geom.plane import Frame, fit_frame
 from geom.scene.faces import Face, FaceRings
 from geom.scene.planes import PlaneIndex, ScenePlane
 
@@ -50,24 +50,15 @@ def group_faces(rings: Sequence[FaceRings], rtol: float, *, stacklevel: int = 3)
     dropped: list[str] = []
     for face in rings:
         coords = face.coords
-        try:
-            fitted = fit_frame(face.rings())
-        except InvalidGeometryError:
-            dropped.append(repr(face.id))
-            continue
-        tolerance = rtol * _extent(coords)
-        distances = np.abs(fitted.distance(coords))
-        worst = int(np.argmax(distances))
-        if float(distances[worst]) > tolerance:
-            ring = int(np.searchsorted(face.ring_offsets, worst, side="right")) - 1
-            raise InvalidGeometryError(
-                f"not planar: {float(distances[worst]):.6g} off the plane of the face's "
-                f"rings (tolerance {tolerance:.3g} = {rtol:g} x its extent)",
-                kind="not_coplanar",
-                ring=ring,
-                vertex=worst - int(face.ring_offsets[ring]),
-                context=f"face {face.id!r}",
-            )
+        if face.fitted is not None:
+            fitted = face.fitted  # a face of a scene: fitted and checked already
+        else:
+            try:
+                fitted = fit_frame(face.rings())
+            except InvalidGeometryError:
+                dropped.append(repr(face.id))
+                continue
+            _check_planar(face, fitted, rtol)
         number, facing = index.place(fitted, coords)
         plane = index.planes[number]
         shape = Shape(coords, face.ring_offsets, face.polygon_offsets, frame=plane.frame)
@@ -82,6 +73,23 @@ def group_faces(rings: Sequence[FaceRings], rtol: float, *, stacklevel: int = 3)
             stacklevel=stacklevel,
         )
     return Grouped(faces, index.planes)
+
+
+def _check_planar(face: FaceRings, fitted: Frame, rtol: float) -> None:
+    """Raise when a vertex is off the plane of the face's own rings."""
+    tolerance = rtol * _extent(face.coords)
+    distances = np.abs(fitted.distance(face.coords))
+    worst = int(np.argmax(distances))
+    if float(distances[worst]) > tolerance:
+        ring = int(np.searchsorted(face.ring_offsets, worst, side="right")) - 1
+        raise InvalidGeometryError(
+            f"not planar: {float(distances[worst]):.6g} off the plane of the face's "
+            f"rings (tolerance {tolerance:.3g} = {rtol:g} x its extent)",
+            kind="not_coplanar",
+            ring=ring,
+            vertex=worst - int(face.ring_offsets[ring]),
+            context=f"face {face.id!r}",
+        )
 
 
 def renumber(faces: Sequence[Face]) -> Grouped:

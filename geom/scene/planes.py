@@ -67,9 +67,25 @@ class ScenePlane:
     index: int
     frame: Frame
     offset: float = field(init=False)
+    _flipped: list[Frame] = field(init=False, repr=False, compare=False, default_factory=list)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "offset", float(self.frame.origin @ self.frame.normal))
+
+    def oriented(self, facing: int) -> Frame:
+        """The plane's frame with its normal along ``facing`` (``1`` or ``-1``): what a
+        face on it with that facing fits to.
+
+        Examples
+        --------
+        >>> ScenePlane(0, Frame.from_plane((0, 0, 1))).oriented(-1).normal.tolist()
+        [0.0, 0.0, -1.0]
+        """
+        if facing == 1:
+            return self.frame
+        if not self._flipped:
+            self._flipped.append(Frame.from_plane(-self.frame.normal, self.frame.origin))
+        return self._flipped[0]
 
     @property
     def normal(self) -> NDArray[np.float64]:
