@@ -261,13 +261,13 @@ def renders(folder: Path) -> list[Path]:
         camera = Camera.looking_at(observer, target, distance=1)
         scene.render(camera, folder / name, width=640)
         written.append(folder / name)
-    terrain = Scene(models.terrain(12, seed=3))
-    cut = terrain.section("z=2.5")
-    plan = Scene([{"type": "Feature", "properties": {"color": "#4a90d9"},
-                   "geometry": cut.polygons.to_geojson()}])  # fmt: skip
-    above = Camera.looking_at((6, 6, 30), (6, 6, 2.5), up=(0, 1, 0))
-    plan.render(above, folder / "scene-contour.svg", width=400)
-    written.append(folder / "scene-contour.svg")
+    block = Scene(models.buildings(3, 4, seed=2))
+    plan = block.section("z=2")  # the floor plan: each building's footprint
+    floor = Scene([{"type": "Feature", "properties": {"color": "#4a90d9"},
+                    "geometry": plan.polygons.to_geojson()}])  # fmt: skip
+    above = Camera.looking_at((19, 14, 60), (19, 14, 2), up=(0, 1, 0))
+    floor.render(above, folder / "scene-plan.svg", width=400)
+    written.append(folder / "scene-plan.svg")
     return written
 
 

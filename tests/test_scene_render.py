@@ -15,6 +15,7 @@ from benchmarks import checks
 from benchmarks import scenes_models as models
 from geom.frames import WORLD, Camera
 from geom.scene import Scene
+from geom.scene.projection import interior_point
 
 RED, BLUE, GREEN = "#ff0000", "#0000ff", "#00ff00"
 
@@ -145,3 +146,21 @@ def test_svg_has_one_path_per_visible_face(tmp_path) -> None:
     assert 'fill-rule="evenodd"' in text
     with pytest.raises(ValueError, match=r"\.svg or \.png"):
         scene.render(TOP, tmp_path / "view.jpg")
+
+
+def test_regression_sliver_overlap_hides_nothing() -> None:
+    """A sliver overlap whose heights are adjacent doubles has no float point inside:
+    it is skipped, not an error (the merged block of buildings seen from (-25, -35, 45))."""
+    sliver = np.array(
+        [
+            [0.06613619450914365, 0.13484058387223294],
+            [0.0661361945091437, 0.13484058387223294],
+            [0.06613619450914367, 0.13484058387223297],
+        ]
+    )
+    assert interior_point(sliver, []) is None
+    scene = Scene(models.buildings(3, 4, seed=2)).merge_coplanar()
+    camera = Camera.looking_at((-25, -35, 45), (20, 15, 5), distance=1)
+    seen = scene.visible(camera)
+    everything = geom.union_all([s.polygon for s in scene.project(camera)])
+    assert sum(s.polygon.area for s in seen) == pytest.approx(everything.area, rel=1e-9)

@@ -132,10 +132,11 @@ def _clip_beyond(ring: NDArray[np.float64], near: float) -> NDArray[np.float64]:
 
 def interior_point(
     polygon: NDArray[np.float64], holes: Sequence[NDArray[np.float64]]
-) -> NDArray[np.float64]:
+) -> NDArray[np.float64] | None:
     """A point strictly inside a valid polygon with holes: on the horizontal line
     midway across the widest gap between vertex heights, the middle of the widest
-    stretch inside.
+    stretch inside; None for a sliver too thin for floats to have a point inside
+    (its heights adjacent doubles), which hides nothing.
 
     Examples
     --------
@@ -146,9 +147,13 @@ def interior_point(
     """
     rings = [polygon, *holes]
     heights = np.unique(np.concatenate([ring[:, 1] for ring in rings]))
+    if len(heights) < 2:
+        return None
     gaps = np.diff(heights)
     k = int(np.argmax(gaps))
     y = (heights[k] + heights[k + 1]) / 2
+    if not heights[k] < y < heights[k + 1]:
+        return None
     crossings: list[float] = []
     for ring in rings:
         start, end = ring, np.roll(ring, -1, axis=0)
@@ -159,6 +164,8 @@ def interior_point(
         )
     xs = sorted(crossings)
     widths = [xs[i + 1] - xs[i] for i in range(0, len(xs) - 1, 2)]
+    if not widths:
+        return None
     i = 2 * int(np.argmax(widths))
     return np.array([(xs[i] + xs[i + 1]) / 2, y])
 
@@ -209,6 +216,8 @@ def visible_faces(
             stats.kernel_calls += 1
             for part in overlap.polygons:
                 inside = interior_point(part[0], part[1:])
+                if inside is None:
+                    continue
                 behind = (
                     i
                     if _depth_along(first.face, camera, inside)
