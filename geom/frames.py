@@ -38,6 +38,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from geom.plane import Frame
+
 __all__ = [
     "WORLD",
     "Camera",
@@ -112,22 +114,11 @@ class CoordinateSystem:
     __slots__ = ("_basis", "_origin")
 
     def __init__(self, origin: ArrayLike = (0.0, 0.0, 0.0), basis: ArrayLike = _IDENTITY) -> None:
-        origin_array = np.array(origin, dtype=np.float64).reshape(-1)
-        basis_array = np.array(basis, dtype=np.float64)
-        if origin_array.shape != (3,):
-            raise ValueError(f"origin must have shape (3,), got {origin_array.shape}")
-        if basis_array.shape != (3, 3):
-            raise ValueError(f"basis must have shape (3, 3), got {basis_array.shape}")
-        if not (np.isfinite(origin_array).all() and np.isfinite(basis_array).all()):
-            raise ValueError("origin and basis must be finite")
-        if not np.allclose(basis_array @ basis_array.T, np.eye(3), atol=1e-9):
-            raise ValueError(f"basis rows must be orthonormal, got {basis_array.tolist()}")
-        if np.linalg.det(basis_array) < 0:
-            raise ValueError("basis must be right-handed (e2 = e0 x e1)")
-        origin_array.setflags(write=False)
-        basis_array.setflags(write=False)
-        self._origin = origin_array
-        self._basis = basis_array
+        # a plane's frame is the same record: it checks shapes, finiteness, orthonormal
+        # rows (to 1e-9) and handedness, and keeps read-only copies
+        checked = Frame(origin, basis)
+        self._origin = checked.origin
+        self._basis = checked.basis
 
     @property
     def origin(self) -> NDArray[np.float64]:
@@ -351,7 +342,8 @@ class Camera:
         # a point at (almost) the observer's depth maps to infinity, not an error
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             scale = np.where(depth > 0, self.distance / depth, np.nan)
-        return Projected(local[:, :2] * scale[:, None], depth)
+            screen = local[:, :2] * scale[:, None]
+        return Projected(screen, depth)
 
 
 def _points(points: ArrayLike) -> NDArray[np.float64]:

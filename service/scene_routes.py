@@ -12,7 +12,7 @@ location of the bad operand, 413 over the vertex limit, 504 past the time limit)
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, TypeVar
 
 from fastapi import APIRouter, Request
 from fastapi.responses import Response
@@ -31,6 +31,8 @@ from service.routes import Body, GeoJSONResponse
 __all__ = ["SceneBooleanRequest", "SceneMergeRequest", "router", "scene_boolean", "scene_merge"]
 
 router = APIRouter()
+
+Model = TypeVar("Model", bound=BaseModel)
 
 _SCENE = "A 3D GeoJSON scene: a FeatureCollection, a geometry or Feature, or a list of them."
 _SQUARE: dict[str, Any] = {
@@ -106,14 +108,18 @@ def _guarded(work: Any) -> Reply:
         return _kernel_reply(error)
 
 
+def _parse(model: type[Model], body: bytes) -> Model:
+    try:
+        return model.model_validate_json(body)
+    except ValidationError as error:
+        raise ServiceError(422, validation_detail(error, ["body"])) from None
+
+
 def scene_boolean(body: bytes, max_vertices: int) -> Reply:
     """The work of ``POST /v1/scene/boolean`` (run in a kernel process)."""
 
     def work() -> Reply:
-        try:
-            request = SceneBooleanRequest.model_validate_json(body)
-        except ValidationError as error:
-            raise ServiceError(422, validation_detail(error, ["body"])) from None
+        request = _parse(SceneBooleanRequest, body)
         try:
             op = geom.operation_name(request.op)
         except ValueError as error:
@@ -130,10 +136,7 @@ def scene_merge(body: bytes, max_vertices: int) -> Reply:
     """The work of ``POST /v1/scene/merge`` (run in a kernel process)."""
 
     def work() -> Reply:
-        try:
-            request = SceneMergeRequest.model_validate_json(body)
-        except ValidationError as error:
-            raise ServiceError(422, validation_detail(error, ["body"])) from None
+        request = _parse(SceneMergeRequest, body)
         scene = _read(request.scene, "scene", request.rtol, max_vertices)
         merged = scene.merge_coplanar()
         return _answer(merged, scene.stats)

@@ -266,13 +266,13 @@ def test_the_foundations_import_nothing_above_them(path: str) -> None:
     assert geom_imports((ROOT / path).read_text()) <= {"geom.errors"}, path
 
 
-#: The 3D helpers under the scenes: plain arithmetic, no part of geom.
-STANDALONE = ["geom/frames.py", "geom/intersect.py"]
+#: The 3D helpers under the scenes, with the foundations they may build on.
+STANDALONE = {"geom/frames.py": {"geom.plane"}, "geom/intersect.py": set()}
 
 
-@pytest.mark.parametrize("path", STANDALONE)
-def test_frames_and_intersect_import_nothing_of_geom(path: str) -> None:
-    assert geom_imports((ROOT / path).read_text()) == set(), path
+@pytest.mark.parametrize("path", sorted(STANDALONE))
+def test_frames_and_intersect_build_on_foundations_only(path: str) -> None:
+    assert geom_imports((ROOT / path).read_text()) <= STANDALONE[path], path
 
 
 def test_scenes_use_no_front_end() -> None:

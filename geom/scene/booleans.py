@@ -30,6 +30,7 @@ from geom.core import Shape
 from geom.index import BoxIndex
 from geom.scene.faces import Face
 from geom.scene.planes import ScenePlane
+from geom.scene.rings import offsets
 from geom.scene.stats import SceneStats
 
 __all__ = ["PlaneResult", "boolean_faces", "joined", "merge_faces"]
@@ -60,15 +61,9 @@ def joined(faces: Sequence[Face], plane: ScenePlane) -> Shape:
     """
     layouts = [face.shape.input_layout for face in faces]
     coords = np.concatenate([layout.coords for layout in layouts])
-    rings = [np.zeros(1, dtype=np.int64)]
-    polygons = [np.zeros(1, dtype=np.int64)]
-    points = ring_count = 0
-    for layout in layouts:
-        rings.append(layout.ring_offsets[1:] + points)
-        polygons.append(layout.polygon_offsets[1:] + ring_count)
-        points += len(layout.coords)
-        ring_count += len(layout.ring_offsets) - 1
-    return Shape(coords, np.concatenate(rings), np.concatenate(polygons), frame=plane.frame)
+    rings = offsets(np.concatenate([np.diff(layout.ring_offsets) for layout in layouts]))
+    polygons = offsets(np.concatenate([np.diff(layout.polygon_offsets) for layout in layouts]))
+    return Shape(coords, rings, polygons, frame=plane.frame)
 
 
 def boolean_faces(op: str, a: Sequence[Face], b: Sequence[Face], planes: int) -> PlaneResult:

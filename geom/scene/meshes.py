@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 
 import geom
 from geom.core import Shape
+from geom.scene.rings import ring_shape
 
 __all__ = [
     "obj_text",
@@ -287,15 +288,15 @@ def _without_holes(polygon: Shape) -> list[Shape]:
         shape = pending.pop()
         for rings in shape.polygons:
             if len(rings) == 1:
-                done.append(_single(rings))
+                done.append(ring_shape(rings))
                 continue
             hole = rings[1]
             cut = float((hole[:, 0].min() + hole[:, 0].max()) / 2)
             x0, y0, x1, y1 = (float(v) for v in _bounds(rings[0]))
             pad = max(x1 - x0, y1 - y0) + 1.0
-            piece = _single(rings)
+            piece = ring_shape(rings)
             for low, high in ((x0 - pad, cut), (cut, x1 + pad)):
-                half = _single([np.array([[low, y0 - pad], [high, y0 - pad], [high, y1 + pad],
+                half = ring_shape([np.array([[low, y0 - pad], [high, y0 - pad], [high, y1 + pad],
                                           [low, y1 + pad]])])  # fmt: skip
                 part = geom.intersection(piece, half)
                 if not part.is_empty:
@@ -305,12 +306,6 @@ def _without_holes(polygon: Shape) -> list[Shape]:
 
 def _bounds(ring: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.concatenate([ring.min(axis=0), ring.max(axis=0)])
-
-
-def _single(rings: list[NDArray[np.float64]]) -> Shape:
-    offsets = np.zeros(len(rings) + 1, dtype=np.int64)
-    np.cumsum([len(ring) for ring in rings], out=offsets[1:])
-    return Shape(np.concatenate(rings), offsets, [0, len(rings)])
 
 
 def write_obj(scene: Any, path: str | Path) -> None:

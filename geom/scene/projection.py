@@ -33,6 +33,7 @@ from geom.core import Shape
 from geom.frames import Camera
 from geom.index import BoxIndex
 from geom.scene.faces import Face
+from geom.scene.rings import offsets, ring_shape
 from geom.scene.stats import SceneStats
 
 __all__ = ["ProjectedFace", "interior_point", "project_faces", "visible_faces"]
@@ -95,11 +96,8 @@ def project_faces(faces: Sequence[Face], camera: Camera) -> tuple[list[Projected
             continue
         depth = np.concatenate([-ring[:, 2] for ring in rings])
         screen = [camera.distance * ring[:, :2] / -ring[:, 2:3] for ring in rings]
-        ring_offsets = np.zeros(len(screen) + 1, dtype=np.int64)
-        np.cumsum([len(ring) for ring in screen], out=ring_offsets[1:])
-        polygon_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-        np.cumsum(counts, out=polygon_offsets[1:])
-        given = Shape(np.concatenate(screen), ring_offsets, polygon_offsets)
+        ring_offsets = offsets([len(ring) for ring in screen])
+        given = Shape(np.concatenate(screen), ring_offsets, offsets(counts))
         polygon = geom.union_all([given], on_degenerate="ignore")
         stats.kernel_calls += 1
         if polygon.is_empty:
@@ -224,7 +222,7 @@ def visible_faces(
                     > _depth_along(second.face, camera, inside)
                     else j
                 )
-                hidden[behind].append(_polygon_shape(part))
+                hidden[behind].append(ring_shape(part))
     count = len(projected)
     stats.pairs_tested += tested
     stats.pairs_skipped += count * (count - 1) // 2 - tested
@@ -238,9 +236,3 @@ def visible_faces(
             out.append(ProjectedFace(seen.face, polygon, seen.depth, seen.facing_camera))
     out.sort(key=lambda p: p.depth)
     return out
-
-
-def _polygon_shape(rings: Sequence[NDArray[np.float64]]) -> Shape:
-    offsets = np.zeros(len(rings) + 1, dtype=np.int64)
-    np.cumsum([len(ring) for ring in rings], out=offsets[1:])
-    return Shape(np.concatenate(rings), offsets, [0, len(rings)])

@@ -249,11 +249,10 @@ class Scene:
         --------
         >>> from geom.scene import Scene
         >>> from geom.frames import Camera
-        >>> ring = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]
-        >>> scene = Scene([{"type": "Polygon", "coordinates": [ring]}])
-        >>> camera = Camera.looking_at((0, 0, 4), (0, 0, 0), up=(0, 1, 0), distance=2)
-        >>> [seen.polygon.area for seen in scene.project(camera)]
-        [1.0]
+        >>> wall = {"type": "Polygon", "coordinates": [[[0, 0, 0], [4, 0, 0], [4, 0, 4]]]}
+        >>> camera = Camera.looking_at((2, -8, 2), (2, 0, 2), distance=4)
+        >>> [(seen.polygon.area, seen.facing_camera) for seen in Scene([wall]).project(camera)]
+        [(2.0, True)]
         """
         seen, stats = project_faces(self._faces, camera)
         self.stats = stats
@@ -267,13 +266,12 @@ class Scene:
         --------
         >>> from geom.scene import Scene
         >>> from geom.frames import Camera
-        >>> def square(side, z):
-        ...     ring = [[-side, -side, z], [side, -side, z], [side, side, z], [-side, side, z]]
+        >>> def square(z):
+        ...     ring = [[-1, -1, z], [1, -1, z], [1, 1, z], [-1, 1, z]]
         ...     return {"type": "Polygon", "coordinates": [ring]}
         >>> camera = Camera.looking_at((0, 0, 10), (0, 0, 0), up=(0, 1, 0), distance=5)
-        >>> [(seen.face.id, seen.polygon.area) for seen in Scene([square(2, 0), square(0.5, 5)])
-        ...  .visible(camera)]
-        [(1, 1.0), (0, 3.0)]
+        >>> [(s.face.id, s.polygon.area) for s in Scene([square(0), square(5)]).visible(camera)]
+        [(1, 4.0)]
         """
         seen, stats = project_faces(self._faces, camera)
         stats.operation = "render"
