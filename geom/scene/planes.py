@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -149,18 +149,38 @@ class PlaneIndex:
         self._cells: dict[tuple[int, ...], list[int]] = {}
         self.planes: list[ScenePlane] = []
 
-    def place(self, fitted: Frame, coords: NDArray[np.float64]) -> tuple[int, int]:
-        """The index of the plane ``coords`` (a face's vertices, fitted ``fitted``) lie
-        on, founding a new one when none fits, and the face's facing on it."""
-        normal, sign = canonical_normal(fitted.normal)
+    def place(
+        self,
+        fitted: Frame | NDArray[np.float64],
+        coords: NDArray[np.float64],
+        fit: Callable[[], Frame] | None = None,
+    ) -> tuple[int, int]:
+        """The index of the plane ``coords`` (a face's vertices) lie on, founding a new
+        one when none fits, and the face's facing on it.
+
+        ``fitted`` is the face's fitted frame, or only its unit normal, with ``fit``
+        to fit the frame (:func:`geom.plane.fit_frame` of its rings) should the face
+        found a plane.
+        """
+        own = fitted.normal if isinstance(fitted, Frame) else fitted
+        normal, sign = canonical_normal(own)
         tolerance = self._rtol * _extent(coords)
         offset = float((coords[0] - self._center) @ normal) if len(coords) else 0.0
         for candidate in self._candidates(normal, offset):
             plane = self.planes[candidate]
             if float(np.abs(plane.frame.distance(coords)).max()) <= tolerance:
-                facing = 1 if float(plane.normal @ fitted.normal) > 0 else -1
+                facing = 1 if float(plane.normal @ own) > 0 else -1
                 return candidate, facing
-        frame = fitted if sign == 1 else Frame.from_plane(normal, fitted.origin)
+        if isinstance(fitted, Frame):
+            frame = fitted
+        elif fit is not None:
+            frame = fit()
+        else:
+            raise ValueError("a face given by its normal needs fit to found a plane")
+        normal, sign = canonical_normal(frame.normal)
+        offset = float((coords[0] - self._center) @ normal) if len(coords) else 0.0
+        if sign == -1:
+            frame = Frame.from_plane(normal, frame.origin)
         index = len(self.planes)
         self.planes.append(ScenePlane(index, frame))
         self._cells.setdefault(self._key(normal, offset), []).append(index)
