@@ -20,7 +20,9 @@ from benchmarks import scenes_models as models
 from geom import intersect
 from geom.errors import DegenerateGeometryWarning, InvalidGeometryError
 from geom.frames import rotation
-from geom.scene import Scene
+from geom.plane import fit_frame
+from geom.scene import Scene, read_faces
+from geom.scene.grouping import newell_normals
 
 MODULES = [
     "geom.scene",
@@ -99,6 +101,21 @@ def test_tilted_mesh_is_one_plane() -> None:
     scene = Scene(wall)
     assert len(scene.planes) == 1
     assert np.allclose(scene.planes[0].normal, TURN[:, 2], atol=1e-12)
+
+
+def test_quick_normals_agree_with_the_careful_fit() -> None:
+    items = placed(models.plates(2) + models.wall_with_window(3, 3, (1, 1, 2, 2)), TURN, SHIFT)
+    rings = list(read_faces(items))
+    quick = newell_normals(rings, 1e-9)
+    for face, normal in zip(rings, quick, strict=True):
+        assert np.allclose(normal, fit_frame(face.rings()).normal, rtol=0, atol=1e-12)
+
+
+def test_one_tilted_plane_far_from_the_origin() -> None:
+    wall = placed(models.wall_with_window(6, 4, (2, 1, 4, 3)), TURN, np.array([3e6, -1e6, 2e6]))
+    scene = Scene(wall)
+    assert len(scene.planes) == 1
+    assert scene.merge_coplanar().faces[0].area == pytest.approx(20.0, rel=1e-9)
 
 
 def test_features_keep_ids_and_properties_and_multipolygons_split() -> None:
