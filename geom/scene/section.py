@@ -36,6 +36,7 @@ from geom.core import Shape
 from geom.plane import Frame
 from geom.scene.bounds import FaceBounds
 from geom.scene.faces import Face
+from geom.scene.rings import offsets, ring_shape
 from geom.scene.stats import SceneStats
 
 __all__ = ["Polyline", "Section", "cutting_plane", "section_faces"]
@@ -176,60 +177,58 @@ def section_faces(faces: Sequence[Face], bounds: FaceBounds, frame: Frame) -> Se
     by_box = ~by_sphere & bounds.plane_misses_box(point, normal)
     stats.faces_skipped_by_sphere = int(by_sphere.sum())
     stats.faces_skipped_by_box = int(by_box.sum())
-    segments: set[tuple[Point, Point]] = set()
-    coplanar: list[Face] = []
-    for i in np.flatnonzero(~(by_sphere | by_box)).tolist():
-        stats.faces_tested += 1
-        face = faces[i]
-        layout = face.shape.input_layout
-        signed = (layout.coords - point) @ normal
-        if not signed.any():
-            coplanar.append(face)
-            continue
-        direction = np.cross(face.plane.normal, normal)
-        for start, end in _face_segments(layout.coords, layout.ring_offsets, signed, direction):
-            if start != end:
-                segments.add((start, end) if start < end else (end, start))
+    tested = [faces[i] for i in np.flatnonzero(~(by_sphere | by_box)).tolist()]
+    stats.faces_tested = len(tested)
+    segments, coplanar = _segments(tested, point, normal)
     polylines = _join(sorted(segments))
     return Section(frame, polylines, _polygons(polylines, frame), coplanar, stats)
 
 
-def _face_segments(
-    coords: NDArray[np.float64],
-    ring_offsets: NDArray[np.int64],
-    signed: NDArray[np.float64],
-    direction: NDArray[np.float64],
-) -> list[tuple[Point, Point]]:
-    crossings: list[Point] = []
-    bounds = ring_offsets.tolist()
-    for r in range(len(bounds) - 1):
-        start, stop = bounds[r], bounds[r + 1]
-        if stop - start < 2:
-            continue
-        ring = coords[start:stop]
-        s = signed[start:stop]
-        if np.array_equal(ring[0], ring[-1]):
-            ring, s = ring[:-1], s[:-1]
-        above = s >= 0
-        following = np.roll(np.arange(len(ring)), -1)
-        for i in np.flatnonzero(above != above[following]).tolist():
-            j = int(following[i])
-            crossings.append(_crossing(ring[i], float(s[i]), ring[j], float(s[j])))
-    crossings.sort(key=lambda p: float(np.dot(p, direction)))
-    return [(crossings[k], crossings[k + 1]) for k in range(0, len(crossings) - 1, 2)]
-
-
-def _crossing(p: NDArray[np.float64], sp: float, q: NDArray[np.float64], sq: float) -> Point:
-    """The crossing of edge ``p q`` with the plane, the same from either direction."""
-    if tuple(q.tolist()) < tuple(p.tolist()):
-        p, sp, q, sq = q, sq, p, sp
-    if sp == 0:
-        x = p
-    elif sq == 0:
-        x = q
-    else:
-        x = p + (sp / (sp - sq)) * (q - p)
-    return (float(x[0]), float(x[1]), float(x[2]))
+def _segments(
+    faces: Sequence[Face], point: NDArray[np.float64], normal: NDArray[np.float64]
+) -> tuple[set[tuple[Point, Point]], list[Face]]:
+    """The section segments of every face (vectorized over all their edges), each
+    with its ends in order, and the faces lying in the plane."""
+    if not faces:
+        return set(), []
+    layouts = [face.shape.input_layout for face in faces]
+    lengths = np.array([len(layout.coords) for layout in layouts])
+    coords = np.concatenate([layout.coords for layout in layouts])
+    starts = offsets(lengths)
+    signed = (coords - point) @ normal
+    flat = np.maximum.reduceat(np.abs(signed), starts[:-1]) == 0
+    coplanar = [face for face, lies in zip(faces, flat.tolist(), strict=True) if lies]
+    ring_starts = offsets(np.concatenate([np.diff(layout.ring_offsets) for layout in layouts]))
+    following = np.arange(1, len(coords) + 1)
+    nonempty = ring_starts[1:] > ring_starts[:-1]
+    following[ring_starts[1:][nonempty] - 1] = ring_starts[:-1][nonempty]
+    above = signed >= 0
+    crossing = np.flatnonzero(above != above[following])
+    # each edge with its ends in lexicographic order, so neighbours compute one point
+    first, second = crossing, following[crossing]
+    a, b = coords[first], coords[second]
+    swap = (b[:, 0] < a[:, 0]) | (
+        (b[:, 0] == a[:, 0]) & ((b[:, 1] < a[:, 1]) | ((b[:, 1] == a[:, 1]) & (b[:, 2] < a[:, 2])))
+    )
+    low = np.where(swap[:, None], b, a)
+    high = np.where(swap[:, None], a, b)
+    s_low = np.where(swap, signed[second], signed[first])
+    s_high = np.where(swap, signed[first], signed[second])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at = low + (s_low / (s_low - s_high))[:, None] * (high - low)
+    at = np.where((s_low == 0)[:, None], low, np.where((s_high == 0)[:, None], high, at))
+    # pair the crossings of each face along the line its plane meets the cutting plane
+    face_of = np.repeat(np.arange(len(faces)), lengths)[crossing]
+    lines = np.cross(np.array([face.plane.normal for face in faces]), normal)
+    along = np.einsum("ij,ij->i", at, lines[face_of])
+    order = np.lexsort((along, face_of))
+    pairs = at[order].reshape(-1, 2, 3).tolist()
+    segments: set[tuple[Point, Point]] = set()
+    for start_point, end_point in pairs:
+        u, v = tuple(start_point), tuple(end_point)
+        if u != v:
+            segments.add((u, v) if u < v else (v, u))
+    return segments, coplanar
 
 
 def _join(segments: Sequence[tuple[Point, Point]]) -> list[Polyline]:
@@ -268,7 +267,5 @@ def _polygons(polylines: Sequence[Polyline], frame: Frame) -> Shape:
     loops = [line.points for line in polylines if line.closed and len(line.points) >= 3]
     if not loops:
         return geom.union_all([])
-    offsets = np.zeros(len(loops) + 1, dtype=np.int64)
-    np.cumsum([len(loop) for loop in loops], out=offsets[1:])
-    rings = Shape(np.concatenate(loops), offsets, [0, len(loops)], fill_rule="evenodd", frame=frame)
+    rings = ring_shape(loops, fill_rule="evenodd", frame=frame)
     return geom.union_all([rings], on_degenerate="ignore")
