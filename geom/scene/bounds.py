@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from geom.scene.faces import Face
+from geom.scene.rings import offsets
 
 __all__ = ["SLACK", "FaceBounds"]
 
@@ -42,14 +43,14 @@ class FaceBounds:
         if not faces:
             empty = np.zeros((0, 3))
             return cls(empty, empty, empty, np.zeros(0))
-        low = np.empty((len(faces), 3))
-        high = np.empty((len(faces), 3))
-        radius = np.empty(len(faces))
-        for i, face in enumerate(faces):
-            coords = face.shape.input_layout.coords
-            low[i], high[i] = coords.min(axis=0), coords.max(axis=0)
-            middle = (low[i] + high[i]) / 2
-            radius[i] = float(np.sqrt(((coords - middle) ** 2).sum(axis=1).max()))
+        arrays = [face.shape.input_layout.coords for face in faces]
+        lengths = np.array([len(coords) for coords in arrays])
+        coords = np.concatenate(arrays)
+        starts = offsets(lengths)[:-1]
+        low = np.minimum.reduceat(coords, starts)
+        high = np.maximum.reduceat(coords, starts)
+        middle = np.repeat((low + high) / 2, lengths, axis=0)
+        radius = np.sqrt(np.maximum.reduceat(((coords - middle) ** 2).sum(axis=1), starts))
         extent = float((high.max(axis=0) - low.min(axis=0)).max())
         grow = SLACK * extent
         center = (low + high) / 2
