@@ -278,6 +278,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--naive-limit", type=int, default=1100, help="faces for all-pairs")
     parser.add_argument("--renders", type=Path, help="write the docs' pictures here and stop")
+    parser.add_argument("--only", default="", help="only the scenes whose name has this")
     args = parser.parse_args(argv)
     if args.renders:
         for path in renders(args.renders):
@@ -287,6 +288,8 @@ def main(argv: list[str] | None = None) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         for name, items in scenes(args.large):
+            if args.only not in name:
+                continue
             rows.append(measure(name, items, args.repeat, args.naive_limit))
             print(f"{name}: done", flush=True)
     print(table(rows))
