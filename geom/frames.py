@@ -33,7 +33,7 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -91,8 +91,12 @@ def rotation(axis: str | ArrayLike, degrees: float) -> NDArray[np.float64]:
     return np.asarray(matrix + 0.0, dtype=np.float64)
 
 
-class CoordinateSystem:
+class CoordinateSystem(Frame):
     """An origin and an orthonormal right-handed basis, given in world coordinates.
+
+    A :class:`geom.plane.Frame` (whose ``project`` and ``lift`` are the ``e0, e1``
+    plane's), with the maps of a coordinate system; equality is to ``1e-12`` (so it has
+    no hash).
 
     Parameters
     ----------
@@ -111,24 +115,12 @@ class CoordinateSystem:
     True
     """
 
-    __slots__ = ("_basis", "_origin")
+    __slots__ = ()
 
     def __init__(self, origin: ArrayLike = (0.0, 0.0, 0.0), basis: ArrayLike = _IDENTITY) -> None:
         # a plane's frame is the same record: it checks shapes, finiteness, orthonormal
-        # rows (to 1e-9) and handedness, and keeps read-only copies
-        checked = Frame(origin, basis)
-        self._origin = checked.origin
-        self._basis = checked.basis
-
-    @property
-    def origin(self) -> NDArray[np.float64]:
-        """The origin in world coordinates, shape (3,), read-only."""
-        return self._origin
-
-    @property
-    def basis(self) -> NDArray[np.float64]:
-        """Rows ``e0, e1, e2`` in world coordinates, shape (3, 3), read-only."""
-        return self._basis
+        # rows (to 1e-9) and handedness, and keeps read-only copies (``origin``, ``basis``)
+        super().__init__(origin, basis)
 
     def to_world(self, points: ArrayLike) -> NDArray[np.float64]:
         """World coordinates of points given in this system, shape (n, 3).
@@ -219,11 +211,14 @@ class CoordinateSystem:
             and np.allclose(self._basis, other._basis, rtol=0, atol=1e-12)
         )
 
-    def __hash__(self) -> int:
-        return hash((self._origin.round(9).tobytes(), self._basis.round(9).tobytes()))
+    # equality is approximate, so no hash could agree with it
+    __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         return f"CoordinateSystem(origin={self._origin.tolist()}, basis={self._basis.tolist()})"
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (CoordinateSystem, (self._origin.copy(), self._basis.copy()))
 
 
 WORLD = CoordinateSystem()
@@ -274,7 +269,7 @@ class Camera:
 
     eye: CoordinateSystem
     distance: float = 1.0
-    world: CoordinateSystem = WORLD
+    world: CoordinateSystem = field(default_factory=lambda: WORLD)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.distance) and self.distance > 0):
