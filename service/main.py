@@ -24,7 +24,7 @@ from fastapi.staticfiles import StaticFiles
 from fastapi_offline import FastAPIOffline
 
 import geom
-from service import routes
+from service import routes, scene_routes
 from service.errors import item
 from service.metrics import Metrics
 from service.middleware import BodyLimit, RequestMetrics
@@ -66,6 +66,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.pool = pool
     app.state.metrics = metrics
     app.include_router(routes.router)
+    app.include_router(scene_routes.router)
     app.mount("/static", StaticFiles(directory=routes.STATIC), name="static")
     _install_error_handlers(app)
 
@@ -84,7 +85,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     def openapi() -> dict[str, Any]:
         if app.openapi_schema is None:
-            app.openapi_schema = document(app, routes.REQUEST_MODELS)
+            app.openapi_schema = document(
+                app, [*routes.REQUEST_MODELS, *scene_routes.REQUEST_MODELS]
+            )
         return app.openapi_schema
 
     app.openapi = openapi  # type: ignore[method-assign]

@@ -63,7 +63,7 @@ async def _body(request: Request) -> bytes:
 Body = Annotated[bytes, Depends(_body)]
 
 
-def _request_body(model: type[Any]) -> dict[str, Any]:
+def request_body(model: type[Any]) -> dict[str, Any]:
     """OpenAPI for a body that the handler does not let FastAPI parse."""
     return {
         "requestBody": {
@@ -75,7 +75,7 @@ def _request_body(model: type[Any]) -> dict[str, Any]:
     }
 
 
-_ERRORS: dict[int | str, dict[str, Any]] = {
+ERRORS: dict[int | str, dict[str, Any]] = {
     413: {"model": ErrorResponse, "description": "Body or operands over the limits"},
     422: {
         "model": ErrorResponse,
@@ -156,8 +156,8 @@ def _operation(
     "/v1/boolean",
     response_class=GeoJSONResponse,
     summary="Boolean operation on two polygonal GeoJSON operands",
-    openapi_extra=_request_body(BooleanRequest),
-    responses={200: {"model": BooleanResponse, "content": {GEOJSON: {}}}, **_ERRORS},
+    openapi_extra=request_body(BooleanRequest),
+    responses={200: {"model": BooleanResponse, "content": {GEOJSON: {}}}, **ERRORS},
 )
 def boolean(request: Request, body: Body) -> Response:
     """Union, intersection, difference or xor of ``a`` and ``b``, as a GeoJSON Feature.
@@ -173,8 +173,8 @@ def boolean(request: Request, body: Body) -> Response:
     "/v1/union_all",
     response_class=GeoJSONResponse,
     summary="Union of any number of polygonal GeoJSON operands",
-    openapi_extra=_request_body(UnionAllRequest),
-    responses={200: {"model": BooleanResponse, "content": {GEOJSON: {}}}, **_ERRORS},
+    openapi_extra=request_body(UnionAllRequest),
+    responses={200: {"model": BooleanResponse, "content": {GEOJSON: {}}}, **ERRORS},
 )
 def union_all(request: Request, body: Body) -> Response:
     """The union of every shape in ``shapes``, in one pass, as a GeoJSON Feature.
@@ -188,7 +188,7 @@ def union_all(request: Request, body: Body) -> Response:
     "/v1/batch",
     summary="One operation on many pairs of operands",
     response_class=GeoJSONResponse,
-    openapi_extra=_request_body(BatchRequest),
+    openapi_extra=request_body(BatchRequest),
     responses={
         200: {
             "model": BatchResponse,
@@ -201,7 +201,7 @@ def union_all(request: Request, body: Body) -> Response:
             "`BatchFeature`). A failed item is a Feature with `geometry: null` and an "
             "`error` property; the status stays 200.",
         },
-        **_ERRORS,
+        **ERRORS,
     },
 )
 def batch(request: Request, body: Body) -> Response:

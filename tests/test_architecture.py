@@ -292,3 +292,31 @@ def test_the_curves_subsystem_builds_on_the_public_core() -> None:
         imported = geom_imports(path.read_text())
         outside = {m for m in imported if not m.startswith("geom.curves")}
         assert outside <= allowed, (path.name, outside)
+
+
+#: The 3D helpers under the scenes, with the foundations they may build on.
+STANDALONE = {"geom/frames.py": {"geom.plane"}, "geom/intersect.py": set()}
+
+
+@pytest.mark.parametrize("path", sorted(STANDALONE))
+def test_frames_and_intersect_build_on_foundations_only(path: str) -> None:
+    assert geom_imports((ROOT / path).read_text()) <= STANDALONE[path], path
+
+
+def test_scenes_use_no_front_end() -> None:
+    """geom.scene sits under the CLI and the service: it imports neither."""
+    for path in sorted((ROOT / "geom" / "scene").glob("*.py")):
+        imported = geom_imports(path.read_text())
+        assert not any(m.startswith("geom.commands") or m == "geom.cli" for m in imported), path
+        tree = ast.parse(path.read_text())
+        modules = {
+            alias.name
+            for node in ast.walk(tree)
+            if isinstance(node, ast.Import)
+            for alias in node.names
+        } | {
+            node.module
+            for node in ast.walk(tree)
+            if isinstance(node, ast.ImportFrom) and node.module
+        }
+        assert not any(m.split(".")[0] == "service" for m in modules), path
