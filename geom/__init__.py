@@ -46,6 +46,8 @@ from collections.abc import Iterable, Mapping
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
+import numpy as np
+
 from geom import intervals, plane
 from geom.core import (
     ALIASES,
@@ -94,6 +96,7 @@ __all__ = [
     "Shape",
     "__version__",
     "boolean",
+    "boolean_each",
     "boolean_outcome",
     "difference",
     "intersection",
@@ -242,6 +245,82 @@ def boolean(
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
     return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate).result()
+
+
+def boolean_each(
+    op: str,
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    on_degenerate: OnDegenerate = "warn",
+    threads: int | None = None,
+) -> Any:
+    """Apply ``op`` to every pair ``(a[i], b[i])``, in the kernel, over threads.
+
+    The vectorized form of :func:`boolean`, like shapely 2's functions: each
+    result is the one ``geom.boolean(op, a[i], b[i])`` gives, coordinate for
+    coordinate, whatever the number of threads. The pairs run in the kernel
+    without the GIL, spread over ``threads`` threads.
+
+    Parameters
+    ----------
+    op : {"union", "intersection", "difference", "xor", "symmetric_difference"}
+        The operation.
+    a, b : sequence of shape-like, or shape-like
+        Lists, tuples or 1-D numpy object arrays of anything :func:`shape`
+        accepts, of one length; a single shape (or a sequence of one) is paired
+        with every element of the other side. At least one side must be a
+        sequence.
+    fill_rule, grid_size, on_degenerate
+        As in :func:`boolean`, for every pair.
+    threads : int, optional
+        How many threads to use. By default the ``GEOM_THREADS`` environment
+        setting, and without it every core this process may run on.
+
+    Returns
+    -------
+    list of Shape, or numpy object array of Shape
+        One result per pair, in order; a numpy array when ``a`` or ``b`` was one.
+
+    Raises
+    ------
+    ValueError
+        As :func:`boolean`; the lengths of ``a`` and ``b`` differ (and neither is
+        1); ``threads`` or ``GEOM_THREADS`` is not a positive integer.
+    TypeError
+        Neither ``a`` nor ``b`` is a sequence.
+    GeoJSONError, InvalidGeometryError
+        As :func:`boolean`, for the first pair that fails: ``error.context`` is
+        ``"element i"``, and ``operand``, ``polygon``, ``ring``, ``vertex`` and
+        ``path`` say where in it.
+
+    Examples
+    --------
+    >>> import geom
+    >>> square = lambda x: {"type": "Polygon",
+    ...                     "coordinates": [[[x, 0], [x + 2, 0], [x + 2, 2], [x, 2]]]}
+    >>> parts = geom.boolean_each("intersection", [square(0), square(1), square(5)], square(1))
+    >>> [part.area for part in parts]
+    [2.0, 4.0, 0.0]
+    >>> [s.area for s in geom.boolean_each("union", [square(0)] * 2, [square(1), square(3)])]
+    [6.0, 8.0]
+    >>> bad = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [float("nan"), 1]]]}
+    >>> geom.boolean_each("union", [square(0), bad], square(1))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    geom.errors.InvalidGeometryError: element 1: operand a, polygon 0, ring 0, vertex 2 ...
+    """
+    outcomes = operations.boolean_each(op, a, b, fill_rule, grid_size, on_degenerate, threads)
+    shapes = []
+    for outcome in outcomes:
+        shapes.append(outcome.result())
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        array = np.empty(len(shapes), dtype=object)
+        array[:] = shapes
+        return array
+    return shapes
 
 
 def boolean_outcome(

@@ -38,6 +38,13 @@ def boolean_many(
     fill_b: str | None = None,
     grid_size: float | None = None,
 ) -> list[Result]: ...
+def boolean_pairs(
+    op: str,
+    pairs: list[tuple[Operand, Operand]],
+    fills: list[tuple[str | None, str | None]],
+    grid_size: float | None = None,
+    threads: int = 1,
+) -> list[Result | Exception]: ...
 def union_all(
     operands: list[Operand], fill_rules: list[str | None], grid_size: float | None = None
 ) -> Result: ...

@@ -29,6 +29,7 @@ CORE_ORDER = [
     "kernel",
     "layout",
     "checks",
+    "threads",
     "lift",
     "locate",
     "pipeline",

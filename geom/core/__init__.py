@@ -14,6 +14,8 @@ Imports inside the core point one way, each module only importing those above it
 ``checks``
     Argument checks of the public operations (fill rule, operation name and aliases,
     grid size, precision, ``on_degenerate``, ``max_problems``).
+``threads``
+    How many threads a vectorized operation uses (``threads=``, ``GEOM_THREADS``).
 ``lift``
     3D: the plane frame of coplanar operands and their projection into it, snapped
     (lifting back is ``Frame.lift``).
@@ -31,9 +33,10 @@ Imports inside the core point one way, each module only importing those above it
     ``Problem`` and ``Problems``, what ``geom.validate`` reports.
 ``operations``
     The public operations' bodies: ``as_shape``, ``shape`` (not re-exported here, where
-    the name is the submodule's), ``boolean``, ``union_all``,
+    the name is the submodule's), ``boolean``, ``boolean_each``, ``union_all``,
     ``normalize``, ``at_precision``, ``validate``, each returning an ``Outcome`` (the
-    result and its degenerate rings, with the ``on_degenerate`` policy).
+    result and its degenerate rings, with the ``on_degenerate`` policy; a list of them
+    for ``boolean_each``).
 
 The rest of geom (the public API in ``geom/__init__.py``, ``geom.layer``,
 ``geom.intervals``, ``geom.io``) uses only the names exported below and the public
@@ -68,6 +71,7 @@ from geom.core.operations import (
     as_shape,
     at_precision,
     boolean,
+    boolean_each,
     normalize,
     union_all,
     validate,
@@ -90,6 +94,7 @@ __all__ = [
     "as_shape",
     "at_precision",
     "boolean",
+    "boolean_each",
     "check_fill_rule",
     "check_grid_size",
     "check_limit",

@@ -26,6 +26,7 @@ __all__ = [
     "Overlay",
     "Validation",
     "boolean",
+    "boolean_pairs",
     "intervals",
     "union_all",
     "validate",
@@ -105,6 +106,31 @@ def boolean(
     ([[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]], [])
     """
     return _overlay_of(_kernel.boolean(op, a, b, fill_a, fill_b, grid_size))
+
+
+def boolean_pairs(
+    op: str,
+    pairs: list[tuple[Arrays, Arrays]],
+    fills: list[tuple[str | None, str | None]],
+    grid_size: float | None,
+    threads: int,
+) -> list[Overlay | Exception]:
+    """:func:`boolean` on every pair, on up to ``threads`` threads, without the GIL.
+
+    One entry per pair: its result, or the exception :func:`boolean` raises for it
+    alone (returned, not raised; the operand is its position in the pair).
+
+    Examples
+    --------
+    >>> square = (np.array([[0.0, 0], [2, 0], [2, 2], [0, 2]]), np.array([0, 4]), np.array([0, 1]))
+    >>> bad = (np.array([[0.0, 0], [np.nan, 0], [1, 1]]), np.array([0, 3]), np.array([0, 1]))
+    >>> fills = [(None, None), (None, None)]
+    >>> ok, failed = boolean_pairs("union", [(square, square), (square, bad)], fills, None, 2)
+    >>> len(ok.coords), failed.operand, failed.vertex
+    (4, 1, 1)
+    """
+    answers = _kernel.boolean_pairs(op, pairs, fills, grid_size, threads)
+    return [answer if isinstance(answer, Exception) else _overlay_of(answer) for answer in answers]
 
 
 def union_all(operands: list[Arrays], fills: list[str | None], grid_size: float | None) -> Overlay:

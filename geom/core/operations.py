@@ -13,6 +13,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from geom.core import checks, pipeline
 from geom.core.checks import OnDegenerate
 from geom.core.degenerate import DegenerateRing, degenerate_error, degenerate_warning, located
@@ -27,9 +29,11 @@ from geom.core.shape import (
     operand_of,
     snap_rounded,
 )
+from geom.core.threads import thread_count
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
+    GeomError,
     InvalidGeometryError,
     OperandName,
 )
@@ -40,6 +44,7 @@ __all__ = [
     "as_shape",
     "at_precision",
     "boolean",
+    "boolean_each",
     "normalize",
     "shape",
     "union_all",
@@ -180,6 +185,87 @@ def boolean(
     policy = checks.check_on_degenerate(on_degenerate)
     operands = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
     return _run(name, operands, ["a", "b"], [None, None], grid, policy)
+
+
+def boolean_each(
+    op: str,
+    a: Any,
+    b: Any,
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: str = "warn",
+    threads: int | None = None,
+) -> list[Outcome]:
+    """``op(a[i], b[i])`` for every ``i``, over threads; see :func:`geom.boolean_each`.
+
+    Errors name the element (``error.context`` is ``"element i"``); of several failing
+    elements, the first is raised.
+    """
+    name = checks.check_operation(op)
+    fill = checks.check_fill_rule(fill_rule)
+    grid = checks.check_grid_size(grid_size)
+    policy = checks.check_on_degenerate(on_degenerate)
+    count = thread_count(threads)
+    many_a, many_b = _elements(a, fill, "a"), _elements(b, fill, "b")
+    if many_a.single and many_b.single:
+        raise TypeError("boolean_each takes a sequence of shapes as a or b (or both)")
+    pairs = _broadcast(many_a, many_b)
+    stored = [(operand_of(x), operand_of(y)) for x, y in pairs]
+    computed = pipeline.run_pairs(name, stored, grid, count)
+    outcomes: list[Outcome] = []
+    for i, (entry, (x, y)) in enumerate(zip(computed, pairs, strict=True)):
+        if isinstance(entry, Exception):
+            raise _in_element(entry, i)
+        outcomes.append(_outcome(entry, ["a", "b"], [None, None], [x, y], policy))
+    return outcomes
+
+
+@dataclass(frozen=True, slots=True)
+class _Elements:
+    """One side of :func:`boolean_each`: its shapes, and whether it was one shape."""
+
+    shapes: list[Shape]
+    single: bool
+
+
+def _elements(obj: Any, fill: str | None, operand: str) -> _Elements:
+    """A list, tuple or 1-D array as its shapes; anything else as one shape."""
+    if isinstance(obj, np.ndarray) and obj.ndim == 0:
+        obj = obj.item()
+    if not isinstance(obj, list | tuple | np.ndarray):
+        return _Elements([as_shape(obj, fill, operand)], single=True)
+    if isinstance(obj, np.ndarray) and obj.ndim != 1:
+        raise ValueError(f"{operand} must be one-dimensional; got an array of shape {obj.shape}")
+    shapes = []
+    for i, item in enumerate(obj):
+        try:
+            shapes.append(as_shape(item, fill, operand))
+        except GeomError as error:
+            raise _in_element(error, i) from None
+    return _Elements(shapes, single=False)
+
+
+def _broadcast(a: _Elements, b: _Elements) -> list[tuple[Shape, Shape]]:
+    """The pairs, element by element; a single shape, or a sequence of one, repeated."""
+    n, m = len(a.shapes), len(b.shapes)
+    if a.single or b.single:
+        size = m if a.single else n
+    elif n == m or 1 in (n, m):
+        size = max(n, m)
+    else:
+        raise ValueError(f"a has {n} shapes and b has {m}: lengths must match (or one be 1)")
+    pick_a = a.shapes * size if n == 1 else a.shapes
+    pick_b = b.shapes * size if m == 1 else b.shapes
+    return list(zip(pick_a, pick_b, strict=True))
+
+
+def _in_element(error: Exception, index: int) -> Exception:
+    """``error`` saying which element of a vectorized call it concerns."""
+    if isinstance(error, GeoJSONError | InvalidGeometryError):
+        error.context = f"element {index}"
+    else:
+        error.add_note(f"in element {index} of the call")
+    return error
 
 
 def union_all(

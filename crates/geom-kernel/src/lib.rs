@@ -26,6 +26,7 @@
 //!   5. selection per operation ([`BoolOp::keeps`]) and `assemble`: closed, simple,
 //!      nested rings — a valid OGC multi-polygon with RFC 7946 winding;
 //! - `overlay::output`: the grid polygons back to the flat `f64` layout, valid in `f64`;
+//! - [`boolean_pairs`]: one operation on many pairs of operands, over threads;
 //! - [`mod@validate`]: the exact validity check of any multi-polygon, independent of the
 //!   pipeline.
 //!
@@ -79,6 +80,7 @@ mod noding;
 mod orient;
 mod overlay;
 mod pair_predicates;
+mod pairs_batch;
 pub mod predicates;
 mod search;
 #[cfg(test)]
@@ -89,6 +91,7 @@ pub use error::{ErrorKind, GeomError, Location, Result};
 pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
 pub use layout::{MultiPolygon, RingsView};
+pub use pairs_batch::{boolean_pairs, Pair};
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
 use overlay::{

@@ -3,9 +3,9 @@
 //! so none crosses the FFI. No geometry is decided here.
 
 use geom_kernel::{
-    boolean_many as kernel_boolean_many, union_all as kernel_union_all,
-    validate_with as kernel_validate, BoolOp, ErrorKind, FillRule, GeomError, IntervalList,
-    Operand, Options, Output, RingsView, ValidateOptions,
+    boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs,
+    union_all as kernel_union_all, validate_with as kernel_validate, BoolOp, ErrorKind, FillRule,
+    GeomError, IntervalList, Operand, Options, Output, Pair, RingsView, ValidateOptions,
 };
 use numpy::ndarray::Array2;
 use numpy::{
@@ -200,6 +200,57 @@ fn boolean_many<'py>(
     }
 }
 
+/// One operation on every pair `(a, b)`, over `threads` threads; see docs/kernel-ffi.md.
+/// One entry per pair, in order: the result tuple of `boolean`, or the exception that
+/// `boolean` would raise for that pair alone (returned, not raised, so that the caller
+/// says which pair it is and the other pairs' answers are kept).
+#[pyfunction]
+#[pyo3(signature = (op, pairs, fills, grid_size=None, threads=1))]
+fn boolean_pairs<'py>(
+    py: Python<'py>,
+    op: &str,
+    pairs: Vec<(PyOperand<'py>, PyOperand<'py>)>,
+    fills: Vec<(Option<String>, Option<String>)>,
+    grid_size: Option<f64>,
+    threads: usize,
+) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    if fills.len() != pairs.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} pairs but {} fill rule pairs",
+            pairs.len(),
+            fills.len()
+        )));
+    }
+    let op: BoolOp = parse(op)?;
+    let fills = fills
+        .iter()
+        .map(|(fa, fb)| Ok((fill(fa.as_deref())?, fill(fb.as_deref())?)))
+        .collect::<PyResult<Vec<_>>>()?;
+    let bufs = pairs
+        .iter()
+        .map(|(a, b)| Ok((buffers(a, "a")?, buffers(b, "b")?)))
+        .collect::<PyResult<Vec<_>>>()?;
+    let options = Options { grid_size };
+    let results = py.detach(|| {
+        let pairs: Vec<Pair<'_>> = bufs
+            .iter()
+            .zip(&fills)
+            .map(|((a, b), &(fa, fb))| Pair {
+                subject: Operand::new(a.view()).with_fill(fa),
+                clip: Operand::new(b.view()).with_fill(fb),
+            })
+            .collect();
+        kernel_boolean_pairs(op, &pairs, &options, threads)
+    });
+    results
+        .into_iter()
+        .map(|result| match result {
+            Ok(out) => Ok(to_py(py, out)?.into_any()),
+            Err(e) => Ok(to_py_err(py, e).into_value(py).into_bound(py).into_any()),
+        })
+        .collect()
+}
+
 /// The union of all operands on flat numpy buffers; see docs/kernel-ffi.md.
 #[pyfunction]
 #[pyo3(signature = (operands, fill_rules, grid_size=None))]
@@ -346,6 +397,7 @@ fn validate<'py>(
 fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boolean, m)?)?;
     m.add_function(wrap_pyfunction!(boolean_many, m)?)?;
+    m.add_function(wrap_pyfunction!(boolean_pairs, m)?)?;
     m.add_function(wrap_pyfunction!(union_all, m)?)?;
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;

@@ -1,0 +1,51 @@
+"""How many threads a vectorized operation uses: the ``threads=`` argument, else the
+``GEOM_THREADS`` environment setting, else every core this process may run on.
+"""
+
+from __future__ import annotations
+
+import os
+
+__all__ = ["ENVIRONMENT", "thread_count"]
+
+ENVIRONMENT = "GEOM_THREADS"
+"""The environment setting read when ``threads`` is not given."""
+
+
+def thread_count(threads: object = None) -> int:
+    """The number of threads to use, checked: a positive int.
+
+    ``None`` reads ``GEOM_THREADS``, and without it the cores available to this process.
+
+    Examples
+    --------
+    >>> thread_count(3)
+    3
+    >>> thread_count(None) >= 1
+    True
+    >>> thread_count(0)
+    Traceback (most recent call last):
+    ...
+    ValueError: threads must be a positive integer or None; got 0
+    """
+    if threads is None:
+        setting = os.environ.get(ENVIRONMENT, "").strip()
+        if not setting:
+            return _available_cores()
+        try:
+            count = int(setting)
+        except ValueError:
+            count = 0
+        if count < 1:
+            raise ValueError(f"{ENVIRONMENT} must be a positive integer; got {setting!r}")
+        return count
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+        raise ValueError(f"threads must be a positive integer or None; got {threads!r}")
+    return threads
+
+
+def _available_cores() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return max(1, os.cpu_count() or 1)
