@@ -404,7 +404,9 @@ def each(
 
     ``b`` should be a normalized shape (a result). For intersection and
     difference only the polygons of ``b`` whose boxes meet the feature's box
-    take part.
+    take part. The pairs go to the kernel in chunks, computed over threads
+    (``GEOM_THREADS``, else every core), each result the one a call of its own
+    gives.
 
     Examples
     --------
@@ -419,23 +421,44 @@ def each(
     grid = core.check_grid_size(grid_size)
     selective = name in ("intersection", "difference")
     index = BoxIndex(_polygon_boxes(b)) if selective else None
-    out: list[Feature] = []
-    for done, feature in enumerate(features, 1):
+    results: list[Shape] = []
+    work: list[tuple[int, Shape, Shape]] = []  # (position, feature's region, its operand b)
+    for k, feature in enumerate(features):
         a = feature.region
         operand, nothing = b, b.is_empty
         if index is not None and not a.is_empty:
             ids = index.query(_xy_bounds(a))
             operand, nothing = _polygons(b, ids), not len(ids)
         if a.is_empty and selective:
-            result = _EMPTY
+            results.append(_EMPTY)
         elif nothing:
-            result = _EMPTY if name == "intersection" else a
+            results.append(_EMPTY if name == "intersection" else a)
         else:
-            result = _apply(name, a, operand, grid, f"feature {feature.index}")
-        out.append(dataclasses.replace(feature, shape=result))
+            results.append(_EMPTY)
+            work.append((k, a, operand))
+    threads = core.thread_count()
+    # In chunks, so that progress is reported while the kernel's threads work.
+    for start in range(0, len(work), _EACH_CHUNK):
+        chunk = work[start : start + _EACH_CHUNK]
+        entries = core.boolean_pairs(name, [(a, o) for _, a, o in chunk], grid, "ignore", threads)
+        for (k, _, _), entry in zip(chunk, entries, strict=True):
+            if isinstance(entry, InvalidGeometryError):
+                raise _located(entry, f"feature {features[k].index}") from None
+            if isinstance(entry, Exception):
+                raise entry
+            results[k] = entry.shape
         if on_progress is not None:
-            on_progress(done, len(features))
-    return out
+            on_progress(chunk[-1][0] + 1, len(features))
+    if on_progress is not None and features:
+        on_progress(len(features), len(features))
+    return [
+        dataclasses.replace(feature, shape=result)
+        for feature, result in zip(features, results, strict=True)
+    ]
+
+
+_EACH_CHUNK = 256
+"""Pairs :func:`each` hands to the kernel at once."""
 
 
 def dissolve(

@@ -188,3 +188,18 @@ def test_threads_must_be_a_positive_integer(monkeypatch: pytest.MonkeyPatch) -> 
         geom.boolean_each("union", [square(0)], square(1))
     monkeypatch.setenv("GEOM_THREADS", "3")
     assert geom.boolean_each("union", [square(0)], square(1))[0].area == 6.0
+
+
+def test_layer_each_is_the_same_on_any_thread_count(monkeypatch: pytest.MonkeyPatch) -> None:
+    from geom import layer
+
+    records = [square(i * 0.6, (i % 4) * 0.3, 1.0) for i in range(40)]
+    features, _ = layer.normalized(layer.read_features(records))
+    b = geom.union_all([square(1.0, 0.5, 6.0), square(20.0, 0.0)])
+    answers = []
+    for threads in ("1", "2"):
+        monkeypatch.setenv("GEOM_THREADS", threads)
+        answers.append(layer.each("xor", features, b))
+    for one, two, feature in zip(*answers, features, strict=True):
+        same_bits(one.shape, two.shape)
+        same_bits(one.shape, geom.xor(feature.region, b))

@@ -33,10 +33,10 @@ Imports inside the core point one way, each module only importing those above it
     ``Problem`` and ``Problems``, what ``geom.validate`` reports.
 ``operations``
     The public operations' bodies: ``as_shape``, ``shape`` (not re-exported here, where
-    the name is the submodule's), ``boolean``, ``boolean_each``, ``union_all``,
-    ``normalize``, ``at_precision``, ``validate``, each returning an ``Outcome`` (the
-    result and its degenerate rings, with the ``on_degenerate`` policy; a list of them
-    for ``boolean_each``).
+    the name is the submodule's), ``boolean``, ``boolean_each`` (over
+    ``boolean_pairs``), ``union_all``, ``normalize``, ``at_precision``, ``validate``,
+    each returning an ``Outcome`` (the result and its degenerate rings, with the
+    ``on_degenerate`` policy; a list of them for the vectorized two).
 
 The rest of geom (the public API in ``geom/__init__.py``, ``geom.layer``,
 ``geom.intervals``, ``geom.io``) uses only the names exported below and the public
@@ -72,12 +72,14 @@ from geom.core.operations import (
     at_precision,
     boolean,
     boolean_each,
+    boolean_pairs,
     normalize,
     union_all,
     validate,
 )
 from geom.core.problems import PROBLEM_KINDS, Problem, Problems
 from geom.core.shape import Shape
+from geom.core.threads import thread_count
 
 __all__ = [
     "ALIASES",
@@ -95,6 +97,7 @@ __all__ = [
     "at_precision",
     "boolean",
     "boolean_each",
+    "boolean_pairs",
     "check_fill_rule",
     "check_grid_size",
     "check_limit",
@@ -102,6 +105,7 @@ __all__ = [
     "check_operation",
     "normalize",
     "precision_grid",
+    "thread_count",
     "union_all",
     "validate",
 ]

@@ -45,6 +45,7 @@ __all__ = [
     "at_precision",
     "boolean",
     "boolean_each",
+    "boolean_pairs",
     "normalize",
     "shape",
     "union_all",
@@ -210,14 +211,43 @@ def boolean_each(
     if many_a.single and many_b.single:
         raise TypeError("boolean_each takes a sequence of shapes as a or b (or both)")
     pairs = _broadcast(many_a, many_b)
-    stored = [(operand_of(x), operand_of(y)) for x, y in pairs]
-    computed = pipeline.run_pairs(name, stored, grid, count)
     outcomes: list[Outcome] = []
-    for i, (entry, (x, y)) in enumerate(zip(computed, pairs, strict=True)):
+    for i, entry in enumerate(boolean_pairs(name, pairs, grid, policy, count)):
         if isinstance(entry, Exception):
             raise _in_element(entry, i)
-        outcomes.append(_outcome(entry, ["a", "b"], [None, None], [x, y], policy))
+        outcomes.append(entry)
     return outcomes
+
+
+def boolean_pairs(
+    op: str,
+    pairs: Sequence[tuple[Shape, Shape]],
+    grid_size: float | None,
+    on_degenerate: OnDegenerate,
+    threads: int,
+) -> list[Outcome | Exception]:
+    """``op`` (a checked kernel name) on every pair of Shapes over ``threads`` threads:
+    one outcome per pair, or the error its own :func:`boolean` call raises (operand
+    ``"a"``/``"b"``), returned so that front-ends report each pair on its own.
+
+    Examples
+    --------
+    >>> square = as_shape({"type": "Polygon", "coordinates": [[[0, 0], [2, 0], [2, 2], [0, 2]]]},
+    ...                   None)
+    >>> far = as_shape({"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1e20]]]}, None)
+    >>> ok, failed = boolean_pairs("union", [(square, square), (far, square)], 1.0, "warn", 2)
+    >>> ok.shape.area, failed.kind, failed.operand, failed.vertex
+    (4.0, 'too_large', 'a', 2)
+    """
+    stored = [(operand_of(x), operand_of(y)) for x, y in pairs]
+    computed = pipeline.run_pairs(op, stored, grid_size, threads)
+    entries: list[Outcome | Exception] = []
+    for entry, (x, y) in zip(computed, pairs, strict=True):
+        if isinstance(entry, Exception):
+            entries.append(entry)
+        else:
+            entries.append(_outcome(entry, ["a", "b"], [None, None], [x, y], on_degenerate))
+    return entries
 
 
 @dataclass(frozen=True, slots=True)
