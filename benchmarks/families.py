@@ -39,10 +39,12 @@ __all__ = [
     "circles",
     "closed_rings",
     "coastlines",
+    "fans",
     "far",
     "generate",
     "grid",
     "holes",
+    "many_holes",
     "rng",
     "rotated",
     "smooth_blobs",
@@ -126,6 +128,9 @@ class Family:
     full: tuple[int, ...]
     size_unit: str = "vertices per operand"
     tags: tuple[str, ...] = field(default=())
+    #: The size of a ``--sizes smallest`` run (the harness's test) when the sizes the
+    #: runs time are too large for it; by default the least of those.
+    smallest: int | None = None
 
     def make(self, size: int, seed: int = 0) -> Case:
         return self.generator(size, seed)
@@ -337,6 +342,31 @@ def far(size: int, seed: int = 0) -> Case:
     return Case("far", size, seed, _single(a), _single(b))
 
 
+def fans(size: int, seed: int = 0) -> Case:
+    """``size`` wedges of one disc sharing their apex at the origin, the even ones one
+    multipolygon and the odd ones the other: ``size`` edges meet at one point, each
+    shared by the two operands (in opposite directions)."""
+    g = rng("fans", size, seed)
+    n = max(2, size + size % 2)
+    # jittered angles, so that no three wedge edges fall on a line by symmetry
+    theta = (np.arange(n) + g.uniform(-0.3, 0.3, n)) * (TAU / n)
+    rim = _polar(theta, np.ones(n), 0.0, 0.0)
+    wedges = [[np.array([[0.0, 0.0], rim[k], rim[(k + 1) % n]])] for k in range(n)]
+    return Case(
+        "fans", size, seed, Polygons.from_rings(wedges[0::2]), Polygons.from_rings(wedges[1::2])
+    )
+
+
+def many_holes(size: int, seed: int = 0) -> Case:
+    """About ``size`` disjoint small squares (an m x m grid) as one multipolygon, against
+    one large square around all of them: the xor is one shell with ``size`` holes."""
+    del seed  # nothing random
+    m = max(1, round(math.sqrt(size)))
+    squares = [[_square(i, j, 0.6)] for j in range(m) for i in range(m)]
+    big = _square(-0.5, -0.5, m + 0.1)
+    return Case("many_holes", size, 0, Polygons.from_rings(squares), _single(big))
+
+
 FAMILIES: dict[str, Family] = {
     f.name: f
     for f in [
@@ -405,6 +435,24 @@ FAMILIES: dict[str, Family] = {
             far,
             quick=(100, 10_000),
             full=(100, 1_000, 10_000, 100_000),
+        ),
+        Family(
+            "fans",
+            "wedges through one apex, alternate ones in each operand",
+            fans,
+            quick=(1_000, 2_000),
+            full=(1_000, 2_000, 4_000),
+            size_unit="wedges",
+            smallest=50,
+        ),
+        Family(
+            "many_holes",
+            "small squares against one large square around them all",
+            many_holes,
+            quick=(10_000, 40_000),
+            full=(10_000, 22_500, 40_000, 90_000),
+            size_unit="squares",
+            smallest=100,
         ),
     ]
 }

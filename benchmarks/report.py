@@ -155,7 +155,10 @@ def targets(records: list[Record], meta: dict[str, Any] | None = None) -> list[T
     # slopes
     slope = slopes(records)
     target = Target(
-        "Log-log slope of geom's time (operation alone) against size <= 1.2 on blobs and circles"
+        "Log-log slope of geom's time (operation alone) against size <= 1.2 on "
+        + ", ".join(SCALING_FAMILIES[:-1])
+        + " and "
+        + SCALING_FAMILIES[-1]
     )
     wanted = {k: v for k, v in slope.items() if k[0] in SCALING_FAMILIES}
     meta = meta or {}

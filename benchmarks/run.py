@@ -125,7 +125,7 @@ class Settings:
 def _sizes(family: str, sizes: str | list[int]) -> list[int]:
     spec = FAMILIES[family]
     if sizes == "smallest":
-        return [min(spec.quick[0], spec.full[0])]
+        return [spec.smallest or min(spec.quick[0], spec.full[0])]
     if sizes == "quick":
         return list(spec.quick)
     if sizes == "full":
@@ -308,8 +308,9 @@ def run(settings: Settings) -> tuple[list[Record], dict[str, Any]]:
     return records, meta
 
 
-#: The families whose scaling is a target (issue 3: slope <= 1.2).
-SCALING_FAMILIES = ("blobs", "circles")
+#: The families whose scaling is a target (issue 3: slope <= 1.2; issue 17: no quadratic
+#: corners, many edges through one point or many holes).
+SCALING_FAMILIES = ("blobs", "circles", "fans", "many_holes")
 
 
 def _scaling(settings: Settings, engines: list[Engine], rounds: int) -> dict[str, float]:

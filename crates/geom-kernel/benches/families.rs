@@ -3,14 +3,23 @@
 //! draws from numpy's PCG64). No Python, no conversion: `geom_kernel::boolean` on flat
 //! coordinate slices, as the extension calls it.
 //!
+//! Each family's group times `geom` and, beside it on the same float inputs, the
+//! `i_overlay` crate (iOverlay, the integer-grid clipper georust/geo moved to) under the
+//! non-zero rule: the benchmark ids are `geom/<op>/<size>` and `ioverlay/<op>/<size>`.
+//! iOverlay is a peer here only, a dev-dependency of this bench.
+//!
 //! ```sh
 //! cargo bench -p geom-kernel --bench families            # every family, two sizes
 //! cargo bench -p geom-kernel --bench families -- circles # one family
+//! cargo bench -p geom-kernel --bench families -- 'checkerboard/.*/union' # both engines
 //! cargo bench -p geom-kernel --bench families -- --quick # criterion's quick mode
 //! ```
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use geom_kernel::{boolean, BoolOp, Operand, Options, RingsView};
+use i_overlay::core::fill_rule::FillRule as PeerFill;
+use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::float::single::SingleFloatOverlay;
 use std::f64::consts::TAU;
 use std::hint::black_box;
 use std::time::Duration;
@@ -90,6 +99,22 @@ impl Polygons {
             ring_offsets: &self.ring_offsets,
             polygon_offsets: &self.polygon_offsets,
         }
+    }
+
+    /// The same polygons as iOverlay's shapes (each a list of contours, shell first):
+    /// the rings follow RFC 7946, so the non-zero rule reads the same regions.
+    fn shapes(&self) -> Vec<Vec<Vec<[f64; 2]>>> {
+        self.polygon_offsets
+            .windows(2)
+            .map(|p| {
+                (p[0] as usize..p[1] as usize)
+                    .map(|r| {
+                        let (s, e) = (self.ring_offsets[r], self.ring_offsets[r + 1]);
+                        self.coords[s as usize..e as usize].to_vec()
+                    })
+                    .collect()
+            })
+            .collect()
     }
 }
 
@@ -286,13 +311,48 @@ fn family(name: &str, size: usize) -> (Polygons, Polygons) {
             let b = translate(coastline(&mut g, size, 0.3, 0.2), 1e7);
             (Polygons::single(a), Polygons::single(b))
         }
+        "fans" => {
+            // Wedges of the unit disc through the origin, alternate ones in each operand.
+            let n = (size + size % 2).max(2);
+            let rim: Vec<[f64; 2]> = (0..n)
+                .map(|k| {
+                    polar(
+                        (k as f64 + g.uniform(-0.3, 0.3)) * TAU / n as f64,
+                        1.0,
+                        0.0,
+                        0.0,
+                    )
+                })
+                .collect();
+            let (mut a, mut b) = (Polygons::new(), Polygons::new());
+            for k in 0..n {
+                let wedge = [vec![[0.0, 0.0], rim[k], rim[(k + 1) % n]]];
+                if k % 2 == 0 {
+                    a.push_polygon(&wedge);
+                } else {
+                    b.push_polygon(&wedge);
+                }
+            }
+            (a, b)
+        }
+        "many_holes" => {
+            let m = ((size as f64).sqrt().round() as usize).max(1);
+            let mut a = Polygons::new();
+            for j in 0..m {
+                for i in 0..m {
+                    a.push_polygon(&[square(i as f64, j as f64, 0.6)]);
+                }
+            }
+            (a, Polygons::single(square(-0.5, -0.5, m as f64 + 0.1)))
+        }
         _ => unreachable!("unknown family {name}"),
     }
 }
 
 /// Two sizes per family: a small one and one near 10^4 vertices per operand (the
-/// spiky stars are quadratic for every sweep, so they stop at 10^3).
-const FAMILIES: [(&str, [usize; 2]); 9] = [
+/// spiky stars are quadratic for every sweep, so they stop at 10^3; so do the fans, whose
+/// edges all meet at one point, quadratic in geom's candidate pairs).
+const FAMILIES: [(&str, [usize; 2]); 11] = [
     ("stars", [100, 1_000]),
     ("blobs", [1_000, 100_000]),
     ("coastlines", [1_000, 10_000]),
@@ -302,13 +362,15 @@ const FAMILIES: [(&str, [usize; 2]); 9] = [
     ("checkerboard", [100, 10_000]),
     ("rotated", [100, 10_000]),
     ("far", [100, 10_000]),
+    ("fans", [1_000, 2_000]),
+    ("many_holes", [10_000, 40_000]),
 ];
 
-const OPS: [(&str, BoolOp); 4] = [
-    ("union", BoolOp::Union),
-    ("intersection", BoolOp::Intersection),
-    ("difference", BoolOp::Difference),
-    ("xor", BoolOp::Xor),
+const OPS: [(&str, BoolOp, OverlayRule); 4] = [
+    ("union", BoolOp::Union, OverlayRule::Union),
+    ("intersection", BoolOp::Intersection, OverlayRule::Intersect),
+    ("difference", BoolOp::Difference, OverlayRule::Difference),
+    ("xor", BoolOp::Xor, OverlayRule::Xor),
 ];
 
 fn bench_families(c: &mut Criterion) {
@@ -325,11 +387,18 @@ fn bench_families(c: &mut Criterion) {
             group.throughput(Throughput::Elements(
                 (a.coords.len() + b.coords.len()) as u64,
             ));
-            for (op_name, op) in OPS {
-                group.bench_with_input(BenchmarkId::new(op_name, size), &op, |bencher, &op| {
+            let (peer_a, peer_b) = (a.shapes(), b.shapes());
+            for (op_name, op, rule) in OPS {
+                let id = |engine: &str| BenchmarkId::new(format!("{engine}/{op_name}"), size);
+                group.bench_with_input(id("geom"), &op, |bencher, &op| {
                     bencher.iter(|| {
                         boolean(op, black_box(&subject), black_box(&clip), &options)
                             .expect("the families are valid input")
+                    })
+                });
+                group.bench_with_input(id("ioverlay"), &rule, |bencher, &rule| {
+                    bencher.iter(|| {
+                        black_box(&peer_a).overlay(black_box(&peer_b), rule, PeerFill::NonZero)
                     })
                 });
             }
