@@ -13,6 +13,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from benchmarks import kernel_peers
 from benchmarks.families import FAMILIES
 from benchmarks.measure import log_log_slope
 from benchmarks.run import SCALING_FAMILIES, Record
@@ -472,6 +473,31 @@ def _summary(records: list[Record]) -> list[str]:
     return lines
 
 
+CRITERION = Path(__file__).resolve().parent.parent / "target" / "criterion"
+"""Where ``cargo bench -p geom-kernel --bench families`` leaves its records."""
+
+
+def _kernel_peers(root: Path = CRITERION) -> list[str]:
+    """The section of geom's kernel against iOverlay's, from the criterion benches'
+    records when there are any (:mod:`benchmarks.kernel_peers`)."""
+    pairs = kernel_peers.read_pairs(root) if root.is_dir() else []
+    if not pairs:
+        return []
+    return [
+        "## Kernel against iOverlay (Rust, one process)",
+        "",
+        "`geom_kernel::boolean` against the `i_overlay` crate's float overlay under the "
+        "non-zero rule, on the same inputs, medians of criterion's samples "
+        "(`cargo bench -p geom-kernel --bench families`, then "
+        "`python -m benchmarks.kernel_peers`): geom / iOverlay (ratio; below 1 geom is "
+        "faster). The Rust families draw their own coordinates (SplitMix64), the same "
+        "shapes as the Python ones.",
+        "",
+        kernel_peers.table(pairs),
+        "",
+    ]
+
+
 def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
     """Write ``benchmarks.md`` and ``img/*.png`` into ``folder``; returns the page."""
     images = _plots(records, folder / "img")
@@ -512,6 +538,7 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
         *_summary(records),
         "",
     ]
+    lines += _kernel_peers()
     if NOTES.exists():
         lines += [NOTES.read_text().strip(), ""]
     lines += [
