@@ -47,6 +47,7 @@ from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from geom import intervals, plane
 from geom.core import (
@@ -256,7 +257,7 @@ def boolean_each(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
     threads: int | None = None,
-) -> Any:
+) -> list[Shape] | NDArray[np.object_]:
     """Apply ``op`` to every pair ``(a[i], b[i])``, in the kernel, over threads.
 
     The vectorized form of :func:`boolean`, like shapely 2's functions: each
