@@ -496,6 +496,7 @@ def test_kernel_stub_matches_the_built_module() -> None:
     assert {f.name for f in functions} == {
         "boolean",
         "boolean_many",
+        "boolean_pairs",
         "union_all",
         "intervals",
         "validate",

@@ -180,12 +180,22 @@ def boolean(
     on_degenerate: str = "warn",
 ) -> Outcome:
     """``op(a, b)`` with argument checking; see :func:`geom.boolean`."""
-    name = checks.check_operation(op)
-    fill = checks.check_fill_rule(fill_rule)
-    grid = checks.check_grid_size(grid_size)
-    policy = checks.check_on_degenerate(on_degenerate)
+    name, fill, grid, policy = _checked(op, fill_rule, grid_size, on_degenerate)
     operands = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
     return _run(name, operands, ["a", "b"], [None, None], grid, policy)
+
+
+def _checked(
+    op: str, fill_rule: str | None, grid_size: float | None, on_degenerate: str
+) -> tuple[str, str | None, float | None, OnDegenerate]:
+    """The binary operations' arguments checked: the operation's kernel name, the fill
+    rule, the grid size and the ``on_degenerate`` policy."""
+    return (
+        checks.check_operation(op),
+        checks.check_fill_rule(fill_rule),
+        checks.check_grid_size(grid_size),
+        checks.check_on_degenerate(on_degenerate),
+    )
 
 
 def boolean_each(
@@ -202,10 +212,7 @@ def boolean_each(
     Errors name the element (``error.context`` is ``"element i"``); of several failing
     elements, the first is raised.
     """
-    name = checks.check_operation(op)
-    fill = checks.check_fill_rule(fill_rule)
-    grid = checks.check_grid_size(grid_size)
-    policy = checks.check_on_degenerate(on_degenerate)
+    name, fill, grid, policy = _checked(op, fill_rule, grid_size, on_degenerate)
     count = thread_count(threads)
     many_a, many_b = _elements(a, fill, "a"), _elements(b, fill, "b")
     if many_a.single and many_b.single:

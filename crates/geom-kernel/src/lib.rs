@@ -91,7 +91,7 @@ pub use error::{ErrorKind, GeomError, Location, Result};
 pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
 pub use layout::{MultiPolygon, RingsView};
-pub use pairs_batch::{boolean_pairs, Pair};
+pub use pairs_batch::{boolean_pairs, caught, Pair};
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
 use overlay::{

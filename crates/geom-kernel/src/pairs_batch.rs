@@ -44,7 +44,7 @@ pub fn boolean_pairs(
     options: &Options,
     threads: usize,
 ) -> Vec<Result<Output>> {
-    let one = |pair: &Pair<'_>| guarded(|| boolean(op, &pair.subject, &pair.clip, options));
+    let one = |pair: &Pair<'_>| caught(|| boolean(op, &pair.subject, &pair.clip, options));
     let threads = threads.min(pairs.len());
     if threads <= 1 {
         return pairs.iter().map(one).collect();
@@ -77,8 +77,16 @@ pub fn boolean_pairs(
         .collect()
 }
 
-/// `f()`, a panic turned into an internal error of this pair alone.
-fn guarded(f: impl FnOnce() -> Result<Output>) -> Result<Output> {
+/// `f()`, a panic in it turned into an internal error (its message kept), so that none
+/// unwinds into the caller: in a batch, the error of that pair alone.
+///
+/// # Examples
+/// ```
+/// use geom_kernel::{caught, GeomError};
+/// let out: Result<u8, GeomError> = caught(|| panic!("broken invariant"));
+/// assert!(matches!(out, Err(GeomError::Internal(m)) if m == "broken invariant"));
+/// ```
+pub fn caught<T>(f: impl FnOnce() -> Result<T>) -> Result<T> {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|panic| {
         let what = panic
             .downcast_ref::<&str>()

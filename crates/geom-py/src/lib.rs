@@ -3,7 +3,7 @@
 //! so none crosses the FFI. No geometry is decided here.
 
 use geom_kernel::{
-    boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs,
+    boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs, caught,
     union_all as kernel_union_all, validate_with as kernel_validate, BoolOp, ErrorKind, FillRule,
     GeomError, IntervalList, Operand, Options, Output, Pair, RingsView, ValidateOptions,
 };
@@ -14,7 +14,6 @@ use numpy::{
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// An operand as it crosses the boundary: coords (n, 2), ring_offsets, polygon_offsets.
 type PyOperand<'py> = (
@@ -142,16 +141,7 @@ where
     T: Send,
     F: FnOnce() -> Result<T, GeomError> + Send,
 {
-    py.detach(|| {
-        catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|panic| {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "panic".into());
-            Err(GeomError::Internal(what))
-        })
-    })
+    py.detach(|| caught(f))
 }
 
 /// `op(a, b)` on flat numpy buffers; see docs/kernel-ffi.md.
