@@ -26,8 +26,8 @@ pub struct Pair<'a> {
 /// use geom_kernel::{boolean_pairs, BoolOp, Operand, Options, Pair, RingsView};
 /// const A: [[f64; 2]; 4] = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
 /// const B: [[f64; 2]; 4] = [[1.0, 0.0], [3.0, 0.0], [3.0, 2.0], [1.0, 2.0]];
-/// const BAD: [[f64; 2]; 3] = [[0.0, 0.0], [f64::NAN, 0.0], [1.0, 1.0]];
-/// let ring = |c: &'static [[f64; 2]]| Operand::new(RingsView { coords: c, ring_offsets: &[0, c.len() as i64], polygon_offsets: &[0, 1] });
+/// const BAD: [[f64; 2]; 4] = [[0.0, 0.0], [f64::NAN, 0.0], [1.0, 1.0], [0.0, 1.0]];
+/// let ring = |c: &'static [[f64; 2]]| Operand::new(RingsView { coords: c, ring_offsets: &[0, 4], polygon_offsets: &[0, 1] });
 /// let pairs = [
 ///     Pair { subject: ring(&A), clip: ring(&B) },
 ///     Pair { subject: ring(&B), clip: ring(&BAD) },
