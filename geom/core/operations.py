@@ -13,6 +13,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from geom.core import checks, pipeline
 from geom.core.checks import OnDegenerate
 from geom.core.degenerate import DegenerateRing, degenerate_error, degenerate_warning, located
@@ -27,9 +29,11 @@ from geom.core.shape import (
     operand_of,
     snap_rounded,
 )
+from geom.core.threads import thread_count
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
+    GeomError,
     InvalidGeometryError,
     OperandName,
 )
@@ -40,6 +44,8 @@ __all__ = [
     "as_shape",
     "at_precision",
     "boolean",
+    "boolean_each",
+    "boolean_pairs",
     "normalize",
     "shape",
     "union_all",
@@ -174,12 +180,129 @@ def boolean(
     on_degenerate: str = "warn",
 ) -> Outcome:
     """``op(a, b)`` with argument checking; see :func:`geom.boolean`."""
-    name = checks.check_operation(op)
-    fill = checks.check_fill_rule(fill_rule)
-    grid = checks.check_grid_size(grid_size)
-    policy = checks.check_on_degenerate(on_degenerate)
+    name, fill, grid, policy = _checked(op, fill_rule, grid_size, on_degenerate)
     operands = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
     return _run(name, operands, ["a", "b"], [None, None], grid, policy)
+
+
+def _checked(
+    op: str, fill_rule: str | None, grid_size: float | None, on_degenerate: str
+) -> tuple[str, str | None, float | None, OnDegenerate]:
+    """The binary operations' arguments checked: the operation's kernel name, the fill
+    rule, the grid size and the ``on_degenerate`` policy."""
+    return (
+        checks.check_operation(op),
+        checks.check_fill_rule(fill_rule),
+        checks.check_grid_size(grid_size),
+        checks.check_on_degenerate(on_degenerate),
+    )
+
+
+def boolean_each(
+    op: str,
+    a: Any,
+    b: Any,
+    fill_rule: str | None,
+    grid_size: float | None,
+    on_degenerate: str = "warn",
+    threads: int | None = None,
+) -> list[Outcome]:
+    """``op(a[i], b[i])`` for every ``i``, over threads; see :func:`geom.boolean_each`.
+
+    Errors name the element (``error.context`` is ``"element i"``); of several failing
+    elements, the first is raised.
+    """
+    name, fill, grid, policy = _checked(op, fill_rule, grid_size, on_degenerate)
+    count = thread_count(threads)
+    many_a, many_b = _elements(a, fill, "a"), _elements(b, fill, "b")
+    if many_a.single and many_b.single:
+        raise TypeError("boolean_each takes a sequence of shapes as a or b (or both)")
+    pairs = _broadcast(many_a, many_b)
+    outcomes: list[Outcome] = []
+    for i, entry in enumerate(boolean_pairs(name, pairs, grid, policy, count)):
+        if isinstance(entry, Exception):
+            raise _in_element(entry, i)
+        outcomes.append(entry)
+    return outcomes
+
+
+def boolean_pairs(
+    op: str,
+    pairs: Sequence[tuple[Shape, Shape]],
+    grid_size: float | None,
+    on_degenerate: OnDegenerate,
+    threads: int,
+) -> list[Outcome | Exception]:
+    """``op`` (a checked kernel name) on every pair of Shapes over ``threads`` threads:
+    one outcome per pair, or the error its own :func:`boolean` call raises (operand
+    ``"a"``/``"b"``), returned so that front-ends report each pair on its own.
+
+    Examples
+    --------
+    >>> square = as_shape({"type": "Polygon", "coordinates": [[[0, 0], [2, 0], [2, 2], [0, 2]]]},
+    ...                   None)
+    >>> far = as_shape({"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1e20]]]}, None)
+    >>> ok, failed = boolean_pairs("union", [(square, square), (far, square)], 1.0, "warn", 2)
+    >>> ok.shape.area, failed.kind, failed.operand, failed.vertex
+    (4.0, 'too_large', 'a', 2)
+    """
+    stored = [(operand_of(x), operand_of(y)) for x, y in pairs]
+    computed = pipeline.run_pairs(op, stored, grid_size, threads)
+    entries: list[Outcome | Exception] = []
+    for entry, (x, y) in zip(computed, pairs, strict=True):
+        if isinstance(entry, Exception):
+            entries.append(entry)
+        else:
+            entries.append(_outcome(entry, ["a", "b"], [None, None], [x, y], on_degenerate))
+    return entries
+
+
+@dataclass(frozen=True, slots=True)
+class _Elements:
+    """One side of :func:`boolean_each`: its shapes, and whether it was one shape."""
+
+    shapes: list[Shape]
+    single: bool
+
+
+def _elements(obj: Any, fill: str | None, operand: str) -> _Elements:
+    """A list, tuple or 1-D array as its shapes; anything else as one shape."""
+    if isinstance(obj, np.ndarray) and obj.ndim == 0:
+        obj = obj.item()
+    if not isinstance(obj, list | tuple | np.ndarray):
+        return _Elements([as_shape(obj, fill, operand)], single=True)
+    if isinstance(obj, np.ndarray) and obj.ndim != 1:
+        raise ValueError(f"{operand} must be one-dimensional; got an array of shape {obj.shape}")
+    shapes = []
+    for i, item in enumerate(obj):
+        try:
+            shapes.append(as_shape(item, fill, operand))
+        except GeomError as error:
+            raise _in_element(error, i) from None
+    return _Elements(shapes, single=False)
+
+
+def _broadcast(a: _Elements, b: _Elements) -> list[tuple[Shape, Shape]]:
+    """The pairs, element by element; a single shape, or a sequence of one, repeated."""
+    n, m = len(a.shapes), len(b.shapes)
+    if a.single or b.single:
+        size = m if a.single else n
+    elif n == m or 1 in (n, m):
+        size = max(n, m)
+    else:
+        raise ValueError(f"a has {n} shapes and b has {m}: lengths must match (or one be 1)")
+    pick_a = a.shapes * size if n == 1 else a.shapes
+    pick_b = b.shapes * size if m == 1 else b.shapes
+    return list(zip(pick_a, pick_b, strict=True))
+
+
+def _in_element(error: Exception, index: int) -> Exception:
+    """``error`` saying which element of a vectorized call it concerns."""
+    if isinstance(error, GeoJSONError | InvalidGeometryError):
+        error.context = f"element {index}"
+    else:
+        error.add_note(f"in element {index} of the call")
+    return error
 
 
 def union_all(

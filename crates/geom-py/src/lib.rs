@@ -3,9 +3,9 @@
 //! so none crosses the FFI. No geometry is decided here.
 
 use geom_kernel::{
-    boolean_many as kernel_boolean_many, union_all as kernel_union_all,
-    validate_with as kernel_validate, BoolOp, ErrorKind, FillRule, GeomError, IntervalList,
-    Operand, Options, Output, RingsView, ValidateOptions,
+    boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs, caught,
+    union_all as kernel_union_all, validate_with as kernel_validate, BoolOp, ErrorKind, FillRule,
+    GeomError, IntervalList, Operand, Options, Output, Pair, RingsView, ValidateOptions,
 };
 use numpy::ndarray::Array2;
 use numpy::{
@@ -14,7 +14,6 @@ use numpy::{
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// An operand as it crosses the boundary: coords (n, 2), ring_offsets, polygon_offsets.
 type PyOperand<'py> = (
@@ -142,16 +141,7 @@ where
     T: Send,
     F: FnOnce() -> Result<T, GeomError> + Send,
 {
-    py.detach(|| {
-        catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|panic| {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "panic".into());
-            Err(GeomError::Internal(what))
-        })
-    })
+    py.detach(|| caught(f))
 }
 
 /// `op(a, b)` on flat numpy buffers; see docs/kernel-ffi.md.
@@ -198,6 +188,57 @@ fn boolean_many<'py>(
         Ok(outs) => outs.into_iter().map(|out| to_py(py, out)).collect(),
         Err(e) => Err(to_py_err(py, e)),
     }
+}
+
+/// One operation on every pair `(a, b)`, over `threads` threads; see docs/kernel-ffi.md.
+/// One entry per pair, in order: the result tuple of `boolean`, or the exception that
+/// `boolean` would raise for that pair alone (returned, not raised, so that the caller
+/// says which pair it is and the other pairs' answers are kept).
+#[pyfunction]
+#[pyo3(signature = (op, pairs, fills, grid_size=None, threads=1))]
+fn boolean_pairs<'py>(
+    py: Python<'py>,
+    op: &str,
+    pairs: Vec<(PyOperand<'py>, PyOperand<'py>)>,
+    fills: Vec<(Option<String>, Option<String>)>,
+    grid_size: Option<f64>,
+    threads: usize,
+) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    if fills.len() != pairs.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} pairs but {} fill rule pairs",
+            pairs.len(),
+            fills.len()
+        )));
+    }
+    let op: BoolOp = parse(op)?;
+    let fills = fills
+        .iter()
+        .map(|(fa, fb)| Ok((fill(fa.as_deref())?, fill(fb.as_deref())?)))
+        .collect::<PyResult<Vec<_>>>()?;
+    let bufs = pairs
+        .iter()
+        .map(|(a, b)| Ok((buffers(a, "a")?, buffers(b, "b")?)))
+        .collect::<PyResult<Vec<_>>>()?;
+    let options = Options { grid_size };
+    let results = py.detach(|| {
+        let pairs: Vec<Pair<'_>> = bufs
+            .iter()
+            .zip(&fills)
+            .map(|((a, b), &(fa, fb))| Pair {
+                subject: Operand::new(a.view()).with_fill(fa),
+                clip: Operand::new(b.view()).with_fill(fb),
+            })
+            .collect();
+        kernel_boolean_pairs(op, &pairs, &options, threads)
+    });
+    results
+        .into_iter()
+        .map(|result| match result {
+            Ok(out) => Ok(to_py(py, out)?.into_any()),
+            Err(e) => Ok(to_py_err(py, e).into_value(py).into_bound(py).into_any()),
+        })
+        .collect()
 }
 
 /// The union of all operands on flat numpy buffers; see docs/kernel-ffi.md.
@@ -346,6 +387,7 @@ fn validate<'py>(
 fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boolean, m)?)?;
     m.add_function(wrap_pyfunction!(boolean_many, m)?)?;
+    m.add_function(wrap_pyfunction!(boolean_pairs, m)?)?;
     m.add_function(wrap_pyfunction!(union_all, m)?)?;
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
