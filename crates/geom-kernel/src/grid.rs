@@ -31,6 +31,16 @@
 
 use crate::error::{ErrorKind, GeomError, Location, Result};
 
+/// One `f64` point snapped to the grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Snapped {
+    pub point: Point,
+    /// Within the grid's capacity (false beyond it, or for a non-finite coordinate).
+    pub on_grid: bool,
+    /// Both coordinates were grid values already: nothing was rounded.
+    pub exact: bool,
+}
+
 /// A point on the grid. Ordered lexicographically by `(x, y)`: the sweep order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Point {
@@ -133,6 +143,15 @@ fn fitted_unit(max_abs: f64) -> f64 {
 /// `g - t`, and that fraction decides the rounding.
 #[inline]
 pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
+    let (r, ok, _) = snap_noting(v, unit, inv);
+    (r, ok)
+}
+
+/// [`snap`], and whether `v` was on the grid already (no rounding: the quotient was an
+/// integer, and not one that underflowed to zero, nor `-0.0`). On a power-of-two grid
+/// that is exactly when the grid point goes back to `v` bit for bit.
+#[inline]
+pub(crate) fn snap_noting(v: f64, unit: f64, inv: f64) -> (i64, bool, bool) {
     let g = if inv != 0.0 { v * inv } else { v / unit };
     let t = g as i64;
     let frac = g - t as f64;
@@ -140,7 +159,9 @@ pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
     let r = t
         .wrapping_add(i64::from(frac >= 0.5))
         .wrapping_sub(i64::from(frac <= -0.5));
-    (r, g.abs() <= MAX_COORD as f64)
+    // `-0.0` and a nonzero `v` whose quotient underflowed both come back as `+0.0`.
+    let exact = (frac == 0.0) & ((g == 0.0) == (v.to_bits() == 0));
+    (r, g.abs() <= MAX_COORD as f64, exact)
 }
 
 /// The integer `s >= 2` whose inverse rounds to `size` (`size` = 0.1, 0.05, 1e-6 ...),
@@ -258,6 +279,19 @@ impl Grid {
             snap(x, self.unit_x, self.inv_x),
             snap(y, self.unit_y, self.inv_y),
         )
+    }
+
+    /// Both coordinates snapped as one [`Snapped`] record, noting whether either was
+    /// rounded.
+    #[inline]
+    pub(crate) fn snap_noting(&self, x: f64, y: f64) -> Snapped {
+        let (gx, ok_x, exact_x) = snap_noting(x, self.unit_x, self.inv_x);
+        let (gy, ok_y, exact_y) = snap_noting(y, self.unit_y, self.inv_y);
+        Snapped {
+            point: Point { x: gx, y: gy },
+            on_grid: ok_x & ok_y,
+            exact: exact_x & exact_y,
+        }
     }
 
     /// The `f64` coordinates of grid point `p`: the nearest `f64` to `p · unit`, exact for

@@ -91,9 +91,7 @@ pub use intervals::IntervalList;
 pub use layout::{MultiPolygon, RingsView};
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
-use overlay::{
-    max_abs, overlay_grid_many, to_grid, to_valid_multipolygon, union_all_grid, GridOperand,
-};
+use overlay::{max_abs, overlay_grid_many, to_grid, union_all_grid, GridOperand, Originals};
 use std::str::FromStr;
 
 /// The four boolean operations.
@@ -317,7 +315,20 @@ pub fn boolean_many(
     }
     let grid = grid_for(&operands, options)?;
     let (grid_ops, degenerate) = on_grid(&operands, &grid)?;
-    overlay_outputs(ops, grid_ops, &grid, &degenerate)
+    let originals = originals_of(&operands, &grid_ops, &grid, options);
+    overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
+}
+
+/// The input vertices the answer gives back as sent (see `overlay::originals`): none
+/// under a caller's grid, whose answer is snapped to it by request.
+fn originals_of(
+    operands: &[Operand<'_>],
+    grid_ops: &[GridOperand],
+    grid: &Grid,
+    options: &Options,
+) -> Originals {
+    let rounded = options.grid_size.is_none() && grid_ops.iter().any(|o| o.rounded);
+    Originals::of(operands, grid, rounded)
 }
 
 /// Each group's polygons (see [`focus::groups`]) as operands of their own, given to
@@ -412,6 +423,7 @@ fn focused_intersection(
     });
     let grid = grid_for(&focused, &Options::default())?;
     let (grid_ops, degenerate) = on_grid(&focused, &grid)?;
+    let originals = originals_of(&focused, &grid_ops, &grid, &Options::default());
     let whole = grid_for(operands, &Options::default())?;
     let mut really = Vec::new();
     for here in degenerate {
@@ -434,7 +446,7 @@ fn focused_intersection(
         }
         really.push(here);
     }
-    overlay_outputs(ops, grid_ops, &grid, &really)
+    overlay_outputs(ops, grid_ops, &grid, &really, &originals)
 }
 
 /// The operations asked for on two operands on `grid`, as outputs.
@@ -443,6 +455,7 @@ fn overlay_outputs(
     grid_ops: Vec<GridOperand>,
     grid: &Grid,
     degenerate: &[Location],
+    originals: &Originals,
 ) -> Result<Vec<Output>> {
     let [a, b]: [GridOperand; 2] = grid_ops
         .try_into()
@@ -452,7 +465,7 @@ fn overlay_outputs(
         .iter()
         .map(|polys| {
             Ok(Output {
-                polygons: to_valid_multipolygon(polys, grid)?,
+                polygons: originals.restore(polys, grid)?,
                 grid_unit: grid.unit(),
                 degenerate: degenerate.to_vec(),
             })
@@ -486,9 +499,10 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
     }
     let grid = grid_for(operands, options)?;
     let (ops, degenerate) = on_grid(operands, &grid)?;
+    let originals = originals_of(operands, &ops, &grid, options);
     let polys = union_all_grid(ops)?;
     Ok(Output {
-        polygons: to_valid_multipolygon(&polys, &grid)?,
+        polygons: originals.restore(&polys, &grid)?,
         grid_unit: grid.unit(),
         degenerate,
     })

@@ -6,14 +6,17 @@
 //! as given (entangled polygons with holes, rings that cross themselves) by their own
 //! region, [`pipeline`] runs orientation fixing, the noder, classification, selection
 //! and assembly, and [`output`] brings the grid polygons back to the flat `f64` layout,
-//! valid in `f64`. The grid polygons every step hands on are the kernel's own answer:
+//! valid in `f64`, where [`originals`] gives input vertices the grid rounded back as
+//! sent, checked by [`nearby`]. The grid polygons every step hands on are the kernel's own answer:
 //! simple rings in the orientation convention, holes nested in their shells.
 
+mod nearby;
 mod normalize;
 mod operand;
+mod originals;
 mod output;
 mod pipeline;
 
 pub(crate) use operand::{max_abs, show, to_grid, GridOperand};
-pub(crate) use output::to_valid_multipolygon;
+pub(crate) use originals::Originals;
 pub(crate) use pipeline::{overlay_grid_many, union_all_grid};

@@ -31,6 +31,8 @@ pub(crate) struct GridOperand {
     pub fill: Option<FillRule>,
     /// Produced by the kernel: simple rings, fixed orientation, polygon structure.
     pub valid: bool,
+    /// Some input coordinate was not a grid value and was rounded onto the grid.
+    pub rounded: bool,
 }
 
 impl GridOperand {
@@ -52,6 +54,7 @@ impl GridOperand {
             rings,
             fill: None,
             valid: true,
+            rounded: false,
         }
     }
 }
@@ -92,6 +95,7 @@ pub(crate) fn to_grid(
     let mut rings = Vec::new();
     let mut degenerate = Vec::new();
     let mut empty_shell: Option<usize> = None;
+    let mut exact = true;
     for (polygon, ring, coords) in view.rings(operand)? {
         let here = Location::ring(operand, polygon, ring);
         // One branch-free pass (every coordinate snapped, validity gathered), then the
@@ -101,9 +105,10 @@ pub(crate) fn to_grid(
         let mut pts: Vec<Point> = coords
             .iter()
             .map(|&[x, y]| {
-                let ((gx, ok_x), (gy, ok_y)) = grid.snap(x, y);
-                ok &= ok_x & ok_y;
-                Point { x: gx, y: gy }
+                let snapped = grid.snap_noting(x, y);
+                ok &= snapped.on_grid;
+                exact &= snapped.exact;
+                snapped.point
             })
             .collect();
         if !ok {
@@ -137,6 +142,7 @@ pub(crate) fn to_grid(
             rings,
             fill,
             valid: false,
+            rounded: !exact,
         },
         degenerate,
     ))

@@ -19,7 +19,7 @@
 //! Every problem is reported, in polygon and ring order; [`validate_with`] can stop at a
 //! number of problems and says how many more there were.
 
-mod exact;
+pub(crate) mod exact;
 mod meetings;
 mod rings;
 #[cfg(test)]

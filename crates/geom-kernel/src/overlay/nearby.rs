@@ -1,0 +1,312 @@
+//! The local check of restored vertices: which of them must keep their grid values.
+//!
+//! The grid answer is valid, and its `f64` image (an exact affine image of the grid) is
+//! too. Restoring input vertices moves some vertices by at most half a unit per axis.
+//! Whether the answer stays valid depends on how its edges meet: every relation the
+//! validator reads — whether two edges cross or touch, on which side of an edge a vertex
+//! lies, which way a ring turns at a vertex — is a function of orientation signs (and,
+//! for collinear points, of whether a point lies in a segment's box) of edge endpoints
+//! against edges. An edge with no restored endpoint did not move; two edges whose grid
+//! boxes are more than a unit apart cannot come to meet, nor can a vertex come to cross
+//! the edge of the other, in any state between the two (each moves under half a unit).
+//! So the check is: for every pair of an edge incident to a restored vertex and an edge
+//! whose box lies within a unit of it, every sign of the grid answer holds for the
+//! restored points too. Where one does not, the restored vertices of that test (the
+//! point, or the edge's ends) go back to their grid values — all occurrences of their
+//! grid point alike — and the pairs are checked again, until every sign holds. When all
+//! signs of all near pairs are those of the grid answer, the restored answer meets
+//! itself exactly as the grid answer does, so it is valid.
+//!
+//! The cost is a box query per answer edge against the moved edges (sorted by their
+//! box's left side), plus the near pairs, each a handful of exact orientation tests
+//! (Shewchuk's, [`crate::validate`]'s exact predicates); nothing of it runs when no
+//! vertex was restored.
+
+use std::cmp::Ordering;
+
+use crate::grid::Point;
+use crate::predicates;
+use crate::validate::exact::{self, Scale, P};
+
+/// Rounds of "send the blamed vertices back" before the whole answer goes back to its
+/// grid values (each round sends at least one back; a round fixes a whole spot).
+const ROUNDS: usize = 16;
+
+/// Moved edges beyond this many are split: the widest go to a short list every answer
+/// edge is tested against, so that one long edge does not widen every box query.
+const WIDE: usize = 32;
+
+/// An edge's box on the grid.
+#[derive(Debug, Clone, Copy)]
+struct GridBox {
+    x0: i64,
+    y0: i64,
+    x1: i64,
+    y1: i64,
+}
+
+impl GridBox {
+    fn of(p: Point, q: Point) -> GridBox {
+        GridBox {
+            x0: p.x.min(q.x),
+            y0: p.y.min(q.y),
+            x1: p.x.max(q.x),
+            y1: p.y.max(q.y),
+        }
+    }
+
+    /// Grown by `d` on every side.
+    fn grown(self, d: i64) -> GridBox {
+        GridBox {
+            x0: self.x0 - d,
+            y0: self.y0 - d,
+            x1: self.x1 + d,
+            y1: self.y1 + d,
+        }
+    }
+
+    fn meets(&self, o: &GridBox) -> bool {
+        self.x0 <= o.x1 && o.x0 <= self.x1 && self.y0 <= o.y1 && o.y0 <= self.y1
+    }
+}
+
+/// A moved edge: its start vertex (the flat index; the edge runs to the next vertex of
+/// its ring) and its box grown by a unit.
+#[derive(Debug, Clone, Copy)]
+struct MovedEdge {
+    start: usize,
+    near: GridBox,
+}
+
+/// The rings' edges: the next and previous vertex of each flat vertex index.
+struct Rings<'a> {
+    ring_offsets: &'a [i64],
+}
+
+impl Rings<'_> {
+    fn ring(&self, i: usize) -> (usize, usize) {
+        let r = self.ring_offsets.partition_point(|&o| o as usize <= i) - 1;
+        (
+            self.ring_offsets[r] as usize,
+            self.ring_offsets[r + 1] as usize,
+        )
+    }
+
+    fn next(&self, i: usize) -> usize {
+        let (s, e) = self.ring(i);
+        if i + 1 < e {
+            i + 1
+        } else {
+            s
+        }
+    }
+
+    fn prev(&self, i: usize) -> usize {
+        let (s, e) = self.ring(i);
+        if i > s {
+            i - 1
+        } else {
+            e - 1
+        }
+    }
+}
+
+/// The grid points of the restored vertices that must go back to their grid values,
+/// sorted; `None` when the whole answer must (the rounds ran out, or the coordinates
+/// span more than the exact predicates cover).
+///
+/// `points` are the answer's grid points, `image` their `f64` values, `restored` the
+/// same with the originals put in at the flat indices `moved`.
+///
+/// For example (crate-private, so run as the unit test below rather than as a doctest):
+///
+/// ```text
+/// // a triangle whose third vertex is restored a fraction of a unit: nothing goes back
+/// let back = reverted_points(&[0, 3], &points, &image, &restored, &[2]);
+/// assert_eq!(back, Some(vec![]));
+/// ```
+pub(crate) fn reverted_points(
+    ring_offsets: &[i64],
+    points: &[Point],
+    image: &[[f64; 2]],
+    restored: &[[f64; 2]],
+    moved: &[usize],
+) -> Option<Vec<Point>> {
+    let rings = Rings { ring_offsets };
+    let pairs = near_pairs(&rings, points, moved);
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for v in restored
+        .iter()
+        .chain(moved.iter().map(|&i| &image[i]))
+        .flatten()
+    {
+        let a = v.abs();
+        if a != 0.0 {
+            lo = lo.min(a);
+            hi = hi.max(a);
+        }
+    }
+    let scale = Scale::fit(lo.min(hi), hi)?;
+    let mut current: Vec<P> = restored.iter().map(|&p| scale.apply(p)).collect();
+    let mut is_moved = vec![false; points.len()];
+    for &i in moved {
+        is_moved[i] = true;
+    }
+    // The moved vertices by grid point: a point goes back at all its occurrences.
+    let mut by_point: Vec<(Point, usize)> = moved.iter().map(|&i| (points[i], i)).collect();
+    by_point.sort_unstable();
+    let mut back: Vec<Point> = Vec::new();
+    for _ in 0..ROUNDS {
+        let mut blamed = Vec::new();
+        for quad in &pairs {
+            if quad.iter().any(|&i| is_moved[i]) {
+                blame(quad, points, &current, &is_moved, &mut blamed);
+            }
+        }
+        if blamed.is_empty() {
+            back.sort_unstable();
+            return Some(back);
+        }
+        blamed.sort_unstable();
+        blamed.dedup();
+        for p in blamed {
+            let from = by_point.partition_point(|&(q, _)| q < p);
+            for &(_, i) in by_point[from..].iter().take_while(|&&(q, _)| q == p) {
+                is_moved[i] = false;
+                current[i] = scale.apply(image[i]);
+            }
+            back.push(p);
+        }
+    }
+    None
+}
+
+/// The pairs of an edge with a moved endpoint and an edge whose box is within a unit of
+/// it, as the flat indices `[a, b, c, d]` of the edges `a → b` and `c → d`, each pair
+/// once.
+fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Vec<[usize; 4]> {
+    let mut starts: Vec<usize> = moved.iter().flat_map(|&i| [rings.prev(i), i]).collect();
+    starts.sort_unstable();
+    starts.dedup();
+    let mut edges: Vec<MovedEdge> = starts
+        .iter()
+        .map(|&s| MovedEdge {
+            start: s,
+            near: GridBox::of(points[s], points[rings.next(s)]).grown(1),
+        })
+        .collect();
+    let width = |e: &MovedEdge| e.near.x1 - e.near.x0;
+    let mut wide = Vec::new();
+    if edges.len() > 2 * WIDE {
+        let k = edges.len() - WIDE;
+        edges.select_nth_unstable_by_key(k, width);
+        wide = edges.split_off(k);
+    }
+    edges.sort_unstable_by_key(|e| e.near.x0);
+    let widest = edges.iter().map(width).max().unwrap_or(0);
+    let mut pairs = Vec::new();
+    let mut note = |e: &MovedEdge, f: usize, fb: &GridBox| {
+        if e.start != f && e.near.meets(fb) {
+            let (s, t) = (e.start.min(f), e.start.max(f));
+            pairs.push([s, rings.next(s), t, rings.next(t)]);
+        }
+    };
+    for r in rings.ring_offsets.windows(2) {
+        let (s, e) = (r[0] as usize, r[1] as usize);
+        for f in s..e {
+            let g = if f + 1 < e { f + 1 } else { s };
+            let fb = GridBox::of(points[f], points[g]);
+            let from = edges.partition_point(|m| m.near.x0 < fb.x0 - widest);
+            let to = edges.partition_point(|m| m.near.x0 <= fb.x1);
+            for m in edges.get(from..to).unwrap_or(&[]) {
+                note(m, f, &fb);
+            }
+            for m in &wide {
+                note(m, f, &fb);
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
+/// Whether `p` lies in the closed box of `a` and `b`, on the grid.
+fn in_grid_box(a: Point, b: Point, p: Point) -> bool {
+    a.x.min(b.x) <= p.x && p.x <= a.x.max(b.x) && a.y.min(b.y) <= p.y && p.y <= a.y.max(b.y)
+}
+
+/// Pushes onto `blamed` the grid points of the moved vertices of every test of the pair
+/// `quad` whose sign differs between the grid answer and the current points: each end of
+/// either edge against the line of the other (an end shared by grid point is the same
+/// point in both, and its tests are read through the other end), with the box test for
+/// collinear ones.
+fn blame(
+    quad: &[usize; 4],
+    points: &[Point],
+    current: &[P],
+    is_moved: &[bool],
+    blamed: &mut Vec<Point>,
+) {
+    const TESTS: [[usize; 3]; 4] = [[0, 1, 2], [0, 1, 3], [2, 3, 0], [2, 3, 1]];
+    for [l0, l1, q] in TESTS {
+        let [i0, i1, iq] = [quad[l0], quad[l1], quad[q]];
+        let (g0, g1, gq) = (points[i0], points[i1], points[iq]);
+        if gq == g0 || gq == g1 {
+            continue;
+        }
+        let on_grid = predicates::orient(g0, g1, gq);
+        let (c0, c1, cq) = (current[i0], current[i1], current[iq]);
+        let same = exact::orient(c0, c1, cq) == on_grid
+            && (on_grid != Ordering::Equal || in_grid_box(g0, g1, gq) == exact::in_box(c0, c1, cq));
+        if !same {
+            blamed.extend(
+                [i0, i1, iq]
+                    .iter()
+                    .filter(|&&i| is_moved[i])
+                    .map(|&i| points[i]),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_vertex_restored_within_its_cell_changes_nothing() {
+        // A triangle on a grid of unit 1 whose third vertex comes back a quarter unit off.
+        let points = [
+            Point { x: 0, y: 0 },
+            Point { x: 8, y: 0 },
+            Point { x: 4, y: 6 },
+        ];
+        let image = [[0.0, 0.0], [8.0, 0.0], [4.0, 6.0]];
+        let restored = [[0.0, 0.0], [8.0, 0.0], [4.25, 5.75]];
+        let back = reverted_points(&[0, 3], &points, &image, &restored, &[2]);
+        assert_eq!(back, Some(vec![]));
+    }
+
+    #[test]
+    fn a_vertex_restored_across_an_edge_goes_back_alone() {
+        // A square with a triangular hole whose vertex (2, 0) touches the shell's
+        // bottom edge on the grid and comes back a quarter unit below it; the hole's
+        // other restored vertex stays restored.
+        let points = [
+            Point { x: 0, y: 0 },
+            Point { x: 8, y: 0 },
+            Point { x: 8, y: 8 },
+            Point { x: 0, y: 8 },
+            Point { x: 2, y: 0 },
+            Point { x: 3, y: 4 },
+            Point { x: 5, y: 3 },
+        ];
+        let image: Vec<[f64; 2]> = points.iter().map(|p| [p.x as f64, p.y as f64]).collect();
+        let mut restored = image.clone();
+        restored[4] = [2.0, -0.25];
+        restored[5] = [3.25, 4.0];
+        let back = reverted_points(&[0, 4, 7], &points, &image, &restored, &[4, 5]);
+        assert_eq!(back, Some(vec![Point { x: 2, y: 0 }]));
+    }
+}

@@ -1,0 +1,301 @@
+//! Input vertices given back as the caller sent them.
+//!
+//! The fitted grid converts a coordinate exactly when it is a multiple of the axis unit
+//! (every coordinate within `2^-7` of its axis maximum is, see [`crate::grid`]); a finer
+//! one (0.123456789 beside 180, 0.1 beside 1e6) is rounded to the nearest grid point,
+//! and the answer would give it back moved by up to half a unit although no crossing
+//! touched it. So, when some input coordinate was rounded, the grid points of the input
+//! vertices remember their original `f64` point, and the answer's vertices at those grid
+//! points get it back (all of a grid point's occurrences alike, so rings that touch
+//! there still touch).
+//!
+//! The restored answer is a different set of `f64` points than the grid answer, whose
+//! validity the kernel guarantees: a restored vertex may land on the other side of an
+//! edge it was a fraction of a unit from. Each restored vertex moved by at most half a
+//! unit per axis, so only the edges incident to one can change any relation, and only
+//! with edges within a unit of them: [`super::nearby`] checks exactly those pairs and
+//! sends the vertices of a pair whose relation changed back to their grid values.
+//!
+//! Where every coordinate is exact on the grid (the usual case) nothing is kept and
+//! nothing is checked: grid conversion notes the rounding as it snaps
+//! ([`super::GridOperand::rounded`]), and nothing else runs.
+
+use super::nearby::reverted_points;
+use super::output::to_valid_multipolygon;
+use crate::assemble::GridPolygons;
+use crate::error::Result;
+use crate::grid::{Grid, Point};
+use crate::layout::MultiPolygon;
+use crate::Operand;
+
+/// The original point of the input vertices at one grid point.
+#[derive(Debug, Clone, Copy)]
+struct Original {
+    point: Point,
+    xy: [f64; 2],
+}
+
+/// The original `f64` points of the input vertices the grid rounded, by grid point.
+#[derive(Debug, Default)]
+pub(crate) struct Originals {
+    /// Sorted by point, one entry a point. A grid point with no single original is left
+    /// out (its grid value stays): two different input points rounded onto it, or one
+    /// did and another input vertex is exactly there.
+    by_point: Vec<Original>,
+}
+
+impl Originals {
+    /// What the answer of `operands` on `grid` must give back; empty unless `rounded`
+    /// (some coordinate was not a grid value: [`super::GridOperand::rounded`]). Call
+    /// after the operands converted without error, on a fitted (power-of-two) grid: a
+    /// caller's `grid_size` snaps the answer to that grid by request.
+    pub(crate) fn of(operands: &[Operand<'_>], grid: &Grid, rounded: bool) -> Originals {
+        if !rounded {
+            return Originals::default();
+        }
+        let mut rounded_points = Vec::new();
+        let mut exact_points = Vec::new();
+        for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
+            let snapped = grid.snap_noting(x, y);
+            if snapped.exact {
+                exact_points.push(snapped.point);
+            } else if snapped.on_grid {
+                rounded_points.push(Original {
+                    point: snapped.point,
+                    xy: [x, y],
+                });
+            }
+        }
+        exact_points.sort_unstable();
+        exact_points.dedup();
+        let bits = |o: &Original| (o.point, o.xy[0].to_bits(), o.xy[1].to_bits());
+        rounded_points.sort_unstable_by_key(bits);
+        rounded_points.dedup_by_key(|o| bits(o));
+        let mut by_point = Vec::with_capacity(rounded_points.len());
+        for run in rounded_points.chunk_by(|p, q| p.point == q.point) {
+            if run.len() == 1 && exact_points.binary_search(&run[0].point).is_err() {
+                by_point.push(run[0]);
+            }
+        }
+        Originals { by_point }
+    }
+
+    /// The original point of the input vertex at `p`, if one is kept.
+    fn get(&self, p: Point) -> Option<[f64; 2]> {
+        let k = self.by_point.binary_search_by(|o| o.point.cmp(&p)).ok()?;
+        Some(self.by_point[k].xy)
+    }
+
+    /// The answer `polys` on `grid` in `f64`, with the input vertices' original points
+    /// wherever that keeps every relation of the grid answer (see the module's text).
+    pub(crate) fn restore(&self, polys: &GridPolygons, grid: &Grid) -> Result<MultiPolygon> {
+        let image = to_valid_multipolygon(polys, grid)?;
+        // On a grid that is not a power of two the image was re-noded: its points are
+        // not the grid answer's, and there is nothing to restore.
+        if self.by_point.is_empty() || !grid.is_exact(u64::MAX) {
+            return Ok(image);
+        }
+        let points: Vec<Point> = polys.iter().flatten().flatten().copied().collect();
+        if points.len() != image.coords.len() {
+            return Ok(image);
+        }
+        let mut restored = image.coords.clone();
+        let mut moved = Vec::new();
+        for (i, &p) in points.iter().enumerate() {
+            if let Some(xy) = self.get(p) {
+                restored[i] = xy;
+                moved.push(i);
+            }
+        }
+        if moved.is_empty() {
+            return Ok(image);
+        }
+        let Some(back) = reverted_points(
+            &image.ring_offsets,
+            &points,
+            &image.coords,
+            &restored,
+            &moved,
+        ) else {
+            return Ok(image);
+        };
+        for i in moved {
+            if back.binary_search(&points[i]).is_ok() {
+                restored[i] = image.coords[i];
+            }
+        }
+        Ok(MultiPolygon {
+            coords: restored,
+            ..image
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::RingsView;
+    use crate::{boolean, union_all, validate, BoolOp, Options};
+
+    fn operand<'a>(coords: &'a [[f64; 2]], rings: &'a [i64], polygons: &'a [i64]) -> Operand<'a> {
+        Operand::new(RingsView {
+            coords,
+            ring_offsets: rings,
+            polygon_offsets: polygons,
+        })
+    }
+
+    fn view(m: &MultiPolygon) -> RingsView<'_> {
+        RingsView {
+            coords: &m.coords,
+            ring_offsets: &m.ring_offsets,
+            polygon_offsets: &m.polygon_offsets,
+        }
+    }
+
+    const EMPTY: Operand<'static> = Operand {
+        rings: RingsView {
+            coords: &[],
+            ring_offsets: &[0],
+            polygon_offsets: &[0],
+        },
+        fill: None,
+    };
+
+    #[test]
+    fn fine_coordinates_beside_large_ones_come_back_bit_for_bit() {
+        // 0.123456789 and 0.3 are finer than the unit fitted to 180 (2^-52).
+        let a = [[0.123456789, 0.3], [180.0, 0.1], [0.7, 89.9]];
+        let b = [[-10.0, 0.0], [-5.0, 0.0], [-7.0, 0.987654321]];
+        let out = boolean(
+            BoolOp::Union,
+            &operand(&a, &[0, 3], &[0, 1]),
+            &operand(&b, &[0, 3], &[0, 1]),
+            &Options::default(),
+        )
+        .unwrap();
+        let mut got = out.polygons.coords.clone();
+        let mut want = [a, b].concat();
+        got.sort_by(|p, q| p.partial_cmp(q).unwrap());
+        want.sort_by(|p, q| p.partial_cmp(q).unwrap());
+        assert_eq!(got, want);
+        let again = union_all(&[operand(&a, &[0, 3], &[0, 1])], &Options::default()).unwrap();
+        assert_eq!(again.polygons.coords.len(), 3);
+        assert!(again.polygons.coords.iter().all(|p| a.contains(p)));
+    }
+
+    #[test]
+    fn a_caller_grid_snaps_and_an_exact_input_keeps_no_map() {
+        let a = [[0.123456789, 0.3], [180.0, 0.1], [0.7, 89.9]];
+        let snapped = Options {
+            grid_size: Some(2f64.powi(-10)),
+        };
+        let out = boolean(
+            BoolOp::Union,
+            &operand(&a, &[0, 3], &[0, 1]),
+            &EMPTY,
+            &snapped,
+        );
+        assert!(!out.unwrap().polygons.coords.contains(&a[0]));
+        let grid = Grid::fitted(180.0, 89.9);
+        let ops = [operand(&a, &[0, 3], &[0, 1])];
+        // 0.7 is a multiple of the x unit 2^-52; the other two points are not.
+        assert_eq!(Originals::of(&ops, &grid, true).by_point.len(), 2);
+        assert!(Originals::of(&ops, &grid, false).by_point.is_empty());
+        let exact = [[0.5, 0.25], [180.0, 0.0], [1.0, 89.0]];
+        let ops = [operand(&exact, &[0, 3], &[0, 1])];
+        assert!(Originals::of(&ops, &grid, true).by_point.is_empty());
+    }
+
+    /// A point near `(0.1, 0.05)` just left of the line from the origin to `(179, 89)`
+    /// in `f64`, whose grid point on the grid fitted to 180 is right of it.
+    pub(crate) fn across_the_line(grid: &Grid) -> [f64; 2] {
+        let scaled = |v: f64| (v * 2f64.powi(70)) as i128;
+        let b = grid.to_grid(179.0, 89.0).unwrap();
+        for k in 0..100_000 {
+            let x = 0.1 + k as f64 * 1e-12;
+            let y0 = 89.0 / 179.0 * x;
+            for step in -4i64..=4 {
+                let y = f64::from_bits((y0.to_bits() as i64 + step) as u64);
+                let left = 179 * scaled(y) - 89 * scaled(x) > 0;
+                let c = grid.to_grid(x, y).unwrap();
+                let right = i128::from(b.x) * i128::from(c.y) < i128::from(b.y) * i128::from(c.x);
+                if left && right {
+                    return [x, y];
+                }
+            }
+        }
+        panic!("no point rounds across the line");
+    }
+
+    #[test]
+    fn originals_that_would_be_invalid_fall_back_to_the_grid_where_they_break() {
+        let grid = Grid::fitted(180.0, 89.0);
+        let c = across_the_line(&grid);
+        // A hole whose vertex c pokes out of the shell by less than a unit in f64 and
+        // lies inside it on the grid; a second polygon with fine coordinates beside.
+        let coords = [
+            [0.0, 0.0],
+            [180.0, 0.0],
+            [179.0, 89.0],
+            c,
+            [1.0, 0.4],
+            [1.0, 0.1],
+            [-10.1, 0.123456789],
+            [-5.3, 0.2],
+            [-7.7, 1.1],
+        ];
+        let a = operand(&coords, &[0, 3, 6, 9], &[0, 2, 3]);
+        let out = boolean(BoolOp::Union, &a, &EMPTY, &Options::default()).unwrap();
+        assert_eq!(validate(&view(&out.polygons), true).unwrap(), vec![]);
+        let vertices = &out.polygons.coords;
+        assert!(!vertices.contains(&c), "c keeps its grid value");
+        assert!(vertices.contains(&grid.to_xy(grid.to_grid(c[0], c[1]).unwrap())));
+        for p in &coords[4..] {
+            assert!(
+                vertices.contains(p),
+                "{p:?}: the other vertices keep their originals"
+            );
+        }
+        // The originals themselves are not a valid answer.
+        let hole_out = RingsView {
+            coords: &coords[..6],
+            ring_offsets: &[0, 3, 6],
+            polygon_offsets: &[0, 2],
+        };
+        assert!(!validate(&hole_out, false).unwrap().is_empty());
+    }
+
+    #[test]
+    fn two_originals_on_one_grid_point_keep_the_grid_value() {
+        let grid = Grid::fitted(180.0, 90.0);
+        let p = [0.1, 0.3];
+        let q = [f64::from_bits(0.1f64.to_bits() + 1), 0.3];
+        assert_eq!(grid.to_grid(p[0], p[1]), grid.to_grid(q[0], q[1]));
+        let coords = [
+            p,
+            [180.0, 0.0],
+            [0.5, 90.0],
+            q,
+            [-180.0, 0.0],
+            [-0.5, -90.0],
+            [0.2, -0.0],
+            [-170.0, 0.0],
+            [-171.0, -1.0],
+        ];
+        let ops = [operand(&coords, &[0, 3, 6, 9], &[0, 1, 2, 3])];
+        let originals = Originals::of(&ops, &grid, true);
+        assert_eq!(originals.get(grid.to_grid(p[0], p[1]).unwrap()), None);
+        // -0.0 goes back as +0.0 from the grid: it is kept, unless an exact vertex is
+        // at its grid point ((-170, 0) is not; (0.2, -0.0) is its own).
+        assert_eq!(
+            originals.get(grid.to_grid(0.2, 0.0).unwrap()),
+            Some([0.2, -0.0])
+        );
+        assert_eq!(
+            originals.by_point.len(),
+            1,
+            "only the rounded points are kept"
+        );
+    }
+}
