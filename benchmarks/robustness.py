@@ -104,6 +104,37 @@ class Tally:
 
 
 # The validator's part (its figure is `python -m tests.validity_cases`'s output).
+ORIGINALS_SECTION = [
+    "- Vertices finer than the grid unit (an ulp below it: 0.1 beside 1e6, 0.123456789 "
+    "beside 180) are computed on the grid and given back as the caller sent them "
+    "(`overlay/originals.rs`): an answer vertex at the grid point of an input vertex is "
+    "that vertex bit for bit. `tests/test_originals.py` checks it as hypothesis "
+    "properties on arbitrary floats in [-1, 1]^2 beside a triangle reaching (180, 89), "
+    "with every answer judged by geom's validator and shapely: `union(A, A)` is A, the "
+    "input vertices no crossing touches come back in every operation, and "
+    "`union(result, result)` and `union(result, empty)` are `result`. The check is local "
+    "(`overlay/nearby.rs`): a restored vertex moved by at most half a unit per axis, so "
+    "only an edge incident to one, against an edge whose box is within a unit of it, can "
+    "change a relation; every orientation sign of such a pair must be the grid answer's, "
+    "and only the vertices of a test whose sign changed (a vertex a fraction of a unit "
+    "across an edge it nearly touched) keep their grid values. Exact inputs pay nothing: "
+    "grid conversion notes rounding as it snaps, and nothing is kept or checked. Under a "
+    "caller's `grid_size` the answer is snapped to that grid, as asked. The cost where "
+    "it fires is in `benchmarks/notes.md` (`python -m benchmarks.originals_cost`).",
+    "- `union(R, part)` is `R` when every vertex of `R` is an input vertex. Where "
+    "`R = A u B` has a rounded crossing it cannot be, on this noder: the crossing x of an "
+    "edge e of A with an edge f of B is not a float64 point, so R's vertex x' is x "
+    "rounded, R's boundary runs from e's start to x' off e by under a unit, and A is not "
+    "inside R exactly; the exact union of R and A is R plus a sliver under a unit wide "
+    "along e. The noder cuts e where it crosses R's edge from x' along f, rounds that "
+    "crossing to a grid point beside x', and the answer is R with x' moved by a unit or "
+    "so (in 197 of 600 unions of random triangles in [-1, 1]^2 with one of their "
+    "operands). It would hold with snap rounding whose hot pixels are every vertex, not "
+    "only rounded crossings (Hobby's scheme): e passes through the cell of x', so it "
+    "would be cut at x' and coincide with R's edges there; that changes the noder for "
+    "every input whose edges pass near another operand's vertices, and is not built.",
+]
+
 VALIDATOR_SECTION = [
     "## Validator",
     "",
@@ -736,12 +767,9 @@ def write_report(args: argparse.Namespace) -> str:
         "2^-60 of it): the splice that would clip the operands to a box around the small "
         "feature and put the huge operand's own boundary back beyond it is not built. An "
         "edge with both ends far beyond the box is cut in float64, so it is placed only "
-        "as well as its far ends' ulps allow. Vertices finer than the grid unit (an ulp "
-        "below it) are still rounded onto the grid: the answer's vertices are input "
-        "vertices bit for bit only where the input is exact on the grid (within 2^-7 of "
-        "the largest coordinate, or dyadic), and `union(result, part)` is `result` only "
-        "where `result` has no rounded crossing (a rounded one leaves `part` poking out "
-        "by a sliver under a unit wide).",
+        "as well as its far ends' ulps allow.",
+        "",
+        *ORIGINALS_SECTION,
         "",
         *VALIDATOR_SECTION,
         "## Fuzzing",

@@ -161,3 +161,28 @@ def test_originals_that_would_be_invalid_fall_back_to_grid_values() -> None:
     got = _vertices(result)
     assert tuple(c) not in got
     assert {tuple(p) for p in beside + shell} <= got
+
+
+def _geojson(shape: geom.Shape) -> dict:
+    return {"type": "MultiPolygon", "coordinates": shape.__geo_interface__["coordinates"]}
+
+
+@SETTINGS
+@given(fine_rings(), fine_rings(), st.sampled_from(OPS))
+def test_an_operand_that_changes_nothing_gives_fine_coordinates_back(
+    ring_a: list[list[float]], ring_b: list[list[float]], op: str
+) -> None:
+    # union(result, part) for a part of result is result, coordinate for coordinate, with
+    # the fine coordinates it gave back: result itself and, for a union whose every
+    # vertex is an input vertex (no crossing rounded), its operands. Polygons are
+    # compared in any order: result's parts may be box-apart groups computed apart
+    a, b = _operand(ring_a, far=True), _operand(ring_b, far=False)
+    result = getattr(geom, op)(a, b)
+    parts = [_geojson(result), EMPTY]
+    inputs = {(x, y) for x, y in ring_a + ring_b + FAR}
+    if op == "union" and _vertices(result) <= inputs:
+        parts += [a, b]
+    for part in parts:
+        again = geom.union(_geojson(result), part)
+        _valid(again)
+        assert _normal(again.polygons) == _normal(result.polygons), (_case(a, b), op)

@@ -37,8 +37,9 @@ pub(crate) struct Snapped {
     pub point: Point,
     /// Within the grid's capacity (false beyond it, or for a non-finite coordinate).
     pub on_grid: bool,
-    /// Both coordinates were grid values already: nothing was rounded.
-    pub exact: bool,
+    /// The bits of both fractions rounded off, or'd: zero when both coordinates were
+    /// grid values already (see [`snap_noting`]), a cheap test for a whole pass.
+    pub rounded: u64,
 }
 
 /// A point on the grid. Ordered lexicographically by `(x, y)`: the sweep order.
@@ -147,11 +148,11 @@ pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
     (r, ok)
 }
 
-/// [`snap`], and whether `v` was on the grid already (no rounding: the quotient was an
-/// integer, and not one that underflowed to zero, nor `-0.0`). On a power-of-two grid
-/// that is exactly when the grid point goes back to `v` bit for bit.
+/// [`snap`], and the bits of the fraction rounded off: zero when `v` was a grid value
+/// already (for `-0.0` they are the sign bit: it goes back as `+0.0`). Only a nonzero
+/// coordinate whose quotient underflows to zero (a span over `2^1075`) also reads zero.
 #[inline]
-pub(crate) fn snap_noting(v: f64, unit: f64, inv: f64) -> (i64, bool, bool) {
+pub(crate) fn snap_noting(v: f64, unit: f64, inv: f64) -> (i64, bool, u64) {
     let g = if inv != 0.0 { v * inv } else { v / unit };
     let t = g as i64;
     let frac = g - t as f64;
@@ -159,9 +160,7 @@ pub(crate) fn snap_noting(v: f64, unit: f64, inv: f64) -> (i64, bool, bool) {
     let r = t
         .wrapping_add(i64::from(frac >= 0.5))
         .wrapping_sub(i64::from(frac <= -0.5));
-    // `-0.0` and a nonzero `v` whose quotient underflowed both come back as `+0.0`.
-    let exact = (frac == 0.0) & ((g == 0.0) == (v.to_bits() == 0));
-    (r, g.abs() <= MAX_COORD as f64, exact)
+    (r, g.abs() <= MAX_COORD as f64, frac.to_bits())
 }
 
 /// The integer `s >= 2` whose inverse rounds to `size` (`size` = 0.1, 0.05, 1e-6 ...),
@@ -281,17 +280,25 @@ impl Grid {
         )
     }
 
-    /// Both coordinates snapped as one [`Snapped`] record, noting whether either was
-    /// rounded.
+    /// Both coordinates snapped as one [`Snapped`] record, noting what was rounded off.
     #[inline]
     pub(crate) fn snap_noting(&self, x: f64, y: f64) -> Snapped {
-        let (gx, ok_x, exact_x) = snap_noting(x, self.unit_x, self.inv_x);
-        let (gy, ok_y, exact_y) = snap_noting(y, self.unit_y, self.inv_y);
+        let (gx, ok_x, fraction_x) = snap_noting(x, self.unit_x, self.inv_x);
+        let (gy, ok_y, fraction_y) = snap_noting(y, self.unit_y, self.inv_y);
         Snapped {
             point: Point { x: gx, y: gy },
             on_grid: ok_x & ok_y,
-            exact: exact_x & exact_y,
+            rounded: fraction_x | fraction_y,
         }
+    }
+
+    /// Whether `(x, y)` comes back from the grid bit for bit (with [`Grid::to_xy`]).
+    #[inline]
+    pub(crate) fn keeps(&self, x: f64, y: f64) -> bool {
+        self.to_grid(x, y).is_some_and(|p| {
+            let [gx, gy] = self.to_xy(p);
+            gx.to_bits() == x.to_bits() && gy.to_bits() == y.to_bits()
+        })
     }
 
     /// The `f64` coordinates of grid point `p`: the nearest `f64` to `p · unit`, exact for

@@ -134,24 +134,25 @@ pub(crate) fn reverted_points(
 ) -> Option<Vec<Point>> {
     let rings = Rings { ring_offsets };
     let pairs = near_pairs(&rings, points, moved);
-    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-    for v in restored
-        .iter()
-        .chain(moved.iter().map(|&i| &image[i]))
-        .flatten()
-    {
-        let a = v.abs();
-        if a != 0.0 {
-            lo = lo.min(a);
-            hi = hi.max(a);
-        }
-    }
-    let scale = Scale::fit(lo.min(hi), hi)?;
-    let mut current: Vec<P> = restored.iter().map(|&p| scale.apply(p)).collect();
     let mut is_moved = vec![false; points.len()];
     for &i in moved {
         is_moved[i] = true;
     }
+    // One scale for every point a test reads (the pairs' ends, restored or not).
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for &i in pairs.iter().flatten() {
+        for v in restored[i].iter().chain(&image[i]) {
+            let a = v.abs();
+            if a != 0.0 {
+                lo = lo.min(a);
+                hi = hi.max(a);
+            }
+        }
+    }
+    let scale = Scale::fit(lo.min(hi), hi)?;
+    let current = |i: usize, is_moved: &[bool]| {
+        scale.apply(if is_moved[i] { restored[i] } else { image[i] })
+    };
     // The moved vertices by grid point: a point goes back at all its occurrences.
     let mut by_point: Vec<(Point, usize)> = moved.iter().map(|&i| (points[i], i)).collect();
     by_point.sort_unstable();
@@ -160,7 +161,8 @@ pub(crate) fn reverted_points(
         let mut blamed = Vec::new();
         for quad in &pairs {
             if quad.iter().any(|&i| is_moved[i]) {
-                blame(quad, points, &current, &is_moved, &mut blamed);
+                let at = quad.map(|i| current(i, &is_moved));
+                blame(quad, points, &at, &is_moved, &mut blamed);
             }
         }
         if blamed.is_empty() {
@@ -173,7 +175,6 @@ pub(crate) fn reverted_points(
             let from = by_point.partition_point(|&(q, _)| q < p);
             for &(_, i) in by_point[from..].iter().take_while(|&&(q, _)| q == p) {
                 is_moved[i] = false;
-                current[i] = scale.apply(image[i]);
             }
             back.push(p);
         }
@@ -204,6 +205,16 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Vec<[usiz
     }
     edges.sort_unstable_by_key(|e| e.near.x0);
     let widest = edges.iter().map(width).max().unwrap_or(0);
+    // Most answer edges are far from every moved one: one box test each sends them on.
+    let around = |list: &[MovedEdge]| {
+        list.iter().map(|e| e.near).reduce(|a, b| GridBox {
+            x0: a.x0.min(b.x0),
+            y0: a.y0.min(b.y0),
+            x1: a.x1.max(b.x1),
+            y1: a.y1.max(b.y1),
+        })
+    };
+    let (all_narrow, all_wide) = (around(&edges), around(&wide));
     let mut pairs = Vec::new();
     let mut note = |e: &MovedEdge, f: usize, fb: &GridBox| {
         if e.start != f && e.near.meets(fb) {
@@ -216,13 +227,17 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Vec<[usiz
         for f in s..e {
             let g = if f + 1 < e { f + 1 } else { s };
             let fb = GridBox::of(points[f], points[g]);
-            let from = edges.partition_point(|m| m.near.x0 < fb.x0 - widest);
-            let to = edges.partition_point(|m| m.near.x0 <= fb.x1);
-            for m in edges.get(from..to).unwrap_or(&[]) {
-                note(m, f, &fb);
+            if all_narrow.is_some_and(|b| b.meets(&fb)) {
+                let from = edges.partition_point(|m| m.near.x0 < fb.x0 - widest);
+                let to = edges.partition_point(|m| m.near.x0 <= fb.x1);
+                for m in edges.get(from..to).unwrap_or(&[]) {
+                    note(m, f, &fb);
+                }
             }
-            for m in &wide {
-                note(m, f, &fb);
+            if all_wide.is_some_and(|b| b.meets(&fb)) {
+                for m in &wide {
+                    note(m, f, &fb);
+                }
             }
         }
     }
@@ -237,14 +252,15 @@ fn in_grid_box(a: Point, b: Point, p: Point) -> bool {
 }
 
 /// Pushes onto `blamed` the grid points of the moved vertices of every test of the pair
-/// `quad` whose sign differs between the grid answer and the current points: each end of
+/// `quad` whose sign differs between the grid answer and the current points `at` (scaled,
+/// in the quad's order): each end of
 /// either edge against the line of the other (an end shared by grid point is the same
 /// point in both, and its tests are read through the other end), with the box test for
 /// collinear ones.
 fn blame(
     quad: &[usize; 4],
     points: &[Point],
-    current: &[P],
+    at: &[P; 4],
     is_moved: &[bool],
     blamed: &mut Vec<Point>,
 ) {
@@ -256,7 +272,7 @@ fn blame(
             continue;
         }
         let on_grid = predicates::orient(g0, g1, gq);
-        let (c0, c1, cq) = (current[i0], current[i1], current[iq]);
+        let (c0, c1, cq) = (at[l0], at[l1], at[q]);
         let same = exact::orient(c0, c1, cq) == on_grid
             && (on_grid != Ordering::Equal || in_grid_box(g0, g1, gq) == exact::in_box(c0, c1, cq));
         if !same {

@@ -95,7 +95,7 @@ pub(crate) fn to_grid(
     let mut rings = Vec::new();
     let mut degenerate = Vec::new();
     let mut empty_shell: Option<usize> = None;
-    let mut exact = true;
+    let mut rounded = 0u64;
     for (polygon, ring, coords) in view.rings(operand)? {
         let here = Location::ring(operand, polygon, ring);
         // One branch-free pass (every coordinate snapped, validity gathered), then the
@@ -107,7 +107,7 @@ pub(crate) fn to_grid(
             .map(|&[x, y]| {
                 let snapped = grid.snap_noting(x, y);
                 ok &= snapped.on_grid;
-                exact &= snapped.exact;
+                rounded |= snapped.rounded;
                 snapped.point
             })
             .collect();
@@ -142,7 +142,7 @@ pub(crate) fn to_grid(
             rings,
             fill,
             valid: false,
-            rounded: !exact,
+            rounded: rounded != 0,
         },
         degenerate,
     ))

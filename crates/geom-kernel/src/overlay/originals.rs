@@ -28,6 +28,19 @@ use crate::grid::{Grid, Point};
 use crate::layout::MultiPolygon;
 use crate::Operand;
 
+/// A box of grid points, closed.
+#[derive(Debug, Clone, Copy)]
+struct PointBox {
+    min: Point,
+    max: Point,
+}
+
+impl PointBox {
+    fn holds(&self, p: Point) -> bool {
+        self.min.x <= p.x && p.x <= self.max.x && self.min.y <= p.y && p.y <= self.max.y
+    }
+}
+
 /// The original point of the input vertices at one grid point.
 #[derive(Debug, Clone, Copy)]
 struct Original {
@@ -54,36 +67,74 @@ impl Originals {
             return Originals::default();
         }
         let mut rounded_points = Vec::new();
-        let mut exact_points = Vec::new();
         for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
-            let snapped = grid.snap_noting(x, y);
-            if snapped.exact {
-                exact_points.push(snapped.point);
-            } else if snapped.on_grid {
-                rounded_points.push(Original {
-                    point: snapped.point,
-                    xy: [x, y],
-                });
+            if let Some(point) = grid.to_grid(x, y).filter(|_| !grid.keeps(x, y)) {
+                rounded_points.push(Original { point, xy: [x, y] });
             }
         }
-        exact_points.sort_unstable();
-        exact_points.dedup();
         let bits = |o: &Original| (o.point, o.xy[0].to_bits(), o.xy[1].to_bits());
         rounded_points.sort_unstable_by_key(bits);
         rounded_points.dedup_by_key(|o| bits(o));
         let mut by_point = Vec::with_capacity(rounded_points.len());
         for run in rounded_points.chunk_by(|p, q| p.point == q.point) {
-            if run.len() == 1 && exact_points.binary_search(&run[0].point).is_err() {
+            if run.len() == 1 {
                 by_point.push(run[0]);
             }
         }
-        Originals { by_point }
+        // An exact input vertex at a kept point makes it ambiguous: the grid value is that
+        // vertex's own. Few points are kept, and most vertices are outside their box.
+        let mut originals = Originals { by_point };
+        let Some(around) = originals.around() else {
+            return originals;
+        };
+        let mut kept = vec![true; originals.by_point.len()];
+        for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
+            let Some(point) = grid.to_grid(x, y) else {
+                continue;
+            };
+            if around.holds(point) && grid.keeps(x, y) {
+                if let Ok(k) = originals.find(point) {
+                    kept[k] = false;
+                }
+            }
+        }
+        let mut k = 0;
+        originals.by_point.retain(|_| {
+            k += 1;
+            kept[k - 1]
+        });
+        originals
+    }
+
+    /// The box of the kept points, if any.
+    fn around(&self) -> Option<PointBox> {
+        let first = self.by_point.first()?.point;
+        Some(self.by_point.iter().fold(
+            PointBox {
+                min: first,
+                max: first,
+            },
+            |b, o| PointBox {
+                min: Point {
+                    x: b.min.x.min(o.point.x),
+                    y: b.min.y.min(o.point.y),
+                },
+                max: Point {
+                    x: b.max.x.max(o.point.x),
+                    y: b.max.y.max(o.point.y),
+                },
+            },
+        ))
+    }
+
+    /// Where the entry for `p` is (or would be).
+    fn find(&self, p: Point) -> std::result::Result<usize, usize> {
+        self.by_point.binary_search_by(|o| o.point.cmp(&p))
     }
 
     /// The original point of the input vertex at `p`, if one is kept.
     fn get(&self, p: Point) -> Option<[f64; 2]> {
-        let k = self.by_point.binary_search_by(|o| o.point.cmp(&p)).ok()?;
-        Some(self.by_point[k].xy)
+        Some(self.by_point[self.find(p).ok()?].xy)
     }
 
     /// The answer `polys` on `grid` in `f64`, with the input vertices' original points
@@ -95,20 +146,29 @@ impl Originals {
         if self.by_point.is_empty() || !grid.is_exact(u64::MAX) {
             return Ok(image);
         }
+        let Some(around) = self.around() else {
+            return Ok(image);
+        };
         let points: Vec<Point> = polys.iter().flatten().flatten().copied().collect();
         if points.len() != image.coords.len() {
             return Ok(image);
         }
-        let mut restored = image.coords.clone();
         let mut moved = Vec::new();
+        let mut originals = Vec::new();
         for (i, &p) in points.iter().enumerate() {
-            if let Some(xy) = self.get(p) {
-                restored[i] = xy;
-                moved.push(i);
+            if around.holds(p) {
+                if let Some(xy) = self.get(p) {
+                    moved.push(i);
+                    originals.push(xy);
+                }
             }
         }
         if moved.is_empty() {
             return Ok(image);
+        }
+        let mut restored = image.coords.clone();
+        for (&i, &xy) in moved.iter().zip(&originals) {
+            restored[i] = xy;
         }
         let Some(back) = reverted_points(
             &image.ring_offsets,
