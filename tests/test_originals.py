@@ -56,6 +56,9 @@ def fine_rings(draw: st.DrawFn) -> list[list[float]]:
     ]
     polygon = shapely.Polygon(ring)
     assume(polygon.is_valid and polygon.area > 1e-3)
+    # vertices and edges apart by far more than a grid unit (2^-52): points closer than
+    # that share a grid point or touch on the grid, and the grid answer merges them
+    assume(shapely.minimum_clearance(polygon) > 1e-9)
     assume(_clearly_turning(ring))
     # the exact validator covers magnitudes within 2^930 of each other; beyond, the
     # answer keeps its grid values (a coordinate that small beside 180 rounds to 0)

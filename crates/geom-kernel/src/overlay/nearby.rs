@@ -10,8 +10,10 @@
 //! boxes are more than a unit apart cannot come to meet, nor can a vertex come to cross
 //! the edge of the other, in any state between the two (each moves under half a unit).
 //! So the check is: for every pair of an edge incident to a restored vertex and an edge
-//! whose box lies within a unit of it, every sign of the grid answer holds for the
-//! restored points too. Where one does not, the restored vertices of that test (the
+//! whose box lies within a unit of it, every sign of the grid answer of an end of one
+//! against the other (an end within a unit of that segment's box: the closest approach
+//! of two segments is at an end of one, and a point beyond a segment's ends may change
+//! sides of its line without meeting it) holds for the restored points too. Where one does not, the restored vertices of that test (the
 //! point, or the edge's ends) go back to their grid values — all occurrences of their
 //! grid point alike — and the pairs are checked again, until every sign holds. When all
 //! signs of all near pairs are those of the grid answer, the restored answer meets
@@ -20,7 +22,8 @@
 //! The cost is a box query per answer edge against the moved edges (sorted by their
 //! box's left side), plus the near pairs, each a handful of exact orientation tests
 //! (Shewchuk's, [`crate::validate`]'s exact predicates); nothing of it runs when no
-//! vertex was restored.
+//! vertex was restored. Past [`BUDGET`] box tests per edge the search stops and says so
+//! ([`Verdict::Crowded`]).
 
 use std::cmp::Ordering;
 
@@ -31,6 +34,22 @@ use crate::validate::exact::{self, Scale, P};
 /// Rounds of "send the blamed vertices back" before the whole answer goes back to its
 /// grid values (each round sends at least one back; a round fixes a whole spot).
 const ROUNDS: usize = 16;
+
+/// The candidate search gives up past this many box tests per answer edge and moved
+/// edge (long moved edges among many: the spikes of a star), for the whole check.
+const BUDGET: usize = 64;
+
+/// What the local check found.
+#[derive(Debug, PartialEq)]
+pub(crate) enum Verdict {
+    /// These grid points (sorted) go back to their grid values; the rest stay restored.
+    Back(Vec<Point>),
+    /// Every point goes back: the rounds ran out, or the coordinates span more than the
+    /// exact predicates cover.
+    AllBack,
+    /// The near pairs are too many to find cheaply; the caller checks another way.
+    Crowded,
+}
 
 /// Moved edges beyond this many are split: the widest go to a short list every answer
 /// edge is tested against, so that one long edge does not widen every box query.
@@ -111,9 +130,7 @@ impl Rings<'_> {
     }
 }
 
-/// The grid points of the restored vertices that must go back to their grid values,
-/// sorted; `None` when the whole answer must (the rounds ran out, or the coordinates
-/// span more than the exact predicates cover).
+/// Which restored vertices must go back to their grid values (see [`Verdict`]).
 ///
 /// `points` are the answer's grid points, `image` their `f64` values, `restored` the
 /// same with the originals put in at the flat indices `moved`.
@@ -123,7 +140,7 @@ impl Rings<'_> {
 /// ```text
 /// // a triangle whose third vertex is restored a fraction of a unit: nothing goes back
 /// let back = reverted_points(&[0, 3], &points, &image, &restored, &[2]);
-/// assert_eq!(back, Some(vec![]));
+/// assert_eq!(back, Verdict::Back(vec![]));
 /// ```
 pub(crate) fn reverted_points(
     ring_offsets: &[i64],
@@ -131,9 +148,11 @@ pub(crate) fn reverted_points(
     image: &[[f64; 2]],
     restored: &[[f64; 2]],
     moved: &[usize],
-) -> Option<Vec<Point>> {
+) -> Verdict {
     let rings = Rings { ring_offsets };
-    let pairs = near_pairs(&rings, points, moved);
+    let Some(pairs) = near_pairs(&rings, points, moved) else {
+        return Verdict::Crowded;
+    };
     let mut is_moved = vec![false; points.len()];
     for &i in moved {
         is_moved[i] = true;
@@ -149,10 +168,11 @@ pub(crate) fn reverted_points(
             }
         }
     }
-    let scale = Scale::fit(lo.min(hi), hi)?;
-    let current = |i: usize, is_moved: &[bool]| {
-        scale.apply(if is_moved[i] { restored[i] } else { image[i] })
+    let Some(scale) = Scale::fit(lo.min(hi), hi) else {
+        return Verdict::AllBack;
     };
+    let current =
+        |i: usize, is_moved: &[bool]| scale.apply(if is_moved[i] { restored[i] } else { image[i] });
     // The moved vertices by grid point: a point goes back at all its occurrences.
     let mut by_point: Vec<(Point, usize)> = moved.iter().map(|&i| (points[i], i)).collect();
     by_point.sort_unstable();
@@ -167,7 +187,7 @@ pub(crate) fn reverted_points(
         }
         if blamed.is_empty() {
             back.sort_unstable();
-            return Some(back);
+            return Verdict::Back(back);
         }
         blamed.sort_unstable();
         blamed.dedup();
@@ -179,13 +199,13 @@ pub(crate) fn reverted_points(
             back.push(p);
         }
     }
-    None
+    Verdict::AllBack
 }
 
 /// The pairs of an edge with a moved endpoint and an edge whose box is within a unit of
 /// it, as the flat indices `[a, b, c, d]` of the edges `a → b` and `c → d`, each pair
-/// once.
-fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Vec<[usize; 4]> {
+/// once; `None` past the [`BUDGET`].
+fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Option<Vec<[usize; 4]>> {
     let mut starts: Vec<usize> = moved.iter().flat_map(|&i| [rings.prev(i), i]).collect();
     starts.sort_unstable();
     starts.dedup();
@@ -215,6 +235,7 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Vec<[usiz
         })
     };
     let (all_narrow, all_wide) = (around(&edges), around(&wide));
+    let mut budget = BUDGET * (points.len() + moved.len());
     let mut pairs = Vec::new();
     let mut note = |e: &MovedEdge, f: usize, fb: &GridBox| {
         if e.start != f && e.near.meets(fb) {
@@ -230,11 +251,14 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Vec<[usiz
             if all_narrow.is_some_and(|b| b.meets(&fb)) {
                 let from = edges.partition_point(|m| m.near.x0 < fb.x0 - widest);
                 let to = edges.partition_point(|m| m.near.x0 <= fb.x1);
-                for m in edges.get(from..to).unwrap_or(&[]) {
+                let near = edges.get(from..to).unwrap_or(&[]);
+                budget = budget.checked_sub(near.len())?;
+                for m in near {
                     note(m, f, &fb);
                 }
             }
             if all_wide.is_some_and(|b| b.meets(&fb)) {
+                budget = budget.checked_sub(wide.len())?;
                 for m in &wide {
                     note(m, f, &fb);
                 }
@@ -243,7 +267,7 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Vec<[usiz
     }
     pairs.sort_unstable();
     pairs.dedup();
-    pairs
+    Some(pairs)
 }
 
 /// Whether `p` lies in the closed box of `a` and `b`, on the grid.
@@ -253,7 +277,7 @@ fn in_grid_box(a: Point, b: Point, p: Point) -> bool {
 
 /// Pushes onto `blamed` the grid points of the moved vertices of every test of the pair
 /// `quad` whose sign differs between the grid answer and the current points `at` (scaled,
-/// in the quad's order): each end of
+/// in the quad's order), for a point within a unit of the segment's box: each end of
 /// either edge against the line of the other (an end shared by grid point is the same
 /// point in both, and its tests are read through the other end), with the box test for
 /// collinear ones.
@@ -275,7 +299,9 @@ fn blame(
         let (c0, c1, cq) = (at[l0], at[l1], at[q]);
         let same = exact::orient(c0, c1, cq) == on_grid
             && (on_grid != Ordering::Equal || in_grid_box(g0, g1, gq) == exact::in_box(c0, c1, cq));
-        if !same {
+        // A side changed far beyond the segment's ends changes no contact: two segments
+        // come to meet only through an end within a unit of the other segment.
+        if !same && GridBox::of(g0, g1).grown(1).meets(&GridBox::of(gq, gq)) {
             blamed.extend(
                 [i0, i1, iq]
                     .iter()
@@ -301,7 +327,7 @@ mod tests {
         let image = [[0.0, 0.0], [8.0, 0.0], [4.0, 6.0]];
         let restored = [[0.0, 0.0], [8.0, 0.0], [4.25, 5.75]];
         let back = reverted_points(&[0, 3], &points, &image, &restored, &[2]);
-        assert_eq!(back, Some(vec![]));
+        assert_eq!(back, Verdict::Back(vec![]));
     }
 
     #[test]
@@ -323,6 +349,6 @@ mod tests {
         restored[4] = [2.0, -0.25];
         restored[5] = [3.25, 4.0];
         let back = reverted_points(&[0, 4, 7], &points, &image, &restored, &[4, 5]);
-        assert_eq!(back, Some(vec![Point { x: 2, y: 0 }]));
+        assert_eq!(back, Verdict::Back(vec![Point { x: 2, y: 0 }]));
     }
 }

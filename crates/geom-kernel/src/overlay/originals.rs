@@ -14,18 +14,22 @@
 //! edge it was a fraction of a unit from. Each restored vertex moved by at most half a
 //! unit per axis, so only the edges incident to one can change any relation, and only
 //! with edges within a unit of them: [`super::nearby`] checks exactly those pairs and
-//! sends the vertices of a pair whose relation changed back to their grid values.
+//! sends the vertices of a pair whose relation changed back to their grid values. Where
+//! those pairs are too many to find cheaply (long restored edges among many: the spikes
+//! of a star) the exact validator judges the whole restored answer instead, and the grid
+//! answer comes back if it fails.
 //!
 //! Where every coordinate is exact on the grid (the usual case) nothing is kept and
 //! nothing is checked: grid conversion notes the rounding as it snaps
 //! ([`super::GridOperand::rounded`]), and nothing else runs.
 
-use super::nearby::reverted_points;
+use super::nearby::{reverted_points, Verdict};
 use super::output::to_valid_multipolygon;
 use crate::assemble::GridPolygons;
 use crate::error::Result;
 use crate::grid::{Grid, Point};
-use crate::layout::MultiPolygon;
+use crate::layout::{MultiPolygon, RingsView};
+use crate::validate::{validate_with, ValidateOptions};
 use crate::Operand;
 
 /// A box of grid points, closed.
@@ -67,9 +71,15 @@ impl Originals {
             return Originals::default();
         }
         let mut rounded_points = Vec::new();
+        // Most coordinates had nothing rounded off (`rounded == 0`): only the others are
+        // read again, exactly.
         for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
-            if let Some(point) = grid.to_grid(x, y).filter(|_| !grid.keeps(x, y)) {
-                rounded_points.push(Original { point, xy: [x, y] });
+            let snapped = grid.snap_noting(x, y);
+            if snapped.rounded != 0 && snapped.on_grid && !grid.keeps(x, y) {
+                rounded_points.push(Original {
+                    point: snapped.point,
+                    xy: [x, y],
+                });
             }
         }
         let bits = |o: &Original| (o.point, o.xy[0].to_bits(), o.xy[1].to_bits());
@@ -89,11 +99,11 @@ impl Originals {
         };
         let mut kept = vec![true; originals.by_point.len()];
         for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
-            let Some(point) = grid.to_grid(x, y) else {
-                continue;
-            };
-            if around.holds(point) && grid.keeps(x, y) {
-                if let Ok(k) = originals.find(point) {
+            // A quotient that underflowed to zero reads as exact here: its point then
+            // keeps its grid value, as it would without this step.
+            let snapped = grid.snap_noting(x, y);
+            if snapped.rounded == 0 && around.holds(snapped.point) {
+                if let Ok(k) = originals.find(snapped.point) {
                     kept[k] = false;
                 }
             }
@@ -170,18 +180,39 @@ impl Originals {
         for (&i, &xy) in moved.iter().zip(&originals) {
             restored[i] = xy;
         }
-        let Some(back) = reverted_points(
+        match reverted_points(
             &image.ring_offsets,
             &points,
             &image.coords,
             &restored,
             &moved,
-        ) else {
-            return Ok(image);
-        };
-        for i in moved {
-            if back.binary_search(&points[i]).is_ok() {
-                restored[i] = image.coords[i];
+        ) {
+            Verdict::Back(back) => {
+                for i in moved {
+                    if back.binary_search(&points[i]).is_ok() {
+                        restored[i] = image.coords[i];
+                    }
+                }
+            }
+            Verdict::AllBack => return Ok(image),
+            Verdict::Crowded => {
+                // The exact validator on the whole answer, in `O(n log n)` whatever its
+                // edges: the restored answer if it passes, else the grid answer.
+                let restored = MultiPolygon {
+                    coords: restored,
+                    ..image.clone()
+                };
+                let options = ValidateOptions {
+                    rfc7946: true,
+                    ..ValidateOptions::default()
+                };
+                let view = RingsView {
+                    coords: &restored.coords,
+                    ring_offsets: &restored.ring_offsets,
+                    polygon_offsets: &restored.polygon_offsets,
+                };
+                let valid = validate_with(&view, &options).is_ok_and(|r| r.problems.is_empty());
+                return Ok(if valid { restored } else { image });
             }
         }
         Ok(MultiPolygon {
@@ -194,7 +225,6 @@ impl Originals {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::layout::RingsView;
     use crate::{boolean, union_all, validate, BoolOp, Options};
 
     fn operand<'a>(coords: &'a [[f64; 2]], rings: &'a [i64], polygons: &'a [i64]) -> Operand<'a> {
