@@ -117,7 +117,9 @@ ORIGINALS_SECTION = [
     "only an edge incident to one, against an edge whose box is within a unit of it, can "
     "change a relation; every orientation sign of such a pair must be the grid answer's, "
     "and only the vertices of a test whose sign changed (a vertex a fraction of a unit "
-    "across an edge it nearly touched) keep their grid values. Exact inputs pay nothing: "
+    "across an edge it nearly touched) keep their grid values (where such pairs are too "
+    "many to find by boxes, long restored spikes among many, the exact validator judges "
+    "the whole answer instead). Exact inputs pay nothing: "
     "grid conversion notes rounding as it snaps, and nothing is kept or checked. Under a "
     "caller's `grid_size` the answer is snapped to that grid, as asked. The cost where "
     "it fires is in `benchmarks/notes.md` (`python -m benchmarks.originals_cost`).",
