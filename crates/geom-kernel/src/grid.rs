@@ -31,6 +31,17 @@
 
 use crate::error::{ErrorKind, GeomError, Location, Result};
 
+/// One `f64` point snapped to the grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Snapped {
+    pub point: Point,
+    /// Within the grid's capacity (false beyond it, or for a non-finite coordinate).
+    pub on_grid: bool,
+    /// The bits of both fractions rounded off, or'd: zero when both coordinates were
+    /// grid values already (see [`snap_noting`]), a cheap test for a whole pass.
+    pub rounded: u64,
+}
+
 /// A point on the grid. Ordered lexicographically by `(x, y)`: the sweep order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Point {
@@ -133,6 +144,15 @@ fn fitted_unit(max_abs: f64) -> f64 {
 /// `g - t`, and that fraction decides the rounding.
 #[inline]
 pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
+    let (r, ok, _) = snap_noting(v, unit, inv);
+    (r, ok)
+}
+
+/// [`snap`], and the bits of the fraction rounded off: zero when `v` was a grid value
+/// already (for `-0.0` they are the sign bit: it goes back as `+0.0`). Only a nonzero
+/// coordinate whose quotient underflows to zero (a span over `2^1075`) also reads zero.
+#[inline]
+pub(crate) fn snap_noting(v: f64, unit: f64, inv: f64) -> (i64, bool, u64) {
     let g = if inv != 0.0 { v * inv } else { v / unit };
     let t = g as i64;
     let frac = g - t as f64;
@@ -140,7 +160,7 @@ pub(crate) fn snap(v: f64, unit: f64, inv: f64) -> (i64, bool) {
     let r = t
         .wrapping_add(i64::from(frac >= 0.5))
         .wrapping_sub(i64::from(frac <= -0.5));
-    (r, g.abs() <= MAX_COORD as f64)
+    (r, g.abs() <= MAX_COORD as f64, frac.to_bits())
 }
 
 /// The integer `s >= 2` whose inverse rounds to `size` (`size` = 0.1, 0.05, 1e-6 ...),
@@ -258,6 +278,27 @@ impl Grid {
             snap(x, self.unit_x, self.inv_x),
             snap(y, self.unit_y, self.inv_y),
         )
+    }
+
+    /// Both coordinates snapped as one [`Snapped`] record, noting what was rounded off.
+    #[inline]
+    pub(crate) fn snap_noting(&self, x: f64, y: f64) -> Snapped {
+        let (gx, ok_x, fraction_x) = snap_noting(x, self.unit_x, self.inv_x);
+        let (gy, ok_y, fraction_y) = snap_noting(y, self.unit_y, self.inv_y);
+        Snapped {
+            point: Point { x: gx, y: gy },
+            on_grid: ok_x & ok_y,
+            rounded: fraction_x | fraction_y,
+        }
+    }
+
+    /// Whether `(x, y)` comes back from the grid bit for bit (with [`Grid::to_xy`]).
+    #[inline]
+    pub(crate) fn keeps(&self, x: f64, y: f64) -> bool {
+        self.to_grid(x, y).is_some_and(|p| {
+            let [gx, gy] = self.to_xy(p);
+            gx.to_bits() == x.to_bits() && gy.to_bits() == y.to_bits()
+        })
     }
 
     /// The `f64` coordinates of grid point `p`: the nearest `f64` to `p · unit`, exact for
