@@ -868,9 +868,12 @@ def test_real_server_on_loopback() -> None:
     """geom serve under uvicorn: every route over real HTTP, gzip, NDJSON, time limit."""
     env = {
         "GEOM_KERNEL_PROCESSES": "1",
-        "GEOM_TIMEOUT_SECONDS": "0.3",
+        # far below the slow request's time (~1.6 s alone), far above any other's on a
+        # loaded machine
+        "GEOM_TIMEOUT_SECONDS": "1.0",
         "GEOM_MAX_BODY_BYTES": "1000000",
     }
+    slow = {"op": "intersection", "a": star(6000, 0.0), "b": star(6000, 0.5)}
     with LiveServer(env=env) as server, httpx.Client(base_url=server.url, timeout=30) as http:
         assert http.get("/healthz").json()["status"] == "ok"
         body = {"op": "union", "a": polygon(UNIT), "b": polygon(SHIFTED)}
@@ -883,12 +886,17 @@ def test_real_server_on_loopback() -> None:
         assert response.json()["properties"]["area"] == 1.5
         # the worker process of a request past the time limit is killed
         pids = set(server.pids())
-        assert http.post("/v1/boolean", json=SLOW).status_code == 504
+        assert http.post("/v1/boolean", json=slow).status_code == 504
         for _ in range(100):
             if set(server.pids()) - pids:
                 break
             time.sleep(0.05)
         assert set(server.pids()) - pids, "no replacement worker started"
+        # the replacement answers once it has started (a 503 "busy" until then)
+        for _ in range(100):
+            if http.post("/v1/boolean", json=body).status_code == 200:
+                break
+            time.sleep(0.1)
         with http.stream(
             "POST", "/v1/batch", json=BATCH, headers={"accept": "application/x-ndjson"}
         ) as stream:
