@@ -8,7 +8,9 @@ under CI (``CI`` set), where that is a failure.
 from __future__ import annotations
 
 import json
+import math
 import os
+import re
 import shutil
 import time
 from collections.abc import Iterator
@@ -121,13 +123,19 @@ def in_fill(driver: Any, path_id: str, x: float, y: float) -> bool:
 
 
 def set_operand(driver: Any, name: str, obj: Any) -> None:
-    """Type GeoJSON into an operand's text box, as a user pasting it would."""
+    """Type GeoJSON (or SVG path data, a string) into an operand's text box, as a user
+    pasting it would."""
+    set_text(driver, f"{name}-input", obj if isinstance(obj, str) else json.dumps(obj))
+
+
+def set_text(driver: Any, element_id: str, text: str) -> None:
+    """Type text into a box and leave it, so that its change event fires."""
     from selenium.webdriver.common.by import By
 
-    box = driver.find_element(By.ID, f"{name}-input")
+    box = driver.find_element(By.ID, element_id)
     box.clear()
-    box.send_keys(json.dumps(obj))
-    driver.find_element(By.TAG_NAME, "h1").click()  # leave the box: its change event fires
+    box.send_keys(text)
+    driver.find_element(By.TAG_NAME, "h1").click()
 
 
 def choose(driver: Any, select_id: str, value: str) -> int:
@@ -419,3 +427,122 @@ def test_upload_draw_and_download(page: Any, tmp_path: Path, downloads: Path) ->
     assert json.loads(saved.read_text()) == expected
     assert expected["type"] == "Feature"
     assert expected["properties"]["area"] == float(text_of(page, "result-area"))
+
+
+# a circle of radius 1 about (2, 2), as four cubic Beziers (k = 4/3 (sqrt 2 - 1))
+K = 0.5522847498
+CIRCLE = (
+    f"M 3 2 C 3 {2 + K} {2 + K} 3 2 3 C {2 - K} 3 1 {2 + K} 1 2 "
+    f"C 1 {2 - K} {2 - K} 1 2 1 C {2 + K} 1 3 {2 - K} 3 2 Z"
+)
+# the Bezier circle's area: pi r^2 (1 + about 1.9e-5); its radius errs by 2.7e-4 at most
+CIRCLE_AREA = math.pi
+
+
+def circle_segments() -> list[list[Any]]:
+    """CIRCLE in the JSON form of a Path: [["M", 3, 2], ["C", ...], ..., ["Z"]]."""
+    parts = re.findall(r"[MCZ][^MCZ]*", CIRCLE)
+    return [[part[0], *(float(v) for v in part[1:].split())] for part in parts]
+
+
+def result_geometry(driver: Any) -> dict[str, Any]:
+    """The drawn result's geometry, checked valid by geom's validator and by shapely."""
+    import shapely.geometry
+
+    import geom
+
+    geometry: dict[str, Any] = driver.execute_script("return state.result.geometry;")
+    assert not geom.validate(geometry, rfc7946=True)
+    assert shapely.geometry.shape(geometry).is_valid
+    return geometry
+
+
+@pytest.mark.parametrize(
+    "operand",
+    [CIRCLE, {"type": "Path", "d": CIRCLE}, {"type": "Path", "segments": circle_segments()}],
+    ids=["path-data", "path-json", "path-segments"],
+)
+def test_a_curved_operand_is_drawn_as_its_curves(page: Any, operand: Any) -> None:
+    before = run_state(page)[0]
+    set_operand(page, "a", operand)
+    page.find_element("id", "run").click()
+    assert wait_for_run(page, before) == "done", run_state(page)
+    rings = page.find_element("id", "a-rings")
+    d = rings.get_attribute("d")
+    assert d.count("C") == 4 and "L" not in d  # the curves themselves, not chords
+    assert "curved" in rings.get_attribute("class")
+    # drawn through the view's transform: its box in data units is the circle's, and on
+    # the screen it is where toScreen puts the circle's box
+    box, screen, corners = page.execute_script(
+        "const p = document.getElementById('a-rings'), b = p.getBBox();"
+        "const m = p.getCTM(), q = (x, y) => new DOMPoint(x, y).matrixTransform(m);"
+        "const lo = q(b.x, b.y), hi = q(b.x + b.width, b.y + b.height);"
+        "return [[b.x, b.y, b.width, b.height], [lo.x, lo.y, hi.x, hi.y],"
+        " [...toScreen(state.view, [1, 1]), ...toScreen(state.view, [3, 3])]];"
+    )
+    assert box == pytest.approx([1, 1, 2, 2], abs=1e-4)
+    assert screen == pytest.approx(corners, abs=0.05)
+    # filled as the kernel reads it (flattened at the default tolerance)
+    assert float(text_of(page, "a-area")) == pytest.approx(CIRCLE_AREA, rel=1e-3)
+    assert int(text_of(page, "a-vertices")) > 16
+    assert in_fill(page, "a-path", 2.0, 2.0)
+    assert not in_fill(page, "a-path", 1.1, 1.1)  # in the circle's box, outside the circle
+    assert not any("NaN" in value for value in paths(page).values())
+    assert "NaN" not in rings.get_attribute("transform")
+
+
+def test_a_circle_path_and_a_square_give_a_drawn_result(page: Any) -> None:
+    square = {"type": "Polygon", "coordinates": [[[2, 2], [4, 2], [4, 4], [2, 4], [2, 2]]]}
+    set_operand(page, "a", CIRCLE)
+    set_operand(page, "b", square)
+    before = choose(page, "op", "intersection")
+    assert wait_for_run(page, before) == "done", run_state(page)
+    # the quarter of the circle in [2, 4]^2
+    assert float(text_of(page, "result-area")) == pytest.approx(CIRCLE_AREA / 4, rel=1e-3)
+    assert in_fill(page, "result-path", 2.3, 2.3)
+    assert not in_fill(page, "result-path", 2.9, 2.9)  # in the square, outside the circle
+    assert not in_fill(page, "result-path", 1.5, 1.5)  # in the circle, outside the square
+    fine = int(text_of(page, "result-vertices"))
+    geometry = result_geometry(page)
+    ((ring,),) = geometry["coordinates"]
+    assert all(math.hypot(x - 2, y - 2) <= 1 + 1e-3 for x, y in ring)
+    # a coarser tolerance reaches the service: fewer chords, and the area within it
+    before = run_state(page)[0]
+    set_text(page, "tolerance", "0.05")
+    assert wait_for_run(page, before) == "done", run_state(page)
+    assert int(text_of(page, "result-vertices")) < fine
+    assert float(text_of(page, "result-area")) == pytest.approx(CIRCLE_AREA / 4, abs=0.05)
+    result_geometry(page)
+    # a tolerance that is not a positive number is said so, and nothing is sent
+    before = run_state(page)[0]
+    set_text(page, "tolerance", "-1")
+    page.find_element("id", "run").click()
+    assert run_state(page)[1:] == ("error", 'tolerance: expected a positive number, got "-1"')
+    set_text(page, "tolerance", "")
+
+
+@pytest.mark.parametrize(
+    ("d", "message"),
+    [
+        # the grammar: only the service reads it, its 422 says where
+        ("M 0 0 L 1 Z", "422: operand b: path data at offset 10 ('Z'): expected a number"),
+        ("L 0 0 1 1 Z", "422: operand b: path data at offset 0 ('L 0 0 1 ')"),
+        # what could put NaN into the drawing: the page stops it, and says where
+        ("M 0 0 L NaN 1 L 1 1 Z", "B: path data at offset 8 ('NaN 1 L '): expected a command"),
+        ("M 0 0 L 1e999 1 L 1 1 Z", "B: path data at offset 8 ('1e999 1 '): expected a command"),
+    ],
+)
+def test_a_bad_path_shows_its_error_and_offset(page: Any, d: str, message: str) -> None:
+    before = run_state(page)[0]
+    set_operand(page, "b", d)
+    page.find_element("id", "run").click()
+    assert wait_for_run(page, before) == "error"
+    assert message in run_state(page)[2], run_state(page)
+    assert page.find_element("id", "download").get_attribute("disabled") is not None
+    drawn = paths(page)
+    assert drawn["a-rings"]  # A is still drawn
+    assert not drawn["result-path"]
+    assert not any("NaN" in value for value in drawn.values()), drawn
+    transform = page.find_element("id", "b-rings").get_attribute("transform") or ""
+    assert "NaN" not in transform
+    assert_status_in_sight(page)

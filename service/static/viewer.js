@@ -1,4 +1,5 @@
-// geom viewer: two operands (paste, upload or draw), an operation and a fill rule; A, B and
+// geom viewer: two operands (GeoJSON or SVG path data; paste, upload or draw), an operation, a
+// fill rule and a flattening tolerance for curved operands; A, B and
 // the result drawn in SVG. A and B are drawn as the kernel reads them under the fill rule
 // (their union with nothing, POST /v1/union_all), so what is filled is what the operation
 // sees; the rings as given are drawn dashed on top.
@@ -118,19 +119,68 @@ function vertexCount(polygons) {
   return count;
 }
 
-/** The operand's text as GeoJSON: null when empty, an Error when it does not parse or
- * a position is not numbers. */
+/** The operand's text: null when empty; a Path operand ({type: "Path", d}) when it is SVG
+ * path data or a Path JSON object; GeoJSON otherwise; an Error when it does not parse, a
+ * position is not numbers, or path data holds what no path can (NaN, a stray word). */
 function readOperand(name) {
   const text = $(`${name}-input`).value.trim();
   if (!text) return null;
+  if (!/^[[{]/.test(text)) return pathOperand(name, { type: "Path", d: text });
   let obj;
   try {
     obj = JSON.parse(text);
   } catch (error) {
     return new Error(`${name.toUpperCase()} is not valid JSON: ${error.message}`);
   }
+  if (obj !== null && obj.type === "Path") return pathOperand(name, obj);
   return positionError(name, obj) || obj;
 }
+
+const PATH_TOKEN = /\s*,?\s*(?:([MmZzLlHhVvCcSsQqTtAa])|([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?))/y;
+
+/** Where path data holds something that is neither a command letter nor a finite number,
+ * as a message ("path data at offset 7 ('x'): ..."), or null. Only the service reads the
+ * grammar (its 422 says where); this check keeps NaN and Infinity out of the drawing. */
+function pathTokenError(d) {
+  let offset = 0;
+  while (offset < d.length) {
+    if (/^[\s,]*$/.test(d.slice(offset))) return null;
+    PATH_TOKEN.lastIndex = offset;
+    const match = PATH_TOKEN.exec(d);
+    const start = offset + d.slice(offset).search(/[^\s,]/);
+    if (!match || (match[2] !== undefined && !Number.isFinite(Number(match[2])))) {
+      const what = JSON.stringify(d.slice(start, start + 8)).slice(1, -1);
+      return `path data at offset ${start} ('${what}'): expected a command letter or a finite number`;
+    }
+    offset = PATH_TOKEN.lastIndex;
+  }
+  return null;
+}
+
+/** A Path operand checked for drawing: its path data (the ``d``, or the ``segments`` joined
+ * into one) in ``drawn``; an Error saying where when a part is not a command or a number. */
+function pathOperand(name, obj) {
+  const label = name.toUpperCase();
+  let d = obj.d;
+  if (typeof d !== "string") {
+    if (!Array.isArray(obj.segments)) return new Error(`${label}: a Path has "d" (path data) or "segments"`);
+    const parts = [];
+    for (const [i, segment] of obj.segments.entries()) {
+      const ok =
+        Array.isArray(segment) &&
+        typeof segment[0] === "string" &&
+        segment.slice(1).every((value) => typeof value === "number" && Number.isFinite(value));
+      if (!ok) return new Error(`${label}: segments[${i}]: expected [command, number, ...], got ${JSON.stringify(segment)}`);
+      parts.push(segment.join(" "));
+    }
+    d = parts.join(" ");
+  }
+  const found = pathTokenError(d);
+  if (found) return new Error(`${label}: ${found}`);
+  return { operand: obj, drawn: d };
+}
+
+const isPath = (operand) => operand !== null && !(operand instanceof Error) && "drawn" in operand;
 
 function writeOperand(name, obj) {
   $(`${name}-input`).value = obj === null ? "" : JSON.stringify(obj);
@@ -244,20 +294,55 @@ function svg(tag, attributes, text) {
   return element;
 }
 
-/** Redraw the rings as given (and refit the view unless drawing). */
+/** The bounds of path data in data units, as a polygon for boundsOf (none when it draws
+ * nothing): the browser's own box of the curves, measured on the operand's rings element. */
+function pathPolygons(element, d) {
+  element.removeAttribute("transform");
+  element.setAttribute("d", d);
+  if (element.getTotalLength() === 0) return [];
+  const box = element.getBBox();
+  const [x0, y0, x1, y1] = [box.x, box.y, box.x + box.width, box.y + box.height];
+  if (![x0, y0, x1, y1].every(Number.isFinite)) return [];
+  return [[[[x0, y0], [x1, y0], [x1, y1], [x0, y1]]]];
+}
+
+/** The SVG transform that takes data units to the view (toScreen as a matrix), or null
+ * when a number of it is not finite. */
+function viewTransform(v) {
+  const matrix = [v.scaleX, 0, 0, -v.scale, v.offsetX - v.minX * v.scaleX, SIZE - v.offsetY + v.minY * v.scale];
+  return matrix.every(Number.isFinite) ? `matrix(${matrix.join(" ")})` : null;
+}
+
+/** Redraw the rings as given (and refit the view unless drawing). A curved operand is its
+ * own path data, drawn through the view's transform, so its curves stay curves. */
 function drawInputs({ refit = true } = {}) {
   const a = readOperand("a"), b = readOperand("b");
-  const polygonsA = a instanceof Error || a === null ? [] : polygonsOf(a);
-  const polygonsB = b instanceof Error || b === null ? [] : polygonsOf(b);
+  const shapes = { a, b };
+  const polygons = {}, bounds = {};
+  for (const name of ["a", "b"]) {
+    const operand = shapes[name];
+    polygons[name] = operand instanceof Error || operand === null || isPath(operand) ? [] : polygonsOf(operand);
+    bounds[name] = isPath(operand) ? pathPolygons($(`${name}-rings`), operand.drawn) : polygons[name];
+  }
   const resultPolygons = state.result ? polygonsOf(state.result) : [];
   if (refit || state.view === null) {
-    state.view = fit(boundsOf([polygonsA, polygonsB, resultPolygons]));
+    state.view = fit(boundsOf([bounds.a, bounds.b, resultPolygons]));
   }
   drawGrid(state.view);
-  $("a-rings").setAttribute("d", pathData(polygonsA, state.view));
-  $("b-rings").setAttribute("d", pathData(polygonsB, state.view));
-  $("a-vertices").textContent = a instanceof Error || a === null ? "–" : vertexCount(polygonsA);
-  $("b-vertices").textContent = b instanceof Error || b === null ? "–" : vertexCount(polygonsB);
+  for (const name of ["a", "b"]) {
+    const operand = shapes[name], rings = $(`${name}-rings`);
+    const transform = isPath(operand) ? viewTransform(state.view) : null;
+    if (transform) {
+      rings.setAttribute("d", operand.drawn);
+      rings.setAttribute("transform", transform);
+    } else {
+      rings.removeAttribute("transform");
+      rings.setAttribute("d", pathData(polygons[name], state.view));
+    }
+    rings.classList.toggle("curved", transform !== null);
+    $(`${name}-vertices`).textContent =
+      operand instanceof Error || operand === null || isPath(operand) ? "–" : vertexCount(polygons[name]);
+  }
   const bad = [a, b].find((operand) => operand instanceof Error);
   if (bad) setStatus("error", bad.message);
   return { a, b };
@@ -300,6 +385,31 @@ function clearRegions() {
   for (const id of ["a-area", "b-area", "result-area", "result-vertices"]) $(id).textContent = "–";
 }
 
+/** What the service is sent for an operand: a Path operand as it was given. */
+const sent = (operand) => (isPath(operand) ? operand.operand : operand);
+
+/** An operand's region as the kernel reads it: GeoJSON's union with nothing under the fill
+ * rule; a Path's union with itself (union_all takes no Path), flattened at the tolerance. */
+function regionOf(operand, fillRule, tolerance) {
+  if (isPath(operand)) {
+    const path = operand.operand;
+    return post("/v1/boolean", { op: "union", a: path, b: path, fill_rule: fillRule, tolerance });
+  }
+  return post("/v1/union_all", { shapes: [operand], fill_rule: fillRule });
+}
+
+/** The tolerance box: null when empty (the service's default), else a positive number or
+ * an Error. */
+function readTolerance() {
+  const text = $("tolerance").value.trim();
+  if (!text) return null;
+  const value = Number(text);
+  if (!Number.isFinite(value) || value <= 0) {
+    return new Error(`tolerance: expected a positive number, got ${JSON.stringify(text)}`);
+  }
+  return value;
+}
+
 async function run() {
   const runId = ++state.runId;
   const { a, b } = drawInputs({ refit: false });
@@ -316,6 +426,11 @@ async function run() {
     setStatus("error", "Give both A and B (paste, upload or draw them).");
     return;
   }
+  const tolerance = readTolerance();
+  if (tolerance instanceof Error) {
+    setStatus("error", tolerance.message);
+    return;
+  }
   const op = $("op").value;
   const fillRule = $("fill-rule").value || null;
   setStatus("running", `${op}…`);
@@ -324,9 +439,9 @@ async function run() {
   try {
     const [result, regionA, regionB] = (
       await Promise.allSettled([
-        post("/v1/boolean", { op, a, b, fill_rule: fillRule }),
-        post("/v1/union_all", { shapes: [a], fill_rule: fillRule }),
-        post("/v1/union_all", { shapes: [b], fill_rule: fillRule }),
+        post("/v1/boolean", { op, a: sent(a), b: sent(b), fill_rule: fillRule, tolerance }),
+        regionOf(a, fillRule, tolerance),
+        regionOf(b, fillRule, tolerance),
       ])
     ).map((outcome) => {
       // the operation's own error names the operand ("body.b..."): it is the one to show
@@ -342,6 +457,9 @@ async function run() {
     $("result-path").setAttribute("d", pathData(polygonsOf(result), view));
     $("a-area").textContent = formatNumber(regionA.properties.area);
     $("b-area").textContent = formatNumber(regionB.properties.area);
+    // a curved operand's vertices are those of its flattening at the tolerance
+    if (isPath(a)) $("a-vertices").textContent = String(regionA.properties.vertices);
+    if (isPath(b)) $("b-vertices").textContent = String(regionB.properties.vertices);
     $("result-area").textContent = formatNumber(result.properties.area);
     $("result-vertices").textContent = String(result.properties.vertices);
     $("download").disabled = false;
@@ -517,7 +635,7 @@ function init() {
       drawInputs();
     });
   }
-  for (const id of ["op", "fill-rule"]) $(id).addEventListener("change", run);
+  for (const id of ["op", "fill-rule", "tolerance"]) $(id).addEventListener("change", run);
   for (const name of ["a", "b", "result"]) {
     $(`show-${name}`).addEventListener("change", (event) => {
       const hidden = !event.target.checked;
