@@ -469,7 +469,8 @@ def test_a_curved_operand_is_drawn_as_its_curves(page: Any, operand: Any) -> Non
     assert wait_for_run(page, before) == "done", run_state(page)
     rings = page.find_element("id", "a-rings")
     d = rings.get_attribute("d")
-    assert d.count("C") == 4 and "L" not in d  # the curves themselves, not chords
+    assert d.count("C") == 4  # the curves themselves
+    assert "L" not in d  # not chords
     assert "curved" in rings.get_attribute("class")
     # drawn through the view's transform: its box in data units is the circle's, and on
     # the screen it is where toScreen puts the circle's box
@@ -546,3 +547,11 @@ def test_a_bad_path_shows_its_error_and_offset(page: Any, d: str, message: str) 
     transform = page.find_element("id", "b-rings").get_attribute("transform") or ""
     assert "NaN" not in transform
     assert_status_in_sight(page)
+
+
+def test_drawing_never_replaces_path_data_unasked(page: Any) -> None:
+    set_operand(page, "a", CIRCLE)
+    page.find_element("id", "a-draw").click()
+    assert not drawing(page)
+    assert run_state(page)[1:] == ("error", "A holds path data: Clear it to draw A.")
+    assert page.find_element("id", "a-input").get_attribute("value") == CIRCLE

@@ -529,6 +529,11 @@ function startDrawing(name) {
     stopDrawing();
     return;
   }
+  if (isPath(readOperand(name))) {
+    // drawn rings are polygons: they would replace the path data, which is not dropped unasked
+    setStatus("error", `${name.toUpperCase()} holds path data: Clear it to draw ${name.toUpperCase()}.`);
+    return;
+  }
   if (state.view === null) drawInputs();
   state.drawing = { operand: name, points: [] };
   $("canvas").classList.add("drawing");
