@@ -18,6 +18,8 @@ from pydantic import (
     WithJsonSchema,
 )
 
+from geom.scene import SceneStats
+
 Operation = Literal["union", "intersection", "difference", "xor", "symmetric_difference"]
 """geom.OPERATIONS and the keys of geom.ALIASES, spelled out for the OpenAPI schema
 (tests/test_service.py holds them equal)."""
@@ -31,10 +33,12 @@ BEYOND_SCHEMA = (
     "no_plane",
     "too_large",
     "too_wide",
+    "degenerate",
 )
 """The ``ctx.kind`` of the 422s (``type: invalid_geometry``) that a request the schema
 allows can still get: what JSON Schema cannot say (every position of a request with the
-same number of coordinates, 3D rings on one plane, coordinates within the grid's reach)."""
+same number of coordinates, 3D rings on one plane, coordinates within the grid's reach,
+a scene's faces each spanning a plane and bounding something on the grid)."""
 
 _OPERAND = (
     "A GeoJSON Polygon, MultiPolygon, GeometryCollection of those, Feature or "
@@ -102,6 +106,69 @@ class FeatureCollection(_GeoJSON):
 
     type: Literal["FeatureCollection"]
     features: list[Feature]
+
+
+# --------------------------------------------------------------------------- 3D scene operands
+# The scene routes' operands are the models above with 3D positions (and a Feature's id and
+# properties as a face carries them); unlike the 2D operands they are validated with these
+# models (strictly: a number is a JSON number), then read by geom.scene.
+
+PositionZ = Annotated[
+    list[float], Field(min_length=3, max_length=3, description="x, y, z: finite numbers.")
+]
+RingZ = Annotated[list[PositionZ], Field(description="A ring: open or closed.")]
+_STRICT_GEOJSON = ConfigDict(extra="allow", strict=True)
+
+
+class PolygonZ(Polygon):
+    """A GeoJSON Polygon with 3D positions: one planar face, its exterior ring then holes."""
+
+    model_config = _STRICT_GEOJSON
+
+    coordinates: list[RingZ]
+
+
+class MultiPolygonZ(MultiPolygon):
+    """A GeoJSON MultiPolygon with 3D positions: one face per polygon."""
+
+    model_config = _STRICT_GEOJSON
+
+    coordinates: list[list[RingZ]]
+
+
+GeometryZ = Annotated[PolygonZ | MultiPolygonZ, Field(discriminator="type")]
+
+
+class FeatureZ(Feature):
+    """A GeoJSON Feature of faces (a Polygon Z or MultiPolygon Z), or none."""
+
+    model_config = _STRICT_GEOJSON
+
+    geometry: GeometryZ | None
+    properties: dict[str, Any] | None = Field(
+        default=None, description="Carried to the faces made from this Feature."
+    )
+    id: str | int | float | None = Field(
+        default=None,
+        description="Names the faces (``id.k`` for the k-th polygon of a MultiPolygon); "
+        "without it, the position in the scene.",
+    )
+
+
+class FeatureCollectionZ(_GeoJSON):
+    """A GeoJSON FeatureCollection of faces."""
+
+    model_config = _STRICT_GEOJSON
+
+    type: Literal["FeatureCollection"]
+    features: list[FeatureZ]
+
+
+SceneItem = Annotated[
+    PolygonZ | MultiPolygonZ | FeatureZ | FeatureCollectionZ, Field(discriminator="type")
+]
+SceneOperand = SceneItem | list[SceneItem]
+"""A 3D scene as the scene routes take it: one item or a list of them."""
 
 
 class PathOperand(BaseModel):
@@ -428,3 +495,46 @@ class Health(BaseModel):
 class Readiness(BaseModel):
     status: Literal["ready", "not ready"]
     kernel_processes: int = Field(description="Live kernel worker processes (0: in-process).")
+
+
+class ScenePlaneJSON(BaseModel):
+    """A result face's plane: ``normal . x = offset``, ``index`` numbering the planes."""
+
+    index: int
+    normal: PositionZ
+    offset: float
+
+
+class SceneFaceProperties(BaseModel):
+    """The face's properties as read (``faces``, or ``a`` and ``b``: the ids of the faces
+    it came from, when an operation made it), with its plane and facing."""
+
+    model_config = ConfigDict(extra="allow")
+
+    plane: ScenePlaneJSON
+    facing: Literal[1, -1] = Field(description="1: the face's winding is the plane's normal.")
+
+
+class SceneFaceGeometry(BaseModel):
+    """A face's geometry: a MultiPolygon of 3D positions on its plane."""
+
+    type: Literal["MultiPolygon"]
+    coordinates: list[list[list[PositionZ]]]
+
+
+class SceneFace(BaseModel):
+    """One face of the result scene."""
+
+    type: Literal["Feature"]
+    id: str | int | float | None
+    geometry: SceneFaceGeometry
+    properties: SceneFaceProperties
+
+
+class SceneResponse(BaseModel):
+    """The result scene: a GeoJSON FeatureCollection of faces (media type
+    ``application/geo+json``) with the foreign member ``stats``."""
+
+    type: Literal["FeatureCollection"]
+    features: list[SceneFace]
+    stats: SceneStats = Field(description="What the operation computed and skipped.")

@@ -35,9 +35,6 @@ SCHEMA = schemathesis.openapi.from_asgi("/openapi.json", make_app())
 # The explicit examples and generated requests, valid and invalid; the coverage phase (every
 # boundary of every field, some minutes here) is the full run of docs/service.md.
 SCHEMA.config.phases.update(phases=["examples", "fuzzing"])
-# The scene routes take 3D scenes whose faces must each be planar, which no schema says,
-# and their operands are declared as any JSON object or list: not yet an exact contract.
-SCHEMA = SCHEMA.exclude(path_regex="^/v1/scene/")
 
 
 @pytest.fixture
