@@ -1,7 +1,11 @@
 """HTTP routes for 3D scenes: ``POST /v1/scene/boolean`` and ``POST /v1/scene/merge``.
 
 Bodies are JSON with 3D GeoJSON scenes: a FeatureCollection, one geometry or
-Feature, or a list of them (see :class:`geom.scene.Scene`). The answer is a GeoJSON
+Feature, or a list of them (see :class:`geom.scene.Scene`), validated with the models
+the OpenAPI document states (:data:`service.schemas.SceneOperand`: positions of exactly
+three numbers), then read by geom; what no schema says (a face off its plane, one
+spanning no plane) is a 422 ``invalid_geometry`` of a kind in
+:data:`service.schemas.BEYOND_SCHEMA`. The answer is a GeoJSON
 FeatureCollection of the result's faces (each with its ``id``, ``properties``,
 ``plane`` and ``facing``) and a foreign member ``stats``: what the operation
 computed and skipped. The work runs in the service's kernel processes under its

@@ -533,8 +533,9 @@ class SceneFace(BaseModel):
 
 class SceneResponse(BaseModel):
     """The result scene: a GeoJSON FeatureCollection of faces (media type
-    ``application/geo+json``) with the foreign member ``stats``."""
+    ``application/geo+json``) with the foreign member ``stats``, what the operation
+    computed and skipped."""
 
     type: Literal["FeatureCollection"]
     features: list[SceneFace]
-    stats: SceneStats = Field(description="What the operation computed and skipped.")
+    stats: SceneStats

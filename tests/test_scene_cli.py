@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import orjson
 import pytest
@@ -49,7 +50,9 @@ def test_merge_writes_one_face_per_plane_and_facing(runner: CliRunner, model: Pa
     assert '"operation":"merge"' in result.stderr
 
 
-def test_section_by_text_and_by_point_and_normal(runner: CliRunner, model: Path, tmp_path) -> None:
+def test_section_by_text_and_by_point_and_normal(
+    runner: CliRunner, model: Path, tmp_path: Path
+) -> None:
     target = tmp_path / "plan.geojson"
     result = runner.invoke(
         cli, ["scene", "section", str(model), "--plane", "z=3", "-o", str(target)]
@@ -119,7 +122,7 @@ def client() -> Iterator[TestClient]:
         yield test_client
 
 
-def square(x: float, z: float) -> dict:
+def square(x: float, z: float) -> dict[str, Any]:
     ring = [[x, 0, z], [x + 2, 0, z], [x + 2, 2, z], [x, 2, z], [x, 0, z]]
     return {"type": "Polygon", "coordinates": [ring]}
 

@@ -161,3 +161,106 @@ def test_batch_errors_are_documented_features(document: dict[str, Any]) -> None:
     (feature,) = answer["features"]
     assert feature["geometry"] is None
     assert feature["properties"]["error"]["status"] == 422
+
+
+SQUARE_Z = [[0, 0, 1], [2, 0, 1], [2, 2, 1], [0, 2, 1], [0, 0, 1]]
+FACE = {"type": "Polygon", "coordinates": [SQUARE_Z]}
+
+
+@pytest.mark.parametrize(
+    ("body", "valid"),
+    [
+        ({"scene": FACE}, True),
+        ({"scene": [FACE, {"type": "MultiPolygon", "coordinates": [[SQUARE_Z]]}]}, True),
+        (
+            {
+                "scene": {
+                    "type": "FeatureCollection",
+                    "features": [
+                        {"type": "Feature", "id": "roof", "properties": {"c": 1}, "geometry": FACE},
+                        {"type": "Feature", "properties": None, "geometry": None},
+                    ],
+                },
+                "rtol": 0,
+            },
+            True,
+        ),
+        ({"scene": []}, True),
+        ({"scene": {}}, False),
+        ({"scene": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [0, 1]]]}}, False),
+        ({"scene": {"type": "Polygon", "coordinates": [[[0, 0, 0, 1], [1, 0, 0, 1]]]}}, False),
+        ({"scene": {"type": "Polygon", "coordinates": [[["0", 0, 0]]]}}, False),
+        ({"scene": {"type": "GeometryCollection", "geometries": [FACE]}}, False),
+        ({"scene": {"type": "Feature", "properties": [1], "geometry": FACE}}, False),
+        ({"scene": {"type": "Feature", "id": [1], "geometry": FACE}}, False),
+        ({"scene": [[FACE]]}, False),
+        ({"scene": FACE, "rtol": "0"}, False),
+        ({"scene": FACE, "rtol": -1}, False),
+    ],
+)
+def test_scene_operands_are_3d_geojson_in_the_schema_and_the_service_agrees(
+    document: dict[str, Any], body: dict[str, Any], valid: bool
+) -> None:
+    """What the document calls a scene is what ``/v1/scene/merge`` takes: 3D positions of
+    exactly three JSON numbers, a Feature's properties an object, no GeometryCollection."""
+    validator = jsonschema_rs.Draft202012Validator(resolve(document, "SceneMergeRequest"))
+    assert validator.is_valid(body) == valid
+    with TestClient(make_app()) as client:
+        answer = client.post("/v1/scene/merge", json=body)
+    assert (answer.status_code == 200) == valid, answer.text
+    if valid:
+        response = jsonschema_rs.Draft202012Validator(resolve(document, "SceneResponse"))
+        response.validate(answer.json())
+    else:
+        assert answer.status_code == 422
+        assert {entry["type"] for entry in answer.json()["detail"]} != {"invalid_geometry"}
+
+
+@pytest.mark.parametrize(
+    ("face", "kind"),
+    [
+        ([[0, 0, 0], [1, 0, 0], [1, 1, 1], [0, 1, 0]], "not_coplanar"),
+        ([[0, 0, 0], [1, 0, 0], [2, 0, 0]], "no_plane"),
+        ([], "no_plane"),
+        ([[0, 0, 0], [1e300, 0, 0], [0, 1e300, 0]], "too_large"),
+    ],
+)
+def test_what_a_scene_schema_cannot_say_is_a_422_beyond_it(
+    document: dict[str, Any], face: list[list[float]], kind: str
+) -> None:
+    """Schema-valid scenes that geom cannot take: 422 ``invalid_geometry`` of a kind the
+    document lists, located at the scene, in both scene routes."""
+    polygon = {"type": "Polygon", "coordinates": [face]}
+    bodies = {
+        "/v1/scene/merge": ({"scene": [FACE, polygon]}, "SceneMergeRequest", ["body", "scene"]),
+        "/v1/scene/boolean": (
+            {"op": "union", "a": FACE, "b": polygon},
+            "SceneBooleanRequest",
+            ["body", "b"],
+        ),
+    }
+    for route, (body, model, loc) in bodies.items():
+        assert jsonschema_rs.Draft202012Validator(resolve(document, model)).is_valid(body)
+        with TestClient(make_app()) as client:
+            answer = client.post(route, json=body)
+        assert answer.status_code == 422, answer.text
+        (entry,) = answer.json()["detail"]
+        assert (entry["type"], entry["ctx"]["kind"]) == ("invalid_geometry", kind)
+        assert kind in BEYOND_SCHEMA
+        assert entry["loc"][: len(loc)] == loc
+
+
+def test_a_face_that_rounds_away_on_the_grid_is_a_422_degenerate() -> None:
+    """Planar on its own, a 1e-9 triangle 5e6 from a 1e6 square bounds nothing on the grid
+    of their plane: merging would drop it, so the service says so rather than lose it."""
+    big = {"type": "Polygon", "coordinates": [[[0, 0, 0], [1e6, 0, 0], [1e6, 1e6, 0], [0, 1e6, 0]]]}
+    tiny = {"type": "Polygon", "coordinates": [[[5e6, 0, 0], [5e6 + 1e-9, 0, 0], [5e6, 1e-9, 0]]]}
+    with TestClient(make_app()) as client:
+        answer = client.post("/v1/scene/merge", json={"scene": [big, tiny]})
+    assert answer.status_code == 422, answer.text
+    (entry,) = answer.json()["detail"]
+    assert (entry["type"], entry["ctx"]["kind"], entry["loc"]) == (
+        "invalid_geometry",
+        "degenerate",
+        ["body", "scene"],
+    )
