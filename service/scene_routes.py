@@ -63,7 +63,15 @@ _SQUARE: dict[str, Any] = {
 }
 
 
-class SceneBooleanRequest(BaseModel):
+class _SceneOptions(BaseModel):
+    """What every scene route takes besides its scenes."""
+
+    rtol: float = Field(
+        DEFAULT_RTOL, ge=0, allow_inf_nan=False, description="The same-plane tolerance."
+    )
+
+
+class SceneBooleanRequest(_SceneOptions):
     """``POST /v1/scene/boolean``: ``op`` of the scenes ``a`` and ``b``, plane by plane."""
 
     model_config = ConfigDict(
@@ -75,12 +83,9 @@ class SceneBooleanRequest(BaseModel):
     op: Operation
     a: SceneOperand = Field(description=_SCENE)
     b: SceneOperand = Field(description=_SCENE)
-    rtol: float = Field(
-        DEFAULT_RTOL, ge=0, allow_inf_nan=False, description="The same-plane tolerance."
-    )
 
 
-class SceneMergeRequest(BaseModel):
+class SceneMergeRequest(_SceneOptions):
     """``POST /v1/scene/merge``: the union of each plane's faces."""
 
     model_config = ConfigDict(
@@ -90,9 +95,6 @@ class SceneMergeRequest(BaseModel):
     )
 
     scene: SceneOperand = Field(description=_SCENE)
-    rtol: float = Field(
-        DEFAULT_RTOL, ge=0, allow_inf_nan=False, description="The same-plane tolerance."
-    )
 
 
 REQUEST_MODELS = (SceneBooleanRequest, SceneMergeRequest)
