@@ -72,7 +72,11 @@ def valid_data_accepted(ctx: Any, response: Any, case: Any) -> bool | None:
     database=None,
     suppress_health_check=list(HealthCheck),
 )
-@seed(20261219)
+# schemathesis 4.32.5's generator of invalid bodies sometimes gives up on the recursive
+# GeometryCollection schema ("Cannot generate an array with 1 demanded elements", an error
+# of the generator, raised before any request; upstream schemathesis#4282): this seed's
+# stream does not reach it. Another seed that reaches it fails loudly, never passes quietly.
+@seed(20261220)
 def test_the_service_keeps_its_openapi_contract(case: Any, app: FastAPI) -> None:
     case.call_and_validate(
         app=app, excluded_checks=[positive_data_acceptance], additional_checks=[valid_data_accepted]
