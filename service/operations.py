@@ -134,13 +134,8 @@ def _binary(
     index: int | None = None,
 ) -> Reply:
     tolerance = getattr(options, "tolerance", None)
-    for name, operand in (("a", a), ("b", b)):
-        if isinstance(operand, dict) and operand.get("type") == "Path":
-            try:
-                PathOperand.model_validate(operand)
-            except ValidationError as error:
-                raise ServiceError(422, validation_detail(error, [*prefix, name])) from None
-    vertices = _check_vertices([a, b], max_vertices, tolerance, prefix)
+    a, b = (_read_path(operand, [*prefix, name]) for name, operand in (("a", a), ("b", b)))
+    vertices = _check_vertices([a, b], max_vertices, tolerance)
     try:
         outcome = geom.boolean_outcome(
             op,
@@ -158,24 +153,19 @@ def _binary(
     return _feature(outcome, name, options, prefix, vertices, index=index)
 
 
-def _check_vertices(
-    operands: Sequence[Any],
-    limit: int,
-    tolerance: float | None = None,
-    prefix: Sequence[str | int] = ("body",),
-) -> int:
+def _check_vertices(operands: Sequence[Any], limit: int, tolerance: float | None = None) -> int:
     """Input vertices of the operands; 413 over the limit, before they are even read.
 
-    A Path operand counts the chords its flattening at ``tolerance`` can make (an
+    A curved operand counts the chords its flattening at ``tolerance`` can make (an
     estimate from its control points), so a fine tolerance cannot make unbounded work.
     """
-    total = 0
-    for position, obj in enumerate(operands):
-        if isinstance(obj, dict) and obj.get("type") == "Path":
-            name = "ab"[position] if len(operands) == 2 else position
-            total += _path_chords(obj, tolerance, [*prefix, name])
-        else:
-            total += _positions(obj)
+    chord_tolerance = geom.curves.DEFAULT_TOLERANCE if tolerance is None else tolerance
+    total = sum(
+        obj.segment_bound(chord_tolerance)
+        if isinstance(obj, geom.curves.CurvedShape)
+        else _positions(obj)
+        for obj in operands
+    )
     if total > limit:
         raise ServiceError.one(
             413,
@@ -188,18 +178,23 @@ def _check_vertices(
     return total
 
 
-def _path_chords(obj: dict[str, Any], tolerance: float | None, where: list[str | int]) -> int:
+def _read_path(operand: Any, where: list[str | int]) -> Any:
+    """A Path operand read once, as the CurvedShape the operation takes (its chords are
+    counted from it); any other operand as it is."""
+    if not (isinstance(operand, dict) and operand.get("type") == "Path"):
+        return operand
     try:
-        curved = geom.path(obj["d"] if obj.get("d") is not None else obj.get("segments") or [])
-        return curved.segment_bound(
-            geom.curves.DEFAULT_TOLERANCE if tolerance is None else tolerance
-        )
+        PathOperand.model_validate(operand)
+    except ValidationError as error:
+        raise ServiceError(422, validation_detail(error, where)) from None
+    try:
+        return geom.curves.curved_operand(operand, where[-1])
     except geom.curves.PathDataError as error:
         raise ServiceError.one(
-            422, where, f"operand {where[-1]}: {error}", "invalid_path", offset=error.offset
+            422, where, f"operand {where[-1]}: {error.reason}", "invalid_path", offset=error.offset
         ) from None
-    except (GeoJSONError, InvalidGeometryError) as error:
-        raise ServiceError(422, geometry_detail(error, where)) from None
+    except GeoJSONError as error:
+        raise ServiceError(422, geometry_detail(error, where[:-1])) from None
 
 
 def _positions(obj: Any) -> int:

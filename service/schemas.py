@@ -195,51 +195,67 @@ class PathOperand(BaseModel):
     fill_rule: Literal["nonzero", "evenodd"] = "nonzero"
 
 
-OPERAND_MODELS: list[type[BaseModel]] = [
+GEOJSON_MODELS: list[type[BaseModel]] = [
     Polygon,
     MultiPolygon,
     GeometryCollection,
     Feature,
     FeatureCollection,
-    PathOperand,
 ]
-"""The kinds of operand, one model each, told apart by ``type``: the ``Operand`` of the
-OpenAPI document is the union of them (a new kind of operand is one more model here)."""
+"""The GeoJSON kinds of operand, one model each, told apart by ``type``: the
+``GeoJSONOperand`` of the OpenAPI document (what ``/v1/union_all`` takes) is their union."""
+
+OPERAND_MODELS: list[type[BaseModel]] = [*GEOJSON_MODELS, PathOperand]
+"""Every kind of operand of the binary operations (``/v1/boolean``, ``/v1/batch``): the
+``Operand`` of the OpenAPI document is their union (a new kind of operand is one more
+model here)."""
 
 REFERENCE_MARK = "x-geom-ref"
 """Marks where the OpenAPI document references a component by name: pydantic resolves a
 ``$ref`` it is given against its own definitions, so the document puts it in instead."""
 
 Operand = Annotated[dict[str, Any], WithJsonSchema({REFERENCE_MARK: "Operand"})]
-"""An operand as the request models take it: any object, declared as ``Operand``."""
+"""An operand of a binary operation as the request models take it: any object, declared
+as ``Operand`` (GeoJSON or a Path)."""
+
+GeoJSONOperand = Annotated[dict[str, Any], WithJsonSchema({REFERENCE_MARK: "GeoJSONOperand"})]
+"""An operand of ``/v1/union_all``: any object, declared as ``GeoJSONOperand``."""
 
 
 def operand_schemas() -> dict[str, Any]:
-    """The OpenAPI components of the operands: each model, and ``Operand``, their union.
+    """The OpenAPI components of the operands: each model, ``Operand`` (the union of
+    every kind) and ``GeoJSONOperand`` (the union of the GeoJSON kinds).
 
     Examples
     --------
     >>> schemas = operand_schemas()
     >>> [one["$ref"] for one in schemas["Operand"]["oneOf"]][:2]
     ['#/components/schemas/Polygon', '#/components/schemas/MultiPolygon']
+    >>> sorted(schemas["GeoJSONOperand"]["discriminator"]["mapping"])
+    ['Feature', 'FeatureCollection', 'GeometryCollection', 'MultiPolygon', 'Polygon']
     """
     components: dict[str, Any] = {}
-    refs = []
     for model in OPERAND_MODELS:
         schema = model.model_json_schema(ref_template="#/components/schemas/{model}")
         components.update(schema.pop("$defs", {}))
         components[model.__name__] = schema
-        refs.append({"$ref": f"#/components/schemas/{model.__name__}"})
+    components["Operand"] = _union(OPERAND_MODELS)
+    components["GeoJSONOperand"] = _union(GEOJSON_MODELS)
+    return components
+
+
+def _union(models: list[type[BaseModel]]) -> dict[str, Any]:
+    """The ``oneOf`` of ``models``' components, told apart by their ``type``."""
+    refs = [{"$ref": f"#/components/schemas/{model.__name__}"} for model in models]
     mapping = {
         model.model_fields["type"].annotation.__args__[0]: ref["$ref"]  # type: ignore[union-attr]
-        for model, ref in zip(OPERAND_MODELS, refs, strict=True)
+        for model, ref in zip(models, refs, strict=True)
     }
-    components["Operand"] = {
+    return {
         "oneOf": refs,
         "discriminator": {"propertyName": "type", "mapping": mapping},
         "description": _OPERAND,
     }
-    return components
 
 
 # the examples of the OpenAPI docs
@@ -330,7 +346,7 @@ class UnionAllRequest(Options):
         },
     )
 
-    shapes: list[Operand] = Field(description="The operands.")
+    shapes: list[GeoJSONOperand] = Field(description="The operands (GeoJSON; no Path).")
 
 
 class BatchItem(BaseModel):

@@ -76,7 +76,7 @@ def valid_data_accepted(ctx: Any, response: Any, case: Any) -> bool | None:
 # GeometryCollection schema ("Cannot generate an array with 1 demanded elements", an error
 # of the generator, raised before any request; upstream schemathesis#4282): this seed's
 # stream does not reach it. Another seed that reaches it fails loudly, never passes quietly.
-@seed(20261220)
+@seed(20261221)
 def test_the_service_keeps_its_openapi_contract(case: Any, app: FastAPI) -> None:
     case.call_and_validate(
         app=app, excluded_checks=[positive_data_acceptance], additional_checks=[valid_data_accepted]
@@ -120,6 +120,10 @@ def test_media_types_are_those_sent(document: dict[str, Any]) -> None:
     assert batch["application/x-ndjson"]["schema"] == {"$ref": "#/components/schemas/BatchFeature"}
 
 
+TRIANGLE = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [0, 1]]]}
+SEGMENTS = [["M", 0, 0], ["L", 1, 0], ["L", 0, 1], ["Z"]]
+
+
 def resolve(document: dict[str, Any], name: str) -> dict[str, Any]:
     """A component with the document's references resolvable by jsonschema."""
     return {**document["components"]["schemas"][name], "components": document["components"]}
@@ -143,6 +147,14 @@ def resolve(document: dict[str, Any], name: str) -> dict[str, Any]:
             True,
         ),
         ({"op": "union", "a": {"type": "Polygon", "coordinates": []}, "b": {}}, False),
+        ({"op": "union", "a": {"type": "Path"}, "b": TRIANGLE}, False),
+        ({"op": "union", "a": {"type": "Path", "d": "M0 0 L1 0 L0 1 Z"}, "b": TRIANGLE}, True),
+        # a null member is an absent one, in the schema and in the service
+        ({"op": "union", "a": {"type": "Path", "d": None, "segments": SEGMENTS}, "b": {}}, False),
+        (
+            {"op": "union", "a": {"type": "Path", "d": None, "segments": SEGMENTS}, "b": TRIANGLE},
+            True,
+        ),
     ],
 )
 def test_operands_are_geojson_in_the_schema_and_the_service_agrees(
@@ -154,6 +166,24 @@ def test_operands_are_geojson_in_the_schema_and_the_service_agrees(
     assert validator.is_valid(body) == valid
     with TestClient(make_app()) as client:
         status = client.post("/v1/boolean", json=body).status_code
+    assert (status == 200) == valid
+
+
+@pytest.mark.parametrize(
+    ("shapes", "valid"),
+    [
+        ([TRIANGLE, TRIANGLE], True),
+        # a Path is an operand of the binary operations only
+        ([TRIANGLE, {"type": "Path", "d": "M0 0 L1 0 L0 1 Z"}], False),
+    ],
+)
+def test_union_all_operands_in_the_schema_and_the_service_agree(
+    document: dict[str, Any], shapes: list[Any], valid: bool
+) -> None:
+    validator = jsonschema_rs.Draft202012Validator(resolve(document, "UnionAllRequest"))
+    assert validator.is_valid({"shapes": shapes}) == valid
+    with TestClient(make_app()) as client:
+        status = client.post("/v1/union_all", json={"shapes": shapes}).status_code
     assert (status == 200) == valid
 
 

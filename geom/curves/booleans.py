@@ -95,14 +95,16 @@ def curved_operand(obj: Any, operand: OperandName | None = None) -> CurvedShape:
             path=["fill_rule"],
             operand=operand,
         )
+    # A null member is an absent one, as the service's schema declares them.
+    field = "d" if obj.get("d") is not None else "segments"
     try:
-        if "d" in obj:
+        if field == "d":
             return read(obj["d"], fill_rule)
-        if "segments" in obj:
+        if obj.get("segments") is not None:
             return read_json(obj["segments"], fill_rule)
     except GeoJSONError as error:
         error.operand = operand
-        error.path = ["d" if "d" in obj else "segments", *error.path]
+        error.path = [field, *error.path]
         raise
     raise GeoJSONError("a Path needs 'd' (SVG path data) or 'segments'", operand=operand)
 
