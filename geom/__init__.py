@@ -102,6 +102,7 @@ __all__ = [
     "__version__",
     "boolean",
     "boolean_each",
+    "boolean_each_outcome",
     "boolean_outcome",
     "curves",
     "difference",
@@ -339,6 +340,37 @@ def boolean_each(
         array[:] = shapes
         return array
     return shapes
+
+
+def boolean_each_outcome(
+    op: str,
+    a: Any,
+    b: Any,
+    *,
+    fill_rule: str | None = None,
+    grid_size: float | None = None,
+    threads: int | None = None,
+) -> list[Outcome | GeomError]:
+    """:func:`boolean_each` with each pair's outcome or error in its place.
+
+    For front-ends that report every pair on its own (the HTTP service's
+    ``/v1/batch``): element ``i`` is what :func:`boolean_outcome` gives for
+    ``(a[i], b[i])`` (the result and its dropped rings), or the error that call
+    would raise (a :class:`GeoJSONError`, :class:`InvalidGeometryError` or
+    :class:`KernelError` naming operand ``a`` or ``b``), so one bad pair fails
+    nothing else. The pairs run in the kernel over ``threads`` threads, as in
+    :func:`boolean_each`.
+
+    Examples
+    --------
+    >>> import geom
+    >>> square = {"type": "Polygon", "coordinates": [[[0, 0], [2, 0], [2, 2], [0, 2]]]}
+    >>> bad = {"type": "Polygon", "coordinates": [[[0, 0], [1, "x"], [1, 1]]]}
+    >>> ok, failed = geom.boolean_each_outcome("union", [square, bad], square)
+    >>> ok.shape.area, type(failed).__name__, failed.operand, failed.path
+    (4.0, 'GeoJSONError', 'a', ['coordinates', 0, 1, 1])
+    """
+    return operations.boolean_each_outcome(op, a, b, fill_rule, grid_size, threads)
 
 
 def boolean_outcome(

@@ -153,6 +153,10 @@ def parse_geojson(
     ...
     geom.errors.GeoJSONError: coordinates[0][1][1]: expected a number, got 'x' (string)
     """
+    if type(obj) is dict:  # parsed JSON, the usual case: none of the checks below apply
+        builder = _Builder(operand, label)
+        builder.add_object(obj, ())
+        return builder.finish()
     fast = _from_shapely(obj)
     if fast is not None:
         builder = _Builder(operand, label)
@@ -354,7 +358,7 @@ def _type_name(value: Any) -> str:
 
 
 def _is_array(value: Any) -> bool:
-    return isinstance(value, list | tuple | np.ndarray)
+    return type(value) is list or isinstance(value, list | tuple | np.ndarray)
 
 
 def _error(
@@ -402,6 +406,7 @@ class _Builder:
         self.operand = operand
         self.label = label
         self.rings: list[NDArray[np.float64]] = []
+        self.owned: list[bool] = []  # whether each ring's array was made here
         self.ring_paths: list[JSONPath] = []
         self.polygon_ring_counts: list[int] = []
         self.polygon_paths: list[JSONPath] = []
@@ -420,7 +425,7 @@ class _Builder:
                 self.operand,
                 self.label,
             )
-        if not isinstance(obj, Mapping):
+        if type(obj) is not dict and not isinstance(obj, Mapping):
             if hasattr(obj, "__geo_interface__") and inside is None:
                 obj = obj.__geo_interface__
             else:
@@ -510,6 +515,7 @@ class _Builder:
         polygon = len(self.polygon_paths)
         for r, ring in enumerate(rings):
             self.rings.append(self._ring_array(ring, (*path, r), polygon, r))
+            self.owned.append(not isinstance(ring, np.ndarray))
             self.ring_paths.append((*path, r))
         self.polygon_ring_counts.append(len(rings))
         self.polygon_paths.append(path)
@@ -622,20 +628,25 @@ class _Builder:
         return Layout(coords, ring_offsets, polygon_offsets, tuple(self.polygon_paths))
 
     def _pack(self) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64]]:
-        dims = [ring.shape[1] for ring in self.rings if ring.shape[0] > 0]
+        rings = self.rings
+        if len(rings) == 1 and self.owned[0] and rings[0].shape[0]:
+            # one ring read from JSON here (the usual small polygon): nobody else holds it
+            count = rings[0].shape[0]
+            return rings[0], np.array([0, count], dtype=np.int64), np.array([0, 1], dtype=np.int64)
+        lengths = [ring.shape[0] for ring in rings]
+        dims = [ring.shape[1] for ring, length in zip(rings, lengths, strict=True) if length]
         dim = dims[0] if dims else 2
         if any(d != dim for d in dims):
             self._raise_mixed_dimensions(dim)
-        rings = [ring if ring.shape[0] > 0 else np.empty((0, dim)) for ring in self.rings]
-        coords = (
-            np.ascontiguousarray(np.concatenate(rings), dtype=np.float64)
-            if rings
-            else np.empty((0, dim), dtype=np.float64)
-        )
-        ring_offsets = np.zeros(len(rings) + 1, dtype=np.int64)
-        np.cumsum([ring.shape[0] for ring in rings], out=ring_offsets[1:])
-        polygon_offsets = np.zeros(len(self.polygon_ring_counts) + 1, dtype=np.int64)
-        np.cumsum(self.polygon_ring_counts, out=polygon_offsets[1:])
+        if any(lengths):
+            coords = np.concatenate([ring for ring in rings if ring.shape[0]])
+        else:
+            coords = np.empty((0, dim), dtype=np.float64)
+        # offsets summed in Python: np.cumsum converting a short list cost more than
+        # the rest of reading a small polygon
+        ring_offsets = np.array(list(itertools.accumulate(lengths, initial=0)), dtype=np.int64)
+        counts = self.polygon_ring_counts
+        polygon_offsets = np.array(list(itertools.accumulate(counts, initial=0)), dtype=np.int64)
         return coords, ring_offsets, polygon_offsets
 
     def _raise_mixed_dimensions(self, dim: int) -> None:

@@ -40,7 +40,7 @@ from service.errors import (
 )
 from service.schemas import BatchItem, BooleanRequest, Options, PathOperand, UnionAllRequest
 
-__all__ = ["Reply", "batch_item", "boolean", "union_all"]
+__all__ = ["Reply", "batch_items", "boolean", "error_entry", "positions", "union_all"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,32 +73,92 @@ def union_all(body: bytes, max_vertices: int) -> Reply:
             outcome = geom.union_all_outcome(
                 request.shapes, fill_rule=request.fill_rule, grid_size=request.grid_size
             )
-        except (GeoJSONError, InvalidGeometryError) as error:
-            raise ServiceError(422, geometry_detail(error, prefix)) from None
-        except KernelError as error:
-            raise kernel_fault(error) from None
+        except (GeoJSONError, InvalidGeometryError, KernelError) as error:
+            raise _operation_error(error, prefix) from None
         return _feature(outcome, "union_all", request, prefix, vertices)
     except ServiceError as error:
         return _error_reply(error)
 
 
-def batch_item(op: str, options: dict[str, Any], item: Any, index: int, max_vertices: int) -> Reply:
-    """One item of ``POST /v1/batch`` (``options``: the batch's fill rule, grid, precision).
+def batch_items(
+    op: str, options: dict[str, Any], items: Sequence[tuple[int, Any]], max_vertices: int
+) -> list[Reply]:
+    """Items of ``POST /v1/batch`` (``(index, item)`` pairs; ``options``: the batch's fill
+    rule, grid, precision), computed together: one reply per item, in order.
 
+    Each item is validated and counted against the vertex limit on its own; the items
+    that pass go to the kernel in one :func:`geom.boolean_each_outcome` call (threads,
+    the GIL released), each answer the one ``/v1/boolean`` gives for the pair. A
+    Path operand's item is computed by itself (its chords are the operation's own).
     The reply body is the item's Feature in the FeatureCollection answered, ``id``
     and property ``index`` its position: the result, or for an item that failed
     ``geometry: null`` and the property ``error`` (``{"status": ..., "detail": [...]}``).
     """
-    prefix: list[str | int] = ["body", "items", index]
-    try:
+    settings = Options.model_validate(options)
+    name = geom.operation_name(op)
+    replies: list[Reply] = []
+    together: list[_Pair] = []
+    for index, item in items:
+        prefix: list[str | int] = ["body", "items", index]
         try:
-            pair = BatchItem.model_validate(item)
-        except ValidationError as error:
-            raise ServiceError(422, validation_detail(error, prefix)) from None
-        settings = Options.model_validate(options)
-        return _binary(op, pair.a, pair.b, settings, prefix, max_vertices, index=index)
-    except ServiceError as error:
-        return error_entry(error, index)
+            try:
+                pair = BatchItem.model_validate(item)
+            except ValidationError as error:
+                raise ServiceError(422, validation_detail(error, prefix)) from None
+            if _has_path(pair.a) or _has_path(pair.b):
+                replies.append(
+                    _binary(op, pair.a, pair.b, settings, prefix, max_vertices, index=index)
+                )
+                continue
+            vertices = _check_vertices([pair.a, pair.b], max_vertices)
+        except ServiceError as error:
+            replies.append(error_entry(error, index))
+            continue
+        together.append(_Pair(len(replies), index, pair.a, pair.b, vertices))
+        replies.append(_PENDING)
+    if together:
+        outcomes = geom.boolean_each_outcome(
+            op,
+            [pair.a for pair in together],
+            [pair.b for pair in together],
+            fill_rule=settings.fill_rule,
+            grid_size=settings.grid_size,
+        )
+        for done, outcome in zip(together, outcomes, strict=True):
+            prefix = ["body", "items", done.index]
+            try:
+                if isinstance(outcome, geom.GeomError):
+                    raise _operation_error(outcome, prefix)
+                reply = _feature(outcome, name, settings, prefix, done.vertices, index=done.index)
+            except ServiceError as error:
+                reply = error_entry(error, done.index)
+            replies[done.position] = reply
+    return replies
+
+
+@dataclass(frozen=True, slots=True)
+class _Pair:
+    """A batch item that passed its checks: where its reply goes, its operands."""
+
+    position: int  # in the replies
+    index: int  # in the batch
+    a: Any
+    b: Any
+    vertices: int
+
+
+_PENDING = Reply(0, b"")  # a reply to come from the kernel call
+
+
+def _has_path(operand: Any) -> bool:
+    return isinstance(operand, dict) and operand.get("type") == "Path"
+
+
+def _operation_error(error: Exception, prefix: list[str | int]) -> ServiceError:
+    """The error response for what a geom operation raised: 422 for the input, else 500."""
+    if isinstance(error, GeoJSONError | InvalidGeometryError):
+        return ServiceError(422, geometry_detail(error, prefix))
+    return kernel_fault(error)
 
 
 def error_entry(error: ServiceError, index: int) -> Reply:
@@ -145,10 +205,8 @@ def _binary(
             grid_size=options.grid_size,
             tolerance=tolerance,
         )
-    except (GeoJSONError, InvalidGeometryError) as error:
-        raise ServiceError(422, geometry_detail(error, prefix)) from None
-    except KernelError as error:
-        raise kernel_fault(error) from None
+    except (GeoJSONError, InvalidGeometryError, KernelError) as error:
+        raise _operation_error(error, prefix) from None
     name = geom.operation_name(op)
     return _feature(outcome, name, options, prefix, vertices, index=index)
 
@@ -163,7 +221,7 @@ def _check_vertices(operands: Sequence[Any], limit: int, tolerance: float | None
     total = sum(
         obj.segment_bound(chord_tolerance)
         if isinstance(obj, geom.curves.CurvedShape)
-        else _positions(obj)
+        else positions(obj)
         for obj in operands
     )
     if total > limit:
@@ -197,7 +255,7 @@ def _read_path(operand: Any, where: list[str | int]) -> Any:
         raise ServiceError(422, geometry_detail(error, where[:-1])) from None
 
 
-def _positions(obj: Any) -> int:
+def positions(obj: Any) -> int:
     """Positions in a GeoJSON object, counted by ring lengths (positions are not read).
 
     Parts of the wrong shape count nothing: reading the operand reports them.
@@ -226,7 +284,7 @@ def _positions(obj: Any) -> int:
         parts = [obj.get("geometry")]
     else:
         return 0
-    return sum(_positions(part) for part in parts) if isinstance(parts, list) else 0
+    return sum(positions(part) for part in parts) if isinstance(parts, list) else 0
 
 
 def _feature(

@@ -10,10 +10,7 @@ validate them, in the worker.
 
 from __future__ import annotations
 
-import time
-from collections import deque
-from collections.abc import Callable, Iterator
-from concurrent.futures import Future, ThreadPoolExecutor
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -24,6 +21,7 @@ from pydantic import ValidationError
 import geom
 from geom.errors import KernelError
 from service import operations
+from service.batch import batch_results
 from service.errors import ServiceError, detail_body, item, kernel_fault, validation_detail
 from service.metrics import CONTENT_TYPE as METRICS_CONTENT_TYPE
 from service.metrics import Metrics
@@ -97,14 +95,15 @@ def _state(request: Request) -> tuple[Settings, KernelPool, Metrics]:
 
 def _call(
     pool: KernelPool,
-    function: Callable[..., Reply],
+    function: Callable[..., Any],
     args: tuple[Any, ...],
     limit: float,
     deadline: float | None = None,
-) -> Reply:
-    """Run ``function`` in a kernel worker; failures of the call itself as ServiceError."""
+) -> Any:
+    """Run ``function`` in a kernel worker and return what it returns (a Reply, or a
+    batch chunk's list of them); failures of the call itself as ServiceError."""
     try:
-        reply: Reply = pool.call(function, args, limit, deadline)
+        reply = pool.call(function, args, limit, deadline)
     except KernelTimeout:
         raise ServiceError.one(
             504,
@@ -146,7 +145,9 @@ def _operation(
 ) -> Response:
     settings, pool, metrics = _state(request)
     try:
-        reply = _call(pool, function, (body, settings.max_vertices), settings.timeout_seconds)
+        reply: Reply = _call(
+            pool, function, (body, settings.max_vertices), settings.timeout_seconds
+        )
     except ServiceError as error:
         reply = Reply(error.status, detail_body(error.detail), error.kind)
     return _respond(reply, route, metrics)
@@ -213,8 +214,9 @@ def batch(request: Request, body: Body) -> Response:
     "properties": {"index": i, "error": {"status": ..., "detail": [...]}}}``: a
     bad item does not fail the batch. With ``Accept: application/x-ndjson``
     the Features are streamed, one a line, in item order, each as soon as it
-    and those before it are done. Items run in parallel on the kernel processes;
-    each has the time limit of one operation, and the batch as a whole
+    and those before it are done. Items run in chunks, each chunk in one kernel
+    process over the kernel's threads (:mod:`service.batch`); each item has the
+    time limit of one operation, and the batch as a whole
     ``GEOM_BATCH_TIMEOUT_SECONDS``.
     """
     settings, pool, metrics = _state(request)
@@ -241,63 +243,11 @@ def batch(request: Request, body: Body) -> Response:
         )
         metrics.error(route, error.kind)
         return JSONResponse({"detail": error.detail}, status_code=413)
-    results = _batch_results(envelope, settings, pool, metrics)
+    results = batch_results(envelope, settings, pool, metrics, _call)
     if NDJSON in request.headers.get("accept", ""):
         return StreamingResponse((line + b"\n" for line in results), media_type=NDJSON)
     collection = b'{"type":"FeatureCollection","features":[' + b",".join(results) + b"]}"
     return GeoJSONResponse(collection)
-
-
-def _batch_results(
-    envelope: BatchRequest, settings: Settings, pool: KernelPool, metrics: Metrics
-) -> Iterator[bytes]:
-    """Every item's result entry, in order; items run on up to ``processes`` workers."""
-    options = envelope.model_dump(include={"fill_rule", "grid_size", "precision"})
-    started = time.monotonic()
-    batch_deadline = started + settings.batch_timeout_seconds
-    limit = settings.timeout_seconds
-
-    def run(index: int, entry: Any) -> Reply:
-        now = time.monotonic()
-        if now >= batch_deadline:
-            late = ServiceError.one(
-                504,
-                [],
-                f"not started: the batch reached its time limit of "
-                f"{settings.batch_timeout_seconds:g} s",
-                "timeout",
-                limit_seconds=settings.batch_timeout_seconds,
-            )
-            return operations.error_entry(late, index)
-        args = (envelope.op, options, entry, index, settings.max_vertices)
-        try:
-            return _call(pool, operations.batch_item, args, limit, batch_deadline)
-        except ServiceError as error:  # the call itself failed (timeout, crash)
-            return operations.error_entry(error, index)
-
-    width = max(1, pool.processes)
-    items = iter(enumerate(envelope.items))
-    executor = ThreadPoolExecutor(width, thread_name_prefix="geom-batch")
-    pending: deque[Future[Reply]] = deque()
-    try:
-        for index, entry in items:
-            pending.append(executor.submit(run, index, entry))
-            if len(pending) >= 2 * width:
-                break
-        while pending:
-            reply = pending.popleft().result()
-            for index, entry in items:
-                pending.append(executor.submit(run, index, entry))
-                break
-            metrics.batch_items.labels(str(reply.status)).inc()
-            if reply.error is not None:
-                metrics.error("/v1/batch", reply.error)
-            else:
-                metrics.computed(reply.vertices, reply.result_vertices)
-            yield reply.body
-    finally:
-        # a client that went away: drop what has not started
-        executor.shutdown(wait=False, cancel_futures=True)
 
 
 @router.get("/healthz", response_model=Health, summary="Liveness check")

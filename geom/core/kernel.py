@@ -8,6 +8,7 @@ the kernel's position; :mod:`geom.core.locate` names and locates them.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -82,10 +83,24 @@ def _readable(operand: Arrays) -> Arrays:
     # can be unaligned, and are copied here rather than refused.
     coords, ring_offsets, polygon_offsets = operand
     return (
-        np.require(coords, np.float64, ["C", "A"]),
-        np.require(ring_offsets, np.int64, ["C", "A"]),
-        np.require(polygon_offsets, np.int64, ["C", "A"]),
+        _borrowable(coords, _FLOAT64),
+        _borrowable(ring_offsets, _INT64),
+        _borrowable(polygon_offsets, _INT64),
     )
+
+
+_FLOAT64 = np.dtype(np.float64)
+_INT64 = np.dtype(np.int64)
+
+
+def _borrowable(array: NDArray[Any], dtype: np.dtype[Any]) -> NDArray[Any]:
+    """``array`` as the kernel borrows it: itself when it already is (a Shape's arrays
+    always are; two flag reads, where ``np.require`` took a quarter of a small call),
+    else a C-contiguous, aligned copy of that dtype."""
+    flags = array.flags
+    if array.dtype == dtype and flags.c_contiguous and flags.aligned:
+        return array
+    return np.require(array, dtype, ["C", "A"])
 
 
 def _overlay_of(result: tuple[object, ...]) -> Overlay:

@@ -45,6 +45,7 @@ __all__ = [
     "at_precision",
     "boolean",
     "boolean_each",
+    "boolean_each_outcome",
     "boolean_pairs",
     "normalize",
     "shape",
@@ -224,6 +225,63 @@ def boolean_each(
             raise _in_element(entry, i)
         outcomes.append(entry)
     return outcomes
+
+
+def boolean_each_outcome(
+    op: str,
+    a: Any,
+    b: Any,
+    fill_rule: str | None,
+    grid_size: float | None,
+    threads: int | None = None,
+) -> list[Outcome | GeomError]:
+    """``op(a[i], b[i])`` for every ``i``, each element's failure returned in place;
+    see :func:`geom.boolean_each_outcome`.
+
+    An element fails with the error its own :func:`boolean` call raises (operand
+    ``"a"``/``"b"``, no element context): ``a``'s reading first, then ``b``'s, then
+    the kernel's.
+    """
+    name, fill, grid, _ = _checked(op, fill_rule, grid_size, "ignore")
+    count = thread_count(threads)
+    many_a, many_b = _read_each(a, fill, "a"), _read_each(b, fill, "b")
+    if many_a.single and many_b.single:
+        raise TypeError("boolean_each_outcome takes a sequence of shapes as a or b (or both)")
+    entries: list[Outcome | GeomError | None] = []
+    work: list[tuple[Shape, Shape]] = []
+    pairs: list[tuple[Any, Any]] = list(_broadcast(many_a, many_b))
+    for x, y in pairs:
+        failed = x if isinstance(x, GeomError) else y if isinstance(y, GeomError) else None
+        entries.append(failed)
+        if failed is None:
+            work.append((x, y))
+    computed = iter(boolean_pairs(name, work, grid, "ignore", count))
+    outcomes: list[Outcome | GeomError] = []
+    for entry in entries:
+        if entry is None:
+            found = next(computed)
+            if not isinstance(found, Outcome | GeomError):
+                raise found  # not an input or kernel error: nothing a caller can place
+            entry = found
+        outcomes.append(entry)
+    return outcomes
+
+
+def _read_each(obj: Any, fill: str | None, operand: str) -> _Elements:
+    """Like :func:`_elements`, but an element that does not read is its error, in place
+    (a single shape that does not read is every element's)."""
+    if isinstance(obj, np.ndarray) and obj.ndim == 0:
+        obj = obj.item()
+    single = not isinstance(obj, list | tuple | np.ndarray)
+    if isinstance(obj, np.ndarray) and obj.ndim != 1:
+        raise ValueError(f"{operand} must be one-dimensional; got an array of shape {obj.shape}")
+    shapes: list[Any] = []
+    for item in [obj] if single else obj:
+        try:
+            shapes.append(as_shape(item, fill, operand))
+        except GeomError as error:
+            shapes.append(error)
+    return _Elements(shapes, single=single)
 
 
 def boolean_pairs(
