@@ -306,6 +306,10 @@ def closed_layout(
     n_rings = len(ring_offsets) - 1
     if n_rings <= 0:
         return coords[:0], np.zeros(1, dtype=np.int64)
+    count = len(coords)
+    if n_rings == 1 and count and ring_offsets[0] == 0 and ring_offsets[1] == count:
+        # one ring, the usual small answer: one copy
+        return np.concatenate((coords, coords[:1])), np.array([0, count + 1], dtype=np.int64)
     lengths = np.diff(ring_offsets)
     closing = (lengths > 0).astype(np.int64)
     out_offsets = np.zeros(n_rings + 1, dtype=np.int64)
