@@ -52,6 +52,7 @@ class CoreTiming:
     call_two: float
     pairs_one: float
     pairs_two: float
+    pairs: int = PAIRS
 
     @property
     def call_ratio(self) -> float:

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from benchmarks import kernel_peers
+from benchmarks import kernel_peers, report_sections
 from benchmarks.families import FAMILIES
 from benchmarks.measure import log_log_slope
 from benchmarks.run import SCALING_FAMILIES, Record
@@ -233,40 +233,18 @@ def targets(records: list[Record], meta: dict[str, Any] | None = None) -> list[T
         + "".join(f"; {r.family} {r.size} {r.op}: {r.reason}" for r in invalid[:5])
     )
     out.append(target)
-    # memory
-    target = Target(
-        "Peak memory <= 2x shapely's (largest size of each family; "
-        f"shapely's peak counted as at least {MEMORY_FLOOR >> 20} MiB)"
-    )
-    verdicts = []
-    for (family, size, op), group in sorted(_by_case(records).items()):
-        g, s = group.get(GEOM), group.get("shapely")
-        if g is None or s is None or g.peak_bytes is None or s.peak_bytes is None:
-            continue
-        limit = 2 * max(s.peak_bytes, MEMORY_FLOOR)
-        ok = g.peak_bytes <= limit
-        verdicts.append(ok)
-        if not ok:
-            target.lines.append(
-                f"miss: {family} {size} {op}: geom {g.peak_bytes / 2**20:.1f} MiB, shapely "
-                f"{s.peak_bytes / 2**20:.1f} MiB ({g.peak_bytes / max(s.peak_bytes, 1):.2f}x)"
-            )
-    if verdicts:
-        target.passed = all(verdicts)
-        ratio_values = [
-            g.peak_bytes / max(s.peak_bytes, MEMORY_FLOOR)
-            for group in _by_case(records).values()
-            if (g := group.get(GEOM)) is not None
-            and (s := group.get("shapely")) is not None
-            and g.peak_bytes is not None
-            and s.peak_bytes is not None
-        ]
-        target.lines.insert(
-            0,
-            f"{len(verdicts)} cases; geom/shapely peak: median "
-            f"{statistics.median(ratio_values):.2f}x, worst {max(ratio_values):.2f}x.",
+    # memory: issue 3 asked for at most twice shapely's peak, issue 17 for at most its peak
+    for factor, title in (
+        (2.0, "Peak memory <= 2x shapely's"),
+        (1.0, "Peak memory <= shapely's (issue 17)"),
+    ):
+        target = Target(
+            f"{title} (largest size of each family; shapely's peak counted as at least "
+            f"{MEMORY_FLOOR >> 20} MiB)"
         )
-    out.append(target)
+        passed, target.lines = report_sections.memory_verdict(records, factor, MEMORY_FLOOR)
+        target.passed = passed if target.lines else None
+        out.append(target)
     return out
 
 
@@ -538,6 +516,9 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
         *_summary(records),
         "",
     ]
+    lines += report_sections.small_calls_section(meta)
+    lines += report_sections.cores_section(meta)
+    lines += report_sections.memory_table(records, MEMORY_FLOOR)
     lines += _kernel_peers()
     if NOTES.exists():
         lines += [NOTES.read_text().strip(), ""]

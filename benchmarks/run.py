@@ -120,6 +120,7 @@ class Settings:
     memory: bool
     output: Path
     command: str
+    extras: bool = True
 
 
 def _sizes(family: str, sizes: str | list[int]) -> list[int]:
@@ -286,7 +287,9 @@ def run(settings: Settings) -> tuple[list[Record], dict[str, Any]]:
             finally:
                 gc.unfreeze()
     slope_rounds = 31
+    extras = _extras(settings)
     meta = {
+        **extras,
         "slopes": _scaling(settings, engines, slope_rounds),
         "slope_rounds": slope_rounds,
         "mode": settings.mode,
@@ -326,6 +329,27 @@ def _scaling(settings: Settings, engines: list[Engine], rounds: int) -> dict[str
         cases = [FAMILIES[family].make(size) for size in sizes]
         for op in settings.ops:
             out[f"{family} {op}"] = interleaved_slope(geom, op, cases, rounds)
+    return out
+
+
+def _extras(settings: Settings) -> dict[str, Any]:
+    """What the run measures beyond the cases: small calls' fixed costs
+    (:mod:`benchmarks.small_calls`) and one core against two (:mod:`benchmarks.cores`,
+    each family at its smallest size of the run, union), with the load average they saw."""
+    from benchmarks import cores, small_calls
+
+    out: dict[str, Any] = {}
+    if not settings.extras:
+        return out
+    rounds = max(1, min(settings.repeats, 7))
+    before = os.getloadavg()
+    _log("small calls: geom against shapely")
+    out["small_calls"] = small_calls.as_records(small_calls.measure(settings.ops, rounds * 2))
+    _log("one core against two")
+    sizes = {family: _sizes(family, settings.sizes)[0] for family in settings.families}
+    out["cores"] = cores.as_records(cores.measure(settings.families, sizes, "union", rounds))
+    after = os.getloadavg()
+    out["load"] = f"{before[0]:.1f} and {after[0]:.1f}"
     return out
 
 
@@ -400,6 +424,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--no-memory", action="store_true", help="skip peak-memory runs")
     parser.add_argument(
+        "--no-extras",
+        action="store_true",
+        help="skip the small calls and the one-core-against-two timings",
+    )
+    parser.add_argument(
         "--from-json",
         type=Path,
         metavar="PATH",
@@ -458,6 +487,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         memory=not args.no_memory,
         output=args.output,
         command=" ".join([".venv/bin/python -m benchmarks.run", *shown]),
+        extras=not args.no_extras,
     )
     records, meta = run(settings)
     from benchmarks import report

@@ -22,7 +22,16 @@ import shapely
 import shapely.geometry
 
 import geom
-from benchmarks import compare_builds, cross_sections, engines, families, measure, report, run
+from benchmarks import (
+    compare_builds,
+    cores,
+    cross_sections,
+    engines,
+    families,
+    measure,
+    report,
+    run,
+)
 
 
 @pytest.mark.parametrize("name", list(families.FAMILIES))
@@ -69,7 +78,13 @@ def test_harness_writes_the_report(tmp_path: Path) -> None:
     assert len(ours) == len(families.FAMILIES) * len(engines.OPS)
     assert all(r.status == "ok" and r.valid and r.error is not None for r in ours)
     assert all(r.error < 1e-9 for r in ours if r.reference == "exact")  # type: ignore[operator]
-    assert len(report.targets(records)) == 6
+    assert len(report.targets(records)) == 7
+    # beyond the cases: small calls against shapely, one core against two
+    assert "## Small calls: fixed costs" in page
+    assert {c["case"] for c in data["meta"]["small_calls"]} == {"octagons", "stars 100"}
+    if len(cores.cores_available()) >= 2:
+        assert "## One core against two" in page
+        assert [t["family"] for t in data["meta"]["cores"]] == list(families.FAMILIES)
     pytest.importorskip("matplotlib")
     assert (tmp_path / "img" / "time_vs_error.png").stat().st_size > 0
     assert (tmp_path / "img" / "time_vs_size.png").stat().st_size > 0
@@ -97,7 +112,16 @@ def test_cross_section_reads_the_fill_rule(rule: str) -> None:
 
 
 @pytest.mark.parametrize(
-    "name", ["benchmarks.cross_sections", "benchmarks.compare_builds", "benchmarks.instructions"]
+    "name",
+    [
+        "benchmarks.cross_sections",
+        "benchmarks.compare_builds",
+        "benchmarks.instructions",
+        "benchmarks.cores",
+        "benchmarks.small_calls",
+        "benchmarks.report_sections",
+        "benchmarks.batch_service",
+    ],
 )
 def test_doctests(name: str) -> None:
     module = importlib.import_module(name)
