@@ -17,6 +17,10 @@ The service's promises hold per item, as when every item was a call of its own:
   at a time: the slow or faulty item gets its own 504 or 500, the others their answers;
 * **the batch's limit** — nothing starts after ``GEOM_BATCH_TIMEOUT_SECONDS``, and no
   chunk runs past it.
+
+A chunk's kernel call uses the CPUs divided by the chunks that run at once: one thread
+each when there are as many workers as CPUs (the default) and chunks for all of them,
+every CPU for a batch of one chunk.
 """
 
 from __future__ import annotations
@@ -33,7 +37,7 @@ from service import operations
 from service.errors import ServiceError
 from service.metrics import Metrics
 from service.operations import Reply
-from service.pool import KernelPool
+from service.pool import KernelPool, default_processes
 from service.schemas import BatchRequest
 from service.settings import Settings
 
@@ -129,18 +133,23 @@ def batch_results(
     def run(chunk: Chunk) -> list[Reply]:
         if time.monotonic() >= batch_deadline:
             return [late(index) for index, _ in chunk.items]
-        args = (envelope.op, options, chunk.items, settings.max_vertices)
+        args = (envelope.op, options, chunk.items, settings.max_vertices, threads)
         try:
             replies: list[Reply] = call(pool, operations.batch_items, args, limit, batch_deadline)
             return replies
         except ServiceError as error:  # the call itself failed (time limit, crash, busy)
-            if len(chunk.items) > 1 and error.status in (500, 504):
+            again = error.status in (500, 504) and time.monotonic() < batch_deadline
+            if len(chunk.items) > 1 and again:
                 # one item of several was too slow or broke its worker: each on its own
                 return [reply for one in _singles(chunk) for reply in run(one)]
             return [operations.error_entry(error, index) for index, _ in chunk.items]
 
+    found = chunks(envelope.items, width)
+    # no more kernel threads than CPUs: chunks that run side by side share them (on a
+    # busy machine a thread more than there are cores can keep a whole chunk waiting)
+    threads = max(1, default_processes() // min(width, len(found) or 1))
     pending: deque[Future[list[Reply]]] = deque()
-    work = iter(chunks(envelope.items, width))
+    work = iter(found)
     executor = ThreadPoolExecutor(width, thread_name_prefix="geom-batch")
     try:
         for chunk in work:

@@ -81,14 +81,19 @@ def union_all(body: bytes, max_vertices: int) -> Reply:
 
 
 def batch_items(
-    op: str, options: dict[str, Any], items: Sequence[tuple[int, Any]], max_vertices: int
+    op: str,
+    options: dict[str, Any],
+    items: Sequence[tuple[int, Any]],
+    max_vertices: int,
+    threads: int | None = None,
 ) -> list[Reply]:
     """Items of ``POST /v1/batch`` (``(index, item)`` pairs; ``options``: the batch's fill
     rule, grid, precision), computed together: one reply per item, in order.
 
     Each item is validated and counted against the vertex limit on its own; the items
-    that pass go to the kernel in one :func:`geom.boolean_each_outcome` call (threads,
-    the GIL released), each answer the one ``/v1/boolean`` gives for the pair. A
+    that pass go to the kernel in one :func:`geom.boolean_each_outcome` call (on
+    ``threads`` threads, the GIL released), each answer the one ``/v1/boolean`` gives
+    for the pair. A
     Path operand's item is computed by itself (its chords are the operation's own).
     The reply body is the item's Feature in the FeatureCollection answered, ``id``
     and property ``index`` its position: the result, or for an item that failed
@@ -123,6 +128,7 @@ def batch_items(
             [pair.b for pair in together],
             fill_rule=settings.fill_rule,
             grid_size=settings.grid_size,
+            threads=threads,
         )
         for done, outcome in zip(together, outcomes, strict=True):
             prefix = ["body", "items", done.index]

@@ -44,7 +44,7 @@ def star(n: int, cx: float) -> dict[str, Any]:
     return polygon(ring)
 
 
-# Two 3000-spike stars: about a second of kernel work, past a 0.2 s limit.
+# Two 3000-spike stars: about a second of kernel work, past a 0.5 s limit.
 SLOW_PAIR = {"a": star(3000, 0.0), "b": star(3000, 0.5)}
 
 PAIRS: list[dict[str, Any]] = [
@@ -96,7 +96,16 @@ def client() -> Iterator[TestClient]:
 
 @pytest.fixture(scope="module")
 def pooled() -> Iterator[TestClient]:
-    with client_with(kernel_processes=2, timeout_seconds=0.2) as test_client:
+    """Work in 2 worker processes, as served."""
+    with client_with(kernel_processes=2) as test_client:
+        yield test_client
+
+
+@pytest.fixture(scope="module")
+def hasty() -> Iterator[TestClient]:
+    """Work in 2 worker processes, a time limit SLOW_PAIR cannot meet (small items can,
+    however loaded the machine)."""
+    with client_with(kernel_processes=2, timeout_seconds=0.5) as test_client:
         yield test_client
 
 
@@ -204,11 +213,11 @@ def test_pooled_batch_equals_the_single_calls(pooled: TestClient) -> None:
             ]
 
 
-def test_a_slow_item_among_many_fails_alone(pooled: TestClient) -> None:
-    """The slow pair's chunk runs past its 0.2 s limit; its items run again one by one
+def test_a_slow_item_among_many_fails_alone(hasty: TestClient) -> None:
+    """The slow pair's chunk runs past its 0.5 s limit; its items run again one by one
     and only the slow one is a 504."""
     items = [PAIRS[0]] * 10 + [SLOW_PAIR] + [PAIRS[0]] * 10
-    features = post_batch(pooled, "intersection", items)
+    features = post_batch(hasty, "intersection", items)
     statuses = [f["properties"].get("error", {}).get("status", 200) for f in features]
     assert statuses == [200] * 10 + [504] + [200] * 10
     assert features[10]["properties"]["error"]["detail"][0]["type"] == "timeout"
