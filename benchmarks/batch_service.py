@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import http.client
 import json
-import math
 import statistics
 import sys
 import time
@@ -32,18 +31,9 @@ if str(REPO) not in sys.path:
 
 import geom  # noqa: E402
 from benchmarks.live_server import HOST, LiveServer  # noqa: E402
+from benchmarks.small_calls import octagon  # noqa: E402
 
-__all__ = ["BatchTiming", "batch_body", "octagon", "time_batch"]
-
-
-def octagon(cx: float, cy: float) -> dict[str, Any]:
-    """A regular octagon of radius 1 around ``(cx, cy)``, as a GeoJSON Polygon.
-
-    >>> len(octagon(0, 0)["coordinates"][0])
-    9
-    """
-    ring = [[cx + math.cos(math.pi * k / 4), cy + math.sin(math.pi * k / 4)] for k in range(8)]
-    return {"type": "Polygon", "coordinates": [[*ring, ring[0]]]}
+__all__ = ["BatchTiming", "batch_body", "time_batch"]
 
 
 def batch_body(op: str, items: int) -> dict[str, Any]:

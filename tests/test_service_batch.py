@@ -4,7 +4,6 @@ error stays in its item; the time limit and the isolation still hold per item.""
 
 from __future__ import annotations
 
-import math
 import os
 import threading
 import time
@@ -20,32 +19,12 @@ import geom
 from service import batch
 from service.main import create_app
 from service.settings import Settings
-
-UNIT = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
-
-
-def polygon(*rings: Any) -> dict[str, Any]:
-    return {"type": "Polygon", "coordinates": [list(r) for r in rings]}
+from tests.test_service import SLOW_PAIR, UNIT, polygon, star
 
 
 def square(x: float, y: float, size: float = 1.0) -> list[list[float]]:
     return [[x, y], [x + size, y], [x + size, y + size], [x, y + size], [x, y]]
 
-
-def star(n: int, cx: float) -> dict[str, Any]:
-    """A star of n spikes: two of them overlapping give ~n^2/4 crossings (slow on purpose)."""
-    ring = [
-        [
-            cx + (1.0 if i % 2 == 0 else 0.6) * math.cos(2 * math.pi * i / n),
-            (1.0 if i % 2 == 0 else 0.6) * math.sin(2 * math.pi * i / n),
-        ]
-        for i in range(n)
-    ]
-    return polygon(ring)
-
-
-# Two 3000-spike stars: about a second of kernel work, past a 0.5 s limit.
-SLOW_PAIR = {"a": star(3000, 0.0), "b": star(3000, 0.5)}
 
 PAIRS: list[dict[str, Any]] = [
     {"a": polygon(UNIT), "b": polygon(square(0.5, 0.25))},
