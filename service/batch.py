@@ -130,18 +130,24 @@ def batch_results(
         )
         return operations.error_entry(error, index)
 
-    def run(chunk: Chunk) -> list[Reply]:
+    def run(chunk: Chunk, tried: ServiceError | None = None) -> list[Reply]:
+        """The chunk's replies; ``tried``: the error of the chunk this item was run in
+        first, which it keeps if it cannot be started again (it was tried)."""
         if time.monotonic() >= batch_deadline:
+            if tried is not None:
+                return [operations.error_entry(tried, index) for index, _ in chunk.items]
             return [late(index) for index, _ in chunk.items]
         args = (envelope.op, options, chunk.items, settings.max_vertices, threads)
         try:
             replies: list[Reply] = call(pool, operations.batch_items, args, limit, batch_deadline)
             return replies
         except ServiceError as error:  # the call itself failed (time limit, crash, busy)
+            if tried is not None and error.status == 503:
+                error = tried  # no worker in time for the second try
             again = error.status in (500, 504) and time.monotonic() < batch_deadline
             if len(chunk.items) > 1 and again:
                 # one item of several was too slow or broke its worker: each on its own
-                return [reply for one in _singles(chunk) for reply in run(one)]
+                return [reply for one in _singles(chunk) for reply in run(one, error)]
             return [operations.error_entry(error, index) for index, _ in chunk.items]
 
     found = chunks(envelope.items, width)
