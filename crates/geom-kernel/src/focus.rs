@@ -65,7 +65,7 @@ impl Bounds {
     }
 
     /// The common part of two boxes, `None` when it has no area.
-    fn meet(&self, other: &Bounds) -> Option<Bounds> {
+    pub(crate) fn meet(&self, other: &Bounds) -> Option<Bounds> {
         let b = Bounds {
             x0: self.x0.max(other.x0),
             y0: self.y0.max(other.y0),
@@ -76,7 +76,7 @@ impl Bounds {
     }
 
     /// The box with the same centre, each half-side `2^GROWTH_BITS` times as long.
-    fn grown(&self) -> Bounds {
+    pub(crate) fn grown(&self) -> Bounds {
         let scale = f64::from(1 << GROWTH_BITS);
         let (cx, cy) = (self.x0 / 2.0 + self.x1 / 2.0, self.y0 / 2.0 + self.y1 / 2.0);
         let (hx, hy) = (
@@ -91,7 +91,7 @@ impl Bounds {
         }
     }
 
-    fn union(&self, other: &Bounds) -> Bounds {
+    pub(crate) fn union(&self, other: &Bounds) -> Bounds {
         Bounds {
             x0: self.x0.min(other.x0),
             y0: self.y0.min(other.y0),
@@ -101,7 +101,7 @@ impl Bounds {
     }
 
     /// The grid fitted to this box's largest coordinates.
-    fn grid(&self) -> Grid {
+    pub(crate) fn grid(&self) -> Grid {
         Grid::fitted(
             self.x0.abs().max(self.x1.abs()),
             self.y0.abs().max(self.y1.abs()),
@@ -125,7 +125,7 @@ pub(crate) fn intersection_focus(a: &RingsView<'_>, b: &RingsView<'_>) -> Option
 /// Whether computing on `part` instead of `whole` keeps bits that `whole` loses: the
 /// fitted grid converts every coordinate within `2^-7` of its largest exactly (see
 /// [`crate::grid`]), so a part's grid must be finer by more than that to matter.
-fn pays(part: &Grid, whole: &Grid) -> bool {
+pub(crate) fn pays(part: &Grid, whole: &Grid) -> bool {
     let (p, w) = (part.units(), whole.units());
     let scale = f64::from(1 << GROWTH_BITS);
     p.0 * scale < w.0 || p.1 * scale < w.1
@@ -159,16 +159,32 @@ pub(crate) fn clip_to(view: &RingsView<'_>, d: &Bounds) -> OwnedRings {
     };
     let (mut ring, mut scratch) = (Vec::new(), Vec::new());
     for w in view.ring_offsets.windows(2) {
-        ring.clear();
-        ring.extend_from_slice(&view.coords[w[0] as usize..w[1] as usize]);
-        for side in [Side::Left, Side::Right, Side::Bottom, Side::Top] {
-            clip_half_plane(&ring, side, d, &mut scratch);
-            std::mem::swap(&mut ring, &mut scratch);
-        }
+        clip_ring(
+            &view.coords[w[0] as usize..w[1] as usize],
+            d,
+            &mut ring,
+            &mut scratch,
+        );
         out.coords.extend_from_slice(&ring);
         out.ring_offsets.push(out.coords.len() as i64);
     }
     out
+}
+
+/// One ring clipped to `d` (Sutherland–Hodgman, the four half-planes in turn), into
+/// `ring`; `scratch` is working space.
+pub(crate) fn clip_ring(
+    input: &[[f64; 2]],
+    d: &Bounds,
+    ring: &mut Vec<[f64; 2]>,
+    scratch: &mut Vec<[f64; 2]>,
+) {
+    ring.clear();
+    ring.extend_from_slice(input);
+    for side in [Side::Left, Side::Right, Side::Bottom, Side::Top] {
+        clip_half_plane(ring, side, d, scratch);
+        std::mem::swap(ring, scratch);
+    }
 }
 
 /// One of the four half-planes whose common part is a box.

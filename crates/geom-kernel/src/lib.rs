@@ -10,7 +10,8 @@
 //!   boundary, in and out, offsets checked before any ring is read;
 //! - [`grid`] and `overlay::operand`: `f64` input mapped to integer grid points, rings
 //!   that bound nothing reported; `focus` picks a finer grid for small intersections
-//!   beside huge coordinates;
+//!   beside huge coordinates, `window` for union, difference and xor with a small
+//!   operand inside a huge one's box;
 //! - `overlay::normalize`: the parts of polygon structure that summed windings cannot
 //!   take as given (entangled polygons with holes, self-crossing rings) replaced by their
 //!   own region;
@@ -86,6 +87,7 @@ mod search;
 #[cfg(test)]
 mod test_rng;
 pub mod validate;
+mod window;
 
 pub use error::{ErrorKind, GeomError, Location, Result};
 pub use grid::{Grid, Point};
@@ -310,6 +312,11 @@ pub fn boolean_many(
         return grouped(&operands, &groups, ops.len(), |group| {
             boolean_many(ops, &group[0], &group[1], &Options::default())
         });
+    }
+    if options.grid_size.is_none() && ops.iter().any(|&op| op != BoolOp::Intersection) {
+        if let Some(outs) = window::windowed(ops, &operands)? {
+            return Ok(outs);
+        }
     }
     if options.grid_size.is_none() && ops.iter().all(|&op| op == BoolOp::Intersection) {
         if let Some(d) = focus::intersection_focus(&subject.rings, &clip.rings) {

@@ -1,0 +1,297 @@
+//! The window: union, difference and xor of a small operand with a huge one, computed on
+//! a grid fitted to a box around the small one.
+//!
+//! One grid spans everything it is fitted to (its unit is `2^-60` of the largest
+//! coordinate): a unit square inside a triangle reaching `1e300` collapses to a point.
+//! But outside the small operand's box the answer of every operation is the large
+//! operand or nothing (`op(L, ∅)`), so only a box `D` around the small operand needs
+//! computing. The steps:
+//!
+//! 1. `D` is the small operand's box grown `2^7` times (a square, its sides on a coarse
+//!    power-of-two lattice so that they are points of `D`'s grid), used only when `D`'s
+//!    grid is finer than the whole one by more than `2^7` ([`crate::focus::pays`]), when
+//!    the large operand is valid polygon structure (checked exactly: its rings are given
+//!    back as they are) and no vertex of it lies on `D`'s lines (`D` is grown until none
+//!    does);
+//! 2. the large operand is cut at `∂D` ([`cut`]): exact cut points, the parts inside
+//!    `D` as an operand, the runs outside as chains;
+//! 3. the operation runs on `D`'s grid on the small operand and the inside part;
+//! 4. where the operation keeps the large operand outside (union, xor, difference with
+//!    the large operand first), the inside answer and the chains are spliced at the cut
+//!    points, which are dropped ([`splice`]); otherwise the inside answer is the answer.
+//!
+//! Any step that cannot go through (and a spliced answer the exact validator refuses)
+//! leaves the operation to the ordinary path.
+//!
+//! # Error
+//! Near the small operand the answer is computed on `D`'s grid, whose unit is `2^-60`
+//! of `D`'s largest coordinate, about `2^-53` of the small operand's own (`D` is `2^7`
+//! larger): its vertices are within an ulp of the small operand's coordinates of the
+//! exact answer. The large operand's edges that reach into `D` are the input's own:
+//! inside `D` the computation used them cut at `∂D`, each cut point within an ulp of
+//! `D`'s coordinates of the true edge ([`cut`]), so along an edge from an inside vertex
+//! the computed edge deviates from the true one by that ulp times the distance from the
+//! vertex over `D`'s size (similar triangles), under an ulp of the small operand's
+//! coordinates where the edge passes it; with both ends far away the deviation is at
+//! most the cut points' and as small. Outside `D` the large operand's vertices come back
+//! bit for bit and its edges are its own, so there the answer is exact; a crossing the
+//! small operand puts on a large edge is a vertex within `D`, rounded as above.
+
+mod cut;
+mod exact_sum;
+mod splice;
+
+use crate::error::Result;
+use crate::focus::{pays, Bounds};
+use crate::layout::{MultiPolygon, RingsView};
+use crate::{BoolOp, Operand, Output};
+use cut::{Refusal, RingPlace};
+
+/// How many times `D` may double to keep the large operand's vertices off its lines.
+const ATTEMPTS: usize = 4;
+
+/// The square around `b`, `2^7` times its larger side, its sides on multiples of a
+/// power of two `2^-40` of its largest coordinate (exact points of its fitted grid).
+fn window_around(b: &Bounds, growth: f64) -> Option<Bounds> {
+    let half = (b.x1 - b.x0).max(b.y1 - b.y0) / 2.0 * growth;
+    let (cx, cy) = (b.x0 / 2.0 + b.x1 / 2.0, b.y0 / 2.0 + b.y1 / 2.0);
+    let raw = Bounds {
+        x0: cx - half,
+        y0: cy - half,
+        x1: cx + half,
+        y1: cy + half,
+    };
+    let largest = raw
+        .x0
+        .abs()
+        .max(raw.x1.abs())
+        .max(raw.y0.abs())
+        .max(raw.y1.abs());
+    if !(half > 0.0 && largest.is_finite()) {
+        return None;
+    }
+    let step = 2f64.powi(largest.log2().floor() as i32 - 40);
+    let d = Bounds {
+        x0: (raw.x0 / step).floor() * step,
+        y0: (raw.y0 / step).floor() * step,
+        x1: (raw.x1 / step).ceil() * step,
+        y1: (raw.y1 / step).ceil() * step,
+    };
+    [d.x0, d.y0, d.x1, d.y1]
+        .iter()
+        .all(|v| v.is_finite())
+        .then_some(d)
+}
+
+/// The operations on `operands` through the window (see the module documentation), or
+/// `None` when it does not pay or does not go through (the ordinary path then runs).
+/// The operands' offsets must have been checked.
+pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Option<Vec<Output>>> {
+    let (Some(ba), Some(bb)) = (
+        Bounds::of(&operands[0].rings),
+        Bounds::of(&operands[1].rings),
+    ) else {
+        return Ok(None);
+    };
+    let whole = ba.union(&bb).grid();
+    let Some((small, mut d)) = [(1, bb), (0, ba)].into_iter().find_map(|(k, b)| {
+        window_around(&b, 128.0)
+            .filter(|d| pays(&d.grid(), &whole))
+            .map(|d| (k, d))
+    }) else {
+        return Ok(None);
+    };
+    let large = 1 - small;
+    let big = &operands[large];
+    if big.fill.is_some() || !matches!(crate::validate(&big.rings, false), Ok(p) if p.is_empty()) {
+        return Ok(None);
+    }
+    let small_box = if small == 1 { bb } else { ba };
+    let mut attempt = 0;
+    let cut = loop {
+        match cut::cut(&big.rings, &d) {
+            Ok(cut) => break cut,
+            Err(Refusal::OnLine) if attempt + 1 < ATTEMPTS => {
+                attempt += 1;
+                match window_around(&small_box, 128.0 * f64::from(1 << attempt)) {
+                    Some(grown) if pays(&grown.grid(), &whole) => d = grown,
+                    _ => return Ok(None),
+                }
+            }
+            Err(_) => return Ok(None),
+        }
+    };
+    let mut focused = *operands;
+    focused[large] = Operand {
+        rings: cut.inner.view(),
+        fill: None,
+    };
+    let options = crate::Options::default();
+    let grid = crate::grid_for(&focused, &options)?;
+    let (grid_ops, degenerate) = crate::on_grid(&focused, &grid)?;
+    let originals = crate::originals_of(&focused, &grid_ops, &grid, &options);
+    // Degenerate rings: the small operand's, and the large one's wholly inside D (a ring
+    // the cut leaves without area is not dropped: its outside part comes back).
+    let wholly_inside = |polygon: usize, ring: usize| {
+        cut.rings
+            .iter()
+            .any(|r| r.polygon == polygon && r.ring == ring && r.place == RingPlace::Inside)
+    };
+    let degenerate: Vec<_> = degenerate
+        .into_iter()
+        .filter(|here| {
+            here.operand == small
+                || matches!((here.polygon, here.ring), (Some(p), Some(r)) if wholly_inside(p, r))
+        })
+        .collect();
+    let inside = crate::overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)?;
+    let mut outs = Vec::with_capacity(ops.len());
+    for (&op, out) in ops.iter().zip(inside) {
+        let keeps_outside = if large == 0 {
+            op.keeps(true, false)
+        } else {
+            op.keeps(false, true)
+        };
+        if !keeps_outside {
+            outs.push(out);
+            continue;
+        }
+        let Some(polygons) = splice::splice(&out.polygons, &cut, &d) else {
+            return Ok(None);
+        };
+        if !valid_or_too_wide(&polygons) {
+            return Ok(None);
+        }
+        outs.push(Output { polygons, ..out });
+    }
+    Ok(Some(outs))
+}
+
+/// Whether the exact validator finds nothing wrong, or cannot judge (magnitudes spanning
+/// more than `2^930`, where the splice's own checks stand alone).
+fn valid_or_too_wide(polygons: &MultiPolygon) -> bool {
+    let view = RingsView {
+        coords: &polygons.coords,
+        ring_offsets: &polygons.ring_offsets,
+        polygon_offsets: &polygons.polygon_offsets,
+    };
+    crate::validate(&view, true).map_or(true, |problems| problems.is_empty())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{boolean, BoolOp, MultiPolygon, Operand, Options, RingsView};
+
+    const TRIANGLE: [[f64; 2]; 3] = [[0.0, 0.0], [1e300, 0.0], [0.0, 1e300]];
+
+    fn ring(coords: &[[f64; 2]]) -> Operand<'_> {
+        Operand::new(RingsView {
+            coords,
+            ring_offsets: Box::leak(vec![0, coords.len() as i64].into_boxed_slice()),
+            polygon_offsets: &[0, 1],
+        })
+    }
+
+    fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
+        vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+    }
+
+    fn run(op: BoolOp, a: &[[f64; 2]], b: &[[f64; 2]]) -> MultiPolygon {
+        boolean(op, &ring(a), &ring(b), &Options::default())
+            .unwrap()
+            .polygons
+    }
+
+    /// The rings of polygon `p`, each rotated to start at its least vertex.
+    fn rings_of(m: &MultiPolygon, p: usize) -> Vec<Vec<[f64; 2]>> {
+        m.polygon(p)
+            .into_iter()
+            .map(|r| {
+                let start = (0..r.len())
+                    .min_by(|&i, &j| r[i].partial_cmp(&r[j]).unwrap())
+                    .unwrap();
+                (0..r.len()).map(|k| r[(start + k) % r.len()]).collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_unit_square_inside_a_huge_triangle_leaves_the_union_as_the_triangle() {
+        let out = run(BoolOp::Union, &TRIANGLE, &square(1.0, 1.0, 2.0, 2.0));
+        assert_eq!(out.len(), 1);
+        assert_eq!(rings_of(&out, 0), vec![TRIANGLE.to_vec()]);
+    }
+
+    #[test]
+    fn a_unit_square_makes_a_hole_in_a_huge_triangle() {
+        let b = square(1.0, 1.0, 2.0, 2.0);
+        for op in [BoolOp::Difference, BoolOp::Xor] {
+            let out = run(op, &TRIANGLE, &b);
+            assert_eq!(out.len(), 1, "{op:?}");
+            let hole = vec![[1.0, 1.0], [1.0, 2.0], [2.0, 2.0], [2.0, 1.0]];
+            assert_eq!(rings_of(&out, 0), vec![TRIANGLE.to_vec(), hole], "{op:?}");
+        }
+        // the square first: nothing of it is outside the triangle
+        assert!(run(BoolOp::Difference, &b, &TRIANGLE).is_empty());
+    }
+
+    #[test]
+    fn a_square_across_the_huge_edge_is_spliced_into_it() {
+        let b = square(1.0, -1.0, 2.0, 1.0);
+        let out = run(BoolOp::Union, &TRIANGLE, &b);
+        let want = vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, -1.0],
+            [2.0, -1.0],
+            [2.0, 0.0],
+            [1e300, 0.0],
+            [0.0, 1e300],
+        ];
+        assert_eq!(rings_of(&out, 0), vec![want]);
+        let out = run(BoolOp::Difference, &TRIANGLE, &b);
+        let want = vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [2.0, 1.0],
+            [2.0, 0.0],
+            [1e300, 0.0],
+            [0.0, 1e300],
+        ];
+        assert_eq!(rings_of(&out, 0), vec![want]);
+        // xor: the triangle with the notch, and the square's part below the edge
+        let out = run(BoolOp::Xor, &TRIANGLE, &b);
+        assert_eq!(out.len(), 2);
+        let below = run(BoolOp::Difference, &b, &TRIANGLE);
+        assert_eq!(rings_of(&below, 0), vec![square(1.0, -1.0, 2.0, 0.0)]);
+    }
+
+    #[test]
+    fn no_window_when_the_scales_are_alike() {
+        let a = square(0.0, 0.0, 1e3, 1e3);
+        let b = square(1.0, 1.0, 2.0, 2.0);
+        let d = super::window_around(
+            &crate::focus::Bounds {
+                x0: 1.0,
+                y0: 1.0,
+                x1: 2.0,
+                y1: 2.0,
+            },
+            128.0,
+        )
+        .unwrap();
+        let whole = crate::focus::Bounds {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 1e3,
+            y1: 1e3,
+        }
+        .grid();
+        assert!(!crate::focus::pays(&d.grid(), &whole));
+        let operands = [ring(&a), ring(&b)];
+        assert!(super::windowed(&[BoolOp::Union], &operands)
+            .unwrap()
+            .is_none());
+    }
+}
