@@ -11,8 +11,8 @@
 //!    power-of-two lattice so that they are points of `D`'s grid), used only when `D`'s
 //!    grid is finer than the whole one by more than `2^7` ([`crate::focus::pays`]), when
 //!    the large operand is valid polygon structure (checked exactly: its rings are given
-//!    back as they are) and no vertex of it lies on `D`'s lines (`D` is grown until none
-//!    does);
+//!    back as they are; so its own nonzero magnitudes must span at most the validator's
+//!    `2^930`) and no vertex of it lies on `D`'s lines (`D` is grown until none does);
 //! 2. the large operand is cut at `∂D` ([`cut`]): exact cut points, the parts inside
 //!    `D` as an operand, the runs outside as chains;
 //! 3. the operation runs on `D`'s grid on the small operand and the inside part;
@@ -265,6 +265,61 @@ mod tests {
         assert_eq!(out.len(), 2);
         let below = run(BoolOp::Difference, &b, &TRIANGLE);
         assert_eq!(rings_of(&below, 0), vec![square(1.0, -1.0, 2.0, 0.0)]);
+    }
+
+    #[test]
+    fn a_huge_square_around_the_window_comes_back_as_given() {
+        // the square's boundary never meets the window: the inside answer's shell is
+        // the window's boundary, which the splice drops
+        let big = square(-1e300, -1e300, 1e300, 1e300);
+        let small = square(0.5, 0.25, 0.5 + 2f64.powi(-40), 0.25 + 2f64.powi(-40));
+        let out = run(BoolOp::Union, &big, &small);
+        assert_eq!(rings_of(&out, 0), vec![big.clone()]);
+        let out = run(BoolOp::Difference, &big, &small);
+        let mut hole = small.clone();
+        hole.reverse();
+        let hole = rings_of(
+            &MultiPolygon {
+                coords: hole,
+                ring_offsets: vec![0, 4],
+                polygon_offsets: vec![0, 1],
+            },
+            0,
+        );
+        assert_eq!(rings_of(&out, 0), vec![big, hole[0].clone()]);
+    }
+
+    #[test]
+    fn closing_a_huge_channel_makes_a_hole_of_its_end() {
+        // a square with a channel x in [1, 2] from y = 0 up to its top edge; the small
+        // square across the channel closes it, and the channel's end becomes a hole (at
+        // 1e100: the exact validator, which must pass the huge operand, reaches 2^930)
+        let l = 1e100;
+        let channel = [
+            [-l, -l],
+            [l, -l],
+            [l, l],
+            [2.0, l],
+            [2.0, 0.0],
+            [1.0, 0.0],
+            [1.0, l],
+            [-l, l],
+        ];
+        let bar = square(0.5, 3.0, 2.5, 4.0);
+        let out = run(BoolOp::Union, &channel, &bar);
+        assert_eq!(out.len(), 1);
+        let shell = vec![
+            [-l, -l],
+            [l, -l],
+            [l, l],
+            [2.0, l],
+            [2.0, 4.0],
+            [1.0, 4.0],
+            [1.0, l],
+            [-l, l],
+        ];
+        let hole = vec![[1.0, 0.0], [1.0, 3.0], [2.0, 3.0], [2.0, 0.0]];
+        assert_eq!(rings_of(&out, 0), vec![shell, hole]);
     }
 
     #[test]

@@ -1,0 +1,228 @@
+"""Union, difference and xor of small features beside huge coordinates (the window).
+
+One grid fitted to a triangle reaching ``L = 1e300`` has a unit of ``2^-60 L``: a unit
+square inside it collapses. Outside a box ``D`` around the small operand every
+operation's answer is the huge operand or nothing, so the kernel computes the answer
+inside ``D`` on ``D``'s own grid and splices it with the huge operand's boundary outside
+``D`` (``geom_kernel::window``); the cut points on ``D``'s boundary are dropped again.
+
+The cases: a huge triangle ``(0,0), (L,0), (0,L)`` or square ``[-L, L]^2`` (with and
+without a hole beside the feature) against unit squares inside, across the triangle's
+edge, tiny hole-makers and stars, at ``L = 1e20, 1e100, 1e300``. Checked on each:
+
+- the area and the point set against the exact rational oracle (``benchmarks/oracle``):
+  for squares whose corners and crossings are doubles the answer is exact (the area of
+  its symmetric difference with the truth is 0); for stars the error is bounded by the
+  small feature's own ulps, not ``L``'s;
+- validity by shapely and by geom's exact validator; where the answer's magnitudes span
+  more than the validator's ``2^930`` (unit features beside ``1e300``) geom refuses it
+  as ``too_wide``, and the answer is instead compared exactly with the known one;
+- the huge operand's vertices outside ``D`` come back bit for bit, and no vertex is
+  output that is neither an input vertex nor a crossing of the two operands.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import geom
+from benchmarks import checks, oracle
+from tests import common
+
+SCALES = (1e20, 1e100, 1e300)
+OPS = ("union", "intersection", "difference", "xor")
+
+
+def _polygon(*rings: list[list[float]]) -> dict[str, Any]:
+    return {"type": "Polygon", "coordinates": [[*r, r[0]] for r in rings]}
+
+
+def _square(x0: float, y0: float, x1: float, y1: float) -> list[list[float]]:
+    return [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+
+
+def _triangle(big: float) -> dict[str, Any]:
+    return _polygon([[0.0, 0.0], [big, 0.0], [0.0, big]])
+
+
+def _huge_square(big: float, *holes: list[list[float]]) -> dict[str, Any]:
+    return _polygon(_square(-big, -big, big, big), *holes)
+
+
+def _span_bits(result: geom.Shape) -> float:
+    magnitudes = np.abs(np.concatenate([r for p in result.polygons for r in p]))
+    nonzero = magnitudes[magnitudes > 0]
+    return math.log2(float(nonzero.max()) / float(nonzero.min()))
+
+
+def _assert_valid(result: geom.Shape) -> None:
+    """shapely's verdict always; geom's where its exact predicates reach (``2^930``)."""
+    if not result.polygons:
+        return
+    flat = shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in result.polygons])
+    assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
+    if _span_bits(result) < 929:
+        assert checks.problems(result) == []
+    else:
+        with pytest.raises(geom.InvalidGeometryError, match="too wide"):
+            geom.validate(result)
+
+
+def _points(g: dict[str, Any] | geom.Shape) -> set[tuple[float, float]]:
+    if isinstance(g, geom.Shape):
+        return {(float(x), float(y)) for p in g.polygons for r in p for x, y in r.tolist()}
+    polygons = [g["coordinates"]] if g["type"] == "Polygon" else g["coordinates"]
+    return {(float(x), float(y)) for p in polygons for r in p for x, y in r}
+
+
+def _exact(op: str, a: dict[str, Any], b: dict[str, Any]) -> geom.Shape:
+    """``op(a, b)``, valid and exactly the true point set."""
+    result = getattr(geom, op)(a, b)
+    _assert_valid(result)
+    error, mismatch, _ = checks.oracle_errors(op, result, a, b)
+    assert (error, mismatch) == (0, 0), (op, float(error), float(mismatch))
+    return result
+
+
+def _rings(result: geom.Shape) -> list[list[list[tuple[float, float]]]]:
+    """Each polygon's rings as point lists, each rotated to start at its least point."""
+    out = []
+    for poly in result.polygons:
+        rings = []
+        for ring in poly:
+            pts = [(float(x), float(y)) for x, y in ring.tolist()]
+            k = pts.index(min(pts))
+            rings.append(pts[k:] + pts[:k])
+        out.append(rings)
+    return out
+
+
+@pytest.mark.parametrize("big", SCALES)
+def test_a_unit_square_inside_a_huge_triangle(big: float) -> None:
+    a, b = _triangle(big), _polygon(_square(1.0, 1.0, 2.0, 2.0))
+    corners = [(0.0, 0.0), (big, 0.0), (0.0, big)]
+    hole = [(1.0, 1.0), (1.0, 2.0), (2.0, 2.0), (2.0, 1.0)]
+    assert _rings(_exact("union", a, b)) == [[corners]]
+    assert _rings(_exact("difference", a, b)) == [[corners, hole]]
+    assert _rings(_exact("xor", a, b)) == [[corners, hole]]
+    assert _rings(_exact("xor", b, a)) == [[corners, hole]]
+    assert _exact("difference", b, a).polygons == []
+    assert _rings(_exact("intersection", a, b)) == [[[(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)]]]
+
+
+@pytest.mark.parametrize("big", SCALES)
+def test_a_square_across_the_huge_edge(big: float) -> None:
+    a, b = _triangle(big), _polygon(_square(1.0, -1.0, 2.0, 1.0))
+    union = _exact("union", a, b)
+    assert _rings(union) == [
+        [[(0.0, 0.0), (1.0, 0.0), (1.0, -1.0), (2.0, -1.0), (2.0, 0.0), (big, 0.0), (0.0, big)]]
+    ]
+    difference = _exact("difference", a, b)
+    assert _rings(difference) == [
+        [[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (2.0, 1.0), (2.0, 0.0), (big, 0.0), (0.0, big)]]
+    ]
+    below = _exact("difference", b, a)
+    assert _rings(below) == [[[(1.0, -1.0), (2.0, -1.0), (2.0, 0.0), (1.0, 0.0)]]]
+    xor = _exact("xor", a, b)
+    assert sorted(_rings(xor)) == sorted(_rings(difference) + _rings(below))
+    _exact("intersection", a, b)
+
+
+@pytest.mark.parametrize("big", SCALES)
+@pytest.mark.parametrize("side", [2.0**-10, 2.0**-40])
+def test_a_tiny_square_makes_a_hole(big: float, side: float) -> None:
+    a = _huge_square(big)
+    b = _polygon(_square(0.5, 0.25, 0.5 + side, 0.25 + side))
+    result = _exact("difference", a, b)
+    assert len(result.polygons) == 1
+    assert len(result.polygons[0]) == 2, "a shell and the hole"
+    assert _points(result) == _points(a) | _points(b)
+    corners = [(-big, -big), (big, -big), (big, big), (-big, big)]
+    assert _rings(_exact("union", a, b)) == [[corners]]
+
+
+@pytest.mark.parametrize("big", (1e20, 1e100, 1e250))
+@pytest.mark.parametrize("op", OPS)
+def test_a_huge_square_with_a_hole_beside_the_feature(big: float, op: str) -> None:
+    # the hole (3,3)-(5,5) is wholly inside the window; the feature overlaps it (the
+    # huge operand passes through as given, so it must be proven valid: its own
+    # magnitudes stay within the exact validator's 2^930, unlike 3 beside 1e300)
+    a = _huge_square(big, _square(3.0, 3.0, 5.0, 5.0)[::-1])
+    b = _polygon(_square(4.0, 4.0, 6.0, 6.0))
+    corners = {(-big, -big), (big, -big), (big, big), (-big, big)}
+    for first, second in ((a, b), (b, a)):
+        result = _exact(op, first, second)
+        # the huge corners are there, exactly, in every answer that keeps the outside
+        keeps_outside = op in ("union", "xor") or (op == "difference" and first is a)
+        assert (corners <= _points(result)) == keeps_outside
+
+
+@pytest.mark.parametrize("big", SCALES)
+@pytest.mark.parametrize("op", ("union", "difference", "xor"))
+def test_a_star_keeps_its_own_precision(big: float, op: str) -> None:
+    rng = common.rng_for("far window", "star", big, op)
+    star = common.star_ring(rng, 9, (1.5, -0.25), 0.4, 1.0)
+    a, b = _triangle(big), _polygon(star)
+    result = getattr(geom, op)(a, b)
+    _assert_valid(result)
+    error, mismatch, truth = checks.oracle_errors(op, result, a, b)
+    # the part of the star below the x axis is computed on the window's grid: its
+    # error is an ulp of the star's coordinates (here at most 4), whatever big is
+    perimeter = sum(math.dist(p, q) for p, q in zip(star, star[1:] + star[:1], strict=True))
+    bound = 16 * perimeter * math.ldexp(4.0, -52)
+    assert error <= bound, (op, float(error), bound)
+    assert mismatch <= bound, (op, float(mismatch), bound)
+    assert truth > 0
+    assert {(big, 0.0), (0.0, big)} <= _points(result)
+    # nothing but input vertices and crossings with the x axis (y = 0 exactly)
+    assert all(p in _points(a) | _points(b) or p[1] == 0.0 for p in _points(result))
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    exponent=st.integers(20, 270),
+    corner=st.tuples(st.integers(-64, 64), st.integers(-64, 64)),
+    size=st.tuples(st.integers(1, 64), st.integers(1, 64)),
+    shift=st.integers(-30, 0),
+    op=st.sampled_from(OPS),
+    swap=st.booleans(),
+    huge=st.sampled_from(("triangle", "square")),
+)
+def test_random_scales_give_the_exact_answer(
+    exponent: int,
+    corner: tuple[int, int],
+    size: tuple[int, int],
+    shift: int,
+    op: str,
+    swap: bool,
+    huge: str,
+) -> None:
+    # a small square on a dyadic lattice, anywhere around the triangle's corner or the
+    # square's centre: every corner and crossing is a double, so the answer is exact
+    unit = math.ldexp(1.0, shift)
+    x0, y0 = corner[0] * unit, corner[1] * unit
+    small = _polygon(_square(x0, y0, x0 + size[0] * unit, y0 + size[1] * unit))
+    big = float(10**exponent)
+    large = _triangle(big) if huge == "triangle" else _huge_square(big)
+    a, b = (small, large) if swap else (large, small)
+    result = _exact(op, a, b)
+    # the huge operand's far vertices are given back exactly wherever they are kept
+    far = {p for p in _points(large) if max(abs(p[0]), abs(p[1])) >= big}
+    kept = _points(result) & far
+    assert kept in (set(), far)
+
+
+def test_scales_alike_keep_the_ordinary_path() -> None:
+    # a square of side 1e3 around a unit one: the window's grid would not be finer by
+    # 2^7, so the one grid of both is used (its unit is 2^-60 of 1024)
+    a = _huge_square(1e3)
+    b = _polygon(_square(1.0, 1.0, 2.0, 2.0))
+    result = geom.difference(a, b)
+    assert result.grid_unit == math.ldexp(1.0, 10 - 60)
