@@ -16,7 +16,8 @@ edge, tiny hole-makers and stars, at ``L = 1e20, 1e100, 1e300``. Checked on each
   small feature's own ulps, not ``L``'s;
 - validity by shapely and by geom's exact validator; where the answer's magnitudes span
   more than the validator's ``2^930`` (unit features beside ``1e300``) geom refuses it
-  as ``too_wide``, and the answer is instead compared exactly with the known one;
+  as ``too_wide``, and shapely judges alone (on the answer scaled by ``2^-500``, which
+  GEOS can square) beside the exact comparison with the known answer;
 - the huge operand's vertices outside ``D`` come back bit for bit, and no vertex is
   output that is neither an input vertex nor a crossing of the two operands.
 """
@@ -63,13 +64,29 @@ def _span_bits(result: geom.Shape) -> float:
 
 
 def _assert_valid(result: geom.Shape) -> None:
-    """shapely's verdict always; geom's where its exact predicates reach (``2^930``)."""
+    """shapely's verdict always; geom's where its exact predicates reach (``2^930``).
+
+    GEOS squares coordinates, which overflow beyond ``1e154``: it judges the answer
+    scaled by ``2^-500`` there (a power of two changes no sign and no equality).
+    """
     if not result.polygons:
         return
-    flat = shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in result.polygons])
-    assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
-    if _span_bits(result) < 929:
-        assert checks.problems(result) == []
+    largest = max(float(np.abs(r).max()) for p in result.polygons for r in p)
+    scale = math.ldexp(1.0, -500) if largest > 1e150 else 1.0
+    flat = shapely.MultiPolygon(
+        [shapely.Polygon(p[0] * scale, [r * scale for r in p[1:]]) for p in result.polygons]
+    )
+    span = _span_bits(result)
+    try:
+        assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
+    except shapely.errors.GEOSException:
+        # GEOS's double-double predicates hold 106 bits: over wider spans it can fail
+        # to decide (a topology exception), and geom's exact verdict below stands alone
+        assert 106 < span < 929
+    if span < 929:
+        assert geom.validate(result, rfc7946=True) == []
+        if scale == 1.0:  # numpy's float areas overflow beyond 1e154
+            assert checks.structure_errors(result) == []
     else:
         with pytest.raises(geom.InvalidGeometryError, match="too wide"):
             geom.validate(result)
@@ -109,7 +126,11 @@ def test_a_unit_square_inside_a_huge_triangle(big: float) -> None:
     a, b = _triangle(big), _polygon(_square(1.0, 1.0, 2.0, 2.0))
     corners = [(0.0, 0.0), (big, 0.0), (0.0, big)]
     hole = [(1.0, 1.0), (1.0, 2.0), (2.0, 2.0), (2.0, 1.0)]
-    assert _rings(_exact("union", a, b)) == [[corners]]
+    union = _exact("union", a, b)
+    assert _rings(union) == [[corners]]
+    # computed on the window's grid (2^-60 of about 2^7), not on one fitted to big
+    assert union.grid_unit is not None
+    assert union.grid_unit <= 2.0**-50
     assert _rings(_exact("difference", a, b)) == [[corners, hole]]
     assert _rings(_exact("xor", a, b)) == [[corners, hole]]
     assert _rings(_exact("xor", b, a)) == [[corners, hole]]
