@@ -34,7 +34,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import geom
-from benchmarks import checks, oracle
+from benchmarks import checks
 from tests import common
 
 SCALES = (1e20, 1e100, 1e300)
@@ -101,10 +101,11 @@ def _points(g: dict[str, Any] | geom.Shape) -> set[tuple[float, float]]:
 
 def _exact(op: str, a: dict[str, Any], b: dict[str, Any]) -> geom.Shape:
     """``op(a, b)``, valid and exactly the true point set."""
-    result = getattr(geom, op)(a, b)
+    result: geom.Shape = getattr(geom, op)(a, b)
     _assert_valid(result)
     error, mismatch, _ = checks.oracle_errors(op, result, a, b)
-    assert (error, mismatch) == (0, 0), (op, float(error), float(mismatch))
+    assert error == 0, (op, float(error))
+    assert mismatch == 0, (op, float(mismatch))
     return result
 
 
@@ -135,7 +136,9 @@ def test_a_unit_square_inside_a_huge_triangle(big: float) -> None:
     assert _rings(_exact("xor", a, b)) == [[corners, hole]]
     assert _rings(_exact("xor", b, a)) == [[corners, hole]]
     assert _exact("difference", b, a).polygons == []
-    assert _rings(_exact("intersection", a, b)) == [[[(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)]]]
+    assert _rings(_exact("intersection", a, b)) == [
+        [[(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)]]
+    ]
 
 
 @pytest.mark.parametrize("big", SCALES)
@@ -169,7 +172,7 @@ def test_a_tiny_square_makes_a_hole(big: float, side: float) -> None:
     assert _rings(_exact("union", a, b)) == [[corners]]
 
 
-@pytest.mark.parametrize("big", (1e20, 1e100, 1e250))
+@pytest.mark.parametrize("big", [1e20, 1e100, 1e250])
 @pytest.mark.parametrize("op", OPS)
 def test_a_huge_square_with_a_hole_beside_the_feature(big: float, op: str) -> None:
     # the hole (3,3)-(5,5) is wholly inside the window; the feature overlaps it (the
@@ -186,7 +189,7 @@ def test_a_huge_square_with_a_hole_beside_the_feature(big: float, op: str) -> No
 
 
 @pytest.mark.parametrize("big", SCALES)
-@pytest.mark.parametrize("op", ("union", "difference", "xor"))
+@pytest.mark.parametrize("op", ["union", "difference", "xor"])
 def test_a_star_keeps_its_own_precision(big: float, op: str) -> None:
     rng = common.rng_for("far window", "star", big, op)
     star = common.star_ring(rng, 9, (1.5, -0.25), 0.4, 1.0)
