@@ -389,10 +389,11 @@ pub(crate) fn select(view: &RingsView<'_>, polygons: &[usize]) -> OwnedRings {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn view<'a>(coords: &'a [[f64; 2]], rings: &'a [i64]) -> RingsView<'a> {
+    /// One polygon of the rings `rings` index into `coords`.
+    pub(crate) fn view<'a>(coords: &'a [[f64; 2]], rings: &'a [i64]) -> RingsView<'a> {
         RingsView {
             coords,
             ring_offsets: rings,

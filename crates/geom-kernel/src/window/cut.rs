@@ -204,90 +204,81 @@ pub(crate) fn cut(view: &RingsView<'_>, d: &Bounds) -> Result<Cut, Refusal> {
     };
     let sides = Side::all(d);
     let (mut clipped, mut scratch) = (Vec::new(), Vec::new());
-    for p in 0..view.polygon_offsets.len().saturating_sub(1) {
-        let (r0, r1) = (
-            view.polygon_offsets[p] as usize,
-            view.polygon_offsets[p + 1] as usize,
-        );
-        for r in r0..r1 {
-            let (s, e) = (
-                view.ring_offsets[r] as usize,
-                view.ring_offsets[r + 1] as usize,
-            );
-            let mut points = view.coords[s..e].to_vec();
-            points.dedup();
-            while points.len() > 1 && points.first() == points.last() {
-                points.pop();
-            }
-            // The ring with its cut points, each vertex's kind beside it.
-            let mut cut_ring: Vec<([f64; 2], Kind)> = Vec::with_capacity(points.len());
-            for (i, &a) in points.iter().enumerate() {
-                let b = points[(i + 1) % points.len()];
-                let (ka, kb) = (kind_of(a, d)?, kind_of(b, d)?);
-                cut_ring.push((a, ka));
-                let mut found = Vec::new();
-                for side in &sides {
-                    if let Some(c) = side.crossing(a, b)? {
-                        found.push(c);
-                    }
-                }
-                match (ka, kb, found.as_slice()) {
-                    (Kind::In, Kind::In, []) | (Kind::Out, Kind::Out, []) => {}
-                    (Kind::In, Kind::Out, [(c, false)]) | (Kind::Out, Kind::In, [(c, true)]) => {
-                        cut_ring.push((*c, Kind::Cut));
-                    }
-                    (Kind::Out, Kind::Out, [(c0, i0), (c1, i1)]) if i0 != i1 && c0 != c1 => {
-                        let (first, second) = if *i0 { (c0, c1) } else { (c1, c0) };
-                        cut_ring.push((*first, Kind::Cut));
-                        cut_ring.push((*second, Kind::Cut));
-                    }
-                    _ => return Err(Refusal::Degenerate),
-                }
-            }
-            let cuts = cut_ring.iter().filter(|c| c.1 == Kind::Cut).count();
-            let place = if cuts > 0 {
-                RingPlace::Crossing
-            } else if cut_ring.iter().all(|c| c.1 == Kind::In) {
-                RingPlace::Inside
-            } else if cut_ring.iter().all(|c| c.1 == Kind::Out) {
-                RingPlace::Outside
-            } else {
-                return Err(Refusal::Degenerate);
-            };
-            let inner = &mut out.inner.coords;
-            match place {
-                RingPlace::Inside => inner.extend_from_slice(&points),
-                RingPlace::Outside => {
-                    // A ring around D winds around all of D, in its own direction.
-                    if points.len() >= 3 && inside_ring(&points, [d.x0, d.y0]) == Some(true) {
-                        let mut frame =
-                            vec![[d.x0, d.y0], [d.x1, d.y0], [d.x1, d.y1], [d.x0, d.y1]];
-                        if area_sign(&points) == Ordering::Less {
-                            frame.reverse();
-                        }
-                        inner.extend_from_slice(&frame);
-                    }
-                }
-                RingPlace::Crossing => {
-                    let with_cuts: Vec<[f64; 2]> = cut_ring.iter().map(|c| c.0).collect();
-                    clip_ring(&with_cuts, d, &mut clipped, &mut scratch);
-                    // The clip repeats a cut point where an outside run began or ended.
-                    clipped.dedup();
-                    while clipped.len() > 1 && clipped.first() == clipped.last() {
-                        clipped.pop();
-                    }
-                    inner.extend_from_slice(&clipped);
-                    out.chains.extend(chains(&cut_ring, p)?);
-                }
-            }
-            out.inner.ring_offsets.push(inner.len() as i64);
-            out.rings.push(CutRing {
-                polygon: p,
-                ring: r - r0,
-                place,
-                points,
-            });
+    // The offsets were checked before the window is tried.
+    let rings = view.rings(0).map_err(|_| Refusal::Degenerate)?;
+    for (p, r, coords) in rings {
+        let mut points = coords.to_vec();
+        points.dedup();
+        while points.len() > 1 && points.first() == points.last() {
+            points.pop();
         }
+        // The ring with its cut points, each vertex's kind beside it.
+        let mut cut_ring: Vec<([f64; 2], Kind)> = Vec::with_capacity(points.len());
+        for (i, &a) in points.iter().enumerate() {
+            let b = points[(i + 1) % points.len()];
+            let (ka, kb) = (kind_of(a, d)?, kind_of(b, d)?);
+            cut_ring.push((a, ka));
+            let mut found = Vec::new();
+            for side in &sides {
+                if let Some(c) = side.crossing(a, b)? {
+                    found.push(c);
+                }
+            }
+            match (ka, kb, found.as_slice()) {
+                (Kind::In, Kind::In, []) | (Kind::Out, Kind::Out, []) => {}
+                (Kind::In, Kind::Out, [(c, false)]) | (Kind::Out, Kind::In, [(c, true)]) => {
+                    cut_ring.push((*c, Kind::Cut));
+                }
+                (Kind::Out, Kind::Out, [(c0, i0), (c1, i1)]) if i0 != i1 && c0 != c1 => {
+                    let (first, second) = if *i0 { (c0, c1) } else { (c1, c0) };
+                    cut_ring.push((*first, Kind::Cut));
+                    cut_ring.push((*second, Kind::Cut));
+                }
+                _ => return Err(Refusal::Degenerate),
+            }
+        }
+        let cuts = cut_ring.iter().filter(|c| c.1 == Kind::Cut).count();
+        let place = if cuts > 0 {
+            RingPlace::Crossing
+        } else if cut_ring.iter().all(|c| c.1 == Kind::In) {
+            RingPlace::Inside
+        } else if cut_ring.iter().all(|c| c.1 == Kind::Out) {
+            RingPlace::Outside
+        } else {
+            return Err(Refusal::Degenerate);
+        };
+        let inner = &mut out.inner.coords;
+        match place {
+            RingPlace::Inside => inner.extend_from_slice(&points),
+            RingPlace::Outside => {
+                // A ring around D winds around all of D, in its own direction.
+                if points.len() >= 3 && inside_ring(&points, [d.x0, d.y0]) == Some(true) {
+                    let mut frame = vec![[d.x0, d.y0], [d.x1, d.y0], [d.x1, d.y1], [d.x0, d.y1]];
+                    if area_sign(&points) == Ordering::Less {
+                        frame.reverse();
+                    }
+                    inner.extend_from_slice(&frame);
+                }
+            }
+            RingPlace::Crossing => {
+                let with_cuts: Vec<[f64; 2]> = cut_ring.iter().map(|c| c.0).collect();
+                clip_ring(&with_cuts, d, &mut clipped, &mut scratch);
+                // The clip repeats a cut point where an outside run began or ended.
+                clipped.dedup();
+                while clipped.len() > 1 && clipped.first() == clipped.last() {
+                    clipped.pop();
+                }
+                inner.extend_from_slice(&clipped);
+                out.chains.extend(chains(&cut_ring, p)?);
+            }
+        }
+        out.inner.ring_offsets.push(inner.len() as i64);
+        out.rings.push(CutRing {
+            polygon: p,
+            ring: r,
+            place,
+            points,
+        });
     }
     Ok(out)
 }
@@ -323,14 +314,7 @@ fn chains(ring: &[([f64; 2], Kind)], polygon: usize) -> Result<Vec<Chain>, Refus
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn view<'a>(coords: &'a [[f64; 2]], rings: &'a [i64]) -> RingsView<'a> {
-        RingsView {
-            coords,
-            ring_offsets: rings,
-            polygon_offsets: &[0, 1],
-        }
-    }
+    use crate::focus::tests::view;
 
     const D: Bounds = Bounds {
         x0: -1.0,
