@@ -244,8 +244,8 @@ def test_random_scales_give_the_exact_answer(
 
 
 def test_scales_alike_keep_the_ordinary_path() -> None:
-    # a square of side 1e3 around a unit one: the window's grid would not be finer by
-    # 2^7, so the one grid of both is used (its unit is 2^-60 of 1024)
+    # a square of side 1e3 around a unit one: the one grid of both (its unit 2^-60 of
+    # 1024) leaves the unit square 2^50 steps, over the window's 2^20: nothing changes
     a = _huge_square(1e3)
     b = _polygon(_square(1.0, 1.0, 2.0, 2.0))
     result = geom.difference(a, b)

@@ -7,9 +7,10 @@
 //! operand or nothing (`op(L, ∅)`), so only a box `D` around the small operand needs
 //! computing. The steps:
 //!
-//! 1. `D` is the small operand's box grown `2^7` times (a square, its sides on a coarse
-//!    power-of-two lattice so that they are points of `D`'s grid), used only when `D`'s
-//!    grid is finer than the whole one by more than `2^7` ([`crate::focus::pays`]), when
+//! 1. `D` is the square around the small operand's box, [`GROWTH`] times its larger
+//!    side (its sides on a coarse power-of-two lattice so that they are points of `D`'s
+//!    grid), used only when the grid fitted to everything is coarse for the small
+//!    operand ([`pays`]: its unit over `2^-20` of the small operand's larger side), when
 //!    the large operand is valid polygon structure (checked exactly: its rings are given
 //!    back as they are; so its own nonzero magnitudes must span at most the validator's
 //!    `2^930`) and no vertex of it lies on `D`'s lines (`D` is grown until none does);
@@ -24,25 +25,36 @@
 //! leaves the operation to the ordinary path.
 //!
 //! # Error
-//! Near the small operand the answer is computed on `D`'s grid, whose unit is `2^-60`
-//! of `D`'s largest coordinate, about `2^-53` of the small operand's own (`D` is `2^7`
-//! larger): its vertices are within an ulp of the small operand's coordinates of the
-//! exact answer. The large operand's edges that reach into `D` are the input's own:
-//! inside `D` the computation used them cut at `∂D`, each cut point within an ulp of
-//! `D`'s coordinates of the true edge ([`cut`]), so along an edge from an inside vertex
-//! the computed edge deviates from the true one by that ulp times the distance from the
-//! vertex over `D`'s size (similar triangles), under an ulp of the small operand's
-//! coordinates where the edge passes it; with both ends far away the deviation is at
-//! most the cut points' and as small. Outside `D` the large operand's vertices come back
-//! bit for bit and its edges are its own, so there the answer is exact; a crossing the
-//! small operand puts on a large edge is a vertex within `D`, rounded as above.
+//! Let `m` be the small operand's largest coordinate magnitude. Its box's larger side is
+//! at most `2m`, so `D` (the square [`GROWTH`] = 4 times that side around the box's
+//! centre) reaches at most `m + 4m = 5m`: `D`'s grid unit is under `2^-59 · 5m`, and
+//! an `f64` on `D`'s sides is within half an ulp of `5m`, at most 4 ulps of `m`.
+//!
+//! - Vertices of the small operand and of the large one inside `D` are input vertices,
+//!   given back as sent (the originals); crossings are rounded to `D`'s grid, under a
+//!   unit, so within `2^-56 m` — an ulp of the small operand's coordinates.
+//! - A large edge reaching into `D` is the input's own in the answer (its cut point is
+//!   dropped again), but inside `D` it was computed cut at `∂D`, at a cut point within
+//!   an ulp of `D`'s coordinates of the true edge (exact bisection, see [`cut`]): along
+//!   the computed edge the deviation from the true one is at most that, 4 ulps of `m`
+//!   (less near an end inside `D`: similar triangles), so a crossing the small operand
+//!   puts on a large edge is within a few ulps of `m` of the true crossing, and the
+//!   classification of the small operand's vertices against it errs only for vertices
+//!   that close to it.
+//! - Outside `D` the answer is the large operand's vertices bit for bit and its edges as
+//!   given: no error at all. The only new vertices are crossings, all inside `D`.
+//!
+//! So the error near the small operand is a few ulps of its own coordinates whatever the
+//! large operand's magnitude, where the grid fitted to everything would have `2^-60` of
+//! the largest coordinate (a unit square beside `1e300`: `8.7e281`).
 
 mod cut;
 mod exact_sum;
 mod splice;
 
 use crate::error::Result;
-use crate::focus::{pays, Bounds};
+use crate::focus::Bounds;
+use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
 use crate::{BoolOp, Operand, Output};
 use cut::{Refusal, RingPlace};
@@ -50,7 +62,11 @@ use cut::{Refusal, RingPlace};
 /// How many times `D` may double to keep the large operand's vertices off its lines.
 const ATTEMPTS: usize = 4;
 
-/// The square around `b`, `2^7` times its larger side, its sides on multiples of a
+/// `D`'s side over the small operand's box's larger side: the small operand stays
+/// `1.5` sides away from `∂D`, so near `∂D` the answer is the large operand's alone.
+const GROWTH: f64 = 4.0;
+
+/// The square around `b`, `growth` times its larger side, its sides on multiples of a
 /// power of two `2^-40` of its largest coordinate (exact points of its fitted grid).
 fn window_around(b: &Bounds, growth: f64) -> Option<Bounds> {
     let half = (b.x1 - b.x0).max(b.y1 - b.y0) / 2.0 * growth;
@@ -83,6 +99,20 @@ fn window_around(b: &Bounds, growth: f64) -> Option<Bounds> {
         .then_some(d)
 }
 
+/// `log2` of the least number of grid steps across the small operand that the whole
+/// grid may leave it before the window is used.
+const STEPS_BITS: i32 = 20;
+
+/// Whether the grid fitted to everything (`whole`) is too coarse for a small operand
+/// with box `small`: its unit on either axis is over `2^-20` of the box's larger side,
+/// so the small operand keeps fewer than `2^20` grid steps across. Scales closer than
+/// that (a unit square beside `1e6`: `2^-40` of it) keep the ordinary path unchanged.
+fn pays(small: &Bounds, whole: &Grid) -> bool {
+    let side = (small.x1 - small.x0).max(small.y1 - small.y0);
+    let (ux, uy) = whole.units();
+    ux.max(uy) > side * 2f64.powi(-STEPS_BITS)
+}
+
 /// The operations on `operands` through the window (see the module documentation), or
 /// `None` when it does not pay or does not go through (the ordinary path then runs).
 /// The operands' offsets must have been checked.
@@ -94,11 +124,11 @@ pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Op
         return Ok(None);
     };
     let whole = ba.union(&bb).grid();
-    let Some((small, mut d)) = [(1, bb), (0, ba)].into_iter().find_map(|(k, b)| {
-        window_around(&b, 128.0)
-            .filter(|d| pays(&d.grid(), &whole))
-            .map(|d| (k, d))
-    }) else {
+    let Some((small, mut d)) = [(1, bb), (0, ba)]
+        .into_iter()
+        .filter(|(_, b)| pays(b, &whole))
+        .find_map(|(k, b)| window_around(&b, GROWTH).map(|d| (k, d)))
+    else {
         return Ok(None);
     };
     let large = 1 - small;
@@ -113,9 +143,9 @@ pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Op
             Ok(cut) => break cut,
             Err(Refusal::OnLine) if attempt + 1 < ATTEMPTS => {
                 attempt += 1;
-                match window_around(&small_box, 128.0 * f64::from(1 << attempt)) {
-                    Some(grown) if pays(&grown.grid(), &whole) => d = grown,
-                    _ => return Ok(None),
+                match window_around(&small_box, GROWTH * f64::from(1 << attempt)) {
+                    Some(grown) => d = grown,
+                    None => return Ok(None),
                 }
             }
             Err(_) => return Ok(None),
@@ -324,29 +354,18 @@ mod tests {
 
     #[test]
     fn no_window_when_the_scales_are_alike() {
-        let a = square(0.0, 0.0, 1e3, 1e3);
+        // a unit square in a square of side 1e6: 2^-40 of the small side is the whole
+        // grid's unit, finer than 2^-20 of it, so nothing changes
+        let a = square(0.0, 0.0, 1e6, 1e6);
         let b = square(1.0, 1.0, 2.0, 2.0);
-        let d = super::window_around(
-            &crate::focus::Bounds {
-                x0: 1.0,
-                y0: 1.0,
-                x1: 2.0,
-                y1: 2.0,
-            },
-            128.0,
-        )
-        .unwrap();
-        let whole = crate::focus::Bounds {
-            x0: 0.0,
-            y0: 0.0,
-            x1: 1e3,
-            y1: 1e3,
-        }
-        .grid();
-        assert!(!crate::focus::pays(&d.grid(), &whole));
         let operands = [ring(&a), ring(&b)];
         assert!(super::windowed(&[BoolOp::Union], &operands)
             .unwrap()
             .is_none());
+        let a = square(0.0, 0.0, 1e13, 1e13);
+        let operands = [ring(&a), ring(&b)];
+        assert!(super::windowed(&[BoolOp::Union], &operands)
+            .unwrap()
+            .is_some());
     }
 }
