@@ -11,9 +11,10 @@ nothing, which makes invalid rings valid as ``make_valid`` would), pieces are
 computed exactly on the kernel's grid, and every output is a valid Polygon or
 MultiPolygon.
 
-The work itself is :mod:`geom.layer`'s (a packed R-tree over the boxes, "minus
-the other layer" as one difference with the union of the candidates); this
-module converts frames to layers and builds the frames geopandas would.
+The work itself is :mod:`geom.batched`'s (the geometry column as ragged arrays,
+the pairs whose boxes meet found in one packed R-tree query, all pieces and all
+remainders in batched kernel calls over threads, a dissolve group as one kernel
+call); this module builds the frames geopandas would.
 Requires geopandas (``pip install 'geom[geopandas]'``).
 
 Examples
@@ -30,7 +31,6 @@ Examples
 
 from __future__ import annotations
 
-import copy
 import warnings
 from collections.abc import Sequence
 from typing import Any
@@ -40,10 +40,11 @@ import numpy as np
 import pandas as pd
 import shapely
 
-from geom import core, layer
+from geom import batched, core, layer
 from geom.aggregate import for_pandas
 from geom.core import Shape
-from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
+from geom.errors import DegenerateGeometryWarning, GeoJSONError
+from geom.io import closed_layout
 from geom.layer import Feature
 
 __all__ = ["HOWS", "dissolve", "each", "from_geometries", "overlay", "to_geometries"]
@@ -115,9 +116,41 @@ def to_geometries(shapes: Sequence[Shape]) -> Any:
     ['Polygon', 'MultiPolygon']
     """
     out = np.empty(len(shapes), dtype=object)
-    for position, shape in enumerate(shapes):
-        geometry = shape.to_shapely()
-        out[position] = geometry.geoms[0] if len(geometry.geoms) == 1 else geometry
+    if not len(shapes):
+        return out
+    dimensions = {shape.dimension for shape in shapes if not shape.is_empty} or {2}
+    if len(dimensions) > 1:  # 2D and 3D shapes: each its own ragged array
+        for position, shape in enumerate(shapes):
+            out[position] = to_geometries([shape])[0]
+        return out
+    # all shapes as one ragged MultiPolygon array: one shapely call, no per-shape loop
+    (dimension,) = dimensions
+    coords = [shape.coords.reshape(-1, dimension) for shape in shapes]
+    vertices = np.cumsum([0, *(len(c) for c in coords)])
+    rings = np.cumsum([0, *(len(shape.ring_offsets) - 1 for shape in shapes)])
+    ring_offsets = np.concatenate(
+        [
+            [0],
+            *(shape.ring_offsets[1:] + base for shape, base in zip(shapes, vertices, strict=False)),
+        ]
+    )
+    polygon_offsets = np.concatenate(
+        [
+            [0],
+            *(shape.polygon_offsets[1:] + base for shape, base in zip(shapes, rings, strict=False)),
+        ]
+    )
+    counts = np.array([len(shape.polygon_offsets) - 1 for shape in shapes], dtype=np.int64)
+    parts = np.concatenate([[0], np.cumsum(counts)])
+    points, closed = closed_layout(np.concatenate(coords), ring_offsets.astype(np.int64))
+    multi = shapely.from_ragged_array(
+        shapely.GeometryType.MULTIPOLYGON,
+        np.ascontiguousarray(points),
+        (closed, polygon_offsets.astype(np.int64), parts),
+    )
+    single = counts == 1
+    out[:] = multi
+    out[single] = shapely.get_geometry(multi[single], 0)
     return out
 
 
@@ -142,19 +175,11 @@ def each(op: str, geometries: Any, b: Any, grid_size: float | None = None) -> li
     return [f.region for f in layer.each(op, normalized, operand, grid_size=grid_size)]
 
 
-def _layer(frame: Any, name: str, grid_size: float | None) -> list[Feature]:
-    """The frame's geometries as a normalized layer; each feature's properties hold
-    only its row position (the frames are built from the positions afterwards)."""
+def _column(frame: Any, name: str) -> batched.Ragged:
+    """The frame's geometry column, as :mod:`geom.batched` computes on it."""
     if not isinstance(frame, geopandas.GeoDataFrame):
         raise TypeError(f"{name} must be a geopandas.GeoDataFrame, got {type(frame).__name__}")
-    shapes = from_geometries(frame.geometry, f"{name} row")
-    features = [
-        Feature(position, shape, {"row": position}) for position, shape in enumerate(shapes)
-    ]
-    normalized, messages = layer.normalized(features, grid_size)
-    for message in messages:
-        warnings.warn(DegenerateGeometryWarning(f"{name}: {message}"), stacklevel=3)
-    return normalized
+    return batched.ragged(frame.geometry, f"{name} row")
 
 
 def overlay(
@@ -217,31 +242,26 @@ def overlay(
         raise ValueError(f"how must be one of {', '.join(HOWS)}; got {how!r}")
     if keep_geom_type is False:
         raise ValueError("keep_geom_type=False: geom computes polygonal pieces only")
-    left, right = _layer(df1, "df1", grid_size), _layer(df2, "df2", grid_size)
+    left, right = _column(df1, "df1"), _column(df2, "df2")
     if not make_valid:
-        for name, features in (("df1", left), ("df2", right)):
-            invalid = sum(1 for f in features if f.source is not None and layer.problems(f))
+        for name, column in (("df1", left), ("df2", right)):
+            rows = np.flatnonzero(column.has_polygons()).tolist()
+            invalid = sum(1 for row in rows if core.validate(column.row_shape(row), False))
             if invalid:
                 raise ValueError(
                     f"make_valid=False with {invalid} invalid geometries in {name}: "
                     "use make_valid=True or make them valid first"
                 )
-    pieces = layer.overlay(
-        left, right, "xor" if kind == "symmetric_difference" else kind, grid_size=grid_size
-    )
+    pieces = batched.overlay(left, right, kind, grid_size=grid_size)
     return _frame(df1, df2, kind, pieces)
 
 
-def _frame(df1: Any, df2: Any, kind: str, pieces: list[Feature]) -> Any:
-    """The GeoDataFrame geopandas' overlay builds, for geom's pieces.
-
-    A piece's properties are ``row_1``/``row_2`` (the rows it comes from, None
-    for the other side), or ``row`` for ``difference``.
-    """
-    geometries = to_geometries([piece.region for piece in pieces])
+def _frame(df1: Any, df2: Any, kind: str, pieces: batched.Pieces) -> Any:
+    """The GeoDataFrame geopandas' overlay builds, for geom's pieces."""
+    geometries = to_geometries(pieces.shapes)
     crs = df1.crs
     if kind == "difference":
-        rows = [int((piece.properties or {})["row"]) for piece in pieces]
+        rows = pieces.left.tolist()
         out = df1.iloc[rows].copy()
         out[df1.geometry.name] = geopandas.GeoSeries(geometries, index=out.index, crs=crs)
         return out.reset_index(drop=True)
@@ -252,19 +272,20 @@ def _frame(df1: Any, df2: Any, kind: str, pieces: list[Feature]) -> Any:
     data2 = data2.rename(columns={c: f"{c}_2" for c in shared})
     # "identity" keeps df1's columns as they are where df2 has no partner name
     groups: list[Any] = []
-    for side in ("both", "left", "right"):
-        chosen = [
-            (k, piece) for k, piece in enumerate(pieces) if _side(piece.properties or {}) == side
-        ]
-        if not chosen:
+    has_left, has_right = pieces.left >= 0, pieces.right >= 0
+    for side, chosen in (
+        ("both", has_left & has_right),
+        ("left", has_left & ~has_right),
+        ("right", ~has_left & has_right),
+    ):
+        positions = np.flatnonzero(chosen)
+        if not len(positions):
             continue
-        positions = [k for k, _ in chosen]
-        props = [piece.properties or {} for _, piece in chosen]
-        part = pd.DataFrame(index=range(len(chosen)))
+        part = pd.DataFrame(index=range(len(positions)))
         if side in ("both", "left"):
-            part = part.join(data1.iloc[[int(p["row_1"]) for p in props]].reset_index(drop=True))
+            part = part.join(data1.iloc[pieces.left[positions]].reset_index(drop=True))
         if side in ("both", "right"):
-            part = part.join(data2.iloc[[int(p["row_2"]) for p in props]].reset_index(drop=True))
+            part = part.join(data2.iloc[pieces.right[positions]].reset_index(drop=True))
         part["geometry"] = geopandas.GeoSeries(geometries[positions], crs=crs)
         groups.append(part)
     columns = [*data1.columns, *data2.columns, "geometry"]
@@ -287,12 +308,6 @@ def _is_integer(column: Any) -> bool:
 def _data(frame: Any) -> Any:
     """The frame without its geometry, rows numbered from 0."""
     return frame.drop(columns=frame.geometry.name).reset_index(drop=True)
-
-
-def _side(properties: dict[str, Any]) -> str:
-    if properties.get("row_1") is None:
-        return "right"
-    return "left" if properties.get("row_2") is None else "both"
 
 
 def dissolve(
@@ -343,7 +358,7 @@ def dissolve(
     >>> out["pop"].to_dict(), out.area.to_dict(), out.geom_type.tolist()
     ({'a': 5, 'b': 1}, {'a': 2.0, 'b': 1.0}, ['Polygon', 'Polygon'])
     """
-    features = _layer(df, "df", grid_size)
+    column = _column(df, "df")
     if by is None and level is None:
         by = np.zeros(len(df), dtype="int64")
     groupby = {"by": by, "level": level, "sort": sort, "observed": observed, "dropna": dropna}
@@ -353,17 +368,7 @@ def dissolve(
     positions = pd.Series(np.arange(len(df)), index=df.index)
     members = positions.groupby(**{**groupby, "by": _positional(by, df)}).agg(list)
 
-    def union(rows: list[int]) -> Shape:
-        shapes = [f.region for f in (features[r] for r in rows) if not f.region.is_empty]
-        try:
-            return core.union_all(shapes, None, core.check_grid_size(grid_size)).shape
-        except InvalidGeometryError as error:
-            located = copy.copy(error)
-            shown = ", ".join(map(str, rows[:5])) + (", ..." if len(rows) > 5 else "")
-            located.context = f"the group of df rows {shown}"
-            raise located from None
-
-    unions = to_geometries([union(rows) for rows in members])
+    unions = to_geometries([batched.dissolve(column, rows, grid_size) for rows in members])
     geometry = geopandas.GeoSeries(unions, index=members.index, crs=df.crs, name=df.geometry.name)
     result = geopandas.GeoDataFrame(
         {df.geometry.name: geometry}, geometry=df.geometry.name, crs=df.crs

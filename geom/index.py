@@ -127,6 +127,70 @@ class BoxIndex:
                 candidates = children[children < size_below]
         return np.sort(self._levels[0][1][candidates])
 
+    def query_pairs(self, boxes: ArrayLike) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Every pair (query ``q``, indexed box ``k``) whose boxes meet, for many queries
+        at once: the walk of :meth:`query`, one vectorized box test per level for all
+        queries together.
+
+        Parameters
+        ----------
+        boxes : array_like, shape (m, 2 * d)
+            The query boxes (a NaN row meets nothing).
+
+        Returns
+        -------
+        queries, ids : ndarray of int64
+            The pairs, sorted by query, then by indexed box (each query's ids are
+            those :meth:`query` returns for it).
+
+        Examples
+        --------
+        >>> index = BoxIndex([(0, 0, 1, 1), (2, 2, 3, 3), (0.5, 0.5, 2.5, 2.5)])
+        >>> queries, ids = index.query_pairs([(0.9, 0.9, 1, 1), (5, 5, 6, 6), (2, 2, 2, 2)])
+        >>> queries.tolist(), ids.tolist()
+        ([0, 0, 2, 2], [0, 2, 1, 2])
+        """
+        d = self._dimension
+        queries = np.asarray(boxes, dtype=np.float64).reshape(-1, 2 * d)
+        found: list[tuple[NDArray[np.int64], NDArray[np.int64]]] = []
+        if len(self._levels[0][0]):
+            valid = np.flatnonzero(~np.isnan(queries).any(axis=1))
+            # in runs of queries, so that the (query, node) candidates stay a few MB
+            for start in range(0, len(valid), _PAIR_RUN):
+                found.append(self._walk(queries, valid[start : start + _PAIR_RUN]))
+        if not found:
+            return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
+        which = np.concatenate([q for q, _ in found])
+        ids = np.concatenate([k for _, k in found])
+        order = np.lexsort((ids, which))
+        return which[order], ids[order]
+
+    def _walk(
+        self, queries: NDArray[np.float64], chosen: NDArray[np.int64]
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """The meeting (query, box id) pairs of the queries ``chosen`` (none NaN)."""
+        d = self._dimension
+        top = len(self._levels[-1][0])
+        which = np.repeat(chosen, top)
+        nodes = np.tile(np.arange(top, dtype=np.int64), len(chosen))
+        for level in range(len(self._levels) - 1, -1, -1):
+            boxes, asked = self._levels[level][0][nodes], queries[which]
+            meets = np.all(boxes[:, :d] <= asked[:, d:], axis=1) & np.all(
+                boxes[:, d:] >= asked[:, :d], axis=1
+            )
+            which, nodes = which[meets], nodes[meets]
+            if level:
+                size_below = len(self._levels[level - 1][0])
+                children = (nodes[:, None] * self._capacity + np.arange(self._capacity)).ravel()
+                which = np.repeat(which, self._capacity)
+                kept = children < size_below
+                which, nodes = which[kept], children[kept]
+        return which, self._levels[0][1][nodes]
+
+
+_PAIR_RUN = 8192
+"""Queries :meth:`BoxIndex.query_pairs` walks down the tree together."""
+
 
 def _str_order(boxes: NDArray[np.float64], capacity: int) -> NDArray[np.int64]:
     """The Sort-Tile-Recursive leaf order of ``boxes`` (2D: by x slices, then y)."""
