@@ -44,7 +44,7 @@ import numpy as np
 import pandas as pd
 
 import geom
-from geom import dataframes
+from geom import batched, dataframes
 from geom.aggregate import AGGREGATIONS, for_pandas
 from geom.dask.partition import meeting, meta_of, spatial
 
@@ -305,8 +305,8 @@ def _geometry_union(geometries: Any) -> Any:
     """The union of some geometries (a partition's GeoSeries, or partial unions), as a
     shapely geometry: what travels between workers is shapely's (WKB), whose arrays
     arrive aligned, not a Shape's raw buffers."""
-    shapes = [s for s in dataframes.from_geometries(geometries) if s is not None]
-    return dataframes.to_geometries([geom.union_all(shapes)])[0]
+    column = batched.ragged(np.asarray(geometries, dtype=object), "partial")
+    return dataframes.to_geometries([batched.dissolve(column, range(len(column)))])[0]
 
 
 def _shape_of(geometry: Any) -> Any:
