@@ -155,7 +155,7 @@ def ragged(geometries: Any, label: str = "row") -> Ragged:
     bad = np.flatnonzero(~np.isin(kinds, list(_POLYGONAL)))
     if len(bad):
         position = int(bad[0])
-        index = getattr(geometries, "index", None)
+        index = None if isinstance(geometries, list | tuple | np.ndarray) else geometries.index
         name = position if index is None else index[position]
         shown = repr(name) if isinstance(name, str) else str(name)
         raise GeoJSONError(f"{label} {shown}: {values[position].geom_type} is not polygonal")

@@ -43,7 +43,7 @@ import shapely
 from geom import batched, core, layer
 from geom.aggregate import for_pandas
 from geom.core import Shape
-from geom.errors import DegenerateGeometryWarning, GeoJSONError
+from geom.errors import DegenerateGeometryWarning
 from geom.io import closed_layout
 from geom.layer import Feature
 
@@ -51,12 +51,6 @@ __all__ = ["HOWS", "dissolve", "each", "from_geometries", "overlay", "to_geometr
 
 HOWS = ("intersection", "union", "identity", "symmetric_difference", "difference")
 """geopandas' ``how`` values (geom's ``xor`` is accepted for ``symmetric_difference``)."""
-
-_POLYGONAL = {
-    shapely.GeometryType.POLYGON,
-    shapely.GeometryType.MULTIPOLYGON,
-    shapely.GeometryType.MISSING,
-}
 
 
 def from_geometries(geometries: Any, label: str = "row") -> list[Shape | None]:
@@ -77,31 +71,11 @@ def from_geometries(geometries: Any, label: str = "row") -> list[Shape | None]:
     >>> [None if s is None else s.area for s in from_geometries([box(0, 0, 1, 2), None])]
     [2.0, None]
     """
-    values = np.asarray(getattr(geometries, "values", geometries), dtype=object)
-    kinds = shapely.get_type_id(values)
-    index = getattr(geometries, "index", None)
-    for position, kind in enumerate(kinds.tolist()):
-        if kind not in _POLYGONAL:
-            name = position if index is None else index[position]
-            shown = repr(name) if isinstance(name, str) else str(name)
-            raise GeoJSONError(f"{label} {shown}: {values[position].geom_type} is not polygonal")
-    if not len(values):
-        return []
-    kind, coords, offsets = shapely.to_ragged_array(values, include_z=None)
-    if kind == shapely.GeometryType.POLYGON:  # all Polygons: one part each
-        (ring_offsets, polygon_offsets), part_offsets = offsets, np.arange(len(values) + 1)
-    else:
-        ring_offsets, polygon_offsets, part_offsets = offsets
-    shapes: list[Shape | None] = []
-    for position, kind in enumerate(kinds.tolist()):
-        if kind == shapely.GeometryType.MISSING:
-            shapes.append(None)
-            continue
-        first, last = int(part_offsets[position]), int(part_offsets[position + 1])
-        rings = polygon_offsets[first : last + 1]
-        points = ring_offsets[rings[0] : rings[-1] + 1]
-        shapes.append(Shape(coords[points[0] : points[-1]], points - points[0], rings - rings[0]))
-    return shapes
+    column = batched.ragged(geometries, label)
+    missing = shapely.is_missing(
+        np.asarray(getattr(geometries, "values", geometries), dtype=object)
+    )
+    return [None if gone else column.row_shape(k) for k, gone in enumerate(missing.tolist())]
 
 
 def to_geometries(shapes: Sequence[Shape]) -> Any:
