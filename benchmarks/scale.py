@@ -10,16 +10,24 @@ overlapping them and each other. Timed, each on the same frames:
 * ``geom``: :func:`geom.dissolve` by zone and :func:`geom.overlay` intersection
   with the flood zones, in this process;
 * ``geom.dask``: the same through :mod:`geom.dask` on a ``distributed.LocalCluster``
-  of ``--workers`` processes (one thread each);
+  of each of ``--workers`` processes (one thread each; ``--workers 1 2`` for the
+  scaling from one worker to two);
 * ``dask-geopandas``: its ``dissolve`` by zone, and the overlay as users write it
   there (``sjoin`` of the parcels with the flood zones, then GEOS's intersection of
-  each pair), on the same cluster (GEOS, the peer: not geom's answer).
+  each pair), on the cluster of the most workers (GEOS, the peer: not geom's answer).
 
-Also: peak resident memory of this process and of each worker, and the scaling
-with workers projected from the task stream: the busy time of all tasks over ``P``
-workers, plus the reduction's critical path and the partitioning pass, for ``P``
-up to 32 (the machine has 2 cores, so beyond that it is a projection). Results go
-to standard output as JSON and, with ``--markdown``, as the table of docs/scale.md.
+``--source frame`` (the default) hands the layer over with
+``dask_geopandas.from_geopandas`` (its partitions travel inside the task graph);
+``--source parquet`` writes it first as a GeoParquet folder of ``--partitions`` files
+and every Dask run reads it from there (:func:`geom.dask.read`), as a layer larger
+than memory would be.
+
+Also: peak resident memory of this process and of each worker, the tasks' busy
+time (all of them, and the longest), and the scaling with workers projected from
+the task stream: the busy time of all tasks over ``P`` workers, never below the
+longest task, plus the time outside tasks, for ``P`` up to 32 (the machine has 2
+cores, so beyond that it is a projection). Results go to standard output as JSON
+and, with ``--markdown``, as the table of docs/scale.md.
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ import argparse
 import json
 import math
 import resource
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -95,6 +104,20 @@ def timed(function: Any) -> tuple[float, Any]:
     return time.perf_counter() - start, out
 
 
+def cpu_seconds() -> float:
+    """CPU time this process has used, all its threads (the kernel's too): unlike wall
+    time, it does not grow when other work shares the cores."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def timed_cpu(function: Any) -> tuple[float, float, Any]:
+    """Wall seconds, CPU seconds of this process, and the result of ``function()``."""
+    start = cpu_seconds()
+    seconds, out = timed(function)
+    return seconds, cpu_seconds() - start, out
+
+
 def peak_mb() -> float:
     """This process's peak resident memory: VmHWM, the high-water mark of its own
     address space (ru_maxrss would carry over the parent's from before the exec of a
@@ -126,24 +149,29 @@ def _peer_overlay(left: Any, right: Any) -> Any:
     return pairs.map_partitions(intersect, right, meta=meta)
 
 
-def projection(stream: list[dict[str, Any]], wall: float, workers: int) -> dict[str, float]:
-    """Wall time projected for more workers: all tasks' busy time shared among them,
-    never below the longest task (the last reduction is one task)."""
-    busy = [
+def busy_seconds(stream: list[dict[str, Any]]) -> list[float]:
+    """Each task's compute time, from a task stream."""
+    return [
         sum(s["stop"] - s["start"] for s in task["startstops"] if s["action"] == "compute")
         for task in stream
     ]
+
+
+def projection(stream: list[dict[str, Any]], wall: float, workers: int) -> dict[str, float]:
+    """Wall time projected for more workers: all tasks' busy time shared among them,
+    never below the longest task (the last reduction is one task)."""
+    busy = busy_seconds(stream)
     total, longest = sum(busy), max(busy, default=0.0)
     overhead = max(wall - total / workers, 0.0)  # partitioning pass, scheduling, transfer
     return {str(p): round(max(total / p, longest) + overhead, 2) for p in (1, 2, 4, 8, 16, 32)}
 
 
-def run(features: int, partitions: int, workers: int, peers: bool) -> dict[str, Any]:
+def run(
+    features: int, partitions: int, workers: list[int], peers: bool, source: str = "frame"
+) -> dict[str, Any]:
     import dask_geopandas
-    import distributed
 
     import geom
-    import geom.dask
 
     layer = parcels(features)
     zones = flood(max(4, features // 400), tuple(layer.total_bounds))
@@ -152,14 +180,47 @@ def run(features: int, partitions: int, workers: int, peers: bool) -> dict[str, 
         "flood_zones": len(zones),
         "partitions": partitions,
         "workers": workers,
+        "source": source,
         "runs": {},
+        "worker_peak_mb": {},
     }
     runs = results["runs"]
-    seconds, single_dissolve = timed(lambda: geom.dissolve(layer, by="zone"))
-    runs["geom dissolve"] = {"seconds": round(seconds, 2)}
-    seconds, single_overlay = timed(lambda: geom.overlay(layer, zones, how="intersection"))
-    runs["geom overlay"] = {"seconds": round(seconds, 2), "pieces": len(single_overlay)}
+    seconds, cpu, single_dissolve = timed_cpu(lambda: geom.dissolve(layer, by="zone"))
+    runs["geom dissolve"] = {
+        "seconds": round(seconds, 2),
+        "cpu_seconds": round(cpu, 2),
+        "rows": len(single_dissolve),
+    }
+    seconds, cpu, single_overlay = timed_cpu(lambda: geom.overlay(layer, zones, how="intersection"))
+    runs["geom overlay"] = {
+        "seconds": round(seconds, 2),
+        "cpu_seconds": round(cpu, 2),
+        "rows": len(single_overlay),
+    }
     results["process_peak_mb"] = round(peak_mb())
+    with tempfile.TemporaryDirectory() as folder:
+        if source == "parquet":
+            path = Path(folder) / "parcels.parquet"
+            dask_geopandas.from_geopandas(layer, npartitions=partitions).to_parquet(path)
+            layer = None  # the Dask runs read the files
+        for count in workers:
+            lazy_source = layer if layer is not None else Path(folder) / "parcels.parquet"
+            _on_cluster(results, count, count == max(workers) and peers, lazy_source, zones)
+    results["dissolved_area"] = float(single_dissolve.area.sum())
+    return results
+
+
+def _on_cluster(
+    results: dict[str, Any], workers: int, peers: bool, source: Any, zones: Any
+) -> None:
+    """The Dask runs on a LocalCluster of ``workers`` processes, into ``results``;
+    ``source``: the parcels' GeoDataFrame, or the path of their GeoParquet folder."""
+    import dask_geopandas
+    import distributed
+
+    import geom.dask
+
+    runs, partitions = results["runs"], results["partitions"]
     with (
         distributed.LocalCluster(
             n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
@@ -167,52 +228,76 @@ def run(features: int, partitions: int, workers: int, peers: bool) -> dict[str, 
         distributed.Client(cluster) as client,
     ):
         client.run(lambda: __import__("geom.dask"))
-        lazy = dask_geopandas.from_geopandas(layer, npartitions=partitions)
+        if isinstance(source, Path):
+            lazy = geom.dask.read(source)
+        else:
+            lazy = dask_geopandas.from_geopandas(source, npartitions=partitions)
         flood_lazy = dask_geopandas.from_geopandas(zones, npartitions=1)
         for name, build in (
             ("geom.dask dissolve", lambda: geom.dask.dissolve(lazy, by="zone")),
             ("geom.dask overlay", lambda: geom.dask.overlay(lazy, flood_lazy, "intersection")),
         ):
+            before = client.run(cpu_seconds)
             with distributed.get_task_stream(client) as stream:
-                seconds, out = timed(lambda build=build: build().compute())
-            runs[name] = {
+                seconds, here, out = timed_cpu(lambda build=build: build().compute())
+            after = client.run(cpu_seconds)
+            busy = busy_seconds(stream.data)
+            runs[f"{name}, {workers} worker{'s' if workers > 1 else ''}"] = {
                 "seconds": round(seconds, 2),
+                # the workers', then this process's (the partitioning pass, the graph,
+                # the scheduler: a LocalCluster's scheduler runs here)
+                "cpu_seconds": round(sum(after[w] - before[w] for w in after), 2),
+                "client_cpu_seconds": round(here, 2),
                 "rows": len(out),
+                "busy_seconds": round(sum(busy), 2),
+                "longest_task_seconds": round(max(busy, default=0.0), 2),
                 "projected_seconds_by_workers": projection(stream.data, seconds, workers),
             }
         if peers:
-            seconds, out = timed(lambda: lazy.dissolve(by="zone").compute())
-            runs["dask-geopandas dissolve"] = {"seconds": round(seconds, 2), "rows": len(out)}
-            seconds, out = timed(lambda: _peer_overlay(lazy, zones).compute())
-            runs["dask-geopandas sjoin+intersection"] = {
-                "seconds": round(seconds, 2),
-                "pieces": len(out),
-            }
+            for name, build in (
+                ("dask-geopandas dissolve", lambda: lazy.dissolve(by="zone")),
+                ("dask-geopandas sjoin+intersection", lambda: _peer_overlay(lazy, zones)),
+            ):
+                before = client.run(cpu_seconds)
+                seconds, here, out = timed_cpu(lambda build=build: build().compute())
+                after = client.run(cpu_seconds)
+                runs[f"{name}, {workers} workers"] = {
+                    "seconds": round(seconds, 2),
+                    "cpu_seconds": round(sum(after[w] - before[w] for w in after), 2),
+                    "client_cpu_seconds": round(here, 2),
+                    "rows": len(out),
+                }
         peaks = client.run(peak_mb)
-        results["worker_peak_mb"] = sorted(round(v) for v in peaks.values())
-    area = float(single_dissolve.area.sum())
-    results["dissolved_area"] = area
-    return results
+        results["worker_peak_mb"][str(workers)] = sorted(round(v) for v in peaks.values())
 
 
 def markdown(results: dict[str, Any]) -> str:
+    """The results as the tables of docs/scale.md."""
     lines = [
         f"{results['features']} parcels, {results['flood_zones']} flood zones, "
-        f"{results['partitions']} partitions, {results['workers']} workers",
+        f"{results['partitions']} partitions, source {results['source']}",
         "",
-        "| run | seconds | rows | projected seconds for 1 / 2 / 4 / 8 / 16 / 32 workers |",
-        "|---|---:|---:|---|",
+        "| run | seconds | CPU seconds (workers + here) | rows | busy / longest task, s "
+        "| projected seconds for 1 / 2 / 4 / 8 / 16 / 32 workers |",
+        "|---|---:|---:|---:|---|---|",
     ]
     for name, run in results["runs"].items():
-        rows = run.get("rows", run.get("pieces", ""))
         projected = run.get("projected_seconds_by_workers")
         cells = " / ".join(str(v) for v in projected.values()) if projected else ""
-        lines.append(f"| {name} | {run['seconds']} | {rows} | {cells} |")
-    lines += [
-        "",
-        f"Peak memory: this process {results['process_peak_mb']} MB; "
-        f"workers {', '.join(str(m) for m in results['worker_peak_mb'])} MB.",
-    ]
+        busy = (
+            f"{run['busy_seconds']} / {run['longest_task_seconds']}"
+            if "busy_seconds" in run
+            else ""
+        )
+        cpu = f"{run['cpu_seconds']}" + (
+            f" + {run['client_cpu_seconds']}" if "client_cpu_seconds" in run else ""
+        )
+        lines.append(f"| {name} | {run['seconds']} | {cpu} | {run['rows']} | {busy} | {cells} |")
+    peaks = "; ".join(
+        f"{count} worker(s): {', '.join(str(m) for m in mbs)} MB"
+        for count, mbs in results["worker_peak_mb"].items()
+    )
+    lines += ["", f"Peak memory: this process {results['process_peak_mb']} MB; {peaks}."]
     return "\n".join(lines)
 
 
@@ -220,11 +305,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--features", type=int, default=100_000)
     parser.add_argument("--partitions", type=int, default=16)
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument(
+        "--workers", type=int, nargs="+", default=[2], help="Cluster sizes to run on."
+    )
+    parser.add_argument("--source", choices=("frame", "parquet"), default="frame")
     parser.add_argument("--no-peers", action="store_true", help="Skip dask-geopandas' runs.")
     parser.add_argument("--markdown", action="store_true")
     args = parser.parse_args()
-    results = run(args.features, args.partitions, args.workers, not args.no_peers)
+    results = run(args.features, args.partitions, args.workers, not args.no_peers, args.source)
     print(json.dumps(results, indent=2))
     if args.markdown:
         print(markdown(results))

@@ -194,7 +194,8 @@ def _ranges(starts: NDArray[np.int64], stops: NDArray[np.int64]) -> NDArray[np.i
     if not total:
         return np.zeros(0, dtype=np.int64)
     ends = np.cumsum(lengths)
-    return np.repeat(starts - ends + lengths, lengths) + np.arange(total, dtype=np.int64)
+    out: NDArray[np.int64] = np.repeat(starts - ends + lengths, lengths)
+    return out + np.arange(total, dtype=np.int64)
 
 
 @dataclass(frozen=True, slots=True)
