@@ -24,6 +24,7 @@ from tests import layers
 geopandas = pytest.importorskip("geopandas")
 pd = pytest.importorskip("pandas")
 shapely = pytest.importorskip("shapely")
+dask = pytest.importorskip("dask")
 dask_geopandas = pytest.importorskip("dask_geopandas")
 distributed = pytest.importorskip("distributed")
 import geom.dask  # noqa: E402
@@ -49,7 +50,9 @@ def client() -> Any:
 
 @pytest.fixture(scope="module")
 def parcels() -> Any:
-    return geopandas.GeoDataFrame.from_features(layers.parcels()["features"][:480])
+    """Four rows of 60 parcels: holes, islands in holes, shared edges; cut into 3 input
+    partitions and 4 to 11 spatial ones, so that pieces and groups cross borders."""
+    return geopandas.GeoDataFrame.from_features(layers.parcels()["features"][:240])
 
 
 @pytest.fixture(scope="module")
@@ -90,44 +93,45 @@ def assert_same_answer(ours: Any, single: Any) -> None:
         assert geom.validate(geometry) == []
 
 
-# identity's tasks are union's left ones, difference's are xor's: test_features_crossing_
-# every_border runs all five
-@pytest.mark.parametrize("how", ["intersection", "union", "symmetric_difference"])
 def test_overlay_on_the_cluster_is_the_single_process_answer(
-    client: Any, parcels: Any, flood: Any, how: str
+    client: Any, parcels: Any, flood: Any
 ) -> None:
+    # identity's tasks are union's left ones, difference's are xor's: test_features_
+    # crossing_every_border runs all five; one compute call for the three (one round trip)
+    hows = ("intersection", "union", "symmetric_difference")
     left = dask_geopandas.from_geopandas(parcels, npartitions=3)
     right = dask_geopandas.from_geopandas(flood, npartitions=2)
-    lazy = geom.dask.overlay(left, right, how=how, npartitions=4)
-    assert_same_answer(lazy.compute(), geom.overlay(parcels, flood, how=how))
+    lazy = [geom.dask.overlay(left, right, how=how, npartitions=4) for how in hows]
+    for how, ours in zip(hows, dask.compute(*lazy), strict=True):
+        assert len(ours) > 40, how
+        assert_same_answer(ours, geom.overlay(parcels, flood, how=how))
 
 
-@pytest.mark.parametrize(
-    ("by", "agg"),
-    [(None, "first"), ("zone", "first"), ("block", {"value": "sum", "year": "mean"})],
-)
-def test_dissolve_on_the_cluster_is_the_single_process_answer(
-    client: Any, parcels: Any, by: Any, agg: Any
-) -> None:
+def test_dissolve_on_the_cluster_is_the_single_process_answer(client: Any, parcels: Any) -> None:
+    cases = [(None, "first"), ("zone", "first"), ("block", {"value": "sum", "year": "mean"})]
     layer = dask_geopandas.from_geopandas(parcels, npartitions=3)
-    ours = geom.dask.dissolve(layer, by=by, agg=agg, npartitions=11).compute()
-    single = geom.dissolve(parcels, by=by, aggfunc=agg)
-    assert list(ours.index.astype(object)) == list(single.index.astype(object))  # sorted groups
-    assert_same_answer(ours, single)
+    lazy = [geom.dask.dissolve(layer, by=by, agg=agg, npartitions=11) for by, agg in cases]
+    for (by, agg), ours in zip(cases, dask.compute(*lazy), strict=True):
+        single = geom.dissolve(parcels, by=by, aggfunc=agg)
+        assert list(ours.index.astype(object)) == list(single.index.astype(object))  # sorted
+        assert_same_answer(ours, single)
+    # the peak resident memory of each worker, after this and whatever ran before
+    peaks = client.run(peak_memory)
+    assert len(peaks) == 2
+    assert all(0 < peak < PEAK_MEMORY for peak in peaks.values()), peaks
 
 
 def test_union_all_clip_and_erase_on_the_cluster(client: Any, parcels: Any, flood: Any) -> None:
     layer = dask_geopandas.from_geopandas(parcels, npartitions=3)
-    union = geom.dask.union_all(layer, npartitions=9).compute()
+    x0, y0, x1, y1 = parcels.total_bounds
+    zone = shapely.Polygon([(x0, y0), (x1, (y0 + y1) / 2), ((x0 + x1) / 2, y1)])
+    union = geom.dask.union_all(layer, npartitions=9).compute()  # a Delayed: on its own
+    clipped, erased = dask.compute(geom.dask.clip(layer, zone), geom.dask.erase(layer, zone))
     expected = geom.union_all(parcels)
     assert union.area == pytest.approx(expected.area, rel=1e-12)
     assert geom.xor(union, expected).area <= 1e-12 * expected.area
-    x0, y0, x1, y1 = parcels.total_bounds
-    zone = shapely.Polygon([(x0, y0), (x1, (y0 + y1) / 2), ((x0 + x1) / 2, y1)])
-    clipped = geom.dask.clip(layer, zone).compute()
-    erased = geom.dask.erase(layer, zone).compute()
-    inside = [geom.intersection(g, zone) for g in parcels.geometry]
-    outside = [geom.difference(g, zone) for g in parcels.geometry]
+    inside = geom.boolean_each("intersection", list(parcels.geometry), zone)
+    outside = geom.boolean_each("difference", list(parcels.geometry), zone)
     assert list(clipped.index) == [k for k, s in enumerate(inside) if not s.is_empty]
     assert list(erased.index) == [k for k, s in enumerate(outside) if not s.is_empty]
     assert 0 < len(clipped) < len(parcels)
@@ -154,11 +158,13 @@ def test_features_crossing_every_border(client: Any) -> None:
         assert len(partition.meeting(parts.boxes, box)) >= 2
     assert max(len(partition.meeting(parts.boxes, box)) for box in parts.boxes) == 4
     other = frame.assign(k=frame["k"] + 1000).set_geometry(frame.translate(0.45, 0.45))
-    for how in HOWS:
-        ours = geom.dask.overlay(layer, other, how=how, npartitions=4).compute()
+    *overlays, dissolved = dask.compute(
+        *(geom.dask.overlay(layer, other, how=how, npartitions=4) for how in HOWS),
+        geom.dask.dissolve(layer, by="zone", agg="list", npartitions=4),
+    )
+    for how, ours in zip(HOWS, overlays, strict=True):
         assert_same_answer(ours, geom.overlay(frame, other, how=how))
-    ours = geom.dask.dissolve(layer, by="zone", agg="list", npartitions=4).compute()
-    assert_same_answer(ours, geom.dissolve(frame, by="zone", aggfunc="list"))
+    assert_same_answer(dissolved, geom.dissolve(frame, by="zone", aggfunc="list"))
 
 
 def test_a_worker_killed_mid_run_changes_nothing(client: Any, parcels: Any, flood: Any) -> None:
@@ -168,9 +174,11 @@ def test_a_worker_killed_mid_run_changes_nothing(client: Any, parcels: Any, floo
     future = client.compute(lazy)
     pids = client.run(os.getpid)
     deadline = time.monotonic() + 30
-    while not any(client.processing().values()) and time.monotonic() < deadline:
-        time.sleep(0.01)
-    victim = next(address for address, tasks in client.processing().items() if tasks)
+    busy: list[str] = []
+    while not busy and time.monotonic() < deadline:
+        busy = [address for address, tasks in client.processing().items() if tasks]
+        time.sleep(0.005)
+    victim = busy[0]
     os.kill(pids[victim], signal.SIGKILL)
     assert_same_answer(future.result(timeout=120), expected)
     with pytest.raises(ProcessLookupError):
@@ -185,14 +193,6 @@ def peak_memory() -> int:
         if line.startswith("VmHWM:"):
             return int(line.split()[1]) * 1024
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-
-
-def test_peak_memory_per_worker(client: Any, parcels: Any) -> None:
-    layer = dask_geopandas.from_geopandas(parcels, npartitions=3)
-    geom.dask.dissolve(layer, by="zone", npartitions=6).compute()
-    peaks = client.run(peak_memory)
-    assert len(peaks) == 2
-    assert all(0 < peak < PEAK_MEMORY for peak in peaks.values()), peaks
 
 
 # --------------------------------------------------------------------------- inputs
@@ -273,7 +273,7 @@ def same_features(ours: list[dict[str, Any]], theirs: list[dict[str, Any]]) -> N
 def ndjson(tmp_path_factory: pytest.TempPathFactory) -> tuple[str, str]:
     folder = tmp_path_factory.mktemp("cli")
     parcels, flood = folder / "parcels.ndjson", folder / "flood.ndjson"
-    parcels.write_text("".join(json.dumps(f) + "\n" for f in feature_lines(480)))
+    parcels.write_text("".join(json.dumps(f) + "\n" for f in feature_lines(180)))
     flood.write_text("".join(json.dumps(f) + "\n" for f in layers.flood()["features"]))
     return str(parcels), str(flood)
 

@@ -46,7 +46,7 @@ import pandas as pd
 import geom
 from geom import batched, dataframes
 from geom.aggregate import AGGREGATIONS, for_pandas
-from geom.dask.partition import meeting, meta_of, spatial
+from geom.dask.partition import meeting, meta_of, spatial, spatial_all
 
 __all__ = ["FAN_IN", "clip", "dissolve", "erase", "overlay", "union_all"]
 
@@ -142,7 +142,7 @@ def overlay(a: Any, b: Any, how: str = "intersection", *, npartitions: int | Non
     meta = geom.overlay(meta_of(left), meta_of(right), how=kind)
     columns = list(meta.columns)
     shared = _data_columns(meta_of(left)) & _data_columns(meta_of(right))
-    lefts, rights = spatial(left, npartitions), spatial(right, npartitions)
+    lefts, rights = spatial_all([left, right], npartitions)
     tasks = []
     for p, frame in enumerate(lefts.frames):
         near = [rights.frames[q] for q in meeting(rights.boxes, lefts.boxes[p])]

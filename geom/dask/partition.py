@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 
 from geom.dask import hilbert
 
-__all__ = ["Partitioned", "meeting", "meta_of", "spatial"]
+__all__ = ["Partitioned", "meeting", "meta_of", "spatial", "spatial_all"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -92,11 +92,39 @@ def spatial(layer: Any, npartitions: int | None = None) -> Partitioned:
     ValueError
         ``npartitions`` is not a positive integer.
     """
-    count = layer.npartitions if npartitions is None else npartitions
-    if not isinstance(count, int) or count < 1:
-        raise ValueError(f"npartitions must be a positive integer, got {npartitions!r}")
-    inputs = layer.to_delayed()
-    (per_input,) = dask.compute([dask.delayed(_bounds)(part) for part in inputs])
+    (parts,) = spatial_all([layer], npartitions)
+    return parts
+
+
+def spatial_all(layers: list[Any], npartitions: int | None = None) -> list[Partitioned]:
+    """:func:`spatial` of several layers, their boxes read in one pass (one round trip
+    to the scheduler, not one per layer).
+
+    Examples
+    --------
+    >>> import geopandas, dask_geopandas
+    >>> from shapely.geometry import box
+    >>> frame = geopandas.GeoDataFrame(geometry=[box(0, 0, 1, 1), box(5, 5, 6, 6)])
+    >>> layer = dask_geopandas.from_geopandas(frame, npartitions=1)
+    >>> [len(p.frames) for p in spatial_all([layer, layer], 2)]
+    [2, 2]
+    """
+    counts = [layer.npartitions if npartitions is None else npartitions for layer in layers]
+    for count in counts:
+        if not isinstance(count, int) or count < 1:
+            raise ValueError(f"npartitions must be a positive integer, got {npartitions!r}")
+    inputs = [layer.to_delayed() for layer in layers]
+    (boxes,) = dask.compute([[dask.delayed(_bounds)(part) for part in parts] for parts in inputs])
+    return [
+        _cut(layer, parts, per_input, count)
+        for layer, parts, per_input, count in zip(layers, inputs, boxes, counts, strict=True)
+    ]
+
+
+def _cut(
+    layer: Any, inputs: list[Any], per_input: list[NDArray[np.float64]], count: int
+) -> Partitioned:
+    """The Hilbert runs of a layer whose input partitions have boxes ``per_input``."""
     lengths = [len(b) for b in per_input]
     firsts = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
     boxes = np.concatenate(per_input) if per_input else np.empty((0, 4))
