@@ -230,6 +230,7 @@ def test_the_checks_see_a_violation() -> None:
             "distributed",
             "dask_geopandas",
             "geom.dataframes",
+            "geom.batched",
             "geom.dask",
         ),
     ],

@@ -2,9 +2,11 @@
 
 Each operation partitions its layers spatially (:func:`geom.dask.partition.spatial`:
 a pass that reads the boxes) and returns a lazy result whose tasks run geom's
-single-process operations (:func:`geom.overlay`, :func:`geom.dissolve`,
-:func:`geom.union_all`) on partitions. The border rules, which make the answer
-that of the single-process operation on the whole layers:
+single-process operations (:func:`geom.overlay`, :func:`geom.dissolve`, and
+:func:`geom.batched.dissolve` for ``union_all``) on partitions: each task's pairs in
+batched kernel calls over the kernel's threads, without the GIL (:mod:`geom.batched`),
+so a task is one partition's share of the single-process work. The border rules,
+which make the answer that of the single-process operation on the whole layers:
 
 overlay
     Every feature is in exactly one partition. The task of left partition
