@@ -167,9 +167,13 @@ def projection(stream: list[dict[str, Any]], wall: float, workers: int) -> dict[
 
 
 def run(
-    features: int, partitions: int, workers: list[int], peers: bool, source: str = "frame"
+    features: int,
+    partitions: int,
+    workers: list[int],
+    peers: bool,
+    source: str = "frame",
+    single: bool = True,
 ) -> dict[str, Any]:
-    import dask_geopandas
 
     import geom
 
@@ -185,6 +189,8 @@ def run(
         "worker_peak_mb": {},
     }
     runs = results["runs"]
+    if not single:  # the Dask runs only (a long run whose one-process figures are known)
+        return _dask_runs(results, layer, zones, partitions, workers, peers, source)
     seconds, cpu, single_dissolve = timed_cpu(lambda: geom.dissolve(layer, by="zone"))
     runs["geom dissolve"] = {
         "seconds": round(seconds, 2),
@@ -198,6 +204,22 @@ def run(
         "rows": len(single_overlay),
     }
     results["process_peak_mb"] = round(peak_mb())
+    results["dissolved_area"] = float(single_dissolve.area.sum())
+    return _dask_runs(results, layer, zones, partitions, workers, peers, source)
+
+
+def _dask_runs(
+    results: dict[str, Any],
+    layer: Any,
+    zones: Any,
+    partitions: int,
+    workers: list[int],
+    peers: bool,
+    source: str,
+) -> dict[str, Any]:
+    """The Dask runs, on each cluster size, into ``results``."""
+    import dask_geopandas
+
     with tempfile.TemporaryDirectory() as folder:
         if source == "parquet":
             path = Path(folder) / "parcels.parquet"
@@ -206,7 +228,6 @@ def run(
         for count in workers:
             lazy_source = layer if layer is not None else Path(folder) / "parcels.parquet"
             _on_cluster(results, count, count == max(workers) and peers, lazy_source, zones)
-    results["dissolved_area"] = float(single_dissolve.area.sum())
     return results
 
 
@@ -297,7 +318,8 @@ def markdown(results: dict[str, Any]) -> str:
         f"{count} worker(s): {', '.join(str(m) for m in mbs)} MB"
         for count, mbs in results["worker_peak_mb"].items()
     )
-    lines += ["", f"Peak memory: this process {results['process_peak_mb']} MB; {peaks}."]
+    here = results.get("process_peak_mb", "(not measured)")
+    lines += ["", f"Peak memory: this process {here} MB; {peaks}."]
     return "\n".join(lines)
 
 
@@ -310,9 +332,17 @@ def main() -> None:
     )
     parser.add_argument("--source", choices=("frame", "parquet"), default="frame")
     parser.add_argument("--no-peers", action="store_true", help="Skip dask-geopandas' runs.")
+    parser.add_argument("--no-single", action="store_true", help="Skip the one-process runs.")
     parser.add_argument("--markdown", action="store_true")
     args = parser.parse_args()
-    results = run(args.features, args.partitions, args.workers, not args.no_peers, args.source)
+    results = run(
+        args.features,
+        args.partitions,
+        args.workers,
+        not args.no_peers,
+        args.source,
+        single=not args.no_single,
+    )
     print(json.dumps(results, indent=2))
     if args.markdown:
         print(markdown(results))

@@ -56,14 +56,9 @@ HOWS = ("intersection", "union", "identity", "symmetric_difference", "difference
 def from_geometries(geometries: Any, label: str = "row") -> list[Shape | None]:
     """Shapes of a GeoSeries or an array of shapely geometries (``None`` where missing).
 
-    The rings are read as given (through shapely's ragged arrays, not one
-    mapping per geometry); empty geometries are empty shapes.
-
-    Raises
-    ------
-    GeoJSONError
-        A geometry is not polygonal (``label N: Point is not polygonal``, N its
-        index label in a GeoSeries, else its position).
+    The rings are read as given (through :func:`geom.batched.ragged`, which also
+    raises its ``GeoJSONError`` for a geometry that is not polygonal); empty
+    geometries are empty shapes.
 
     Examples
     --------
