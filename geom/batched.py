@@ -61,6 +61,8 @@ _POLYGONAL = {
 
 _EMPTY = Shape(np.empty((0, 2)), [0], [0])
 
+_HOWS = ("intersection", "union", "identity", "difference", "xor")
+
 _CHUNK = 2048
 """Pairs handed to the kernel at once (their operands are built just before)."""
 
@@ -231,9 +233,9 @@ def overlay(left: Ragged, right: Ragged, how: str, grid_size: float | None = Non
     >>> pieces.left.tolist(), pieces.right.tolist(), [s.area for s in pieces.shapes]
     ([0, -1], [-1, 0], [3.0, 3.0])
     """
-    kind = core.ALIASES.get(how, how)
-    if kind == "symmetric_difference":
-        kind = "xor"
+    kind = "xor" if how == "symmetric_difference" else core.ALIASES.get(how, how)
+    if kind not in _HOWS:
+        raise ValueError(f"how must be one of {', '.join(_HOWS)}; got {how!r}")
     grid = core.check_grid_size(grid_size)
     for column in (left, right):
         _check_finite(column, grid)
