@@ -219,6 +219,6 @@ def test_query_pairs_are_the_single_queries(capacity: int, dimension: int) -> No
 
 def test_an_unknown_how_is_refused() -> None:
     column = batched.ragged([box(0, 0, 1, 1)], "df1 row")
-    with pytest.raises(ValueError, match="how must be one of .*; got 'mosaic'"):
+    with pytest.raises(ValueError, match=r"how must be one of .*; got 'mosaic'"):
         batched.overlay(column, column, "mosaic")
     assert len(batched.overlay(column, column, "symmetric_difference").shapes) == 0
