@@ -2,9 +2,11 @@
 
 Each operation partitions its layers spatially (:func:`geom.dask.partition.spatial`:
 a pass that reads the boxes) and returns a lazy result whose tasks run geom's
-single-process operations (:func:`geom.overlay`, :func:`geom.dissolve`,
-:func:`geom.union_all`) on partitions. The border rules, which make the answer
-that of the single-process operation on the whole layers:
+single-process operations (:func:`geom.overlay`, :func:`geom.dissolve`, and
+:func:`geom.batched.dissolve` for ``union_all``) on partitions: each task's pairs in
+batched kernel calls over the kernel's threads, without the GIL (:mod:`geom.batched`),
+so a task is one partition's share of the single-process work. The border rules,
+which make the answer that of the single-process operation on the whole layers:
 
 overlay
     Every feature is in exactly one partition. The task of left partition
@@ -44,9 +46,9 @@ import numpy as np
 import pandas as pd
 
 import geom
-from geom import dataframes
+from geom import batched, dataframes
 from geom.aggregate import AGGREGATIONS, for_pandas
-from geom.dask.partition import meeting, meta_of, spatial
+from geom.dask.partition import meeting, meta_of, spatial, spatial_all
 
 __all__ = ["FAN_IN", "clip", "dissolve", "erase", "overlay", "union_all"]
 
@@ -142,7 +144,7 @@ def overlay(a: Any, b: Any, how: str = "intersection", *, npartitions: int | Non
     meta = geom.overlay(meta_of(left), meta_of(right), how=kind)
     columns = list(meta.columns)
     shared = _data_columns(meta_of(left)) & _data_columns(meta_of(right))
-    lefts, rights = spatial(left, npartitions), spatial(right, npartitions)
+    lefts, rights = spatial_all([left, right], npartitions)
     tasks = []
     for p, frame in enumerate(lefts.frames):
         near = [rights.frames[q] for q in meeting(rights.boxes, lefts.boxes[p])]
@@ -305,8 +307,8 @@ def _geometry_union(geometries: Any) -> Any:
     """The union of some geometries (a partition's GeoSeries, or partial unions), as a
     shapely geometry: what travels between workers is shapely's (WKB), whose arrays
     arrive aligned, not a Shape's raw buffers."""
-    shapes = [s for s in dataframes.from_geometries(geometries) if s is not None]
-    return dataframes.to_geometries([geom.union_all(shapes)])[0]
+    column = batched.ragged(np.asarray(geometries, dtype=object), "partial")
+    return dataframes.to_geometries([batched.dissolve(column, range(len(column)))])[0]
 
 
 def _shape_of(geometry: Any) -> Any:
