@@ -57,3 +57,21 @@ def intervals(
 def validate(
     a: Operand, rfc7946: bool = False, closed: bool = False, max_problems: int | None = None
 ) -> tuple[list[tuple[str, int, int | None, int | None, tuple[float, float] | None, str]], int]: ...
+def flatten(
+    kinds: NDArray[np.uint8],
+    points: NDArray[np.float64],
+    point_offsets: NDArray[np.int64],
+    arcs: NDArray[np.float64],
+    ring_offsets: NDArray[np.int64],
+    tolerance: float,
+    region: tuple[float, float, float, float] | None = None,
+) -> tuple[
+    NDArray[np.float64],  # coords (n, 2), open rings
+    NDArray[np.int64],  # ring_offsets
+    NDArray[np.int64],  # curve of each vertex
+    NDArray[np.float64],  # parameter of each vertex on its curve
+    int,  # chords made
+    int,  # curves (not lines) met
+    int,  # curves left as one chord, or left out with their ring
+    float,  # an upper bound on the curves' length
+]: ...

@@ -56,6 +56,7 @@ KINDS: dict[str, str] = {
     "grid_size": "grid_size is not a positive finite number",
     "layout": "offsets that do not describe rings and polygons of the coordinates",
     "too_wide": "magnitudes spanning more than 2^930 (geom.validate's exact predicates)",
+    "tolerance": "a flattening tolerance is not a positive finite number",
     "degenerate": "a ring bounds nothing on the grid (with on_degenerate='raise')",
     "mixed_dimensions": "2D and 3D positions in one shape",
     "different_dimensions": "a 2D and a 3D operand",
@@ -65,7 +66,7 @@ KINDS: dict[str, str] = {
     "invalid_geojson": "not GeoJSON geom understands (GeoJSONError)",
 }
 """Every ``kind`` of :class:`InvalidGeometryError` and :class:`GeoJSONError`, with
-what it means. The first five come from the kernel."""
+what it means. The first six come from the kernel."""
 
 _BETWEEN_OPERANDS = frozenset({"different_dimensions", "different_planes"})
 """Kinds whose reason names both operands ("b is 3D but a is 2D"): the fields say

@@ -507,6 +507,7 @@ def test_kernel_stub_matches_the_built_module() -> None:
         "union_all",
         "intervals",
         "validate",
+        "flatten",
     }
     for function in functions:
         built = inspect.signature(getattr(_kernel, function.name))

@@ -5,8 +5,9 @@ Imports inside the core point one way, each module only importing those above it
 
 ``kernel``
     The seam: the only module of geom that imports ``geom._kernel``. Plain functions
-    on flat arrays (``boolean``, ``union_all``, ``validate``, ``intervals``) returning
-    named records (``Overlay``, ``DroppedRing``, ``Validation``, ``KernelProblem``).
+    on flat arrays (``boolean``, ``union_all``, ``validate``, ``intervals``,
+    ``flatten_curves``) returning named records (``Overlay``, ``DroppedRing``,
+    ``Validation``, ``KernelProblem``, ``CurveFlattening``).
 ``layout``
     The flat layout (coords, ring and polygon offsets) and ``Operand``, one operand as
     an operation reads it (with its fill rule, plane frame and JSON paths); offset
@@ -66,6 +67,7 @@ from geom.core.checks import (
     precision_grid,
 )
 from geom.core.degenerate import DegenerateRing
+from geom.core.kernel import CurveFlattening, flatten_curves
 from geom.core.operations import (
     Outcome,
     as_shape,
@@ -83,6 +85,7 @@ from geom.core.threads import thread_count
 
 __all__ = [
     "ALIASES",
+    "CurveFlattening",
     "FILL_RULES",
     "ON_DEGENERATE",
     "OPERATIONS",
@@ -103,6 +106,7 @@ __all__ = [
     "check_limit",
     "check_on_degenerate",
     "check_operation",
+    "flatten_curves",
     "normalize",
     "precision_grid",
     "thread_count",

@@ -21,12 +21,14 @@ except ImportError as _error:  # pragma: no cover - only without a build
 
 __all__ = [
     "Arrays",
+    "CurveFlattening",
     "DroppedRing",
     "KernelProblem",
     "Overlay",
     "Validation",
     "boolean",
     "boolean_pairs",
+    "flatten_curves",
     "intervals",
     "union_all",
     "validate",
@@ -187,3 +189,60 @@ def intervals(
     [[0.0, 3.0]]
     """
     return _kernel.intervals(op, a, b, bounds)
+
+
+@dataclass(frozen=True, slots=True)
+class CurveFlattening:
+    """The kernel's flattening of curved paths: rings in the flat layout, per vertex the
+    curve and parameter it came from, the chords made, the curves met and left unsplit,
+    and an upper bound on the curves' length (see docs/kernel-ffi.md)."""
+
+    coords: NDArray[np.float64]
+    ring_offsets: NDArray[np.int64]
+    curve: NDArray[np.int64]
+    parameter: NDArray[np.float64]
+    chords: int
+    curves: int
+    unsplit: int
+    length_bound: float
+
+
+def flatten_curves(
+    kinds: NDArray[np.uint8],
+    points: NDArray[np.float64],
+    point_offsets: NDArray[np.int64],
+    arcs: NDArray[np.float64],
+    ring_offsets: NDArray[np.int64],
+    tolerance: float,
+    region: tuple[float, float, float, float] | None,
+) -> CurveFlattening:
+    """Every curve of some closed paths flattened to ``tolerance`` in one kernel call.
+
+    Curve ``k`` is a Bézier (``kinds[k] == 0``, its control points
+    ``points[point_offsets[k]:point_offsets[k + 1]]``) or an arc (``1``: its start and
+    end points there, and its row ``[cx, cy, rx, ry, rotation, start, sweep]`` of
+    ``arcs``); ring ``r`` is curves ``ring_offsets[r]:ring_offsets[r + 1]``. With a
+    ``region`` box ``(xmin, ymin, xmax, ymax)``, curves whose boxes miss it are one
+    chord and rings whose boxes miss it are left out.
+
+    Examples
+    --------
+    >>> arch = np.array([[0.0, 0], [1, 2], [2, 0], [2, 0], [0, 0]])
+    >>> kinds, offsets = np.array([0, 0], np.uint8), np.array([0, 3, 5])
+    >>> out = flatten_curves(kinds, arch, offsets, np.zeros((0, 7)), np.array([0, 2]), 0.01, None)
+    >>> out.chords, out.curve.tolist()[-2:], out.unsplit
+    (10, [0, 1], 0)
+    """
+    found = _kernel.flatten(
+        np.require(kinds, np.uint8, ["C", "A"]),
+        np.require(points, np.float64, ["C", "A"]),
+        np.require(point_offsets, np.int64, ["C", "A"]),
+        np.require(arcs, np.float64, ["C", "A"]),
+        np.require(ring_offsets, np.int64, ["C", "A"]),
+        tolerance,
+        region,
+    )
+    coords, rings, curve, parameter, chords, curves, unsplit, length_bound = found
+    return CurveFlattening(
+        coords, rings, curve, parameter, int(chords), int(curves), int(unsplit), float(length_bound)
+    )

@@ -16,7 +16,8 @@ at most the symmetric differences of its operands, so
 
 ``|area(result) - area(exact answer)| <= 2 tolerance (L_a + L_b) + pi tolerance^2 n``
 
-with ``L`` the length of the curved boundaries and ``n`` the chords made
+with ``L`` the length of the curved boundaries (bounded from above by the control
+polygons of the accepted pieces) and ``n`` the chords made
 (:attr:`FlatteningReport.area_bound`). Every vertex of the answer is within
 ``tolerance`` of the exact boundary, plus the kernel's grid unit at crossings.
 
@@ -258,9 +259,8 @@ def boolean(
         operand.shape = polygon_shape(flat.rings, operand.curved.fill_rule)
         made += flat.segments
         unsplit += flat.unsplit
-        split = [s for s in operand.curved.all_segments() if not isinstance(s, Line)]
-        curves += len(split)
-        lengths += sum(s.length(1e-6) for s in split)
+        curves += flat.curves
+        lengths += flat.length
     outcome = operations.boolean(
         name, operands[0].shape, operands[1].shape, fill_rule, grid_size, on_degenerate
     )

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from geom.core import Shape
+from geom.curves import batch
 from geom.curves import flatten as flattening
 from geom.curves.arc import Arc
 from geom.curves.bezier import Bezier, Line
@@ -103,10 +104,13 @@ class Flattened:
     """A shape's flattening: rings, and for each ring vertex the segment and
     parameter it came from (for fitting curves back onto results).
 
-    ``segment[i]`` indexes :meth:`CurvedShape.all_segments`; ``parameter[i]`` is
-    the curve parameter of vertex ``i``. ``segments`` counts the chords made,
-    ``unsplit`` the curves left as one chord because their boxes miss the
-    region of interest.
+    ``segment[r][i]`` indexes :meth:`CurvedShape.all_segments`; ``parameter[r][i]`` is
+    the curve parameter of vertex ``i`` of ring ``r``. ``segments`` counts the chords
+    made, ``unsplit`` the curves left as one chord (or left out with their ring)
+    because their boxes miss the region of interest, ``curves`` the curves (not lines)
+    of the shape, and ``length`` their total length, from above: the kernel's is an
+    upper bound (the control polygons of the accepted pieces), the reference's a
+    numerical integral.
     """
 
     rings: list[NDArray[np.float64]]
@@ -114,6 +118,8 @@ class Flattened:
     parameter: list[NDArray[np.float64]]
     segments: int
     unsplit: int
+    curves: int = 0
+    length: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -137,6 +143,9 @@ class CurvedShape:
     subpaths: Sequence[Subpath]
     fill_rule: str = "nonzero"
     _segments: list[Segment] = field(default_factory=list, init=False, repr=False, compare=False)
+    _packed: list[batch.PackedCurves] = field(
+        default_factory=list, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         if self.fill_rule not in ("nonzero", "evenodd"):
@@ -216,7 +225,44 @@ class CurvedShape:
 
         Replacing a curve by its chord changes the filled region only inside
         the curve's convex hull, which its box holds; so where the box misses
-        ``region`` the shape inside ``region`` is unchanged.
+        ``region`` the shape inside ``region`` is unchanged. Every curve is
+        flattened in one kernel call (:mod:`geom.curves.batch`);
+        :meth:`reference_flattened` is the same in numpy, curve by curve.
+
+        Examples
+        --------
+        >>> from geom.curves.arc import circle
+        >>> disc = CurvedShape([Subpath(circle((0, 0), 1))])
+        >>> flat = disc.flattened(1e-3)
+        >>> flat.segments, len(flat.rings[0]), flat.curves, round(flat.length, 9)
+        (73, 73, 2, 6.283185307)
+        """
+        tolerance = flattening.check_tolerance(tolerance)
+        if not self._packed:
+            self._packed.append(batch.pack([p.filled_segments() for p in self.subpaths]))
+        out = batch.flatten_packed(self._packed[0], tolerance, region)
+        offsets = out.ring_offsets.tolist()
+        spans = list(zip(offsets[:-1], offsets[1:], strict=True))
+        return Flattened(
+            [out.coords[i:j] for i, j in spans],
+            [out.curve[i:j] for i, j in spans],
+            [out.parameter[i:j] for i, j in spans],
+            out.chords,
+            out.unsplit,
+            out.curves,
+            out.length_bound,
+        )
+
+    def reference_flattened(self, tolerance: float, region: Box | None = None) -> Flattened:
+        """:meth:`flattened` in numpy, curve by curve (each curve's
+        ``flatten_parameters``): the reference the kernel's flattening is tested against.
+
+        Examples
+        --------
+        >>> from geom.curves.arc import circle
+        >>> disc = CurvedShape([Subpath(circle((0, 0), 1))])
+        >>> disc.reference_flattened(1e-3).segments == disc.flattened(1e-3).segments
+        True
         """
         tolerance = flattening.check_tolerance(tolerance)
         rings, owners, parameters = [], [], []
@@ -249,7 +295,9 @@ class CurvedShape:
                 rings.append(np.concatenate(points))
                 owners.append(np.concatenate(owner))
                 parameters.append(np.concatenate(params))
-        return Flattened(rings, owners, parameters, made, unsplit)
+        curved = [s for s in self._segments if not isinstance(s, Line)]
+        length = float(sum(s.length(1e-6) for s in curved))
+        return Flattened(rings, owners, parameters, made, unsplit, len(curved), length)
 
     def flatten(self, tolerance: float) -> Shape:
         """The shape as a polygonal :class:`~geom.Shape` within ``tolerance`` of it.

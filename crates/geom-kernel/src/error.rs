@@ -81,6 +81,9 @@ pub enum ErrorKind {
     /// The coordinates' magnitudes span more than exact float64 predicates can scale
     /// into range (the validator's `2^930`).
     TooWide,
+    /// A flattening tolerance is not a positive finite number; the location is
+    /// meaningless.
+    Tolerance,
 }
 
 impl ErrorKind {
@@ -98,6 +101,7 @@ impl ErrorKind {
             ErrorKind::TooLarge => "too_large",
             ErrorKind::Layout => "layout",
             ErrorKind::TooWide => "too_wide",
+            ErrorKind::Tolerance => "tolerance",
         }
     }
 }

@@ -66,7 +66,13 @@ impl<'a> RingsView<'a> {
     }
 }
 
-fn check_offsets(offsets: &[i64], len: usize, what: &str, of: &str, here: Location) -> Result<()> {
+pub(crate) fn check_offsets(
+    offsets: &[i64],
+    len: usize,
+    what: &str,
+    of: &str,
+    here: Location,
+) -> Result<()> {
     let bad = |msg: String| Err(GeomError::invalid(ErrorKind::Layout, here, msg));
     match (offsets.first(), offsets.last()) {
         (Some(0), Some(&last)) if last as usize == len && last >= 0 => {}

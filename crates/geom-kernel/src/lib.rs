@@ -72,6 +72,7 @@ mod bucket;
 pub mod classify;
 mod collinear;
 pub mod error;
+pub mod flatten;
 mod focus;
 pub mod grid;
 pub mod intervals;

@@ -2,6 +2,7 @@
 //! kernel computes, kernel errors turned into `geom.errors` exceptions, and panics caught
 //! so none crosses the FFI. No geometry is decided here.
 
+use geom_kernel::flatten as curves;
 use geom_kernel::{
     boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs, caught,
     union_all as kernel_union_all, validate_with as kernel_validate, BoolOp, ErrorKind, FillRule,
@@ -383,6 +384,89 @@ fn validate<'py>(
     }
 }
 
+/// Every curve of some closed paths flattened in one call; see docs/kernel-ffi.md.
+/// Returns (coords, ring_offsets, curve, parameter, chords, curves, unsplit,
+/// length_bound).
+#[pyfunction]
+#[pyo3(signature = (kinds, points, point_offsets, arcs, ring_offsets, tolerance, region=None))]
+#[allow(clippy::too_many_arguments)]
+fn flatten<'py>(
+    py: Python<'py>,
+    kinds: PyReadonlyArray1<'py, u8>,
+    points: PyReadonlyArray2<'py, f64>,
+    point_offsets: PyReadonlyArray1<'py, i64>,
+    arcs: PyReadonlyArray2<'py, f64>,
+    ring_offsets: PyReadonlyArray1<'py, i64>,
+    tolerance: f64,
+    region: Option<(f64, f64, f64, f64)>,
+) -> PyResult<PyResultTuple<'py>> {
+    let contiguous = |what: &str| PyValueError::new_err(format!("{what} must be C-contiguous"));
+    let width = |arr: &PyReadonlyArray2<'py, f64>, what: &str, n: usize| {
+        if arr.shape()[1] == n {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!(
+                "{what} must have shape (k, {n}), got {:?}",
+                arr.shape()
+            )))
+        }
+    };
+    width(&points, "points", 2)?;
+    width(&arcs, "arcs", 7)?;
+    let (points, _) = points
+        .as_slice()
+        .map_err(|_| contiguous("points"))?
+        .as_chunks::<2>();
+    let (arcs, _) = arcs
+        .as_slice()
+        .map_err(|_| contiguous("arcs"))?
+        .as_chunks::<7>();
+    let buffers = curves::CurveBuffers {
+        kinds: kinds.as_slice().map_err(|_| contiguous("kinds"))?,
+        points,
+        point_offsets: point_offsets
+            .as_slice()
+            .map_err(|_| contiguous("point_offsets"))?,
+        arcs,
+    };
+    let rings = ring_offsets
+        .as_slice()
+        .map_err(|_| contiguous("ring_offsets"))?;
+    let region = region.map(|(xmin, ymin, xmax, ymax)| curves::Region {
+        xmin,
+        ymin,
+        xmax,
+        ymax,
+    });
+    let result = compute(py, || {
+        let curves = buffers.curves()?;
+        let paths = curves::CurvePaths {
+            curves: &curves,
+            ring_offsets: rings,
+        };
+        curves::flatten(&paths, tolerance, region)
+    });
+    let out = result.map_err(|e| to_py_err(py, e))?;
+    let n = out.coords.len();
+    let coords: Bound<'_, PyArray2<f64>> =
+        Array2::from_shape_vec((n, 2), out.coords.into_flattened())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
+            .into_pyarray(py);
+    PyTuple::new(
+        py,
+        [
+            coords.into_any(),
+            out.ring_offsets.into_pyarray(py).into_any(),
+            out.curve.into_pyarray(py).into_any(),
+            out.parameter.into_pyarray(py).into_any(),
+            out.chords.into_pyobject(py)?.into_any(),
+            out.curves.into_pyobject(py)?.into_any(),
+            out.unsplit.into_pyobject(py)?.into_any(),
+            out.length_bound.into_pyobject(py)?.into_any(),
+        ],
+    )
+}
+
 #[pymodule]
 fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boolean, m)?)?;
@@ -391,6 +475,7 @@ fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(union_all, m)?)?;
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
+    m.add_function(wrap_pyfunction!(flatten, m)?)?;
     m.add("GRID_BITS", geom_kernel::grid::GRID_BITS)?;
     Ok(())
 }
