@@ -147,6 +147,14 @@ def run(repeats: int) -> dict[str, Any]:
 
             seconds, outcome = timed(geom_call, repeats)
             area = outcome.shape.area
+            # the flattening alone, in the kernel and in the numpy reference (same cuts)
+            kernel_flat, _ = timed(
+                lambda tol=tol, a=a, b=b: (a.flattened(tol), b.flattened(tol)), repeats
+            )
+            numpy_flat, _ = timed(
+                lambda tol=tol, a=a, b=b: (a.reference_flattened(tol), b.reference_flattened(tol)),
+                1,
+            )
             row["engines"].setdefault("geom", []).append(
                 {
                     "tolerance": rel,
@@ -154,6 +162,8 @@ def run(repeats: int) -> dict[str, Any]:
                     "error": abs(area - exact),
                     "segments": outcome.report.segments,
                     "bound": outcome.report.area_bound,
+                    "flatten_seconds": kernel_flat,
+                    "reference_flatten_seconds": numpy_flat,
                 }
             )
 
@@ -334,6 +344,7 @@ def summary(data: dict[str, Any]) -> str:
                 f"| {row['name']} | {skia['seconds'] * 1e3:.2f} | {skia['error']:.1e} | "
                 "not reached | | |"
             )
+    lines += ["", *per_tolerance(data)]
     counts = data["counts"]
     lines += ["", "| curve | " + " | ".join(f"tol {t:g}" for t in counts["tolerances"]) + " |"]
     lines.append("|---" * (len(counts["tolerances"]) + 1) + "|")
@@ -345,3 +356,44 @@ def summary(data: dict[str, Any]) -> str:
             )
         lines.append(f"| {name} (geom / kurbo / lyon) | " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def per_tolerance(data: dict[str, Any]) -> list[str]:
+    """Markdown: per case and tolerance, geom's whole call against skia-pathops' (one
+    call, its own float32 error): ``faster`` when geom takes less time, ``at <= error``
+    when its error is no larger too, and the flattening alone in the kernel against the
+    numpy reference (the same cuts).
+
+    >>> per_tolerance({"time_error": {"cases": []}})[0]  # doctest: +ELLIPSIS
+    '| case | tolerance ...'
+    """
+    lines = [
+        "| case | tolerance (of size) | geom ms | geom error | skia ms | skia error | geom vs skia "
+        "| flatten ms (kernel / numpy) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in data["time_error"]["cases"]:
+        skia = row["engines"]["skia-pathops"][0]
+        for run in row["engines"]["geom"]:
+            faster = run["seconds"] < skia["seconds"]
+            good = run["error"] <= skia["error"]
+            verdict = (
+                "beats skia"
+                if faster and good
+                else "faster, larger error"
+                if faster
+                else "slower, error <= skia's"
+                if good
+                else "slower, larger error"
+            )
+            flat = (
+                f"{run['flatten_seconds'] * 1e3:.2f} / {run['reference_flatten_seconds'] * 1e3:.1f}"
+                if "flatten_seconds" in run
+                else ""
+            )
+            lines.append(
+                f"| {row['name']} | {run['tolerance']:.0e} | {run['seconds'] * 1e3:.2f} | "
+                f"{run['error']:.1e} | {skia['seconds'] * 1e3:.2f} | {skia['error']:.1e} | "
+                f"{verdict} | {flat} |"
+            )
+    return lines

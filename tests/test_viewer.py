@@ -555,3 +555,56 @@ def test_drawing_never_replaces_path_data_unasked(page: Any) -> None:
     assert not drawing(page)
     assert run_state(page)[1:] == ("error", "A holds path data: Clear it to draw A.")
     assert page.find_element("id", "a-input").get_attribute("value") == CIRCLE
+
+
+SVG_FILE = """<?xml version="1.0"?>
+<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10">
+  <defs><circle cx="50" cy="50" r="40"/></defs>
+  <circle cx="2" cy="2" r="1"/>
+  <rect x="4" y="0" width="2" height="2" rx="0.5"/>
+  <path d="M 7 0 L 9 0 L 9 2 Z"/>
+  <text x="0" y="9">ignored</text>
+</svg>
+"""
+
+
+def test_an_svg_file_upload_is_a_curved_operand(page: Any, tmp_path: Path) -> None:
+    from selenium.webdriver.common.by import By
+
+    upload = tmp_path / "shapes.svg"
+    upload.write_text(SVG_FILE)
+    before = run_state(page)[0]
+    page.find_element(By.ID, "a-file").send_keys(str(upload))
+    assert wait_for_run(page, before) == "done", run_state(page)
+    operand = json.loads(page.find_element(By.ID, "a-input").get_attribute("value"))
+    assert operand["type"] == "Path" and "fill_rule" not in operand
+    # the circle and the rounded rectangle are arcs, the path its own; the defs' circle
+    # (r = 40) is not drawn
+    assert operand["d"].count("A") == 2 + 4
+    assert "40" not in operand["d"]
+    rings = page.find_element(By.ID, "a-rings")
+    assert "curved" in rings.get_attribute("class")
+    rounded = 2 * 2 - (4 - math.pi) * 0.25
+    expected = math.pi + rounded + 2
+    assert float(text_of(page, "a-area")) == pytest.approx(expected, rel=1e-3)
+    assert in_fill(page, "a-path", 2.0, 2.0)
+    assert not in_fill(page, "a-path", 4.05, 0.05)  # the rounded corner's cut
+    # a fill rule the elements share is kept; a transform is refused, never misplaced
+    evenodd = SVG_FILE.replace("<svg ", '<svg fill-rule="evenodd" ')
+    upload.write_text(evenodd)
+    before = run_state(page)[0]
+    page.find_element(By.ID, "b-file").send_keys(str(upload))
+    assert wait_for_run(page, before) == "done", run_state(page)
+    assert json.loads(page.find_element(By.ID, "b-input").get_attribute("value"))["fill_rule"] == (
+        "evenodd"
+    )
+    moved = SVG_FILE.replace('<circle cx="2"', '<circle transform="scale(2)" cx="2"')
+    upload.write_text(moved)
+    page.find_element(By.ID, "b-file").send_keys(str(upload))
+    deadline = time.monotonic() + 10
+    while run_state(page)[1] != "error" and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert run_state(page)[1:] == (
+        "error",
+        "shapes.svg: <circle> is under a transform, which the viewer does not apply",
+    )

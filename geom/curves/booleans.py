@@ -180,7 +180,9 @@ def _box_of(shape: Shape) -> Box | None:
 
 
 def _curved_box(curved: CurvedShape) -> Box | None:
-    return curved.bounds() if curved.all_segments() else None
+    # the hulls' box, not the tight one: it only decides what the other operand may
+    # leave unsplit, and a larger box leaves less (never a wrong answer)
+    return curved.hull_box()
 
 
 def _skip_region(op: str, position: int, other: Box | None) -> Box | None:

@@ -177,6 +177,32 @@ class CurvedShape:
             raise ValueError("an empty curved shape has no bounds")
         return _box(self._segments)
 
+    def hull_box(self) -> Box | None:
+        """A box holding every curve's convex hull, from the packed curves in one numpy
+        pass (control points; an arc's centre plus and minus its largest radius): looser
+        than :meth:`bounds`, never smaller, and ``None`` for a shape of no curves.
+
+        Examples
+        --------
+        >>> from geom.curves.arc import circle
+        >>> CurvedShape([Subpath(circle((1, 0), 2))]).hull_box()
+        Box(xmin=-1.0, ymin=-2.0, xmax=3.0, ymax=2.0)
+        """
+        packed = self.packed()
+        if len(packed.points) == 0:
+            return None
+        arcs = packed.arcs
+        radius = np.maximum(arcs[:, 2], arcs[:, 3])[:, None]
+        corners = np.concatenate([packed.points, arcs[:, :2] - radius, arcs[:, :2] + radius])
+        low, high = corners.min(axis=0), corners.max(axis=0)
+        return Box(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
+
+    def packed(self) -> batch.PackedCurves:
+        """Every curve in the kernel's flat buffers (:mod:`geom.curves.batch`), packed once."""
+        if not self._packed:
+            self._packed.append(batch.pack([p.filled_segments() for p in self.subpaths]))
+        return self._packed[0]
+
     def length(self, tolerance: float = 1e-10) -> float:
         """The total length of the boundary (closing lines included)."""
         return float(sum(s.length(tolerance) for s in self._segments))
@@ -238,9 +264,7 @@ class CurvedShape:
         (73, 73, 2, 6.283185307)
         """
         tolerance = flattening.check_tolerance(tolerance)
-        if not self._packed:
-            self._packed.append(batch.pack([p.filled_segments() for p in self.subpaths]))
-        out = batch.flatten_packed(self._packed[0], tolerance, region)
+        out = batch.flatten_packed(self.packed(), tolerance, region)
         offsets = out.ring_offsets.tolist()
         spans = list(zip(offsets[:-1], offsets[1:], strict=True))
         return Flattened(

@@ -498,12 +498,92 @@ function download() {
 
 // ------------------------------------------------------------------ upload
 
+/** Elements whose contents are not drawn where they stand (they are referenced). */
+const UNDRAWN = "defs, clipPath, mask, symbol, marker, pattern";
+
+/** An SVG element's outline as path data (the CLI's reading of the same elements). */
+function elementPathData(element) {
+  const number = (key) => Number(element.getAttribute(key) || 0);
+  const tag = element.localName;
+  if (tag === "path") return element.getAttribute("d") || "";
+  if (tag === "circle" || tag === "ellipse") {
+    const [cx, cy] = [number("cx"), number("cy")];
+    const [rx, ry] = tag === "circle" ? [number("r"), number("r")] : [number("rx"), number("ry")];
+    if (!(rx > 0 && ry > 0)) return "";
+    const arc = `A${rx} ${ry} 0 1 0`;
+    return `M${cx + rx} ${cy}${arc} ${cx - rx} ${cy}${arc} ${cx + rx} ${cy}Z`;
+  }
+  if (tag === "rect") {
+    const [x, y, w, h] = [number("x"), number("y"), number("width"), number("height")];
+    if (!(w > 0 && h > 0)) return "";
+    // SVG's rounded corners: a missing radius takes the other's, both at most half a side
+    let [rx, ry] = [element.getAttribute("rx"), element.getAttribute("ry")].map((v) => (v === null ? null : Number(v)));
+    if (rx === null) rx = ry ?? 0;
+    if (ry === null) ry = rx;
+    [rx, ry] = [Math.min(rx, w / 2), Math.min(ry, h / 2)];
+    if (!(rx > 0 && ry > 0)) return `M${x} ${y}H${x + w}V${y + h}H${x}Z`;
+    const a = `A${rx} ${ry} 0 0 1`;
+    return (
+      `M${x + rx} ${y}H${x + w - rx}${a} ${x + w} ${y + ry}V${y + h - ry}${a} ${x + w - rx} ${y + h}` +
+      `H${x + rx}${a} ${x} ${y + h - ry}V${y + ry}${a} ${x + rx} ${y}Z`
+    );
+  }
+  const points = (element.getAttribute("points") || "").trim().split(/[\s,]+/).filter(Boolean);
+  if (points.length < 6) return "";
+  const pairs = [];
+  for (let i = 0; i + 1 < points.length; i += 2) pairs.push(`${points[i]} ${points[i + 1]}`);
+  return `M${pairs.join("L")}Z`;
+}
+
+/** An SVG file's filled elements (path, rect, circle, ellipse, polygon) as one Path
+ * operand: their path data joined, under their fill-rule; an Error when the file does not
+ * parse, fills nothing, mixes fill rules, or transforms an element (a transform is never
+ * applied silently: the shape would be misplaced). */
+function svgFileOperand(fileName, text) {
+  const doc = new DOMParser().parseFromString(text, "image/svg+xml");
+  if (doc.getElementsByTagName("parsererror").length > 0 || doc.documentElement.localName !== "svg") {
+    return new Error(`${fileName} is not an SVG document that parses`);
+  }
+  const parts = [];
+  const rules = new Set();
+  for (const element of doc.querySelectorAll("path, rect, circle, ellipse, polygon")) {
+    if (element.closest(UNDRAWN)) continue;
+    const transformed = element.closest("[transform]");
+    if (transformed) {
+      return new Error(`${fileName}: <${element.localName}> is under a transform, which the viewer does not apply`);
+    }
+    const d = elementPathData(element).trim();
+    if (!d) continue;
+    parts.push(d);
+    const style = /fill-rule\s*:\s*(evenodd|nonzero)/.exec(element.getAttribute("style") || "");
+    const inherited = element.closest("[fill-rule]");
+    rules.add(style ? style[1] : inherited ? inherited.getAttribute("fill-rule") : "nonzero");
+  }
+  if (parts.length === 0) return new Error(`${fileName}: no path, rect, circle, ellipse or polygon to fill`);
+  if (rules.size > 1) return new Error(`${fileName}: its elements mix the fill rules ${[...rules].join(" and ")}`);
+  const [rule] = rules;
+  const operand = { type: "Path", d: parts.join(" ") };
+  if (rule === "evenodd") operand.fill_rule = "evenodd";
+  return operand;
+}
+
 function upload(name, input) {
   const file = input.files && input.files[0];
   if (!file) return;
   const reader = new FileReader();
   reader.onload = () => {
-    $(`${name}-input`).value = String(reader.result);
+    const text = String(reader.result);
+    if (/\.svg$/i.test(file.name) || /^\s*(<\?xml|<svg)/.test(text)) {
+      const operand = svgFileOperand(file.name, text);
+      input.value = "";
+      if (operand instanceof Error) {
+        setStatus("error", operand.message);
+        return;
+      }
+      writeOperand(name, operand);
+    } else {
+      $(`${name}-input`).value = text;
+    }
     input.value = "";
     state.result = null;
     drawInputs();
