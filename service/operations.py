@@ -136,21 +136,37 @@ def _binary(
     tolerance = getattr(options, "tolerance", None)
     a, b = (_read_path(operand, [*prefix, name]) for name, operand in (("a", a), ("b", b)))
     vertices = _check_vertices([a, b], max_vertices, tolerance)
+    curved = getattr(options, "keep_curves", False) and any(map(geom.curves.is_curved, (a, b)))
+    path = None
     try:
-        outcome = geom.boolean_outcome(
-            op,
-            a,
-            b,
-            fill_rule=options.fill_rule,
-            grid_size=options.grid_size,
-            tolerance=tolerance,
-        )
+        if curved:
+            fitted = geom.curves.boolean(
+                op,
+                a,
+                b,
+                tolerance=tolerance,
+                keep_curves=True,
+                fill_rule=options.fill_rule,
+                grid_size=options.grid_size,
+                on_degenerate="ignore",  # reported in the properties, as boolean_outcome's
+            )
+            outcome = fitted.outcome
+            path = fitted.curved.to_svg_path() if fitted.curved is not None else None
+        else:
+            outcome = geom.boolean_outcome(
+                op,
+                a,
+                b,
+                fill_rule=options.fill_rule,
+                grid_size=options.grid_size,
+                tolerance=tolerance,
+            )
     except (GeoJSONError, InvalidGeometryError) as error:
         raise ServiceError(422, geometry_detail(error, prefix)) from None
     except KernelError as error:
         raise kernel_fault(error) from None
     name = geom.operation_name(op)
-    return _feature(outcome, name, options, prefix, vertices, index=index)
+    return _feature(outcome, name, options, prefix, vertices, index=index, path=path)
 
 
 def _check_vertices(operands: Sequence[Any], limit: int, tolerance: float | None = None) -> int:
@@ -237,6 +253,7 @@ def _feature(
     vertices: int,
     *,
     index: int | None = None,
+    path: str | None = None,
 ) -> Reply:
     result = outcome.shape
     notes: list[str] = []
@@ -258,6 +275,8 @@ def _feature(
         properties["degenerate_rings"] = [_ring_report(ring, prefix) for ring in rings]
     if notes:
         properties["warnings"] = notes
+    if path is not None:
+        properties["path"] = path
     # numpy rings: orjson writes them several times faster than nested lists
     geometry = to_geojson(result.coords, result.ring_offsets, result.polygon_offsets, arrays=True)
     feature: dict[str, Any] = {"type": "Feature", "geometry": geometry, "properties": properties}

@@ -326,6 +326,11 @@ class BooleanRequest(Options):
         description="For Path operands (see PathOperand): the largest distance between a "
         "curve and its chords, in coordinate units; null = 1e-3.",
     )
+    keep_curves: bool = Field(
+        default=False,
+        description="With a Path operand: also return the answer as SVG path data "
+        "(properties.path), its edges that lie on one input curve fitted back onto it.",
+    )
 
 
 class UnionAllRequest(Options):
@@ -416,6 +421,11 @@ class ResultProperties(BaseModel):
     degenerate_rings: list[dict[str, Any]] | None = Field(
         default=None,
         description="The dropped rings: operand, polygon, ring, and their JSON location.",
+    )
+    path: str | None = Field(
+        default=None,
+        description="With keep_curves and a Path operand: the answer as SVG path data, "
+        "runs of edges on one input curve written as that curve's piece (M L Q C A Z).",
     )
 
 

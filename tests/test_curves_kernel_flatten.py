@@ -94,7 +94,9 @@ def test_the_region_skips_as_the_reference_does(name: str) -> None:
     away = 10 * size_of(shape)
     far = Box(box.xmax + away, box.ymax + away, box.xmax + 2 * away, box.ymax + 2 * away)
     for region in (corner, far):
-        assert_same(shape.flattened(tolerance, region), shape.reference_flattened(tolerance, region))
+        assert_same(
+            shape.flattened(tolerance, region), shape.reference_flattened(tolerance, region)
+        )
     # far away, every curve is left out with its ring
     assert shape.flattened(tolerance, far).unsplit == shape.flattened(tolerance).curves
 
@@ -139,7 +141,15 @@ angle = st.floats(min_value=-2 * math.pi, max_value=2 * math.pi, allow_nan=False
 radius = st.floats(min_value=1e-3, max_value=100)
 segment = st.one_of(
     st.lists(point, min_size=2, max_size=5).map(bezier),
-    st.builds(lambda c, rx, ry, rot, a, s: Arc(c, rx, ry, rot, a, s), point, radius, radius, angle, angle, angle),
+    st.builds(
+        lambda c, rx, ry, rot, a, s: Arc(c, rx, ry, rot, a, s),
+        point,
+        radius,
+        radius,
+        angle,
+        angle,
+        angle,
+    ),
 )
 
 

@@ -70,3 +70,28 @@ def test_path_operands_count_their_chords_against_the_vertex_limit() -> None:
         assert response.json()["detail"][0]["type"] == "too_many_vertices"
         coarse = small.post("/v1/boolean", json={**body, "tolerance": 1e-3})
         assert coarse.status_code == 200, coarse.text
+
+
+def test_keep_curves_returns_the_answer_as_curves(client: TestClient) -> None:
+    body = {
+        "op": "intersection",
+        "a": {"type": "Path", "d": DISC},
+        "b": SQUARE,
+        "tolerance": 1e-6,
+        "keep_curves": True,
+    }
+    response = client.post("/v1/boolean", json=body)
+    assert response.status_code == 200, response.text
+    properties = response.json()["properties"]
+    polygonal = geom.shape(response.json()["geometry"])
+    # the quarter disc: two lines along the square's sides and the arc between them
+    path = properties["path"]
+    assert path.count("A") == 1, path
+    curved = geom.path(path)
+    assert curved.signed_area() == pytest.approx(math.pi / 4, abs=1e-9)
+    assert polygonal.area == pytest.approx(math.pi / 4, abs=1e-5)
+    assert properties["area"] == polygonal.area
+    # without a curved operand, or unasked, there is no path
+    plain = client.post("/v1/boolean", json={**body, "a": SQUARE}).json()["properties"]
+    unasked = client.post("/v1/boolean", json={**body, "keep_curves": False}).json()["properties"]
+    assert "path" not in plain and "path" not in unasked

@@ -608,3 +608,26 @@ def test_an_svg_file_upload_is_a_curved_operand(page: Any, tmp_path: Path) -> No
         "error",
         "shapes.svg: <circle> is under a transform, which the viewer does not apply",
     )
+
+
+def test_a_curved_result_comes_back_as_curves(page: Any) -> None:
+    square = {"type": "Polygon", "coordinates": [[[2, 2], [4, 2], [4, 4], [2, 4], [2, 2]]]}
+    set_operand(page, "a", CIRCLE)
+    set_operand(page, "b", square)
+    before = choose(page, "op", "intersection")
+    assert wait_for_run(page, before) == "done", run_state(page)
+    curves = page.find_element("id", "result-curves")
+    d = curves.get_attribute("d")
+    # the quarter circle: its cubic piece (fitted back) and the square's two sides
+    assert d.count("C") == 1, d
+    assert "NaN" not in (curves.get_attribute("transform") or "x")
+    box = page.execute_script(
+        "const b = document.getElementById('result-curves').getBBox();"
+        "return [b.x, b.y, b.width, b.height];"
+    )
+    assert box == pytest.approx([2, 2, 1, 1], abs=1e-3)
+    # a polygonal answer has none
+    set_operand(page, "a", square)
+    page.find_element("id", "run").click()
+    assert wait_for_run(page, before + 1) == "done", run_state(page)
+    assert not page.find_element("id", "result-curves").get_attribute("d")

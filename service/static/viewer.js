@@ -380,8 +380,23 @@ function setStatus(stateName, text) {
   status.textContent = text;
 }
 
+/** The answer's curves (properties.path, with a curved operand) as an outline through the
+ * view's transform, so they stay curves; nothing when the answer has none. */
+function drawResultCurves(result, view) {
+  const element = $("result-curves");
+  const d = result && typeof result.properties.path === "string" ? result.properties.path : "";
+  const transform = d && pathTokenError(d) === null ? viewTransform(view) : null;
+  if (transform) {
+    element.setAttribute("d", d);
+    element.setAttribute("transform", transform);
+  } else {
+    element.setAttribute("d", "");
+    element.removeAttribute("transform");
+  }
+}
+
 function clearRegions() {
-  for (const id of ["a-path", "b-path", "result-path"]) $(id).setAttribute("d", "");
+  for (const id of ["a-path", "b-path", "result-path", "result-curves"]) $(id).setAttribute("d", "");
   for (const id of ["a-area", "b-area", "result-area", "result-vertices"]) $(id).textContent = "–";
 }
 
@@ -439,7 +454,15 @@ async function run() {
   try {
     const [result, regionA, regionB] = (
       await Promise.allSettled([
-        post("/v1/boolean", { op, a: sent(a), b: sent(b), fill_rule: fillRule, tolerance }),
+        // with a curved operand the answer comes back as curves too (properties.path)
+        post("/v1/boolean", {
+          op,
+          a: sent(a),
+          b: sent(b),
+          fill_rule: fillRule,
+          tolerance,
+          ...(isPath(a) || isPath(b) ? { keep_curves: true } : {}),
+        }),
         regionOf(a, fillRule, tolerance),
         regionOf(b, fillRule, tolerance),
       ])
@@ -455,6 +478,7 @@ async function run() {
     $("a-path").setAttribute("d", pathData(polygonsOf(regionA), view));
     $("b-path").setAttribute("d", pathData(polygonsOf(regionB), view));
     $("result-path").setAttribute("d", pathData(polygonsOf(result), view));
+    drawResultCurves(result, view);
     $("a-area").textContent = formatNumber(regionA.properties.area);
     $("b-area").textContent = formatNumber(regionB.properties.area);
     // a curved operand's vertices are those of its flattening at the tolerance
@@ -725,7 +749,7 @@ function init() {
     $(`show-${name}`).addEventListener("change", (event) => {
       const hidden = !event.target.checked;
       $(`${name}-path`).classList.toggle("hidden", hidden);
-      if (name !== "result") $(`${name}-rings`).classList.toggle("hidden", hidden);
+      $(name === "result" ? "result-curves" : `${name}-rings`).classList.toggle("hidden", hidden);
     });
   }
   const canvas = $("canvas");
