@@ -94,4 +94,5 @@ def test_keep_curves_returns_the_answer_as_curves(client: TestClient) -> None:
     # without a curved operand, or unasked, there is no path
     plain = client.post("/v1/boolean", json={**body, "a": SQUARE}).json()["properties"]
     unasked = client.post("/v1/boolean", json={**body, "keep_curves": False}).json()["properties"]
-    assert "path" not in plain and "path" not in unasked
+    assert "path" not in plain
+    assert "path" not in unasked

@@ -577,7 +577,8 @@ def test_an_svg_file_upload_is_a_curved_operand(page: Any, tmp_path: Path) -> No
     page.find_element(By.ID, "a-file").send_keys(str(upload))
     assert wait_for_run(page, before) == "done", run_state(page)
     operand = json.loads(page.find_element(By.ID, "a-input").get_attribute("value"))
-    assert operand["type"] == "Path" and "fill_rule" not in operand
+    assert operand["type"] == "Path"
+    assert "fill_rule" not in operand
     # the circle and the rounded rectangle are arcs, the path its own; the defs' circle
     # (r = 40) is not drawn
     assert operand["d"].count("A") == 2 + 4

@@ -85,11 +85,11 @@ from geom.core.threads import thread_count
 
 __all__ = [
     "ALIASES",
-    "CurveFlattening",
     "FILL_RULES",
     "ON_DEGENERATE",
     "OPERATIONS",
     "PROBLEM_KINDS",
+    "CurveFlattening",
     "DegenerateRing",
     "OnDegenerate",
     "Outcome",

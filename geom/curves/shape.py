@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator, Sequence
+from itertools import pairwise
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -266,7 +267,7 @@ class CurvedShape:
         tolerance = flattening.check_tolerance(tolerance)
         out = batch.flatten_packed(self.packed(), tolerance, region)
         offsets = out.ring_offsets.tolist()
-        spans = list(zip(offsets[:-1], offsets[1:], strict=True))
+        spans = list(pairwise(offsets))
         return Flattened(
             [out.coords[i:j] for i, j in spans],
             [out.curve[i:j] for i, j in spans],
