@@ -312,9 +312,6 @@ def main(argv: list[str] | None = None) -> None:
     print(summary(data))
 
 
-if __name__ == "__main__":
-    main()
-
 
 def summary(data: dict[str, Any]) -> str:
     """Markdown tables: per case, skia-pathops against geom's fastest answer at equal
@@ -360,9 +357,9 @@ def summary(data: dict[str, Any]) -> str:
 
 def per_tolerance(data: dict[str, Any]) -> list[str]:
     """Markdown: per case and tolerance, geom's whole call against skia-pathops' (one
-    call, its own float32 error): ``faster`` when geom takes less time, ``at <= error``
-    when its error is no larger too, and the flattening alone in the kernel against the
-    numpy reference (the same cuts).
+    call, its own float32 error): "beats skia" where geom takes less time at no larger
+    error, else which of the two it misses; and the flattening alone in the kernel
+    against the numpy reference (the same cuts).
 
     >>> per_tolerance({"time_error": {"cases": []}})[0]  # doctest: +ELLIPSIS
     '| case | tolerance ...'
@@ -397,3 +394,7 @@ def per_tolerance(data: dict[str, Any]) -> list[str]:
                 f"{verdict} | {flat} |"
             )
     return lines
+
+
+if __name__ == "__main__":
+    main()
