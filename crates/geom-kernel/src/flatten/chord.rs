@@ -73,39 +73,34 @@ pub(crate) fn chord_error(piece: &[[f64; 2]]) -> f64 {
     let chord = [end[0] - start[0], end[1] - start[1]];
     let length = chord[0].hypot(chord[1]);
     let unit = [chord[0] / length, chord[1] / length];
-    let mut parametric = 0.0f64;
-    let mut monotone = length > 0.0;
-    let mut largest_perpendicular = 0.0f64;
-    let (mut first, mut second) = (0.0, 0.0);
-    for (i, q) in piece.iter().enumerate() {
+    let offset = |i: usize| {
         let fraction = i as f64 / n as f64;
-        let offset = [
+        let q = piece[i];
+        [
             q[0] - (start[0] + fraction * chord[0]),
             q[1] - (start[1] + fraction * chord[1]),
-        ];
-        parametric = parametric.max(offset[0].hypot(offset[1]));
-        let perpendicular = offset[1] * unit[0] - offset[0] * unit[1];
-        largest_perpendicular = largest_perpendicular.max(perpendicular.abs());
-        match i {
-            1 => first = perpendicular,
-            2 => second = perpendicular,
-            _ => {}
-        }
-        if i < n {
-            let next = piece[i + 1];
-            let along = (next[0] - q[0]) * unit[0] + (next[1] - q[1]) * unit[1];
-            // NaN (a zero chord) is not monotone either
-            monotone &= along >= 0.0;
-        }
-    }
+        ]
+    };
+    // NaN (a zero chord) is not monotone either
+    let monotone = length > 0.0
+        && piece
+            .windows(2)
+            .all(|w| (w[1][0] - w[0][0]) * unit[0] + (w[1][1] - w[0][1]) * unit[1] >= 0.0);
     if !monotone {
-        return parametric;
+        return (0..=n).fold(0.0, |m: f64, i| {
+            let e = offset(i);
+            m.max(e[0].hypot(e[1]))
+        });
     }
+    let perpendicular = |i: usize| {
+        let e = offset(i);
+        e[1] * unit[0] - e[0] * unit[1]
+    };
     match n {
         // t(1 - t) 2 e_1: largest at t = 1/2
-        2 => first.abs() / 2.0,
-        3 => cubic_offset_max(first, second),
-        _ => largest_perpendicular,
+        2 => perpendicular(1).abs() / 2.0,
+        3 => cubic_offset_max(perpendicular(1), perpendicular(2)),
+        _ => (0..=n).fold(0.0, |m: f64, i| m.max(perpendicular(i).abs())),
     }
 }
 
@@ -131,11 +126,15 @@ pub(crate) fn cubic_offset_max(a: f64, b: f64) -> f64 {
     best.max((0.375 * (a + b)).abs())
 }
 
-/// Control polygon length: an upper bound on the length of the curve it controls.
+/// Control polygon length: an upper bound on the length of the curve it controls (a
+/// bound, so `sqrt(dx^2 + dy^2)` rather than the slower, overflow-proof `hypot`).
 pub(crate) fn polygon_length(points: &[[f64; 2]]) -> f64 {
     points
         .windows(2)
-        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .map(|w| {
+            let (dx, dy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
+            (dx * dx + dy * dy).sqrt()
+        })
         .sum()
 }
 
