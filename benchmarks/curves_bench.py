@@ -312,7 +312,6 @@ def main(argv: list[str] | None = None) -> None:
     print(summary(data))
 
 
-
 def summary(data: dict[str, Any]) -> str:
     """Markdown tables: per case, skia-pathops against geom's fastest answer at equal
     or smaller error; and the segment counts against kurbo and lyon.
