@@ -824,6 +824,7 @@ def test_openapi_schema(client: TestClient) -> None:
         "grid_size",
         "precision",
         "tolerance",
+        "keep_curves",
     }
     assert "application/geo+json" in paths["/v1/boolean"]["post"]["responses"]["200"]["content"]
     assert client.get("/docs").status_code == 200
