@@ -18,12 +18,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from geom.core import Shape
+from geom.curves import batch
 from geom.curves import flatten as flattening
 from geom.curves.arc import Arc
 from geom.curves.bezier import Bezier, Line
@@ -103,10 +105,13 @@ class Flattened:
     """A shape's flattening: rings, and for each ring vertex the segment and
     parameter it came from (for fitting curves back onto results).
 
-    ``segment[i]`` indexes :meth:`CurvedShape.all_segments`; ``parameter[i]`` is
-    the curve parameter of vertex ``i``. ``segments`` counts the chords made,
-    ``unsplit`` the curves left as one chord because their boxes miss the
-    region of interest.
+    ``segment[r][i]`` indexes :meth:`CurvedShape.all_segments`; ``parameter[r][i]`` is
+    the curve parameter of vertex ``i`` of ring ``r``. ``segments`` counts the chords
+    made, ``unsplit`` the curves left as one chord (or left out with their ring)
+    because their boxes miss the region of interest, ``curves`` the curves (not lines)
+    of the shape, and ``length`` their total length, from above: the kernel's is an
+    upper bound (the control polygons of the accepted pieces), the reference's a
+    numerical integral.
     """
 
     rings: list[NDArray[np.float64]]
@@ -114,6 +119,8 @@ class Flattened:
     parameter: list[NDArray[np.float64]]
     segments: int
     unsplit: int
+    curves: int = 0
+    length: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -137,6 +144,9 @@ class CurvedShape:
     subpaths: Sequence[Subpath]
     fill_rule: str = "nonzero"
     _segments: list[Segment] = field(default_factory=list, init=False, repr=False, compare=False)
+    _packed: list[batch.PackedCurves] = field(
+        default_factory=list, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         if self.fill_rule not in ("nonzero", "evenodd"):
@@ -167,6 +177,32 @@ class CurvedShape:
         if not self._segments:
             raise ValueError("an empty curved shape has no bounds")
         return _box(self._segments)
+
+    def hull_box(self) -> Box | None:
+        """A box holding every curve's convex hull, from the packed curves in one numpy
+        pass (control points; an arc's centre plus and minus its largest radius): looser
+        than :meth:`bounds`, never smaller, and ``None`` for a shape of no curves.
+
+        Examples
+        --------
+        >>> from geom.curves.arc import circle
+        >>> CurvedShape([Subpath(circle((1, 0), 2))]).hull_box()
+        Box(xmin=-1.0, ymin=-2.0, xmax=3.0, ymax=2.0)
+        """
+        packed = self.packed()
+        if len(packed.points) == 0:
+            return None
+        arcs = packed.arcs
+        radius = np.maximum(arcs[:, 2], arcs[:, 3])[:, None]
+        corners = np.concatenate([packed.points, arcs[:, :2] - radius, arcs[:, :2] + radius])
+        low, high = corners.min(axis=0), corners.max(axis=0)
+        return Box(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
+
+    def packed(self) -> batch.PackedCurves:
+        """Every curve in the kernel's flat buffers (:mod:`geom.curves.batch`), packed once."""
+        if not self._packed:
+            self._packed.append(batch.pack([p.filled_segments() for p in self.subpaths]))
+        return self._packed[0]
 
     def length(self, tolerance: float = 1e-10) -> float:
         """The total length of the boundary (closing lines included)."""
@@ -216,7 +252,42 @@ class CurvedShape:
 
         Replacing a curve by its chord changes the filled region only inside
         the curve's convex hull, which its box holds; so where the box misses
-        ``region`` the shape inside ``region`` is unchanged.
+        ``region`` the shape inside ``region`` is unchanged. Every curve is
+        flattened in one kernel call (:mod:`geom.curves.batch`);
+        :meth:`reference_flattened` is the same in numpy, curve by curve.
+
+        Examples
+        --------
+        >>> from geom.curves.arc import circle
+        >>> disc = CurvedShape([Subpath(circle((0, 0), 1))])
+        >>> flat = disc.flattened(1e-3)
+        >>> flat.segments, len(flat.rings[0]), flat.curves, round(flat.length, 9)
+        (73, 73, 2, 6.283185307)
+        """
+        tolerance = flattening.check_tolerance(tolerance)
+        out = batch.flatten_packed(self.packed(), tolerance, region)
+        offsets = out.ring_offsets.tolist()
+        spans = list(pairwise(offsets))
+        return Flattened(
+            [out.coords[i:j] for i, j in spans],
+            [out.curve[i:j] for i, j in spans],
+            [out.parameter[i:j] for i, j in spans],
+            out.chords,
+            out.unsplit,
+            out.curves,
+            out.length_bound,
+        )
+
+    def reference_flattened(self, tolerance: float, region: Box | None = None) -> Flattened:
+        """:meth:`flattened` in numpy, curve by curve (each curve's
+        ``flatten_parameters``): the reference the kernel's flattening is tested against.
+
+        Examples
+        --------
+        >>> from geom.curves.arc import circle
+        >>> disc = CurvedShape([Subpath(circle((0, 0), 1))])
+        >>> disc.reference_flattened(1e-3).segments == disc.flattened(1e-3).segments
+        True
         """
         tolerance = flattening.check_tolerance(tolerance)
         rings, owners, parameters = [], [], []
@@ -249,7 +320,9 @@ class CurvedShape:
                 rings.append(np.concatenate(points))
                 owners.append(np.concatenate(owner))
                 parameters.append(np.concatenate(params))
-        return Flattened(rings, owners, parameters, made, unsplit)
+        curved = [s for s in self._segments if not isinstance(s, Line)]
+        length = float(sum(s.length(1e-6) for s in curved))
+        return Flattened(rings, owners, parameters, made, unsplit, len(curved), length)
 
     def flatten(self, tolerance: float) -> Shape:
         """The shape as a polygonal :class:`~geom.Shape` within ``tolerance`` of it.

@@ -73,6 +73,7 @@ mod bucket;
 pub mod classify;
 mod collinear;
 pub mod error;
+pub mod flatten;
 mod focus;
 pub mod grid;
 pub mod intervals;
