@@ -16,6 +16,7 @@
 use super::build::{points_of, Chain};
 use super::contacts::{compare, Found, Marks, NoRecord, Pass};
 use super::cut::CutEdge;
+use super::hubs::Hubs;
 use super::near::{far_beside, NearPairs};
 use super::pairs::{boxes_meet, EdgePair, EdgeRef};
 use crate::arrangement::Segment;
@@ -297,12 +298,14 @@ pub(super) fn agrees_with_full_pass(
         nodes: before.clone(),
         nonsimple: Vec::new(),
     };
+    let hubs = Hubs::find(pts, chains, false);
     let pass = Pass {
         pts,
         chains,
         all: false,
         track: false,
         stop_before: 0,
+        hubs: &hubs,
     };
     compare(&pass, &mut check, &mut full, NoRecord);
     let inside = |bits: &Bits| -> Vec<usize> {

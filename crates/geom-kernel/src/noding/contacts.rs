@@ -3,6 +3,7 @@
 //! the vertices where two chains touch.
 
 use super::build::{is_junction, Chain};
+use super::hubs::Hubs;
 use super::near::{far_beside, many_cuts, NearPairs};
 use super::pairs::{boxes_meet, chain_pairs, edge_pairs, EdgePair, EdgeRef};
 use crate::arrangement::Segment;
@@ -66,6 +67,8 @@ pub(super) struct Pass<'a> {
     /// Stop once the cuts found while the sweep is at a chain before this one are many
     /// ([`many_cuts`]); `0` never stops.
     pub stop_before: usize,
+    /// The chains' hubs ([`super::hubs`]); empty when recording near pairs.
+    pub hubs: &'a Hubs,
 }
 
 /// Where a pass puts the pairs of edges it finds near each other: nowhere
@@ -132,6 +135,7 @@ pub(super) fn compare<R: NearRecord>(
         all,
         track,
         stop_before,
+        hubs,
     } = *pass;
     let Marks { nodes, nonsimple } = marks;
     let margin = near.margin();
@@ -249,6 +253,7 @@ pub(super) fn compare<R: NearRecord>(
         chains,
         all,
         track,
+        hubs,
         R::ON.then_some(&mut settled),
         per_pair,
     );

@@ -30,6 +30,7 @@ mod certificate;
 mod contacts;
 mod cut;
 mod hot_pixels;
+mod hubs;
 mod near;
 mod pairs;
 mod snap;
@@ -43,6 +44,7 @@ use build::{build_chains, Chain};
 use certificate::{agrees_with_full_pass, certify_cuts};
 use contacts::{compare, Found, Marks, NoRecord, Pass};
 use cut::{apply_cuts, pieces};
+use hubs::Hubs;
 use near::NearPairs;
 use snap::{snap_from_near_pairs, snap_to_hot_pixels, snaps_as_the_search};
 
@@ -90,7 +92,10 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
         // without cuts (every pair sharing corners or edges) or with few (a second pass
         // over a few dirty fragments costs less than recording) runs the second pass in
         // full.
-        let stop_before = if pass == 0 {
+        // The pairs the sweep skips at hubs are not recorded as near pairs: with hubs the
+        // first pass does not record, and a full second pass follows its cuts.
+        let hubs = Hubs::find(&pts, &chains, track && pass == 0);
+        let stop_before = if pass == 0 && hubs.is_empty() {
             (chains.len() / 8).max(chains.len().min(64))
         } else {
             0
@@ -101,6 +106,7 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
             all: pass == 0,
             track: track && pass == 0,
             stop_before,
+            hubs: &hubs,
         };
         let recorded = !compare(&this, &mut found, &mut marks, NoRecord);
         if recorded {

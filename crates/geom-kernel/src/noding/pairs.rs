@@ -1,7 +1,8 @@
 //! Candidate pairs: chains whose boxes meet, from a banded sweep over x, and inside a
 //! pair of chains the edges whose boxes meet, from recursive bisection.
 
-use super::build::{is_junction, Bounds, Chain};
+use super::build::{bbox_of, is_junction, Bounds, Chain};
+use super::hubs::{HubEdge, HubPair, Hubs, NO_HUB};
 use crate::grid::Point;
 use crate::pair_predicates::meet_only_at_a_shared_end;
 use crate::predicates::orient;
@@ -94,12 +95,86 @@ impl Bands {
     }
 }
 
+/// The part of a chain the sweep enters: its box, and its two points when it is a
+/// single edge.
+#[derive(Clone, Copy)]
+struct Swept {
+    bbox: Bounds,
+    edge: Option<(Point, Point)>,
+}
+
+/// The part of chain `ch` the sweep enters: the whole chain, but for a chain ending at
+/// a hub the rest after its edge there (`None` when that edge is all of it).
+#[inline]
+fn swept_part(ch: &Chain, pts: &[Point], at: HubEdge) -> Option<Swept> {
+    let run = &pts[ch.start as usize..ch.end as usize];
+    let n = run.len();
+    let rest = if at.hub == NO_HUB {
+        run
+    } else if n == 2 {
+        return None;
+    } else if at.at_first {
+        &run[1..]
+    } else {
+        &run[..n - 1]
+    };
+    Some(Swept {
+        bbox: if at.hub == NO_HUB {
+            ch.bbox
+        } else {
+            bbox_of(rest)
+        },
+        edge: (rest.len() == 2).then(|| (rest[0], rest[1])),
+    })
+}
+
+/// The pairs of chains with a spoke at a hub ([`super::hubs`]) that meet other than
+/// spoke against spoke of one hub, each once, as `(later, earlier)` in sweep order, with
+/// the pairs of [`Hubs::pairs`]; sorted by the later chain. Each chain's swept part
+/// ([`swept_part`]) looks for the spokes in its box at every hub, and each spoke for
+/// the spokes of hubs numbered below its own.
+fn hub_pairs(pts: &[Point], chains: &[Chain], hubs: &Hubs) -> Vec<HubPair> {
+    let mut pairs = hubs.pairs.clone();
+    let mut last = vec![u32::MAX; chains.len()];
+    for (c, ch) in chains.iter().enumerate() {
+        let at = hubs.edge(c);
+        let mut found = |d: u32| {
+            if d as usize != c && last[d as usize] != c as u32 {
+                last[d as usize] = c as u32;
+                pairs.push(HubPair {
+                    later: d.max(c as u32),
+                    earlier: d.min(c as u32),
+                });
+            }
+        };
+        if let Some(part) = swept_part(ch, pts, at) {
+            hubs.spokes_meeting(part.bbox, u32::MAX, &mut found);
+        }
+        if at.hub != NO_HUB {
+            let run = &pts[ch.start as usize..ch.end as usize];
+            let n = run.len();
+            let spoke = if at.at_first {
+                [run[0], run[1]]
+            } else {
+                [run[n - 2], run[n - 1]]
+            };
+            hubs.spokes_meeting(bbox_of(&spoke), at.hub, &mut found);
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
 /// The chain being entered in the sweep, as its scans of the active lists read it.
 struct Entering {
     index: usize,
     /// The box of its part in the band being scanned.
     own: Bounds,
     multi: bool,
+    /// Every chain it is reported with is noted in `seen` (it has pairs at a hub to
+    /// report after its scans, [`super::hubs::Hubs::pairs`]).
+    noted: bool,
     first: Point,
     last: Point,
     /// Its two points, when it is a segment.
@@ -143,8 +218,8 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
             .then(|| EdgePair::new(ca, (a.end - a.start - 2) as usize, cb, 0))
     }
 
-    /// Scans one band's active `list` for the chains that pair with `e`, dropping the
-    /// entries the sweep has passed. `false` once `f` asks to stop.
+    /// Scans one active `list` for the chains that pair with `e`, dropping the entries
+    /// the sweep has passed. `false` once `f` asks to stop.
     #[inline]
     fn scan(&mut self, list: &mut Vec<Active>, e: &Entering, x0: i64) -> bool {
         let c = e.index;
@@ -163,7 +238,7 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
                 continue;
             }
             let d = entry.index as usize;
-            if e.multi && entry.multi {
+            if (e.multi && entry.multi) || e.noted {
                 // Reported from the first band where the parts meet.
                 if self.seen[d] == c as u32 {
                     continue;
@@ -222,27 +297,41 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
 /// before) that share one end and are not collinear meet there and nowhere else: no cut,
 /// no node (the point is an end of both), and no self-contact unless they are of one
 /// ring. Such pairs are most of a later pass (the four fragments around every rounded
-/// crossing, end to end along every cut edge) and of a fan of edges through one vertex;
-/// they are settled here with one orientation each, without `f`. So are two chains one
-/// after the other in sweep order, the last point of one at or before the first of the
-/// other (a chain's points lie between its ends in that order): they share at most that
-/// point, an end of both. Their boxes then touch only along a vertical line, so the test
-/// is rare; such pairs are common where a ring turns in y but not in x (a fractal
-/// coastline) and where squares meet corner to corner (a checkerboard). Under `track`
-/// (the first pass, watching rings for self-contact) pairs from one watched ring still
-/// go to `f`, but for consecutive chains of the ring meeting where it turns.
+/// crossing, end to end along every cut edge); they are settled here with one
+/// orientation each, without `f`. So are two chains one after the other in sweep order,
+/// the last point of one at or before the first of the other (a chain's points lie
+/// between its ends in that order): they share at most that point, an end of both.
+/// Their boxes then touch only along a vertical line, so the test is rare; such pairs
+/// are common where a ring turns in y but not in x (a fractal coastline) and where
+/// squares meet corner to corner (a checkerboard). Under `track` (the first pass,
+/// watching rings for self-contact) pairs from one watched ring still go to `f`, but
+/// for consecutive chains of the ring meeting where it turns.
+///
+/// A chain ending at one of `hubs` (many chains ending at one vertex: a fan) has its
+/// edge there, a *spoke*, left out of the sweep: pairs of spokes of one hub meet only at
+/// the hub unless they leave it in one direction, and every spoke's box holds the hub,
+/// so in the sweep each would meet all the others, in every band the fan covers. The
+/// sweep enters the rest of the chain (if any), and the pairs with a spoke come from the
+/// hubs' angular order instead ([`hub_pairs`]), with those of [`Hubs::pairs`], after the
+/// later chain's scans. `hubs` must be empty when `settled` is given: the pairs of
+/// spokes sharing their hub are not recorded.
 #[inline(never)]
 pub(super) fn chain_pairs(
     pts: &[Point],
     chains: &[Chain],
     all: bool,
     track: bool,
+    hubs: &Hubs,
     settled: Option<&mut Vec<EdgePair>>,
     f: impl FnMut(usize, usize) -> bool,
 ) {
     if chains.is_empty() {
         return;
     }
+    debug_assert!(
+        settled.is_none() || hubs.is_empty(),
+        "hub pairs go unrecorded"
+    );
     let bands = Bands::new(chains);
     // A band holds up to about `sqrt(n)` entries at a time: room for that, capped so a
     // huge input does not reserve what it never fills, spares most regrowth of the lists.
@@ -257,60 +346,83 @@ pub(super) fn chain_pairs(
         settled,
         f,
     };
+    let pairs = if hubs.is_empty() {
+        Vec::new()
+    } else {
+        hub_pairs(pts, chains, hubs)
+    };
+    let mut next_pair = 0;
     for (c, ch) in chains.iter().enumerate() {
-        let b = ch.bbox;
-        let (b0, b1) = (bands.of(b.y0), bands.of(b.y1));
-        let two = ch.end - ch.start == 2;
-        let mut entering = Entering {
-            index: c,
-            own: b,
-            multi: b0 != b1,
-            first: pts[ch.start as usize],
-            last: pts[ch.end as usize - 1],
-            ends: two.then(|| (pts[ch.start as usize], pts[ch.start as usize + 1])),
-        };
-        let scans_every = all || ch.dirty;
-        for k in b0..=b1 {
-            if entering.multi {
-                let (lo, height) = bands.rows(k);
-                entering.own = band_box(ch, pts, lo, height);
-            }
-            let list = if scans_every {
-                &mut every[k]
-            } else {
-                &mut dirty[k]
+        let pairs_from = next_pair;
+        while next_pair < pairs.len() && pairs[next_pair].later as usize == c {
+            next_pair += 1;
+        }
+        // A spoke alone is not swept: its pairs are all among the hub's.
+        if let Some(Swept { bbox: b, edge }) = swept_part(ch, pts, hubs.edge(c)) {
+            let (b0, b1) = (bands.of(b.y0), bands.of(b.y1));
+            let mut entering = Entering {
+                index: c,
+                own: b,
+                multi: b0 != b1,
+                noted: next_pair > pairs_from,
+                first: pts[ch.start as usize],
+                last: pts[ch.end as usize - 1],
+                ends: (ch.end - ch.start == 2)
+                    .then(|| (pts[ch.start as usize], pts[ch.start as usize + 1])),
             };
-            if !sweep.scan(list, &entering, b.x0) {
+            let scans_every = all || ch.dirty;
+            for k in b0..=b1 {
+                if entering.multi {
+                    let (lo, height) = bands.rows(k);
+                    entering.own = band_box(b, edge, lo, height);
+                }
+                let list = if scans_every {
+                    &mut every[k]
+                } else {
+                    &mut dirty[k]
+                };
+                // No chain to come starts left of this one.
+                if !sweep.scan(list, &entering, ch.bbox.x0) {
+                    return;
+                }
+                let entry = Active {
+                    bbox: entering.own,
+                    index: c as u32,
+                    multi: entering.multi,
+                    segment: ch.end - ch.start == 2,
+                };
+                every[k].push(entry);
+                if !all && ch.dirty {
+                    dirty[k].push(entry);
+                }
+            }
+        }
+        for pair in &pairs[pairs_from..next_pair] {
+            let d = pair.earlier as usize;
+            if !(all || ch.dirty || chains[d].dirty) || sweep.seen[d] == c as u32 {
+                continue;
+            }
+            sweep.seen[d] = c as u32;
+            if !(sweep.f)(c, d) {
                 return;
-            }
-            let entry = Active {
-                bbox: entering.own,
-                index: c as u32,
-                multi: entering.multi,
-                segment: two,
-            };
-            every[k].push(entry);
-            if !all && ch.dirty {
-                dirty[k].push(entry);
             }
         }
     }
 }
 
-/// The box of the part of a chain with `lo <= y <= lo + height` (a band of
-/// [`chain_pairs`], closed, so the real points between two bands' integer rows are in
-/// both): its y-range clipped, and for a single edge its x-range there too, which for a
-/// long diagonal edge (a star's spike, the side of a rotated square) is the difference
-/// between meeting the boxes of everything under it and of only what is near it.
-/// Conservative: the x-range is widened past the float rounding of the interpolation.
-fn band_box(ch: &Chain, pts: &[Point], lo: i64, height: i64) -> Bounds {
-    let b = ch.bbox;
+/// The box of the part of a chain (or of a part of one, [`Part`]) with `lo <= y <= lo +
+/// height` (a band of [`chain_pairs`], closed, so the real points between two bands'
+/// integer rows are in both): its box `b` clipped in y, and for a single `edge` its
+/// x-range there too, which for a long diagonal edge (a star's spike, the side of a
+/// rotated square) is the difference between meeting the boxes of everything under it
+/// and of only what is near it. Conservative: the x-range is widened past the float
+/// rounding of the interpolation.
+fn band_box(b: Bounds, edge: Option<(Point, Point)>, lo: i64, height: i64) -> Bounds {
     let (y0, y1) = (b.y0.max(lo), b.y1.min(lo + height));
     let whole = Bounds { y0, y1, ..b };
-    if ch.end - ch.start != 2 {
+    let Some((a, z)) = edge else {
         return whole;
-    }
-    let (a, z) = (pts[ch.start as usize], pts[ch.start as usize + 1]);
+    };
     let (dx, dy) = (z.x - a.x, z.y - a.y);
     if dy == 0 || dx == 0 {
         return whole;

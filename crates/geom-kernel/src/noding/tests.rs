@@ -2,8 +2,10 @@
 //! every pair of chains that meets, and self-contact of watched rings is found.
 
 mod certificate;
+mod hubs;
 
 use super::build::{bbox_of, build_chains, is_junction, Chain, DERIVED};
+use super::hubs::Hubs;
 use super::pairs::chain_pairs;
 use super::{node_rings, NodedPieces, RingInput};
 use crate::arrangement::{Arrangement, Piece, Segment};
@@ -334,7 +336,7 @@ fn chain_pairs_finds_every_meeting_pair_once() {
         let all = case % 2 == 0;
         let track = case % 4 == 0;
         let mut reported = std::collections::HashMap::new();
-        chain_pairs(&pts, &chains, all, track, None, |c, d| {
+        chain_pairs(&pts, &chains, all, track, &Hubs::default(), None, |c, d| {
             *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
             true
         });

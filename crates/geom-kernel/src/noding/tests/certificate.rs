@@ -6,6 +6,7 @@ use crate::noding::build::build_chains;
 use crate::noding::certificate::{agrees_with_full_pass, certify_cuts};
 use crate::noding::contacts::{compare, Found, Marks, Pass};
 use crate::noding::cut::apply_cuts;
+use crate::noding::hubs::Hubs;
 use crate::noding::near::{margin, NearPairs};
 use crate::noding::snap::{snap_from_near_pairs, snap_to_hot_pixels, snaps_as_the_search};
 use crate::noding::RingInput;
@@ -44,6 +45,7 @@ fn certify(rings: &[Vec<Point>]) -> Option<(bool, bool)> {
         all: true,
         track: false,
         stop_before: 0,
+        hubs: &Hubs::default(),
     };
     compare(&pass, &mut found, &mut marks, &mut near);
     let before = found.cuts.len();
