@@ -265,6 +265,38 @@ fn segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool {
         || (o1 != o2 && o3 != o4)
 }
 
+/// Makes the chains a later pass's: one edge in `one_in` cut out as a segment (dirty or
+/// not), and some chains dirty.
+fn as_a_later_pass(
+    pts: &mut Vec<Point>,
+    chains: &mut Vec<Chain>,
+    one_in: i64,
+    next: &mut impl FnMut(i64) -> i64,
+) {
+    let mut cut = Vec::new();
+    for ch in chains.iter() {
+        for i in ch.start..ch.end - 1 {
+            if next(one_in) == 0 {
+                let start = pts.len() as u32;
+                let (a, b) = (pts[i as usize], pts[i as usize + 1]);
+                pts.extend([a, b]);
+                cut.push(Chain {
+                    start,
+                    end: start + 2,
+                    dirty: next(2) == 0,
+                    pos: DERIVED,
+                    bbox: bbox_of(&[a, b]),
+                    ..*ch
+                });
+            }
+        }
+    }
+    for ch in chains.iter_mut() {
+        ch.dirty = next(4) == 0;
+    }
+    chains.extend(cut);
+}
+
 /// The sweep reports every pair of chains with edges that meet (spiky rings whose
 /// long edges cross many bands, squares sharing edges and corners), once; in a later
 /// pass, pairs with a dirty chain; less segment pairs that meet end to end only (but
@@ -308,29 +340,7 @@ fn chain_pairs_finds_every_meeting_pair_once() {
         let (mut pts, mut chains) = (Vec::new(), Vec::new());
         build_chains(&inputs, &mut pts, &mut chains);
         if case % 2 == 1 {
-            // A later pass: some chains cut into segments, some of them dirty.
-            let mut cut = Vec::new();
-            for ch in &chains {
-                for i in ch.start..ch.end - 1 {
-                    if next(3) == 0 {
-                        let start = pts.len() as u32;
-                        let (a, b) = (pts[i as usize], pts[i as usize + 1]);
-                        pts.extend([a, b]);
-                        cut.push(Chain {
-                            start,
-                            end: start + 2,
-                            dirty: next(2) == 0,
-                            pos: DERIVED,
-                            bbox: bbox_of(&[a, b]),
-                            ..*ch
-                        });
-                    }
-                }
-            }
-            for ch in &mut chains {
-                ch.dirty = next(4) == 0;
-            }
-            chains.extend(cut);
+            as_a_later_pass(&mut pts, &mut chains, 3, &mut next);
         }
         chains.sort_by_key(|c| c.bbox.x0);
         let all = case % 2 == 0;

@@ -2,11 +2,11 @@
 //! pixels, interior marks and self-contacts, and no pair twice.
 
 use crate::grid::Point;
-use crate::noding::build::{bbox_of, build_chains, Chain, DERIVED};
+use crate::noding::build::{build_chains, Chain};
 use crate::noding::contacts::{compare, Found, Marks, NoRecord, Pass};
 use crate::noding::hubs::{Hubs, HUB_MIN};
 use crate::noding::pairs::chain_pairs;
-use crate::noding::tests::{assert_noded, node};
+use crate::noding::tests::{as_a_later_pass, assert_noded, node};
 use crate::noding::RingInput;
 use std::collections::HashMap;
 
@@ -144,28 +144,7 @@ fn chains_of(
     let (mut pts, mut chains) = (Vec::new(), Vec::new());
     build_chains(&inputs, &mut pts, &mut chains);
     if later {
-        let mut cut = Vec::new();
-        for ch in &chains {
-            for i in ch.start..ch.end - 1 {
-                if next(4) == 0 {
-                    let start = pts.len() as u32;
-                    let (a, b) = (pts[i as usize], pts[i as usize + 1]);
-                    pts.extend([a, b]);
-                    cut.push(Chain {
-                        start,
-                        end: start + 2,
-                        dirty: next(2) == 0,
-                        pos: DERIVED,
-                        bbox: bbox_of(&[a, b]),
-                        ..*ch
-                    });
-                }
-            }
-        }
-        for ch in &mut chains {
-            ch.dirty = next(4) == 0;
-        }
-        chains.extend(cut);
+        as_a_later_pass(&mut pts, &mut chains, 4, next);
         chains.sort_by_key(|c| c.bbox.x0);
     }
     (pts, chains)
