@@ -16,6 +16,7 @@
 use super::build::{points_of, Chain};
 use super::contacts::{compare, Found, Marks, NoRecord, Pass};
 use super::cut::CutEdge;
+use super::hot_pixels::vertex_snaps;
 use super::near::{far_beside, NearPairs};
 use super::pairs::{boxes_meet, EdgePair, EdgeRef};
 use crate::arrangement::Segment;
@@ -41,11 +42,20 @@ fn bare(a: Point, b: Point) -> Segment {
     }
 }
 
-/// Whether two fragments or edges (stored in sweep order) meet other than at common
-/// ends: their boxes first.
+/// Whether two fragments or edges (stored in sweep order, of one ring when
+/// `same_ring`) meet other than at common ends, or one passes through the cell of an
+/// end of the other ([`vertex_snaps`]): what a full pass would cut. Their boxes first.
 #[inline]
-fn meet(s: (Point, Point), t: (Point, Point)) -> bool {
-    boxes_meet(s, t) && pair_cuts(&bare(s.0, s.1), &bare(t.0, t.1)).is_some()
+fn meet(s: (Point, Point), t: (Point, Point), same_ring: bool) -> bool {
+    boxes_meet(s, t)
+        && (pair_cuts(&bare(s.0, s.1), &bare(t.0, t.1)).is_some()
+            || vertex_snaps(
+                s,
+                t,
+                (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1)),
+                same_ring,
+            )
+            .is_some())
 }
 
 /// The first pass's cut edges, found by their edge, with the projections of their
@@ -141,7 +151,7 @@ impl<'a> CutIndex<'a> {
                     if self.span(e, l).0 > end {
                         break;
                     }
-                    if meet(cut.fragment(self.pts, k), cut.fragment(self.pts, l)) {
+                    if meet(cut.fragment(self.pts, k), cut.fragment(self.pts, l), true) {
                         return true;
                     }
                 }
@@ -207,20 +217,22 @@ impl<'a> CutIndex<'a> {
         (k, end)
     }
 
-    /// Whether segment `g` meets a fragment of cut edge `e` other than at common ends.
-    /// With `mark`, `g` is the uncut edge at `pts[mark]..pts[mark + 1]`, and its ends
-    /// that are fragment ends are marked in `nodes`.
+    /// Whether segment `g` meets a fragment of cut edge `e` other than at common ends
+    /// ([`meet`]; of one ring when `same_ring`). With `mark`, `g` is the uncut edge at
+    /// `pts[mark]..pts[mark + 1]`, and its ends that are fragment ends are marked in
+    /// `nodes`.
     fn meets_fragment(
         &self,
         e: usize,
         g: (Point, Point),
+        same_ring: bool,
         mark: Option<usize>,
         nodes: &mut Bits,
     ) -> bool {
         let cut = &self.cut_edges[e];
         let (k, end) = self.fragments_near(e, g);
         for f in (k..end).map(|k| cut.fragment(self.pts, k)) {
-            if meet(f, g) {
+            if meet(f, g, same_ring) {
                 return true;
             }
             if let Some(at) = mark {
@@ -239,10 +251,12 @@ impl<'a> CutIndex<'a> {
     fn pair_meets(&self, pair: &EdgePair, nodes: &mut Bits) -> bool {
         let (c, d) = (pair.first, pair.second);
         let uncut = |e: EdgeRef| Some(e.start(self.chains));
+        let tag = |e: EdgeRef| self.chains[e.chain as usize].tag;
+        let same = tag(c) == tag(d);
         match (self.find(c), self.find(d)) {
             (None, None) => false,
-            (Some(cut), None) => self.meets_fragment(cut, self.edge(d), uncut(d), nodes),
-            (None, Some(cut)) => self.meets_fragment(cut, self.edge(c), uncut(c), nodes),
+            (Some(cut), None) => self.meets_fragment(cut, self.edge(d), same, uncut(d), nodes),
+            (None, Some(cut)) => self.meets_fragment(cut, self.edge(c), same, uncut(c), nodes),
             (Some(s), Some(t)) => {
                 // The side with fewer fragments walks, the other searches.
                 let (walk, search) = if self.cut_edges[s].count <= self.cut_edges[t].count {
@@ -251,8 +265,10 @@ impl<'a> CutIndex<'a> {
                     (t, s)
                 };
                 let walk = &self.cut_edges[walk];
-                (0..walk.count)
-                    .any(|k| self.meets_fragment(search, walk.fragment(self.pts, k), None, nodes))
+                (0..walk.count).any(|k| {
+                    let f = walk.fragment(self.pts, k);
+                    self.meets_fragment(search, f, same, None, nodes)
+                })
             }
         }
     }

@@ -3,11 +3,12 @@
 //! the vertices where two chains touch.
 
 use super::build::{is_junction, Chain};
+use super::hot_pixels::vertex_snaps;
 use super::near::{far_beside, many_cuts, NearPairs};
 use super::pairs::{boxes_meet, chain_pairs, edge_pairs, EdgePair, EdgeRef};
 use crate::arrangement::Segment;
 use crate::bits::Bits;
-use crate::grid::Point;
+use crate::grid::{gap_above, Point, MAX_COORD};
 use crate::pair_predicates::pair_cuts_oriented;
 use crate::predicates::line_cross;
 use std::cmp::Ordering;
@@ -84,8 +85,11 @@ pub(super) struct NoRecord;
 
 impl NearRecord for NoRecord {
     const ON: bool = false;
+    /// Half the widest cell, at least: the bisection passes over a run of edges only
+    /// when it lies farther than that beside an edge's line, so every vertex whose
+    /// cell an edge passes through reaches the edge tests ([`vertex_snaps`]).
     fn margin(&self) -> i64 {
-        0
+        gap_above(MAX_COORD)
     }
     fn keep(self, _: Vec<EdgePair>, _: Vec<EdgePair>) {}
 }
@@ -168,6 +172,21 @@ pub(super) fn compare<R: NearRecord>(
             {
                 close.push(EdgePair::new(c, i, d, j));
             }
+            // Every vertex is a hot pixel ([`vertex_snaps`]): an edge through the cell of
+            // an end of the other is cut there, and their crossing is not made.
+            let snapped = vertex_snaps((sa, sb), (ta, tb), (x1, x2), cc.tag == dc.tag);
+            if let Some((cs, ct)) = snapped {
+                found
+                    .cuts
+                    .extend(cs.into_iter().flatten().map(|v| EdgeCut::new(c, i, v)));
+                found
+                    .cuts
+                    .extend(ct.into_iter().flatten().map(|v| EdgeCut::new(d, j, v)));
+                // A ring cut at its own vertex now visits it twice.
+                if track && cc.watch && cc.tag == dc.tag {
+                    nonsimple.push(cc.tag);
+                }
+            }
             if one_side {
                 return;
             }
@@ -183,6 +202,9 @@ pub(super) fn compare<R: NearRecord>(
                         nonsimple.push(cc.tag);
                     }
                 }
+            }
+            if snapped.is_some() {
+                return;
             }
             let s = Segment {
                 a: sa,

@@ -1,10 +1,23 @@
-//! Snap rounding's hot pixels: the cell of a rounded crossing (the points that round
-//! to it), whether an edge passes through it, and the hot points kept in columns so an
-//! edge finds those near it.
+//! Snap rounding's hot pixels: the cell of a hot point (the points that round to it),
+//! whether an edge passes through it, the hot points kept in columns so an edge finds
+//! those near it, and the vertices of one edge whose cells another passes through.
+//!
+//! Every vertex is a hot pixel, as every rounded crossing is (Hobby, "Practical segment
+//! intersection with finite precision output", 1999; Hershberger, "Stable snap
+//! rounding", 2013; GEOS's `SnapRoundingNoder` adds every vertex to its pixel index): an
+//! edge passing through the cell of a vertex it does not end at is cut there. Where a
+//! crossing `x` of `e` and `f` was rounded to `x'` and the answer's edges run to `x'`,
+//! `e` passes through the cell of `x'`, so overlaying the answer with `e` again cuts `e`
+//! at `x'` and its fragments coincide with the answer's edges: `union(A u B, A)` is
+//! `A u B`. A vertex of an edge `t` whose cell an edge `s` passes through is in `s`'s box
+//! (a cell meets a box with representable corners only if its point is in it) and in
+//! `t`'s, so their boxes meet and the pass compares them: the vertices are found from
+//! the pairs a pass compares anyway ([`vertex_snaps`]), not from an index of them all.
 
 use super::build::Bounds;
 use crate::grid::{gap_above, gap_below, Point};
-use crate::predicates::orient;
+use crate::pair_predicates::Cuts;
+use crate::predicates::{line_cross, orient};
 use std::cmp::Ordering::Equal;
 
 /// Hot points in vertical columns, each sorted by y, so a segment finds the hot points
@@ -115,7 +128,26 @@ impl HotColumns {
 /// representable coordinates on each side ([`gap_above`], [`gap_below`]), so the unit
 /// cell centred on `h` up to 2^53 units, wider beyond (128 units just below 2^60; the
 /// doubled corners stay below 2^62 and their cross products inside `i128`).
-pub(super) fn passes_through_cell((a, b): (Point, Point), h: Point) -> bool {
+pub(super) fn passes_through_cell(s: (Point, Point), h: Point) -> bool {
+    let [left, right, on] = corner_sides(s, h);
+    on || (left && right)
+}
+
+/// Whether the segment's line passes through the open cell of `h` (the closed cell of
+/// [`passes_through_cell`] without its boundary): corners strictly on both sides.
+///
+/// Vertices are hot pixels by their open cells. A diagonal through the common corner of
+/// two closed cells on either side of it would be cut at both vertices, which lie at
+/// one distance along it; its middle fragment, the other diagonal, passes through the
+/// common corner of the cells of its ends, and so on without end. No segment between
+/// grid points passes through the open cells of two points at one distance along it.
+pub(super) fn passes_through_open_cell(s: (Point, Point), h: Point) -> bool {
+    let [left, right, _] = corner_sides(s, h);
+    left && right
+}
+
+/// Whether corners of the cell of `h` lie left of, right of, or on the segment's line.
+fn corner_sides((a, b): (Point, Point), h: Point) -> [bool; 3] {
     let double = |p: Point| Point {
         x: 2 * p.x,
         y: 2 * p.y,
@@ -123,16 +155,76 @@ pub(super) fn passes_through_cell((a, b): (Point, Point), h: Point) -> bool {
     let (a, b) = (double(a), double(b));
     let (x0, x1) = (2 * h.x - gap_below(h.x), 2 * h.x + gap_above(h.x));
     let (y0, y1) = (2 * h.y - gap_below(h.y), 2 * h.y + gap_above(h.y));
-    let mut sides = [false; 2];
+    let mut sides = [false; 3];
     for (x, y) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
         let corner = Point { x, y };
-        match orient(a, b, corner) {
-            std::cmp::Ordering::Greater => sides[0] = true,
-            std::cmp::Ordering::Less => sides[1] = true,
-            Equal => return true,
-        }
+        let side = match orient(a, b, corner) {
+            std::cmp::Ordering::Greater => 0,
+            std::cmp::Ordering::Less => 1,
+            Equal => 2,
+        };
+        sides[side] = true;
     }
-    sides[0] && sides[1]
+    sides
+}
+
+/// Whether hot point `h` is in the box of the edge `a..b` (in sweep order) and not one
+/// of its ends: an edge passes through a cell only if its box holds the cell's point
+/// (the box's corners are representable), and an edge is not cut at its own ends.
+#[inline]
+pub(super) fn in_box_off_ends((a, b): (Point, Point), h: Point) -> bool {
+    let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
+    h.x >= a.x && h.x <= b.x && h.y >= y0 && h.y <= y1 && h != a && h != b
+}
+
+/// Whether edge `s` (in sweep order) passes through the open cell of vertex `v`
+/// ([`passes_through_open_cell`]), not one of
+/// its ends, given `cross = line_cross(s.0, s.1, v)` (or a closure computing it, called
+/// only once `v` is in `s`'s box).
+///
+/// A line through a box of half-widths at most `G / 2` around `v` (every cell's, for
+/// `G` the gap at `v`'s larger magnitude) has `|cross| <= G / 2 (|dx| + |dy|)`, exact in
+/// integers: the filter most vertices near an edge fail before the exact corner test.
+#[inline]
+fn snaps_onto(s: (Point, Point), v: Point, cross: impl FnOnce() -> i128) -> bool {
+    if !in_box_off_ends(s, v) {
+        return false;
+    }
+    let gap = gap_above(v.x.abs().max(v.y.abs())) as u128;
+    let spread = (s.1.x - s.0.x).unsigned_abs() as u128 + (s.1.y - s.0.y).unsigned_abs() as u128;
+    2 * cross().unsigned_abs() <= gap * spread && passes_through_open_cell(s, v)
+}
+
+/// Where two edges of different chains (in sweep order) are cut because one passes
+/// through the cell of an end of the other (module docs): the ends of `t` cutting `s`,
+/// and the ends of `s` cutting `t`; `None` when neither does. `x1` and `x2` are
+/// `line_cross(s.0, s.1, t.0)` and `line_cross(s.0, s.1, t.1)`, which the caller has.
+/// Never between collinear edges (their overlap cuts each at the other's ends), nor
+/// between edges of one ring (`same_ring`) with a common end: a spike narrower than a
+/// cell stays a spike.
+///
+/// Once `s` is cut at an end `v` of `t`, its fragments meet `t` at `v` and nowhere else
+/// (segments with one common end that are not collinear), so the crossing of `s` and `t`,
+/// if any, is not made: it would round to a point beside `v` and bend both.
+///
+/// ```text
+/// s = (0, 0) .. (10, 1), t = (5, 0) .. (6, 9):   s passes through the cell of (5, 0)
+/// vertex_snaps(s, t, ..) == Some(([Some((5, 0)), None], [None, None]))
+/// ```
+#[inline]
+pub(super) fn vertex_snaps(
+    s: (Point, Point),
+    t: (Point, Point),
+    (x1, x2): (i128, i128),
+    same_ring: bool,
+) -> Option<Cuts> {
+    let common_end = s.0 == t.0 || s.0 == t.1 || s.1 == t.0 || s.1 == t.1;
+    if (same_ring && common_end) || (x1 == 0 && x2 == 0) {
+        return None;
+    }
+    let on_s = [(t.0, x1), (t.1, x2)].map(|(v, cross)| snaps_onto(s, v, || cross).then_some(v));
+    let on_t = [s.0, s.1].map(|v| snaps_onto(t, v, || line_cross(t.0, t.1, v)).then_some(v));
+    (on_s != [None; 2] || on_t != [None; 2]).then_some((on_s, on_t))
 }
 
 #[cfg(test)]

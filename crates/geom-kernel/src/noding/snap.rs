@@ -7,21 +7,12 @@
 
 use super::build::{points_of, Chain};
 use super::contacts::{EdgeCut, Found};
-use super::hot_pixels::{passes_through_cell, HotColumns};
+use super::hot_pixels::{in_box_off_ends, passes_through_cell, HotColumns};
 use super::near::NearPairs;
 use super::pairs::EdgeRef;
 use crate::bucket::{biased, sort_spread};
 use crate::grid::Point;
 use crate::search::gallop;
-
-/// Whether hot point `h` is in the box of the edge `a..b` (in sweep order) and not one
-/// of its ends: an edge passes through a cell only if its box holds the cell's point
-/// (the box's corners are representable), and an edge is not cut at its own ends.
-#[inline]
-fn in_box_off_ends((a, b): (Point, Point), h: Point) -> bool {
-    let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
-    h.x >= a.x && h.x <= b.x && h.y >= y0 && h.y <= y1 && h != a && h != b
-}
 
 /// Cuts every edge passing through the cell of a hot point of `found.hot` there, found
 /// by a search over all chains.

@@ -181,11 +181,12 @@ fn touching_vertices_become_piece_ends() {
 #[test]
 fn a_vertex_at_a_rounded_crossing_ends_pieces() {
     // (0, 0)-(4, 3) crosses (0, 3)-(4, 0) at (2, 1.5), which rounds to (2, 2); the
-    // third ring rises through (2, 2) on both sides, so it is inside one chain.
+    // third ring rises through (2, 2) on both sides, so it is inside one chain (and
+    // passes through the cell of no other vertex).
     let rings = vec![
         (ring(&[(0, 0), (4, 3), (4, -5)]), 0),
         (ring(&[(0, 3), (4, 0), (-3, -4)]), 1),
-        (ring(&[(-4, -1), (2, 2), (6, 10), (-10, 10)]), 1),
+        (ring(&[(-4, 0), (2, 2), (6, 10), (-10, 12)]), 1),
     ];
     let noded = node(&rings, false);
     let arr = &noded.arrangement;

@@ -297,21 +297,45 @@ mod tests {
         assert!(Originals::of(&ops, &grid, true).by_point.is_empty());
     }
 
-    /// A point near `(0.1, 0.05)` just left of the line from the origin to `(179, 89)`
-    /// in `f64`, whose grid point on the grid fitted to 180 is right of it.
-    pub(crate) fn across_the_line(grid: &Grid) -> [f64; 2] {
+    /// A corner `p` near `(0.1, 0.05)` and a point `c` a few units from it, just left of
+    /// the line from `p` to `(179, 89)` in `f64`, whose grid point on the grid fitted to
+    /// 180 is right of the line between the grid points and clear of it by more than a
+    /// cell (so the line is not cut at `c`: vertices are hot pixels): `p` and `c` each
+    /// round by nearly half a unit on both axes, the line up and `c` down.
+    pub(crate) fn across_the_line(grid: &Grid) -> ([f64; 2], [f64; 2]) {
         let scaled = |v: f64| (v * 2f64.powi(70)) as i128;
-        let b = grid.to_grid(179.0, 89.0).unwrap();
-        for k in 0..100_000 {
-            let x = 0.1 + k as f64 * 1e-12;
-            let y0 = 89.0 / 179.0 * x;
-            for step in -4i64..=4 {
-                let y = f64::from_bits((y0.to_bits() as i64 + step) as u64);
-                let left = 179 * scaled(y) - 89 * scaled(x) > 0;
-                let c = grid.to_grid(x, y).unwrap();
-                let right = i128::from(b.x) * i128::from(c.y) < i128::from(b.y) * i128::from(c.x);
-                if left && right {
-                    return [x, y];
+        let b = [179.0, 89.0];
+        let gb = grid.to_grid(b[0], b[1]).unwrap();
+        let step = |v: f64, k: i64| f64::from_bits((v.to_bits() as i64 + k) as u64);
+        let cross = |o: [i128; 2], p: [i128; 2], q: [i128; 2]| {
+            (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0])
+        };
+        for i in 0..16 {
+            for j in 0..16 {
+                let p = [step(0.1, i), step(0.05, j)];
+                let gp = grid.to_grid(p[0], p[1]).unwrap();
+                let at = |v: Point| [2 * i128::from(v.x), 2 * i128::from(v.y)];
+                let (from, to) = (at(gp), at(gb));
+                // c beyond p along the line, a few units on, by ulps: where the fractions
+                // of c and p in units differ so that they round apart.
+                let from_x = p[0] + 2.0 * 2f64.powi(-52);
+                let slope = (b[1] - p[1]) / (b[0] - p[0]);
+                for (k, l) in (0..640).flat_map(|k| (-3..=3).map(move |l| (k, l))) {
+                    let x = step(from_x, k);
+                    let y = step(p[1] + (x - p[0]) * slope, l);
+                    let c = [x, y];
+                    let left = cross(
+                        [scaled(p[0]), scaled(p[1])],
+                        [scaled(b[0]), scaled(b[1])],
+                        [scaled(x), scaled(y)],
+                    ) > 0;
+                    let gc = at(grid.to_grid(x, y).unwrap());
+                    let clear = [(-1, -1), (1, -1), (1, 1), (-1, 1)]
+                        .iter()
+                        .all(|&(dx, dy)| cross(from, to, [gc[0] + dx, gc[1] + dy]) < 0);
+                    if left && clear {
+                        return (p, c);
+                    }
                 }
             }
         }
@@ -321,11 +345,11 @@ mod tests {
     #[test]
     fn originals_that_would_be_invalid_fall_back_to_the_grid_where_they_break() {
         let grid = Grid::fitted(180.0, 89.0);
-        let c = across_the_line(&grid);
+        let (p, c) = across_the_line(&grid);
         // A hole whose vertex c pokes out of the shell by less than a unit in f64 and
         // lies inside it on the grid; a second polygon with fine coordinates beside.
         let coords = [
-            [0.0, 0.0],
+            p,
             [180.0, 0.0],
             [179.0, 89.0],
             c,
