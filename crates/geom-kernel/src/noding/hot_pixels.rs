@@ -356,4 +356,70 @@ mod tests {
         });
         assert!(found > 100, "{found}");
     }
+
+    fn p(x: i64, y: i64) -> Point {
+        Point { x, y }
+    }
+
+    /// The module's example: `s` passes through the cell of `t`'s lower end and is cut
+    /// there (and only there: `t` passes through no cell of `s`'s ends).
+    #[test]
+    fn an_edge_through_the_cell_of_an_end_is_cut_there() {
+        let (s, t) = ((p(0, 0), p(10, 1)), (p(5, 0), p(6, 9)));
+        let cross = (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1));
+        assert_eq!(
+            vertex_snaps(s, t, cross, false),
+            Some(([Some(p(5, 0)), None], [None, None]))
+        );
+        // Its mirror image cuts `t` instead, the roles swapped.
+        let swapped = (line_cross(t.0, t.1, s.0), line_cross(t.0, t.1, s.1));
+        assert_eq!(
+            vertex_snaps(t, s, swapped, false),
+            Some(([None, None], [Some(p(5, 0)), None]))
+        );
+        // A unit further down the vertex's cell is missed.
+        let t = (p(5, -1), p(6, 9));
+        let cross = (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1));
+        assert_eq!(vertex_snaps(s, t, cross, false), None);
+    }
+
+    /// Cells are open: two diagonals through the common corner of four cells cut neither
+    /// (with closed cells each would be cut at both ends of the other, without end).
+    #[test]
+    fn a_line_through_a_cell_corner_does_not_snap() {
+        let (s, t) = ((p(5, 19), p(6, 20)), (p(5, 20), p(6, 19)));
+        assert!(passes_through_cell(s, t.0) && !passes_through_open_cell(s, t.0));
+        let cross = (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1));
+        assert_eq!(vertex_snaps(s, t, cross, false), None);
+    }
+
+    /// Not between a ring's own neighbours (a spike narrower than a cell stays), nor
+    /// between collinear edges (their overlap cuts them).
+    #[test]
+    fn neighbours_of_one_ring_and_collinear_edges_do_not_snap() {
+        let (s, t) = ((p(0, 0), p(10, 1)), (p(0, 0), p(5, 0)));
+        let cross = (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1));
+        assert_eq!(vertex_snaps(s, t, cross, true), None);
+        assert_eq!(
+            vertex_snaps(s, t, cross, false),
+            Some(([None, Some(p(5, 0))], [None, None]))
+        );
+        let (s, t) = ((p(0, 0), p(10, 0)), (p(5, 0), p(20, 0)));
+        assert_eq!(vertex_snaps(s, t, (0, 0), false), None);
+    }
+
+    /// Beyond 2^53 the cell of `v` is the points that round to it: half the gap below
+    /// (32 units just above 2^59) and half the gap above (64 units) on each axis; a
+    /// diagonal `y - x = d` from `v` meets its open cell for `|d| < 96`.
+    #[test]
+    fn wide_cells_reach_half_a_gap_each_way() {
+        let v = p(1 << 59, 1 << 59);
+        let t = (v, p(v.x + 4096, v.y - 8192));
+        for (d, snaps) in [(64, true), (-64, true), (128, false), (-128, false)] {
+            let s = (p(v.x - 1024, v.y - 1024 + d), p(v.x + 1024, v.y + 1024 + d));
+            let cross = (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1));
+            let found = vertex_snaps(s, t, cross, false).map(|(on_s, _)| on_s[0]);
+            assert_eq!(found, snaps.then_some(Some(v)), "{d}");
+        }
+    }
 }

@@ -223,6 +223,55 @@ fn an_edge_through_a_hot_cell_is_cut_there() {
         .any(|q| arr.points(q).windows(2).any(|w| w == edge)));
 }
 
+/// Every vertex is a hot pixel: an edge passing half a unit from another ring's vertex,
+/// touching nothing, is cut there, and the pieces of both end at the vertex.
+#[test]
+fn an_edge_through_a_vertex_cell_is_cut_at_the_vertex() {
+    // (0, 0)-(10, 1) passes (5, 0.5), on the cell of (5, 0), whose ring lies below.
+    let rings = vec![
+        (ring(&[(0, 0), (10, 1), (0, 8)]), 0),
+        (ring(&[(5, 0), (4, -9), (6, -9)]), 1),
+    ];
+    let noded = node(&rings, false);
+    let arr = &noded.arrangement;
+    assert_noded(arr);
+    assert!(has_segment(arr, p(0, 0), p(5, 0)) && has_segment(arr, p(5, 0), p(10, 1)));
+}
+
+/// Whether a piece of `arr` has the segment `a`-`b` (either way).
+fn has_segment(arr: &Arrangement, a: Point, b: Point) -> bool {
+    arr.pieces
+        .iter()
+        .any(|q| arr.points(q).windows(2).any(|w| w == [a, b] || w == [b, a]))
+}
+
+/// An edge crossing another just beside the other's end, in the end's cell, is cut at
+/// that end and not at the rounded crossing: the crossing of (0, 0)-(10, 1) with
+/// (5, 0)-(6, 9) is near (5.05, 0.505), which would round to (5, 1) and bend both.
+#[test]
+fn a_crossing_in_the_cell_of_an_end_is_made_at_the_end() {
+    let rings = vec![
+        (ring(&[(0, 0), (10, 1), (0, 8)]), 0),
+        (ring(&[(5, 0), (6, 9), (3, 9)]), 1),
+    ];
+    let noded = node(&rings, false);
+    let arr = &noded.arrangement;
+    assert_noded(arr);
+    let points: Vec<Point> = arr
+        .pieces
+        .iter()
+        .flat_map(|q| arr.points(q).to_vec())
+        .collect();
+    assert!(!points.contains(&p(5, 1)), "{points:?}");
+    // The cut edge runs through (5, 0); (5, 0)-(6, 9) leaves from there (to where it
+    // crosses the ring's far side).
+    assert!(has_segment(arr, p(0, 0), p(5, 0)) && has_segment(arr, p(5, 0), p(10, 1)));
+    assert!(arr
+        .pieces
+        .iter()
+        .any(|q| arr.points(q)[..2] == [p(5, 0), p(5, 4)]));
+}
+
 #[test]
 fn rounded_crossings_are_renoded() {
     let mut rings = Vec::new();
