@@ -133,28 +133,36 @@ def test_untouched_fine_vertices_come_back_bit_for_bit(
                 assert (x, y) in got, (x, y, _case(a, b), op)
 
 
-def _across_the_line() -> list[float]:
-    """A point near (0.1, 0.05) left of the line from the origin to (179, 89) exactly in
-    f64, whose grid point (units 2^-52 on x, 2^-53 on y) is right of it."""
-    bx, by = 179 * 2**52, 89 * 2**53
-    for k in range(100_000):
-        x = 0.1 + k * 1e-12
-        y0 = 89.0 / 179.0 * x
-        for step in range(-4, 5):
-            y = y0 + step * math.ulp(y0)
-            left = 179 * Fraction(y) - 89 * Fraction(x) > 0
-            cx, cy = round(x * 2.0**52), round(y * 2.0**53)
-            if left and bx * cy < by * cx:
-                return [x, y]
-    raise AssertionError("no point rounds across the line")
+# A shell corner p and a hole vertex c a few grid units from it (units 2^-52 on x, 2^-53
+# on y), found by a search over ulps as the kernel's own test does
+# (`overlay/originals.rs`, `across_the_line`): c is left of the line from p to (179, 89)
+# exactly in f64, and its grid point is right of the line between the grid points by more
+# than a cell, so the line is not cut at c (vertices are hot pixels)
+CORNER = [0.10000000000000017, 0.0500000000000001]
+ACROSS = [0.10000000000000775, 0.05000000000000387]
+
+
+def _grid_point(p: list[float]) -> tuple[int, int]:
+    # the grid rounds halves away from zero (these coordinates are positive)
+    return math.floor(p[0] * 2.0**52 + 0.5), math.floor(p[1] * 2.0**53 + 0.5)
+
+
+def test_the_hole_vertex_rounds_across_the_shell_edge_clear_of_its_cell() -> None:
+    far = [179.0, 89.0]
+    (px, py), (bx, by), (cx, cy) = ([Fraction(v) for v in q] for q in (CORNER, far, ACROSS))
+    assert (bx - px) * (cy - py) - (by - py) * (cx - px) > 0
+    (gx, gy), (hx, hy), (kx, ky) = (_grid_point(q) for q in (CORNER, far, ACROSS))
+    # every corner of the cell of c's grid point (doubled coordinates) strictly right
+    for dx, dy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+        assert 2 * (hx - gx) * (2 * ky + dy - 2 * gy) - 2 * (hy - gy) * (2 * kx + dx - 2 * gx) < 0
 
 
 def test_originals_that_would_be_invalid_fall_back_to_grid_values() -> None:
     # A hole vertex c pokes out of its shell by less than a grid unit in f64 and lies
     # inside on the grid: c given back would make the hole cross the shell, so that
     # ring keeps its grid values; the polygon beside it keeps its originals
-    c = _across_the_line()
-    shell = [[0.0, 0.0], [180.0, 0.0], [179.0, 89.0]]
+    c = ACROSS
+    shell = [CORNER, [180.0, 0.0], [179.0, 89.0]]
     hole = [c, [1.0, 0.4], [1.0, 0.1]]
     beside = [[-10.1, 0.123456789], [-5.3, 0.2], [-7.7, 1.1]]
     a = {"type": "MultiPolygon", "coordinates": [[shell, hole], [beside]]}
@@ -163,7 +171,7 @@ def test_originals_that_would_be_invalid_fall_back_to_grid_values() -> None:
     _valid(result)
     got = _vertices(result)
     assert tuple(c) not in got
-    assert {tuple(p) for p in beside + shell} <= got
+    assert {tuple(p) for p in beside + shell[1:] + hole[1:]} <= got
 
 
 def _geojson(shape: geom.Shape) -> dict:
