@@ -9,7 +9,7 @@ use super::pairs::{boxes_meet, chain_pairs, edge_pairs, EdgePair, EdgeRef};
 use crate::arrangement::Segment;
 use crate::bits::Bits;
 use crate::grid::{gap_above, Point, MAX_COORD};
-use crate::pair_predicates::pair_cuts_oriented;
+use crate::pair_predicates::{pair_cuts_oriented, Cuts};
 use crate::predicates::line_cross;
 use std::cmp::Ordering;
 
@@ -105,6 +105,17 @@ impl NearRecord for &mut NearPairs {
     }
 }
 
+/// Records the cuts of edge `i` of chain `c` (`cs`) and of edge `j` of chain `d` (`ct`).
+#[inline]
+fn push_cuts(found: &mut Found, (c, i): (usize, usize), (d, j): (usize, usize), (cs, ct): Cuts) {
+    found
+        .cuts
+        .extend(cs.into_iter().flatten().map(|v| EdgeCut::new(c, i, v)));
+    found
+        .cuts
+        .extend(ct.into_iter().flatten().map(|v| EdgeCut::new(d, j, v)));
+}
+
 /// Compares the edges of every pair of chains that may meet (all pairs when
 /// `pass.all`, else pairs with a dirty chain), recording cuts and hot pixels in `found`,
 /// and marking in `marks.nodes` (by index into `pts`) the vertices where two chains
@@ -175,13 +186,8 @@ pub(super) fn compare<R: NearRecord>(
             // Every vertex is a hot pixel ([`vertex_snaps`]): an edge through the cell of
             // an end of the other is cut there, and their crossing is not made.
             let snapped = vertex_snaps((sa, sb), (ta, tb), (x1, x2), cc.tag == dc.tag);
-            if let Some((cs, ct)) = snapped {
-                found
-                    .cuts
-                    .extend(cs.into_iter().flatten().map(|v| EdgeCut::new(c, i, v)));
-                found
-                    .cuts
-                    .extend(ct.into_iter().flatten().map(|v| EdgeCut::new(d, j, v)));
+            if let Some(cuts) = snapped {
+                push_cuts(found, (c, i), (d, j), cuts);
                 // A ring cut at its own vertex now visits it twice.
                 if track && cc.watch && cc.tag == dc.tag {
                     nonsimple.push(cc.tag);
@@ -233,12 +239,7 @@ pub(super) fn compare<R: NearRecord>(
                     found.crossings.push(EdgeCut::new(d, j, x));
                 }
             }
-            found
-                .cuts
-                .extend(cs.into_iter().flatten().map(|v| EdgeCut::new(c, i, v)));
-            found
-                .cuts
-                .extend(ct.into_iter().flatten().map(|v| EdgeCut::new(d, j, v)));
+            push_cuts(found, (c, i), (d, j), (cs, ct));
             if track && cc.watch && cc.tag == dc.tag {
                 nonsimple.push(cc.tag);
             }
