@@ -314,7 +314,10 @@ pub(super) fn agrees_with_full_pass(
         nodes: before.clone(),
         nonsimple: Vec::new(),
     };
-    let hubs = Hubs::find(pts, chains, false);
+    // Without hubs, as the first pass the certificate stands on: near pairs are recorded
+    // only by a pass without hubs, and a pass with them also compares spokes that a
+    // sweep settles at their shared end, whose vertex cells it may snap.
+    let hubs = Hubs::default();
     let pass = Pass {
         pts,
         chains,

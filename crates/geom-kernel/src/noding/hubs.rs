@@ -14,7 +14,7 @@
 //! too: the ring visits the hub twice, which a comparison of that pair reports.
 
 use super::build::{bbox_of, is_junction, Bounds, Chain};
-use crate::grid::Point;
+use crate::grid::{gap_above, Point};
 use crate::predicates::{angle_cmp, cross};
 use std::cmp::Ordering;
 
@@ -221,7 +221,19 @@ impl Hubs {
     /// spokes whose direction lies between the extreme directions of `b`'s corners seen
     /// from the hub (`b` is then within an angle below `π`, and a point of a spoke in
     /// `b` is one in those directions), found by binary search in the angular order.
+    ///
+    /// `b` is first grown by the grid's gap at its largest magnitude: every vertex is a
+    /// hot pixel ([`super::hot_pixels::vertex_snaps`]), and a spoke passing through the
+    /// open cell of a vertex in `b` (half a gap around it) must be compared with it too.
     pub(super) fn spokes_meeting(&self, b: Bounds, below: u32, mut f: impl FnMut(u32)) {
+        let reach = [b.x0, b.y0, b.x1, b.y1].map(|v| v.abs()).into_iter().max().unwrap_or(0);
+        let g = gap_above(reach);
+        let b = Bounds {
+            x0: b.x0 - g,
+            y0: b.y0 - g,
+            x1: b.x1 + g,
+            y1: b.y1 + g,
+        };
         for star in self.stars.iter().take(below as usize) {
             if !star.bbox.meets(&b) {
                 continue;
