@@ -292,13 +292,12 @@ impl Grid {
         }
     }
 
-    /// Whether `(x, y)` comes back from the grid bit for bit (with [`Grid::to_xy`]).
+    /// Whether `(x, y)`, snapped to `p`, comes back from the grid bit for bit (with
+    /// [`Grid::to_xy`]).
     #[inline]
-    pub(crate) fn keeps(&self, x: f64, y: f64) -> bool {
-        self.to_grid(x, y).is_some_and(|p| {
-            let [gx, gy] = self.to_xy(p);
-            gx.to_bits() == x.to_bits() && gy.to_bits() == y.to_bits()
-        })
+    pub(crate) fn keeps(&self, p: Point, x: f64, y: f64) -> bool {
+        let [gx, gy] = self.to_xy(p);
+        gx.to_bits() == x.to_bits() && gy.to_bits() == y.to_bits()
     }
 
     /// The `f64` coordinates of grid point `p`: the nearest `f64` to `p · unit`, exact for

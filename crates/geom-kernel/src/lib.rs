@@ -94,7 +94,10 @@ pub use layout::{MultiPolygon, RingsView};
 pub use pairs_batch::{boolean_pairs, caught, Pair};
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
-use overlay::{max_abs, overlay_grid_many, to_grid, union_all_grid, GridOperand, Originals};
+use overlay::{
+    max_abs, overlay_grid_many, to_grid, to_grid_noting, union_all_grid, GridOperand, Originals,
+    Rounding,
+};
 use std::str::FromStr;
 
 /// The four boolean operations.
@@ -250,15 +253,31 @@ fn grid_for(operands: &[Operand<'_>], options: &Options) -> Result<Grid> {
     }
 }
 
-fn on_grid(operands: &[Operand<'_>], grid: &Grid) -> Result<(Vec<GridOperand>, Vec<Location>)> {
+/// The operands on `grid`, the degenerate rings, and the input vertices the answer gives
+/// back as sent (see `overlay::originals`): none under a caller's grid (`options`), whose
+/// answer is snapped to it by request.
+fn on_grid(
+    operands: &[Operand<'_>],
+    grid: &Grid,
+    options: &Options,
+) -> Result<(Vec<GridOperand>, Vec<Location>, Originals)> {
     let mut degenerate = Vec::new();
     let mut ops = Vec::with_capacity(operands.len());
+    let mut roundings = Vec::new();
     for (k, o) in operands.iter().enumerate() {
-        let (g, d) = to_grid(&o.rings, k, o.fill, grid)?;
+        let (g, d) = if options.grid_size.is_none() {
+            let mut rounding = Rounding::default();
+            let converted = to_grid_noting(&o.rings, k, o.fill, grid, &mut rounding)?;
+            roundings.push(rounding);
+            converted
+        } else {
+            to_grid(&o.rings, k, o.fill, grid)?
+        };
         ops.push(g);
         degenerate.extend(d);
     }
-    Ok((ops, degenerate))
+    let originals = Originals::of(roundings, operands, grid);
+    Ok((ops, degenerate, originals))
 }
 
 /// `op(subject, clip)`.
@@ -317,21 +336,8 @@ pub fn boolean_many(
         }
     }
     let grid = grid_for(&operands, options)?;
-    let (grid_ops, degenerate) = on_grid(&operands, &grid)?;
-    let originals = originals_of(&operands, &grid_ops, &grid, options);
+    let (grid_ops, degenerate, originals) = on_grid(&operands, &grid, options)?;
     overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
-}
-
-/// The input vertices the answer gives back as sent (see `overlay::originals`): none
-/// under a caller's grid, whose answer is snapped to it by request.
-fn originals_of(
-    operands: &[Operand<'_>],
-    grid_ops: &[GridOperand],
-    grid: &Grid,
-    options: &Options,
-) -> Originals {
-    let rounded = options.grid_size.is_none() && grid_ops.iter().any(|o| o.rounded);
-    Originals::of(operands, grid, rounded)
 }
 
 /// Each group's polygons (see [`focus::groups`]) as operands of their own, given to
@@ -425,8 +431,7 @@ fn focused_intersection(
         fill: operands[k].fill,
     });
     let grid = grid_for(&focused, &Options::default())?;
-    let (grid_ops, degenerate) = on_grid(&focused, &grid)?;
-    let originals = originals_of(&focused, &grid_ops, &grid, &Options::default());
+    let (grid_ops, degenerate, originals) = on_grid(&focused, &grid, &Options::default())?;
     let whole = grid_for(operands, &Options::default())?;
     let mut really = Vec::new();
     for here in degenerate {
@@ -501,8 +506,7 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
             .ok_or_else(|| GeomError::Internal("one result expected".into()));
     }
     let grid = grid_for(operands, options)?;
-    let (ops, degenerate) = on_grid(operands, &grid)?;
-    let originals = originals_of(operands, &ops, &grid, options);
+    let (ops, degenerate, originals) = on_grid(operands, &grid, options)?;
     let polys = union_all_grid(ops)?;
     Ok(Output {
         polygons: originals.restore(&polys, &grid)?,

@@ -7,9 +7,11 @@
 //! region, [`pipeline`] runs orientation fixing, the noder, classification, selection
 //! and assembly, and [`output`] brings the grid polygons back to the flat `f64` layout,
 //! valid in `f64`, where [`originals`] gives input vertices the grid rounded back as
-//! sent, checked by [`nearby`]. The grid polygons every step hands on are the kernel's own answer:
+//! sent, checked by [`nearby`] (or, where the answer's edges keep clear of each other,
+//! by [`clearance`] alone). The grid polygons every step hands on are the kernel's own answer:
 //! simple rings in the orientation convention, holes nested in their shells.
 
+mod clearance;
 mod nearby;
 mod normalize;
 mod operand;
@@ -17,6 +19,6 @@ mod originals;
 mod output;
 mod pipeline;
 
-pub(crate) use operand::{max_abs, show, to_grid, GridOperand};
-pub(crate) use originals::Originals;
+pub(crate) use operand::{max_abs, show, to_grid, to_grid_noting, GridOperand};
+pub(crate) use originals::{Originals, Rounding};
 pub(crate) use pipeline::{overlay_grid_many, union_all_grid};

@@ -132,22 +132,22 @@ impl Rings<'_> {
 
 /// Which restored vertices must go back to their grid values (see [`Verdict`]).
 ///
-/// `points` are the answer's grid points, `image` their `f64` values, `restored` the
-/// same with the originals put in at the flat indices `moved`.
+/// `points` are the answer's grid points, `image` their `f64` values, and `originals`
+/// the restored values of the points at the flat indices `moved` (ascending).
 ///
 /// For example (crate-private, so run as the unit test below rather than as a doctest):
 ///
 /// ```text
 /// // a triangle whose third vertex is restored a fraction of a unit: nothing goes back
-/// let back = reverted_points(&[0, 3], &points, &image, &restored, &[2]);
+/// let back = reverted_points(&[0, 3], &points, &image, &[2], &[[4.25, 5.75]]);
 /// assert_eq!(back, Verdict::Back(vec![]));
 /// ```
 pub(crate) fn reverted_points(
     ring_offsets: &[i64],
     points: &[Point],
     image: &[[f64; 2]],
-    restored: &[[f64; 2]],
     moved: &[usize],
+    originals: &[[f64; 2]],
 ) -> Verdict {
     let rings = Rings { ring_offsets };
     let Some(pairs) = near_pairs(&rings, points, moved) else {
@@ -157,10 +157,14 @@ pub(crate) fn reverted_points(
     for &i in moved {
         is_moved[i] = true;
     }
+    let restored = |i: usize| match moved.binary_search(&i) {
+        Ok(k) => originals[k],
+        Err(_) => image[i],
+    };
     // One scale for every point a test reads (the pairs' ends, restored or not).
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for &i in pairs.iter().flatten() {
-        for v in restored[i].iter().chain(&image[i]) {
+        for v in restored(i).iter().chain(&image[i]) {
             let a = v.abs();
             if a != 0.0 {
                 lo = lo.min(a);
@@ -172,7 +176,7 @@ pub(crate) fn reverted_points(
         return Verdict::AllBack;
     };
     let current =
-        |i: usize, is_moved: &[bool]| scale.apply(if is_moved[i] { restored[i] } else { image[i] });
+        |i: usize, is_moved: &[bool]| scale.apply(if is_moved[i] { restored(i) } else { image[i] });
     // The moved vertices by grid point: a point goes back at all its occurrences.
     let mut by_point: Vec<(Point, usize)> = moved.iter().map(|&i| (points[i], i)).collect();
     by_point.sort_unstable();
@@ -224,7 +228,10 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Option<Ve
         wide = edges.split_off(k);
     }
     edges.sort_unstable_by_key(|e| e.near.x0);
+    wide.sort_unstable_by_key(|e| e.near.x0);
     let widest = edges.iter().map(width).max().unwrap_or(0);
+    let widest_wide = wide.iter().map(width).max().unwrap_or(0);
+    let (by_left, wide_by_left) = (ByLeft::new(&edges), ByLeft::new(&wide));
     // Most answer edges are far from every moved one: one box test each sends them on.
     let around = |list: &[MovedEdge]| {
         list.iter().map(|e| e.near).reduce(|a, b| GridBox {
@@ -249,8 +256,7 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Option<Ve
             let g = if f + 1 < e { f + 1 } else { s };
             let fb = GridBox::of(points[f], points[g]);
             if all_narrow.is_some_and(|b| b.meets(&fb)) {
-                let from = edges.partition_point(|m| m.near.x0 < fb.x0 - widest);
-                let to = edges.partition_point(|m| m.near.x0 <= fb.x1);
+                let (from, to) = (by_left.before(fb.x0 - widest), by_left.before(fb.x1 + 1));
                 let near = edges.get(from..to).unwrap_or(&[]);
                 budget = budget.checked_sub(near.len())?;
                 for m in near {
@@ -258,8 +264,14 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Option<Ve
                 }
             }
             if all_wide.is_some_and(|b| b.meets(&fb)) {
+                // Every wide edge counts against the budget; only those whose left side
+                // is within reach can meet the edge.
                 budget = budget.checked_sub(wide.len())?;
-                for m in &wide {
+                let (from, to) = (
+                    wide_by_left.before(fb.x0 - widest_wide),
+                    wide_by_left.before(fb.x1 + 1),
+                );
+                for m in wide.get(from..to).unwrap_or(&[]) {
                     note(m, f, &fb);
                 }
             }
@@ -268,6 +280,72 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Option<Ve
     pairs.sort_unstable();
     pairs.dedup();
     Some(pairs)
+}
+
+/// The left sides of moved edges' boxes, sorted, with where each of a few equal buckets
+/// of them starts: a window query of the search is a table look-up and a step or two,
+/// where a binary search would take a dozen for every answer edge.
+struct ByLeft {
+    lefts: Vec<i64>,
+    /// The first left side, where bucket 0 starts.
+    origin: i64,
+    /// Buckets are `2^shift` units wide.
+    shift: u32,
+    /// How many left sides lie in the buckets before each bucket.
+    first: Vec<u32>,
+}
+
+impl ByLeft {
+    /// The index of `edges`, which are sorted by their box's left side.
+    fn new(edges: &[MovedEdge]) -> ByLeft {
+        let lefts: Vec<i64> = edges.iter().map(|e| e.near.x0).collect();
+        let (Some(&origin), Some(&last)) = (lefts.first(), lefts.last()) else {
+            return ByLeft {
+                lefts,
+                origin: 0,
+                shift: 0,
+                first: vec![0],
+            };
+        };
+        let span = last.abs_diff(origin);
+        let buckets = 2 * lefts.len().next_power_of_two() as u64;
+        let mut shift = 0;
+        while span >> shift >= buckets {
+            shift += 1;
+        }
+        let mut first = vec![0u32; (span >> shift) as usize + 2];
+        for &x in &lefts {
+            first[(x.abs_diff(origin) >> shift) as usize + 1] += 1;
+        }
+        for b in 1..first.len() {
+            first[b] += first[b - 1];
+        }
+        ByLeft {
+            lefts,
+            origin,
+            shift,
+            first,
+        }
+    }
+
+    /// How many left sides are below `q`: `partition_point(|x| x < q)`.
+    #[inline]
+    fn before(&self, q: i64) -> usize {
+        let n = self.lefts.len();
+        if n == 0 || q <= self.origin {
+            return 0;
+        }
+        if q > self.lefts[n - 1] {
+            return n;
+        }
+        // Every left side of the buckets before `q`'s is below it; within its bucket
+        // the scan stops at the first that is not, at the latest at the last one.
+        let mut i = self.first[(q.abs_diff(self.origin) >> self.shift) as usize] as usize;
+        while self.lefts[i] < q {
+            i += 1;
+        }
+        i
+    }
 }
 
 /// Whether `p` lies in the closed box of `a` and `b`, on the grid.
@@ -317,6 +395,32 @@ mod tests {
     use super::*;
 
     #[test]
+    fn window_queries_agree_with_a_binary_search() {
+        let mut state = 7u64;
+        for len in [0usize, 1, 2, 5, 33, 200] {
+            let mut edges: Vec<MovedEdge> = (0..len)
+                .map(|k| {
+                    state = state
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    let x =
+                        (state >> 20) as i64 % 1000 - 500 + if k % 7 == 0 { 1 << 50 } else { 0 };
+                    MovedEdge {
+                        start: k,
+                        near: GridBox::of(Point { x, y: 0 }, Point { x: x + 3, y: 1 }),
+                    }
+                })
+                .collect();
+            edges.sort_unstable_by_key(|e| e.near.x0);
+            let index = ByLeft::new(&edges);
+            for q in (-600..600).chain([1 << 50, (1 << 50) + 1, i64::MIN / 4, i64::MAX / 4]) {
+                let want = edges.partition_point(|e| e.near.x0 < q);
+                assert_eq!(index.before(q), want, "{len} edges, {q}");
+            }
+        }
+    }
+
+    #[test]
     fn a_vertex_restored_within_its_cell_changes_nothing() {
         // A triangle on a grid of unit 1 whose third vertex comes back a quarter unit off.
         let points = [
@@ -325,8 +429,7 @@ mod tests {
             Point { x: 4, y: 6 },
         ];
         let image = [[0.0, 0.0], [8.0, 0.0], [4.0, 6.0]];
-        let restored = [[0.0, 0.0], [8.0, 0.0], [4.25, 5.75]];
-        let back = reverted_points(&[0, 3], &points, &image, &restored, &[2]);
+        let back = reverted_points(&[0, 3], &points, &image, &[2], &[[4.25, 5.75]]);
         assert_eq!(back, Verdict::Back(vec![]));
     }
 
@@ -345,10 +448,8 @@ mod tests {
             Point { x: 5, y: 3 },
         ];
         let image: Vec<[f64; 2]> = points.iter().map(|p| [p.x as f64, p.y as f64]).collect();
-        let mut restored = image.clone();
-        restored[4] = [2.0, -0.25];
-        restored[5] = [3.25, 4.0];
-        let back = reverted_points(&[0, 4, 7], &points, &image, &restored, &[4, 5]);
+        let originals = [[2.0, -0.25], [3.25, 4.0]];
+        let back = reverted_points(&[0, 4, 7], &points, &image, &[4, 5], &originals);
         assert_eq!(back, Verdict::Back(vec![Point { x: 2, y: 0 }]));
     }
 }

@@ -41,7 +41,6 @@ pub(super) fn normalize_rings(ops: &mut [GridOperand; 2], tags: &[u32]) -> Resul
                 }],
                 fill: Some(FillRule::NonZero),
                 valid: false,
-                rounded: false,
             };
             let region = overlay_grid(BoolOp::Union, [alone, GridOperand::default()])?;
             let hole = ring.ring != 0;
@@ -134,7 +133,6 @@ pub(super) fn normalize_entangled_polygons(op: &mut GridOperand) -> Result<()> {
                 rings,
                 fill: None,
                 valid: false,
-                rounded: false,
             };
             let region = overlay_grid(BoolOp::Union, [alone, GridOperand::default()])?;
             for rings in region {

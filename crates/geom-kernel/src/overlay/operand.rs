@@ -8,9 +8,10 @@
 //! coordinate that is not finite or too large for the grid is an input error naming its
 //! vertex, never a clamped point.
 
+use super::originals::Rounding;
 use crate::assemble::GridPolygons;
 use crate::error::{ErrorKind, GeomError, Location, Result};
-use crate::grid::{Grid, Point, MAX_COORD};
+use crate::grid::{Grid, Point, Snapped, MAX_COORD};
 use crate::layout::RingsView;
 use crate::FillRule;
 
@@ -31,8 +32,6 @@ pub(crate) struct GridOperand {
     pub fill: Option<FillRule>,
     /// Produced by the kernel: simple rings, fixed orientation, polygon structure.
     pub valid: bool,
-    /// Some input coordinate was not a grid value and was rounded onto the grid.
-    pub rounded: bool,
 }
 
 impl GridOperand {
@@ -54,7 +53,6 @@ impl GridOperand {
             rings,
             fill: None,
             valid: true,
-            rounded: false,
         }
     }
 }
@@ -92,10 +90,42 @@ pub(crate) fn to_grid(
     fill: Option<FillRule>,
     grid: &Grid,
 ) -> Result<(GridOperand, Vec<Location>)> {
+    convert(view, operand, fill, grid, &mut ())
+}
+
+/// [`to_grid`], noting in `rounding` the coordinates the grid rounds as it snaps them
+/// (for [`super::Originals`]: the one pass over the coordinates serves both).
+pub(crate) fn to_grid_noting(
+    view: &RingsView<'_>,
+    operand: usize,
+    fill: Option<FillRule>,
+    grid: &Grid,
+    rounding: &mut Rounding,
+) -> Result<(GridOperand, Vec<Location>)> {
+    convert(view, operand, fill, grid, rounding)
+}
+
+/// What grid conversion tells about each coordinate it snaps: nothing, or a [`Rounding`].
+pub(crate) trait NoteSnaps {
+    /// `(x, y)` snapped to `snapped` on `grid`.
+    fn note(&mut self, x: f64, y: f64, snapped: Snapped, grid: &Grid);
+}
+
+impl NoteSnaps for () {
+    #[inline(always)]
+    fn note(&mut self, _: f64, _: f64, _: Snapped, _: &Grid) {}
+}
+
+fn convert<N: NoteSnaps>(
+    view: &RingsView<'_>,
+    operand: usize,
+    fill: Option<FillRule>,
+    grid: &Grid,
+    notes: &mut N,
+) -> Result<(GridOperand, Vec<Location>)> {
     let mut rings = Vec::new();
     let mut degenerate = Vec::new();
     let mut empty_shell: Option<usize> = None;
-    let mut rounded = 0u64;
     for (polygon, ring, coords) in view.rings(operand)? {
         let here = Location::ring(operand, polygon, ring);
         // One branch-free pass (every coordinate snapped, validity gathered), then the
@@ -107,7 +137,7 @@ pub(crate) fn to_grid(
             .map(|&[x, y]| {
                 let snapped = grid.snap_noting(x, y);
                 ok &= snapped.on_grid;
-                rounded |= snapped.rounded;
+                notes.note(x, y, snapped, grid);
                 snapped.point
             })
             .collect();
@@ -142,7 +172,6 @@ pub(crate) fn to_grid(
             rings,
             fill,
             valid: false,
-            rounded: rounded != 0,
         },
         degenerate,
     ))

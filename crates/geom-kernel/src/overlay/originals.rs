@@ -17,20 +17,47 @@
 //! sends the vertices of a pair whose relation changed back to their grid values. Where
 //! those pairs are too many to find cheaply (long restored edges among many: the spikes
 //! of a star) the exact validator judges the whole restored answer instead, and the grid
-//! answer comes back if it fails.
+//! answer comes back if it fails. Where most vertices were restored (smooth inputs,
+//! every coordinate off the grid) and the answer's edges keep clear of each other by
+//! more than a rounding, [`super::clearance`] shows on the grid alone that no relation
+//! can change, and nothing else is checked.
 //!
-//! Where every coordinate is exact on the grid (the usual case) nothing is kept and
-//! nothing is checked: grid conversion notes the rounding as it snaps
-//! ([`super::GridOperand::rounded`]), and nothing else runs.
+//! Grid conversion notes the rounded vertices as it snaps each coordinate ([`Rounding`]),
+//! in input order; an answer's run of untouched input vertices is that order again (or
+//! its reverse), so each vertex finds its original beside the last one's, and only the
+//! others are looked up (in the rounded vertices sorted by grid point, a stable sort
+//! whose natural runs are the rings' monotone stretches). Where every coordinate is
+//! exact on the grid (the usual case) nothing is kept and nothing is checked.
 
+use super::clearance::clear;
 use super::nearby::{reverted_points, Verdict};
+use super::operand::NoteSnaps;
 use super::output::to_valid_multipolygon;
 use crate::assemble::GridPolygons;
 use crate::error::Result;
-use crate::grid::{Grid, Point};
+use crate::grid::{Grid, Point, Snapped};
 use crate::layout::{MultiPolygon, RingsView};
+use crate::validate::exact::Scale;
 use crate::validate::{validate_with, ValidateOptions};
 use crate::Operand;
+
+/// The exact input vertices near an axis that [`Rounding`] keeps the grid points of;
+/// with more, the coordinates are read again where some were rounded too.
+const FEW_EXACT: usize = 4096;
+
+/// Grid coordinates of at most this magnitude are *small*: only they can have been
+/// rounded. A coordinate of `2^53` units or more has an ulp of at least a unit (the
+/// unit is a power of two), so it is a multiple of the unit, a grid value.
+const SMALL: u64 = 1 << 53;
+
+/// Whether `p` has a small coordinate (see [`SMALL`]): a rounded vertex has one, and an
+/// exact vertex at its grid point shares it.
+#[inline]
+fn near_an_axis(p: Point) -> bool {
+    // `|v| <= SMALL` as one comparison: `v + SMALL` in `0..=2 SMALL`.
+    let small = |v: i64| (v.wrapping_add(SMALL as i64) as u64) <= 2 * SMALL;
+    small(p.x) | small(p.y)
+}
 
 /// A box of grid points, closed.
 #[derive(Debug, Clone, Copy)]
@@ -43,165 +70,279 @@ impl PointBox {
     fn holds(&self, p: Point) -> bool {
         self.min.x <= p.x && p.x <= self.max.x && self.min.y <= p.y && p.y <= self.max.y
     }
+
+    /// The box of `points`, if any.
+    fn around(mut points: impl Iterator<Item = Point>) -> Option<PointBox> {
+        let first = points.next()?;
+        Some(points.fold(
+            PointBox {
+                min: first,
+                max: first,
+            },
+            |b, p| PointBox {
+                min: Point {
+                    x: b.min.x.min(p.x),
+                    y: b.min.y.min(p.y),
+                },
+                max: Point {
+                    x: b.max.x.max(p.x),
+                    y: b.max.y.max(p.y),
+                },
+            },
+        ))
+    }
 }
 
-/// The original point of the input vertices at one grid point.
+/// An input vertex the grid rounded: its grid point and its original point (`NaN` in x
+/// once the grid point is known to have no single original).
 #[derive(Debug, Clone, Copy)]
 struct Original {
     point: Point,
     xy: [f64; 2],
 }
 
-/// The original `f64` points of the input vertices the grid rounded, by grid point.
-#[derive(Debug, Default)]
-pub(crate) struct Originals {
-    /// Sorted by point, one entry a point. A grid point with no single original is left
-    /// out (its grid value stays): two different input points rounded onto it, or one
-    /// did and another input vertex is exactly there.
-    by_point: Vec<Original>,
+impl Original {
+    fn kept(&self) -> bool {
+        !self.xy[0].is_nan()
+    }
 }
 
-impl Originals {
-    /// What the answer of `operands` on `grid` must give back; empty unless `rounded`
-    /// (some coordinate was not a grid value: [`super::GridOperand::rounded`]). Call
-    /// after the operands converted without error, on a fitted (power-of-two) grid: a
-    /// caller's `grid_size` snaps the answer to that grid by request.
-    pub(crate) fn of(operands: &[Operand<'_>], grid: &Grid, rounded: bool) -> Originals {
-        if !rounded {
-            return Originals::default();
+/// What grid conversion notes as it snaps an operand's coordinates: the vertices it
+/// rounded, in input order, and the grid points of the exact ones near an axis (only
+/// those can share a grid point with a rounded one, see [`near_an_axis`]).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Rounding {
+    rounded: Vec<Original>,
+    exact: Vec<Point>,
+    /// More exact vertices near an axis than [`FEW_EXACT`] were seen.
+    many_exact: bool,
+}
+
+impl NoteSnaps for Rounding {
+    /// A coordinate with nothing rounded off (`rounded == 0`, the usual case) is an exact
+    /// vertex; the others are rounded unless they come back bit for bit anyway (as
+    /// [`Grid::keeps`] says; `-0.0` does not: it comes back as `+0.0`).
+    #[inline]
+    fn note(&mut self, x: f64, y: f64, snapped: Snapped, grid: &Grid) {
+        // One test for the usual vertex, exact and off both axes.
+        if snapped.rounded == 0 && !near_an_axis(snapped.point) {
+            return;
         }
-        let mut rounded_points = Vec::new();
-        // Most coordinates had nothing rounded off (`rounded == 0`): only the others are
-        // read again, exactly.
-        for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
-            let snapped = grid.snap_noting(x, y);
-            if snapped.rounded != 0 && snapped.on_grid && !grid.keeps(x, y) {
-                rounded_points.push(Original {
+        if snapped.rounded != 0 {
+            if snapped.on_grid && !grid.keeps(snapped.point, x, y) {
+                self.rounded.push(Original {
                     point: snapped.point,
                     xy: [x, y],
                 });
             }
+        } else if self.exact.len() < FEW_EXACT {
+            self.exact.push(snapped.point);
+        } else {
+            self.many_exact = true;
         }
-        let bits = |o: &Original| (o.point, o.xy[0].to_bits(), o.xy[1].to_bits());
-        rounded_points.sort_unstable_by_key(bits);
-        rounded_points.dedup_by_key(|o| bits(o));
-        let mut by_point = Vec::with_capacity(rounded_points.len());
-        for run in rounded_points.chunk_by(|p, q| p.point == q.point) {
-            if run.len() == 1 {
-                by_point.push(run[0]);
+    }
+}
+
+/// The original `f64` points of the input vertices the grid rounded.
+#[derive(Debug, Default)]
+pub(crate) struct Originals {
+    /// The rounded input vertices in input order (operand by operand), so that an
+    /// answer's run of untouched input vertices finds each next one beside the last.
+    in_order: Vec<Original>,
+    /// `(point, index in in_order)`, sorted by point: the lookup for the rest.
+    by_point: Vec<(Point, u32)>,
+    /// The box of the rounded vertices' grid points.
+    around: Option<PointBox>,
+}
+
+impl Originals {
+    /// What the answer of `operands` on `grid` must give back, from what grid conversion
+    /// noted about them (`roundings`, one per operand). Call after the operands converted
+    /// without error, on a fitted (power-of-two) grid: a caller's `grid_size` snaps the
+    /// answer to that grid by request.
+    ///
+    /// A grid point with no single original keeps its grid value: two different input
+    /// points rounded onto it, or one did and an exact input vertex is there.
+    pub(crate) fn of(roundings: Vec<Rounding>, operands: &[Operand<'_>], grid: &Grid) -> Originals {
+        let many_exact = roundings.iter().any(|r| r.many_exact);
+        let mut exact = Vec::new();
+        let mut in_order = Vec::new();
+        for r in roundings {
+            exact.extend(r.exact);
+            if in_order.is_empty() {
+                in_order = r.rounded;
+            } else {
+                in_order.extend(r.rounded);
             }
         }
-        // An exact input vertex at a kept point makes it ambiguous: the grid value is that
-        // vertex's own. Few points are kept, and most vertices are outside their box.
-        let mut originals = Originals { by_point };
-        let Some(around) = originals.around() else {
+        if in_order.is_empty() {
+            return Originals::default();
+        }
+        let mut by_point: Vec<(Point, u32)> = in_order
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (o.point, i as u32))
+            .collect();
+        // A stable sort merges natural runs: a ring's vertices come in long runs monotone
+        // in the sweep order, so this is a few merges rather than a full sort.
+        by_point.sort_by_key(|&(p, _)| p);
+        let mut originals = Originals {
+            around: PointBox::around(by_point.iter().map(|&(p, _)| p)),
+            in_order,
+            by_point,
+        };
+        let mut from = 0;
+        while from < originals.by_point.len() {
+            let p = originals.by_point[from].0;
+            let to = from + originals.by_point[from..].partition_point(|&(q, _)| q == p);
+            let first = originals.in_order[originals.by_point[from].1 as usize].xy;
+            let bits = |xy: [f64; 2]| (xy[0].to_bits(), xy[1].to_bits());
+            let single = originals.by_point[from..to]
+                .iter()
+                .all(|&(_, i)| bits(originals.in_order[i as usize].xy) == bits(first));
+            if !single {
+                originals.drop_point(from, to);
+            }
+            from = to;
+        }
+        // An exact input vertex at a rounded one's grid point makes it ambiguous: the
+        // grid value is that vertex's own.
+        let Some(around) = originals.around else {
             return originals;
         };
-        let mut kept = vec![true; originals.by_point.len()];
-        for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
-            // A quotient that underflowed to zero reads as exact here: its point then
-            // keeps its grid value, as it would without this step.
-            let snapped = grid.snap_noting(x, y);
-            if snapped.rounded == 0 && around.holds(snapped.point) {
-                if let Ok(k) = originals.find(snapped.point) {
-                    kept[k] = false;
+        let mut drop_exact = |p: Point| {
+            if around.holds(p) {
+                let from = originals.by_point.partition_point(|&(q, _)| q < p);
+                let to = from + originals.by_point[from..].partition_point(|&(q, _)| q == p);
+                originals.drop_point(from, to);
+            }
+        };
+        if many_exact {
+            for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
+                // A quotient that underflowed to zero reads as exact here: its point then
+                // keeps its grid value, as it would without this step.
+                let snapped = grid.snap_noting(x, y);
+                if snapped.rounded == 0 {
+                    drop_exact(snapped.point);
                 }
             }
+        } else {
+            exact.into_iter().for_each(drop_exact);
         }
-        let mut k = 0;
-        originals.by_point.retain(|_| {
-            k += 1;
-            kept[k - 1]
-        });
         originals
     }
 
-    /// The box of the kept points, if any.
-    fn around(&self) -> Option<PointBox> {
-        let first = self.by_point.first()?.point;
-        Some(self.by_point.iter().fold(
-            PointBox {
-                min: first,
-                max: first,
-            },
-            |b, o| PointBox {
-                min: Point {
-                    x: b.min.x.min(o.point.x),
-                    y: b.min.y.min(o.point.y),
-                },
-                max: Point {
-                    x: b.max.x.max(o.point.x),
-                    y: b.max.y.max(o.point.y),
-                },
-            },
-        ))
+    /// Marks the vertices `by_point[from..to]` as without a single original.
+    fn drop_point(&mut self, from: usize, to: usize) {
+        for &(_, i) in &self.by_point[from..to] {
+            self.in_order[i as usize].xy[0] = f64::NAN;
+        }
     }
 
-    /// Where the entry for `p` is (or would be).
-    fn find(&self, p: Point) -> std::result::Result<usize, usize> {
-        self.by_point.binary_search_by(|o| o.point.cmp(&p))
+    /// The index in `in_order` of a rounded vertex at `p`: tried beside `near` first (the
+    /// answer's last vertex was there), then looked up.
+    #[inline]
+    fn find(&self, p: Point, near: usize) -> Option<usize> {
+        if !near_an_axis(p) {
+            return None;
+        }
+        let at = |k: usize| self.in_order.get(k).is_some_and(|o| o.point == p);
+        if at(near.wrapping_add(1)) {
+            return Some(near + 1);
+        }
+        if at(near.wrapping_sub(1)) {
+            return Some(near - 1);
+        }
+        if at(near) {
+            return Some(near);
+        }
+        if !self.around?.holds(p) {
+            return None;
+        }
+        let k = self.by_point.partition_point(|&(q, _)| q < p);
+        let &(q, i) = self.by_point.get(k)?;
+        (q == p).then_some(i as usize)
     }
 
     /// The original point of the input vertex at `p`, if one is kept.
+    #[cfg(test)]
     fn get(&self, p: Point) -> Option<[f64; 2]> {
-        Some(self.by_point[self.find(p).ok()?].xy)
+        let o = self.in_order[self.find(p, usize::MAX)?];
+        o.kept().then_some(o.xy)
     }
 
     /// The answer `polys` on `grid` in `f64`, with the input vertices' original points
     /// wherever that keeps every relation of the grid answer (see the module's text).
     pub(crate) fn restore(&self, polys: &GridPolygons, grid: &Grid) -> Result<MultiPolygon> {
-        let image = to_valid_multipolygon(polys, grid)?;
+        let mut image = to_valid_multipolygon(polys, grid)?;
         // On a grid that is not a power of two the image was re-noded: its points are
         // not the grid answer's, and there is nothing to restore.
-        if self.by_point.is_empty() || !grid.is_exact(u64::MAX) {
+        if self.in_order.is_empty() || !grid.is_exact(u64::MAX) {
             return Ok(image);
         }
-        let Some(around) = self.around() else {
-            return Ok(image);
-        };
         let points: Vec<Point> = polys.iter().flatten().flatten().copied().collect();
         if points.len() != image.coords.len() {
             return Ok(image);
         }
         let mut moved = Vec::new();
         let mut originals = Vec::new();
+        // The smallest nonzero magnitude of an original (for the exact predicates' scale).
+        let mut smallest = f64::INFINITY;
+        let mut near = usize::MAX;
         for (i, &p) in points.iter().enumerate() {
-            if around.holds(p) {
-                if let Some(xy) = self.get(p) {
+            if let Some(k) = self.find(p, near) {
+                near = k;
+                let o = &self.in_order[k];
+                if o.kept() {
                     moved.push(i);
-                    originals.push(xy);
+                    originals.push(o.xy);
+                    for v in o.xy.map(f64::abs) {
+                        if v != 0.0 {
+                            smallest = smallest.min(v);
+                        }
+                    }
                 }
             }
         }
         if moved.is_empty() {
             return Ok(image);
         }
-        let mut restored = image.coords.clone();
-        for (&i, &xy) in moved.iter().zip(&originals) {
-            restored[i] = xy;
+        // Most vertices restored (a smooth input, every coordinate off the grid): where the
+        // answer's edges keep clear of each other no sign of the local check can change
+        // (see `super::clearance`), and the points the check would scale are within the
+        // exact predicates' span, the check would send nothing back.
+        let (ux, uy) = grid.units();
+        let span = Scale::fit(smallest.min(ux).min(uy), ux.max(uy) * 2f64.powi(61));
+        if 4 * moved.len() >= points.len() && span.is_some() && clear(&image.ring_offsets, &points)
+        {
+            for (&i, &xy) in moved.iter().zip(&originals) {
+                image.coords[i] = xy;
+            }
+            return Ok(image);
         }
         match reverted_points(
             &image.ring_offsets,
             &points,
             &image.coords,
-            &restored,
             &moved,
+            &originals,
         ) {
             Verdict::Back(back) => {
-                for i in moved {
-                    if back.binary_search(&points[i]).is_ok() {
-                        restored[i] = image.coords[i];
+                for (&i, &xy) in moved.iter().zip(&originals) {
+                    if back.binary_search(&points[i]).is_err() {
+                        image.coords[i] = xy;
                     }
                 }
+                Ok(image)
             }
-            Verdict::AllBack => return Ok(image),
+            Verdict::AllBack => Ok(image),
             Verdict::Crowded => {
                 // The exact validator on the whole answer, in `O(n log n)` whatever its
                 // edges: the restored answer if it passes, else the grid answer.
-                let restored = MultiPolygon {
-                    coords: restored,
-                    ..image.clone()
-                };
+                let mut restored = image.clone();
+                for (&i, &xy) in moved.iter().zip(&originals) {
+                    restored.coords[i] = xy;
+                }
                 let options = ValidateOptions {
                     rfc7946: true,
                     ..ValidateOptions::default()
@@ -212,13 +353,9 @@ impl Originals {
                     polygon_offsets: &restored.polygon_offsets,
                 };
                 let valid = validate_with(&view, &options).is_ok_and(|r| r.problems.is_empty());
-                return Ok(if valid { restored } else { image });
+                Ok(if valid { restored } else { image })
             }
         }
-        Ok(MultiPolygon {
-            coords: restored,
-            ..image
-        })
     }
 }
 
@@ -241,6 +378,33 @@ mod tests {
             ring_offsets: &m.ring_offsets,
             polygon_offsets: &m.polygon_offsets,
         }
+    }
+
+    /// The originals kept for `ops` on `grid`, noted as grid conversion does.
+    fn originals_of(ops: &[Operand<'_>], grid: &Grid) -> Originals {
+        let roundings = ops
+            .iter()
+            .enumerate()
+            .map(|(k, o)| {
+                let mut rounding = Rounding::default();
+                super::super::to_grid_noting(&o.rings, k, o.fill, grid, &mut rounding).unwrap();
+                rounding
+            })
+            .collect();
+        Originals::of(roundings, ops, grid)
+    }
+
+    /// How many grid points have an original kept.
+    fn kept_points(originals: &Originals) -> usize {
+        let mut points: Vec<Point> = originals
+            .in_order
+            .iter()
+            .filter(|o| o.kept())
+            .map(|o| o.point)
+            .collect();
+        points.sort_unstable();
+        points.dedup();
+        points.len()
     }
 
     const EMPTY: Operand<'static> = Operand {
@@ -290,11 +454,10 @@ mod tests {
         let grid = Grid::fitted(180.0, 89.9);
         let ops = [operand(&a, &[0, 3], &[0, 1])];
         // 0.7 is a multiple of the x unit 2^-52; the other two points are not.
-        assert_eq!(Originals::of(&ops, &grid, true).by_point.len(), 2);
-        assert!(Originals::of(&ops, &grid, false).by_point.is_empty());
+        assert_eq!(kept_points(&originals_of(&ops, &grid)), 2);
         let exact = [[0.5, 0.25], [180.0, 0.0], [1.0, 89.0]];
         let ops = [operand(&exact, &[0, 3], &[0, 1])];
-        assert!(Originals::of(&ops, &grid, true).by_point.is_empty());
+        assert!(originals_of(&ops, &grid).in_order.is_empty());
     }
 
     /// A point near `(0.1, 0.05)` just left of the line from the origin to `(179, 89)`
@@ -374,7 +537,7 @@ mod tests {
             [-171.0, -1.0],
         ];
         let ops = [operand(&coords, &[0, 3, 6, 9], &[0, 1, 2, 3])];
-        let originals = Originals::of(&ops, &grid, true);
+        let originals = originals_of(&ops, &grid);
         assert_eq!(originals.get(grid.to_grid(p[0], p[1]).unwrap()), None);
         // -0.0 goes back as +0.0 from the grid: it is kept, unless an exact vertex is
         // at its grid point ((-170, 0) is not; (0.2, -0.0) is its own).
@@ -383,7 +546,7 @@ mod tests {
             Some([0.2, -0.0])
         );
         assert_eq!(
-            originals.by_point.len(),
+            kept_points(&originals),
             1,
             "only the rounded points are kept"
         );
