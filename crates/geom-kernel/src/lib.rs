@@ -266,7 +266,7 @@ fn on_grid(
     let mut roundings = Vec::new();
     for (k, o) in operands.iter().enumerate() {
         let (g, d) = if options.grid_size.is_none() {
-            let mut rounding = Rounding::default();
+            let mut rounding = Rounding::for_coordinates(o.rings.coords.len());
             let converted = to_grid_noting(&o.rings, k, o.fill, grid, &mut rounding)?;
             roundings.push(rounding);
             converted

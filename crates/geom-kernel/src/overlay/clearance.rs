@@ -30,6 +30,7 @@
 //! near pair that is not a pair of neighbours, a turn that is not clear, a short edge, or
 //! a search past its budget, and [`clear`] says no: the local check then runs.
 
+use super::nearby::GridBox;
 use crate::grid::Point;
 
 /// Boxes whose gap along both axes is at most this many units are near (the local check
@@ -42,34 +43,6 @@ const SHORT: i64 = 2 * NEAR;
 
 /// Box tests of the chain-pair bisection per answer point, before it gives up.
 const BUDGET: usize = 16;
-
-/// A box of grid points, closed.
-#[derive(Debug, Clone, Copy)]
-struct GridBox {
-    x0: i64,
-    y0: i64,
-    x1: i64,
-    y1: i64,
-}
-
-impl GridBox {
-    fn of(p: Point, q: Point) -> GridBox {
-        GridBox {
-            x0: p.x.min(q.x),
-            y0: p.y.min(q.y),
-            x1: p.x.max(q.x),
-            y1: p.y.max(q.y),
-        }
-    }
-
-    /// Whether the gap between the boxes is at most [`NEAR`] along both axes.
-    fn near(&self, o: &GridBox) -> bool {
-        self.x0 - NEAR <= o.x1
-            && o.x0 - NEAR <= self.x1
-            && self.y0 - NEAR <= o.y1
-            && o.y0 - NEAR <= self.y1
-    }
-}
 
 /// One ring of the answer: the flat indices `start..end` of its points.
 #[derive(Debug, Clone, Copy)]
@@ -110,6 +83,11 @@ impl Chain {
             bounds: GridBox::of(ring.point(points, from), ring.point(points, to)),
         }
     }
+}
+
+/// Whether the gap between the boxes is at most [`NEAR`] along both axes.
+fn near(b: &GridBox, o: &GridBox) -> bool {
+    b.grown(NEAR).meets(o)
 }
 
 /// Whether the turn `a → b → c` keeps its sign however each point moves by at most
@@ -180,7 +158,7 @@ pub(crate) fn clear(ring_offsets: &[i64], points: &[Point]) -> bool {
             .iter()
             .take_while(|d| d.bounds.x0 - NEAR <= c.bounds.x1)
         {
-            if c.bounds.near(&d.bounds) {
+            if near(&c.bounds, &d.bounds) {
                 stack.push((*c, *d));
                 if !apart_but_neighbours(points, &mut stack, &mut budget) {
                     return false;
@@ -203,7 +181,7 @@ fn apart_but_neighbours(
             return false;
         };
         *budget = left;
-        if !c.bounds.near(&d.bounds) {
+        if !near(&c.bounds, &d.bounds) {
             continue;
         }
         let (c_edges, d_edges) = (c.to - c.from, d.to - d.from);

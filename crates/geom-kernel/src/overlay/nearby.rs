@@ -57,15 +57,15 @@ const WIDE: usize = 32;
 
 /// An edge's box on the grid.
 #[derive(Debug, Clone, Copy)]
-struct GridBox {
-    x0: i64,
-    y0: i64,
-    x1: i64,
-    y1: i64,
+pub(super) struct GridBox {
+    pub x0: i64,
+    pub y0: i64,
+    pub x1: i64,
+    pub y1: i64,
 }
 
 impl GridBox {
-    fn of(p: Point, q: Point) -> GridBox {
+    pub(super) fn of(p: Point, q: Point) -> GridBox {
         GridBox {
             x0: p.x.min(q.x),
             y0: p.y.min(q.y),
@@ -75,7 +75,7 @@ impl GridBox {
     }
 
     /// Grown by `d` on every side.
-    fn grown(self, d: i64) -> GridBox {
+    pub(super) fn grown(self, d: i64) -> GridBox {
         GridBox {
             x0: self.x0 - d,
             y0: self.y0 - d,
@@ -84,7 +84,7 @@ impl GridBox {
         }
     }
 
-    fn meets(&self, o: &GridBox) -> bool {
+    pub(super) fn meets(&self, o: &GridBox) -> bool {
         self.x0 <= o.x1 && o.x0 <= self.x1 && self.y0 <= o.y1 && o.y0 <= self.y1
     }
 }

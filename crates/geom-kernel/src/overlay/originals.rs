@@ -112,10 +112,23 @@ impl Original {
 /// those can share a grid point with a rounded one, see [`near_an_axis`]).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Rounding {
+    /// How many coordinates the operand has: the room the first rounded one reserves
+    /// (where one is, most often are; growing by doubling would copy them again).
+    coordinates: usize,
     rounded: Vec<Original>,
     exact: Vec<Point>,
     /// More exact vertices near an axis than [`FEW_EXACT`] were seen.
     many_exact: bool,
+}
+
+impl Rounding {
+    /// What grid conversion notes about an operand of `coordinates` coordinates.
+    pub(crate) fn for_coordinates(coordinates: usize) -> Rounding {
+        Rounding {
+            coordinates,
+            ..Rounding::default()
+        }
+    }
 }
 
 impl NoteSnaps for Rounding {
@@ -130,6 +143,9 @@ impl NoteSnaps for Rounding {
         }
         if snapped.rounded != 0 {
             if snapped.on_grid && !grid.keeps(snapped.point, x, y) {
+                if self.rounded.capacity() == 0 {
+                    self.rounded.reserve_exact(self.coordinates);
+                }
                 self.rounded.push(Original {
                     point: snapped.point,
                     xy: [x, y],
@@ -307,10 +323,10 @@ impl Originals {
         if moved.is_empty() {
             return Ok(image);
         }
-        // Most vertices restored (a smooth input, every coordinate off the grid): where the
-        // answer's edges keep clear of each other no sign of the local check can change
-        // (see `super::clearance`), and the points the check would scale are within the
-        // exact predicates' span, the check would send nothing back.
+        // Most vertices restored (most coordinates finer than the unit, as lon/lat data
+        // beside 180): where the answer's edges keep clear of each other no sign of the
+        // local check can change (see `super::clearance`), and with the points the check
+        // would scale within the exact predicates' span it would send nothing back.
         let (ux, uy) = grid.units();
         let span = Scale::fit(smallest.min(ux).min(uy), ux.max(uy) * 2f64.powi(61));
         if 4 * moved.len() >= points.len() && span.is_some() && clear(&image.ring_offsets, &points)
@@ -386,7 +402,7 @@ mod tests {
             .iter()
             .enumerate()
             .map(|(k, o)| {
-                let mut rounding = Rounding::default();
+                let mut rounding = Rounding::for_coordinates(o.rings.coords.len());
                 super::super::to_grid_noting(&o.rings, k, o.fill, grid, &mut rounding).unwrap();
                 rounding
             })
