@@ -16,8 +16,8 @@
 use super::build::{points_of, Chain};
 use super::contacts::{compare, Found, Marks, NoRecord, Pass};
 use super::cut::CutEdge;
-use super::hubs::Hubs;
 use super::hot_pixels::vertex_snaps;
+use super::hubs::Hubs;
 use super::near::{far_beside, NearPairs};
 use super::pairs::{boxes_meet, EdgePair, EdgeRef};
 use crate::arrangement::Segment;

@@ -3,8 +3,8 @@
 //! the vertices where two chains touch.
 
 use super::build::{is_junction, Chain};
-use super::hubs::Hubs;
 use super::hot_pixels::vertex_snaps;
+use super::hubs::Hubs;
 use super::near::{far_beside, many_cuts, NearPairs};
 use super::pairs::{boxes_meet, chain_pairs, edge_pairs, EdgePair, EdgeRef};
 use crate::arrangement::Segment;

@@ -226,7 +226,11 @@ impl Hubs {
     /// hot pixel ([`super::hot_pixels::vertex_snaps`]), and a spoke passing through the
     /// open cell of a vertex in `b` (half a gap around it) must be compared with it too.
     pub(super) fn spokes_meeting(&self, b: Bounds, below: u32, mut f: impl FnMut(u32)) {
-        let reach = [b.x0, b.y0, b.x1, b.y1].map(|v| v.abs()).into_iter().max().unwrap_or(0);
+        let reach = [b.x0, b.y0, b.x1, b.y1]
+            .map(|v| v.abs())
+            .into_iter()
+            .max()
+            .unwrap_or(0);
         let g = gap_above(reach);
         let b = Bounds {
             x0: b.x0 - g,

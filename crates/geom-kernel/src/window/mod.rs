@@ -158,8 +158,7 @@ pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Op
     };
     let options = crate::Options::default();
     let grid = crate::grid_for(&focused, &options)?;
-    let (grid_ops, degenerate) = crate::on_grid(&focused, &grid)?;
-    let originals = crate::originals_of(&focused, &grid_ops, &grid, &options);
+    let (grid_ops, degenerate, originals) = crate::on_grid(&focused, &grid, &options)?;
     // Degenerate rings: the small operand's, and the large one's wholly inside D (a ring
     // the cut leaves without area is not dropped: its outside part comes back).
     let wholly_inside = |polygon: usize, ring: usize| {
