@@ -21,18 +21,23 @@ fn ring(v: &[(i64, i64)]) -> Vec<Point> {
     v.iter().map(|&(x, y)| p(x, y)).collect()
 }
 
-fn node(rings: &[(Vec<Point>, usize)], track: bool) -> NodedPieces {
-    let inputs: Vec<RingInput<'_>> = rings
+/// `rings` (each with its operand) as the noder's inputs, ring `t` tagged `t` and
+/// watched where `watch(t)`.
+fn inputs_of(rings: &[(Vec<Point>, usize)], watch: impl Fn(usize) -> bool) -> Vec<RingInput<'_>> {
+    rings
         .iter()
         .enumerate()
         .map(|(t, (pts, op))| RingInput {
             pts,
             operand: *op,
             tag: t as u32,
-            watch: true,
+            watch: watch(t),
         })
-        .collect();
-    node_rings(&inputs, track).unwrap()
+        .collect()
+}
+
+fn node(rings: &[(Vec<Point>, usize)], track: bool) -> NodedPieces {
+    node_rings(&inputs_of(rings, |_| true), track).unwrap()
 }
 
 /// Pieces meet only at their ends: no vertex of one lies on another except at both

@@ -7,7 +7,6 @@ use crate::noding::contacts::{compare, Found, Marks, NoRecord, Pass};
 use crate::noding::hubs::{Hubs, HUB_MIN};
 use crate::noding::pairs::chain_pairs;
 use crate::noding::tests::{as_a_later_pass, assert_noded, node};
-use crate::noding::RingInput;
 use std::collections::HashMap;
 
 fn p(x: i64, y: i64) -> Point {
@@ -131,16 +130,7 @@ fn chains_of(
     later: bool,
     next: &mut impl FnMut(i64) -> i64,
 ) -> (Vec<Point>, Vec<Chain>) {
-    let inputs: Vec<RingInput<'_>> = rings
-        .iter()
-        .enumerate()
-        .map(|(t, (pts, op))| RingInput {
-            pts,
-            operand: *op,
-            tag: t as u32,
-            watch: t % 3 != 1,
-        })
-        .collect();
+    let inputs = super::inputs_of(rings, |t| t % 3 != 1);
     let (mut pts, mut chains) = (Vec::new(), Vec::new());
     build_chains(&inputs, &mut pts, &mut chains);
     if later {
