@@ -47,6 +47,8 @@ ROUTES = frozenset(
         "/v1/boolean",
         "/v1/union_all",
         "/v1/batch",
+        "/v1/scene/boolean",
+        "/v1/scene/merge",
         "/healthz",
         "/readyz",
         "/metrics",

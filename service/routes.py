@@ -140,9 +140,12 @@ def _respond(reply: Reply, route: str, metrics: Metrics) -> Response:
     return GeoJSONResponse(reply.body, status_code=reply.status)
 
 
-def _operation(
+def run_operation(
     request: Request, body: bytes, function: Callable[[bytes, int], Reply], route: str
 ) -> Response:
+    """Run ``function(body, max_vertices)`` in a kernel worker and answer with its Reply,
+    a failure of the call itself (timeout, busy, a kernel fault) as its error, counted in
+    the metrics under ``route``."""
     settings, pool, metrics = _state(request)
     try:
         reply: Reply = _call(
@@ -167,7 +170,7 @@ def boolean(request: Request, body: Body) -> Response:
     ``vertices`` and ``grid_unit``, plus ``warnings`` and ``degenerate_rings``
     when input rings bounded nothing and were dropped.
     """
-    return _operation(request, body, operations.boolean, "/v1/boolean")
+    return run_operation(request, body, operations.boolean, "/v1/boolean")
 
 
 @router.post(
@@ -182,7 +185,7 @@ def union_all(request: Request, body: Body) -> Response:
 
     Errors locate the operand by its position: ``["body", "shapes", 2, ...]``.
     """
-    return _operation(request, body, operations.union_all, "/v1/union_all")
+    return run_operation(request, body, operations.union_all, "/v1/union_all")
 
 
 @router.post(

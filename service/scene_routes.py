@@ -32,10 +32,16 @@ from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometry
 from geom.io import dumps
 from geom.plane import DEFAULT_RTOL
 from geom.scene import Scene
-from service.errors import ServiceError, detail_body, geometry_detail, item, validation_detail
+from service.errors import (
+    ServiceError,
+    detail_body,
+    geometry_detail,
+    item,
+    kernel_fault,
+    validation_detail,
+)
 from service.operations import Reply
-from service.pool import KernelTimeout, PoolBusy, PoolClosed
-from service.routes import ERRORS, GEOJSON, Body, GeoJSONResponse, request_body
+from service.routes import ERRORS, GEOJSON, Body, GeoJSONResponse, request_body, run_operation
 from service.schemas import Operation, SceneOperand, SceneResponse
 
 __all__ = [
@@ -152,18 +158,14 @@ def _answer(result: Scene, stats: Any) -> Reply:
     return Reply(200, dumps(body), result_vertices=vertices)
 
 
-def _kernel_reply(error: KernelError) -> Reply:
-    message = f"internal error in the geometry kernel (a bug in geom): {error}"
-    return Reply(500, detail_body([item([], message, "kernel_error")]), "kernel_error")
-
-
 def _guarded(work: Any) -> Reply:
     try:
-        return work()  # type: ignore[no-any-return]
+        try:
+            return work()  # type: ignore[no-any-return]
+        except KernelError as error:
+            raise kernel_fault(error) from None
     except ServiceError as error:
         return Reply(error.status, detail_body(error.detail), error.kind)
-    except KernelError as error:
-        return _kernel_reply(error)
 
 
 def _parse(model: type[Model], body: bytes) -> Model:
@@ -204,24 +206,6 @@ def scene_merge(body: bytes, max_vertices: int) -> Reply:
     return _guarded(work)
 
 
-def _run(request: Request, body: bytes, work: Any) -> Response:
-    state = request.app.state
-    limit = state.settings.timeout_seconds
-    try:
-        reply: Reply = state.pool.call(work, (body, state.settings.max_vertices), limit)
-    except KernelTimeout:
-        message = f"the operation did not finish within the time limit of {limit:g} s"
-        reply = Reply(504, detail_body([item([], message, "timeout")]), "timeout")
-    except (PoolBusy, PoolClosed):
-        message = "every kernel process is busy, or the service is shutting down; retry later"
-        reply = Reply(503, detail_body([item([], message, "unavailable")]), "unavailable")
-    except KernelError as error:
-        reply = _kernel_reply(error)
-    if reply.error is not None:
-        return Response(reply.body, status_code=reply.status, media_type="application/json")
-    return GeoJSONResponse(reply.body, status_code=reply.status)
-
-
 @router.post(
     "/v1/scene/boolean",
     response_class=GeoJSONResponse,
@@ -231,7 +215,7 @@ def _run(request: Request, body: bytes, work: Any) -> Response:
 )
 def boolean(request: Request, body: Body) -> Response:
     """``op`` of the scenes ``a`` and ``b`` on each plane they share (a FeatureCollection)."""
-    return _run(request, body, scene_boolean)
+    return run_operation(request, body, scene_boolean, "/v1/scene/boolean")
 
 
 @router.post(
@@ -243,4 +227,4 @@ def boolean(request: Request, body: Body) -> Response:
 )
 def merge(request: Request, body: Body) -> Response:
     """The union of the faces of each plane of ``scene`` (a FeatureCollection)."""
-    return _run(request, body, scene_merge)
+    return run_operation(request, body, scene_merge, "/v1/scene/merge")

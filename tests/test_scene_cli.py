@@ -166,3 +166,39 @@ def test_http_errors(client: TestClient) -> None:
         response = small.post("/v1/scene/merge", json={"scene": [square(0, 0)] * 3})
     assert response.status_code == 413
     assert response.json()["detail"][0]["type"] == "too_many_vertices"
+
+
+@pytest.mark.parametrize(
+    ("failure", "status", "kind"),
+    [("timeout", 504, "timeout"), ("busy", 503, "overloaded"), ("fault", 500, "kernel_error")],
+)
+def test_http_failures_of_the_call_read_as_the_boolean_routes(
+    monkeypatch: pytest.MonkeyPatch, failure: str, status: int, kind: str
+) -> None:
+    from geom.errors import KernelError
+    from service.pool import KernelTimeout, PoolBusy
+
+    raised = {
+        "timeout": KernelTimeout("stopped"),
+        "busy": PoolBusy("no kernel process became free in time"),
+        "fault": KernelError("broken invariant"),
+    }[failure]
+    with TestClient(create_app(Settings(kernel_processes=0))) as fresh:
+
+        def fails(*args: Any) -> Any:
+            raise raised
+
+        monkeypatch.setattr(fresh.app.state.pool, "call", fails)  # type: ignore[attr-defined]
+        wall = models.wall_with_window(4, 3, (1, 1, 2, 2))
+        scene = {"scene": {"type": "FeatureCollection", "features": wall}}
+        answers = [
+            fresh.post("/v1/scene/merge", json=scene),
+            fresh.post("/v1/boolean", json={"op": "union", "a": square(0, 0), "b": square(0, 0)}),
+        ]
+        for response in answers:
+            assert response.status_code == status, response.text
+            (entry,) = response.json()["detail"]
+            assert entry["type"] == kind
+        assert answers[0].json() == answers[1].json()
+        metrics = fresh.get("/metrics").text
+        assert f'route="/v1/scene/merge",type="{kind}"' in metrics
