@@ -270,13 +270,9 @@ def boolean_each_outcome(
 def _read_each(obj: Any, fill: str | None, operand: str) -> _Elements:
     """Like :func:`_elements`, but an element that does not read is its error, in place
     (a single shape that does not read is every element's)."""
-    if isinstance(obj, np.ndarray) and obj.ndim == 0:
-        obj = obj.item()
-    single = not isinstance(obj, list | tuple | np.ndarray)
-    if isinstance(obj, np.ndarray) and obj.ndim != 1:
-        raise ValueError(f"{operand} must be one-dimensional; got an array of shape {obj.shape}")
+    items, single = _items(obj, operand)
     shapes: list[Any] = []
-    for item in [obj] if single else obj:
+    for item in items:
         try:
             shapes.append(as_shape(item, fill, operand))
         except GeomError as error:
@@ -323,16 +319,25 @@ class _Elements:
     single: bool
 
 
-def _elements(obj: Any, fill: str | None, operand: str) -> _Elements:
-    """A list, tuple or 1-D array as its shapes; anything else as one shape."""
+def _items(obj: Any, operand: str) -> tuple[list[Any], bool]:
+    """The elements of a list, tuple or 1-D array, or ``[obj]`` for anything else; and
+    whether ``obj`` was that single shape."""
     if isinstance(obj, np.ndarray) and obj.ndim == 0:
         obj = obj.item()
     if not isinstance(obj, list | tuple | np.ndarray):
-        return _Elements([as_shape(obj, fill, operand)], single=True)
+        return [obj], True
     if isinstance(obj, np.ndarray) and obj.ndim != 1:
         raise ValueError(f"{operand} must be one-dimensional; got an array of shape {obj.shape}")
+    return list(obj), False
+
+
+def _elements(obj: Any, fill: str | None, operand: str) -> _Elements:
+    """A list, tuple or 1-D array as its shapes; anything else as one shape."""
+    items, single = _items(obj, operand)
+    if single:
+        return _Elements([as_shape(items[0], fill, operand)], single=True)
     shapes = []
-    for i, item in enumerate(obj):
+    for i, item in enumerate(items):
         try:
             shapes.append(as_shape(item, fill, operand))
         except GeomError as error:
