@@ -437,7 +437,8 @@ mod tests {
         }
         assert_eq!(odd_mantissa(3.0), 3);
         assert_eq!(odd_mantissa(0.75), 3);
-        assert_eq!(odd_mantissa(2f64.powi(-1070)), 1);
+        // 2^-1070, a subnormal, from its bits: `powi` underflows to 0 when not folded.
+        assert_eq!(odd_mantissa(f64::from_bits(1 << 4)), 1);
         assert!(Grid::with_size(0.5).unwrap().is_exact(1 << 60));
         // 1 · 0.3 is exact; 2 · 0.3 needs 54 bits.
         assert!(Grid::with_size(0.3).unwrap().is_exact(1));
