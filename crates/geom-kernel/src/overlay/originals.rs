@@ -263,11 +263,12 @@ impl Originals {
             return None;
         }
         let at = |k: usize| self.in_order.get(k).is_some_and(|o| o.point == p);
+        // `near` may be usize::MAX (no last vertex yet): the neighbours wrap.
         if at(near.wrapping_add(1)) {
-            return Some(near + 1);
+            return Some(near.wrapping_add(1));
         }
         if at(near.wrapping_sub(1)) {
-            return Some(near - 1);
+            return Some(near.wrapping_sub(1));
         }
         if at(near) {
             return Some(near);
