@@ -36,140 +36,78 @@ from hypothesis import strategies as st
 import geom
 from benchmarks import checks
 from tests import common
+from tests.far_shapes import (
+    assert_valid,
+    huge_square,
+    points,
+    polygon,
+    rings,
+    square,
+    triangle,
+)
 
 SCALES = (1e20, 1e100, 1e300)
 OPS = ("union", "intersection", "difference", "xor")
 
 
-def _polygon(*rings: list[list[float]]) -> dict[str, Any]:
-    return {"type": "Polygon", "coordinates": [[*r, r[0]] for r in rings]}
-
-
-def _square(x0: float, y0: float, x1: float, y1: float) -> list[list[float]]:
-    return [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
-
-
-def _triangle(big: float) -> dict[str, Any]:
-    return _polygon([[0.0, 0.0], [big, 0.0], [0.0, big]])
-
-
-def _huge_square(big: float, *holes: list[list[float]]) -> dict[str, Any]:
-    return _polygon(_square(-big, -big, big, big), *holes)
-
-
-def _span_bits(result: geom.Shape) -> float:
-    magnitudes = np.abs(np.concatenate([r for p in result.polygons for r in p]))
-    nonzero = magnitudes[magnitudes > 0]
-    return math.log2(float(nonzero.max()) / float(nonzero.min()))
-
-
-def _assert_valid(result: geom.Shape) -> None:
-    """shapely's verdict always; geom's where its exact predicates reach (``2^930``).
-
-    GEOS squares coordinates, which overflow beyond ``1e154``: it judges the answer
-    scaled by ``2^-500`` there (a power of two changes no sign and no equality).
-    """
-    if not result.polygons:
-        return
-    largest = max(float(np.abs(r).max()) for p in result.polygons for r in p)
-    scale = math.ldexp(1.0, -500) if largest > 1e150 else 1.0
-    flat = shapely.MultiPolygon(
-        [shapely.Polygon(p[0] * scale, [r * scale for r in p[1:]]) for p in result.polygons]
-    )
-    span = _span_bits(result)
-    try:
-        assert shapely.is_valid(flat), shapely.is_valid_reason(flat)
-    except shapely.errors.GEOSException:
-        # GEOS's double-double predicates hold 106 bits: over wider spans it can fail
-        # to decide (a topology exception), and geom's exact verdict below stands alone
-        assert 106 < span < 929
-    if span < 929:
-        assert geom.validate(result, rfc7946=True) == []
-        if scale == 1.0:  # numpy's float areas overflow beyond 1e154
-            assert checks.structure_errors(result) == []
-    else:
-        with pytest.raises(geom.InvalidGeometryError, match="too wide"):
-            geom.validate(result)
-
-
-def _points(g: dict[str, Any] | geom.Shape) -> set[tuple[float, float]]:
-    if isinstance(g, geom.Shape):
-        return {(float(x), float(y)) for p in g.polygons for r in p for x, y in r.tolist()}
-    polygons = [g["coordinates"]] if g["type"] == "Polygon" else g["coordinates"]
-    return {(float(x), float(y)) for p in polygons for r in p for x, y in r}
-
-
 def _exact(op: str, a: dict[str, Any], b: dict[str, Any]) -> geom.Shape:
     """``op(a, b)``, valid and exactly the true point set."""
     result: geom.Shape = getattr(geom, op)(a, b)
-    _assert_valid(result)
+    assert_valid(result)
     error, mismatch, _ = checks.oracle_errors(op, result, a, b)
     assert error == 0, (op, float(error))
     assert mismatch == 0, (op, float(mismatch))
     return result
 
 
-def _rings(result: geom.Shape) -> list[list[list[tuple[float, float]]]]:
-    """Each polygon's rings as point lists, each rotated to start at its least point."""
-    out = []
-    for poly in result.polygons:
-        rings = []
-        for ring in poly:
-            pts = [(float(x), float(y)) for x, y in ring.tolist()]
-            k = pts.index(min(pts))
-            rings.append(pts[k:] + pts[:k])
-        out.append(rings)
-    return out
-
-
 @pytest.mark.parametrize("big", SCALES)
-def test_a_unit_square_inside_a_huge_triangle(big: float) -> None:
-    a, b = _triangle(big), _polygon(_square(1.0, 1.0, 2.0, 2.0))
+def test_a_unit_square_inside_a_hugetriangle(big: float) -> None:
+    a, b = triangle(big), polygon(square(1.0, 1.0, 2.0, 2.0))
     corners = [(0.0, 0.0), (big, 0.0), (0.0, big)]
     hole = [(1.0, 1.0), (1.0, 2.0), (2.0, 2.0), (2.0, 1.0)]
     union = _exact("union", a, b)
-    assert _rings(union) == [[corners]]
+    assert rings(union) == [[corners]]
     # computed on the window's grid (2^-60 of about 2^7), not on one fitted to big
     assert union.grid_unit is not None
     assert union.grid_unit <= 2.0**-50
-    assert _rings(_exact("difference", a, b)) == [[corners, hole]]
-    assert _rings(_exact("xor", a, b)) == [[corners, hole]]
-    assert _rings(_exact("xor", b, a)) == [[corners, hole]]
+    assert rings(_exact("difference", a, b)) == [[corners, hole]]
+    assert rings(_exact("xor", a, b)) == [[corners, hole]]
+    assert rings(_exact("xor", b, a)) == [[corners, hole]]
     assert _exact("difference", b, a).polygons == []
-    assert _rings(_exact("intersection", a, b)) == [
+    assert rings(_exact("intersection", a, b)) == [
         [[(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)]]
     ]
 
 
 @pytest.mark.parametrize("big", SCALES)
 def test_a_square_across_the_huge_edge(big: float) -> None:
-    a, b = _triangle(big), _polygon(_square(1.0, -1.0, 2.0, 1.0))
+    a, b = triangle(big), polygon(square(1.0, -1.0, 2.0, 1.0))
     union = _exact("union", a, b)
-    assert _rings(union) == [
+    assert rings(union) == [
         [[(0.0, 0.0), (1.0, 0.0), (1.0, -1.0), (2.0, -1.0), (2.0, 0.0), (big, 0.0), (0.0, big)]]
     ]
     difference = _exact("difference", a, b)
-    assert _rings(difference) == [
+    assert rings(difference) == [
         [[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (2.0, 1.0), (2.0, 0.0), (big, 0.0), (0.0, big)]]
     ]
     below = _exact("difference", b, a)
-    assert _rings(below) == [[[(1.0, -1.0), (2.0, -1.0), (2.0, 0.0), (1.0, 0.0)]]]
+    assert rings(below) == [[[(1.0, -1.0), (2.0, -1.0), (2.0, 0.0), (1.0, 0.0)]]]
     xor = _exact("xor", a, b)
-    assert sorted(_rings(xor)) == sorted(_rings(difference) + _rings(below))
+    assert sorted(rings(xor)) == sorted(rings(difference) + rings(below))
     _exact("intersection", a, b)
 
 
 @pytest.mark.parametrize("big", SCALES)
 @pytest.mark.parametrize("side", [2.0**-10, 2.0**-40])
 def test_a_tiny_square_makes_a_hole(big: float, side: float) -> None:
-    a = _huge_square(big)
-    b = _polygon(_square(0.5, 0.25, 0.5 + side, 0.25 + side))
+    a = huge_square(big)
+    b = polygon(square(0.5, 0.25, 0.5 + side, 0.25 + side))
     result = _exact("difference", a, b)
     assert len(result.polygons) == 1
     assert len(result.polygons[0]) == 2, "a shell and the hole"
-    assert _points(result) == _points(a) | _points(b)
+    assert points(result) == points(a) | points(b)
     corners = [(-big, -big), (big, -big), (big, big), (-big, big)]
-    assert _rings(_exact("union", a, b)) == [[corners]]
+    assert rings(_exact("union", a, b)) == [[corners]]
 
 
 @pytest.mark.parametrize("big", [1e20, 1e100, 1e250])
@@ -178,14 +116,14 @@ def test_a_huge_square_with_a_hole_beside_the_feature(big: float, op: str) -> No
     # the hole (3,3)-(5,5) is wholly inside the window; the feature overlaps it (the
     # huge operand passes through as given, so it must be proven valid: its own
     # magnitudes stay within the exact validator's 2^930, unlike 3 beside 1e300)
-    a = _huge_square(big, _square(3.0, 3.0, 5.0, 5.0)[::-1])
-    b = _polygon(_square(4.0, 4.0, 6.0, 6.0))
+    a = huge_square(big, square(3.0, 3.0, 5.0, 5.0)[::-1])
+    b = polygon(square(4.0, 4.0, 6.0, 6.0))
     corners = {(-big, -big), (big, -big), (big, big), (-big, big)}
     for first, second in ((a, b), (b, a)):
         result = _exact(op, first, second)
         # the huge corners are there, exactly, in every answer that keeps the outside
         keeps_outside = op in ("union", "xor") or (op == "difference" and first is a)
-        assert (corners <= _points(result)) == keeps_outside
+        assert (corners <= points(result)) == keeps_outside
 
 
 @pytest.mark.parametrize("big", SCALES)
@@ -193,9 +131,9 @@ def test_a_huge_square_with_a_hole_beside_the_feature(big: float, op: str) -> No
 def test_a_star_keeps_its_own_precision(big: float, op: str) -> None:
     rng = common.rng_for("far window", "star", big, op)
     star = common.star_ring(rng, 9, (1.5, -0.25), 0.4, 1.0)
-    a, b = _triangle(big), _polygon(star)
+    a, b = triangle(big), polygon(star)
     result = getattr(geom, op)(a, b)
-    _assert_valid(result)
+    assert_valid(result)
     error, mismatch, truth = checks.oracle_errors(op, result, a, b)
     # the part of the star below the x axis is computed on the window's grid: its
     # error is an ulp of the star's coordinates (here at most 4), whatever big is
@@ -204,9 +142,9 @@ def test_a_star_keeps_its_own_precision(big: float, op: str) -> None:
     assert error <= bound, (op, float(error), bound)
     assert mismatch <= bound, (op, float(mismatch), bound)
     assert truth > 0
-    assert {(big, 0.0), (0.0, big)} <= _points(result)
+    assert {(big, 0.0), (0.0, big)} <= points(result)
     # nothing but input vertices and crossings with the x axis (y = 0 exactly)
-    assert all(p in _points(a) | _points(b) or p[1] == 0.0 for p in _points(result))
+    assert all(p in points(a) | points(b) or p[1] == 0.0 for p in points(result))
 
 
 @settings(max_examples=40, deadline=None)
@@ -232,21 +170,21 @@ def test_random_scales_give_the_exact_answer(
     # square's centre: every corner and crossing is a double, so the answer is exact
     unit = math.ldexp(1.0, shift)
     x0, y0 = corner[0] * unit, corner[1] * unit
-    small = _polygon(_square(x0, y0, x0 + size[0] * unit, y0 + size[1] * unit))
+    small = polygon(square(x0, y0, x0 + size[0] * unit, y0 + size[1] * unit))
     big = float(10**exponent)
-    large = _triangle(big) if huge == "triangle" else _huge_square(big)
+    large = triangle(big) if huge == "triangle" else huge_square(big)
     a, b = (small, large) if swap else (large, small)
     result = _exact(op, a, b)
     # the huge operand's far vertices are given back exactly wherever they are kept
-    far = {p for p in _points(large) if max(abs(p[0]), abs(p[1])) >= big}
-    kept = _points(result) & far
+    far = {p for p in points(large) if max(abs(p[0]), abs(p[1])) >= big}
+    kept = points(result) & far
     assert kept in (set(), far)
 
 
 def test_scales_alike_keep_the_ordinary_path() -> None:
     # a square of side 1e3 around a unit one: the one grid of both (its unit 2^-60 of
     # 1024) leaves the unit square 2^50 steps, over the window's 2^20: nothing changes
-    a = _huge_square(1e3)
-    b = _polygon(_square(1.0, 1.0, 2.0, 2.0))
+    a = huge_square(1e3)
+    b = polygon(square(1.0, 1.0, 2.0, 2.0))
     result = geom.difference(a, b)
     assert result.grid_unit == math.ldexp(1.0, 10 - 60)

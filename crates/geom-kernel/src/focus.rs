@@ -46,22 +46,27 @@ impl Bounds {
     /// The box of every coordinate of `view`, or `None` when it has none or any is not
     /// finite (the ordinary path then reports it).
     pub fn of(view: &RingsView<'_>) -> Option<Bounds> {
+        Bounds::of_points(view.coords)
+    }
+
+    /// The box of `points`, or `None` when there are none or any is not finite.
+    fn of_points(points: &[[f64; 2]]) -> Option<Bounds> {
         let mut b = Bounds {
             x0: f64::INFINITY,
             y0: f64::INFINITY,
             x1: f64::NEG_INFINITY,
             y1: f64::NEG_INFINITY,
         };
-        for &[x, y] in view.coords {
-            if !(x.is_finite() && y.is_finite()) {
-                return None;
-            }
+        // `min`/`max` pass over NaN: finiteness is noted apart, without a branch.
+        let mut finite = true;
+        for &[x, y] in points {
+            finite &= x.is_finite() & y.is_finite();
             b.x0 = b.x0.min(x);
             b.y0 = b.y0.min(y);
             b.x1 = b.x1.max(x);
             b.y1 = b.y1.max(y);
         }
-        (b.x0 <= b.x1).then_some(b)
+        (finite && b.x0 <= b.x1).then_some(b)
     }
 
     /// The common part of two boxes, `None` when it has no area.
@@ -115,10 +120,9 @@ impl Bounds {
 /// nothing changes). Boxes that do not
 /// overlap give `None` too: the ordinary path finds the empty answer and still reports
 /// what is wrong with the input.
-pub(crate) fn intersection_focus(a: &RingsView<'_>, b: &RingsView<'_>) -> Option<Bounds> {
-    let (ba, bb) = (Bounds::of(a)?, Bounds::of(b)?);
-    let d = ba.meet(&bb)?.grown();
-    let whole = ba.union(&bb).grid();
+pub(crate) fn intersection_focus(ba: &Bounds, bb: &Bounds) -> Option<Bounds> {
+    let d = ba.meet(bb)?.grown();
+    let whole = ba.union(bb).grid();
     pays(&d.grid(), &whole).then_some(d)
 }
 
@@ -250,41 +254,117 @@ fn crossing(inner: [f64; 2], outer: [f64; 2], axis: usize, limit: f64) -> [f64; 
     p
 }
 
-/// The polygons of every operand split into groups whose boxes are apart: groups are
-/// split where the boxes' projections on an axis leave a gap, recursively on both axes.
-/// Boxes of two groups never meet (groups may hold boxes that do not meet either: a
-/// coarsening of the connected parts is all the split needs).
-///
-/// `None` unless it pays: at least two groups, and one of them on a grid finer than the
-/// grid fitted to everything by more than `2^7` (a small part far from a huge one; see
-/// [`pays`]). Otherwise nothing changes.
-pub(crate) fn groups(operands: &[RingsView<'_>]) -> Option<Vec<Group>> {
-    let mut parts = Vec::new();
-    for (k, view) in operands.iter().enumerate() {
-        for p in 0..view.polygon_offsets.len().saturating_sub(1) {
-            let (r0, r1) = (
-                view.polygon_offsets[p] as usize,
-                view.polygon_offsets[p + 1] as usize,
-            );
-            let (s, e) = (
-                *view.ring_offsets.get(r0)? as usize,
-                *view.ring_offsets.get(r1)? as usize,
-            );
-            let rings = RingsView {
-                coords: view.coords.get(s..e)?,
-                ring_offsets: &[],
-                polygon_offsets: &[],
-            };
-            // Empty polygons take no part; a non-finite one leaves it to the ordinary path.
-            if s < e {
-                parts.push(Part {
-                    operand: k,
-                    polygon: p,
-                    bounds: Bounds::of(&rings)?,
-                });
+/// What one pass over the operands' coordinates tells: the box of every polygon that has
+/// any, and from them each operand's box and the grid fitted to everything (the grid of
+/// `grid_for`: the largest magnitudes per axis are those of the boxes' sides).
+#[derive(Debug, Clone)]
+pub(crate) struct Extent {
+    /// Every non-empty polygon of every operand, with its box, in operand order.
+    pub parts: Vec<Part>,
+    /// Each operand's box (`None`: it has no coordinates).
+    pub operands: Vec<Option<Bounds>>,
+}
+
+impl Extent {
+    /// The boxes of `operands`' polygons, or `None` when a coordinate is not finite or
+    /// an offset points outside its buffer (the ordinary path then reports it).
+    pub fn of(operands: &[RingsView<'_>]) -> Option<Extent> {
+        let mut parts = Vec::new();
+        let mut boxes = vec![None; operands.len()];
+        for (k, view) in operands.iter().enumerate() {
+            for p in 0..view.polygon_offsets.len().saturating_sub(1) {
+                let (r0, r1) = (
+                    view.polygon_offsets[p] as usize,
+                    view.polygon_offsets[p + 1] as usize,
+                );
+                let (s, e) = (
+                    *view.ring_offsets.get(r0)? as usize,
+                    *view.ring_offsets.get(r1)? as usize,
+                );
+                // Empty polygons take no part.
+                if s < e {
+                    let bounds = Bounds::of_points(view.coords.get(s..e)?)?;
+                    boxes[k] = Some(match boxes[k] {
+                        Some(b) => bounds.union(&b),
+                        None => bounds,
+                    });
+                    parts.push(Part {
+                        operand: k,
+                        polygon: p,
+                        bounds,
+                    });
+                }
             }
         }
+        Some(Extent {
+            parts,
+            operands: boxes,
+        })
     }
+
+    /// The box of everything, `None` when there is nothing.
+    pub fn whole(&self) -> Option<Bounds> {
+        self.operands
+            .iter()
+            .flatten()
+            .copied()
+            .reduce(|a, b| a.union(&b))
+    }
+
+    /// The grid fitted to everything (to `(0, 0)` when there is nothing).
+    pub fn grid(&self) -> Grid {
+        self.whole()
+            .map_or_else(|| Grid::fitted(0.0, 0.0), |b| b.grid())
+    }
+
+    /// The polygons split into groups whose boxes are apart: groups are split where the
+    /// boxes' projections on an axis leave a gap, recursively on both axes ([`apart`]).
+    ///
+    /// `None` unless it pays: at least two groups, and one of them on a grid finer than
+    /// the grid fitted to everything by more than `2^7` (a small part far from a huge
+    /// one; see [`pays`]). Otherwise nothing changes.
+    pub fn groups(&self) -> Option<Vec<Group>> {
+        let done = apart(self.parts.clone());
+        if done.len() < 2 {
+            return None;
+        }
+        let whole = self.grid();
+        let finer = done.iter().any(|g| pays(&box_of(g).grid(), &whole));
+        finer.then(|| {
+            done.into_iter()
+                .map(|parts| {
+                    let mut g = Group {
+                        polygons: vec![Vec::new(); self.operands.len()],
+                    };
+                    for p in parts {
+                        g.polygons[p.operand].push(p.polygon);
+                    }
+                    g.polygons.iter_mut().for_each(|v| v.sort_unstable());
+                    g
+                })
+                .collect()
+        })
+    }
+}
+
+/// The box of every part in `group` (a zero box when it is empty).
+pub(crate) fn box_of(group: &[Part]) -> Bounds {
+    group
+        .iter()
+        .map(|p| p.bounds)
+        .reduce(|a, b| a.union(&b))
+        .unwrap_or(Bounds {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 0.0,
+            y1: 0.0,
+        })
+}
+
+/// `parts` split where their boxes' projections on x or y leave a gap, recursively on
+/// both axes: boxes of two groups never meet (a group may hold boxes that do not meet
+/// either: a coarsening of the connected parts is all a split needs).
+pub(crate) fn apart(parts: Vec<Part>) -> Vec<Vec<Part>> {
     let mut done = Vec::new();
     let mut todo = vec![(parts, 0usize)];
     while let Some((mut group, axis)) = todo.pop() {
@@ -314,46 +394,15 @@ pub(crate) fn groups(operands: &[RingsView<'_>]) -> Option<Vec<Group>> {
             }
         }
     }
-    if done.len() < 2 {
-        return None;
-    }
-    let box_of = |group: &[Part]| {
-        group
-            .iter()
-            .map(|p| p.bounds)
-            .reduce(|a, b| a.union(&b))
-            .unwrap_or(Bounds {
-                x0: 0.0,
-                y0: 0.0,
-                x1: 0.0,
-                y1: 0.0,
-            })
-    };
-    let boxes: Vec<Bounds> = done.iter().map(|g| box_of(g)).collect();
-    let whole = boxes.iter().copied().reduce(|a, b| a.union(&b))?.grid();
-    let finer = boxes.iter().any(|b| pays(&b.grid(), &whole));
-    finer.then(|| {
-        done.into_iter()
-            .map(|parts| {
-                let mut g = Group {
-                    polygons: vec![Vec::new(); operands.len()],
-                };
-                for p in parts {
-                    g.polygons[p.operand].push(p.polygon);
-                }
-                g.polygons.iter_mut().for_each(|v| v.sort_unstable());
-                g
-            })
-            .collect()
-    })
+    done
 }
 
 /// One polygon of one operand and its box.
 #[derive(Debug, Clone, Copy)]
-struct Part {
-    operand: usize,
-    polygon: usize,
-    bounds: Bounds,
+pub(crate) struct Part {
+    pub operand: usize,
+    pub polygon: usize,
+    pub bounds: Bounds,
 }
 
 /// Polygons of each operand (indices, increasing) whose boxes meet no other group's.
@@ -361,6 +410,25 @@ struct Part {
 pub(crate) struct Group {
     /// `polygons[k]`: the polygons of operand `k` in this group.
     pub polygons: Vec<Vec<usize>>,
+}
+
+impl Group {
+    /// Each operand's polygons of this group, as rings of their own.
+    pub fn select(&self, operands: &[crate::Operand<'_>]) -> Vec<OwnedRings> {
+        operands
+            .iter()
+            .zip(&self.polygons)
+            .map(|(o, polygons)| select(&o.rings, polygons))
+            .collect()
+    }
+
+    /// Where `here`, a location in the rings [`Group::select`] gives, is in the operands.
+    pub fn locate(&self, here: crate::Location) -> crate::Location {
+        crate::Location {
+            polygon: here.polygon.map(|p| self.polygons[here.operand][p]),
+            ..here
+        }
+    }
 }
 
 /// The polygons `polygons` of `view` (in that order) as rings of their own.
@@ -401,12 +469,20 @@ pub(crate) mod tests {
         }
     }
 
+    fn focus_of(a: &RingsView<'_>, b: &RingsView<'_>) -> Option<Bounds> {
+        intersection_focus(&Bounds::of(a)?, &Bounds::of(b)?)
+    }
+
+    fn groups(operands: &[RingsView<'_>]) -> Option<Vec<Group>> {
+        Extent::of(operands)?.groups()
+    }
+
     #[test]
     fn a_huge_triangle_is_cut_to_the_box_around_a_unit_square() {
         let triangle = [[0.0, 0.0], [1e300, 0.0], [0.0, 1e300]];
         let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         let (a, b) = (view(&triangle, &[0, 3]), view(&square, &[0, 4]));
-        let d = intersection_focus(&a, &b).unwrap();
+        let d = focus_of(&a, &b).unwrap();
         assert_eq!(
             d,
             Bounds {
@@ -425,13 +501,35 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn the_extent_fits_the_grid_everything_is_converted_on() {
+        let coords = squares(1e300);
+        let a = two_squares(&coords);
+        let b = [[-3.0, 0.5], [-1e10, -7.0], [2.0, 1e12]];
+        let views = [a, view(&b, &[0, 3])];
+        let extent = Extent::of(&views).unwrap();
+        let operands = views.map(crate::Operand::new);
+        let grid = crate::grid_for(&operands, &crate::Options::default()).unwrap();
+        assert_eq!(extent.grid().units(), grid.units());
+        assert_eq!(extent.parts.len(), 3);
+        assert_eq!(
+            extent.operands[1],
+            Some(Bounds {
+                x0: -1e10,
+                y0: -7.0,
+                x1: 2.0,
+                y1: 1e12
+            })
+        );
+    }
+
+    #[test]
     fn no_focus_when_it_would_not_change_the_grid() {
         let big = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
         let small = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
         let (a, b) = (view(&big, &[0, 4]), view(&small, &[0, 3]));
-        assert_eq!(intersection_focus(&a, &b), None);
+        assert_eq!(focus_of(&a, &b), None);
         let apart = [[10.0, 10.0], [11.0, 10.0], [11.0, 11.0]];
-        assert_eq!(intersection_focus(&a, &view(&apart, &[0, 3])), None);
+        assert_eq!(focus_of(&a, &view(&apart, &[0, 3])), None);
     }
 
     #[test]

@@ -328,22 +328,29 @@ pub fn boolean_many(
     options: &Options,
 ) -> Result<Vec<Output>> {
     let operands = [*subject, *clip];
-    if let Some(groups) = groups_of(&operands, options)? {
+    let extent = extent_of(&operands, options)?;
+    if let Some(groups) = extent.as_ref().and_then(focus::Extent::groups) {
         return grouped(&operands, &groups, ops.len(), |group| {
             boolean_many(ops, &group[0], &group[1], &Options::default())
         });
     }
-    if options.grid_size.is_none() && ops.iter().any(|&op| op != BoolOp::Intersection) {
-        if let Some(outs) = window::windowed(ops, &operands)? {
-            return Ok(outs);
-        }
-    }
-    if options.grid_size.is_none() && ops.iter().all(|&op| op == BoolOp::Intersection) {
-        if let Some(d) = focus::intersection_focus(&subject.rings, &clip.rings) {
+    // The operands' boxes, read once: for the window, the focus and the grid.
+    let boxes = extent
+        .as_ref()
+        .and_then(|e| e.operands[0].zip(e.operands[1]));
+    if let Some((ba, bb)) = boxes {
+        if ops.iter().any(|&op| op != BoolOp::Intersection) {
+            if let Some(outs) = window::windowed(ops, &operands, [ba, bb])? {
+                return Ok(outs);
+            }
+        } else if let Some(d) = focus::intersection_focus(&ba, &bb) {
             return focused_intersection(ops, &operands, &d);
         }
     }
-    let grid = grid_for(&operands, options)?;
+    let grid = match &extent {
+        Some(e) => e.grid(),
+        None => grid_for(&operands, options)?,
+    };
     let (grid_ops, degenerate, originals) = on_grid(&operands, &grid, options)?;
     overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
 }
@@ -370,11 +377,7 @@ fn grouped(
         })
         .collect();
     for group in groups {
-        let rings: Vec<focus::OwnedRings> = operands
-            .iter()
-            .zip(&group.polygons)
-            .map(|(o, polygons)| focus::select(&o.rings, polygons))
-            .collect();
+        let rings = group.select(operands);
         let parts: Vec<Operand<'_>> = rings
             .iter()
             .zip(operands)
@@ -400,19 +403,16 @@ fn grouped(
             );
             out.grid_unit = out.grid_unit.max(part.grid_unit);
             out.degenerate
-                .extend(part.degenerate.iter().map(|&here| Location {
-                    polygon: here.polygon.map(|p| group.polygons[here.operand][p]),
-                    ..here
-                }));
+                .extend(part.degenerate.iter().map(|&here| group.locate(here)));
         }
     }
     Ok(outs)
 }
 
-/// The groups of box-apart polygons worth computing on grids of their own (see
-/// [`focus::groups`]), after the offsets they index by are checked; `None` on a given
-/// grid.
-fn groups_of(operands: &[Operand<'_>], options: &Options) -> Result<Option<Vec<focus::Group>>> {
+/// The boxes of the operands' polygons (see [`focus::Extent`]), after the offsets they
+/// index by are checked; `None` on a given grid, or when a coordinate is not finite (the
+/// ordinary path reports it).
+fn extent_of(operands: &[Operand<'_>], options: &Options) -> Result<Option<focus::Extent>> {
     if options.grid_size.is_some() {
         return Ok(None);
     }
@@ -420,7 +420,7 @@ fn groups_of(operands: &[Operand<'_>], options: &Options) -> Result<Option<Vec<f
         let _ = o.rings.rings(k)?;
     }
     let views: Vec<RingsView<'_>> = operands.iter().map(|o| o.rings).collect();
-    Ok(focus::groups(&views))
+    Ok(focus::Extent::of(&views))
 }
 
 /// The intersection computed on the grid of the box `d` around the operands' common box
@@ -431,7 +431,7 @@ fn focused_intersection(
     operands: &[Operand<'_>; 2],
     d: &focus::Bounds,
 ) -> Result<Vec<Output>> {
-    // The clip indexes by the offsets: `groups_of`, which `boolean_many` runs first on
+    // The clip indexes by the offsets: `extent_of`, which `boolean_many` runs first on
     // the same operands whenever it can come here (no grid size), has checked them.
     let cut = operands.map(|o| focus::clip_to(&o.rings, d));
     let focused = [0, 1].map(|k| Operand {
@@ -505,7 +505,8 @@ fn overlay_outputs(
 /// assert_eq!(out.polygons.len(), 1);
 /// ```
 pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> {
-    if let Some(groups) = groups_of(operands, options)? {
+    let extent = extent_of(operands, options)?;
+    if let Some(groups) = extent.as_ref().and_then(focus::Extent::groups) {
         let mut outs = grouped(operands, &groups, 1, |group| {
             Ok(vec![union_all(group, &Options::default())?])
         })?;
@@ -513,7 +514,15 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
             .pop()
             .ok_or_else(|| GeomError::Internal("one result expected".into()));
     }
-    let grid = grid_for(operands, options)?;
+    if let Some(extent) = &extent {
+        if let Some(out) = window::union_all_windowed(operands, extent)? {
+            return Ok(out);
+        }
+    }
+    let grid = match &extent {
+        Some(e) => e.grid(),
+        None => grid_for(operands, options)?,
+    };
     let (ops, degenerate, originals) = on_grid(operands, &grid, options)?;
     let polys = union_all_grid(ops)?;
     Ok(Output {

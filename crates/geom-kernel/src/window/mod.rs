@@ -51,6 +51,7 @@
 mod cut;
 mod exact_sum;
 mod splice;
+mod union_all;
 
 use crate::error::Result;
 use crate::focus::Bounds;
@@ -58,6 +59,7 @@ use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
 use crate::{BoolOp, Operand, Output};
 use cut::{Refusal, RingPlace};
+pub(crate) use union_all::union_all_windowed;
 
 /// How many times `D` may double to keep the large operand's vertices off its lines.
 const ATTEMPTS: usize = 4;
@@ -115,35 +117,47 @@ fn pays(small: &Bounds, whole: &Grid) -> bool {
 
 /// The operations on `operands` through the window (see the module documentation), or
 /// `None` when it does not pay or does not go through (the ordinary path then runs).
-/// The operands' offsets must have been checked.
-pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Option<Vec<Output>>> {
-    let (Some(ba), Some(bb)) = (
-        Bounds::of(&operands[0].rings),
-        Bounds::of(&operands[1].rings),
-    ) else {
-        return Ok(None);
-    };
-    let whole = ba.union(&bb).grid();
-    let Some((small, mut d)) = [(1, bb), (0, ba)]
+/// `bounds` are the operands' boxes; their offsets must have been checked.
+pub(crate) fn windowed(
+    ops: &[BoolOp],
+    operands: &[Operand<'_>; 2],
+    bounds: [Bounds; 2],
+) -> Result<Option<Vec<Output>>> {
+    let whole = bounds[0].union(&bounds[1]).grid();
+    let Some(small) = [1, 0]
         .into_iter()
-        .filter(|(_, b)| pays(b, &whole))
-        .find_map(|(k, b)| window_around(&b, GROWTH).map(|d| (k, d)))
+        .find(|&k| pays(&bounds[k], &whole) && window_around(&bounds[k], GROWTH).is_some())
     else {
         return Ok(None);
     };
-    let large = 1 - small;
-    let big = &operands[large];
+    let big = &operands[1 - small];
     if big.fill.is_some() || !matches!(crate::validate(&big.rings, false), Ok(p) if p.is_empty()) {
         return Ok(None);
     }
-    let small_box = if small == 1 { bb } else { ba };
+    through(ops, operands, small, &bounds[small])
+}
+
+/// The operations through the window around `small_box`, the box of `operands[small]`,
+/// the other operand being valid polygon structure (steps 2 to 4 of the module
+/// documentation); `None` when a step does not go through.
+fn through(
+    ops: &[BoolOp],
+    operands: &[Operand<'_>; 2],
+    small: usize,
+    small_box: &Bounds,
+) -> Result<Option<Vec<Output>>> {
+    let large = 1 - small;
+    let big = &operands[large];
+    let Some(mut d) = window_around(small_box, GROWTH) else {
+        return Ok(None);
+    };
     let mut attempt = 0;
     let cut = loop {
         match cut::cut(&big.rings, &d) {
             Ok(cut) => break cut,
             Err(Refusal::OnLine) if attempt + 1 < ATTEMPTS => {
                 attempt += 1;
-                match window_around(&small_box, GROWTH * f64::from(1 << attempt)) {
+                match window_around(small_box, GROWTH * f64::from(1 << attempt)) {
                     Some(grown) => d = grown,
                     None => return Ok(None),
                 }
@@ -199,16 +213,21 @@ pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Op
 /// Whether the exact validator finds nothing wrong, or cannot judge (magnitudes spanning
 /// more than `2^930`, where the splice's own checks stand alone).
 fn valid_or_too_wide(polygons: &MultiPolygon) -> bool {
-    let view = RingsView {
-        coords: &polygons.coords,
-        ring_offsets: &polygons.ring_offsets,
-        polygon_offsets: &polygons.polygon_offsets,
-    };
-    crate::validate(&view, true).map_or(true, |problems| problems.is_empty())
+    crate::validate(&view(polygons), true).map_or(true, |problems| problems.is_empty())
+}
+
+/// The rings of `m`, to read as an operand.
+fn view(m: &MultiPolygon) -> RingsView<'_> {
+    RingsView {
+        coords: &m.coords,
+        ring_offsets: &m.ring_offsets,
+        polygon_offsets: &m.polygon_offsets,
+    }
 }
 
 #[cfg(test)]
 mod tests {
+    use crate::focus::Bounds;
     use crate::{boolean, BoolOp, MultiPolygon, Operand, Options, RingsView};
 
     const TRIANGLE: [[f64; 2]; 3] = [[0.0, 0.0], [1e300, 0.0], [0.0, 1e300]];
@@ -357,14 +376,13 @@ mod tests {
         // grid's unit, finer than 2^-20 of it, so nothing changes
         let a = square(0.0, 0.0, 1e6, 1e6);
         let b = square(1.0, 1.0, 2.0, 2.0);
-        let operands = [ring(&a), ring(&b)];
-        assert!(super::windowed(&[BoolOp::Union], &operands)
-            .unwrap()
-            .is_none());
+        let windowed = |a: &[[f64; 2]], b: &[[f64; 2]]| {
+            let operands = [ring(a), ring(b)];
+            let bounds = operands.map(|o| Bounds::of(&o.rings).unwrap());
+            super::windowed(&[BoolOp::Union], &operands, bounds).unwrap()
+        };
+        assert!(windowed(&a, &b).is_none());
         let a = square(0.0, 0.0, 1e13, 1e13);
-        let operands = [ring(&a), ring(&b)];
-        assert!(super::windowed(&[BoolOp::Union], &operands)
-            .unwrap()
-            .is_some());
+        assert!(windowed(&a, &b).is_some());
     }
 }
