@@ -188,3 +188,36 @@ def test_scales_alike_keep_the_ordinary_path() -> None:
     b = polygon(square(1.0, 1.0, 2.0, 2.0))
     result = geom.difference(a, b)
     assert result.grid_unit == math.ldexp(1.0, 10 - 60)
+
+
+@pytest.mark.parametrize("big", SCALES)
+@pytest.mark.parametrize("fill_rule", ["nonzero", "evenodd", "positive"])
+@pytest.mark.parametrize("op", ["union", "difference", "xor"])
+def test_a_huge_operand_under_a_fill_rule(big: float, fill_rule: str, op: str) -> None:
+    # its rings are normalized on their own grid first (as the one grid would), then
+    # the window keeps the small square's precision
+    a, b = triangle(big), polygon(square(1.0, -1.0, 2.0, 1.0))
+    result = getattr(geom, op)(a, b, fill_rule=fill_rule)
+    assert_valid(result)
+    error, mismatch, _ = checks.oracle_errors(op, result, a, b, fill_rule, fill_rule)
+    assert (error, mismatch) == (0, 0), (float(error), float(mismatch))
+    assert rings(result) == rings(getattr(geom, op)(a, b))
+
+
+@pytest.mark.parametrize("big", SCALES)
+@pytest.mark.parametrize("op", ["union", "difference", "xor"])
+def test_a_huge_operand_of_overlapping_parts(big: float, op: str) -> None:
+    # two huge triangles that overlap are not valid polygon structure: their union is
+    # computed on their own grid first, then the window splices the square into it
+    a = {
+        "type": "MultiPolygon",
+        "coordinates": [
+            triangle(big)["coordinates"],
+            polygon([[0.0, 0.0], [big, 0.0], [big, big]])["coordinates"],
+        ],
+    }
+    b = polygon(square(1.0, -1.0, 2.0, 1.0))
+    result = _exact(op, a, b)
+    assert {(big, 0.0), (big, big), (big / 2, big / 2), (0.0, big)} <= points(result)
+    # the notch: the square's corners on the huge edge are the answer's vertices
+    assert {(1.0, 0.0), (2.0, 0.0)} <= points(result)

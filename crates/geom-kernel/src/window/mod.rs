@@ -10,10 +10,13 @@
 //! 1. `D` is the square around the small operand's box, [`GROWTH`] times its larger
 //!    side (its sides on a coarse power-of-two lattice so that they are points of `D`'s
 //!    grid), used only when the grid fitted to everything is coarse for the small
-//!    operand ([`pays`]: its unit over `2^-20` of the small operand's larger side), when
-//!    the large operand is valid polygon structure (checked exactly: its rings are given
-//!    back as they are; so its own nonzero magnitudes must span at most the validator's
-//!    `2^930`) and no vertex of it lies on `D`'s lines (`D` is grown until none does);
+//!    operand ([`pays`]: its unit over `2^-20` of the small operand's larger side), and
+//!    no vertex of the large operand lies on `D`'s lines (`D` is grown until none does).
+//!    The large operand's rings are given back as they are, so it must be valid polygon
+//!    structure (checked exactly; so its own nonzero magnitudes must span at most the
+//!    validator's `2^930`); one that is not (or is under a fill rule) is replaced by its
+//!    region computed on its own grid (its union with nothing: the kernel's valid
+//!    output, and what the grid fitted to everything would make of it too);
 //! 2. the large operand is cut at `∂D` ([`cut`]): exact cut points, the parts inside
 //!    `D` as an operand, the runs outside as chains;
 //! 3. the operation runs on `D`'s grid on the small operand and the inside part;
@@ -43,6 +46,9 @@
 //!   that close to it.
 //! - Outside `D` the answer is the large operand's vertices bit for bit and its edges as
 //!   given: no error at all. The only new vertices are crossings, all inside `D`.
+//! - A large operand replaced by its region: read "the region" for "the large operand"
+//!   above. The region's own crossings carry its own grid's error, as on the one-grid
+//!   path; near the small operand the error is still a few ulps of `m`.
 //!
 //! So the error near the small operand is a few ulps of its own coordinates whatever the
 //! large operand's magnitude, where the grid fitted to everything would have `2^-60` of
@@ -53,7 +59,7 @@ mod exact_sum;
 mod splice;
 mod union_all;
 
-use crate::error::Result;
+use crate::error::{Location, Result};
 use crate::focus::Bounds;
 use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
@@ -130,11 +136,45 @@ pub(crate) fn windowed(
     else {
         return Ok(None);
     };
-    let big = &operands[1 - small];
-    if big.fill.is_some() || !matches!(crate::validate(&big.rings, false), Ok(p) if p.is_empty()) {
-        return Ok(None);
+    let large = 1 - small;
+    let big = &operands[large];
+    if big.fill.is_none() && matches!(crate::validate(&big.rings, false), Ok(p) if p.is_empty()) {
+        return through(ops, operands, small, &bounds[small]);
     }
-    through(ops, operands, small, &bounds[small])
+    // Not valid polygon structure (or under a fill rule, or wider than the validator
+    // reaches): its region on its own grid, as the one grid would compute it, is the
+    // kernel's valid output, which the window then takes as given.
+    let nothing = RingsView {
+        coords: &[],
+        ring_offsets: &[0],
+        polygon_offsets: &[0],
+    };
+    let region = crate::boolean(
+        BoolOp::Union,
+        big,
+        &Operand::new(nothing),
+        &crate::Options::default(),
+    )?;
+    let mut normal = *operands;
+    normal[large] = Operand::new(view(&region.polygons));
+    let Some(mut outs) = through(ops, &normal, small, &bounds[small])? else {
+        return Ok(None);
+    };
+    for out in &mut outs {
+        // A ring of the region is no input ring: one dropped on the window's grid has
+        // no location to report, so the ordinary path answers.
+        if out.degenerate.iter().any(|here| here.operand == large) {
+            return Ok(None);
+        }
+        out.degenerate
+            .extend(region.degenerate.iter().map(|&here| Location {
+                operand: large,
+                ..here
+            }));
+        out.degenerate
+            .sort_by_key(|l| (l.operand, l.polygon, l.ring, l.vertex));
+    }
+    Ok(Some(outs))
 }
 
 /// The operations through the window around `small_box`, the box of `operands[small]`,
