@@ -175,6 +175,22 @@ def test_stars_keep_their_own_precision(big: float) -> None:
     assert all(p in inputs or 0.0 in p for p in points(result))
 
 
+@pytest.mark.parametrize("big", SCALES)
+@pytest.mark.parametrize("fill_rule", ["nonzero", "evenodd", "positive"])
+def test_operands_under_a_fill_rule(big: float, fill_rule: str) -> None:
+    # each operand's region first (one ring each: the ring's own region), then the same
+    # windows as under polygon structure
+    shapes = [
+        triangle(big),
+        polygon(square(1.0, -1.0, 2.0, 1.0)),
+        polygon(square(5.0, -1.0, 6.0, 1.0)),
+    ]
+    result = geom.union_all(shapes, fill_rule=fill_rule)
+    assert_valid(result)
+    assert rings(result) == rings(_exact(shapes))
+    assert len(rings(result)[0][0]) == 11
+
+
 def test_a_dropped_small_ring_is_reported_where_it_was() -> None:
     needle = [[0.5, 0.5], [1.0, 1.0], [1.5, 1.5]]
     shapes = [

@@ -142,19 +142,8 @@ pub(crate) fn windowed(
         return through(ops, operands, small, &bounds[small]);
     }
     // Not valid polygon structure (or under a fill rule, or wider than the validator
-    // reaches): its region on its own grid, as the one grid would compute it, is the
-    // kernel's valid output, which the window then takes as given.
-    let nothing = RingsView {
-        coords: &[],
-        ring_offsets: &[0],
-        polygon_offsets: &[0],
-    };
-    let region = crate::boolean(
-        BoolOp::Union,
-        big,
-        &Operand::new(nothing),
-        &crate::Options::default(),
-    )?;
+    // reaches): its region, the kernel's valid output, is taken as given instead.
+    let region = region_of(big)?;
     let mut normal = *operands;
     normal[large] = Operand::new(view(&region.polygons));
     let Some(mut outs) = through(ops, &normal, small, &bounds[small])? else {
@@ -175,6 +164,22 @@ pub(crate) fn windowed(
             .sort_by_key(|l| (l.operand, l.polygon, l.ring, l.vertex));
     }
     Ok(Some(outs))
+}
+
+/// The region of `operand` computed on its own grid (its union with nothing), as the
+/// grid fitted to everything would compute it too: valid polygon structure.
+fn region_of(operand: &Operand<'_>) -> Result<Output> {
+    let nothing = RingsView {
+        coords: &[],
+        ring_offsets: &[0],
+        polygon_offsets: &[0],
+    };
+    crate::boolean(
+        BoolOp::Union,
+        operand,
+        &Operand::new(nothing),
+        &crate::Options::default(),
+    )
 }
 
 /// The operations through the window around `small_box`, the box of `operands[small]`,

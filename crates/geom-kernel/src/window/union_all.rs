@@ -8,8 +8,9 @@
 //! 1. The polygons are split by scale: *small* ones, for which the grid fitted to
 //!    everything is coarse ([`super::pays`], as for the pairwise window: its unit over
 //!    `2^-20` of the polygon's box's larger side), and the *huge* rest. With none of
-//!    either, or under an explicit fill rule (whose rings are not independent polygons),
-//!    nothing changes.
+//!    either, nothing changes. An operand under an explicit fill rule, whose rings are
+//!    not independent polygons, is replaced by its region first, computed on its own grid
+//!    (as the one grid too computes such an operand on its own before the union).
 //! 2. `H`, the union of the huge polygons, and `S`, that of the small ones, are computed
 //!    apart, each by `union_all` itself on the polygons it has (so on its own grid, its
 //!    own groups and, where `S` mixes scales again, its own windows).
@@ -48,10 +49,10 @@
 //! So near every small part the error is a few ulps of its cluster's coordinates, where
 //! the one grid would have `2^-60` of the largest coordinate of all.
 
-use super::{pays, through, view};
+use super::{pays, region_of, through, view};
 use crate::focus::{apart, box_of, Bounds, Extent, Group, OwnedRings, Part};
 use crate::layout::{MultiPolygon, RingsView};
-use crate::{BoolOp, Operand, Options, Output, Result};
+use crate::{BoolOp, Location, Operand, Options, Output, Result};
 
 /// The most clusters added one window each; past it, one window holds all of `S` (each
 /// step reads the whole answer so far: cut, splice and exact validation).
@@ -64,9 +65,54 @@ pub(crate) fn union_all_windowed(
     operands: &[Operand<'_>],
     extent: &Extent,
 ) -> Result<Option<Output>> {
-    if operands.iter().any(|o| o.fill.is_some()) {
+    let Some((huge, small)) = by_scale(operands, extent) else {
+        return Ok(None);
+    };
+    if operands.iter().all(|o| o.fill.is_none()) {
+        return scales_apart(operands, &huge, &small);
+    }
+    // Operands under a fill rule: each one's region first (on its own grid, as the one
+    // grid takes such an operand on its own too), then polygon structure.
+    let regions = operands
+        .iter()
+        .map(|o| o.fill.map(|_| region_of(o)).transpose())
+        .collect::<Result<Vec<Option<Output>>>>()?;
+    let normal: Vec<Operand<'_>> = operands
+        .iter()
+        .zip(&regions)
+        .map(|(o, region)| {
+            region
+                .as_ref()
+                .map_or(*o, |r| Operand::new(view(&r.polygons)))
+        })
+        .collect();
+    let views: Vec<RingsView<'_>> = normal.iter().map(|o| o.rings).collect();
+    let Some((huge, small)) = Extent::of(&views).and_then(|e| by_scale(&normal, &e)) else {
+        return Ok(None);
+    };
+    let Some(mut out) = scales_apart(&normal, &huge, &small)? else {
+        return Ok(None);
+    };
+    // A ring of a region is no input ring: one dropped later has no location to report.
+    if out
+        .degenerate
+        .iter()
+        .any(|here| regions[here.operand].is_some())
+    {
         return Ok(None);
     }
+    for (k, region) in regions.iter().enumerate() {
+        let dropped = region.iter().flat_map(|r| &r.degenerate);
+        out.degenerate
+            .extend(dropped.map(|&here| Location { operand: k, ..here }));
+    }
+    out.degenerate
+        .sort_by_key(|l| (l.operand, l.polygon, l.ring, l.vertex));
+    Ok(Some(out))
+}
+
+/// The operands' huge and small polygons (step 1), `None` unless there are both.
+fn by_scale(operands: &[Operand<'_>], extent: &Extent) -> Option<(Group, Group)> {
     let whole = extent.grid();
     let none = Group {
         polygons: vec![Vec::new(); operands.len()],
@@ -81,10 +127,12 @@ pub(crate) fn union_all_windowed(
         side.polygons[part.operand].push(part.polygon);
     }
     let has = |g: &Group| g.polygons.iter().any(|p| !p.is_empty());
-    if !has(&small) || !has(&huge) {
-        return Ok(None);
-    }
-    let (huge, small) = (union_of(operands, &huge)?, union_of(operands, &small)?);
+    (has(&small) && has(&huge)).then_some((huge, small))
+}
+
+/// Steps 2 and 3 on operands of polygon structure.
+fn scales_apart(operands: &[Operand<'_>], huge: &Group, small: &Group) -> Result<Option<Output>> {
+    let (huge, small) = (union_of(operands, huge)?, union_of(operands, small)?);
     let mut degenerate = huge.degenerate;
     degenerate.extend(small.degenerate);
     degenerate.sort_by_key(|l| (l.operand, l.polygon, l.ring, l.vertex));
@@ -252,11 +300,17 @@ mod tests {
     }
 
     #[test]
-    fn nothing_changes_without_small_parts_or_under_a_fill_rule() {
+    fn fill_rules_and_scales_alike() {
         let (t, a) = (triangle(), square(1.0, -1.0, 2.0, 1.0));
         assert!(windowed(&[ring(&t), ring(&a)]).is_some());
+        // under a fill rule: the square's region first, then the same answer
         let filled = ring(&a).with_fill(Some(FillRule::NonZero));
-        assert!(windowed(&[ring(&t), filled]).is_none());
+        assert_eq!(
+            windowed(&[ring(&t), filled]),
+            windowed(&[ring(&t), ring(&a)])
+        );
+        let negative = ring(&a).with_fill(Some(FillRule::Negative));
+        assert!(windowed(&[ring(&t), negative]).is_none(), "nothing small");
         // alike scales: the one grid leaves the unit square 2^50 steps
         let near = square(0.0, 0.0, 1e3, 1e3);
         assert!(windowed(&[ring(&near), ring(&a)]).is_none());
