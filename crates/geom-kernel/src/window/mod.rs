@@ -271,13 +271,14 @@ fn view(m: &MultiPolygon) -> RingsView<'_> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use crate::focus::Bounds;
     use crate::{boolean, BoolOp, MultiPolygon, Operand, Options, RingsView};
 
     const TRIANGLE: [[f64; 2]; 3] = [[0.0, 0.0], [1e300, 0.0], [0.0, 1e300]];
 
-    fn ring(coords: &[[f64; 2]]) -> Operand<'_> {
+    /// One polygon of one ring.
+    pub(in crate::window) fn ring(coords: &[[f64; 2]]) -> Operand<'_> {
         Operand::new(RingsView {
             coords,
             ring_offsets: Box::leak(vec![0, coords.len() as i64].into_boxed_slice()),
@@ -285,7 +286,8 @@ mod tests {
         })
     }
 
-    fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
+    /// The counter-clockwise ring of a box.
+    pub(in crate::window) fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
         vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
     }
 

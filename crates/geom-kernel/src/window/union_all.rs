@@ -238,21 +238,10 @@ fn joined(answer: &MultiPolygon, cluster: &Cluster) -> Result<Option<Output>> {
 #[cfg(test)]
 mod tests {
     use crate::focus::Extent;
+    use crate::window::tests::{ring, square};
     use crate::{union_all, FillRule, MultiPolygon, Operand, Options, RingsView};
 
     const BIG: f64 = 1e300;
-
-    fn ring(coords: &[[f64; 2]]) -> Operand<'_> {
-        Operand::new(RingsView {
-            coords,
-            ring_offsets: Box::leak(vec![0, coords.len() as i64].into_boxed_slice()),
-            polygon_offsets: &[0, 1],
-        })
-    }
-
-    fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
-        vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
-    }
 
     fn triangle() -> Vec<[f64; 2]> {
         vec![[0.0, 0.0], [BIG, 0.0], [0.0, BIG]]
