@@ -98,6 +98,21 @@ def test_squares_across_the_huge_edge_are_spliced_into_it(big: float) -> None:
 
 
 @pytest.mark.parametrize("big", SCALES)
+def test_squares_touching_the_huge_corner_and_edge_from_outside(big: float) -> None:
+    # one meets the triangle at its corner only, one shares a piece of its edge
+    shapes = [
+        triangle(big),
+        polygon(square(-1.0, -1.0, 0.0, 0.0)),
+        polygon(square(3.0, -2.0, 4.0, 0.0)),
+    ]
+    result = _exact(shapes)
+    assert sorted(rings(result)) == [
+        [[(-1.0, -1.0), (0.0, -1.0), (0.0, 0.0), (-1.0, 0.0)]],
+        [[(0.0, 0.0), (3.0, 0.0), (3.0, -2.0), (4.0, -2.0), (4.0, 0.0), (big, 0.0), (0.0, big)]],
+    ]
+
+
+@pytest.mark.parametrize("big", SCALES)
 def test_small_squares_in_a_huge_shells_hole_are_islands(big: float) -> None:
     hole = square(-big / 2, -big / 2, big / 2, big / 2)[::-1]
     shapes = [
