@@ -92,7 +92,9 @@ def rings(result: geom.Shape | dict[str, Any]) -> list[list[list[tuple[float, fl
         polygons = [[r.tolist() for r in p] for p in result.polygons]
     else:
         coords = result["coordinates"]
-        polygons = [[r[:-1] for r in p] for p in ([coords] if result["type"] == "Polygon" else coords)]
+        polygons = [
+            [r[:-1] for r in p] for p in ([coords] if result["type"] == "Polygon" else coords)
+        ]
     out = []
     for poly in polygons:
         rotated = []

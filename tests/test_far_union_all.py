@@ -45,7 +45,7 @@ SCALES = (1e20, 1e100, 1e300)
 
 def _multi(*shapes: dict[str, Any]) -> dict[str, Any]:
     """Every polygon of ``shapes`` as the parts of one MultiPolygon (their union)."""
-    parts = []
+    parts: list[Any] = []
     for s in shapes:
         parts.extend([s["coordinates"]] if s["type"] == "Polygon" else s["coordinates"])
     return {"type": "MultiPolygon", "coordinates": parts}

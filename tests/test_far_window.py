@@ -27,9 +27,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
 import pytest
-import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -200,7 +198,8 @@ def test_a_huge_operand_under_a_fill_rule(big: float, fill_rule: str, op: str) -
     result = getattr(geom, op)(a, b, fill_rule=fill_rule)
     assert_valid(result)
     error, mismatch, _ = checks.oracle_errors(op, result, a, b, fill_rule, fill_rule)
-    assert (error, mismatch) == (0, 0), (float(error), float(mismatch))
+    assert error == 0, float(error)
+    assert mismatch == 0, float(mismatch)
     assert rings(result) == rings(getattr(geom, op)(a, b))
 
 
