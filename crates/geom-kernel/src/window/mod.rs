@@ -10,10 +10,13 @@
 //! 1. `D` is the square around the small operand's box, [`GROWTH`] times its larger
 //!    side (its sides on a coarse power-of-two lattice so that they are points of `D`'s
 //!    grid), used only when the grid fitted to everything is coarse for the small
-//!    operand ([`pays`]: its unit over `2^-20` of the small operand's larger side), when
-//!    the large operand is valid polygon structure (checked exactly: its rings are given
-//!    back as they are; so its own nonzero magnitudes must span at most the validator's
-//!    `2^930`) and no vertex of it lies on `D`'s lines (`D` is grown until none does);
+//!    operand ([`pays`]: its unit over `2^-20` of the small operand's larger side), and
+//!    no vertex of the large operand lies on `D`'s lines (`D` is grown until none does).
+//!    The large operand's rings are given back as they are, so it must be valid polygon
+//!    structure (checked exactly; so its own nonzero magnitudes must span at most the
+//!    validator's `2^930`); one that is not (or is under a fill rule) is replaced by its
+//!    region computed on its own grid (its union with nothing: the kernel's valid
+//!    output, and what the grid fitted to everything would make of it too);
 //! 2. the large operand is cut at `∂D` ([`cut`]): exact cut points, the parts inside
 //!    `D` as an operand, the runs outside as chains;
 //! 3. the operation runs on `D`'s grid on the small operand and the inside part;
@@ -43,6 +46,9 @@
 //!   that close to it.
 //! - Outside `D` the answer is the large operand's vertices bit for bit and its edges as
 //!   given: no error at all. The only new vertices are crossings, all inside `D`.
+//! - A large operand replaced by its region: read "the region" for "the large operand"
+//!   above. The region's own crossings carry its own grid's error, as on the one-grid
+//!   path; near the small operand the error is still a few ulps of `m`.
 //!
 //! So the error near the small operand is a few ulps of its own coordinates whatever the
 //! large operand's magnitude, where the grid fitted to everything would have `2^-60` of
@@ -51,13 +57,15 @@
 mod cut;
 mod exact_sum;
 mod splice;
+mod union_all;
 
-use crate::error::Result;
+use crate::error::{Location, Result};
 use crate::focus::Bounds;
 use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
 use crate::{BoolOp, Operand, Output};
 use cut::{Refusal, RingPlace};
+pub(crate) use union_all::union_all_windowed;
 
 /// How many times `D` may double to keep the large operand's vertices off its lines.
 const ATTEMPTS: usize = 4;
@@ -115,35 +123,86 @@ fn pays(small: &Bounds, whole: &Grid) -> bool {
 
 /// The operations on `operands` through the window (see the module documentation), or
 /// `None` when it does not pay or does not go through (the ordinary path then runs).
-/// The operands' offsets must have been checked.
-pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Option<Vec<Output>>> {
-    let (Some(ba), Some(bb)) = (
-        Bounds::of(&operands[0].rings),
-        Bounds::of(&operands[1].rings),
-    ) else {
-        return Ok(None);
-    };
-    let whole = ba.union(&bb).grid();
-    let Some((small, mut d)) = [(1, bb), (0, ba)]
+/// `bounds` are the operands' boxes; their offsets must have been checked.
+pub(crate) fn windowed(
+    ops: &[BoolOp],
+    operands: &[Operand<'_>; 2],
+    bounds: [Bounds; 2],
+) -> Result<Option<Vec<Output>>> {
+    let whole = bounds[0].union(&bounds[1]).grid();
+    let Some(small) = [1, 0]
         .into_iter()
-        .filter(|(_, b)| pays(b, &whole))
-        .find_map(|(k, b)| window_around(&b, GROWTH).map(|d| (k, d)))
+        .find(|&k| pays(&bounds[k], &whole) && window_around(&bounds[k], GROWTH).is_some())
     else {
         return Ok(None);
     };
     let large = 1 - small;
     let big = &operands[large];
-    if big.fill.is_some() || !matches!(crate::validate(&big.rings, false), Ok(p) if p.is_empty()) {
-        return Ok(None);
+    if big.fill.is_none() && matches!(crate::validate(&big.rings, false), Ok(p) if p.is_empty()) {
+        return through(ops, operands, small, &bounds[small]);
     }
-    let small_box = if small == 1 { bb } else { ba };
+    // Not valid polygon structure (or under a fill rule, or wider than the validator
+    // reaches): its region, the kernel's valid output, is taken as given instead.
+    let region = region_of(big)?;
+    let mut normal = *operands;
+    normal[large] = Operand::new(view(&region.polygons));
+    let Some(mut outs) = through(ops, &normal, small, &bounds[small])? else {
+        return Ok(None);
+    };
+    for out in &mut outs {
+        // A ring of the region is no input ring: one dropped on the window's grid has
+        // no location to report, so the ordinary path answers.
+        if out.degenerate.iter().any(|here| here.operand == large) {
+            return Ok(None);
+        }
+        out.degenerate
+            .extend(region.degenerate.iter().map(|&here| Location {
+                operand: large,
+                ..here
+            }));
+        out.degenerate
+            .sort_by_key(|l| (l.operand, l.polygon, l.ring, l.vertex));
+    }
+    Ok(Some(outs))
+}
+
+/// The region of `operand` computed on its own grid (its union with nothing), as the
+/// grid fitted to everything would compute it too: valid polygon structure.
+fn region_of(operand: &Operand<'_>) -> Result<Output> {
+    let nothing = RingsView {
+        coords: &[],
+        ring_offsets: &[0],
+        polygon_offsets: &[0],
+    };
+    crate::boolean(
+        BoolOp::Union,
+        operand,
+        &Operand::new(nothing),
+        &crate::Options::default(),
+    )
+}
+
+/// The operations through the window around `small_box`, the box of `operands[small]`,
+/// the other operand being valid polygon structure (steps 2 to 4 of the module
+/// documentation); `None` when a step does not go through.
+fn through(
+    ops: &[BoolOp],
+    operands: &[Operand<'_>; 2],
+    small: usize,
+    small_box: &Bounds,
+) -> Result<Option<Vec<Output>>> {
+    let large = 1 - small;
+    let big = &operands[large];
+    let Some(mut d) = window_around(small_box, GROWTH) else {
+        return Ok(None);
+    };
     let mut attempt = 0;
     let cut = loop {
         match cut::cut(&big.rings, &d) {
             Ok(cut) => break cut,
             Err(Refusal::OnLine) if attempt + 1 < ATTEMPTS => {
                 attempt += 1;
-                match window_around(&small_box, GROWTH * f64::from(1 << attempt)) {
+                match window_around(small_box, GROWTH * f64::from(1 << attempt)) {
                     Some(grown) => d = grown,
                     None => return Ok(None),
                 }
@@ -199,21 +258,27 @@ pub(crate) fn windowed(ops: &[BoolOp], operands: &[Operand<'_>; 2]) -> Result<Op
 /// Whether the exact validator finds nothing wrong, or cannot judge (magnitudes spanning
 /// more than `2^930`, where the splice's own checks stand alone).
 fn valid_or_too_wide(polygons: &MultiPolygon) -> bool {
-    let view = RingsView {
-        coords: &polygons.coords,
-        ring_offsets: &polygons.ring_offsets,
-        polygon_offsets: &polygons.polygon_offsets,
-    };
-    crate::validate(&view, true).map_or(true, |problems| problems.is_empty())
+    crate::validate(&view(polygons), true).map_or(true, |problems| problems.is_empty())
+}
+
+/// The rings of `m`, to read as an operand.
+fn view(m: &MultiPolygon) -> RingsView<'_> {
+    RingsView {
+        coords: &m.coords,
+        ring_offsets: &m.ring_offsets,
+        polygon_offsets: &m.polygon_offsets,
+    }
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
+    use crate::focus::Bounds;
     use crate::{boolean, BoolOp, MultiPolygon, Operand, Options, RingsView};
 
     const TRIANGLE: [[f64; 2]; 3] = [[0.0, 0.0], [1e300, 0.0], [0.0, 1e300]];
 
-    fn ring(coords: &[[f64; 2]]) -> Operand<'_> {
+    /// One polygon of one ring.
+    pub(in crate::window) fn ring(coords: &[[f64; 2]]) -> Operand<'_> {
         Operand::new(RingsView {
             coords,
             ring_offsets: Box::leak(vec![0, coords.len() as i64].into_boxed_slice()),
@@ -221,7 +286,8 @@ mod tests {
         })
     }
 
-    fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
+    /// The counter-clockwise ring of a box.
+    pub(in crate::window) fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
         vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
     }
 
@@ -357,14 +423,13 @@ mod tests {
         // grid's unit, finer than 2^-20 of it, so nothing changes
         let a = square(0.0, 0.0, 1e6, 1e6);
         let b = square(1.0, 1.0, 2.0, 2.0);
-        let operands = [ring(&a), ring(&b)];
-        assert!(super::windowed(&[BoolOp::Union], &operands)
-            .unwrap()
-            .is_none());
+        let windowed = |a: &[[f64; 2]], b: &[[f64; 2]]| {
+            let operands = [ring(a), ring(b)];
+            let bounds = operands.map(|o| Bounds::of(&o.rings).unwrap());
+            super::windowed(&[BoolOp::Union], &operands, bounds).unwrap()
+        };
+        assert!(windowed(&a, &b).is_none());
         let a = square(0.0, 0.0, 1e13, 1e13);
-        let operands = [ring(&a), ring(&b)];
-        assert!(super::windowed(&[BoolOp::Union], &operands)
-            .unwrap()
-            .is_some());
+        assert!(windowed(&a, &b).is_some());
     }
 }
