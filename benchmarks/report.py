@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from benchmarks import kernel_peers, report_sections
+from benchmarks import kernel_peers, layer_report, report_sections
 from benchmarks.families import FAMILIES
 from benchmarks.measure import log_log_slope
 from benchmarks.run import SCALING_FAMILIES, Record
@@ -244,6 +244,10 @@ def targets(records: list[Record], meta: dict[str, Any] | None = None) -> list[T
         )
         passed, target.lines = report_sections.memory_verdict(records, factor, MEMORY_FLOOR)
         target.passed = passed if target.lines else None
+        out.append(target)
+    for title, verdict, lines in layer_report.verdicts(meta):
+        target = Target(title)
+        target.passed, target.lines = verdict, lines
         out.append(target)
     return out
 
@@ -519,6 +523,7 @@ def write(records: list[Record], meta: dict[str, Any], folder: Path) -> Path:
     lines += report_sections.small_calls_section(meta)
     lines += report_sections.cores_section(meta)
     lines += report_sections.memory_table(records, MEMORY_FLOOR)
+    lines += layer_report.section(meta)
     lines += _kernel_peers()
     if NOTES.exists():
         lines += [NOTES.read_text().strip(), ""]

@@ -348,9 +348,21 @@ def _extras(settings: Settings) -> dict[str, Any]:
     _log("one core against two")
     sizes = {family: _sizes(family, settings.sizes)[0] for family in settings.families}
     out["cores"] = cores.as_records(cores.measure(settings.families, sizes, "union", rounds))
+    out["layers"] = _layers(settings)
     after = os.getloadavg()
     out["load"] = f"{before[0]:.1f} and {after[0]:.1f}"
     return out
+
+
+def _layers(settings: Settings) -> list[dict[str, Any]]:
+    """The layer dissolve and overlay (:mod:`benchmarks.layer_runs`) at the mode's sizes."""
+    from benchmarks import layer_runs
+
+    _log("layers: dissolve and overlay")
+    sizes = layer_runs.sizes_for(settings.sizes if isinstance(settings.sizes, str) else "quick")
+    repeats = max(1, min(settings.repeats, 5))
+    records = layer_runs.measure_all(sizes, repeats, max(settings.budget, 2.0))
+    return layer_runs.as_dicts(records)
 
 
 def _revision() -> str:

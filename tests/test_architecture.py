@@ -28,6 +28,7 @@ CORE = ROOT / "geom" / "core"
 CORE_ORDER = [
     "kernel",
     "layout",
+    "columns",
     "checks",
     "threads",
     "lift",

@@ -71,6 +71,9 @@ def test_harness_writes_the_report(tmp_path: Path) -> None:
     assert "## Targets" in page
     for name in families.FAMILIES:
         assert f"### {name} — " in page
+    assert "## Layers: dissolve and overlay" in page  # benchmarks.layer_runs, as an extra
+    assert "Layer dissolve (issue 17)" in page
+    assert "Layer overlay (issue 17)" in page
     data = json.loads((tmp_path / "benchmarks.json").read_text())
     records = [run.Record(**r) for r in data["records"]]
     assert {r.family for r in records} == set(families.FAMILIES)

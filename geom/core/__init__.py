@@ -12,6 +12,9 @@ Imports inside the core point one way, each module only importing those above it
     The flat layout (coords, ring and polygon offsets) and ``Operand``, one operand as
     an operation reads it (with its fill rule, plane frame and JSON paths); offset
     checks and the shoelace area.
+``columns``
+    A column of shapely geometries read at once as one operand (``union_all`` of a
+    GeoSeries).
 ``checks``
     Argument checks of the public operations (fill rule, operation name and aliases,
     grid size, precision, ``on_degenerate``, ``max_problems``).

@@ -17,7 +17,9 @@ import numpy as np
 
 from geom.core import checks, pipeline
 from geom.core.checks import OnDegenerate
+from geom.core.columns import shapely_column
 from geom.core.degenerate import DegenerateRing, degenerate_error, degenerate_warning, located
+from geom.core.layout import Operand
 from geom.core.problems import Problem, Problems
 from geom.core.shape import (
     Shape,
@@ -380,9 +382,27 @@ def union_all(
     fill = checks.check_fill_rule(fill_rule)
     grid = checks.check_grid_size(grid_size)
     policy = checks.check_on_degenerate(on_degenerate)
+    column = shapely_column(shapes) if fill is None else None
+    if column is not None:
+        read_at_once = _union_all_column(column, grid, policy)
+        if read_at_once is not None:
+            return read_at_once
     operands = [as_shape(obj, fill, i) for i, obj in enumerate(shapes)]
     positions: list[OperandName | None] = list(range(len(operands)))
     return _run("union_all", operands, positions, [None] * len(operands), grid, policy)
+
+
+def _union_all_column(column: Operand, grid: float | None, policy: OnDegenerate) -> Outcome | None:
+    """The union of a column read at once (:mod:`geom.core.columns`), or ``None`` when
+    the kernel refuses it or drops a ring: the general path then computes it again, one
+    operand per feature, to name the feature in the error or warning."""
+    try:
+        computed = pipeline.run("union_all", [column], [0], [None], grid)
+    except GeomError:
+        return None
+    if computed.overlay.dropped:
+        return None
+    return Outcome(from_result(computed), [], [0], [None], [], policy)
 
 
 def normalize(shape: Shape, grid_size: float | None = None, label: str | None = None) -> Outcome:

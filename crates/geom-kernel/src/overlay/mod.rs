@@ -2,7 +2,7 @@
 //!
 //! One file a job, in the order an operation runs: [`operand`] converts the `f64` rings
 //! to grid operands (and says which coordinate is bad or which ring bounds nothing),
-//! [`normalize`] replaces the parts of polygon structure the summed windings cannot take
+//! [`entangled`] and [`normalize`] replace the parts of polygon structure the summed windings cannot take
 //! as given (entangled polygons with holes, rings that cross themselves) by their own
 //! region, [`pipeline`] runs orientation fixing, the noder, classification, selection
 //! and assembly, and [`output`] brings the grid polygons back to the flat `f64` layout,
@@ -12,6 +12,7 @@
 //! simple rings in the orientation convention, holes nested in their shells.
 
 mod clearance;
+mod entangled;
 mod nearby;
 mod normalize;
 mod operand;

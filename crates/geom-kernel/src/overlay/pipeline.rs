@@ -7,7 +7,8 @@
 //! operation. Whatever is computed once per pair of operands (split, overlap,
 //! classification) is shared by every operation asked for.
 
-use super::normalize::{normalize_entangled_polygons, normalize_rings};
+use super::entangled::normalize_entangled_polygons;
+use super::normalize::normalize_rings;
 use super::operand::GridOperand;
 use crate::assemble::{assemble, Edge, GridPolygons};
 use crate::classify::{classify, EdgeClass};
