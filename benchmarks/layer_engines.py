@@ -357,21 +357,27 @@ def _manifold_by_zone() -> LayerEngine:
 # --------------------------------------------------------------------------- overlay
 
 
+def _overlay_pieces(result: Any, native: Any) -> list[Piece]:
+    """An overlay's GeoDataFrame as pieces keyed by (parcel, district)."""
+    keys = list(zip(result["parcel"].tolist(), result["district"].tolist(), strict=True))
+    return _shapely_pieces(keys, result.geometry.values)
+
+
+def _overlay_frames(case: LayerCase) -> Any:
+    return _frame_of(case.parcels, "parcel"), _frame_of(case.districts, "district")
+
+
 def _geom_overlay() -> LayerEngine:
     import geom
-
-    def output(result: Any, native: Any) -> list[Piece]:
-        keys = list(zip(result["parcel"].tolist(), result["district"].tolist(), strict=True))
-        return _shapely_pieces(keys, result.geometry.values)
 
     return LayerEngine(
         "geom",
         "overlay",
         "geom",
         'geom.overlay(parcels, districts, how="intersection") on GeoDataFrames',
-        lambda case: (_frame_of(case.parcels, "parcel"), _frame_of(case.districts, "district")),
+        _overlay_frames,
         lambda frames: geom.overlay(frames[0], frames[1], how="intersection"),
-        output,
+        _overlay_pieces,
     )
 
 
@@ -451,18 +457,14 @@ def _shapely_overlay() -> LayerEngine:
 def _geopandas_overlay() -> LayerEngine:
     import geopandas
 
-    def output(result: Any, native: Any) -> list[Piece]:
-        keys = list(zip(result["parcel"].tolist(), result["district"].tolist(), strict=True))
-        return _shapely_pieces(keys, result.geometry.values)
-
     return LayerEngine(
         "geopandas",
         "overlay",
         "geopandas",
         'geopandas.overlay(parcels, districts, how="intersection")',
-        lambda case: (_frame_of(case.parcels, "parcel"), _frame_of(case.districts, "district")),
+        _overlay_frames,
         lambda frames: geopandas.overlay(frames[0], frames[1], how="intersection"),
-        output,
+        _overlay_pieces,
     )
 
 

@@ -20,9 +20,10 @@ from typing import Any
 from benchmarks.layer_engines import TASKS
 from benchmarks.measure import log_log_slope
 
-__all__ = ["JUDGED_FROM", "section", "tables", "verdicts"]
+__all__ = ["JUDGED_FROM", "SLOPE_FROM", "section", "tables", "verdicts"]
 
 JUDGED_FROM = 1_000  # parcels: below, a call's fixed costs are most of it
+SLOPE_FROM = 300  # parcels: the slopes leave out the sizes where fixed costs dominate
 LIMIT = 0.5
 
 Verdict = tuple[str, bool | None, list[str]]
@@ -161,7 +162,7 @@ def tables(rows: list[dict[str, Any]]) -> list[str]:
                         f"| {size} | {r['vertices']} | {name} | {r['status'][:80]} | | | | | | |"
                     )
                     continue
-                if whole is not None and whole > 0:
+                if whole is not None and whole > 0 and size >= SLOPE_FROM:
                     points[name].append((r["vertices"], whole))
                 ratio = f"{whole / geom:.2f}" if geom and whole is not None else "—"
                 error = "—" if r["error"] is None else f"{r['error']:.1e}"
@@ -178,7 +179,11 @@ def tables(rows: list[dict[str, Any]]) -> list[str]:
         ]
         lines.append("")
         if slopes:
-            lines += ["Log-log slope of the whole call against vertices: " + ", ".join(slopes), ""]
+            lines += [
+                f"Log-log slope of the whole call against vertices, from {SLOPE_FROM} parcels: "
+                + ", ".join(slopes),
+                "",
+            ]
     return lines
 
 

@@ -38,10 +38,20 @@ from typing import Any
 from benchmarks import layers, measure
 from benchmarks.layer_engines import TASKS, LayerCase, LayerEngine, Piece, available
 
-__all__ = ["FULL", "QUICK", "REFERENCE", "LayerRecord", "check", "make_case", "measure_all"]
+__all__ = [
+    "FULL",
+    "QUICK",
+    "REFERENCE",
+    "SMALLEST",
+    "LayerRecord",
+    "check",
+    "make_case",
+    "measure_all",
+]
 
-QUICK = (100, 1_000)  # benchmarks.run --quick: about 30 s on a quiet machine
+QUICK = (300, 1_000)  # benchmarks.run --quick: about 30 s on a quiet machine
 FULL = (100, 1_000, 10_000, 100_000)
+SMALLEST = 100  # benchmarks.run --sizes smallest (the harness's test)
 REFERENCE = {"dissolve": "shapely", "dissolve by zone": "geopandas", "overlay": "shapely"}
 """The engine each task's answers are compared with."""
 PREDICT_EXPONENT = 1.2
@@ -58,21 +68,18 @@ class LayerRecord:
     vertices: int
     engine: str
     status: str = "ok"  # "ok", "skipped: why", "failed: error"
+    pieces: int | None = None
     runs: int = 0
     op_seconds: list[float] = field(default_factory=list)
     whole_seconds: list[float] = field(default_factory=list)
-    pieces: int | None = None
     error: float | None = None  # largest |area - reference| per key / layer area
     valid: bool | None = None  # every piece, by shapely
     geom_valid: bool | None = None  # every piece, by geom's validator (geom's answers)
     reason: str = ""
 
     @property
-    def op_median(self) -> float | None:
-        return statistics.median(self.op_seconds) if self.op_seconds else None
-
-    @property
     def whole_median(self) -> float | None:
+        """The median whole-call time (None before a run)."""
         return statistics.median(self.whole_seconds) if self.whole_seconds else None
 
 
@@ -242,16 +249,12 @@ def measure_all(sizes: Sequence[int], repeats: int, budget: float) -> list[Layer
                     record.op_seconds.append(timed.op_seconds)
                     record.whole_seconds.append(timed.whole_seconds)
                     record.runs += 1
-            for record in by_engine.values():
-                if record.whole_median is not None:
-                    history[(task, record.engine)] = (size, record.whole_median)
+            medians = {
+                name: r.whole_median for name, r in by_engine.items() if r.whole_median is not None
+            }
+            history.update({(task, name): (size, m) for name, m in medians.items()})
             records.extend(by_engine.values())
-            shown = ", ".join(
-                f"{r.engine} {r.whole_median * 1e3:.3g}"
-                for r in by_engine.values()
-                if r.whole_median is not None
-            )
-            _log(f"  {task:16s} ms: {shown}")
+            _log(f"  {task:16s} ms: " + ", ".join(f"{n} {m * 1e3:.3g}" for n, m in medians.items()))
     return records
 
 
@@ -263,7 +266,7 @@ def as_dicts(records: list[LayerRecord]) -> list[dict[str, Any]]:
 def sizes_for(mode: str | list[int]) -> list[int]:
     """The sizes of a run of :mod:`benchmarks.run`'s mode (``smallest``: the least)."""
     if mode == "smallest":
-        return [QUICK[0]]
+        return [SMALLEST]
     if mode == "full":
         return list(FULL)
     return list(QUICK)
