@@ -81,7 +81,10 @@ def test_harness_writes_the_report(tmp_path: Path) -> None:
     assert len(ours) == len(families.FAMILIES) * len(engines.OPS)
     assert all(r.status == "ok" and r.valid and r.error is not None for r in ours)
     assert all(r.error < 1e-9 for r in ours if r.reference == "exact")  # type: ignore[operator]
-    assert len(report.targets(records)) == 7
+    assert len(report.targets(records)) == 9  # issue 3's five, two of memory, two of layers
+    layer_targets = report.targets(records, data["meta"])[-2:]
+    assert all(t.passed is None for t in report.targets(records)[-2:])  # no layers measured
+    assert all(t.lines for t in layer_targets)  # the smallest run's sizes, listed
     # beyond the cases: small calls against shapely, one core against two
     assert "## Small calls: fixed costs" in page
     assert {c["case"] for c in data["meta"]["small_calls"]} == {"octagons", "stars 100"}
