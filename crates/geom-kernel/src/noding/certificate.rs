@@ -20,6 +20,7 @@ use super::hot_pixels::vertex_snaps;
 use super::hubs::Hubs;
 use super::near::{far_beside, NearPairs};
 use super::pairs::{boxes_meet, EdgePair, EdgeRef};
+use super::spikes::Spikes;
 use crate::arrangement::Segment;
 use crate::bits::Bits;
 use crate::grid::Point;
@@ -325,6 +326,7 @@ pub(super) fn agrees_with_full_pass(
         track: false,
         stop_before: 0,
         hubs: &hubs,
+        spikes: &Spikes::default(),
     };
     compare(&pass, &mut check, &mut full, NoRecord);
     let inside = |bits: &Bits| -> Vec<usize> {

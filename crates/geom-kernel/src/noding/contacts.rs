@@ -7,6 +7,7 @@ use super::hot_pixels::vertex_snaps;
 use super::hubs::Hubs;
 use super::near::{far_beside, many_cuts, NearPairs};
 use super::pairs::{boxes_meet, chain_pairs, edge_pairs, EdgePair, EdgeRef};
+use super::spikes::Spikes;
 use crate::arrangement::Segment;
 use crate::bits::Bits;
 use crate::grid::{gap_above, Point, MAX_COORD};
@@ -70,6 +71,9 @@ pub(super) struct Pass<'a> {
     pub stop_before: usize,
     /// The chains' hubs ([`super::hubs`]); empty when recording near pairs.
     pub hubs: &'a Hubs,
+    /// The input's spikes narrower than a cell, whose far vertices cut no edge from
+    /// their tips ([`super::spikes`]).
+    pub spikes: &'a Spikes,
 }
 
 /// Where a pass puts the pairs of edges it finds near each other: nowhere
@@ -151,6 +155,7 @@ pub(super) fn compare<R: NearRecord>(
         track,
         stop_before,
         hubs,
+        spikes,
     } = *pass;
     let Marks { nodes, nonsimple } = marks;
     let margin = near.margin();
@@ -189,7 +194,8 @@ pub(super) fn compare<R: NearRecord>(
             }
             // Every vertex is a hot pixel ([`vertex_snaps`]): an edge through the cell of
             // an end of the other is cut there, and their crossing is not made.
-            let snapped = vertex_snaps((sa, sb), (ta, tb), (x1, x2), cc.tag == dc.tag);
+            let snapped = vertex_snaps((sa, sb), (ta, tb), (x1, x2), cc.tag == dc.tag)
+                .and_then(|cuts| spikes.keep(cuts, (sa, sb), (ta, tb)));
             if let Some(cuts) = snapped {
                 push_cuts(found, (c, i), (d, j), cuts);
                 // A ring cut at its own vertex now visits it twice.

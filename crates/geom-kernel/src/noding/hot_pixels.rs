@@ -186,7 +186,7 @@ pub(super) fn in_box_off_ends((a, b): (Point, Point), h: Point) -> bool {
 /// `G` the gap at `v`'s larger magnitude) has `|cross| <= G / 2 (|dx| + |dy|)`, exact in
 /// integers: the filter most vertices near an edge fail before the exact corner test.
 #[inline]
-fn snaps_onto(s: (Point, Point), v: Point, cross: impl FnOnce() -> i128) -> bool {
+pub(super) fn snaps_onto(s: (Point, Point), v: Point, cross: impl FnOnce() -> i128) -> bool {
     if !in_box_off_ends(s, v) {
         return false;
     }

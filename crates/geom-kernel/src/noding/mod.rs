@@ -33,7 +33,9 @@ mod hot_pixels;
 mod hubs;
 mod near;
 mod pairs;
+mod settled;
 mod snap;
+mod spikes;
 #[cfg(test)]
 mod tests;
 
@@ -47,6 +49,7 @@ use cut::{apply_cuts, pieces};
 use hubs::Hubs;
 use near::NearPairs;
 use snap::{snap_from_near_pairs, snap_to_hot_pixels, snaps_as_the_search};
+use spikes::Spikes;
 
 /// How many passes of splitting may pass before the kernel reports a fault. A pass
 /// after the first meets only the fragments of rounded crossings, which hot pixels keep
@@ -78,6 +81,7 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
     let mut pts: Vec<Point> = Vec::with_capacity(total + total / 4 + 16);
     let mut chains: Vec<Chain> = Vec::new();
     build_chains(rings, &mut pts, &mut chains);
+    let spikes = Spikes::find(rings);
     let mut marks = Marks::default();
     let mut near = NearPairs {
         margin: 0,
@@ -107,6 +111,7 @@ pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPi
             track: track && pass == 0,
             stop_before,
             hubs: &hubs,
+            spikes: &spikes,
         };
         let recorded = !compare(&this, &mut found, &mut marks, NoRecord);
         if recorded {

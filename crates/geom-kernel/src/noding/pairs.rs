@@ -3,7 +3,8 @@
 
 use super::build::{bbox_of, is_junction, Bounds, Chain};
 use super::hubs::{HubEdge, HubPair, Hubs, NO_HUB};
-use crate::grid::Point;
+use super::settled::{column_may_snap, shared_end_snaps};
+use crate::grid::{gap_above, Point};
 use crate::pair_predicates::meet_only_at_a_shared_end;
 use crate::predicates::orient;
 use std::cmp::Ordering;
@@ -132,7 +133,8 @@ fn swept_part(ch: &Chain, pts: &[Point], at: HubEdge) -> Option<Swept> {
 /// spoke against spoke of one hub, each once, as `(later, earlier)` in sweep order, with
 /// the pairs of [`Hubs::pairs`]; sorted by the later chain. Each chain's swept part
 /// ([`swept_part`]) looks for the spokes in its box at every hub, and each spoke for
-/// the spokes of hubs numbered below its own.
+/// the spokes of hubs numbered below its own, and for the spokes of its own hub that
+/// may pass through the open cell of its far end ([`super::settled`]).
 fn hub_pairs(pts: &[Point], chains: &[Chain], hubs: &Hubs) -> Vec<HubPair> {
     let mut pairs = hubs.pairs.clone();
     let mut last = vec![u32::MAX; chains.len()];
@@ -159,6 +161,17 @@ fn hub_pairs(pts: &[Point], chains: &[Chain], hubs: &Hubs) -> Vec<HubPair> {
                 [run[n - 2], run[n - 1]]
             };
             hubs.spokes_meeting(bbox_of(&spoke), at.hub, &mut found);
+            // The spokes of its own hub passing through the open cell of its far end
+            // (they share the hub, so they are compared only if they leave it in one
+            // direction): those in the directions of that cell.
+            let far = if at.at_first { spoke[1] } else { spoke[0] };
+            let cell = Bounds {
+                x0: far.x,
+                y0: far.y,
+                x1: far.x,
+                y1: far.y,
+            };
+            hubs.spokes_meeting(cell, at.hub + 1, &mut found);
         }
     }
     pairs.sort_unstable();
@@ -218,6 +231,19 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
             .then(|| EdgePair::new(ca, (a.end - a.start - 2) as usize, cb, 0))
     }
 
+    /// Whether chains `c` and `d`, one after the other in sweep order (`c` first when
+    /// `c_first`) on one vertical line, may have an edge passing through the open cell
+    /// of a vertex of the other ([`column_may_snap`]): then they are compared.
+    #[inline]
+    fn column_snaps(&self, c: usize, d: usize, c_first: bool) -> bool {
+        let (ca, cb) = if c_first { (c, d) } else { (d, c) };
+        let run = |k: usize| {
+            let ch = &self.chains[k];
+            &self.pts[ch.start as usize..ch.end as usize]
+        };
+        column_may_snap(run(ca), run(cb))
+    }
+
     /// Scans one active `list` for the chains that pair with `e`, dropping the entries
     /// the sweep has passed. `false` once `f` asks to stop.
     #[inline]
@@ -250,7 +276,10 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
                 let (d0, d1) = (self.pts[dc.start as usize], self.pts[dc.end as usize - 1]);
                 let c_first = e.last <= d0;
                 let at = if c_first { e.last } else { e.first };
-                if (c_first || d1 <= e.first) && !self.watched(ch, dc, Some(at)) {
+                if (c_first || d1 <= e.first)
+                    && !self.watched(ch, dc, Some(at))
+                    && !self.column_snaps(c, d, c_first)
+                {
                     if self.settled.is_none() {
                         continue;
                     }
@@ -263,7 +292,10 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
             }
             if let (Some(s), true) = (e.ends, entry.segment) {
                 let t = (self.pts[dc.start as usize], self.pts[dc.start as usize + 1]);
-                if !self.watched(ch, dc, None) && meet_only_at_a_shared_end(s, t) {
+                if !self.watched(ch, dc, None)
+                    && meet_only_at_a_shared_end(s, t)
+                    && (dc.tag == ch.tag || !shared_end_snaps(s, t))
+                {
                     if let Some(list) = self.settled.as_mut() {
                         list.push(EdgePair::new(c, 0, d, 0));
                     }
@@ -305,7 +337,10 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
 /// are common where a ring turns in y but not in x (a fractal coastline) and where
 /// squares meet corner to corner (a checkerboard). Under `track` (the first pass,
 /// watching rings for self-contact) pairs from one watched ring still go to `f`, but
-/// for consecutive chains of the ring meeting where it turns.
+/// for consecutive chains of the ring meeting where it turns. Settled pairs still need
+/// the hot-pixel test (an edge of one through the open cell of a vertex of the other):
+/// a pair of different rings' segments where it finds a cut, and a pair of chains where
+/// it may ([`super::settled`]), goes to `f`.
 ///
 /// A chain ending at one of `hubs` (many chains ending at one vertex: a fan) has its
 /// edge there, a *spoke*, left out of the sweep: pairs of spokes of one hub meet only at
@@ -416,8 +451,11 @@ pub(super) fn chain_pairs(
 /// x-range there too, which for a long diagonal edge (a star's spike, the side of a
 /// rotated square) is the difference between meeting the boxes of everything under it
 /// and of only what is near it. Conservative: the x-range is widened past the float
-/// rounding of the interpolation.
-fn band_box(b: Bounds, edge: Option<(Point, Point)>, lo: i64, height: i64) -> Bounds {
+/// rounding of the interpolation, and reaches a cell beyond the band in x and y, so the
+/// part holds every vertex in the band whose open cell the edge passes through
+/// ([`super::hot_pixels`]): a shallow edge may pass through the cell of a vertex on a
+/// band's lowest row just below that row, far in x from where it enters the band.
+pub(super) fn band_box(b: Bounds, edge: Option<(Point, Point)>, lo: i64, height: i64) -> Bounds {
     let (y0, y1) = (b.y0.max(lo), b.y1.min(lo + height));
     let whole = Bounds { y0, y1, ..b };
     let Some((a, z)) = edge else {
@@ -427,12 +465,14 @@ fn band_box(b: Bounds, edge: Option<(Point, Point)>, lo: i64, height: i64) -> Bo
     if dy == 0 || dx == 0 {
         return whole;
     }
+    // A cell's width at the largest magnitude in the edge's box, at least.
+    let cell = gap_above(a.x.abs().max(a.y.abs()).max(z.x.abs()).max(z.y.abs()));
     // x at height y on the line, within (|a.x| + |dx|) 2^-50 of the exact value: the
     // differences are exact in i64, and the five conversions and operations after them
     // and the final sum each add a relative 2^-53 (t = (y - a.y) / dy is in [0, 1]).
     let at = |y: i64| a.x as f64 + (y - a.y) as f64 / dy as f64 * dx as f64;
-    let margin = (a.x.unsigned_abs() as f64 + dx as f64) * (4.0 * f64::EPSILON) + 2.0;
-    let (xa, xb) = (at(y0), at(y1));
+    let margin = (a.x.unsigned_abs() as f64 + dx as f64) * (4.0 * f64::EPSILON) + 2.0 + cell as f64;
+    let (xa, xb) = (at((y0 - cell).max(b.y0)), at((y1 + cell).min(b.y1)));
     let x0 = ((xa.min(xb) - margin).floor() as i64).clamp(b.x0, b.x1);
     let x1 = ((xa.max(xb) + margin).ceil() as i64).clamp(b.x0, b.x1);
     Bounds { x0, y0, x1, y1 }

@@ -3,6 +3,7 @@
 
 mod certificate;
 mod hubs;
+mod settled;
 
 use super::build::{bbox_of, build_chains, is_junction, Chain, DERIVED};
 use super::hubs::Hubs;

@@ -9,6 +9,7 @@ use crate::noding::cut::apply_cuts;
 use crate::noding::hubs::Hubs;
 use crate::noding::near::{margin, NearPairs};
 use crate::noding::snap::{snap_from_near_pairs, snap_to_hot_pixels, snaps_as_the_search};
+use crate::noding::spikes::Spikes;
 use crate::noding::RingInput;
 
 fn p(x: i64, y: i64) -> Point {
@@ -46,6 +47,7 @@ fn certify(rings: &[Vec<Point>]) -> Option<(bool, bool)> {
         track: false,
         stop_before: 0,
         hubs: &Hubs::default(),
+        spikes: &Spikes::default(),
     };
     compare(&pass, &mut found, &mut marks, &mut near);
     let before = found.cuts.len();

@@ -6,6 +6,7 @@ use crate::noding::build::{build_chains, Chain};
 use crate::noding::contacts::{compare, Found, Marks, NoRecord, Pass};
 use crate::noding::hubs::{Hubs, HUB_MIN};
 use crate::noding::pairs::chain_pairs;
+use crate::noding::spikes::Spikes;
 use crate::noding::tests::{as_a_later_pass, assert_noded, node};
 use std::collections::HashMap;
 
@@ -99,6 +100,7 @@ fn pass_outcome(pts: &[Point], chains: &[Chain], all: bool, track: bool, hubs: &
         track,
         stop_before: 0,
         hubs,
+        spikes: &Spikes::default(),
     };
     compare(&pass, &mut found, &mut marks, NoRecord);
     let mut cuts: Vec<_> = found
