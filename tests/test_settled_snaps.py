@@ -1,0 +1,249 @@
+"""Every vertex is a hot pixel also where the noder's sweep settles a pair without
+comparing its edges, and spikes narrower than a cell stay spikes whichever operand
+holds them.
+
+Coordinates are ``1.5 + k 2^-52``: one float64 step apart, so the grid's cells (the
+points that round to a vertex) are the lattice's own unit squares and an edge one step
+off a vertex passes through its cell. On such lattices chains of different rings often
+end on one vertical line, where the sweep settles them (``noding/settled.rs``).
+"""
+
+from __future__ import annotations
+
+import json
+import random
+from fractions import Fraction
+
+import pytest
+import shapely
+
+import geom
+from benchmarks import checks
+
+STEP = 2.0**-52
+BASE = 1.5
+
+
+def _point(x: int, y: int) -> list[float]:
+    return [BASE + x * STEP, BASE + y * STEP]
+
+
+def _polygon(ring: list[list[float]]) -> dict:
+    return {"type": "Polygon", "coordinates": [ring + [ring[0]]]}
+
+
+def _multipolygon(rings: list[list[list[float]]]) -> dict:
+    return {"type": "MultiPolygon", "coordinates": [[r + [r[0]]] for r in rings]}
+
+
+def _geojson(shape: geom.Shape) -> dict:
+    return {"type": "MultiPolygon", "coordinates": shape.__geo_interface__["coordinates"]}
+
+
+def _canonical(shape: dict) -> list:
+    """The answer's polygons, each ring started at its least point and the polygons
+    sorted: the same coordinates bit for bit, whatever order the parts come in (parts
+    an operation leaves untouched come back in their operands' order)."""
+
+    def ring(r: list) -> tuple:
+        points = [tuple(p) for p in r[:-1]]
+        k = points.index(min(points))
+        return tuple(points[k:] + points[:k])
+
+    return sorted((ring(p[0]), tuple(sorted(ring(h) for h in p[1:]))) for p in shape["coordinates"])
+
+
+def _cross(a: tuple, b: tuple, c: tuple) -> Fraction:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _through_open_cell(a: tuple, b: tuple, v: tuple) -> bool:
+    """Whether segment a-b (exact) has v in its box, not as an end nor on its line (a
+    contact, where the answer may run straight on), and its line has corners of v's cell
+    (half a step each way) strictly on both sides."""
+    if v in (a, b) or _cross(a, b, v) == 0:
+        return False
+    if not (min(a[0], b[0]) <= v[0] <= max(a[0], b[0])):
+        return False
+    if not (min(a[1], b[1]) <= v[1] <= max(a[1], b[1])):
+        return False
+    h = Fraction(STEP) / 2
+    sides = {
+        (_cross(a, b, (v[0] + dx, v[1] + dy)) > 0) - (_cross(a, b, (v[0] + dx, v[1] + dy)) < 0)
+        for dx in (-h, h)
+        for dy in (-h, h)
+    }
+    return {1, -1} <= sides
+
+
+def _exact(p: list[float]) -> tuple[Fraction, Fraction]:
+    return Fraction(p[0]), Fraction(p[1])
+
+
+def _unsnapped(answer: dict, vertices: list[list[float]]) -> list:
+    """The answer's edges passing through the open cell of an input vertex."""
+    points = [_exact(v) for v in vertices]
+    missed = []
+    for polygon in answer["coordinates"]:
+        for ring in polygon:
+            for a, b in zip(ring, ring[1:]):
+                ea, eb = _exact(a), _exact(b)
+                missed.extend((a, b, v) for v in points if _through_open_cell(ea, eb, v))
+    return missed
+
+
+def _crossing_on_a_cell_side(a: list, b: list) -> bool:
+    """Whether an edge of ring a crosses an edge of ring b at a point half-way between
+    two lattice lines (a tie: it rounds to a point whose open cell the edges only
+    touch)."""
+    half = Fraction(STEP) / 2
+    for p, q in zip(a, a[1:] + a[:1]):
+        for u, w in zip(b, b[1:] + b[:1]):
+            p0, q0, u0, w0 = (_exact(x) for x in (p, q, u, w))
+            d = (q0[0] - p0[0]) * (w0[1] - u0[1]) - (q0[1] - p0[1]) * (w0[0] - u0[0])
+            if d == 0:
+                continue
+            t = ((u0[0] - p0[0]) * (w0[1] - u0[1]) - (u0[1] - p0[1]) * (w0[0] - u0[0])) / d
+            s = ((u0[0] - p0[0]) * (q0[1] - p0[1]) - (u0[1] - p0[1]) * (q0[0] - p0[0])) / d
+            if 0 < t < 1 and 0 < s < 1:
+                x = p0[0] + t * (q0[0] - p0[0]) - Fraction(BASE)
+                y = p0[1] + t * (q0[1] - p0[1]) - Fraction(BASE)
+                if (x / half).denominator == 1 and (x / half) % 2 == 1:
+                    return True
+                if (y / half).denominator == 1 and (y / half) % 2 == 1:
+                    return True
+    return False
+
+
+def _lattice_triangle(rng: random.Random) -> list[list[float]]:
+    """A counter-clockwise triangle on the lattice, x on every sixth column (so chains
+    end on shared vertical lines), each vertex two steps or more from its opposite side."""
+    while True:
+        v = [(6 * rng.randrange(5), rng.randrange(-20, 21)) for _ in range(3)]
+        area = _cross(*v)
+        clear = all(
+            abs(_cross(v[k], v[(k + 1) % 3], v[(k + 2) % 3]))
+            > 2 * ((v[(k + 1) % 3][0] - v[k][0]) ** 2 + (v[(k + 1) % 3][1] - v[k][1]) ** 2) ** 0.5
+            for k in range(3)
+        )
+        if area != 0 and clear:
+            v = v if area > 0 else v[::-1]
+            if rng.randrange(2):
+                moved = [(v[0][0], v[0][1] + 1), v[1], v[2]]
+                if _cross(*moved) > 0:
+                    v = moved
+            return [_point(x, y) for x, y in v]
+
+
+def test_no_answer_edge_passes_through_a_vertex_cell() -> None:
+    """Unions, intersections and differences of lattice triangles: no answer edge passes through the open cell of an input
+    vertex, every answer is valid by geom's validator and shapely, and R = A u B gives
+    union(R, A) = union(R, B) = R bit for bit."""
+    rng = random.Random(15)
+    snapped_vertices = ties = 0
+    for _ in range(120):
+        a, b = _lattice_triangle(rng), _lattice_triangle(rng)
+        vertices = a + b
+        case = f"a = {json.dumps(a)}\nb = {json.dumps(b)}"
+        for op in (geom.union, geom.intersection, geom.difference):
+            answer = op(_polygon(a), _polygon(b))
+            assert checks.problems(answer) == [], case
+            whole = _geojson(answer)
+            assert _unsnapped(whole, vertices) == [], (op.__name__, case)
+            # A vertex of one operand on an edge of the answer that came from the
+            # other: an edge bent through a cell it passed.
+            inputs = {tuple(v) for v in vertices}
+            for polygon in whole["coordinates"]:
+                for ring in polygon:
+                    snapped_vertices += sum(tuple(p) in inputs for p in ring[:-1])
+        if _crossing_on_a_cell_side(a, b):
+            # Not snapped: a crossing rounded from a cell's side (test below).
+            ties += 1
+            continue
+        r = _geojson(geom.union(_polygon(a), _polygon(b)))
+        for operand in (a, b):
+            again = geom.union(r, _polygon(operand))
+            assert checks.problems(again) == [], case
+            assert _canonical(_geojson(again)) == _canonical(r), case
+    assert snapped_vertices > 500 and ties < 20
+
+
+@pytest.mark.xfail(strict=True, reason="a crossing rounded from a cell's side is not snapped")
+def test_a_crossing_on_a_cell_side_gives_r_back() -> None:
+    """R = A u B where an edge of B crosses one of A half-way between lattice lines: the
+    crossing rounds to a point whose open cell B's edge only touches, so union(R, B)
+    crosses again one step on."""
+    a = [_point(0, 9), _point(0, -17), _point(6, -1)]
+    b = [_point(0, 6), _point(18, -12), _point(18, 0)]
+    assert _crossing_on_a_cell_side(a, b)
+    r = _geojson(geom.union(_polygon(a), _polygon(b)))
+    assert _canonical(_geojson(geom.union(r, _polygon(b)))) == _canonical(r)
+
+
+def _spiky_ring(k: int, tilt: float) -> list[list[float]]:
+    """A ring out along (1, 1) -> (2, 1.3 + tilt) and back to the float64 point nearest
+    1/k of the way along it: a spike narrower than a cell (the back edge's end is within
+    half a step of the way out)."""
+    a, v = (1.0, 1.0), (2.0, 1.3 + tilt)
+    b = (a[0] + (v[0] - a[0]) / k, a[1] + (v[1] - a[1]) / k)
+    return [list(a), list(v), list(b), [1.0, 2.0]]
+
+
+def _spikes() -> list[list[list[float]]]:
+    rings = []
+    for k in range(3, 40):
+        for tilt in (0.0, 0.011, 0.027):
+            ring = _spiky_ring(k, tilt)
+            a, v, b = (_exact(p) for p in ring[:3])
+            # b strictly left of a -> v (inside), less than a step from its line.
+            off = _cross(a, v, b)
+            length = float(((v[0] - a[0]) ** 2 + (v[1] - a[1]) ** 2) ** 0.5)
+            if off > 0 and float(off) / length < STEP and shapely.Polygon(ring).is_valid:
+                rings.append(ring)
+    return rings
+
+
+def test_a_spike_narrower_than_a_cell_stays_whichever_operand_holds_it() -> None:
+    """union(P, P) and intersection(P, P) are P, and union(R, P) is R for R = P u Q,
+    for rings with a spike narrower than a cell (a copy of the spike's edge from its tip
+    passes through the cell of the ring's vertex beside it; that cut would fold the
+    spike flat)."""
+    rings = _spikes()
+    assert len(rings) > 30
+    far = _polygon([[1.0, 1.5], [0.5, 1.9], [0.5, 1.1]])
+    for ring in rings:
+        p = _polygon(ring)
+        case = json.dumps(ring)
+        alone = _geojson(geom.union(p, {"type": "MultiPolygon", "coordinates": []}))
+        assert {tuple(x) for x in alone["coordinates"][0][0]} == {tuple(x) for x in ring}, case
+        for again in (geom.union(p, p), geom.intersection(p, p)):
+            assert checks.problems(again) == [], case
+            assert _canonical(_geojson(again)) == _canonical(alone), case
+        r = geom.union(p, far)
+        assert checks.problems(r) == [], case
+        whole = _geojson(r)
+        again = geom.union(whole, p)
+        assert checks.problems(again) == [], case
+        assert _canonical(_geojson(again)) == _canonical(whole), case
+
+
+def test_no_answer_edge_passes_through_a_vertex_cell_among_many_rings() -> None:
+    """Operands that are each the union of four lattice triangles (many chains ending on
+    shared vertical lines, pairs the sweep settles): no answer of union, intersection or
+    difference passes through the open cell of an operand's vertex, and every answer is
+    valid. On the noder that settled those pairs untested, 15 of these 180 answers did."""
+    rng = random.Random(15)
+    parts = 0
+    for _ in range(60):
+        triangles = [_lattice_triangle(rng) for _ in range(8)]
+        a = _geojson(geom.union_all([_polygon(t) for t in triangles[:4]]))
+        b = _geojson(geom.union_all([_polygon(t) for t in triangles[4:]]))
+        vertices = [p for g in (a, b) for poly in g["coordinates"] for r in poly for p in r[:-1]]
+        case = f"a = {json.dumps(a)}\nb = {json.dumps(b)}"
+        for op in (geom.union, geom.intersection, geom.difference):
+            answer = op(a, b)
+            assert checks.problems(answer) == [], (op.__name__, case)
+            whole = _geojson(answer)
+            assert _unsnapped(whole, vertices) == [], (op.__name__, case)
+            parts += len(whole["coordinates"])
+    assert parts > 100
