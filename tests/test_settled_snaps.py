@@ -10,6 +10,7 @@ end on one vertical line, where the sweep settles them (``noding/settled.rs``).
 
 from __future__ import annotations
 
+import itertools
 import json
 import random
 from fractions import Fraction
@@ -86,7 +87,7 @@ def _unsnapped(answer: dict, vertices: list[list[float]]) -> list:
     missed = []
     for polygon in answer["coordinates"]:
         for ring in polygon:
-            for a, b in zip(ring, ring[1:]):
+            for a, b in itertools.pairwise(ring):
                 ea, eb = _exact(a), _exact(b)
                 missed.extend((a, b, v) for v in points if _through_open_cell(ea, eb, v))
     return missed
@@ -97,8 +98,8 @@ def _crossing_on_a_cell_side(a: list, b: list) -> bool:
     two lattice lines (a tie: it rounds to a point whose open cell the edges only
     touch)."""
     half = Fraction(STEP) / 2
-    for p, q in zip(a, a[1:] + a[:1]):
-        for u, w in zip(b, b[1:] + b[:1]):
+    for p, q in itertools.pairwise([*a, a[0]]):
+        for u, w in itertools.pairwise([*b, b[0]]):
             p0, q0, u0, w0 = (_exact(x) for x in (p, q, u, w))
             d = (q0[0] - p0[0]) * (w0[1] - u0[1]) - (q0[1] - p0[1]) * (w0[0] - u0[0])
             if d == 0:
@@ -136,8 +137,8 @@ def _lattice_triangle(rng: random.Random) -> list[list[float]]:
 
 
 def test_no_answer_edge_passes_through_a_vertex_cell() -> None:
-    """Unions, intersections and differences of lattice triangles: no answer edge passes through the open cell of an input
-    vertex, every answer is valid by geom's validator and shapely, and R = A u B gives
+    """Unions, intersections and differences of lattice triangles: no answer edge passes
+    through the open cell of an input vertex, every answer is valid by geom's validator and shapely, and R = A u B gives
     union(R, A) = union(R, B) = R bit for bit."""
     rng = random.Random(15)
     snapped_vertices = ties = 0
@@ -165,7 +166,8 @@ def test_no_answer_edge_passes_through_a_vertex_cell() -> None:
             again = geom.union(r, _polygon(operand))
             assert checks.problems(again) == [], case
             assert _canonical(_geojson(again)) == _canonical(r), case
-    assert snapped_vertices > 500 and ties < 20
+    assert snapped_vertices > 500
+    assert ties < 20
 
 
 @pytest.mark.xfail(strict=True, reason="a crossing rounded from a cell's side is not snapped")
