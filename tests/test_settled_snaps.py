@@ -138,8 +138,9 @@ def _lattice_triangle(rng: random.Random) -> list[list[float]]:
 
 def test_no_answer_edge_passes_through_a_vertex_cell() -> None:
     """Unions, intersections and differences of lattice triangles: no answer edge passes
-    through the open cell of an input vertex, every answer is valid by geom's validator and shapely, and R = A u B gives
-    union(R, A) = union(R, B) = R bit for bit."""
+    through the open cell of an input vertex, every answer is valid by geom's validator
+    and shapely, and R = A u B gives union(R, A) = union(R, B) = R bit for bit (but where
+    a crossing rounds from a cell's side, the xfail below)."""
     rng = random.Random(15)
     snapped_vertices = ties = 0
     for _ in range(120):
