@@ -89,18 +89,21 @@ mod tests {
         Point { x, y }
     }
 
+    /// The spikes of one ring.
+    fn spikes_of(ring: &[Point]) -> Spikes {
+        Spikes::find(&[RingInput {
+            pts: ring,
+            operand: 0,
+            tag: 0,
+            watch: false,
+        }])
+    }
+
     /// A ring going out to (100, 30) and back to (33, 10), within half a unit of the
     /// way out: one spike, at (100, 30), beside (33, 10); a square has none.
     #[test]
     fn a_spike_narrower_than_a_cell_is_found() {
-        let ring = [p(0, 0), p(100, 30), p(33, 10), p(0, 100)];
-        let input = RingInput {
-            pts: &ring,
-            operand: 0,
-            tag: 0,
-            watch: false,
-        };
-        let spikes = Spikes::find(&[input]);
+        let spikes = spikes_of(&[p(0, 0), p(100, 30), p(33, 10), p(0, 100)]);
         assert_eq!(
             spikes.spikes,
             [Spike {
@@ -116,13 +119,7 @@ mod tests {
         // An edge not from the tip is still cut there.
         let other = (p(0, 1), p(99, 31));
         assert_eq!(spikes.keep(cut, other, (p(33, 10), p(0, 100))), Some(cut));
-        let square = [p(0, 0), p(4, 0), p(4, 4), p(0, 4)];
-        let input = RingInput {
-            pts: &square,
-            operand: 0,
-            tag: 0,
-            watch: false,
-        };
-        assert!(Spikes::find(&[input]).spikes.is_empty());
+        let square = spikes_of(&[p(0, 0), p(4, 0), p(4, 4), p(0, 4)]);
+        assert!(square.spikes.is_empty());
     }
 }

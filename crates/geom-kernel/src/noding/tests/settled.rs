@@ -3,7 +3,7 @@
 //! through the open cell of another ring's vertex, against brute force on inputs built
 //! to meet such pairs.
 
-use super::{assert_noded, node, p, ring};
+use super::{assert_noded, has_segment, node, p, ring};
 use crate::arrangement::Arrangement;
 use crate::grid::Point;
 use crate::noding::build::bbox_of;
@@ -30,11 +30,16 @@ fn unsnapped(arr: &Arrangement, rings: &[(Vec<Point>, usize)]) -> Vec<(Point, Po
     missed
 }
 
-/// Whether a piece of `arr` has the segment `a`-`b` (either way).
-fn has_segment(arr: &Arrangement, a: Point, b: Point) -> bool {
-    arr.pieces
-        .iter()
-        .any(|q| arr.points(q).windows(2).any(|w| w == [a, b] || w == [b, a]))
+/// The noded rings, checked: pieces meet only at their ends and no edge passes through
+/// the open cell of an input vertex, where the sweep with the settled pairs' test
+/// switched off left one.
+fn node_and_check(rings: &[(Vec<Point>, usize)]) -> Arrangement {
+    let noded = node(rings, false);
+    assert_noded(&noded.arrangement);
+    assert_eq!(unsnapped(&noded.arrangement, rings), []);
+    let off = settled::switched_off(|| node(rings, false));
+    assert_ne!(unsnapped(&off.arrangement, rings), []);
+    noded.arrangement
 }
 
 /// Two chains one after the other on the line `x = 10`: the first ends at (10, 0), the
@@ -48,12 +53,7 @@ fn an_edge_leaving_a_column_steeply_is_cut_at_the_other_chains_end() {
         // (10, 1) -> (11, -9) and on to the right, back at y = 20.
         (ring(&[(10, 1), (11, -9), (20, -9), (20, 20)]), 1),
     ];
-    let noded = node(&rings, false);
-    let arr = &noded.arrangement;
-    assert_noded(arr);
-    assert_eq!(unsnapped(arr, &rings), []);
-    let off = settled::switched_off(|| node(&rings, false));
-    assert_ne!(unsnapped(&off.arrangement, &rings), []);
+    let arr = &node_and_check(&rings);
     assert!(has_segment(arr, p(10, 1), p(10, 0)) && has_segment(arr, p(10, 0), p(11, -9)));
 }
 
@@ -65,12 +65,7 @@ fn an_edge_reaching_a_column_steeply_is_cut_at_the_other_chains_start() {
         (ring(&[(9, 11), (10, 0), (0, -5)]), 0),
         (ring(&[(10, 1), (20, 2), (20, 20)]), 1),
     ];
-    let noded = node(&rings, false);
-    let arr = &noded.arrangement;
-    assert_noded(arr);
-    assert_eq!(unsnapped(arr, &rings), []);
-    let off = settled::switched_off(|| node(&rings, false));
-    assert_ne!(unsnapped(&off.arrangement, &rings), []);
+    let arr = &node_and_check(&rings);
     assert!(has_segment(arr, p(9, 11), p(10, 1)) && has_segment(arr, p(10, 1), p(10, 0)));
 }
 
@@ -82,12 +77,7 @@ fn an_edge_leaving_a_vertical_run_steeply_is_cut_at_the_run() {
         (ring(&[(0, -20), (10, 0), (10, 1), (0, 20)]), 0),
         (ring(&[(10, 1), (11, -9), (20, -9)]), 1),
     ];
-    let noded = node(&rings, false);
-    let arr = &noded.arrangement;
-    assert_noded(arr);
-    assert_eq!(unsnapped(arr, &rings), []);
-    let off = settled::switched_off(|| node(&rings, false));
-    assert_ne!(unsnapped(&off.arrangement, &rings), []);
+    let arr = &node_and_check(&rings);
     assert!(has_segment(arr, p(10, 0), p(11, -9)));
 }
 
