@@ -45,6 +45,23 @@ def boolean_pairs(
     grid_size: float | None = None,
     threads: int = 1,
 ) -> list[Result | Exception]: ...
+def boolean_ragged(
+    op: str,
+    subjects: tuple[Operand, NDArray[np.int64]],
+    clips: tuple[Operand, NDArray[np.int64]],
+    subject_rows: tuple[NDArray[np.int64], NDArray[np.int64]],
+    clip_rows: tuple[NDArray[np.int64], NDArray[np.int64]],
+    grid_size: float | None = None,
+    threads: int = 1,
+) -> tuple[
+    NDArray[np.float64],  # coords (n, 2), open rings
+    NDArray[np.int64],  # ring_offsets
+    NDArray[np.int64],  # polygon_offsets
+    NDArray[np.int64],  # pair_offsets
+    NDArray[np.float64],  # grid unit of each pair (NaN: failed)
+    NDArray[np.int64],  # dropped rings (k, 5): pair, operand, row, polygon, ring
+    list[tuple[int, int | None, Exception]],  # failed pairs: pair, row, exception
+]: ...
 def union_all(
     operands: list[Operand], fill_rules: list[str | None], grid_size: float | None = None
 ) -> Result: ...

@@ -38,26 +38,21 @@ from __future__ import annotations
 
 import copy
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
-import shapely
 from numpy.typing import NDArray
 
 from geom import core
 from geom.core import Shape
 from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
 from geom.index import BoxIndex
+from geom.io import closed_layout
 
-__all__ = ["Pieces", "Ragged", "dissolve", "overlay", "ragged"]
-
-_POLYGONAL = {
-    shapely.GeometryType.POLYGON,
-    shapely.GeometryType.MULTIPOLYGON,
-    shapely.GeometryType.MISSING,
-}
+__all__ = ["Pieces", "Ragged", "dissolve", "from_shapes", "overlay", "ragged"]
 
 _EMPTY = Shape(np.empty((0, 2)), [0], [0])
 
@@ -152,9 +147,12 @@ def ragged(geometries: Any, label: str = "row") -> Ragged:
     >>> len(column), column.has_polygons().tolist(), column.boxes[0].tolist()
     (2, [True, False], [0.0, 0.0, 1.0, 2.0])
     """
+    import shapely  # the geopandas extra's: geom.layer builds its columns without it
+
     values = np.asarray(getattr(geometries, "values", geometries), dtype=object)
     kinds = shapely.get_type_id(values)
-    bad = np.flatnonzero(~np.isin(kinds, list(_POLYGONAL)))
+    polygonal = [shapely.GeometryType.POLYGON, shapely.GeometryType.MULTIPOLYGON, -1]
+    bad = np.flatnonzero(~np.isin(kinds, polygonal))
     if len(bad):
         position = int(bad[0])
         index = None if isinstance(geometries, list | tuple | np.ndarray) else geometries.index
@@ -189,6 +187,50 @@ def ragged(geometries: Any, label: str = "row") -> Ragged:
     )
 
 
+def from_shapes(shapes: Sequence[Shape | None], label: str = "row") -> Ragged:
+    """Shapes (``None``: a missing row) as one :class:`Ragged`, their rings as stored.
+
+    The shapes must have one dimension (2D or 3D) between them, unless empty.
+
+    Examples
+    --------
+    >>> import geom
+    >>> square = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1]]]}
+    >>> column = from_shapes([geom.shape(square), None], "feature")
+    >>> len(column), column.has_polygons().tolist(), column.row_shape(0).area
+    (2, [True, False], 1.0)
+    """
+    present = [shape for shape in shapes if shape is not None and len(shape.coords)]
+    dimensions = {shape.dimension for shape in present} or {2}
+    if len(dimensions) > 1:
+        raise InvalidGeometryError(
+            "2D and 3D features cannot be combined", kind="different_dimensions"
+        )
+    (dimension,) = dimensions
+    rows = [_EMPTY if shape is None else shape for shape in shapes]
+    vertices = np.cumsum([0, *(len(shape.coords) for shape in rows)])
+    rings = np.cumsum([0, *(len(shape.ring_offsets) - 1 for shape in rows)])
+    polygons = [len(shape.polygon_offsets) - 1 for shape in rows]
+    coords = [shape.coords.reshape(-1, dimension) for shape in rows]
+    boxes = np.full((len(rows), 4), np.nan)
+    for k, shape in enumerate(rows):
+        if len(shape.polygon_offsets) > 1:
+            xy = coords[k][:, :2]
+            boxes[k] = [*xy.min(axis=0), *xy.max(axis=0)]
+    return Ragged(
+        np.ascontiguousarray(np.concatenate([np.empty((0, dimension)), *coords])),
+        np.concatenate(
+            [[0], *(s.ring_offsets[1:] + v for s, v in zip(rows, vertices, strict=False))]
+        ).astype(np.int64),
+        np.concatenate(
+            [[0], *(s.polygon_offsets[1:] + r for s, r in zip(rows, rings, strict=False))]
+        ).astype(np.int64),
+        np.concatenate([[0], np.cumsum(polygons)]).astype(np.int64),
+        boxes,
+        label,
+    )
+
+
 def _ranges(starts: NDArray[np.int64], stops: NDArray[np.int64]) -> NDArray[np.int64]:
     """``concatenate([arange(a, b) for a, b in zip(starts, stops)])``, without the loop."""
     lengths = stops - starts
@@ -200,29 +242,101 @@ def _ranges(starts: NDArray[np.int64], stops: NDArray[np.int64]) -> NDArray[np.i
     return out + np.arange(total, dtype=np.int64)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Pieces:
-    """The pieces of an overlay, in geopandas' order.
+    """The pieces of an overlay, in geopandas' order, as one ragged set.
 
     Attributes
     ----------
     left, right : ndarray of int64
         The rows of ``df1`` and ``df2`` each piece comes from (``-1``: none).
-    shapes : list of Shape
+    coords, ring_offsets, polygon_offsets : ndarray
+        Every piece's polygons, piece after piece (open rings, RFC 7946 winding).
+    part_offsets : ndarray of int64
+        Piece ``k`` is polygons ``part_offsets[k]`` to ``part_offsets[k + 1]``.
+    grid_units : ndarray
+        The grid unit each piece was computed on.
     """
 
     left: NDArray[np.int64]
     right: NDArray[np.int64]
-    shapes: list[Shape]
+    coords: NDArray[np.float64]
+    ring_offsets: NDArray[np.int64]
+    polygon_offsets: NDArray[np.int64]
+    part_offsets: NDArray[np.int64]
+    grid_units: NDArray[np.float64]
+    found: list[Shape] | None = None
+    """The pieces as Shapes already (computed pair by pair, as 3D columns are)."""
+
+    def __len__(self) -> int:
+        """Number of pieces."""
+        return len(self.left)
+
+    @cached_property
+    def shapes(self) -> list[Shape]:
+        """Each piece as a :class:`~geom.Shape` (built when first asked for)."""
+        if self.found is not None:
+            return self.found
+        results = core.RaggedResults(
+            self.coords,
+            self.ring_offsets,
+            self.polygon_offsets,
+            self.part_offsets,
+            self.grid_units,
+            np.zeros((0, 5), np.int64),
+            [],
+        )
+        return [results.shape(k) for k in range(len(self))]
+
+    def geometries(self) -> Any:
+        """The pieces as an array of shapely geometries, in one shapely call: a Polygon
+        where a piece has one polygon (as GEOS's overlay gives), else a MultiPolygon.
+
+        Examples
+        --------
+        >>> from shapely.geometry import box
+        >>> pieces = overlay(ragged([box(0, 0, 2, 2)]), ragged([box(1, 1, 3, 3)]), "union")
+        >>> [(g.geom_type, g.area) for g in pieces.geometries()]
+        [('Polygon', 1.0), ('Polygon', 3.0), ('Polygon', 3.0)]
+        """
+        import shapely
+
+        if self.found is not None or self.coords.shape[1] != 2:
+            from geom.dataframes import to_geometries
+
+            return to_geometries(self.shapes)
+        out = np.empty(len(self), dtype=object)
+        if not len(self):
+            return out
+        points, closed = closed_layout(self.coords, self.ring_offsets)
+        multi = shapely.from_ragged_array(
+            shapely.GeometryType.MULTIPOLYGON,
+            np.ascontiguousarray(points),
+            (closed, self.polygon_offsets, self.part_offsets),
+        )
+        single = np.diff(self.part_offsets) == 1
+        out[:] = multi
+        out[single] = shapely.get_geometry(multi[single], 0)
+        return out
 
 
-def overlay(left: Ragged, right: Ragged, how: str, grid_size: float | None = None) -> Pieces:
+def overlay(
+    left: Ragged,
+    right: Ragged,
+    how: str,
+    grid_size: float | None = None,
+    on_progress: Callable[[int, int], None] | None = None,
+) -> Pieces:
     """The pieces of ``geopandas.overlay(left, right, how)``, computed by geom.
 
     Pieces, each with area: the intersections of the rows whose boxes meet (by left
     row, then right row) for ``intersection``, ``union`` and ``identity``; each left
     row minus the right rows it could meet for all but ``intersection``; each right
     row minus the left rows for ``union`` and ``symmetric_difference`` (``xor``).
+    Each of those three sets is one kernel call (:func:`geom.core.boolean_ragged`)
+    on the columns' buffers and the pairs' row indices. ``on_progress(done, total)``
+    is called as the rows are done (total: the left rows, plus the right ones for
+    ``union`` and ``xor``).
 
     Examples
     --------
@@ -240,6 +354,147 @@ def overlay(left: Ragged, right: Ragged, how: str, grid_size: float | None = Non
     for column in (left, right):
         _check_finite(column, grid)
     which, ids = BoxIndex(right.boxes).query_pairs(left.boxes)
+    if left.coords.shape[1] != 2 or right.coords.shape[1] != 2:
+        return _overlay_each(left, right, kind, which, ids, grid)
+    one = np.arange(len(which) + 1, dtype=np.int64)
+    sets: list[_Set] = []
+    warned: set[tuple[int, int]] = set()  # (id of column, row): each row warned once
+    if kind in ("intersection", "union", "identity"):
+        sources = ((left, which, one), (right, ids, one))
+        sets.append(_Set(which, ids, _ragged("intersection", *sources, grid), sources))
+    if kind != "intersection":
+        sets.append(_remainders(left, right, which, ids, grid, first=True))
+    total = len(left) + (len(right) if kind in ("union", "xor") else 0)
+    if on_progress is not None:
+        on_progress(len(left), total)
+    if kind in ("union", "xor"):
+        sets.append(_remainders(right, left, ids, which, grid, first=False))
+        if on_progress is not None:
+            on_progress(total, total)
+    for found in sets:
+        _report(found.results, found.sources, grid, warned)
+    return _pieces(sets)
+
+
+@dataclass(frozen=True, slots=True)
+class _Set:
+    """One kernel call's pairs: the left and right row of each (-1: none), its answers,
+    and the columns and row lists of its operands."""
+
+    left: NDArray[np.int64]
+    right: NDArray[np.int64]
+    results: core.RaggedResults
+    sources: tuple[_Rows, _Rows]
+
+
+_Rows = tuple[Ragged, NDArray[np.int64], NDArray[np.int64]]
+"""A side of a kernel call: its column, and the row list of each pair (rows, offsets)."""
+
+
+def _ragged(op: str, subjects: _Rows, clips: _Rows, grid: float | None) -> core.RaggedResults:
+    """``op`` of every pair of row lists, one kernel call."""
+    return core.boolean_ragged(
+        op,
+        _column(subjects[0]),
+        _column(clips[0]),
+        subjects[1],
+        subjects[2],
+        clips[1],
+        clips[2],
+        grid,
+        core.thread_count(),
+    )
+
+
+def _column(column: Ragged) -> core.Column:
+    return core.Column(
+        column.coords, column.ring_offsets, column.polygon_offsets, column.part_offsets
+    )
+
+
+def _remainders(
+    own: Ragged,
+    other: Ragged,
+    keys: NDArray[np.int64],
+    values: NDArray[np.int64],
+    grid: float | None,
+    first: bool,
+) -> _Set:
+    """Each row of ``own`` with polygons minus the rows of ``other`` its box meets
+    (``values[keys == row]``, sorted; none: the row's own normal form), one kernel
+    call; ``first``: ``own`` is the left column."""
+    rows = np.flatnonzero(own.has_polygons())
+    order = np.lexsort((values, keys))
+    cuts = np.searchsorted(keys[order], rows)
+    stops = np.searchsorted(keys[order], rows, side="right")
+    partners = values[order][_ranges(cuts, stops)]
+    offsets = np.concatenate([[0], np.cumsum(stops - cuts)]).astype(np.int64)
+    subjects = (own, rows, np.arange(len(rows) + 1, dtype=np.int64))
+    clips = (other, partners, offsets)
+    results = _ragged("difference", subjects, clips, grid)
+    none = np.full(len(rows), -1, dtype=np.int64)
+    sides = (rows, none) if first else (none, rows)
+    return _Set(sides[0], sides[1], results, (subjects, clips))
+
+
+def _report(
+    results: core.RaggedResults,
+    sources: tuple[_Rows, _Rows],
+    grid: float | None,
+    warned: set[tuple[int, int]],
+) -> None:
+    """Raise the first failed pair's error, and warn about the rows that had rings
+    dropped, as the normalization of the rows they come from would (each row once:
+    ``warned`` holds those already warned about)."""
+    if results.errors:
+        pair, _, error = results.errors[0]
+        origin = tuple(
+            (column, rows[offsets[pair] : offsets[pair + 1]]) for column, rows, offsets in sources
+        )
+        raise _row_error(error, origin, grid)
+    for operand, row in results.dropped[:, 1:3].tolist():
+        _warn_rows((sources[operand][0], row), grid, warned)
+
+
+def _pieces(sets: list[_Set]) -> Pieces:
+    """The non-empty answers of the calls, in order, as one ragged set."""
+    lefts, rights, coords, rings, polygons, counts, units = [], [], [], [], [], [], []
+    vertices = ring_count = 0
+    for found in sets:
+        results = found.results
+        per_pair = results.polygon_counts()
+        kept = per_pair > 0
+        lefts.append(found.left[kept])
+        rights.append(found.right[kept])
+        coords.append(results.coords)
+        rings.append(results.ring_offsets[1:] + vertices)
+        polygons.append(results.polygon_offsets[1:] + ring_count)
+        counts.append(per_pair[kept])
+        units.append(results.grid_units[kept])
+        vertices += len(results.coords)
+        ring_count += len(results.ring_offsets) - 1
+    empty = np.zeros(0, dtype=np.int64)
+    return Pieces(
+        np.concatenate([empty, *lefts]),
+        np.concatenate([empty, *rights]),
+        np.concatenate([np.empty((0, 2)), *coords]),
+        np.concatenate([[0], *rings]).astype(np.int64),
+        np.concatenate([[0], *polygons]).astype(np.int64),
+        np.concatenate([[0], np.cumsum(np.concatenate([empty, *counts]))]).astype(np.int64),
+        np.concatenate([np.empty(0), *units]),
+    )
+
+
+def _overlay_each(
+    left: Ragged,
+    right: Ragged,
+    kind: str,
+    which: NDArray[np.int64],
+    ids: NDArray[np.int64],
+    grid: float | None,
+) -> Pieces:
+    """:func:`overlay` of columns with 3D rows, pair by pair (each pair's plane is
+    found and its operands projected into it in Python)."""
     out_left: list[NDArray[np.int64]] = []
     out_right: list[NDArray[np.int64]] = []
     shapes: list[Shape] = []
@@ -250,56 +505,45 @@ def overlay(left: Ragged, right: Ragged, how: str, grid_size: float | None = Non
         out_right.append(rows_2[kept])
         shapes.extend(found[k] for k in kept)
 
-    left_shapes, right_shapes = _Rows(left), _Rows(right)
-    warned: set[tuple[int, int]] = set()  # (id of column, row): each row warned once
+    warned: set[tuple[int, int]] = set()
     if kind in ("intersection", "union", "identity"):
         pairs = list(zip(which.tolist(), ids.tolist(), strict=True))
         found = _computed(
             "intersection",
-            [(left_shapes[i], right_shapes[j]) for i, j in pairs],
+            [(left.row_shape(i), right.row_shape(j)) for i, j in pairs],
             [((left, i), (right, j)) for i, j in pairs],
             grid,
             warned,
         )
         keep(which, ids, found)
-    if kind != "intersection":
-        rows = np.flatnonzero(left.has_polygons())
-        partners = _grouped(which, ids, len(left))
-        found = _remainders(left_shapes, rows, right_shapes, partners, grid, warned)
-        keep(rows, np.full(len(rows), -1), found)
-    if kind in ("union", "xor"):
-        rows = np.flatnonzero(right.has_polygons())
-        partners = _grouped(ids, which, len(right))
-        found = _remainders(right_shapes, rows, left_shapes, partners, grid, warned)
-        keep(np.full(len(rows), -1), rows, found)
+    for own, other, keys, values, first in (
+        (left, right, which, ids, True),
+        (right, left, ids, which, False),
+    ):
+        if (kind == "intersection") if first else kind not in ("union", "xor"):
+            continue
+        rows = np.flatnonzero(own.has_polygons())
+        partners = _grouped(keys, values, len(own))
+        found = _computed(
+            "difference",
+            [(own.row_shape(r), other.shape(partners[r])) for r in rows.tolist()],
+            [((own, r), (other, partners[r])) for r in rows.tolist()],
+            grid,
+            warned,
+        )
+        none = np.full(len(rows), -1)
+        keep(*((rows, none) if first else (none, rows)), found)
     empty = np.zeros(0, dtype=np.int64)
     return Pieces(
-        np.concatenate(out_left) if out_left else empty,
-        np.concatenate(out_right) if out_right else empty,
+        np.concatenate([empty, *out_left]),
+        np.concatenate([empty, *out_right]),
+        np.empty((0, 3)),
+        np.zeros(1, np.int64),
+        np.zeros(1, np.int64),
+        np.zeros(1, np.int64),
+        np.empty(0),
         shapes,
     )
-
-
-class _Rows:
-    """The Shape of each row of a column, built once, when first asked for."""
-
-    def __init__(self, column: Ragged) -> None:
-        self.column = column
-        self._shapes: dict[int, Shape] = {}
-
-    def __getitem__(self, row: int) -> Shape:
-        shape = self._shapes.get(row)
-        if shape is None:
-            shape = self._shapes[row] = self.column.row_shape(row)
-        return shape
-
-    def together(self, rows: NDArray[np.int64]) -> Shape:
-        """One Shape of the polygons of ``rows`` (one row: its own Shape)."""
-        if not len(rows):
-            return _EMPTY
-        if len(rows) == 1:
-            return self[int(rows[0])]
-        return self.column.shape(rows)
 
 
 def _grouped(
@@ -310,21 +554,6 @@ def _grouped(
     cuts = np.searchsorted(keys[order], np.arange(size + 1))
     ordered = values[order]
     return [ordered[cuts[k] : cuts[k + 1]] for k in range(size)]
-
-
-def _remainders(
-    own: _Rows,
-    rows: NDArray[np.int64],
-    other: _Rows,
-    partners: list[NDArray[np.int64]],
-    grid: float | None,
-    warned: set[tuple[int, int]],
-) -> list[Shape]:
-    """Each row minus the union of the other column's rows its box meets (nothing:
-    the row's own normal form)."""
-    operands = [(own[r], other.together(partners[r])) for r in rows.tolist()]
-    sources = [((own.column, r), (other.column, partners[r])) for r in rows.tolist()]
-    return _computed("difference", operands, sources, grid, warned)
 
 
 _Source = tuple[Ragged, Any]

@@ -227,7 +227,7 @@ def overlay(
 
 def _frame(df1: Any, df2: Any, kind: str, pieces: batched.Pieces) -> Any:
     """The GeoDataFrame geopandas' overlay builds, for geom's pieces."""
-    geometries = to_geometries(pieces.shapes)
+    geometries = pieces.geometries()
     crs = df1.crs
     if kind == "difference":
         rows = pieces.left.tolist()

@@ -501,25 +501,29 @@ def dissolve(
     """
     grid = core.check_grid_size(grid_size)
     spec = agg if agg is not None else Aggregation()
-    groups: dict[bytes, tuple[Any, list[Feature]]] = {}
+    groups: dict[bytes, tuple[Any, list[Feature], list[int]]] = {}
     found = by is None
-    for feature in features:
+    for row, feature in enumerate(features):
         value = None
         if by is not None and feature.properties is not None and by in feature.properties:
             value = feature.properties[by]
             found = True
         key = orjson.dumps(value, option=orjson.OPT_SORT_KEYS)
-        groups.setdefault(key, (value, []))[1].append(feature)
+        group = groups.setdefault(key, (value, [], []))
+        group[1].append(feature)
+        group[2].append(row)
     if not found:
         raise ValueError(f"no feature has the property {by!r}")
     columns = [column for column in _columns(features) if column != by]
     ordered = sorted(groups.items(), key=lambda item: _group_order(item[1][0], item[0]))
+    from geom import batched  # needs numpy only; imported on use, as geom.dataframes
+
+    regions = batched.from_shapes([f.region for f in features], "feature")
     out: list[Feature] = []
-    for done, (_, (value, members)) in enumerate(ordered, 1):
+    for done, (_, (value, members, rows)) in enumerate(ordered, 1):
         where = f"the features with {by} = {value!r}" if by is not None else "the features"
-        shapes = [f.region for f in members if not f.region.is_empty]
         try:
-            union = core.union_all(shapes, None, grid).shape
+            union = batched.dissolve(regions, rows, grid)
         except InvalidGeometryError as error:
             raise _located(error, where) from None
         properties = {by: value} if by is not None else {}
@@ -604,46 +608,24 @@ def overlay(
                 out[name] = values.get(column)
         return out
 
-    left_boxes = np.array([_xy_bounds(f.region) for f in left]).reshape(-1, 4)
-    right_boxes = np.array([_xy_bounds(f.region) for f in right]).reshape(-1, 4)
-    right_index = BoxIndex(right_boxes)
-    both_sides = kind in ("union", "xor")
-    total = len(left) + (len(right) if both_sides else 0)
-    partners: list[list[int]] = [[] for _ in right]  # left features meeting each right one
-    pieces: list[Feature] = []
-    left_rest: list[Feature] = []
-    for i, feature in enumerate(left):
-        a = feature.region
-        candidates = [int(j) for j in right_index.query(left_boxes[i])]
-        for j in candidates:
-            partners[j].append(i)
-        if kind in ("intersection", "union", "identity"):
-            for j in candidates:
-                other = right[j]
-                where = f"{names[0]} feature {feature.index} with {names[1]} feature {other.index}"
-                piece = _apply("intersection", a, other.region, grid, where)
-                if not piece.is_empty:
-                    pieces.append(Feature(0, None, properties(feature, other), shape=piece))
-        if kind != "intersection" and not a.is_empty:
-            where = f"{names[0]} feature {feature.index} minus the {names[1]} layer"
-            rest = _minus(a, [right[j].region for j in candidates], grid, where)
-            if not rest.is_empty:
-                left_rest.append(Feature(0, None, properties(feature, None), shape=rest))
-        if on_progress is not None:
-            on_progress(i + 1, total)
-    right_rest: list[Feature] = []
-    if both_sides:
-        for j, feature in enumerate(right):
-            b = feature.region
-            if not b.is_empty:
-                where = f"{names[1]} feature {feature.index} minus the {names[0]} layer"
-                rest = _minus(b, [left[i].region for i in partners[j]], grid, where)
-                if not rest.is_empty:
-                    right_rest.append(Feature(0, None, properties(None, feature), shape=rest))
-            if on_progress is not None:
-                on_progress(len(left) + j + 1, total)
-    results = pieces + left_rest + right_rest
-    return [dataclasses.replace(f, index=k) for k, f in enumerate(results)]
+    from geom import batched  # needs numpy only; imported on use, as geom.dataframes
+
+    columns = [
+        batched.from_shapes([f.region for f in features], f"{name} feature")
+        for features, name in ((left, names[0]), (right, names[1]))
+    ]
+    pieces = batched.overlay(*columns, kind, grid_size=grid, on_progress=on_progress)
+    return [
+        Feature(
+            k,
+            None,
+            properties(left[i] if i >= 0 else None, right[j] if j >= 0 else None),
+            shape=shape,
+        )
+        for k, (i, j, shape) in enumerate(
+            zip(pieces.left.tolist(), pieces.right.tolist(), pieces.shapes, strict=True)
+        )
+    ]
 
 
 # --------------------------------------------------------------------------- helpers
@@ -658,13 +640,6 @@ def _columns(features: Iterable[Feature]) -> list[str]:
     return list(names)
 
 
-def _apply(op: str, a: Shape, b: Shape, grid: float | None, where: str) -> Shape:
-    try:
-        return core.boolean(op, a, b, None, grid).shape
-    except InvalidGeometryError as error:
-        raise _located(error, where) from None
-
-
 def _located(
     error: InvalidGeometryError, where: str, separator: str = ": "
 ) -> InvalidGeometryError:
@@ -675,35 +650,6 @@ def _located(
     else:  # "feature 3, polygon 0, ...": the feature names the operand
         located.label = where
     return located
-
-
-def _minus(a: Shape, others: Sequence[Shape], grid: float | None, where: str) -> Shape:
-    """``a`` minus the union of ``others`` (valid shapes), in one kernel call."""
-    others = [shape for shape in others if not shape.is_empty]
-    if not others:
-        return a
-    return _apply("difference", a, _together(others), grid, where)
-
-
-def _together(shapes: Sequence[Shape]) -> Shape:
-    """One operand holding the polygons of every shape: their union under polygon structure."""
-    if len(shapes) == 1:
-        return shapes[0]
-    dimension = max(shape.dimension for shape in shapes)
-    if any(shape.dimension != dimension for shape in shapes):
-        raise InvalidGeometryError(
-            "2D and 3D features cannot be combined", kind="different_dimensions"
-        )
-    coords = np.concatenate([shape.coords for shape in shapes])
-    ring_offsets = [np.zeros(1, dtype=np.int64)]
-    polygon_offsets = [np.zeros(1, dtype=np.int64)]
-    vertices = rings = 0
-    for shape in shapes:
-        ring_offsets.append(shape.ring_offsets[1:] + vertices)
-        polygon_offsets.append(shape.polygon_offsets[1:] + rings)
-        vertices += len(shape.coords)
-        rings += len(shape.ring_offsets) - 1
-    return Shape(coords, np.concatenate(ring_offsets), np.concatenate(polygon_offsets))
 
 
 def _xy_bounds(shape: Shape) -> tuple[float, float, float, float]:

@@ -35,6 +35,7 @@ CORE_ORDER = [
     "pipeline",
     "degenerate",
     "shape",
+    "ragged",
     "problems",
     "operations",
 ]

@@ -1,11 +1,12 @@
 """geom.batched: whole columns in batched kernel calls give the per-pair answer.
 
-The oracle is :mod:`geom.layer`, which normalizes every feature and then computes
-pair by pair, one kernel call each: on valid layers (the parcels fixture with its
-holes and islands, overlapping flood zones, random overlapping rectangles and
-triangles) the pieces are the same bit for bit, in the same order; on invalid rows
-(a bow tie, a needle ring, missing and empty geometries) they are the same regions.
-Every output passes geom's validator and shapely's ``is_valid``.
+The oracle (:func:`oracle`) normalizes every row and then computes geopandas'
+pieces pair by pair, one public geom call each (the candidates from box queries):
+on valid layers (the parcels fixture with its holes and islands, overlapping flood
+zones, random overlapping rectangles and triangles) the pieces are the same bit for
+bit, in the same order; on invalid rows (a bow tie, a needle ring, missing and
+empty geometries) they are the same regions. Every output passes geom's validator
+and shapely's ``is_valid``.
 """
 
 from __future__ import annotations
@@ -65,15 +66,46 @@ def features(geometries: list[Any]) -> list[layer.Feature]:
     return normalized
 
 
+def together(shapes: list[geom.Shape]) -> geom.Shape:
+    """One operand holding every shape's polygons (their union, under polygon structure)."""
+    if len(shapes) == 1:
+        return shapes[0]
+    rings = [[0]]
+    polygons = [[0]]
+    for shape in shapes:
+        rings.append(shape.ring_offsets[1:] + rings[-1][-1])
+        polygons.append(shape.polygon_offsets[1:] + polygons[-1][-1])
+    coords = np.concatenate([shape.coords for shape in shapes])
+    return geom.Shape(coords, np.concatenate(rings), np.concatenate(polygons))
+
+
 def oracle(left: list[Any], right: list[Any], how: str) -> list[tuple[int, int, geom.Shape]]:
-    """(left row, right row, piece) of geom.layer.overlay; -1 for the side it lacks."""
-    out = []
-    for piece in layer.overlay(features(left), features(right), how, suffixes=("_1", "_2")):
-        props = piece.properties or {}
-        first = props.get("row_1", props.get("row")) if how != "difference" else props["row"]
-        second = props.get("row_2") if how != "difference" else None
-        out.append((-1 if first is None else first, -1 if second is None else second, piece.shape))
-    return out
+    """(left row, right row, piece) of geopandas' overlay, pair by pair: each row
+    normalized, the intersections of the rows whose boxes meet, each row minus the
+    union of the other side's rows its box meets (a row that meets none as it is);
+    -1 for the side a piece lacks."""
+    kind = "xor" if how == "symmetric_difference" else how
+    sides = [[f.region for f in features(rows)] for rows in (left, right)]
+
+    def boxes(shapes: list[geom.Shape]) -> Any:
+        return np.array([s.bounds if not s.is_empty else [np.nan] * 4 for s in shapes])
+
+    meets = [
+        [BoxIndex(boxes(other)).query(box).tolist() for box in boxes(own)]
+        for own, other in ((sides[0], sides[1]), (sides[1], sides[0]))
+    ]
+    out: list[tuple[int, int, geom.Shape]] = []
+    if kind in ("intersection", "union", "identity"):
+        for i, a in enumerate(sides[0]):
+            out.extend((i, j, geom.intersection(a, sides[1][j])) for j in meets[0][i])
+    for side in (0, 1):
+        if (side == 0 and kind == "intersection") or (side == 1 and kind not in ("union", "xor")):
+            continue
+        for k, a in enumerate(sides[side]):
+            others = [sides[1 - side][j] for j in meets[side][k] if not sides[1 - side][j].is_empty]
+            rest = geom.difference(a, together(others)) if others else a
+            out.append((k, -1, rest) if side == 0 else (-1, k, rest))
+    return [piece for piece in out if not piece[2].is_empty]
 
 
 def assert_valid(shapes: list[geom.Shape]) -> None:

@@ -106,7 +106,7 @@ def test_overlay_options() -> None:
     assert set(results[0].properties or {}) == {"name_l", "kind", "name_r", "depth"}
     calls: list[tuple[int, int]] = []
     layer.overlay(left, right, "union", on_progress=lambda done, total: calls.append((done, total)))
-    assert calls == [(k, 5) for k in range(1, 6)]
+    assert calls == [(3, 5), (5, 5)]  # the left features (one kernel call), then the right
     with pytest.raises(ValueError, match="how must be one of"):
         layer.overlay(left, right, "mosaic")
 

@@ -30,6 +30,10 @@ Imports inside the core point one way, each module only importing those above it
     The ``Shape`` class (it computes and keeps its own normal form, validity and
     ``at_precision`` through ``pipeline``), plus the functions the operations use to
     build Shapes and read their stored rings.
+``ragged``
+    One operation on a ragged batch of pairs of rows of two columns in one kernel
+    call (``boolean_ragged``): ``Column`` in, ``RaggedResults`` (one ragged answer
+    set, errors and dropped rings located by row) out.
 ``problems``
     ``Problem`` and ``Problems``, what ``geom.validate`` reports.
 ``operations``
@@ -80,6 +84,7 @@ from geom.core.operations import (
     validate,
 )
 from geom.core.problems import PROBLEM_KINDS, Problem, Problems
+from geom.core.ragged import Column, RaggedResults, boolean_ragged
 from geom.core.shape import Shape
 from geom.core.threads import thread_count
 
@@ -89,18 +94,21 @@ __all__ = [
     "ON_DEGENERATE",
     "OPERATIONS",
     "PROBLEM_KINDS",
+    "Column",
     "CurveFlattening",
     "DegenerateRing",
     "OnDegenerate",
     "Outcome",
     "Problem",
     "Problems",
+    "RaggedResults",
     "Shape",
     "as_shape",
     "at_precision",
     "boolean",
     "boolean_each",
     "boolean_pairs",
+    "boolean_ragged",
     "check_fill_rule",
     "check_grid_size",
     "check_limit",

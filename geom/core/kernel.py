@@ -26,9 +26,11 @@ __all__ = [
     "DroppedRing",
     "KernelProblem",
     "Overlay",
+    "RaggedOverlay",
     "Validation",
     "boolean",
     "boolean_pairs",
+    "boolean_ragged",
     "flatten_curves",
     "intervals",
     "union_all",
@@ -161,6 +163,66 @@ def boolean_pairs(
     readable = [(_readable(a), _readable(b)) for a, b in pairs]
     answers = _kernel.boolean_pairs(op, readable, fills, grid_size, threads)
     return [answer if isinstance(answer, Exception) else _overlay_of(answer) for answer in answers]
+
+
+Column = tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]
+"""Rows in one flat layout, as the kernel reads them: an operand's :data:`Arrays`, then
+``part_offsets`` (row ``i`` is polygons ``part_offsets[i]`` to ``part_offsets[i + 1]``)."""
+
+
+@dataclass(frozen=True, slots=True)
+class RaggedOverlay:
+    """The answers of :func:`boolean_ragged`, one ragged set: pair ``k`` is polygons
+    ``pair_offsets[k]`` to ``pair_offsets[k + 1]``; its grid unit (NaN where it
+    failed); the dropped rings as rows ``(pair, operand, row, polygon in the row,
+    ring)``; the failed pairs as ``(pair, row or None, exception)``."""
+
+    coords: NDArray[np.float64]
+    ring_offsets: NDArray[np.int64]
+    polygon_offsets: NDArray[np.int64]
+    pair_offsets: NDArray[np.int64]
+    grid_units: NDArray[np.float64]
+    dropped: NDArray[np.int64]
+    errors: list[tuple[int, int | None, Exception]]
+
+
+def boolean_ragged(
+    op: str,
+    subjects: Column,
+    clips: Column,
+    subject_rows: tuple[NDArray[np.int64], NDArray[np.int64]],
+    clip_rows: tuple[NDArray[np.int64], NDArray[np.int64]],
+    grid_size: float | None,
+    threads: int,
+) -> RaggedOverlay:
+    """``op`` of every pair of rows over ``threads`` threads, without the GIL: pair ``k``
+    is the rows ``rows[offsets[k]:offsets[k + 1]]`` of ``subjects`` (one operand of
+    all their polygons) against those of ``clip_rows`` in ``clips``; each answer the
+    one :func:`boolean` gives on those operands, bit for bit.
+
+    Examples
+    --------
+    >>> squares = np.array([[0.0, 0], [2, 0], [2, 2], [0, 2], [1, 1], [3, 1], [3, 3], [1, 3]])
+    >>> column = (squares, np.array([0, 4, 8]), np.array([0, 1, 2]), np.array([0, 1, 2]))
+    >>> one_each = (np.array([0, 1]), np.array([0, 1, 2]))
+    >>> out = boolean_ragged("intersection", column, column, one_each, (np.array([1, 0]),
+    ...                      np.array([0, 1, 2])), None, 2)
+    >>> out.pair_offsets.tolist(), out.coords[:4].tolist(), out.errors
+    ([0, 1, 2], [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]], [])
+    """
+    found = _kernel.boolean_ragged(
+        op,
+        (_readable(subjects[:3]), _borrowable(subjects[3], _INT64)),  # type: ignore[arg-type]
+        (_readable(clips[:3]), _borrowable(clips[3], _INT64)),  # type: ignore[arg-type]
+        (_borrowable(subject_rows[0], _INT64), _borrowable(subject_rows[1], _INT64)),
+        (_borrowable(clip_rows[0], _INT64), _borrowable(clip_rows[1], _INT64)),
+        grid_size,
+        threads,
+    )
+    coords, ring_offsets, polygon_offsets, pair_offsets, grid_units, dropped, errors = found
+    return RaggedOverlay(
+        coords, ring_offsets, polygon_offsets, pair_offsets, grid_units, dropped, errors
+    )
 
 
 def union_all(operands: list[Arrays], fills: list[str | None], grid_size: float | None) -> Overlay:

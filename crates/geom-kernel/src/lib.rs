@@ -28,6 +28,8 @@
 //!      nested rings — a valid OGC multi-polygon with RFC 7946 winding;
 //! - `overlay::output`: the grid polygons back to the flat `f64` layout, valid in `f64`;
 //! - [`boolean_pairs`]: one operation on many pairs of operands, over threads;
+//!   [`boolean_ragged`] the same on pairs of rows drawn from two columns, one ragged
+//!   answer set;
 //! - [`mod@validate`]: the exact validity check of any multi-polygon, independent of the
 //!   pipeline.
 //!
@@ -84,6 +86,7 @@ mod overlay;
 mod pair_predicates;
 mod pairs_batch;
 pub mod predicates;
+mod ragged_pairs;
 mod search;
 #[cfg(test)]
 mod test_rng;
@@ -95,6 +98,9 @@ pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
 pub use layout::{MultiPolygon, RingsView};
 pub use pairs_batch::{boolean_pairs, caught, Pair};
+pub use ragged_pairs::{
+    boolean_ragged, Column, PairError, RaggedBatch, RaggedOutput, RowRing, RowSets,
+};
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
 use overlay::{

@@ -3,6 +3,8 @@
 //! so none crosses the FFI. No geometry is decided here.
 
 use geom_kernel::flatten as curves;
+mod ragged;
+
 use geom_kernel::{
     boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs, caught,
     union_all as kernel_union_all, validate_with as kernel_validate, BoolOp, ErrorKind, FillRule,
@@ -17,20 +19,20 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 /// An operand as it crosses the boundary: coords (n, 2), ring_offsets, polygon_offsets.
-type PyOperand<'py> = (
+pub(crate) type PyOperand<'py> = (
     PyReadonlyArray2<'py, f64>,
     PyReadonlyArray1<'py, i64>,
     PyReadonlyArray1<'py, i64>,
 );
 
 /// Borrowed, GIL-free views of one operand's buffers.
-struct Buffers<'a> {
+pub(crate) struct Buffers<'a> {
     coords: &'a [[f64; 2]],
     ring_offsets: &'a [i64],
     polygon_offsets: &'a [i64],
 }
 
-fn buffers<'a>(op: &'a PyOperand<'_>, name: &str) -> PyResult<Buffers<'a>> {
+pub(crate) fn buffers<'a>(op: &'a PyOperand<'_>, name: &str) -> PyResult<Buffers<'a>> {
     let (coords, rings, polys) = op;
     let shape = coords.shape();
     if shape[1] != 2 {
@@ -52,7 +54,7 @@ fn buffers<'a>(op: &'a PyOperand<'_>, name: &str) -> PyResult<Buffers<'a>> {
 }
 
 impl Buffers<'_> {
-    fn view(&self) -> RingsView<'_> {
+    pub(crate) fn view(&self) -> RingsView<'_> {
         RingsView {
             coords: self.coords,
             ring_offsets: self.ring_offsets,
@@ -61,7 +63,7 @@ impl Buffers<'_> {
     }
 }
 
-fn parse<T: std::str::FromStr<Err = String>>(s: &str) -> PyResult<T> {
+pub(crate) fn parse<T: std::str::FromStr<Err = String>>(s: &str) -> PyResult<T> {
     s.parse().map_err(PyValueError::new_err)
 }
 
@@ -72,7 +74,7 @@ fn fill(rule: Option<&str>) -> PyResult<Option<FillRule>> {
 /// A kernel error as a `geom.errors` exception. Bad input crosses as fields (kind, the
 /// operand's position, polygon, ring, vertex) and the bare reason: `geom.errors` names
 /// the operand and formats the message, so no text is composed here.
-fn to_py_err(py: Python<'_>, err: GeomError) -> PyErr {
+pub(crate) fn to_py_err(py: Python<'_>, err: GeomError) -> PyErr {
     let errors = match py.import("geom.errors") {
         Ok(m) => m,
         Err(e) => return e,
@@ -137,7 +139,7 @@ fn to_py(py: Python<'_>, out: Output) -> PyResult<PyResultTuple<'_>> {
 
 /// Runs `f` without the GIL; a panic becomes an internal error instead of unwinding
 /// into Python.
-fn compute<T, F>(py: Python<'_>, f: F) -> Result<T, GeomError>
+pub(crate) fn compute<T, F>(py: Python<'_>, f: F) -> Result<T, GeomError>
 where
     T: Send,
     F: FnOnce() -> Result<T, GeomError> + Send,
@@ -472,6 +474,7 @@ fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boolean, m)?)?;
     m.add_function(wrap_pyfunction!(boolean_many, m)?)?;
     m.add_function(wrap_pyfunction!(boolean_pairs, m)?)?;
+    m.add_function(wrap_pyfunction!(ragged::boolean_ragged, m)?)?;
     m.add_function(wrap_pyfunction!(union_all, m)?)?;
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
