@@ -159,11 +159,9 @@ def ragged(geometries: Any, label: str = "row") -> Ragged:
         name = position if index is None else index[position]
         shown = repr(name) if isinstance(name, str) else str(name)
         raise GeoJSONError(f"{label} {shown}: {values[position].geom_type} is not polygonal")
-    empty = np.zeros(0, dtype=np.int64)
     if not len(values):
-        return Ragged(
-            np.empty((0, 2)), empty + 0, empty + 0, np.zeros(1, np.int64), np.empty((0, 4)), label
-        )
+        start = np.zeros(1, dtype=np.int64)
+        return Ragged(np.empty((0, 2)), start, start + 0, start + 0, np.empty((0, 4)), label)
     kind, coords, offsets = shapely.to_ragged_array(values, include_z=None)
     if kind == shapely.GeometryType.POLYGON:  # all Polygons: one part each
         (ring_offsets, polygon_offsets), part_offsets = offsets, np.arange(len(values) + 1)

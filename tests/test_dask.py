@@ -167,6 +167,25 @@ def test_features_crossing_every_border(client: Any) -> None:
     assert_same_answer(dissolved, geom.dissolve(frame, by="zone", aggfunc="list"))
 
 
+def test_geoparquet_partitions_with_known_boxes_are_used_as_they_are(
+    client: Any, parcels: Any, flood: Any, tmp_path: Path
+) -> None:
+    path = tmp_path / "parcels.parquet"
+    dask_geopandas.from_geopandas(parcels, npartitions=3).to_parquet(path)
+    layer = geom.dask.read(path)
+    assert layer.spatial_partitions is not None  # the files' metadata has the boxes
+    parts = partition.spatial(layer)
+    assert len(parts.frames) == 3
+    assert parts.boxes.tolist() == layer.spatial_partitions.bounds.to_numpy().tolist()
+    right = dask_geopandas.from_geopandas(flood, npartitions=2)
+    right.calculate_spatial_partitions()  # known boxes too: nothing of either is moved
+    lazy = geom.dask.overlay(layer, right, how="union")
+    assert not any("_take" in str(key) for key in lazy.__dask_graph__())
+    ours, dissolved = dask.compute(lazy, geom.dask.dissolve(layer, by="zone"))
+    assert_same_answer(ours, geom.overlay(parcels, flood, how="union"))
+    assert_same_answer(dissolved, geom.dissolve(parcels, by="zone"))
+
+
 def test_a_worker_killed_mid_run_changes_nothing(client: Any, parcels: Any, flood: Any) -> None:
     left = dask_geopandas.from_geopandas(parcels, npartitions=3)
     lazy = geom.dask.overlay(left, flood, how="intersection", npartitions=8)

@@ -1,15 +1,19 @@
 """Spatial partitioning of a Dask GeoDataFrame: Hilbert order, known boxes.
 
-:func:`spatial` reads every feature's box once (a light pass: four numbers a
-feature, computed where the partitions live), sorts the features by the
-Hilbert key of their box centres (:mod:`geom.dask.hilbert`) and cuts the order
-into runs of equal length. The result, a :class:`Partitioned`, holds one lazy
-GeoDataFrame per run and the run's box, so that the operations can build task
-graphs in which only partitions whose boxes meet are ever joined.
+A layer whose partitions' boxes are known without reading it (its
+``spatial_partitions``: GeoParquet written by dask-geopandas records them) keeps
+its partitions as they are: each is read once, by the task that computes on it,
+and nothing is shuffled between workers. Otherwise :func:`spatial` reads every
+feature's box once (a light pass: four numbers a feature, computed where the
+partitions live), sorts the features by the Hilbert key of their box centres
+(:mod:`geom.dask.hilbert`) and cuts the order into runs of equal length. The
+result, a :class:`Partitioned`, holds one lazy GeoDataFrame per partition and its
+box, so that the operations can build task graphs in which only partitions whose
+boxes meet are ever joined.
 
-Every feature lands in exactly one partition; its index there is its position
-in the input (0, 1, ... over all input partitions), which keeps input order
-recoverable (``first`` aggregations read it).
+Every feature lands in exactly one partition; in a Hilbert run its index is its
+position in the input (0, 1, ... over all input partitions), which keeps input
+order recoverable.
 
 Examples
 --------
@@ -45,7 +49,7 @@ class Partitioned:
     ----------
     frames : list of dask.delayed.Delayed
         One GeoDataFrame each, indexed by the features' input positions, in
-        Hilbert order.
+        Hilbert order (or the layer's own partitions, when their boxes are known).
     boxes : ndarray, shape (P, 4)
         Each partition's box (minx, miny, maxx, maxy); NaN for a partition of
         missing or empty geometries only.
@@ -114,11 +118,34 @@ def spatial_all(layers: list[Any], npartitions: int | None = None) -> list[Parti
         if not isinstance(count, int) or count < 1:
             raise ValueError(f"npartitions must be a positive integer, got {npartitions!r}")
     inputs = [layer.to_delayed() for layer in layers]
-    (boxes,) = dask.compute([[dask.delayed(_bounds)(part) for part in parts] for parts in inputs])
-    return [
-        _cut(layer, parts, per_input, count)
-        for layer, parts, per_input, count in zip(layers, inputs, boxes, counts, strict=True)
+    known = [
+        _known_boxes(layer) if count == layer.npartitions else None
+        for layer, count in zip(layers, counts, strict=True)
     ]
+    passes = [
+        [dask.delayed(_bounds)(part) for part in parts] if boxes is None else []
+        for parts, boxes in zip(inputs, known, strict=True)
+    ]
+    (boxes,) = dask.compute(passes)
+    return [
+        Partitioned(parts, ready, meta_of(layer))
+        if ready is not None
+        else _cut(layer, parts, per_input, count)
+        for layer, parts, ready, per_input, count in zip(
+            layers, inputs, known, boxes, counts, strict=True
+        )
+    ]
+
+
+def _known_boxes(layer: Any) -> NDArray[np.float64] | None:
+    """The boxes of a layer's partitions when it knows them without a read (GeoParquet
+    written by dask-geopandas records them in its metadata; ``calculate_spatial_partitions``
+    sets them): its partitions are then used as they are, each read once, by the task
+    that computes on it. ``None`` when they are not known."""
+    regions = getattr(layer, "spatial_partitions", None)
+    if regions is None or len(regions) != layer.npartitions:
+        return None
+    return np.asarray(regions.bounds, dtype=np.float64).reshape(-1, 4)
 
 
 def _cut(
