@@ -8,19 +8,21 @@ can do for all rows at once:
 
 * the pairs of rows whose boxes meet come from one :meth:`geom.index.BoxIndex.query_pairs`
   call;
-* the pieces of all pairs are computed by one :func:`geom.core.boolean_pairs` call (the
-  kernel's threads, the GIL released), and so are all the remainders (a row minus the
-  rows of the other side it could meet, those rows passed as one operand: under
-  polygon structure the polygons of an operand are unioned);
+* the pieces of all pairs are computed by one :func:`geom.core.boolean_ragged` call
+  (the columns' buffers and the pairs' row indices cross once; the kernel's threads,
+  the GIL released; one ragged answer set back), and so are all the remainders (a row
+  minus the rows of the other side it could meet, those rows passed as one operand:
+  under polygon structure the polygons of an operand are unioned);
 * a dissolve group is one operand holding all its rows' polygons, whose normal form
   (one kernel call) is the group's union.
 
-The rows are handed to the kernel as read: the kernel fixes orientation and makes
-invalid rings valid as part of every operation, so no separate normalization pass is
-made. What that pass would have reported still is: a row with a ring the kernel
-dropped as degenerate gets the warning a normalization of that row gives, and an
-input the kernel refuses raises the error that row's normalization raises (found by
-computing the rows of the failing call one by one).
+A column of 3D rows goes pair by pair instead (:func:`geom.core.boolean_pairs`: each
+pair's plane is found in Python). The rows are handed to the kernel as read: the
+kernel fixes orientation and makes invalid rings valid as part of every operation, so
+no separate normalization pass is made. What that pass would have reported still is: a
+row with a ring the kernel dropped as degenerate gets the warning a normalization of
+that row gives, and an input the kernel refuses raises the error that row's
+normalization raises (found by computing the rows of the failing call one by one).
 
 Examples
 --------
@@ -59,7 +61,7 @@ _EMPTY = Shape(np.empty((0, 2)), [0], [0])
 _HOWS = ("intersection", "union", "identity", "difference", "xor")
 
 _CHUNK = 2048
-"""Pairs handed to the kernel at once (their operands are built just before)."""
+"""Pairs of 3D rows handed to the kernel at once (their operands are built just before)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -530,7 +532,8 @@ def _overlay_each(
             warned,
         )
         none = np.full(len(rows), -1)
-        keep(*((rows, none) if first else (none, rows)), found)
+        sides = (rows, none) if first else (none, rows)
+        keep(sides[0], sides[1], found)
     empty = np.zeros(0, dtype=np.int64)
     return Pieces(
         np.concatenate([empty, *out_left]),

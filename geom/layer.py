@@ -24,13 +24,14 @@ Operations, all returning a new layer:
     cover). Property names found on both sides get suffixes (``_1``, ``_2``);
     the side a piece does not come from has nulls.
 
-Pairs of features whose bounding boxes are disjoint are never handed to the
-kernel: a :class:`~geom.index.BoxIndex` (packed R-tree) over the boxes of the
-other side picks the candidates, and "minus all of the right layer" is the
-difference with the union of the candidates alone. The union of several valid
-shapes is passed to the kernel as one operand holding all their polygons:
-under polygon structure, the parts of an operand are unioned, so no separate
-union is needed.
+Overlay and dissolve run in :mod:`geom.batched`, on the layer's normalized
+regions held as one set of ragged arrays, as :func:`geom.overlay` and
+:func:`geom.dissolve` run on GeoDataFrames: pairs of features whose bounding
+boxes are disjoint are never handed to the kernel (one R-tree walk picks the
+candidates), the pieces of all pairs and the remainders ("minus all of the right
+layer" is the difference with the union of the candidates alone) are each one
+kernel call, and a dissolve group is one operand holding all its features'
+polygons (under polygon structure, the parts of an operand are unioned).
 
 Examples
 --------
@@ -610,11 +611,11 @@ def overlay(
 
     from geom import batched  # needs numpy only; imported on use, as geom.dataframes
 
-    columns = [
+    left_rows, right_rows = (
         batched.from_shapes([f.region for f in features], f"{name} feature")
         for features, name in ((left, names[0]), (right, names[1]))
-    ]
-    pieces = batched.overlay(*columns, kind, grid_size=grid, on_progress=on_progress)
+    )
+    pieces = batched.overlay(left_rows, right_rows, kind, grid_size=grid, on_progress=on_progress)
     return [
         Feature(
             k,

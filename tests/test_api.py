@@ -448,6 +448,7 @@ PUBLIC_MODULES = [
     "geom.layer",
     "geom.aggregate",
     "geom.dataframes",
+    "geom.batched",
     "geom.dask",
     "geom.dask.hilbert",
     "geom.dask.partition",
@@ -465,6 +466,7 @@ PUBLIC_MODULES = [
     "geom.core.operations",
     "geom.core.pipeline",
     "geom.core.problems",
+    "geom.core.ragged",
     "geom.core.shape",
 ]
 
@@ -504,6 +506,7 @@ def test_kernel_stub_matches_the_built_module() -> None:
         "boolean",
         "boolean_many",
         "boolean_pairs",
+        "boolean_ragged",
         "union_all",
         "intervals",
         "validate",

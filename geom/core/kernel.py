@@ -212,8 +212,8 @@ def boolean_ragged(
     """
     found = _kernel.boolean_ragged(
         op,
-        (_readable(subjects[:3]), _borrowable(subjects[3], _INT64)),  # type: ignore[arg-type]
-        (_readable(clips[:3]), _borrowable(clips[3], _INT64)),  # type: ignore[arg-type]
+        (_readable(subjects[:3]), _borrowable(subjects[3], _INT64)),
+        (_readable(clips[:3]), _borrowable(clips[3], _INT64)),
         (_borrowable(subject_rows[0], _INT64), _borrowable(subject_rows[1], _INT64)),
         (_borrowable(clip_rows[0], _INT64), _borrowable(clip_rows[1], _INT64)),
         grid_size,
