@@ -6,8 +6,8 @@ tasks (:mod:`geom.dask`) run here. A column of polygonal geometries is held as o
 offsets, and every row's box), so that nothing is done per row in Python that numpy
 can do for all rows at once:
 
-* the pairs of rows whose boxes meet come from one :meth:`geom.index.BoxIndex.query_pairs`
-  call;
+* the pairs of rows whose boxes meet come from one :func:`geom.index.meeting_pairs`
+  call (one vectorized walk of an R-tree over the larger side's boxes);
 * the pieces of all pairs are computed by one :func:`geom.core.boolean_ragged` call
   (the columns' buffers and the pairs' row indices cross once; the kernel's threads,
   the GIL released; one ragged answer set back), and so are all the remainders (a row
@@ -51,7 +51,7 @@ from numpy.typing import NDArray
 from geom import core
 from geom.core import Shape
 from geom.errors import DegenerateGeometryWarning, GeoJSONError, InvalidGeometryError
-from geom.index import BoxIndex
+from geom.index import meeting_pairs
 from geom.io import closed_layout
 
 __all__ = ["Pieces", "Ragged", "dissolve", "from_shapes", "overlay", "ragged"]
@@ -353,7 +353,7 @@ def overlay(
     grid = core.check_grid_size(grid_size)
     for column in (left, right):
         _check_finite(column, grid)
-    which, ids = BoxIndex(right.boxes).query_pairs(left.boxes)
+    which, ids = meeting_pairs(left.boxes, right.boxes)
     if left.coords.shape[1] != 2 or right.coords.shape[1] != 2:
         return _overlay_each(left, right, kind, which, ids, grid)
     one = np.arange(len(which) + 1, dtype=np.int64)

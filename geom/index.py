@@ -15,8 +15,8 @@ level, so looking up one box costs a few array operations whatever ``n`` is.
 Boxes are closed: boxes that only touch do meet. Boxes with a NaN (the bounds
 of an empty shape) are never returned and a NaN query meets nothing.
 
-The layer operations (:mod:`geom.layer`) use it to skip pairs of features
-whose bounds are disjoint.
+The layer operations (:mod:`geom.layer`, :mod:`geom.batched`) use it to skip
+pairs of features whose bounds are disjoint (:func:`meeting_pairs`).
 
 Examples
 --------
@@ -36,7 +36,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["BoxIndex"]
+__all__ = ["BoxIndex", "meeting_pairs"]
 
 
 class BoxIndex:
@@ -186,6 +186,30 @@ class BoxIndex:
                 kept = children < size_below
                 which, nodes = which[kept], children[kept]
         return which, self._levels[0][1][nodes]
+
+
+def meeting_pairs(a: ArrayLike, b: ArrayLike) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Every pair ``(i, j)`` whose boxes ``a[i]`` and ``b[j]`` meet, sorted by ``i`` then
+    ``j``: :meth:`BoxIndex.query_pairs` with the index built over the larger side.
+
+    A walk costs about (queries) x (top-level nodes) plus the nodes that meet a
+    query: many small queries against an index of a few boxes (10^5 parcels against
+    250 flood zones) test every query against every top node, the other way round
+    only the few nodes near each query.
+
+    Examples
+    --------
+    >>> i, j = meeting_pairs([(0, 0, 1, 1), (5, 5, 6, 6)], [(0.5, 0.5, 2, 2), (0, 0, 9, 9)])
+    >>> i.tolist(), j.tolist()
+    ([0, 0, 1], [0, 1, 1])
+    """
+    first = np.asarray(a, dtype=np.float64)
+    second = np.asarray(b, dtype=np.float64)
+    if len(first) <= len(second):
+        return BoxIndex(second).query_pairs(first)
+    ids, which = BoxIndex(first).query_pairs(second)
+    order = np.lexsort((ids, which))
+    return which[order], ids[order]
 
 
 _PAIR_RUN = 8192

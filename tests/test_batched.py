@@ -20,7 +20,7 @@ import pytest
 
 import geom
 from geom import layer
-from geom.index import BoxIndex
+from geom.index import BoxIndex, meeting_pairs
 from tests import layers
 
 shapely = pytest.importorskip("shapely")
@@ -247,6 +247,24 @@ def test_query_pairs_are_the_single_queries(capacity: int, dimension: int) -> No
         queries[:, :4] if dimension == 2 else np.empty((0, 4))
     )
     assert [a.tolist() for a in empty] == [[], []]
+
+
+@pytest.mark.parametrize(("many", "few"), [(600, 40), (40, 600), (50, 50)])
+def test_meeting_pairs_index_the_larger_side(many: int, few: int) -> None:
+    rng = np.random.default_rng(many + few)
+
+    def boxes(count: int) -> Any:
+        low = rng.uniform(0, 100, (count, 2))
+        out = np.hstack([low, low + rng.uniform(0, 12, (count, 2))])
+        out[count // 3] = np.nan
+        return out
+
+    a, b = boxes(many), boxes(few)
+    i, j = meeting_pairs(a, b)
+    index = BoxIndex(b)
+    expected = [(q, int(k)) for q in range(len(a)) for k in index.query(a[q])]
+    assert list(zip(i.tolist(), j.tolist(), strict=True)) == expected
+    assert len(expected) > 30
 
 
 def test_an_unknown_how_is_refused() -> None:
