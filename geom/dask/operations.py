@@ -258,11 +258,12 @@ def dissolve(
         data = layer[others].assign(__key=0) if by is None else layer[columns]
         grouped = data.groupby("__key" if by is None else by, sort=False, dropna=dropna)
         spec = _for_dask(agg)
-        if isinstance(spec, dict):
-            table = grouped.agg(spec)
-        else:
-            table = grouped.agg(dict.fromkeys(others, spec))
-        attributes = table.repartition(npartitions=1).to_delayed()[0]
+        # a tree reduction into one partition: the result is one row per group and
+        # goes to one task anyway, where Dask's default for many partitions would
+        # shuffle the partial tables between workers first
+        per_column = spec if isinstance(spec, dict) else dict.fromkeys(others, spec)
+        table = grouped.agg(per_column, split_out=1)
+        attributes = table.to_delayed()[0]
         if by is None:
             attributes = dask.delayed(_unnamed)(attributes)
     result = dask.delayed(_finish)(partials[0], attributes, sort, as_index)
