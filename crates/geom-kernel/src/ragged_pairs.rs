@@ -14,6 +14,7 @@
 //! errors and dropped rings are located by row: which pair, which operand, which row of
 //! its column, and the polygon within that row.
 
+use crate::focus::{select, OwnedRings};
 use crate::layout::check_offsets;
 use crate::pairs_batch::{boolean_pairs, Pair};
 use crate::{BoolOp, ErrorKind, GeomError, Location, MultiPolygon, Operand, Options, Result};
@@ -290,9 +291,7 @@ impl<'a> RowSets<'a> {
 
 /// One operand of a pair: the polygons of some rows of a column, in their own buffers.
 struct Gathered {
-    coords: Vec<[f64; 2]>,
-    ring_offsets: Vec<i64>,
-    polygon_offsets: Vec<i64>,
+    rings: OwnedRings,
     /// The rows, and the operand's polygon each starts at.
     rows: Vec<usize>,
     starts: Vec<usize>,
@@ -301,47 +300,23 @@ struct Gathered {
 impl Gathered {
     /// The polygons of `rows` of `column` (checked), row after row.
     fn of(column: &Column<'_>, rows: &[i64]) -> Self {
-        let view = column.rings;
-        let mut out = Gathered {
-            coords: Vec::new(),
-            ring_offsets: vec![0],
-            polygon_offsets: vec![0],
-            rows: Vec::with_capacity(rows.len()),
-            starts: Vec::with_capacity(rows.len()),
-        };
+        let mut polygons = Vec::new();
+        let mut starts = Vec::with_capacity(rows.len());
         for &row in rows {
             let row = row as usize;
-            let (first, last) = (
-                column.part_offsets[row] as usize,
-                column.part_offsets[row + 1] as usize,
-            );
-            out.rows.push(row);
-            out.starts.push(out.polygon_offsets.len() - 1);
-            for polygon in first..last {
-                let (r0, r1) = (
-                    view.polygon_offsets[polygon] as usize,
-                    view.polygon_offsets[polygon + 1] as usize,
-                );
-                for ring in r0..r1 {
-                    let (s, e) = (
-                        view.ring_offsets[ring] as usize,
-                        view.ring_offsets[ring + 1] as usize,
-                    );
-                    out.coords.extend_from_slice(&view.coords[s..e]);
-                    out.ring_offsets.push(out.coords.len() as i64);
-                }
-                out.polygon_offsets.push(out.ring_offsets.len() as i64 - 1);
-            }
+            starts.push(polygons.len());
+            polygons
+                .extend(column.part_offsets[row] as usize..column.part_offsets[row + 1] as usize);
         }
-        out
+        Gathered {
+            rings: select(&column.rings, &polygons),
+            rows: rows.iter().map(|&r| r as usize).collect(),
+            starts,
+        }
     }
 
     fn view(&self) -> RingsView<'_> {
-        RingsView {
-            coords: &self.coords,
-            ring_offsets: &self.ring_offsets,
-            polygon_offsets: &self.polygon_offsets,
-        }
+        self.rings.view()
     }
 
     /// The row the operand's polygon `p` comes from, and its index within that row.
