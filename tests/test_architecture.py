@@ -36,6 +36,7 @@ CORE_ORDER = [
     "pipeline",
     "degenerate",
     "shape",
+    "ragged",
     "problems",
     "operations",
 ]
