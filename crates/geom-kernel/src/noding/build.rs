@@ -1,6 +1,7 @@
 //! Monotone chains: every ring cut into maximal runs of edges that go one way in sweep
 //! order and one way in y, stored in order of their first x for the sweeps.
 
+use super::shared::SharedEdges;
 use super::RingInput;
 use crate::bucket::{biased, sort_spread};
 use crate::grid::Point;
@@ -51,6 +52,9 @@ pub(super) fn bbox_of(pts: &[Point]) -> Bounds {
     }
 }
 
+/// The `ring` of a [`Run`] that is a merged edge (`start` its index among them).
+const MERGED: u32 = u32::MAX;
+
 /// A chain found in its ring, before its points are copied: `points` ring points from
 /// `start` on (cyclically), read backwards unless `forward`.
 #[derive(Clone, Copy)]
@@ -66,8 +70,18 @@ struct Run {
 /// just before it, whose points are then near its own in memory (in ring order, a grid's
 /// neighbours in x are a row apart). The chains are found first, as runs of their
 /// rings, and their points copied once they are sorted.
+///
+/// With `shared`, the copies of merged identical edges are left out of their rings'
+/// runs (a run ends before a copy) and each merged edge is a segment of its own, with
+/// its copies' windings and a tag no ring has ([`super::shared`]); the chains of a
+/// ring with copies are [`DERIVED`], since its runs no longer meet end to end.
 #[inline(never)]
-pub(super) fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains: &mut Vec<Chain>) {
+pub(super) fn build_chains(
+    rings: &[RingInput<'_>],
+    shared: Option<&SharedEdges>,
+    pts: &mut Vec<Point>,
+    chains: &mut Vec<Chain>,
+) {
     // Room for two chains a ring (a square's count, and the most common one among many
     // small rings) and a few more for long rings.
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
@@ -93,16 +107,23 @@ pub(super) fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains
             continue;
         };
         let first_chain = found.len();
+        let is_copy = |i: usize| shared.is_some_and(|s| s.is_copy(r, i));
+        let mut has_copies = false;
         let mut i = first;
         let mut done = 0;
         while done < n {
+            if is_copy(i) {
+                has_copies = true;
+                (i, done) = (succ(i), done + 1);
+                continue;
+            }
             let dir = forward(i);
             let mut k = i;
             let mut edges = 0;
             // Monotone in y too (horizontal edges go with either way), so the box of any
             // run of a chain's edges is the box of the run's two ends.
             let mut rising = 0i64;
-            while done < n && forward(k) == dir {
+            while done < n && forward(k) == dir && !is_copy(k) {
                 let next = succ(k);
                 debug_assert!(p[next] != p[k], "rings come without repeated points");
                 let dy = (p[next].y - p[k].y).signum();
@@ -129,7 +150,7 @@ pub(super) fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains
                 end: 0,
                 wind,
                 tag: ring.tag,
-                watch: ring.watch,
+                watch: ring.watch && !shared.is_some_and(|s| s.is_simple(r)),
                 pos: (found.len() - first_chain) as u32,
                 count: 0,
                 dirty: true,
@@ -140,13 +161,51 @@ pub(super) fn build_chains(rings: &[RingInput<'_>], pts: &mut Vec<Point>, chains
         let count = (found.len() - first_chain) as u32;
         for c in &mut found[first_chain..] {
             c.count = count;
+            if has_copies {
+                c.pos = DERIVED;
+            }
+        }
+    }
+    if let Some(shared) = shared {
+        let fresh = rings
+            .iter()
+            .map(|r| r.tag)
+            .max()
+            .unwrap_or(0)
+            .saturating_add(1);
+        for (k, m) in shared.merged.iter().enumerate() {
+            runs.push(Run {
+                ring: MERGED,
+                start: k as u32,
+                points: 2,
+                forward: true,
+            });
+            found.push(Chain {
+                start: 0,
+                end: 0,
+                wind: m.wind,
+                tag: fresh.saturating_add(k as u32),
+                watch: false,
+                pos: DERIVED,
+                count: 0,
+                dirty: true,
+                bbox: bbox_of(&[m.lo, m.hi]),
+            });
         }
     }
     for at in x0_order(&found) {
         let run = runs[at as usize];
+        let mut ch = found[at as usize];
+        if run.ring == MERGED {
+            let m = shared.map(|s| s.merged[run.start as usize]);
+            let begin = pts.len();
+            pts.extend(m.map(|m| [m.lo, m.hi]).into_iter().flatten());
+            (ch.start, ch.end) = (begin as u32, pts.len() as u32);
+            chains.push(ch);
+            continue;
+        }
         let p = rings[run.ring as usize].pts;
         let (i, points) = (run.start as usize, run.points as usize);
-        let mut ch = found[at as usize];
         // Ring points i ..= i + edges (cyclically), copied as one or two slices.
         let begin = pts.len();
         if i + points <= p.len() {

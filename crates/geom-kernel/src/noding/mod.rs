@@ -16,7 +16,10 @@
 //! grid can make a new contact; uncut runs stay chains, stored once, never copied or
 //! re-sorted. Where the first pass cuts many edges, the second is a certificate from
 //! the pairs of edges the first found near each other ([`near`], [`certificate`])
-//! instead of a sweep.
+//! instead of a sweep. An edge that several rings run along (the border of neighbouring
+//! cells) enters the chains once, as one segment with all their windings ([`shared`]):
+//! the sweep would otherwise pair every copy with every other and with every edge near
+//! it, to find what the merged segment's pieces give directly.
 //!
 //! The result is an [`Arrangement`] of *pieces*: the chains cut at every *node* (a point
 //! where another boundary touches: a crossing, a shared vertex, a vertex on an edge), so
@@ -33,6 +36,7 @@ mod hot_pixels;
 mod hubs;
 mod near;
 mod pairs;
+mod shared;
 mod snap;
 #[cfg(test)]
 mod tests;
@@ -46,6 +50,7 @@ use contacts::{compare, Found, Marks, NoRecord, Pass};
 use cut::{apply_cuts, pieces};
 use hubs::Hubs;
 use near::NearPairs;
+use shared::SharedEdges;
 use snap::{snap_from_near_pairs, snap_to_hot_pixels, snaps_as_the_search};
 
 /// How many passes of splitting may pass before the kernel reports a fault. A pass
@@ -74,10 +79,26 @@ pub(crate) struct NodedPieces {
 /// pieces. With `track`, also reports the watched rings that meet themselves other than
 /// at the common vertex of consecutive edges.
 pub(crate) fn node_rings(rings: &[RingInput<'_>], track: bool) -> Result<NodedPieces> {
+    node_rings_merging(rings, track, true)
+}
+
+/// [`node_rings`], merging identical edges of different rings before the sweep
+/// ([`shared`]) only when `merge`: the same pieces either way.
+pub(super) fn node_rings_merging(
+    rings: &[RingInput<'_>],
+    track: bool,
+    merge: bool,
+) -> Result<NodedPieces> {
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
     let mut pts: Vec<Point> = Vec::with_capacity(total + total / 4 + 16);
     let mut chains: Vec<Chain> = Vec::new();
-    build_chains(rings, &mut pts, &mut chains);
+    let shared = if merge {
+        SharedEdges::find(rings)
+    } else {
+        None
+    };
+    build_chains(rings, shared.as_ref(), &mut pts, &mut chains);
+    drop(shared);
     let mut marks = Marks::default();
     let mut near = NearPairs {
         margin: 0,

@@ -3,6 +3,7 @@
 
 mod certificate;
 mod hubs;
+mod shared;
 
 use super::build::{bbox_of, build_chains, is_junction, Chain, DERIVED};
 use super::hubs::Hubs;
@@ -393,7 +394,7 @@ fn chain_pairs_finds_every_meeting_pair_once() {
             })
             .collect();
         let (mut pts, mut chains) = (Vec::new(), Vec::new());
-        build_chains(&inputs, &mut pts, &mut chains);
+        build_chains(&inputs, None, &mut pts, &mut chains);
         if case % 2 == 1 {
             as_a_later_pass(&mut pts, &mut chains, 3, &mut next);
         }

@@ -31,7 +31,7 @@ fn certify(rings: &[Vec<Point>]) -> Option<(bool, bool)> {
         })
         .collect();
     let (mut pts, mut chains) = (Vec::new(), Vec::new());
-    build_chains(&inputs, &mut pts, &mut chains);
+    build_chains(&inputs, None, &mut pts, &mut chains);
     let mut marks = Marks::default();
     marks.nodes.grow(pts.len());
     let mut found = Found::default();

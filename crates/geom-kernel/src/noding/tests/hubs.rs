@@ -132,7 +132,7 @@ fn chains_of(
 ) -> (Vec<Point>, Vec<Chain>) {
     let inputs = super::inputs_of(rings, |t| t % 3 != 1);
     let (mut pts, mut chains) = (Vec::new(), Vec::new());
-    build_chains(&inputs, &mut pts, &mut chains);
+    build_chains(&inputs, None, &mut pts, &mut chains);
     if later {
         as_a_later_pass(&mut pts, &mut chains, 4, next);
         chains.sort_by_key(|c| c.bbox.x0);
