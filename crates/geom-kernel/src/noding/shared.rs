@@ -27,7 +27,7 @@
 //! vertex and one byte increment per edge, and inputs of a few rings nothing.
 
 use super::RingInput;
-use crate::bucket::{biased, sort_spread};
+use crate::bucket::sort_spread;
 use crate::grid::Point;
 use crate::predicates::orient;
 use std::cmp::Ordering;
@@ -95,6 +95,7 @@ impl SharedEdges {
         for_each_edge(rings, bits, |ring, edge, (p, q), slot| {
             if slots[slot] >= 2 {
                 candidates.push(Candidate {
+                    slot: slot as u32,
                     lo: p.min(q),
                     hi: p.max(q),
                     ring: ring as u32,
@@ -103,7 +104,9 @@ impl SharedEdges {
             }
         });
         drop(slots);
-        sort_spread(&mut candidates, |c| biased(c.lo.x));
+        // By slot first: a copy's slot is its edge's, and the slots spread the keys
+        // evenly where the ends' coordinates pile on a few rows and columns (a grid).
+        sort_spread(&mut candidates, |c| u64::from(c.slot));
         let mut copy = vec![false; edges];
         let mut merged = Vec::new();
         // Per ring: not yet looked at, proven simple, or watched and not proven.
@@ -168,10 +171,12 @@ impl SharedEdges {
     }
 }
 
-/// An edge in a slot hit twice: its ends in sweep order, its ring and its index among
-/// all edges. Ordered by the ends first, so a sort puts identical edges together.
+/// An edge in a slot hit twice: its slot, its ends in sweep order, its ring and its
+/// index among all edges. Ordered by slot and ends first, so a sort puts identical
+/// edges together.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 struct Candidate {
+    slot: u32,
     lo: Point,
     hi: Point,
     ring: u32,
@@ -186,11 +191,21 @@ fn for_each_edge(
     bits: u32,
     mut f: impl FnMut(usize, usize, (Point, Point), usize),
 ) {
-    // Multiplicative hashing (Knuth, TAOCP 6.4): each end mixed alone and the two added,
-    // so both directions of an edge land in one slot.
+    // Each end mixed alone and the two added, so both directions of an edge land in one
+    // slot; the sum through SplitMix64's finalizer (Steele, Lea and Flood, OOPSLA 2014).
+    // A multiplication alone carries bits only upwards, and grid coordinates often end
+    // in dozens of zero bits (integers on a power-of-two scale): without the shifts down
+    // a grid's edges fill a few hundred slots.
     let mix = |p: Point| {
         (p.x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            ^ (p.y as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+            ^ (p.y as u64)
+                .wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+                .rotate_left(32)
+    };
+    let slot_of = |sum: u64| {
+        let z = (sum ^ (sum >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        let z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> (64 - bits)) as usize
     };
     for (r, ring) in rings.iter().enumerate() {
         let pts = ring.pts;
@@ -204,9 +219,7 @@ fn for_each_edge(
             // Edge `i - 1` ends at `p`; the ring's last edge (from the last point back to
             // the first) comes first, as edge `last`.
             let edge = if i == 0 { last } else { i - 1 };
-            let slot = (prev.1.wrapping_add(h).wrapping_mul(0xFF51_AFD7_ED55_8CCD) >> (64 - bits))
-                as usize;
-            f(r, edge, (prev.0, p), slot);
+            f(r, edge, (prev.0, p), slot_of(prev.1.wrapping_add(h)));
             prev = (p, h);
         }
     }
