@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import random
 from fractions import Fraction
+from typing import Any
 
 import pytest
 
@@ -28,12 +29,12 @@ def _square(x: float, y: float, side: float, clockwise: bool = False) -> Ring:
     return ring[::-1] if clockwise else ring
 
 
-def _multipolygon(polygons: list[list[Ring]]) -> dict:
+def _multipolygon(polygons: list[list[Ring]]) -> dict[str, Any]:
     closed = [[ring + [ring[0]] for ring in polygon] for polygon in polygons]
     return {"type": "MultiPolygon", "coordinates": closed}
 
 
-def checkerboard(m: int) -> tuple[dict, dict]:
+def checkerboard(m: int) -> tuple[dict[str, Any], dict[str, Any]]:
     """The black against the white cells of an ``m`` x ``m`` checkerboard."""
     cells = [[(i + j) % 2 for i in range(m)] for j in range(m)]
     black = [[_square(i, j, 1)] for j in range(m) for i in range(m) if cells[j][i] == 0]
@@ -41,7 +42,7 @@ def checkerboard(m: int) -> tuple[dict, dict]:
     return _multipolygon(black), _multipolygon(white)
 
 
-def layers(seed: int) -> tuple[dict, dict]:
+def layers(seed: int) -> tuple[dict[str, Any], dict[str, Any]]:
     """Two layers of parcels on one lattice: each cell of side 4 is a square parcel
     (some with a square hole of side 2, some with an island in that hole), or two
     triangles split along a diagonal, or left empty; layer B's lattice is shifted by
@@ -73,7 +74,7 @@ def layers(seed: int) -> tuple[dict, dict]:
     return _multipolygon(layer(0.0)), _multipolygon(layer(rng.choice([0.0, 2.0])))
 
 
-def stacked(seed: int) -> tuple[dict, dict]:
+def stacked(seed: int) -> tuple[dict[str, Any], dict[str, Any]]:
     """Rings of unit cells stacked on each other (each drawn once to three times, either
     orientation) in both operands: the same edges run in one direction by several rings,
     what a fill rule reads."""
@@ -91,7 +92,9 @@ def stacked(seed: int) -> tuple[dict, dict]:
     return _multipolygon(operand()), _multipolygon(operand())
 
 
-def check(op: str, a: dict, b: dict, fill_rule: str | None, expected: Fraction) -> None:
+def check(
+    op: str, a: dict[str, Any], b: dict[str, Any], fill_rule: str | None, expected: Fraction
+) -> None:
     """The answer's exact area is ``expected``, it covers exactly the true point set, and
     it is valid by geom's validator and shapely's."""
     result = getattr(geom, op)(a, b, fill_rule=fill_rule)
@@ -105,7 +108,8 @@ def test_checkerboards_match_the_exact_areas(m: int) -> None:
     a, b = checkerboard(m)
     truth = oracle.boolean_areas(a, b)
     # The two colours tile the square, meeting only along their borders.
-    assert truth["union"] == m * m and truth["intersection"] == 0
+    assert truth["union"] == m * m
+    assert truth["intersection"] == 0
     for op in OPS:
         check(op, a, b, None, truth[op])
 
@@ -113,7 +117,8 @@ def test_checkerboards_match_the_exact_areas(m: int) -> None:
 def test_a_checkerboard_unions_to_one_square_ring() -> None:
     a, b = checkerboard(6)
     result = geom.union(a, b)
-    assert len(result.polygons) == 1 and len(result.polygons[0]) == 1
+    assert len(result.polygons) == 1
+    assert len(result.polygons[0]) == 1
     # Every cell corner on the square's border is a vertex of the answer or lies on one
     # of its straight sides: the answer's ring runs along the border only.
     ring = result.polygons[0][0]
@@ -145,6 +150,7 @@ def test_a_layer_against_itself_is_itself() -> None:
     # by neighbours the other way.
     a, _ = layers(3)
     truth = oracle.boolean_areas(a, a)
-    assert truth["union"] == truth["intersection"] == truth["a"] and truth["xor"] == 0
+    assert truth["union"] == truth["intersection"] == truth["a"]
+    assert truth["xor"] == 0
     for op in OPS:
         check(op, a, a, None, truth[op])
