@@ -4,8 +4,11 @@ Two measurements per family, at one size:
 
 * **one call** — the whole call (:class:`benchmarks.engines.Engine`'s three phases) with
   the calling thread pinned to one CPU (``os.sched_setaffinity``) and then allowed both;
-  threads the kernel starts inherit the affinity, so the first is what ``taskset -c 0``
-  would give;
+  ``geom.boolean``'s default thread count is the CPUs the caller may run on, so the
+  first runs on one thread, as under ``taskset -c 0``, and the second spreads its large
+  phases over two; the CPU time of the process (every thread's) is recorded beside the
+  wall time, so that the cost of the second thread shows even where no second core was
+  free;
 * **pairs** — ``geom.boolean_each`` over ``PAIRS`` pairs of the family (seeds 0 to
   ``PAIRS - 1``) with ``threads=1`` and ``threads=2``: the vectorized call's spread over
   the cores.
@@ -53,6 +56,8 @@ class CoreTiming:
     pairs_one: float
     pairs_two: float
     pairs: int = PAIRS
+    call_cpu_one: float = 0.0
+    call_cpu_two: float = 0.0
 
     @property
     def call_ratio(self) -> float:
@@ -92,12 +97,18 @@ def pinned(cpus: Sequence[int]) -> Iterator[None]:
 
 def _median_time(function: Callable[[], Any], runs: int) -> float:
     """The median of ``runs`` timings of ``function``."""
-    seconds = []
+    return _median_times(function, runs)[0]
+
+
+def _median_times(function: Callable[[], Any], runs: int) -> tuple[float, float]:
+    """The medians of ``runs`` wall times and process CPU times of ``function``."""
+    seconds, cpu = [], []
     for _ in range(runs):
-        started = time.perf_counter()
+        started, started_cpu = time.perf_counter(), time.process_time()
         function()
         seconds.append(time.perf_counter() - started)
-    return statistics.median(seconds)
+        cpu.append(time.process_time() - started_cpu)
+    return statistics.median(seconds), statistics.median(cpu)
 
 
 def measure(
@@ -123,12 +134,14 @@ def measure(
         # clock's resolution and a scheduler tick do not decide the median
         first = _median_time(lambda c=case: engine.call(op, c.a, c.b), 1)
         repeat = max(1, min(50, int(2e-3 / max(first, 1e-7))))
-        timings: dict[str, list[float]] = {k: [] for k in ("c1", "c2", "p1", "p2")}
+        keys = ("c1", "c2", "p1", "p2", "u1", "u2")
+        timings: dict[str, list[float]] = {k: [] for k in keys}
         for _ in range(rounds):
-            for cores, key in ((one, "c1"), (two, "c2")):
+            for cores, key, cpu in ((one, "c1", "u1"), (two, "c2", "u2")):
                 with pinned(cores):
-                    run = _median_time(lambda c=case: engine.call(op, c.a, c.b), repeat)
+                    run, used = _median_times(lambda c=case: engine.call(op, c.a, c.b), repeat)
                 timings[key].append(run)
+                timings[cpu].append(used)
             with pinned(two):
                 for threads, key in ((1, "p1"), (2, "p2")):
                     started = time.perf_counter()
@@ -145,6 +158,8 @@ def measure(
                 medians["c2"],
                 medians["p1"],
                 medians["p2"],
+                call_cpu_one=medians["u1"],
+                call_cpu_two=medians["u2"],
             )
         )
     return out
@@ -171,7 +186,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for t in timings:
         print(
             f"{t.family} {t.size} {t.op}: one call {t.call_one * 1e3:.3g} ms on 1 core, "
-            f"{t.call_two * 1e3:.3g} ms on 2 ({t.call_ratio:.2f}x); {PAIRS} pairs "
+            f"{t.call_two * 1e3:.3g} ms on 2 ({t.call_ratio:.2f}x), CPU "
+            f"{t.call_cpu_one * 1e3:.3g} and {t.call_cpu_two * 1e3:.3g} ms; {PAIRS} pairs "
             f"{t.pairs_one * 1e3:.3g} ms on 1 thread, {t.pairs_two * 1e3:.3g} ms on 2 "
             f"({t.pairs_ratio:.2f}x)"
         )

@@ -195,6 +195,7 @@ def boolean(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
+    threads: int | None = None,
 ) -> Shape:
     """Apply the boolean operation named ``op`` to ``a`` and ``b``.
 
@@ -225,6 +226,13 @@ def boolean(
         units; default ``geom.curves.DEFAULT_TOLERANCE`` (``1e-3``). See
         :func:`geom.curves.boolean` for the area bound and the flattening
         report.
+    threads : int, optional
+        How many threads a large operation may use (its phases that are
+        independent per operand, ring or piece run in parallel; operands of
+        fewer than about 10^5 vertices run on one). By default the
+        ``GEOM_THREADS`` environment setting, else every core. The answer is
+        the same, bit for bit, on any number of threads. Curved operands run
+        on one thread.
 
     Returns
     -------
@@ -233,8 +241,9 @@ def boolean(
     Raises
     ------
     ValueError
-        ``op``, ``fill_rule`` or ``on_degenerate`` is not an allowed value, or
-        ``grid_size`` is not a positive finite number.
+        ``op``, ``fill_rule`` or ``on_degenerate`` is not an allowed value,
+        ``grid_size`` is not a positive finite number, or ``threads`` (or
+        ``GEOM_THREADS``) is not a positive integer.
     GeoJSONError, InvalidGeometryError
         An operand is not usable (see :func:`shape`); 3D operands are not
         coplanar; one operand is 2D and the other 3D; a coordinate is too
@@ -255,6 +264,8 @@ def boolean(
     >>> b = {"type": "Polygon", "coordinates": [[[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1]]]}
     >>> geom.boolean("xor", a, b).area
     1.0
+    >>> geom.boolean("xor", a, b, threads=2).area
+    1.0
     >>> sliver = {"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [0, 0]]]}
     >>> geom.boolean("union", a, sliver, on_degenerate="ignore").area
     1.0
@@ -263,7 +274,7 @@ def boolean(
     ...
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
-    return _boolean(op, a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
+    return _boolean(op, a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
 
 
 def boolean_each(
@@ -464,8 +475,10 @@ def _boolean(
     grid_size: float | None,
     on_degenerate: OnDegenerate,
     tolerance: float | None,
+    threads: int | None = None,
 ) -> Outcome:
-    """The operation, with curved operands flattened first when there are any."""
+    """The operation, with curved operands flattened first when there are any (their
+    operation runs on one thread)."""
     if tolerance is not None or curves.is_curved(a) or curves.is_curved(b):
         return curves.boolean(
             op,
@@ -476,7 +489,7 @@ def _boolean(
             grid_size=grid_size,
             on_degenerate=on_degenerate,
         ).outcome
-    return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate)
+    return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate, threads)
 
 
 def operation_name(op: str) -> str:
@@ -501,6 +514,7 @@ def union(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
+    threads: int | None = None,
 ) -> Shape:
     """The region covered by ``a`` or ``b``.
 
@@ -515,7 +529,7 @@ def union(
     >>> u.area, u.bounds, len(u)
     (1.5, (0.0, 0.0, 1.5, 1.0), 1)
     """
-    return _boolean("union", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
+    return _boolean("union", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
 
 
 def intersection(
@@ -526,6 +540,7 @@ def intersection(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
+    threads: int | None = None,
 ) -> Shape:
     """The region covered by both ``a`` and ``b``.
 
@@ -540,7 +555,7 @@ def intersection(
     >>> i.area, i.bounds
     (0.5, (0.5, 0.0, 1.0, 1.0))
     """
-    return _boolean("intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
+    return _boolean("intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
 
 
 def difference(
@@ -551,6 +566,7 @@ def difference(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
+    threads: int | None = None,
 ) -> Shape:
     """The region covered by ``a`` but not by ``b``.
 
@@ -565,7 +581,7 @@ def difference(
     >>> d.area, d.bounds
     (0.5, (0.0, 0.0, 0.5, 1.0))
     """
-    return _boolean("difference", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
+    return _boolean("difference", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
 
 
 def xor(
@@ -576,6 +592,7 @@ def xor(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
+    threads: int | None = None,
 ) -> Shape:
     """The region covered by exactly one of ``a`` and ``b``.
 
@@ -591,7 +608,7 @@ def xor(
     >>> x.area, len(x)
     (1.0, 2)
     """
-    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
 
 
 def symmetric_difference(
@@ -602,6 +619,7 @@ def symmetric_difference(
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
+    threads: int | None = None,
 ) -> Shape:
     """Alias of :func:`xor`.
 
@@ -612,7 +630,7 @@ def symmetric_difference(
     >>> geom.symmetric_difference(a, a).is_empty
     True
     """
-    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
 
 
 def union_all(
@@ -621,6 +639,7 @@ def union_all(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: OnDegenerate = "warn",
+    threads: int | None = None,
 ) -> Shape:
     """The union of any number of operands, in one overlay.
 
@@ -635,7 +654,7 @@ def union_all(
         or an array of shapely geometries (a GeoDataFrame gives its geometry
         column). An empty iterable gives an empty Shape. Errors name the
         operand by its position (``shapes[2]``).
-    fill_rule, grid_size, on_degenerate
+    fill_rule, grid_size, on_degenerate, threads
         As in :func:`boolean`; a degenerate ring's ``error.operand`` is its
         position in ``shapes``.
 
@@ -653,7 +672,8 @@ def union_all(
     >>> merged.area, len(merged), merged.vertex_count
     (3.0, 1, 4)
     """
-    return operations.union_all(_geometries(shapes), fill_rule, grid_size, on_degenerate).result()
+    outcome = operations.union_all(_geometries(shapes), fill_rule, grid_size, on_degenerate, threads)
+    return outcome.result()
 
 
 def validate(obj: Any, *, rfc7946: bool = False, max_problems: int | None = None) -> Problems:

@@ -29,6 +29,7 @@ def boolean(
     fill_a: str | None = None,
     fill_b: str | None = None,
     grid_size: float | None = None,
+    threads: int = 1,
 ) -> Result: ...
 def boolean_many(
     ops: list[str],
@@ -37,6 +38,7 @@ def boolean_many(
     fill_a: str | None = None,
     fill_b: str | None = None,
     grid_size: float | None = None,
+    threads: int = 1,
 ) -> list[Result]: ...
 def boolean_pairs(
     op: str,
@@ -46,7 +48,10 @@ def boolean_pairs(
     threads: int = 1,
 ) -> list[Result | Exception]: ...
 def union_all(
-    operands: list[Operand], fill_rules: list[str | None], grid_size: float | None = None
+    operands: list[Operand],
+    fill_rules: list[str | None],
+    grid_size: float | None = None,
+    threads: int = 1,
 ) -> Result: ...
 def intervals(
     op: str,

@@ -123,8 +123,11 @@ def boolean(
     fill_a: str | None,
     fill_b: str | None,
     grid_size: float | None,
+    threads: int = 1,
 ) -> Overlay:
-    """``op(a, b)`` in the kernel; ``op`` is one of the kernel's four names.
+    """``op(a, b)`` in the kernel; ``op`` is one of the kernel's four names. A large
+    operation spreads its phases over up to ``threads`` threads (the answer is the same
+    on any number).
 
     Examples
     --------
@@ -134,7 +137,8 @@ def boolean(
     >>> out.coords.tolist(), out.dropped
     ([[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]], [])
     """
-    return _overlay_of(_kernel.boolean(op, _readable(a), _readable(b), fill_a, fill_b, grid_size))
+    answer = _kernel.boolean(op, _readable(a), _readable(b), fill_a, fill_b, grid_size, threads)
+    return _overlay_of(answer)
 
 
 def boolean_pairs(
@@ -163,8 +167,11 @@ def boolean_pairs(
     return [answer if isinstance(answer, Exception) else _overlay_of(answer) for answer in answers]
 
 
-def union_all(operands: list[Arrays], fills: list[str | None], grid_size: float | None) -> Overlay:
-    """The union of any number of operands in the kernel (one operand: its normal form).
+def union_all(
+    operands: list[Arrays], fills: list[str | None], grid_size: float | None, threads: int = 1
+) -> Overlay:
+    """The union of any number of operands in the kernel (one operand: its normal form),
+    a large one over up to ``threads`` threads.
 
     Examples
     --------
@@ -173,7 +180,8 @@ def union_all(operands: list[Arrays], fills: list[str | None], grid_size: float 
     >>> len(out.coords), out.dropped
     (0, [DroppedRing(operand=0, polygon=0, ring=0)])
     """
-    return _overlay_of(_kernel.union_all([_readable(o) for o in operands], fills, grid_size))
+    readable = [_readable(o) for o in operands]
+    return _overlay_of(_kernel.union_all(readable, fills, grid_size, threads))
 
 
 def validate(operand: Arrays, rfc7946: bool, closed: bool, max_problems: int | None) -> Validation:

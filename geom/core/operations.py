@@ -179,11 +179,14 @@ def boolean(
     fill_rule: str | None,
     grid_size: float | None,
     on_degenerate: str = "warn",
+    threads: int | None = 1,
 ) -> Outcome:
-    """``op(a, b)`` with argument checking; see :func:`geom.boolean`."""
+    """``op(a, b)`` with argument checking; see :func:`geom.boolean`. ``threads`` as in
+    :func:`geom.core.threads.thread_count` (``None``: ``GEOM_THREADS``, else every core)."""
     name, fill, grid, policy = _checked(op, fill_rule, grid_size, on_degenerate)
+    count = thread_count(threads)
     operands = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
-    return _run(name, operands, ["a", "b"], [None, None], grid, policy)
+    return _run(name, operands, ["a", "b"], [None, None], grid, policy, count)
 
 
 def _checked(
@@ -373,6 +376,7 @@ def union_all(
     fill_rule: str | None,
     grid_size: float | None,
     on_degenerate: str = "warn",
+    threads: int | None = 1,
 ) -> Outcome:
     """The union of any number of operands; see :func:`geom.union_all`."""
     if isinstance(shapes, str | bytes | dict | Shape):
@@ -380,9 +384,10 @@ def union_all(
     fill = checks.check_fill_rule(fill_rule)
     grid = checks.check_grid_size(grid_size)
     policy = checks.check_on_degenerate(on_degenerate)
+    count = thread_count(threads)
     operands = [as_shape(obj, fill, i) for i, obj in enumerate(shapes)]
     positions: list[OperandName | None] = list(range(len(operands)))
-    return _run("union_all", operands, positions, [None] * len(operands), grid, policy)
+    return _run("union_all", operands, positions, [None] * len(operands), grid, policy, count)
 
 
 def normalize(shape: Shape, grid_size: float | None = None, label: str | None = None) -> Outcome:
@@ -405,9 +410,10 @@ def _run(
     labels: list[str | None],
     grid_size: float | None,
     on_degenerate: OnDegenerate = "warn",
+    threads: int = 1,
 ) -> Outcome:
     stored = [operand_of(operand) for operand in operands]
-    computed = pipeline.run(op, stored, names, labels, grid_size)
+    computed = pipeline.run(op, stored, names, labels, grid_size, threads)
     return _outcome(computed, names, labels, operands, on_degenerate)
 
 

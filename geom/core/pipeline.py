@@ -30,8 +30,10 @@ def run(
     names: Sequence[OperandName | None],
     labels: Sequence[str | None],
     grid_size: float | None,
+    threads: int = 1,
 ) -> Computed:
-    """``op`` (a kernel name, or ``"union_all"``) on the operands, errors located.
+    """``op`` (a kernel name, or ``"union_all"``) on the operands, errors located, over
+    up to ``threads`` threads where the operation is large.
 
     ``names`` and ``labels`` say how the call names each operand in errors.
 
@@ -48,9 +50,10 @@ def run(
     fills = [o.fill_rule for o in operands]
     try:
         if op == "union_all":
-            overlay = kernel.union_all(arrays, fills, grid_size)
+            overlay = kernel.union_all(arrays, fills, grid_size, threads)
         else:
-            overlay = kernel.boolean(op, arrays[0], arrays[1], fills[0], fills[1], grid_size)
+            a, b = arrays
+            overlay = kernel.boolean(op, a, b, fills[0], fills[1], grid_size, threads)
     except InvalidGeometryError as error:
         locate.locate(error, operands, names, labels)
         raise

@@ -28,6 +28,8 @@
 //!      nested rings — a valid OGC multi-polygon with RFC 7946 winding;
 //! - `overlay::output`: the grid polygons back to the flat `f64` layout, valid in `f64`;
 //! - [`boolean_pairs`]: one operation on many pairs of operands, over threads;
+//! - `pool`: the worker threads that live across calls, and [`with_threads`], the thread
+//!   count the parallel phases of one operation may use;
 //! - [`mod@validate`]: the exact validity check of any multi-polygon, independent of the
 //!   pipeline.
 //!
@@ -83,6 +85,7 @@ mod orient;
 mod overlay;
 mod pair_predicates;
 mod pairs_batch;
+mod pool;
 pub mod predicates;
 mod search;
 #[cfg(test)]
@@ -94,7 +97,8 @@ pub use error::{ErrorKind, GeomError, Location, Result};
 pub use grid::{Grid, Point};
 pub use intervals::IntervalList;
 pub use layout::{MultiPolygon, RingsView};
-pub use pairs_batch::{boolean_pairs, caught, Pair};
+pub use pairs_batch::{boolean_pairs, caught, Pair, MIN_PARALLEL_VERTICES};
+pub use pool::with_threads;
 pub use validate::{validate, validate_with, Problem, ProblemKind, Report, ValidateOptions};
 
 use overlay::{
@@ -267,17 +271,24 @@ fn on_grid(
     let mut degenerate = Vec::new();
     let mut ops = Vec::with_capacity(operands.len());
     let mut roundings = Vec::new();
-    for (k, o) in operands.iter().enumerate() {
-        let (g, d) = if options.grid_size.is_none() {
+    // Each operand on a thread of its own: the conversions share nothing, and the first
+    // operand's error (in order) is the one reported, as one thread would find it.
+    let vertices = operands.iter().map(|o| o.rings.coords.len()).sum();
+    let converted = pool::map_indexed(operands.len(), pool::threads_for(vertices), |k| {
+        let o = &operands[k];
+        if options.grid_size.is_none() {
             let mut rounding = Rounding::for_coordinates(o.rings.coords.len());
             let converted = to_grid_noting(&o.rings, k, o.fill, grid, &mut rounding)?;
-            roundings.push(rounding);
-            converted
+            Ok((converted, Some(rounding)))
         } else {
-            to_grid(&o.rings, k, o.fill, grid)?
-        };
+            Ok((to_grid(&o.rings, k, o.fill, grid)?, None))
+        }
+    });
+    for one in converted {
+        let ((g, d), rounding) = one?;
         ops.push(g);
         degenerate.extend(d);
+        roundings.extend(rounding);
     }
     let originals = Originals::of(roundings, operands, grid);
     Ok((ops, degenerate, originals))

@@ -1,4 +1,5 @@
-//! One boolean operation on many pairs of operands, spread over threads.
+//! One boolean operation on many pairs of operands, spread over the threads of the
+//! process's pool (`pool`).
 //!
 //! Each pair is an independent [`boolean`] call: the pairs share nothing, so the
 //! threads only share a counter of the next pair to take, and every answer is the one a
@@ -6,10 +7,9 @@
 //! pairs finish in. A failing pair (bad input, a broken invariant, a panic) fails alone:
 //! its slot holds the error and the other pairs are still computed.
 
+use crate::pool::{map_indexed, with_threads};
 use crate::{boolean, BoolOp, GeomError, Operand, Options, Output, Result};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 /// One pair of a batch: the subject and the clip of one operation.
 #[derive(Debug, Clone, Copy)]
@@ -19,7 +19,9 @@ pub struct Pair<'a> {
 }
 
 /// `op(subject, clip)` for every pair, on up to `threads` threads (0 or 1: on the
-/// calling thread), one answer per pair in the pairs' order.
+/// calling thread), one answer per pair in the pairs' order. A batch of fewer than
+/// [`MIN_PARALLEL_VERTICES`] vertices runs on the calling thread; a single pair runs
+/// its operation's own phases over the threads ([`with_threads`]).
 ///
 /// # Examples
 /// ```
@@ -45,37 +47,26 @@ pub fn boolean_pairs(
     threads: usize,
 ) -> Vec<Result<Output>> {
     let one = |pair: &Pair<'_>| caught(|| boolean(op, &pair.subject, &pair.clip, options));
-    let threads = threads.min(pairs.len());
-    if threads <= 1 {
-        return pairs.iter().map(one).collect();
+    if let [pair] = pairs {
+        // One pair alone: its operation may spread its own phases over the threads.
+        return vec![with_threads(threads, || one(pair))];
     }
-    let next = AtomicUsize::new(0);
-    let slots: Mutex<Vec<Option<Result<Output>>>> =
-        Mutex::new((0..pairs.len()).map(|_| None).collect());
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| loop {
-                // Pairs are taken one at a time: their costs differ by orders of
-                // magnitude, so fixed chunks would leave a thread idle behind a big one.
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(pair) = pairs.get(i) else { break };
-                let answer = one(pair);
-                if let Ok(mut slots) = slots.lock() {
-                    slots[i] = Some(answer);
-                }
-            });
-        }
-    });
-    let slots = slots
-        .into_inner()
-        .unwrap_or_else(|poison| poison.into_inner());
-    slots
-        .into_iter()
-        .map(|slot| {
-            slot.unwrap_or_else(|| Err(GeomError::Internal("a pair was not computed".into())))
-        })
-        .collect()
+    let vertices: usize = pairs
+        .iter()
+        .map(|p| p.subject.rings.coords.len() + p.clip.rings.coords.len())
+        .sum();
+    let threads = if vertices < MIN_PARALLEL_VERTICES {
+        1
+    } else {
+        threads
+    };
+    map_indexed(pairs.len(), threads, |i| one(&pairs[i]))
 }
+
+/// Below this many vertices in all, a batch runs on the calling thread: its pairs
+/// together take well under a millisecond, about what waking a second thread can cost
+/// on a busy machine.
+pub const MIN_PARALLEL_VERTICES: usize = 4096;
 
 /// `f()`, a panic in it turned into an internal error (its message kept), so that none
 /// unwinds into the caller: in a batch, the error of that pair alone.

@@ -5,8 +5,9 @@
 use geom_kernel::flatten as curves;
 use geom_kernel::{
     boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs, caught,
-    union_all as kernel_union_all, validate_with as kernel_validate, BoolOp, ErrorKind, FillRule,
-    GeomError, IntervalList, Operand, Options, Output, Pair, RingsView, ValidateOptions,
+    union_all as kernel_union_all, validate_with as kernel_validate, with_threads, BoolOp,
+    ErrorKind, FillRule, GeomError, IntervalList, Operand, Options, Output, Pair, RingsView,
+    ValidateOptions,
 };
 use numpy::ndarray::Array2;
 use numpy::{
@@ -147,7 +148,8 @@ where
 
 /// `op(a, b)` on flat numpy buffers; see docs/kernel-ffi.md.
 #[pyfunction]
-#[pyo3(signature = (op, a, b, fill_a=None, fill_b=None, grid_size=None))]
+#[pyo3(signature = (op, a, b, fill_a=None, fill_b=None, grid_size=None, threads=1))]
+#[allow(clippy::too_many_arguments)]
 fn boolean<'py>(
     py: Python<'py>,
     op: &str,
@@ -156,9 +158,11 @@ fn boolean<'py>(
     fill_a: Option<&str>,
     fill_b: Option<&str>,
     grid_size: Option<f64>,
+    threads: usize,
 ) -> PyResult<PyResultTuple<'py>> {
     // One operation is the many-operation call with a list of one.
-    let mut outs = boolean_many(py, vec![op.to_string()], a, b, fill_a, fill_b, grid_size)?;
+    let ops = vec![op.to_string()];
+    let mut outs = boolean_many(py, ops, a, b, fill_a, fill_b, grid_size, threads)?;
     outs.pop()
         .ok_or_else(|| PyValueError::new_err("the kernel returned no result"))
 }
@@ -166,7 +170,8 @@ fn boolean<'py>(
 /// Several operations on one pair of operands, sharing their common work; see
 /// docs/kernel-ffi.md.
 #[pyfunction]
-#[pyo3(signature = (ops, a, b, fill_a=None, fill_b=None, grid_size=None))]
+#[pyo3(signature = (ops, a, b, fill_a=None, fill_b=None, grid_size=None, threads=1))]
+#[allow(clippy::too_many_arguments)]
 fn boolean_many<'py>(
     py: Python<'py>,
     ops: Vec<String>,
@@ -175,6 +180,7 @@ fn boolean_many<'py>(
     fill_a: Option<&str>,
     fill_b: Option<&str>,
     grid_size: Option<f64>,
+    threads: usize,
 ) -> PyResult<Vec<PyResultTuple<'py>>> {
     let ops: Vec<BoolOp> = ops.iter().map(|s| parse(s)).collect::<PyResult<_>>()?;
     let (fa, fb) = (fill(fill_a)?, fill(fill_b)?);
@@ -183,7 +189,9 @@ fn boolean_many<'py>(
     let result = compute(py, || {
         let subject = Operand::new(ba.view()).with_fill(fa);
         let clip = Operand::new(bb.view()).with_fill(fb);
-        kernel_boolean_many(&ops, &subject, &clip, &options)
+        with_threads(threads, || {
+            kernel_boolean_many(&ops, &subject, &clip, &options)
+        })
     });
     match result {
         Ok(outs) => outs.into_iter().map(|out| to_py(py, out)).collect(),
@@ -244,12 +252,13 @@ fn boolean_pairs<'py>(
 
 /// The union of all operands on flat numpy buffers; see docs/kernel-ffi.md.
 #[pyfunction]
-#[pyo3(signature = (operands, fill_rules, grid_size=None))]
+#[pyo3(signature = (operands, fill_rules, grid_size=None, threads=1))]
 fn union_all<'py>(
     py: Python<'py>,
     operands: Vec<PyOperand<'py>>,
     fill_rules: Vec<Option<String>>,
     grid_size: Option<f64>,
+    threads: usize,
 ) -> PyResult<PyResultTuple<'py>> {
     if fill_rules.len() != operands.len() {
         return Err(PyValueError::new_err(format!(
@@ -274,7 +283,7 @@ fn union_all<'py>(
             .zip(&fills)
             .map(|(b, &f)| Operand::new(b.view()).with_fill(f))
             .collect();
-        kernel_union_all(&ops, &options)
+        with_threads(threads, || kernel_union_all(&ops, &options))
     });
     match result {
         Ok(out) => to_py(py, out),

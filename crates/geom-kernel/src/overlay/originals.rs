@@ -201,7 +201,7 @@ impl Originals {
             .collect();
         // A stable sort merges natural runs: a ring's vertices come in long runs monotone
         // in the sweep order, so this is a few merges rather than a full sort.
-        by_point.sort_by_key(|&(p, _)| p);
+        crate::pool::sort_by_key(&mut by_point, |&(p, _)| p);
         let mut originals = Originals {
             around: PointBox::around(by_point.iter().map(|&(p, _)| p)),
             in_order,
