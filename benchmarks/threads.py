@@ -9,21 +9,31 @@ different input of the same kind)::
 
 Prints the median time of each thread count and its ratio to one thread. On a shared
 machine the ratio is only as good as the cores that were free: say what the load was.
+
+``--split family:size:op`` times one large call instead and says where its CPU time
+went: the calling thread's and the kernel's worker threads' (Linux, from
+``/proc/self/task``), medians over rounds. Unlike the wall time this does not depend on
+a second core being free: the workers' share is the part of the call that ran beside
+the caller, so on two free cores the call takes at least the larger of the two::
+
+    .venv/bin/python -m benchmarks.threads --split circles:1000000:union --threads 1 2
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import geom
 from benchmarks import families
 from benchmarks.compare_builds import parse_case
 
-__all__ = ["Timing", "pairs_of", "time_threads"]
+__all__ = ["CpuSplit", "Timing", "cpu_split", "pairs_of", "time_threads"]
 
 
 @dataclass(frozen=True)
@@ -72,6 +82,61 @@ def time_threads(
     return [Timing(count, statistics.median(times[count])) for count in threads]
 
 
+@dataclass(frozen=True)
+class CpuSplit:
+    """One large call on ``threads`` threads: median wall seconds, and median CPU
+    seconds on the calling thread and on the kernel's worker threads."""
+
+    threads: int
+    wall: float
+    caller: float
+    workers: float
+
+
+def _worker_seconds() -> float:
+    """CPU seconds the kernel's pool threads (named ``geom-...``) have run so far."""
+    total = 0
+    for task in Path("/proc/self/task").iterdir():
+        try:
+            if not (task / "comm").read_text().startswith("geom-"):
+                continue
+            total += int((task / "schedstat").read_text().split()[0])
+        except (OSError, ValueError):  # a thread that ended meanwhile
+            continue
+    return total / 1e9
+
+
+def cpu_split(
+    op: str, a: geom.Shape, b: geom.Shape, threads: Sequence[int], rounds: int
+) -> list[CpuSplit]:
+    """:class:`CpuSplit` of ``op(a, b)`` for each thread count, the counts in turn in each
+    round, answers checked equal to one thread's.
+
+    >>> (a,), (b,) = pairs_of("circles", 20_000, 1)
+    >>> [s.threads for s in cpu_split("union", a, b, [1, 2], rounds=1)]
+    [1, 2]
+    """
+    first = geom.boolean(op, a, b, threads=1)
+    seen: dict[int, list[tuple[float, float, float]]] = {t: [] for t in threads}
+    for _ in range(rounds):
+        for count in threads:
+            wall, caller, workers = time.perf_counter(), time.thread_time(), _worker_seconds()
+            answer = geom.boolean(op, a, b, threads=count)
+            seen[count].append(
+                (
+                    time.perf_counter() - wall,
+                    time.thread_time() - caller,
+                    _worker_seconds() - workers,
+                )
+            )
+            if answer.coords.tobytes() != first.coords.tobytes():
+                raise AssertionError(f"{count} threads answered differently from one")
+    return [
+        CpuSplit(count, *(statistics.median(column) for column in zip(*seen[count], strict=True)))
+        for count in threads
+    ]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Time the pairs of ``--case`` (``family:size:op``) on each ``--threads`` count."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -79,7 +144,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--pairs", type=int, default=200)
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--split", metavar="FAMILY:SIZE:OP", help="one large call instead")
     args = parser.parse_args(argv)
+    if args.split:
+        family, size, op = parse_case(args.split)
+        (a,), (b,) = pairs_of(family, size, 1)
+        for split in cpu_split(op, a, b, args.threads, args.rounds):
+            print(
+                f"{family} {size} {op}, {split.threads} threads: wall {split.wall * 1e3:.1f} ms, "
+                f"CPU on the caller {split.caller * 1e3:.1f} ms, on the workers "
+                f"{split.workers * 1e3:.1f} ms"
+            )
+        print(f"load average: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
+        return 0
     family, size, op = parse_case(args.case)
     a, b = pairs_of(family, size, args.pairs)
     timings = time_threads(op, a, b, args.threads, args.rounds)

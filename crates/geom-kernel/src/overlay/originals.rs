@@ -37,6 +37,7 @@ use crate::assemble::GridPolygons;
 use crate::error::Result;
 use crate::grid::{Grid, Point, Snapped};
 use crate::layout::{MultiPolygon, RingsView};
+use crate::pool::threads_for;
 use crate::validate::exact::Scale;
 use crate::validate::{validate_with, ValidateOptions};
 use crate::Operand;
@@ -171,6 +172,9 @@ pub(crate) struct Originals {
     around: Option<PointBox>,
 }
 
+/// Input vertices per chunk of the exact-vertex lookup, the unit of its parallel loop.
+const EXACT_CHUNK: usize = 1 << 14;
+
 impl Originals {
     /// What the answer of `operands` on `grid` must give back, from what grid conversion
     /// noted about them (`roundings`, one per operand). Call after the operands converted
@@ -226,24 +230,38 @@ impl Originals {
         let Some(around) = originals.around else {
             return originals;
         };
-        let mut drop_exact = |p: Point| {
-            if around.holds(p) {
-                let from = originals.by_point.partition_point(|&(q, _)| q < p);
-                let to = from + originals.by_point[from..].partition_point(|&(q, _)| q == p);
-                originals.drop_point(from, to);
+        let by_point = &originals.by_point;
+        let held = |p: Point| {
+            if !around.holds(p) {
+                return None;
             }
+            let from = by_point.partition_point(|&(q, _)| q < p);
+            let to = from + by_point[from..].partition_point(|&(q, _)| q == p);
+            (to > from).then_some((from, to))
         };
-        if many_exact {
-            for &[x, y] in operands.iter().flat_map(|o| o.rings.coords) {
+        let dropped: Vec<(usize, usize)> = if many_exact {
+            // The lookups are independent (dropping only marks), so chunks of the input
+            // are looked up over the call's threads and their points dropped after.
+            let chunks: Vec<&[[f64; 2]]> = operands
+                .iter()
+                .flat_map(|o| o.rings.coords.chunks(EXACT_CHUNK))
+                .collect();
+            let vertices = operands.iter().map(|o| o.rings.coords.len()).sum();
+            let found = crate::pool::map_indexed(chunks.len(), threads_for(vertices), |c| {
                 // A quotient that underflowed to zero reads as exact here: its point then
                 // keeps its grid value, as it would without this step.
-                let snapped = grid.snap_noting(x, y);
-                if snapped.rounded == 0 {
-                    drop_exact(snapped.point);
-                }
-            }
+                let exact_points = chunks[c].iter().map(|&[x, y]| grid.snap_noting(x, y));
+                exact_points
+                    .filter(|snapped| snapped.rounded == 0)
+                    .filter_map(|snapped| held(snapped.point))
+                    .collect::<Vec<_>>()
+            });
+            found.into_iter().flatten().collect()
         } else {
-            exact.into_iter().for_each(drop_exact);
+            exact.into_iter().filter_map(held).collect()
+        };
+        for (from, to) in dropped {
+            originals.drop_point(from, to);
         }
         originals
     }
