@@ -130,16 +130,20 @@ def measure(
         size = sizes[family]
         case = generate(family, size)
         a, b = pairs_of(family, size, PAIRS)
+
+        def call(c: Any = case) -> Any:
+            return engine.call(op, c.a, c.b)
+
         # a call shorter than a millisecond is repeated inside each timing, so that the
         # clock's resolution and a scheduler tick do not decide the median
-        first = _median_time(lambda c=case: engine.call(op, c.a, c.b), 1)
+        first = _median_time(call, 1)
         repeat = max(1, min(50, int(2e-3 / max(first, 1e-7))))
         keys = ("c1", "c2", "p1", "p2", "u1", "u2")
         timings: dict[str, list[float]] = {k: [] for k in keys}
         for _ in range(rounds):
             for cores, key, cpu in ((one, "c1", "u1"), (two, "c2", "u2")):
                 with pinned(cores):
-                    run, used = _median_times(lambda c=case: engine.call(op, c.a, c.b), repeat)
+                    run, used = _median_times(call, repeat)
                 timings[key].append(run)
                 timings[cpu].append(used)
             with pinned(two):

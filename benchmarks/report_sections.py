@@ -148,22 +148,27 @@ def cores_section(meta: dict[str, Any]) -> list[str]:
         "",
         "geom on one CPU against two (`python -m benchmarks.cores`), at each family's "
         "smallest size of the run, union: *one call* is the whole call with the calling "
-        "thread pinned to one CPU, then allowed two (`os.sched_setaffinity`; threads the "
-        "kernel starts inherit it); *pairs* is `geom.boolean_each` over "
+        "thread pinned to one CPU, then allowed two (`os.sched_setaffinity`; "
+        "`geom.boolean` takes as many threads as the CPUs it may run on, and spreads a "
+        "call's large phases over them from 2^15 vertices on), with the process's CPU "
+        "time beside it; *pairs* is `geom.boolean_each` over "
         f"{timings[0].get('pairs', 8)} pairs of the family (seeds 0 to "
         f"{timings[0].get('pairs', 8) - 1}) with `threads=1` "
         "and `threads=2`. A ratio is two cores' time over one's: 1.00 where the work "
         "runs on one core either way, 0.50 if the second core halved it. On this shared "
         "machine the second core is only as free as the other work on it leaves it." + said,
         "",
-        "| family | size | vertices | one call, 1 core | 2 cores | ratio | pairs, 1 thread "
-        "| 2 threads | ratio |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| family | size | vertices | one call, 1 core | 2 cores | ratio | CPU, 1 core "
+        "| 2 cores | pairs, 1 thread | 2 threads | ratio |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for t in timings:
+        cpu = [t.get("call_cpu_one"), t.get("call_cpu_two")]
+        shown = [f"{c * 1e3:.3g} ms" if c else "" for c in cpu]
         lines.append(
             f"| {t['family']} | {t['size']} | {t['vertices']} | {t['call_one'] * 1e3:.3g} ms "
             f"| {t['call_two'] * 1e3:.3g} ms | {t['call_two'] / t['call_one']:.2f} | "
+            f"{shown[0]} | {shown[1]} | "
             f"{t['pairs_one'] * 1e3:.3g} ms | {t['pairs_two'] * 1e3:.3g} ms | "
             f"{t['pairs_two'] / t['pairs_one']:.2f} |"
         )

@@ -148,8 +148,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.split:
         family, size, op = parse_case(args.split)
-        (a,), (b,) = pairs_of(family, size, 1)
-        for split in cpu_split(op, a, b, args.threads, args.rounds):
+        (subject,), (clip,) = pairs_of(family, size, 1)
+        for split in cpu_split(op, subject, clip, args.threads, args.rounds):
             print(
                 f"{family} {size} {op}, {split.threads} threads: wall {split.wall * 1e3:.1f} ms, "
                 f"CPU on the caller {split.caller * 1e3:.1f} ms, on the workers "

@@ -555,7 +555,9 @@ def intersection(
     >>> i.area, i.bounds
     (0.5, (0.5, 0.0, 1.0, 1.0))
     """
-    return _boolean("intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
+    return _boolean(
+        "intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads
+    ).result()
 
 
 def difference(
@@ -581,7 +583,9 @@ def difference(
     >>> d.area, d.bounds
     (0.5, (0.0, 0.0, 0.5, 1.0))
     """
-    return _boolean("difference", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
+    return _boolean(
+        "difference", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads
+    ).result()
 
 
 def xor(
@@ -672,7 +676,9 @@ def union_all(
     >>> merged.area, len(merged), merged.vertex_count
     (3.0, 1, 4)
     """
-    outcome = operations.union_all(_geometries(shapes), fill_rule, grid_size, on_degenerate, threads)
+    outcome = operations.union_all(
+        _geometries(shapes), fill_rule, grid_size, on_degenerate, threads
+    )
     return outcome.result()
 
 

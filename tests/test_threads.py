@@ -95,7 +95,6 @@ def test_a_spread_batch_is_the_same_on_any_thread_count(family: str) -> None:
 
 def test_the_first_bad_operand_is_reported_on_any_thread_count() -> None:
     case = generate("circles", 17_000)
-    a, b = shapes_of(case)
     bad_a = case.a.coords.copy()
     bad_a[5] = [float("nan"), 0.0]
     bad_b = case.b.coords.copy()

@@ -1,5 +1,7 @@
-"""How many threads a vectorized operation uses: the ``threads=`` argument, else the
-``GEOM_THREADS`` environment setting, else every core this process may run on.
+"""How many threads a vectorized operation, or the large phases of a single one, use:
+the ``threads=`` argument, else the ``GEOM_THREADS`` environment setting, else every
+core the calling thread may run on. The kernel keeps its threads across calls and
+runs small batches and small operations on the calling thread whatever the count.
 """
 
 from __future__ import annotations
