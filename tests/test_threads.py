@@ -17,6 +17,7 @@ import geom
 from benchmarks import checks
 from benchmarks.families import Case, generate
 from benchmarks.threads import pairs_of
+from tests.test_vectorized import same_bits
 
 THREADS = (2, 3, 8)
 
@@ -39,13 +40,6 @@ def shapes_of(case: Case) -> tuple[geom.Shape, geom.Shape]:
     return tuple(  # type: ignore[return-value]
         geom.Shape(o.coords, o.ring_offsets, o.polygon_offsets) for o in (case.a, case.b)
     )
-
-
-def same_bits(got: geom.Shape, want: geom.Shape) -> None:
-    assert got.coords.tobytes() == want.coords.tobytes()
-    assert got.ring_offsets.tobytes() == want.ring_offsets.tobytes()
-    assert got.polygon_offsets.tobytes() == want.polygon_offsets.tobytes()
-    assert got.grid_unit == want.grid_unit
 
 
 @pytest.mark.parametrize(("family", "size", "op"), CASES, ids=[c[0] for c in CASES])

@@ -315,6 +315,39 @@ mod tests {
     }
 
     #[test]
+    fn a_large_operation_is_the_same_on_any_thread_count() {
+        use crate::{boolean, BoolOp, Operand, Options, RingsView};
+        // Two circles of 20,000 vertices whose coordinates mostly round on the grid: the
+        // grid conversion, the sort of rounded vertices and the exact-vertex lookup all
+        // run over the threads.
+        let circle = |cx: f64| -> Vec<[f64; 2]> {
+            (0..20_000)
+                .map(|i| {
+                    let t = i as f64 * std::f64::consts::TAU / 20_000.0;
+                    [cx + t.cos(), 0.3 * t.sin()]
+                })
+                .collect()
+        };
+        let (a, b) = (circle(0.0), circle(0.7));
+        fn view(c: &[[f64; 2]]) -> Operand<'_> {
+            Operand::new(RingsView {
+                coords: c,
+                ring_offsets: &[0, 20_000],
+                polygon_offsets: &[0, 1],
+            })
+        }
+        let (a, b) = (view(&a), view(&b));
+        for op in [BoolOp::Union, BoolOp::Xor] {
+            let one = boolean(op, &a, &b, &Options::default()).unwrap();
+            assert!(one.polygons.area() > 0.0);
+            for threads in [2, 3, 8] {
+                let many = with_threads(threads, || boolean(op, &a, &b, &Options::default()));
+                assert_eq!(many.unwrap(), one, "{op:?} on {threads} threads");
+            }
+        }
+    }
+
+    #[test]
     fn loops_from_many_callers_at_once() {
         std::thread::scope(|scope| {
             for k in 0..4 {
