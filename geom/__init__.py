@@ -227,12 +227,12 @@ def boolean(
         :func:`geom.curves.boolean` for the area bound and the flattening
         report.
     threads : int, optional
-        How many threads a large operation may use (its phases that are
-        independent per operand, ring or piece run in parallel; operands of
-        fewer than about 10^5 vertices run on one). By default the
-        ``GEOM_THREADS`` environment setting, else every core. The answer is
-        the same, bit for bit, on any number of threads. Curved operands run
-        on one thread.
+        How many threads a large operation may use: from 2**15 vertices (both
+        operands together) on, its grid conversion and the sort and lookup
+        of rounded input vertices run over them; smaller operations run on
+        one. By default the ``GEOM_THREADS`` environment setting (read only by
+        operations that large), else every core. The answer is the same, bit
+        for bit, on any number of threads. Curved operands run on one thread.
 
     Returns
     -------
@@ -242,8 +242,8 @@ def boolean(
     ------
     ValueError
         ``op``, ``fill_rule`` or ``on_degenerate`` is not an allowed value,
-        ``grid_size`` is not a positive finite number, or ``threads`` (or
-        ``GEOM_THREADS``) is not a positive integer.
+        ``grid_size`` is not a positive finite number, or ``threads`` (or,
+        for a large operation, ``GEOM_THREADS``) is not a positive integer.
     GeoJSONError, InvalidGeometryError
         An operand is not usable (see :func:`shape`); 3D operands are not
         coplanar; one operand is 2D and the other 3D; a coordinate is too

@@ -112,11 +112,17 @@ def test_threads_must_be_a_positive_integer(threads: object) -> None:
         geom.union_all([square], threads=threads)  # type: ignore[arg-type]
 
 
-def test_geom_threads_is_read_by_single_calls(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_geom_threads_is_read_by_large_single_calls(monkeypatch: pytest.MonkeyPatch) -> None:
     square = {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 1]]]}
+    a, b = shapes_of(generate("circles", 17_000))
     monkeypatch.setenv("GEOM_THREADS", "2")
-    assert geom.union(square, square).area == 1.0
+    want = geom.union(a, b, threads=1)
+    same_bits(geom.union(a, b), want)
     monkeypatch.setenv("GEOM_THREADS", "none")
     with pytest.raises(ValueError, match="GEOM_THREADS must be a positive integer"):
-        geom.union(square, square)
-    assert geom.union(square, square, threads=1).area == 1.0
+        geom.union(a, b)
+    with pytest.raises(ValueError, match="GEOM_THREADS must be a positive integer"):
+        geom.union_all([a, b])
+    # A call too small to be spread does not read the setting; a given count wins.
+    assert geom.union(square, square).area == 1.0
+    same_bits(geom.union(a, b, threads=2), want)

@@ -29,7 +29,7 @@ from geom.core.shape import (
     operand_of,
     snap_rounded,
 )
-from geom.core.threads import thread_count
+from geom.core.threads import operation_threads, thread_count
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
@@ -182,9 +182,10 @@ def boolean(
     threads: int | None = 1,
 ) -> Outcome:
     """``op(a, b)`` with argument checking; see :func:`geom.boolean`. ``threads`` as in
-    :func:`geom.core.threads.thread_count` (``None``: ``GEOM_THREADS``, else every core)."""
+    :func:`geom.core.threads.thread_count` (``None``: ``GEOM_THREADS``, else every core,
+    read only when the operation is large enough to be spread)."""
     name, fill, grid, policy = _checked(op, fill_rule, grid_size, on_degenerate)
-    count = thread_count(threads)
+    count = None if threads is None else thread_count(threads)
     operands = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
     return _run(name, operands, ["a", "b"], [None, None], grid, policy, count)
 
@@ -384,7 +385,7 @@ def union_all(
     fill = checks.check_fill_rule(fill_rule)
     grid = checks.check_grid_size(grid_size)
     policy = checks.check_on_degenerate(on_degenerate)
-    count = thread_count(threads)
+    count = None if threads is None else thread_count(threads)
     operands = [as_shape(obj, fill, i) for i, obj in enumerate(shapes)]
     positions: list[OperandName | None] = list(range(len(operands)))
     return _run("union_all", operands, positions, [None] * len(operands), grid, policy, count)
@@ -410,10 +411,13 @@ def _run(
     labels: list[str | None],
     grid_size: float | None,
     on_degenerate: OnDegenerate = "warn",
-    threads: int = 1,
+    threads: int | None = 1,
 ) -> Outcome:
+    """``op`` on the Shapes through the pipeline; ``threads=None``: as many as
+    :func:`~geom.core.threads.operation_threads` gives for their size."""
     stored = [operand_of(operand) for operand in operands]
-    computed = pipeline.run(op, stored, names, labels, grid_size, threads)
+    count = operation_threads(threads, sum(len(o.coords) for o in stored))
+    computed = pipeline.run(op, stored, names, labels, grid_size, count)
     return _outcome(computed, names, labels, operands, on_degenerate)
 
 

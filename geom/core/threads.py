@@ -8,10 +8,14 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["ENVIRONMENT", "thread_count"]
+__all__ = ["ENVIRONMENT", "SPREAD_VERTICES", "operation_threads", "thread_count"]
 
 ENVIRONMENT = "GEOM_THREADS"
 """The environment setting read when ``threads`` is not given."""
+
+SPREAD_VERTICES = 2**15
+"""The vertices (both operands together) from which the kernel spreads one operation's
+phases over threads: its ``MIN_PARALLEL_ITEMS`` (crates/geom-kernel/src/pool.rs)."""
 
 
 def thread_count(threads: object = None) -> int:
@@ -51,3 +55,23 @@ def _available_cores() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # pragma: no cover - not on Linux
         return max(1, os.cpu_count() or 1)
+
+
+def operation_threads(threads: int | None, vertices: int) -> int:
+    """The thread count of one operation on ``vertices`` vertices: ``threads`` (checked by
+    the caller), else :func:`thread_count` -- except that an operation too small for the
+    kernel to spread takes 1 without reading ``GEOM_THREADS`` or the CPUs, a read that
+    costs about as much as a small operation.
+
+    Examples
+    --------
+    >>> operation_threads(3, 10), operation_threads(None, 10)
+    (3, 1)
+    >>> operation_threads(None, SPREAD_VERTICES) == thread_count(None)
+    True
+    """
+    if threads is not None:
+        return threads
+    if vertices < SPREAD_VERTICES:
+        return 1
+    return thread_count(None)
