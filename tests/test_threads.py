@@ -11,6 +11,10 @@ stars, whose crossings make such a size take a minute: their pairs are spread by
 
 from __future__ import annotations
 
+import os
+import signal
+import time
+
 import pytest
 
 import geom
@@ -126,3 +130,24 @@ def test_geom_threads_is_read_by_large_single_calls(monkeypatch: pytest.MonkeyPa
     # A call too small to be spread does not read the setting; a given count wins.
     assert geom.union(square, square).area == 1.0
     same_bits(geom.union(a, b, threads=2), want)
+
+
+def test_a_forked_child_starts_its_own_pool() -> None:
+    # The parent's pool threads are not in a forked child; a loop posted to them would
+    # wait for ever. The child must start its own and answer.
+    a, b = shapes_of(generate("circles", 17_000))
+    want = geom.union(a, b, threads=2)
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - the child
+        got = geom.union(a, b, threads=2)
+        os._exit(0 if got.coords.tobytes() == want.coords.tobytes() else 1)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            assert os.waitstatus_to_exitcode(status) == 0
+            return
+        time.sleep(0.05)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    pytest.fail("the forked child hung in the kernel's pool")

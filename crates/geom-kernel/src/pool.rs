@@ -223,12 +223,30 @@ fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
     mutex.lock().unwrap_or_else(|poison| poison.into_inner())
 }
 
+/// The pools of the process, by thread count, and the process that started them.
+struct Pools {
+    process: u32,
+    pools: Vec<(usize, Arc<ThreadPool>)>,
+}
+
 /// The pool of `threads` workers, started the first time that count is asked for and
 /// kept for the life of the process (its workers sleep between loops); `None` where the
 /// system refuses the threads, and the loop then runs on the calling thread.
 fn pool_of(threads: usize) -> Option<Arc<ThreadPool>> {
-    static POOLS: Mutex<Vec<(usize, Arc<ThreadPool>)>> = Mutex::new(Vec::new());
-    let mut pools = lock(&POOLS);
+    static POOLS: Mutex<Pools> = Mutex::new(Pools {
+        process: 0,
+        pools: Vec::new(),
+    });
+    let mut guard = lock(&POOLS);
+    let process = std::process::id();
+    if guard.process != process {
+        // A child forked from a process with pools has their records but not their
+        // threads: a loop posted to them would wait for ever. They are forgotten (not
+        // dropped: dropping signals threads that are not there) and started anew.
+        std::mem::forget(std::mem::take(&mut guard.pools));
+        guard.process = process;
+    }
+    let pools = &mut guard.pools;
     if let Some((_, pool)) = pools.iter().find(|(n, _)| *n == threads) {
         return Some(Arc::clone(pool));
     }
