@@ -31,7 +31,7 @@ from geom.core.shape import (
     operand_of,
     snap_rounded,
 )
-from geom.core.threads import thread_count
+from geom.core.threads import operation_threads, thread_count
 from geom.errors import (
     DegenerateGeometryWarning,
     GeoJSONError,
@@ -181,11 +181,15 @@ def boolean(
     fill_rule: str | None,
     grid_size: float | None,
     on_degenerate: str = "warn",
+    threads: int | None = 1,
 ) -> Outcome:
-    """``op(a, b)`` with argument checking; see :func:`geom.boolean`."""
+    """``op(a, b)`` with argument checking; see :func:`geom.boolean`. ``threads`` as in
+    :func:`geom.core.threads.thread_count` (``None``: ``GEOM_THREADS``, else every core,
+    read only when the operation is large enough to be spread)."""
     name, fill, grid, policy = _checked(op, fill_rule, grid_size, on_degenerate)
+    count = None if threads is None else thread_count(threads)
     operands = [as_shape(a, fill, "a"), as_shape(b, fill, "b")]
-    return _run(name, operands, ["a", "b"], [None, None], grid, policy)
+    return _run(name, operands, ["a", "b"], [None, None], grid, policy, count)
 
 
 def _checked(
@@ -375,6 +379,7 @@ def union_all(
     fill_rule: str | None,
     grid_size: float | None,
     on_degenerate: str = "warn",
+    threads: int | None = 1,
 ) -> Outcome:
     """The union of any number of operands; see :func:`geom.union_all`."""
     if isinstance(shapes, str | bytes | dict | Shape):
@@ -382,22 +387,26 @@ def union_all(
     fill = checks.check_fill_rule(fill_rule)
     grid = checks.check_grid_size(grid_size)
     policy = checks.check_on_degenerate(on_degenerate)
+    count = None if threads is None else thread_count(threads)
     column = shapely_column(shapes) if fill is None else None
     if column is not None:
-        read_at_once = _union_all_column(column, grid, policy)
+        read_at_once = _union_all_column(column, grid, policy, count)
         if read_at_once is not None:
             return read_at_once
     operands = [as_shape(obj, fill, i) for i, obj in enumerate(shapes)]
     positions: list[OperandName | None] = list(range(len(operands)))
-    return _run("union_all", operands, positions, [None] * len(operands), grid, policy)
+    return _run("union_all", operands, positions, [None] * len(operands), grid, policy, count)
 
 
-def _union_all_column(column: Operand, grid: float | None, policy: OnDegenerate) -> Outcome | None:
+def _union_all_column(
+    column: Operand, grid: float | None, policy: OnDegenerate, threads: int | None
+) -> Outcome | None:
     """The union of a column read at once (:mod:`geom.core.columns`), or ``None`` when
     the kernel refuses it or drops a ring: the general path then computes it again, one
     operand per feature, to name the feature in the error or warning."""
+    count = operation_threads(threads, len(column.coords))
     try:
-        computed = pipeline.run("union_all", [column], [0], [None], grid)
+        computed = pipeline.run("union_all", [column], [0], [None], grid, count)
     except GeomError:
         return None
     if computed.overlay.dropped:
@@ -425,9 +434,13 @@ def _run(
     labels: list[str | None],
     grid_size: float | None,
     on_degenerate: OnDegenerate = "warn",
+    threads: int | None = 1,
 ) -> Outcome:
+    """``op`` on the Shapes through the pipeline; ``threads=None``: as many as
+    :func:`~geom.core.threads.operation_threads` gives for their size."""
     stored = [operand_of(operand) for operand in operands]
-    computed = pipeline.run(op, stored, names, labels, grid_size)
+    count = operation_threads(threads, sum(len(o.coords) for o in stored))
+    computed = pipeline.run(op, stored, names, labels, grid_size, count)
     return _outcome(computed, names, labels, operands, on_degenerate)
 
 
