@@ -3,6 +3,8 @@
 ``tests/test_api.py`` checks it against the built module.
 """
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -75,3 +77,22 @@ def flatten(
     int,  # curves left as one chord, or left out with their ring
     float,  # an upper bound on the curves' length
 ]: ...
+
+_Curves = tuple[
+    NDArray[np.uint8],
+    NDArray[np.float64],
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.int64],
+]
+
+def flatten_pair(
+    op: str,
+    a: _Curves,
+    fill_a: str,
+    flatten_a: bool,
+    b: _Curves,
+    fill_b: str,
+    flatten_b: bool,
+    tolerance: float,
+) -> tuple[tuple[Any, ...], tuple[Any, ...]]: ...  # flatten's tuple, then coarse

@@ -508,6 +508,7 @@ def test_kernel_stub_matches_the_built_module() -> None:
         "intervals",
         "validate",
         "flatten",
+        "flatten_pair",
     }
     for function in functions:
         built = inspect.signature(getattr(_kernel, function.name))

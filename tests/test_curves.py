@@ -43,6 +43,7 @@ MODULES = [
     "geom.curves",
     "geom.curves.arc",
     "geom.curves.basis",
+    "geom.curves.batch",
     "geom.curves.bezier",
     "geom.curves.booleans",
     "geom.curves.box",

@@ -89,10 +89,13 @@ def test_cubic_glyph_with_a_counter() -> None:
         assert_valid(outcome.shape)
         # the bar adds the two strips of the counter (10 x 2) and the two outside (2 x 2 each)
         # minus the parts of the bowl it covers: checked against the same bar on the exact curve
-        # through the invariant |A u B| + |A n B| = |A| + |B|
-        inter = curves.boolean("intersection", glyph, bar, tolerance=tolerance).shape
+        # through the invariant |A u B| + |A n B| = |A| + |B|, each within its bound (the
+        # two are flattened differently: each finely only where its answer runs)
+        inter = curves.boolean("intersection", glyph, bar, tolerance=tolerance)
+        assert_valid(inter.shape)
+        total = outcome.shape.area + inter.shape.area
+        assert abs(total - (exact + 48)) <= outcome.report.area_bound + inter.report.area_bound
         flat = glyph.flatten(tolerance).area
-        assert outcome.shape.area + inter.area == pytest.approx(flat + 48, abs=1e-9)
         assert abs(flat - exact) <= 2 * tolerance * glyph.length(1e-6)
 
 

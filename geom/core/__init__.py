@@ -67,7 +67,7 @@ from geom.core.checks import (
     precision_grid,
 )
 from geom.core.degenerate import DegenerateRing
-from geom.core.kernel import CurveFlattening, flatten_curves
+from geom.core.kernel import CurveFlattening, flatten_curve_pair, flatten_curves
 from geom.core.operations import (
     Outcome,
     as_shape,
@@ -106,6 +106,7 @@ __all__ = [
     "check_limit",
     "check_on_degenerate",
     "check_operation",
+    "flatten_curve_pair",
     "flatten_curves",
     "normalize",
     "precision_grid",

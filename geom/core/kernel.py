@@ -29,6 +29,7 @@ __all__ = [
     "Validation",
     "boolean",
     "boolean_pairs",
+    "flatten_curve_pair",
     "flatten_curves",
     "intervals",
     "union_all",
@@ -220,6 +221,79 @@ class CurveFlattening:
     curves: int
     unsplit: int
     length_bound: float
+    coarse: int = 0
+
+
+CurveBuffers = tuple[
+    NDArray[np.uint8],
+    NDArray[np.float64],
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.int64],
+]
+"""Curves in the kernel's flat layout: kinds, points, point_offsets, arcs, ring_offsets
+(as :func:`flatten_curves` takes them)."""
+
+
+def flatten_curve_pair(
+    op: str,
+    a: CurveBuffers,
+    fill_a: str,
+    flatten_a: bool,
+    b: CurveBuffers,
+    fill_b: str,
+    flatten_b: bool,
+    tolerance: float,
+) -> tuple[CurveFlattening, CurveFlattening]:
+    """Both operands of ``op`` flattened to ``tolerance`` in one kernel call, each finely
+    only where the answer's boundary can run (pieces on the side the answer drops are
+    drawn as their chords; ``coarse`` counts them). An operand is its curves (as
+    :func:`flatten_curves` takes them), its fill rule and whether its flattening is
+    wanted (``False``: a polygon's edges as lines, read for the other's decisions only).
+
+    Examples
+    --------
+    >>> arch = np.array([[0.0, 0], [1, 2], [2, 0], [2, 0], [0, 0]])
+    >>> kinds, offsets = np.array([0, 0], np.uint8), np.array([0, 3, 5])
+    >>> a = (kinds, arch, offsets, np.zeros((0, 7)), np.array([0, 2]))
+    >>> b = (kinds, arch + 5, offsets, np.zeros((0, 7)), np.array([0, 2]))
+    >>> fa, fb = flatten_curve_pair("intersection", a, "nonzero", True, b, "nonzero", False, 0.01)
+    >>> fa.chords, fa.unsplit, fb.chords
+    (0, 1, 0)
+    """
+
+    def buffers(c: CurveBuffers) -> tuple[NDArray[Any], ...]:
+        kinds, points, point_offsets, arcs, ring_offsets = c
+        return (
+            np.require(kinds, np.uint8, ["C", "A"]),
+            np.require(points, np.float64, ["C", "A"]),
+            np.require(point_offsets, np.int64, ["C", "A"]),
+            np.require(arcs, np.float64, ["C", "A"]),
+            np.require(ring_offsets, np.int64, ["C", "A"]),
+        )
+
+    found = _kernel.flatten_pair(
+        op, buffers(a), fill_a, flatten_a, buffers(b), fill_b, flatten_b, tolerance
+    )
+    return (
+        _curve_flattening(found[0]),
+        _curve_flattening(found[1]),
+    )
+
+
+def _curve_flattening(found: tuple[Any, ...]) -> CurveFlattening:
+    coords, rings, curve, parameter, chords, curves, unsplit, length_bound, *rest = found
+    return CurveFlattening(
+        coords,
+        rings,
+        curve,
+        parameter,
+        int(chords),
+        int(curves),
+        int(unsplit),
+        float(length_bound),
+        int(rest[0]) if rest else 0,
+    )
 
 
 def flatten_curves(
@@ -257,7 +331,4 @@ def flatten_curves(
         tolerance,
         region,
     )
-    coords, rings, curve, parameter, chords, curves, unsplit, length_bound = found
-    return CurveFlattening(
-        coords, rings, curve, parameter, int(chords), int(curves), int(unsplit), float(length_bound)
-    )
+    return _curve_flattening(found)

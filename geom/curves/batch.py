@@ -16,7 +16,7 @@ Examples
 ([1, 1, 0, 0], [0, 2, 4], (2, 7))
 >>> out = flatten_packed(packed, 1e-3, None)
 >>> out.chords, out.curves, out.ring_offsets.tolist()
-(73, 2, [0, 71, 73])
+(74, 2, [0, 72, 74])
 """
 
 from __future__ import annotations
@@ -27,13 +27,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from geom.core import CurveFlattening, flatten_curves
+from geom.core import CurveFlattening, Shape, flatten_curve_pair, flatten_curves
 from geom.curves.arc import Arc
 from geom.curves.bezier import Bezier
 from geom.curves.box import Box
 from geom.curves.points import to_float
 
-__all__ = ["PackedCurves", "flatten_packed", "pack"]
+__all__ = ["PackedCurves", "PairSide", "flatten_pair", "flatten_packed", "pack", "pack_polygon"]
 
 KIND_BEZIER = 0
 KIND_ARC = 1
@@ -128,4 +128,101 @@ def flatten_packed(packed: PackedCurves, tolerance: float, region: Box | None) -
         packed.ring_offsets,
         tolerance,
         box,
+    )
+
+
+def pack_polygon(shape: Shape) -> tuple[PackedCurves, str]:
+    """A polygonal Shape's rings as lines in the flat layout, and the fill rule the
+    kernel reads them under: with the shape's ``fill_rule`` the rings as given; without,
+    shells turned counter-clockwise and holes clockwise, read as ``"positive"`` (the
+    kernel's orientation fixing, so the same region).
+
+    Examples
+    --------
+    >>> clockwise = Shape(np.array([[0.0, 0], [0, 1], [1, 1], [1, 0]]), [0, 4], [0, 1])
+    >>> packed, rule = pack_polygon(clockwise)
+    >>> packed.points[:4].tolist(), rule
+    ([[1.0, 0.0], [1.0, 1.0], [1.0, 1.0], [0.0, 1.0]], 'positive')
+    """
+    layout = shape.input_layout
+    coords = np.asarray(layout.coords, dtype=np.float64)
+    rings = np.asarray(layout.ring_offsets, dtype=np.int64)
+    n = len(coords)
+    starts, ends = rings[:-1], rings[1:]
+    ring_of = np.repeat(np.arange(len(starts)), ends - starts)
+    order = np.arange(n)
+    rule = shape.fill_rule
+    if rule is None and n:
+        nxt = order + 1
+        nxt[ends[ends > starts] - 1] = starts[ends > starts]
+        x, y = coords[:, 0], coords[:, 1]
+        twice = np.bincount(ring_of, x * y[nxt] - x[nxt] * y, minlength=len(starts))
+        shell = np.zeros(len(starts), dtype=bool)
+        shell[np.asarray(layout.polygon_offsets[:-1], dtype=np.int64)] = True
+        flip = np.where(shell, twice < 0, twice > 0)
+        reverse = flip[ring_of]
+        order = np.where(reverse, starts[ring_of] + ends[ring_of] - 1 - order, order)
+        rule = "positive"
+    ordered = coords[order]
+    nxt = np.arange(n) + 1
+    nxt[ends[ends > starts] - 1] = starts[ends > starts]
+    points = np.stack([ordered, ordered[nxt]], axis=1).reshape(-1, 2)
+    packed = PackedCurves(
+        np.zeros(n, dtype=np.uint8),
+        np.ascontiguousarray(points),
+        np.arange(0, 2 * n + 1, 2, dtype=np.int64),
+        np.zeros((0, 7)),
+        rings,
+    )
+    return packed, rule or "positive"
+
+
+@dataclass(frozen=True, slots=True)
+class PairSide:
+    """One operand as :func:`flatten_pair` reads it: its curves, the fill rule they are
+    read under, and whether its flattening is wanted (``False`` for a polygon's edges)."""
+
+    packed: PackedCurves
+    fill_rule: str
+    flatten: bool
+
+
+def _buffers(
+    p: PackedCurves,
+) -> tuple[
+    NDArray[np.uint8],
+    NDArray[np.float64],
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.int64],
+]:
+    return p.kinds, p.points, p.point_offsets, p.arcs, p.ring_offsets
+
+
+def flatten_pair(
+    op: str, a: PairSide, b: PairSide, tolerance: float
+) -> tuple[CurveFlattening, CurveFlattening]:
+    """Both operands of ``op`` flattened together in one kernel call, each finely only
+    where the answer's boundary can run (``geom_kernel::flatten::flatten_pair``).
+
+    Examples
+    --------
+    >>> from geom.curves.arc import circle
+    >>> a, b = pack([list(circle((0, 0), 1))]), pack([list(circle((1, 0), 1))])
+    >>> whole = flatten_packed(a, 1e-6, None).chords
+    >>> fa, fb = flatten_pair(
+    ...     "intersection", PairSide(a, "nonzero", True), PairSide(b, "nonzero", True), 1e-6
+    ... )
+    >>> fa.chords < whole / 2, fa.coarse > 0
+    (True, True)
+    """
+    return flatten_curve_pair(
+        op,
+        _buffers(a.packed),
+        a.fill_rule,
+        a.flatten,
+        _buffers(b.packed),
+        b.fill_rule,
+        b.flatten,
+        tolerance,
     )

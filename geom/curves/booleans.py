@@ -2,10 +2,18 @@
 the kernel computes, and optionally the answer's edges are fitted back onto the
 curves they lie on.
 
-Flattening is only as fine as the answer needs: a curve whose box misses the
-other operand's box cannot bound the answer of an intersection (nor, for the
-second operand, of a difference), so it is drawn as one chord; the report
-counts those curves (``unsplit``) and every chord made (``segments``).
+Flattening is only as fine as the answer needs. Both operands' boundaries are cut
+into pieces by halving the parameter ranges whose boxes meet a box of the other
+operand (``geom_kernel::flatten::flatten_pair``); a piece whose box meets none lies
+wholly inside or wholly outside the other operand (a crossing count of one of its
+points against the other's pieces says which). Where that side is one the answer
+drops (inside the other operand for a union, outside for an intersection; for a
+difference the first operand's pieces inside the second and the second's outside
+the first) the piece is drawn as its chord: that changes its operand only inside the
+piece's box, where the answer does not depend on it. Everything else is flattened to
+the tolerance. The report counts the chords made (``segments``), the pieces drawn
+coarsely (``coarse``) and the curves drawn as one chord, or left out with their ring,
+because their boxes do not meet the other operand (``unsplit``).
 
 Error bound
 -----------
@@ -16,8 +24,9 @@ at most the symmetric differences of its operands, so
 
 ``|area(result) - area(exact answer)| <= 2 tolerance (L_a + L_b) + pi tolerance^2 n``
 
-with ``L`` the length of the curved boundaries (bounded from above by the control
-polygons of the accepted pieces) and ``n`` the chords made
+with ``L`` the length of the finely flattened parts of the curved boundaries (bounded
+from above by the control polygons of the accepted pieces; coarse pieces lie where the
+answer does not depend on them and add nothing) and ``n`` the chords made
 (:attr:`FlatteningReport.area_bound`). Every vertex of the answer is within
 ``tolerance`` of the exact boundary, plus the kernel's grid unit at crossings.
 
@@ -44,9 +53,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from geom.core import Outcome, Shape, check_operation, operations
+from geom.curves import batch
 from geom.curves import flatten as flattening
 from geom.curves.bezier import Bezier, Line
-from geom.curves.box import Box
 from geom.curves.shape import CurvedShape, Flattened, Segment, Subpath, polygon_shape
 from geom.curves.svg import read, read_json
 from geom.errors import GeoJSONError, InvalidGeometryError, OperandName
@@ -115,9 +124,11 @@ class FlatteningReport:
     """How the operands were flattened.
 
     ``segments`` counts the chords made for both operands, ``curves`` the
-    curved (non-line) segments met, ``unsplit`` those drawn as a single chord
-    because their boxes miss the region the answer can occupy, and
-    ``area_bound`` the proven bound on the area error (see the module docs).
+    curved (non-line) segments met, ``unsplit`` those drawn as a single chord (or
+    left out with their ring) because their boxes do not meet the other operand and
+    they lie on the side the answer drops, ``area_bound`` the proven bound on the
+    area error (see the module docs), and ``coarse`` the pieces of curves drawn as
+    their chord for that reason (whole unsplit curves included).
 
     Examples
     --------
@@ -130,6 +141,7 @@ class FlatteningReport:
     curves: int
     unsplit: int
     area_bound: float
+    coarse: int = 0
 
 
 @dataclass(frozen=True)
@@ -162,36 +174,22 @@ class _Operand:
     shape: Shape
     curved: CurvedShape | None
     flat: Flattened | None
-    box: Box | None
 
 
-def _box_of(shape: Shape) -> Box | None:
-    coords = shape.input_layout.coords
-    if len(coords) == 0:
-        return None
-    if coords.shape[1] != 2:
+def _side(operand: _Operand) -> batch.PairSide:
+    """The operand as the paired flattening reads it: a curved one to be flattened, a
+    polygonal one's edges as lines (2D only)."""
+    if operand.curved is not None:
+        return batch.PairSide(operand.curved.packed(), operand.curved.fill_rule, True)
+    coords = operand.shape.input_layout.coords
+    if len(coords) and coords.shape[1] != 2:
         raise InvalidGeometryError(
             "a curved operand is 2D but the other operand is 3D: operands must both be 2D "
             "or both 3D",
             kind="different_dimensions",
         )
-    low, high = coords.min(axis=0), coords.max(axis=0)
-    return Box(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
-
-
-def _curved_box(curved: CurvedShape) -> Box | None:
-    # the hulls' box, not the tight one: it only decides what the other operand may
-    # leave unsplit, and a larger box leaves less (never a wrong answer)
-    return curved.hull_box()
-
-
-def _skip_region(op: str, position: int, other: Box | None) -> Box | None:
-    """The box outside of which this operand's curves need no splitting, if any."""
-    if other is None:
-        return None
-    if op == "intersection" or (op == "difference" and position == 1):
-        return other
-    return None
+    packed, rule = batch.pack_polygon(operand.shape)
+    return batch.PairSide(packed, rule, False)
 
 
 def boolean(
@@ -242,32 +240,29 @@ def boolean(
         label: OperandName = "ab"[position]
         if is_curved(obj):
             curved = curved_operand(obj, label)
-            operands.append(
-                _Operand(Shape(np.zeros((0, 2)), [0], [0]), curved, None, _curved_box(curved))
-            )
+            operands.append(_Operand(Shape(np.zeros((0, 2)), [0], [0]), curved, None))
         else:
-            shape = operations.as_shape(obj, checks_fill, label)
-            operands.append(_Operand(shape, None, None, _box_of(shape)))
-    made = curves = unsplit = 0
+            operands.append(_Operand(operations.as_shape(obj, checks_fill, label), None, None))
+    made = curves = unsplit = coarse = 0
     lengths = 0.0
-    for position, operand in enumerate(operands):
-        if operand.curved is None:
-            continue
-        region = _skip_region(name, position, operands[1 - position].box)
-        if region is None and operands[1 - position].box is None and name == "intersection":
-            region = Box(math.inf, math.inf, math.inf, math.inf)  # the other is empty
-        flat = operand.curved.flattened(tol, region)
-        operand.flat = flat
-        operand.shape = polygon_shape(flat.rings, operand.curved.fill_rule)
-        made += flat.segments
-        unsplit += flat.unsplit
-        curves += flat.curves
-        lengths += flat.length
+    if any(operand.curved is not None for operand in operands):
+        found = batch.flatten_pair(name, _side(operands[0]), _side(operands[1]), tol)
+        for operand, out in zip(operands, found, strict=True):
+            if operand.curved is None:
+                continue
+            flat = Flattened.of(out)
+            operand.flat = flat
+            operand.shape = polygon_shape(flat.rings, operand.curved.fill_rule)
+            made += flat.segments
+            unsplit += flat.unsplit
+            curves += flat.curves
+            coarse += flat.coarse
+            lengths += flat.length
     outcome = operations.boolean(
         name, operands[0].shape, operands[1].shape, fill_rule, grid_size, on_degenerate
     )
     bound = 2 * tol * lengths + math.pi * tol * tol * made
-    report = FlatteningReport(tol, made, curves, unsplit, bound)
+    report = FlatteningReport(tol, made, curves, unsplit, bound, coarse)
     fitted = _fit(outcome.shape, operands) if keep_curves else None
     return CurvedOutcome(outcome, report, fitted)
 

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from geom.core import Shape
+from geom.core import CurveFlattening, Shape
 from geom.curves import batch
 from geom.curves import flatten as flattening
 from geom.curves.arc import Arc
@@ -111,7 +111,10 @@ class Flattened:
     because their boxes miss the region of interest, ``curves`` the curves (not lines)
     of the shape, and ``length`` their total length, from above: the kernel's is an
     upper bound (the control polygons of the accepted pieces), the reference's a
-    numerical integral.
+    numerical integral. Flattened as one operand of a boolean
+    (:func:`geom.curves.batch.flatten_pair`), ``coarse`` counts the pieces of curves
+    drawn as their chord because the answer drops their side of the other operand, and
+    ``length`` bounds the finely flattened parts only.
     """
 
     rings: list[NDArray[np.float64]]
@@ -121,6 +124,30 @@ class Flattened:
     unsplit: int
     curves: int = 0
     length: float = 0.0
+    coarse: int = 0
+
+    @classmethod
+    def of(cls, out: CurveFlattening) -> Flattened:
+        """The kernel's flattening (:class:`geom.core.CurveFlattening`) split per ring.
+
+        Examples
+        --------
+        >>> from geom.curves.arc import circle
+        >>> packed = batch.pack([list(circle((0, 0), 1))])
+        >>> Flattened.of(batch.flatten_packed(packed, 1e-3, None)).rings[0].shape
+        (72, 2)
+        """
+        spans = list(pairwise(out.ring_offsets.tolist()))
+        return cls(
+            [out.coords[i:j] for i, j in spans],
+            [out.curve[i:j] for i, j in spans],
+            [out.parameter[i:j] for i, j in spans],
+            out.chords,
+            out.unsplit,
+            out.curves,
+            out.length_bound,
+            out.coarse,
+        )
 
 
 @dataclass(frozen=True)
@@ -265,18 +292,7 @@ class CurvedShape:
         (73, 73, 2, 6.283185307)
         """
         tolerance = flattening.check_tolerance(tolerance)
-        out = batch.flatten_packed(self.packed(), tolerance, region)
-        offsets = out.ring_offsets.tolist()
-        spans = list(pairwise(offsets))
-        return Flattened(
-            [out.coords[i:j] for i, j in spans],
-            [out.curve[i:j] for i, j in spans],
-            [out.parameter[i:j] for i, j in spans],
-            out.chords,
-            out.unsplit,
-            out.curves,
-            out.length_bound,
-        )
+        return Flattened.of(batch.flatten_packed(self.packed(), tolerance, region))
 
     def reference_flattened(self, tolerance: float, region: Box | None = None) -> Flattened:
         """:meth:`flattened` in numpy, curve by curve (each curve's

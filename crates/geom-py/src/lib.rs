@@ -2,6 +2,9 @@
 //! kernel computes, kernel errors turned into `geom.errors` exceptions, and panics caught
 //! so none crosses the FFI. No geometry is decided here.
 
+mod curves_glue;
+
+use curves_glue::{curve_buffers, flattening_tuple};
 use geom_kernel::flatten as curves;
 use geom_kernel::{
     boolean_many as kernel_boolean_many, boolean_pairs as kernel_boolean_pairs, caught,
@@ -400,38 +403,8 @@ fn flatten<'py>(
     tolerance: f64,
     region: Option<(f64, f64, f64, f64)>,
 ) -> PyResult<PyResultTuple<'py>> {
-    let contiguous = |what: &str| PyValueError::new_err(format!("{what} must be C-contiguous"));
-    let width = |arr: &PyReadonlyArray2<'py, f64>, what: &str, n: usize| {
-        if arr.shape()[1] == n {
-            Ok(())
-        } else {
-            Err(PyValueError::new_err(format!(
-                "{what} must have shape (k, {n}), got {:?}",
-                arr.shape()
-            )))
-        }
-    };
-    width(&points, "points", 2)?;
-    width(&arcs, "arcs", 7)?;
-    let (points, _) = points
-        .as_slice()
-        .map_err(|_| contiguous("points"))?
-        .as_chunks::<2>();
-    let (arcs, _) = arcs
-        .as_slice()
-        .map_err(|_| contiguous("arcs"))?
-        .as_chunks::<7>();
-    let buffers = curves::CurveBuffers {
-        kinds: kinds.as_slice().map_err(|_| contiguous("kinds"))?,
-        points,
-        point_offsets: point_offsets
-            .as_slice()
-            .map_err(|_| contiguous("point_offsets"))?,
-        arcs,
-    };
-    let rings = ring_offsets
-        .as_slice()
-        .map_err(|_| contiguous("ring_offsets"))?;
+    let buffers = (kinds, points, point_offsets, arcs, ring_offsets);
+    let (buffers, rings) = curve_buffers(&buffers)?;
     let region = region.map(|(xmin, ymin, xmax, ymax)| curves::Region {
         xmin,
         ymin,
@@ -446,25 +419,7 @@ fn flatten<'py>(
         };
         curves::flatten(&paths, tolerance, region)
     });
-    let out = result.map_err(|e| to_py_err(py, e))?;
-    let n = out.coords.len();
-    let coords: Bound<'_, PyArray2<f64>> =
-        Array2::from_shape_vec((n, 2), out.coords.into_flattened())
-            .map_err(|e| PyValueError::new_err(e.to_string()))?
-            .into_pyarray(py);
-    PyTuple::new(
-        py,
-        [
-            coords.into_any(),
-            out.ring_offsets.into_pyarray(py).into_any(),
-            out.curve.into_pyarray(py).into_any(),
-            out.parameter.into_pyarray(py).into_any(),
-            out.chords.into_pyobject(py)?.into_any(),
-            out.curves.into_pyobject(py)?.into_any(),
-            out.unsplit.into_pyobject(py)?.into_any(),
-            out.length_bound.into_pyobject(py)?.into_any(),
-        ],
-    )
+    flattening_tuple(py, result.map_err(|e| to_py_err(py, e))?, false)
 }
 
 #[pymodule]
@@ -476,6 +431,7 @@ fn _kernel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(intervals, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(flatten, m)?)?;
+    m.add_function(wrap_pyfunction!(curves_glue::flatten_pair, m)?)?;
     m.add("GRID_BITS", geom_kernel::grid::GRID_BITS)?;
     Ok(())
 }

@@ -158,12 +158,26 @@ pub(crate) fn refine(
     budget: usize,
     scratch: &mut Scratch,
 ) -> Option<Cuts> {
+    refine_span(points, guess, [0.0, 1.0], tolerance, budget, scratch)
+}
+
+/// [`refine`] on the part `span = [lo, hi]` of the curve: the guess clipped to the span,
+/// its ends added, the cuts' starts from `lo` (`hi` implied).
+pub(crate) fn refine_span(
+    points: &[[f64; 2]],
+    guess: &mut Vec<f64>,
+    span: [f64; 2],
+    tolerance: f64,
+    budget: usize,
+    scratch: &mut Scratch,
+) -> Option<Cuts> {
+    let [lo, hi] = span;
     guess.retain(|t| t.is_finite());
     for t in guess.iter_mut() {
-        *t = t.clamp(0.0, 1.0);
+        *t = t.clamp(lo, hi);
     }
-    guess.push(0.0);
-    guess.push(1.0);
+    guess.push(lo);
+    guess.push(hi);
     guess.sort_by(f64::total_cmp);
     guess.dedup();
     let mut cuts = Cuts {

@@ -36,10 +36,13 @@
 
 mod arc;
 mod chord;
+mod cover;
 mod guess;
+mod pair;
 mod table;
 
 pub use arc::EllipseArc;
+pub use pair::{flatten_pair, PairOperand};
 pub use table::{CurveBuffers, KIND_ARC, KIND_BEZIER};
 
 use crate::error::{ErrorKind, GeomError, Location, Result};
@@ -186,6 +189,9 @@ pub struct Flattening {
     /// polygons' lengths of the accepted pieces for Béziers (a Bézier is never longer
     /// than its control polygon), `max(rx, ry) |sweep|` for arcs.
     pub length_bound: f64,
+    /// The parts of curves drawn as one chord because they lie on the side of the other
+    /// operand that the answer drops ([`flatten_pair`]; `0` from [`flatten`]).
+    pub coarse: usize,
 }
 
 fn invalid(kind: ErrorKind, location: Location, reason: String) -> GeomError {
