@@ -139,14 +139,15 @@ def test_the_report_counts_coarse_pieces_and_unsplit_curves() -> None:
     union = curves.boolean("union", a, b, tolerance=1e-6)
     xor = curves.boolean("xor", a, b, tolerance=1e-6)
     whole = xor.report.segments
-    assert xor.report.coarse == 0 and xor.report.unsplit == 0
+    assert xor.report.coarse == 0
+    assert xor.report.unsplit == 0
     # the far disc bounds nothing of the intersection: left out, both its arcs unsplit
     assert inter.report.unsplit == 2
     assert inter.report.coarse > 0
     assert inter.report.segments < whole / 2
     # union keeps the far disc whole, and draws a's part inside b coarsely
     assert union.report.unsplit == 0
-    assert 0 < union.report.coarse
+    assert union.report.coarse > 0
     assert inter.report.segments < union.report.segments < whole
     lens = 2 * math.pi / 3 - math.sqrt(3) / 2
     assert abs(inter.shape.area - lens) <= inter.report.area_bound

@@ -262,7 +262,7 @@ def flatten_curve_pair(
     (0, 1, 0)
     """
 
-    def buffers(c: CurveBuffers) -> tuple[NDArray[Any], ...]:
+    def buffers(c: CurveBuffers) -> CurveBuffers:
         kinds, points, point_offsets, arcs, ring_offsets = c
         return (
             np.require(kinds, np.uint8, ["C", "A"]),

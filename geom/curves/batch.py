@@ -33,7 +33,7 @@ from geom.curves.bezier import Bezier
 from geom.curves.box import Box
 from geom.curves.points import to_float
 
-__all__ = ["PackedCurves", "PairSide", "flatten_pair", "flatten_packed", "pack", "pack_polygon"]
+__all__ = ["PackedCurves", "PairSide", "flatten_packed", "flatten_pair", "pack", "pack_polygon"]
 
 KIND_BEZIER = 0
 KIND_ARC = 1
