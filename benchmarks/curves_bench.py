@@ -32,8 +32,22 @@ from benchmarks.curves_cases import CurvedCase, cases
 from geom.curves import Arc, CubicBezier, CurvedShape, Line, QuadraticBezier, bezier
 
 ROOT = Path(__file__).resolve().parent.parent
-SIZE = 100.0
-RELATIVE = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9]
+RELATIVE = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
+"""Tolerances as shares of each case's size (the larger side of its operands' joint box)."""
+REFERENCE_FINEST = 1e-8
+"""The numpy reference flattening is timed down to this share only (it takes seconds
+below)."""
+
+
+def case_size(a: CurvedShape, b: CurvedShape) -> float:
+    """The larger side of the joint box of two curved operands.
+
+    >>> import geom
+    >>> case_size(geom.path("M0 0H2V1H0Z"), geom.path("M1 0H3V4H1Z"))
+    4.0
+    """
+    box = a.bounds().union(b.bounds())
+    return float(max(box.xmax - box.xmin, box.ymax - box.ymin))
 
 
 def timed(call: Any, repeats: int) -> tuple[float, Any]:
@@ -49,6 +63,11 @@ def timed(call: Any, repeats: int) -> tuple[float, Any]:
 
 def _rings(shape: geom.Shape) -> list[Any]:
     return [ring for polygon in shape.polygons for ring in polygon]
+
+
+def _rings_vertices(shape: geom.Shape) -> Any:
+    """The vertices of a Shape's rings as given (a flattening's chords, one per vertex)."""
+    return shape.input_layout.coords
 
 
 def skia_path(data: str) -> Any:
@@ -124,10 +143,11 @@ def run(repeats: int) -> dict[str, Any]:
     results: list[dict[str, Any]] = []
     for case in cases():
         a, b = geom.path(case.a), geom.path(case.b)
+        size = case_size(a, b)
         exact = case.exact_intersection
         reference_bound = 0.0
         if exact is None:
-            outcome = geom.curves.boolean("intersection", a, b, tolerance=SIZE * 1e-11)
+            outcome = geom.curves.boolean("intersection", a, b, tolerance=size * 1e-12)
             exact = outcome.shape.area
             reference_bound = outcome.report.area_bound
         row: dict[str, Any] = {
@@ -135,10 +155,11 @@ def run(repeats: int) -> dict[str, Any]:
             "name": case.name,
             "exact": exact,
             "reference_bound": reference_bound,
+            "size": size,
             "engines": {},
         }
         for rel in RELATIVE:
-            tol = SIZE * rel
+            tol = size * rel
 
             def geom_call(tol: float = tol, case: CurvedCase = case) -> Any:
                 return geom.curves.boolean(
@@ -151,19 +172,41 @@ def run(repeats: int) -> dict[str, Any]:
             kernel_flat, _ = timed(
                 lambda tol=tol, a=a, b=b: (a.flattened(tol), b.flattened(tol)), repeats
             )
-            numpy_flat, _ = timed(
-                lambda tol=tol, a=a, b=b: (a.reference_flattened(tol), b.reference_flattened(tol)),
-                1,
-            )
+            numpy_flat = None
+            if rel >= REFERENCE_FINEST:
+                numpy_flat, _ = timed(
+                    lambda tol=tol, a=a, b=b: (
+                        a.reference_flattened(tol),
+                        b.reference_flattened(tol),
+                    ),
+                    1,
+                )
             row["engines"].setdefault("geom", []).append(
                 {
                     "tolerance": rel,
                     "seconds": seconds,
                     "error": abs(area - exact),
                     "segments": outcome.report.segments,
+                    "coarse": outcome.report.coarse,
                     "bound": outcome.report.area_bound,
                     "flatten_seconds": kernel_flat,
                     "reference_flatten_seconds": numpy_flat,
+                }
+            )
+
+            def whole_call(tol: float = tol, case: CurvedCase = case) -> Any:
+                # the same call with both operands flattened whole (no piece coarse)
+                x, y = geom.path(case.a).flatten(tol), geom.path(case.b).flatten(tol)
+                return geom.intersection(x, y)
+
+            seconds, answer = timed(whole_call, repeats)
+            whole = len(_rings_vertices(a.flatten(tol))) + len(_rings_vertices(b.flatten(tol)))
+            row["engines"].setdefault("geom, whole flattening", []).append(
+                {
+                    "tolerance": rel,
+                    "seconds": seconds,
+                    "error": abs(answer.area - exact),
+                    "segments": whole,
                 }
             )
 
@@ -364,13 +407,19 @@ def per_tolerance(data: dict[str, Any]) -> list[str]:
     '| case | tolerance ...'
     """
     lines = [
-        "| case | tolerance (of size) | geom ms | geom error | skia ms | skia error | geom vs skia "
-        "| flatten ms (kernel / numpy) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| case | tolerance (of size) | geom ms | geom error | chords (coarse) | whole flattening "
+        "ms (chords) | skia ms | skia error | geom vs skia | flatten ms (kernel / numpy) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in data["time_error"]["cases"]:
         skia = row["engines"]["skia-pathops"][0]
-        for run in row["engines"]["geom"]:
+        wholes = row["engines"].get("geom, whole flattening", [])
+        for k, run in enumerate(row["engines"]["geom"]):
+            whole = (
+                f"{wholes[k]['seconds'] * 1e3:.2f} ({wholes[k]['segments']})"
+                if k < len(wholes)
+                else ""
+            )
             faster = run["seconds"] < skia["seconds"]
             good = run["error"] <= skia["error"]
             verdict = (
@@ -382,14 +431,17 @@ def per_tolerance(data: dict[str, Any]) -> list[str]:
                 if good
                 else "slower, larger error"
             )
+            numpy_ms = run.get("reference_flatten_seconds")
             flat = (
-                f"{run['flatten_seconds'] * 1e3:.2f} / {run['reference_flatten_seconds'] * 1e3:.1f}"
+                f"{run['flatten_seconds'] * 1e3:.2f} / "
+                + (f"{numpy_ms * 1e3:.1f}" if numpy_ms is not None else "-")
                 if "flatten_seconds" in run
                 else ""
             )
             lines.append(
                 f"| {row['name']} | {run['tolerance']:.0e} | {run['seconds'] * 1e3:.2f} | "
-                f"{run['error']:.1e} | {skia['seconds'] * 1e3:.2f} | {skia['error']:.1e} | "
+                f"{run['error']:.1e} | {run.get('segments', '')} ({run.get('coarse', '')}) | "
+                f"{whole} | {skia['seconds'] * 1e3:.2f} | {skia['error']:.1e} | "
                 f"{verdict} | {flat} |"
             )
     return lines

@@ -52,7 +52,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from geom.core import Outcome, Shape, check_operation, operations
+from geom.core import CurveFlattening, Outcome, Shape, check_operation, operations
 from geom.curves import batch
 from geom.curves import flatten as flattening
 from geom.curves.bezier import Bezier, Line
@@ -192,6 +192,15 @@ def _side(operand: _Operand) -> batch.PairSide:
     return batch.PairSide(packed, rule, False)
 
 
+def _flattened_shape(out: CurveFlattening, fill_rule: str) -> Shape:
+    """The kernel's rings as one Shape read under ``fill_rule``, from its buffers as they
+    are (the kernel leaves out empty rings)."""
+    rings = len(out.ring_offsets) - 1
+    if rings == 0:
+        return polygon_shape([], fill_rule)
+    return Shape(out.coords, out.ring_offsets, [0, rings], fill_rule=fill_rule)
+
+
 def boolean(
     op: str,
     a: Any,
@@ -252,7 +261,7 @@ def boolean(
                 continue
             flat = Flattened.of(out)
             operand.flat = flat
-            operand.shape = polygon_shape(flat.rings, operand.curved.fill_rule)
+            operand.shape = _flattened_shape(out, operand.curved.fill_rule)
             made += flat.segments
             unsplit += flat.unsplit
             curves += flat.curves

@@ -46,6 +46,9 @@ def segment_start(segment: Segment) -> NDArray[np.float64]:
     >>> segment_start(Line([(1, 2), (3, 4)])).tolist()
     [1.0, 2.0]
     """
+    if isinstance(segment, Bezier):
+        # de Casteljau at 0 is the first control point exactly: no evaluation needed
+        return np.asarray(segment.points[0], dtype=np.float64)
     return np.asarray(segment.points_at([0.0])[0], dtype=np.float64)
 
 
@@ -57,6 +60,8 @@ def segment_end(segment: Segment) -> NDArray[np.float64]:
     >>> segment_end(Line([(1, 2), (3, 4)])).tolist()
     [3.0, 4.0]
     """
+    if isinstance(segment, Bezier):
+        return np.asarray(segment.points[-1], dtype=np.float64)
     return np.asarray(segment.points_at([1.0])[0], dtype=np.float64)
 
 

@@ -16,6 +16,9 @@
 /// `f64` resolution of any curve.
 pub(crate) const MAX_HALVINGS: u32 = 60;
 
+/// Béziers of fewer than this degree are split on the stack.
+const SMALL: usize = 8;
+
 /// Scratch buffers for computing pieces without allocating per piece.
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
@@ -48,6 +51,31 @@ pub(crate) fn point_at(points: &[[f64; 2]], t: f64, scratch: &mut Vec<[f64; 2]>)
 pub(crate) fn piece(points: &[[f64; 2]], a: f64, b: f64, scratch: &mut Scratch) {
     let n = points.len() - 1;
     scratch.piece.clear();
+    if n < SMALL {
+        // The same lerps in the same order as below (so the same bits), with the levels
+        // after the steps at `a` shared between the control points that start with them,
+        // on the stack: 16 lerps for a cubic instead of 24.
+        let mut level = [[0.0; 2]; SMALL];
+        level[..=n].copy_from_slice(points);
+        let mut out = [[0.0; 2]; SMALL];
+        for s in 0..=n {
+            if s > 0 {
+                for k in 0..=n - s {
+                    level[k] = lerp(level[k], level[k + 1], a);
+                }
+            }
+            let i = n - s;
+            let mut tail = level;
+            for j in 0..i {
+                for k in 0..i - j {
+                    tail[k] = lerp(tail[k], tail[k + 1], b);
+                }
+            }
+            out[i] = tail[0];
+        }
+        scratch.piece.extend_from_slice(&out[..=n]);
+        return;
+    }
     for i in 0..=n {
         scratch.level.clear();
         scratch.level.extend_from_slice(points);
@@ -210,6 +238,26 @@ pub(crate) fn refine_span(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_stack_split_is_the_blossom_bit_for_bit() {
+        // the shared-level split against the blossom, one de Casteljau run per point
+        let cubic = [[0.1, 0.3], [7.0, -2.3], [-1.7, 4.4], [3.3, 0.9]];
+        let mut scratch = Scratch::default();
+        for (a, b) in [(0.0, 1.0), (0.1, 0.7), (0.33, 0.333_333_3), (0.9, 1.0)] {
+            piece(&cubic, a, b, &mut scratch);
+            for (i, q) in last_piece(&scratch).iter().enumerate() {
+                let mut level = cubic.to_vec();
+                for step in 0..3 {
+                    let t = if step < 3 - i { a } else { b };
+                    for k in 0..3 - step {
+                        level[k] = lerp(level[k], level[k + 1], t);
+                    }
+                }
+                assert_eq!(*q, level[0]);
+            }
+        }
+    }
 
     #[test]
     fn a_straight_piece_has_no_error() {

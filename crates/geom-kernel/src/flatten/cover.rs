@@ -119,10 +119,15 @@ pub(crate) struct Cover {
     pub near: Vec<bool>,
 }
 
-/// Which pieces of `a` meet a piece of `b` (by closed boxes), and which of `b` meet one
-/// of `a`: a sweep over the boxes' `xmin`.
-fn meetings(a: &[Piece], b: &[Piece]) -> [Vec<bool>; 2] {
-    let mut near = [vec![false; a.len()], vec![false; b.len()]];
+/// The larger side of a box.
+fn extent(b: &Region) -> f64 {
+    (b.xmax - b.xmin).max(b.ymax - b.ymin)
+}
+
+/// For each piece of `a`, and of `b`, the largest [`extent`] of the other's pieces its
+/// box meets (closed boxes), or `None` when it meets none: a sweep over the boxes' `xmin`.
+fn meetings(a: &[Piece], b: &[Piece]) -> [Vec<Option<f64>>; 2] {
+    let mut near = [vec![None; a.len()], vec![None; b.len()]];
     let sets = [a, b];
     let mut order: Vec<(f64, u8, u32)> = Vec::with_capacity(a.len() + b.len());
     for (k, set) in sets.iter().enumerate() {
@@ -134,6 +139,9 @@ fn meetings(a: &[Piece], b: &[Piece]) -> [Vec<bool>; 2] {
     }
     order.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut open: [Vec<u32>; 2] = [Vec::new(), Vec::new()];
+    let grow = |slot: &mut Option<f64>, size: f64| {
+        *slot = Some(slot.map_or(size, |s: f64| s.max(size)));
+    };
     for (xmin, k, i) in order {
         let (k, i) = (k as usize, i as usize);
         let other = 1 - k;
@@ -142,8 +150,8 @@ fn meetings(a: &[Piece], b: &[Piece]) -> [Vec<bool>; 2] {
         for &j in &open[other] {
             let there = sets[other][j as usize].bounds;
             if here.ymin <= there.ymax && there.ymin <= here.ymax {
-                near[k][i] = true;
-                near[other][j as usize] = true;
+                grow(&mut near[k][i], extent(&there));
+                grow(&mut near[other][j as usize], extent(&here));
             }
         }
         open[k].push(i as u32);
@@ -169,12 +177,21 @@ pub(crate) fn subdivide(curves: [&[Curve<'_>]; 2], tolerance: f64) -> [Cover; 2]
         let mut halved = false;
         let mut next: [Vec<Piece>; 2] = [Vec::new(), Vec::new()];
         for k in 0..2 {
-            for (p, &n) in active[k].iter().zip(&near[k]) {
+            for (p, &met) in active[k].iter().zip(&near[k]) {
                 let mid = 0.5 * (p.t0 + p.t1);
-                if !n {
+                let Some(reach) = met else {
                     covers[k].pieces.push(*p);
                     covers[k].near.push(false);
-                } else if last || p.flat || !(p.t0 < mid && mid < p.t1) {
+                    continue;
+                };
+                // a line is halved only while it is larger than what it meets: past that,
+                // halving it separates nothing and only multiplies its pieces
+                let line = curves[k][p.curve].is_line();
+                if last
+                    || p.flat
+                    || (line && extent(&p.bounds) <= reach)
+                    || !(p.t0 < mid && mid < p.t1)
+                {
                     // kept for the other operand's tests, not halved
                     next[k].push(*p);
                 } else {
@@ -291,6 +308,24 @@ mod tests {
             }
         }
         assert!(sides[0] > 0 && sides[1] > 0, "{sides:?}");
+    }
+
+    #[test]
+    fn a_line_is_not_halved_past_what_it_meets() {
+        // a long line through a flat-enough piece of an arch: the line's pieces beside the
+        // crossing stop at the arch piece's size instead of doubling for 40 levels
+        let arch = [[0.0, 0.0], [5.0, 5.0], [10.0, 0.0]];
+        let back = [[10.0, 0.0], [0.0, 0.0]];
+        let a = [Curve::Bezier(&arch), Curve::Bezier(&back)];
+        let (p, q, r) = ([5.0, -50.0], [5.0, 50.0], [-50.0, 50.0]);
+        let (l0, l1, l2) = ([p, q], [q, r], [r, p]);
+        let b = [Curve::Bezier(&l0), Curve::Bezier(&l1), Curve::Bezier(&l2)];
+        let [ca, cb] = subdivide([&a, &b], 1e-4);
+        assert!(
+            ca.pieces.len() + cb.pieces.len() < 400,
+            "{}",
+            cb.pieces.len()
+        );
     }
 
     #[test]
