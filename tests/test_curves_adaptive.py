@@ -7,6 +7,8 @@ drawn coarsely."""
 
 from __future__ import annotations
 
+import doctest
+import importlib
 import math
 
 import numpy as np
@@ -209,3 +211,11 @@ def test_random_blobs_and_discs(seed: int) -> None:
         exact = geom.boolean(op, moved.flatten(tolerance / 1000), polygon)
         slack = outcome.report.area_bound + 2 * tolerance / 1000 * 2 * math.pi * 30
         assert abs(outcome.shape.area - exact.area) <= slack
+
+
+@pytest.mark.parametrize("name", ["benchmarks.curves_bench", "benchmarks.curves_equal_error"])
+def test_benchmark_doctests(name: str) -> None:
+    module = importlib.import_module(name)
+    failures, tried = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+    assert tried > 0
+    assert failures == 0

@@ -83,6 +83,14 @@ impl Curve<'_> {
             .fold(0.0, |m: f64, v| m.max(v.abs()))
     }
 
+    /// The curve's points at the parameters `ts`, appended to `out`.
+    fn push_points(&self, ts: &[f64], evaluation: &mut Vec<[f64; 2]>, out: &mut Vec<[f64; 2]>) {
+        out.extend(ts.iter().map(|&t| match self {
+            Curve::Bezier(points) => point_at(points, t, evaluation),
+            Curve::Arc(arc) => arc.point(t),
+        }));
+    }
+
     /// An upper bound on the curve's length without flattening it.
     fn length_bound(&self) -> f64 {
         match self {
@@ -401,12 +409,7 @@ pub fn flatten(
             if out.chords > MAX_CHORDS {
                 return Err(too_many(tolerance));
             }
-            for &t in &starts {
-                out.coords.push(match curve {
-                    Curve::Bezier(points) => point_at(points, t, &mut evaluation),
-                    Curve::Arc(arc) => arc.point(t),
-                });
-            }
+            curve.push_points(&starts, &mut evaluation, &mut out.coords);
             out.curve
                 .extend(std::iter::repeat_n((first + k) as i64, starts.len()));
             out.parameter.extend_from_slice(&starts);

@@ -19,8 +19,8 @@
 use super::chord::{last_piece, piece, refine_span, Scratch};
 use super::cover::{inside, sub_arc, subdivide, Cover, Piece};
 use super::{
-    check_curves, cuts, flatten, guess, invalid, point_at, too_many, Curve, CurvePaths, Flattening,
-    Region, MAX_CHORDS,
+    check_curves, cuts, flatten, guess, invalid, too_many, Curve, CurvePaths, Flattening, Region,
+    MAX_CHORDS,
 };
 use crate::error::{ErrorKind, GeomError, Location, Result};
 use crate::{BoolOp, FillRule};
@@ -202,12 +202,7 @@ fn ring_chords(
         if out.coords.len() + starts.len() > budget {
             return Err(too_many(tolerance));
         }
-        for &t in &starts {
-            out.coords.push(match curve {
-                Curve::Bezier(points) => point_at(points, t, &mut evaluation),
-                Curve::Arc(arc) => arc.point(t),
-            });
-        }
+        curve.push_points(&starts, &mut evaluation, &mut out.coords);
         out.curve
             .extend(std::iter::repeat_n(c as i64, starts.len()));
         out.parameter.extend_from_slice(&starts);
