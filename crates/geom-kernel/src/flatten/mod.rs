@@ -13,7 +13,9 @@
 //! Only what an answer needs is cut finely: given a region, a curve whose box misses it
 //! is one chord (replacing a curve by its chord changes the filled region only inside
 //! the curve's convex hull, which its box holds), and a ring whose box misses it is left
-//! out.
+//! out. [`flatten_pair`] goes further for the two operands of one boolean: it cuts both
+//! boundaries where they may meet (`cover`) and draws as its chord every piece that lies
+//! wholly on the side of the other operand the answer drops (`pair`).
 //!
 //! geom's Python package keeps a numpy implementation of the same steps as its
 //! reference (`geom/curves/flatten.py`); both make the same cuts.
