@@ -13,7 +13,9 @@
 //! Only what an answer needs is cut finely: given a region, a curve whose box misses it
 //! is one chord (replacing a curve by its chord changes the filled region only inside
 //! the curve's convex hull, which its box holds), and a ring whose box misses it is left
-//! out.
+//! out. [`flatten_pair`] goes further for the two operands of one boolean: it cuts both
+//! boundaries where they may meet (`cover`) and draws as its chord every piece that lies
+//! wholly on the side of the other operand the answer drops (`pair`).
 //!
 //! geom's Python package keeps a numpy implementation of the same steps as its
 //! reference (`geom/curves/flatten.py`); both make the same cuts.
@@ -36,10 +38,13 @@
 
 mod arc;
 mod chord;
+mod cover;
 mod guess;
+mod pair;
 mod table;
 
 pub use arc::EllipseArc;
+pub use pair::{flatten_pair, PairOperand};
 pub use table::{CurveBuffers, KIND_ARC, KIND_BEZIER};
 
 use crate::error::{ErrorKind, GeomError, Location, Result};
@@ -78,6 +83,14 @@ impl Curve<'_> {
         [b.xmin, b.ymin, b.xmax, b.ymax]
             .iter()
             .fold(0.0, |m: f64, v| m.max(v.abs()))
+    }
+
+    /// The curve's points at the parameters `ts`, appended to `out`.
+    fn push_points(&self, ts: &[f64], evaluation: &mut Vec<[f64; 2]>, out: &mut Vec<[f64; 2]>) {
+        out.extend(ts.iter().map(|&t| match self {
+            Curve::Bezier(points) => point_at(points, t, evaluation),
+            Curve::Arc(arc) => arc.point(t),
+        }));
     }
 
     /// An upper bound on the curve's length without flattening it.
@@ -186,6 +199,9 @@ pub struct Flattening {
     /// polygons' lengths of the accepted pieces for Béziers (a Bézier is never longer
     /// than its control polygon), `max(rx, ry) |sweep|` for arcs.
     pub length_bound: f64,
+    /// The parts of curves drawn as one chord because they lie on the side of the other
+    /// operand that the answer drops ([`flatten_pair`]; `0` from [`flatten`]).
+    pub coarse: usize,
 }
 
 fn invalid(kind: ErrorKind, location: Location, reason: String) -> GeomError {
@@ -395,12 +411,7 @@ pub fn flatten(
             if out.chords > MAX_CHORDS {
                 return Err(too_many(tolerance));
             }
-            for &t in &starts {
-                out.coords.push(match curve {
-                    Curve::Bezier(points) => point_at(points, t, &mut evaluation),
-                    Curve::Arc(arc) => arc.point(t),
-                });
-            }
+            curve.push_points(&starts, &mut evaluation, &mut out.coords);
             out.curve
                 .extend(std::iter::repeat_n((first + k) as i64, starts.len()));
             out.parameter.extend_from_slice(&starts);
