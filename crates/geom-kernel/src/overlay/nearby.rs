@@ -84,16 +84,6 @@ impl GridBox {
         }
     }
 
-    /// The box around both.
-    pub(super) fn union(self, o: GridBox) -> GridBox {
-        GridBox {
-            x0: self.x0.min(o.x0),
-            y0: self.y0.min(o.y0),
-            x1: self.x1.max(o.x1),
-            y1: self.y1.max(o.y1),
-        }
-    }
-
     pub(super) fn meets(&self, o: &GridBox) -> bool {
         self.x0 <= o.x1 && o.x0 <= self.x1 && self.y0 <= o.y1 && o.y0 <= self.y1
     }
@@ -108,8 +98,8 @@ struct MovedEdge {
 }
 
 /// The rings' edges: the next and previous vertex of each flat vertex index.
-pub(super) struct Rings<'a> {
-    pub(super) ring_offsets: &'a [i64],
+struct Rings<'a> {
+    ring_offsets: &'a [i64],
 }
 
 impl Rings<'_> {
@@ -121,7 +111,7 @@ impl Rings<'_> {
         )
     }
 
-    pub(super) fn next(&self, i: usize) -> usize {
+    fn next(&self, i: usize) -> usize {
         let (s, e) = self.ring(i);
         if i + 1 < e {
             i + 1
@@ -130,7 +120,7 @@ impl Rings<'_> {
         }
     }
 
-    pub(super) fn prev(&self, i: usize) -> usize {
+    fn prev(&self, i: usize) -> usize {
         let (s, e) = self.ring(i);
         if i > s {
             i - 1
@@ -244,7 +234,12 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Option<Ve
     let (by_left, wide_by_left) = (ByLeft::new(&edges), ByLeft::new(&wide));
     // Most answer edges are far from every moved one: one box test each sends them on.
     let around = |list: &[MovedEdge]| {
-        list.iter().map(|e| e.near).reduce(GridBox::union)
+        list.iter().map(|e| e.near).reduce(|a, b| GridBox {
+            x0: a.x0.min(b.x0),
+            y0: a.y0.min(b.y0),
+            x1: a.x1.max(b.x1),
+            y1: a.y1.max(b.y1),
+        })
     };
     let (all_narrow, all_wide) = (around(&edges), around(&wide));
     let mut budget = BUDGET * (points.len() + moved.len());
@@ -364,7 +359,7 @@ fn in_grid_box(a: Point, b: Point, p: Point) -> bool {
 /// either edge against the line of the other (an end shared by grid point is the same
 /// point in both, and its tests are read through the other end), with the box test for
 /// collinear ones.
-pub(super) fn blame(
+fn blame(
     quad: &[usize; 4],
     points: &[Point],
     at: &[P; 4],

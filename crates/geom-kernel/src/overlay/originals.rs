@@ -32,7 +32,6 @@
 use super::clearance::clear;
 use super::nearby::{reverted_points, Verdict};
 use super::operand::NoteSnaps;
-use super::reach::{signs_hold, Reach};
 use super::output::to_valid_multipolygon;
 use crate::assemble::GridPolygons;
 use crate::error::Result;
@@ -297,11 +296,7 @@ impl Originals {
         if self.in_order.is_empty() || !grid.is_exact(u64::MAX) {
             return Ok(image);
         }
-        // Sized once (a flattened iterator does not know its length: growing re-copies).
-        let mut points: Vec<Point> = Vec::with_capacity(image.coords.len());
-        for ring in polys.iter().flatten() {
-            points.extend_from_slice(ring);
-        }
+        let points: Vec<Point> = polys.iter().flatten().flatten().copied().collect();
         if points.len() != image.coords.len() {
             return Ok(image);
         }
@@ -334,33 +329,12 @@ impl Originals {
         // would scale within the exact predicates' span it would send nothing back.
         let (ux, uy) = grid.units();
         let span = Scale::fit(smallest.min(ux).min(uy), ux.max(uy) * 2f64.powi(61));
-        let all_kept = |image: &mut MultiPolygon| {
+        if 4 * moved.len() >= points.len() && span.is_some() && clear(&image.ring_offsets, &points)
+        {
             for (&i, &xy) in moved.iter().zip(&originals) {
                 image.coords[i] = xy;
             }
-        };
-        if 4 * moved.len() >= points.len() && span.is_some() && clear(&image.ring_offsets, &points)
-        {
-            all_kept(&mut image);
             return Ok(image);
-        }
-        // Where no sign that restoring can change does (found through cells over the
-        // restored edges, `super::reach`), the local check below would send nothing
-        // back, and the whole-answer validator it falls back to in crowded answers would
-        // pass (every sign holding is its proof of validity): both are skipped.
-        if let Some(scale) = span {
-            let reach = signs_hold(
-                &image.ring_offsets,
-                &points,
-                &image.coords,
-                &moved,
-                &originals,
-                scale,
-            );
-            if reach == Reach::Hold {
-                all_kept(&mut image);
-                return Ok(image);
-            }
         }
         match reverted_points(
             &image.ring_offsets,
