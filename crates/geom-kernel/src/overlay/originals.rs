@@ -296,7 +296,12 @@ impl Originals {
         if self.in_order.is_empty() || !grid.is_exact(u64::MAX) {
             return Ok(image);
         }
-        let points: Vec<Point> = polys.iter().flatten().flatten().copied().collect();
+        // Sized once: a flattened iterator does not know its length, and growing by
+        // doubling re-copies every point (a few per cent of a smooth answer's call).
+        let mut points: Vec<Point> = Vec::with_capacity(image.coords.len());
+        for ring in polys.iter().flatten() {
+            points.extend(ring.iter().copied());
+        }
         if points.len() != image.coords.len() {
             return Ok(image);
         }
