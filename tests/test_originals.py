@@ -197,3 +197,35 @@ def test_an_operand_that_changes_nothing_gives_fine_coordinates_back(
         again = geom.union(_geojson(result), part)
         _valid(again)
         assert _normal(again.polygons) == _normal(result.polygons), (_case(a, b), op)
+
+
+
+def _crowded_star(spikes: int) -> list[list[float]]:
+    """A counter-clockwise star of long spikes about the origin, tips at radius 0.45
+    (its grid unit is 2^-61). Its coordinates are multiples of 2^-30 (on the grid),
+    but one inner vertex in three lies at radius 0.001, where coordinates have bits
+    below the unit: about a sixth of the answer's vertices are restored (fewer than
+    the quarter the clearance proof needs), and their spikes' boxes meet most others,
+    past the local check's search budget, so the whole-answer validator judges them."""
+    ring = []
+    for k in range(2 * spikes):
+        t = 2 * math.pi * k / (2 * spikes)
+        if k % 6 == 1:
+            ring.append([0.001 * math.cos(t), 0.001 * math.sin(t)])
+            continue
+        r = 0.45 if k % 2 == 0 else 0.05
+        ring.append([round(r * math.cos(t) * 2**30) / 2**30, round(r * math.sin(t) * 2**30) / 2**30])
+    return ring
+
+
+def test_a_crowded_answer_gives_its_fine_vertices_back() -> None:
+    star = _crowded_star(150)
+    a = {"type": "MultiPolygon", "coordinates": [[star]]}
+    assert shapely.is_valid(shapely.Polygon(star))
+    twice = geom.union(a, a)
+    _valid(twice)
+    assert twice.grid_unit == 2.0**-61
+    assert _normal(twice.polygons) == _normal(a["coordinates"]), "every vertex given back"
+    fine = [(x, y) for x, y in star if x * 2**61 % 1 != 0 or y * 2**61 % 1 != 0]
+    assert len(fine) > len(star) / 10, "many vertices are off the grid"
+    assert len(fine) < len(star) / 4
