@@ -199,7 +199,6 @@ def test_an_operand_that_changes_nothing_gives_fine_coordinates_back(
         assert _normal(again.polygons) == _normal(result.polygons), (_case(a, b), op)
 
 
-
 def _crowded_star(spikes: int) -> list[list[float]]:
     """A counter-clockwise star of long spikes about the origin, tips at radius 0.45
     (its grid unit is 2^-61). Its coordinates are multiples of 2^-30 (on the grid),
@@ -214,7 +213,9 @@ def _crowded_star(spikes: int) -> list[list[float]]:
             ring.append([0.001 * math.cos(t), 0.001 * math.sin(t)])
             continue
         r = 0.45 if k % 2 == 0 else 0.05
-        ring.append([round(r * math.cos(t) * 2**30) / 2**30, round(r * math.sin(t) * 2**30) / 2**30])
+        ring.append(
+            [round(r * math.cos(t) * 2**30) / 2**30, round(r * math.sin(t) * 2**30) / 2**30]
+        )
     return ring
 
 
