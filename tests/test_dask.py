@@ -39,9 +39,11 @@ the interpreter, geopandas, dask and the partitions in flight)."""
 
 @pytest.fixture(scope="module")
 def client() -> Any:
+    # the scheduler's HTTP server on a free port: with the default (8787) a cluster
+    # already running on this host turns the test into a port-in-use warning
     with (
         distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         ) as cluster,
         distributed.Client(cluster) as connected,
     ):
