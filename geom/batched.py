@@ -277,16 +277,17 @@ class Pieces:
         """Each piece as a :class:`~geom.Shape` (built when first asked for)."""
         if self.found is not None:
             return self.found
-        results = core.RaggedResults(
-            self.coords,
-            self.ring_offsets,
-            self.polygon_offsets,
-            self.part_offsets,
-            self.grid_units,
-            np.zeros((0, 5), np.int64),
-            [],
-        )
-        return [results.shape(k) for k in range(len(self))]
+        return [
+            core.part_shape(
+                self.coords,
+                self.ring_offsets,
+                self.polygon_offsets,
+                self.part_offsets,
+                self.grid_units,
+                k,
+            )
+            for k in range(len(self))
+        ]
 
     def geometries(self) -> Any:
         """The pieces as an array of shapely geometries, in one shapely call: a Polygon

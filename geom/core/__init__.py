@@ -87,7 +87,7 @@ from geom.core.operations import (
     validate,
 )
 from geom.core.problems import PROBLEM_KINDS, Problem, Problems
-from geom.core.ragged import Column, RaggedResults, boolean_ragged
+from geom.core.ragged import Column, RaggedResults, boolean_ragged, part_shape
 from geom.core.shape import Shape
 from geom.core.threads import thread_count
 
@@ -120,6 +120,7 @@ __all__ = [
     "flatten_curve_pair",
     "flatten_curves",
     "normalize",
+    "part_shape",
     "precision_grid",
     "thread_count",
     "union_all",

@@ -31,7 +31,7 @@ from geom.core import kernel, pipeline
 from geom.core.shape import Shape, from_result
 from geom.errors import InvalidGeometryError
 
-__all__ = ["Column", "RaggedResults", "boolean_ragged"]
+__all__ = ["Column", "RaggedResults", "boolean_ragged", "part_shape"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,17 +97,46 @@ class RaggedResults:
 
     def shape(self, pair: int) -> Shape:
         """Pair ``pair``'s answer as a Shape, as :func:`geom.core.boolean_pairs` builds it."""
-        first, last = int(self.pair_offsets[pair]), int(self.pair_offsets[pair + 1])
-        rings = self.polygon_offsets[first : last + 1]
-        points = self.ring_offsets[rings[0] : rings[-1] + 1]
-        overlay = kernel.Overlay(
-            self.coords[points[0] : points[-1]],
-            points - points[0],
-            rings - rings[0],
-            float(self.grid_units[pair]),
-            [],
+        return part_shape(
+            self.coords,
+            self.ring_offsets,
+            self.polygon_offsets,
+            self.pair_offsets,
+            self.grid_units,
+            pair,
         )
-        return from_result(pipeline.Computed(overlay, None))
+
+
+def part_shape(
+    coords: NDArray[np.float64],
+    ring_offsets: NDArray[np.int64],
+    polygon_offsets: NDArray[np.int64],
+    part_offsets: NDArray[np.int64],
+    grid_units: NDArray[np.float64],
+    part: int,
+) -> Shape:
+    """Part ``part`` of a ragged set of answers (polygons ``part_offsets[part]`` to
+    ``part_offsets[part + 1]``, open rings) as a Shape on its grid unit.
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]])
+    >>> one = part_shape(square, np.array([0, 4]), np.array([0, 1]), np.array([0, 0, 1]),
+    ...                  np.array([np.nan, 2.0**-52]), 1)
+    >>> one.area, one.bounds
+    (1.0, (0.0, 0.0, 1.0, 1.0))
+    """
+    first, last = int(part_offsets[part]), int(part_offsets[part + 1])
+    rings = polygon_offsets[first : last + 1]
+    points = ring_offsets[rings[0] : rings[-1] + 1]
+    overlay = kernel.Overlay(
+        coords[points[0] : points[-1]],
+        points - points[0],
+        rings - rings[0],
+        float(grid_units[part]),
+        [],
+    )
+    return from_result(pipeline.Computed(overlay, None))
 
 
 def _int64(values: ArrayLike) -> NDArray[np.int64]:
