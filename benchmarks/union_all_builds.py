@@ -59,6 +59,20 @@ def split(operand: Any) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     return out
 
 
+def _operand(shape: geom.Shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A shape's normalized region in the kernel's layout (coordinates, ring offsets,
+    polygon offsets).
+
+    >>> ring = [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]
+    >>> square = geom.shape({"type": "Polygon", "coordinates": [ring]})
+    >>> [a.tolist() for a in _operand(square)[1:]]
+    [[0, 4], [0, 1]]
+    """
+    rings = np.asarray(shape.ring_offsets, dtype=np.int64)
+    polygons = np.asarray(shape.polygon_offsets, dtype=np.int64)
+    return np.ascontiguousarray(shape.coords, dtype=np.float64), rings, polygons
+
+
 def cases() -> dict[str, list[Any]]:
     """Every case's operands, by name.
 
@@ -69,7 +83,7 @@ def cases() -> dict[str, list[Any]]:
     for name in ("parcels", "flood"):
         with open(FIXTURES / f"{name}.geojson") as file:
             features = json.load(file)["features"]
-        out[name] = [geom.shape(f["geometry"])._layout() for f in features]
+        out[name] = [_operand(geom.shape(f["geometry"])) for f in features]
     out["parcels+flood"] = out["parcels"] + out["flood"]
     out["flood x5"] = out["flood"] * 5
     for family, size in FAMILY_SIZES:
