@@ -43,6 +43,29 @@ pub fn line_cross(a: Point, b: Point, c: Point) -> i128 {
     cross(b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y)
 }
 
+/// Whether [`orient`]`(a, b, c)` is nonzero and stays so, with its sign, wherever each
+/// of the three points moves within half a unit per axis of its grid point.
+///
+/// With `u = b - a`, `v = c - a` and the moves `du`, `dv` of the differences (at most a
+/// unit per axis), `(u + du) × (v + dv) - u × v = u × dv + du × v + du × dv`, whose
+/// magnitude is at most `|u|₁ + |v|₁ + 2`: a cross product beyond that keeps its sign.
+/// Only a sufficient test (a thin wedge may keep its sign and fail it), exact.
+///
+/// # Examples
+/// ```
+/// use geom_kernel::grid::Point;
+/// use geom_kernel::predicates::orient_kept;
+/// let (a, b) = (Point { x: 0, y: 0 }, Point { x: 100, y: 0 });
+/// assert!(orient_kept(a, b, Point { x: 50, y: 10 }));
+/// // a point a unit above a long line may cross it once the ends move
+/// assert!(!orient_kept(a, b, Point { x: 50, y: 1 }));
+/// ```
+#[inline]
+pub fn orient_kept(a: Point, b: Point, c: Point) -> bool {
+    let l1 = |p: Point| (p.x - a.x).unsigned_abs() as i128 + (p.y - a.y).unsigned_abs() as i128;
+    line_cross(a, b, c).abs() > l1(b) + l1(c) + 2
+}
+
 /// Dot product of `b - a` and `c - a`, exact.
 #[inline]
 pub fn dot(a: Point, b: Point, c: Point) -> i128 {
@@ -223,6 +246,40 @@ mod tests {
 
     fn p(x: i64, y: i64) -> Point {
         Point { x, y }
+    }
+
+    /// Every sign `orient_kept` vouches for is the sign of the moved points too: points
+    /// scaled by 4 moved by up to 2 (half a unit) on each axis, near and far from
+    /// collinear; and it vouches for most clear triples.
+    #[test]
+    fn a_kept_orientation_survives_every_move_within_half_a_unit() {
+        let mut next = crate::test_rng::uniform(17);
+        let mut vouched = 0;
+        for round in 0..20_000 {
+            let span = [8, 64, 1 << 20][round % 3];
+            let mut pt = || p(next(2 * span) - span, next(2 * span) - span);
+            let (a, b, mut c) = (pt(), pt(), pt());
+            if round % 2 == 0 {
+                // near the line a → b: a few units off a point of it
+                let t = next(17);
+                c = p(
+                    a.x + (b.x - a.x) * t / 16 + next(7) - 3,
+                    a.y + (b.y - a.y) * t / 16 + next(7) - 3,
+                );
+            }
+            if !orient_kept(a, b, c) {
+                continue;
+            }
+            vouched += 1;
+            let sign = orient(a, b, c);
+            assert_ne!(sign, Ordering::Equal);
+            for _ in 0..8 {
+                let mut moved = |q: Point| p(4 * q.x + next(5) - 2, 4 * q.y + next(5) - 2);
+                let (a4, b4, c4) = (moved(a), moved(b), moved(c));
+                assert_eq!(orient(a4, b4, c4), sign, "{a:?} {b:?} {c:?}");
+            }
+        }
+        assert!(vouched > 8_000, "{vouched}");
     }
 
     #[test]

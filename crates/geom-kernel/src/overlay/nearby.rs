@@ -21,7 +21,9 @@
 //!
 //! The cost is a box query per answer edge against the moved edges (sorted by their
 //! box's left side), plus the near pairs, each a handful of exact orientation tests
-//! (Shewchuk's, [`crate::validate`]'s exact predicates); nothing of it runs when no
+//! (Shewchuk's, [`crate::validate`]'s exact predicates). A pair whose every grid sign is
+//! clear by more than the restoring can move it ([`kept_signs`]) is not kept: boxes
+//! meeting is a loose test where many edges end at one point. Nothing of it runs when no
 //! vertex was restored. Past [`BUDGET`] box tests per edge the search stops and says so
 //! ([`Verdict::Crowded`]).
 
@@ -247,7 +249,10 @@ fn near_pairs(rings: &Rings<'_>, points: &[Point], moved: &[usize]) -> Option<Ve
     let mut note = |e: &MovedEdge, f: usize, fb: &GridBox| {
         if e.start != f && e.near.meets(fb) {
             let (s, t) = (e.start.min(f), e.start.max(f));
-            pairs.push([s, rings.next(s), t, rings.next(t)]);
+            let quad = [s, rings.next(s), t, rings.next(t)];
+            if !kept_signs(&quad, points) {
+                pairs.push(quad);
+            }
         }
     };
     for r in rings.ring_offsets.windows(2) {
@@ -348,6 +353,23 @@ impl ByLeft {
     }
 }
 
+/// The tests of [`blame`], in the quad's order: each end of either edge against the
+/// line of the other.
+const TESTS: [[usize; 3]; 4] = [[0, 1, 2], [0, 1, 3], [2, 3, 0], [2, 3, 1]];
+
+/// Whether no test of the pair `quad` can change sign however its vertices are restored
+/// (each within half a unit per axis of its grid point, [`predicates::orient_kept`]), so
+/// that [`blame`] would never blame it and the pair need not be kept. Edges through one
+/// point (a fan's spokes) have boxes that all meet there, but only the nearly collinear
+/// ones can change their order around it: the others are dropped here, so the pairs kept
+/// grow with the answer's edges rather than with moved edges times edges at the point.
+fn kept_signs(quad: &[usize; 4], points: &[Point]) -> bool {
+    TESTS.iter().all(|&[l0, l1, q]| {
+        let (g0, g1, gq) = (points[quad[l0]], points[quad[l1]], points[quad[q]]);
+        gq == g0 || gq == g1 || predicates::orient_kept(g0, g1, gq)
+    })
+}
+
 /// Whether `p` lies in the closed box of `a` and `b`, on the grid.
 fn in_grid_box(a: Point, b: Point, p: Point) -> bool {
     a.x.min(b.x) <= p.x && p.x <= a.x.max(b.x) && a.y.min(b.y) <= p.y && p.y <= a.y.max(b.y)
@@ -366,7 +388,6 @@ fn blame(
     is_moved: &[bool],
     blamed: &mut Vec<Point>,
 ) {
-    const TESTS: [[usize; 3]; 4] = [[0, 1, 2], [0, 1, 3], [2, 3, 0], [2, 3, 1]];
     for [l0, l1, q] in TESTS {
         let [i0, i1, iq] = [quad[l0], quad[l1], quad[q]];
         let (g0, g1, gq) = (points[i0], points[i1], points[iq]);
@@ -418,6 +439,64 @@ mod tests {
                 assert_eq!(index.before(q), want, "{len} edges, {q}");
             }
         }
+    }
+
+    /// The grid answer of a fan's difference (every other wedge of `n` around the origin,
+    /// a triangle each, rim at radius 2^30 units) with the rim vertices of the eight
+    /// wedges beside the x axis restored (where the grid rounds, coordinates near zero):
+    /// every moved spoke's box meets about half the spokes' boxes at the
+    /// apex, but no pair of them is near enough to collinear to change its order there,
+    /// so the pairs kept are a few per moved edge, not a share of all edges.
+    #[test]
+    fn spokes_through_one_point_keep_only_their_nearly_collinear_pairs() {
+        let n = 2000;
+        let mut next = crate::test_rng::uniform(5);
+        let rim: Vec<Point> = (0..n)
+            .map(|k| {
+                let t =
+                    (k as f64 + (next(61) - 30) as f64 / 100.0) * std::f64::consts::TAU / n as f64;
+                let r = f64::from(1u32 << 30);
+                Point {
+                    x: (r * t.cos()).round() as i64,
+                    y: (r * t.sin()).round() as i64,
+                }
+            })
+            .collect();
+        let (mut points, mut ring_offsets, mut moved) = (Vec::new(), vec![0i64], Vec::new());
+        for k in (0..n).step_by(2) {
+            let first = points.len();
+            points.extend([Point { x: 0, y: 0 }, rim[k], rim[(k + 1) % n]]);
+            ring_offsets.push(points.len() as i64);
+            if k < 16 {
+                moved.extend([first + 1, first + 2]);
+            }
+        }
+        let rings = Rings {
+            ring_offsets: &ring_offsets,
+        };
+        let kept = near_pairs(&rings, &points, &moved).expect("within the budget");
+        // Every pair of an edge at a moved vertex and an edge whose box meets its box
+        // grown by a unit: what the box test alone would keep.
+        let edges = |i: usize| [rings.prev(i), i];
+        let mut starts: Vec<usize> = moved.iter().flat_map(|&i| edges(i)).collect();
+        starts.sort_unstable();
+        starts.dedup();
+        let grid_box = |s: usize| GridBox::of(points[s], points[rings.next(s)]);
+        let boxes_meeting = starts
+            .iter()
+            .map(|&s| {
+                let near = grid_box(s).grown(1);
+                (0..points.len())
+                    .filter(|&f| f != s && near.meets(&grid_box(f)))
+                    .count()
+            })
+            .sum::<usize>();
+        assert!(kept.len() <= starts.len(), "{} pairs kept", kept.len());
+        assert!(
+            boxes_meeting > 100 * starts.len(),
+            "{boxes_meeting} box pairs for {} moved edges",
+            starts.len()
+        );
     }
 
     #[test]

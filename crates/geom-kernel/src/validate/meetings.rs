@@ -4,6 +4,7 @@
 //! two rings that meet at a point but pass through each other there cross.
 
 use super::exact::{angle_cmp, in_box, orient, P};
+use super::hubs::{self, NO_HUB};
 use super::rings::{Read, Ring};
 use super::{Problem, ProblemKind};
 use std::cmp::Ordering::{self, Equal, Less};
@@ -23,6 +24,16 @@ struct Edge {
     ring: u32,
     index: u32,
     bbox: [f64; 4],
+    /// The settled hub ([`super::hubs`]) at `a` and at `b`, or [`NO_HUB`].
+    hubs: [u32; 2],
+}
+
+/// Whether two edges both end at one settled hub, where [`super::hubs`] has judged
+/// their rings already.
+fn share_a_hub(s: &Edge, t: &Edge) -> bool {
+    s.hubs
+        .iter()
+        .any(|&h| h != NO_HUB && (h == t.hubs[0] || h == t.hubs[1]))
 }
 
 /// How two edges meet.
@@ -133,6 +144,9 @@ struct Finder<'a> {
     nodes: HashSet<(u32, u32, [u64; 2])>,
     touches: Vec<Touch>,
     tainted: HashSet<usize>,
+    /// Pairs of edges examined (a structural count for the tests).
+    #[cfg(test)]
+    examined: usize,
 }
 
 /// What the sweep leaves for the topology checks.
@@ -141,6 +155,9 @@ pub(crate) struct Found {
     pub touches: Vec<Touch>,
     /// Polygons with a ring that crosses, overlaps or touches where it may not.
     pub tainted: HashSet<usize>,
+    /// Pairs of edges the sweep examined.
+    #[cfg(test)]
+    pub examined: usize,
 }
 
 fn key(p: P) -> [u64; 2] {
@@ -167,6 +184,10 @@ impl Finder<'_> {
 
     /// The pair `(i, j)` of edges whose boxes meet.
     fn examine(&mut self, i: usize, j: usize) {
+        #[cfg(test)]
+        {
+            self.examined += 1;
+        }
         // Name problems on the first ring in input order, the other as the partner.
         let (i, j) = if (self.edges[i].ring, self.edges[i].index)
             <= (self.edges[j].ring, self.edges[j].index)
@@ -309,7 +330,10 @@ impl Finder<'_> {
 /// The sweep visits edges by their least x and keeps those whose box still reaches the
 /// sweep; a pair is examined when the boxes meet in y too. That is `O(n log n + m)` for
 /// `m` pairs of edges with meeting boxes: consecutive edges, and pairs that come close.
+/// Pairs of edges that both end at a point settled by [`super::hubs`] (many rings meeting
+/// at a vertex, all of whose boxes meet there) are passed over without a test.
 pub(crate) fn find(read: &Read, problems: &mut Vec<Problem>) -> Found {
+    let hubs = hubs::settle(read);
     let mut edges = Vec::new();
     for (tag, ring) in read.rings.iter().enumerate() {
         for i in 0..ring.len() {
@@ -325,6 +349,7 @@ pub(crate) fn find(read: &Read, problems: &mut Vec<Problem>) -> Found {
                     a[0].max(b[0]),
                     a[1].max(b[1]),
                 ],
+                hubs: [hubs.at(a), hubs.at(b)],
             });
         }
     }
@@ -335,8 +360,10 @@ pub(crate) fn find(read: &Read, problems: &mut Vec<Problem>) -> Found {
         problems,
         self_touches: HashSet::new(),
         nodes: HashSet::new(),
-        touches: Vec::new(),
+        touches: hubs.touches,
         tainted: HashSet::new(),
+        #[cfg(test)]
+        examined: 0,
     };
     let mut active: Vec<usize> = Vec::new();
     for i in 0..finder.edges.len() {
@@ -347,6 +374,7 @@ pub(crate) fn find(read: &Read, problems: &mut Vec<Problem>) -> Found {
             .iter()
             .copied()
             .filter(|&j| edges[j].bbox[1] <= y1 && y0 <= edges[j].bbox[3])
+            .filter(|&j| !share_a_hub(&edges[j], &edges[i]))
             .collect();
         for j in pairs {
             finder.examine(j, i);
@@ -356,5 +384,7 @@ pub(crate) fn find(read: &Read, problems: &mut Vec<Problem>) -> Found {
     Found {
         touches: finder.touches,
         tainted: finder.tainted,
+        #[cfg(test)]
+        examined: finder.examined,
     }
 }

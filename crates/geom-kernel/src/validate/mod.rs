@@ -14,12 +14,14 @@
 //! 3. [`topology`]: for rings that do not cross, one vertex each locates them: every
 //!    hole inside its shell, no hole inside another, no shell inside another polygon
 //!    (outside that polygon's holes); and the rings linked by their touch points must
-//!    form no cycle (a cycle cuts the interior in two).
+//!    form no cycle (a cycle cuts the interior in two). Points where many rings meet
+//!    at a vertex are judged at once by the order of their edges around it ([`hubs`]).
 //!
 //! Every problem is reported, in polygon and ring order; [`validate_with`] can stop at a
 //! number of problems and says how many more there were.
 
 pub(crate) mod exact;
+mod hubs;
 mod meetings;
 mod rings;
 #[cfg(test)]
