@@ -21,7 +21,8 @@ documentation recommends for the task:
   (``geom.union_all(geometries)``, as ``geom.union_all(frame.geometry)`` is called);
   ``geom.dissolve(frame, by="zone")``; ``geom.overlay(parcels, districts)`` on
   GeoDataFrames, and the array path a script without frames takes (geom's packed
-  R-tree for the pairs whose boxes meet, ``geom.boolean_each`` on them);
+  R-tree for the pairs whose boxes meet, one ragged kernel call on them:
+  ``geom.core.boolean_ragged``, what ``geom.overlay`` runs, without the frames);
 - shapely (GEOS): ``shapely.union_all`` and ``shapely.coverage_union_all`` (the layers
   are coverages, so its answer is valid here); geopandas' ``dissolve`` (unary union, and
   ``method="coverage"``); the vectorized overlay, ``STRtree.query(parcels,
@@ -158,13 +159,6 @@ def _part_index(geometries: Any) -> Any:
 
 def _geom_output(shape: Any) -> Output:
     return Output(shape.coords, shape.ring_offsets, shape.polygon_offsets)
-
-
-def _geom_feature(layer: Layer, k: int) -> Any:
-    import geom
-
-    f = layer.feature(k)
-    return geom.Shape(f.coords, f.ring_offsets, f.polygon_offsets)
 
 
 def _sections(layer: Layer, frame: Any) -> list[Any]:
@@ -382,38 +376,51 @@ def _geom_overlay() -> LayerEngine:
 
 
 def _geom_overlay_arrays() -> LayerEngine:
-    import geom
-    from geom.index import BoxIndex
+    from geom import core
+    from geom.index import meeting_pairs
 
     def convert(case: LayerCase) -> Any:
-        sides = []
-        for layer in (case.parcels, case.districts):
-            shapes = [_geom_feature(layer, k) for k in range(layer.features)]
-            sides.append((shapes, _boxes(layer)))
-        return sides
+        return [
+            (
+                core.Column(
+                    layer.coords, layer.ring_offsets, layer.polygon_offsets, layer.part_offsets
+                ),
+                _boxes(layer),
+            )
+            for layer in (case.parcels, case.districts)
+        ]
 
     def operate(native: Any) -> Any:
         (a, a_boxes), (b, b_boxes) = native
-        left, right = BoxIndex(b_boxes).query_pairs(a_boxes)
-        pieces = geom.boolean_each(
-            "intersection", [a[i] for i in left.tolist()], [b[j] for j in right.tolist()]
+        left, right = meeting_pairs(a_boxes, b_boxes)
+        one = np.arange(len(left) + 1, dtype=np.int64)
+        found = core.boolean_ragged(
+            "intersection", a, b, left, one, right, one, None, core.thread_count()
         )
-        return left, right, pieces
+        return left, right, found
 
     def output(result: Any, native: Any) -> list[Piece]:
-        left, right, pieces = result
-        return [
-            Piece((i, j), _geom_output(s))
-            for i, j, s in zip(left.tolist(), right.tolist(), pieces, strict=True)
-            if not s.is_empty
-        ]
+        left, right, found = result
+        pairs, polygons = found.pair_offsets, found.polygon_offsets
+        out = []
+        for k in np.flatnonzero(np.diff(pairs) > 0).tolist():
+            r0, r1 = int(polygons[pairs[k]]), int(polygons[pairs[k + 1]])
+            rings = found.ring_offsets[r0 : r1 + 1]
+            c0 = int(rings[0])
+            output = Output(
+                found.coords[c0 : int(rings[-1])],
+                rings - c0,
+                polygons[pairs[k] : pairs[k + 1] + 1] - r0,
+            )
+            out.append(Piece((int(left[k]), int(right[k])), output))
+        return out
 
     return LayerEngine(
         "geom arrays",
         "overlay",
         "geom",
-        "Shape per feature; geom.index.BoxIndex.query_pairs for the pairs whose boxes meet; "
-        'geom.boolean_each("intersection", ...) on them',
+        "the layers' flat arrays as geom.core.Column; geom.index.meeting_pairs for the pairs "
+        'whose boxes meet; one geom.core.boolean_ragged("intersection", ...) call on them',
         convert,
         operate,
         output,

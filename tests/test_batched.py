@@ -249,7 +249,9 @@ def test_query_pairs_are_the_single_queries(capacity: int, dimension: int) -> No
     assert [a.tolist() for a in empty] == [[], []]
 
 
-@pytest.mark.parametrize(("many", "few"), [(600, 40), (40, 600), (50, 50)])
+@pytest.mark.parametrize(
+    ("many", "few"), [(600, 40), (40, 600), (50, 50), (3000, 200), (200, 3000)]
+)
 def test_meeting_pairs_index_the_larger_side(many: int, few: int) -> None:
     rng = np.random.default_rng(many + few)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from geom.index import BoxIndex
+from geom.index import BoxIndex, meeting_pairs
 
 
 def scan(boxes: np.ndarray, query: np.ndarray) -> list[int]:
@@ -44,3 +44,21 @@ def test_bad_arguments() -> None:
         BoxIndex([(0, 0, 1, 1)], node_capacity=1)
     with pytest.raises(ValueError, match="4 numbers"):
         BoxIndex([(0, 0, 1, 1)]).query((0, 0, 1))
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_meeting_pairs_of_few_boxes_are_every_meeting_combination(dimension: int) -> None:
+    # few enough combinations to be tested all at once (no index): the same pairs, in
+    # the same order, as an index over either side gives
+    rng = np.random.default_rng(dimension)
+    low = rng.integers(0, 20, (300, dimension)).astype(float)
+    boxes = np.hstack([low, low + rng.integers(0, 4, (300, dimension))])  # touching ones too
+    boxes[7] = np.nan
+    a, b = boxes[:200], boxes[200:]
+    i, j = meeting_pairs(a, b)
+    expected = [(q, k) for q in range(len(a)) for k in scan(b, a[q]) if not np.isnan(a[q]).any()]
+    assert list(zip(i.tolist(), j.tolist(), strict=True)) == expected
+    assert len(expected) > 100
+    assert i.dtype == j.dtype == np.int64
+    none = meeting_pairs(np.empty((0, 2 * dimension)), b)
+    assert none[0].tolist() == none[1].tolist() == []

@@ -215,7 +215,7 @@ pub(crate) fn assemble(arr: &Arrangement, edges: Vec<Edge>, vertices: u32) -> Re
 
 /// Removes vertices where the ring goes straight on. Rings from assembly are simple, so
 /// a collinear vertex is never a turn back.
-fn drop_collinear(mut ring: Vec<Point>) -> Vec<Point> {
+pub(crate) fn drop_collinear(mut ring: Vec<Point>) -> Vec<Point> {
     let n = ring.len();
     if n < 3 {
         return ring;

@@ -7,9 +7,11 @@
 //! operation. Whatever is computed once per pair of operands (split, overlap,
 //! classification) is shared by every operation asked for.
 
+use super::contained::{settled, Settled};
 use super::entangled::normalize_entangled_polygons;
 use super::normalize::normalize_rings;
 use super::operand::GridOperand;
+use super::simple_ring::simple_normal;
 use crate::assemble::{assemble, Edge, GridPolygons};
 use crate::classify::{classify, EdgeClass};
 use crate::error::{GeomError, Result};
@@ -69,6 +71,9 @@ pub(crate) fn overlay_grid_many(
     wanted: &[BoolOp],
     mut ops: [GridOperand; 2],
 ) -> Result<Vec<GridPolygons>> {
+    if let Some(answers) = settled(wanted, &ops) {
+        return settled_answers(&answers, ops);
+    }
     for o in ops.iter_mut().filter(|o| needs_tracking(o)) {
         normalize_entangled_polygons(o)?;
     }
@@ -108,6 +113,27 @@ pub(crate) fn overlay_grid_many(
             assemble(arr, edges, sweep.vertices)
         })
         .collect()
+}
+
+/// The answers [`settled`] found without noding: nothing, or an operand's normal form
+/// (its overlay alone), each operand's computed at most once.
+fn settled_answers(answers: &[Settled], ops: [GridOperand; 2]) -> Result<Vec<GridPolygons>> {
+    let mut normal: [Option<GridPolygons>; 2] = [None, None];
+    for (k, op) in ops.into_iter().enumerate() {
+        if answers.contains(&Settled::Operand(k)) {
+            normal[k] = match simple_normal(&op) {
+                Some(ring) => Some(ring),
+                None => Some(overlay_grid(BoolOp::Union, [op, GridOperand::default()])?),
+            };
+        }
+    }
+    Ok(answers
+        .iter()
+        .map(|answer| match answer {
+            Settled::Empty => GridPolygons::default(),
+            Settled::Operand(k) => normal[*k].clone().unwrap_or_default(),
+        })
+        .collect())
 }
 
 /// Step 5a, selection: whether the result lies on the left (`Some(true)`) or the right
