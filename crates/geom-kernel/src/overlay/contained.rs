@@ -8,8 +8,8 @@
 //! parcels; this test costs one pass over the district's edges with integer comparisons.
 //!
 //! Why the answer is exact: let `E` be the box of the inner operand `s`, grown by
-//! [`MARGIN`] grid units. When no edge of the outer operand `o` meets `E` (its box apart
-//! from `E`, or `E` wholly on one side of its line), every ring of `o` has one winding
+//! [`MARGIN`] grid units. When no edge of the outer operand `o` meets `E` (an edge's box
+//! apart from `E` is enough, and is what is tested), every ring of `o` has one winding
 //! number over all of `E` (`E` is connected and no ring crosses it), so every point of
 //! `E` is inside `o`, or every one is outside, and `s` lies in `E`. The side is read at
 //! one vertex of `s` with exact orientations (Sunday's winding-number test): under a fill
@@ -133,8 +133,8 @@ fn side_of(inner: &GridOperand, outer: &GridOperand) -> Option<Side> {
 }
 
 /// The winding number of the closed ring `pts` around `q` (Sunday's test, exact), or
-/// `None` when an edge meets `apart` (the closed box `[x0, y0, x1, y1]`, which holds
-/// `q`).
+/// `None` when an edge's box meets `apart` (the closed box `[x0, y0, x1, y1]`, which
+/// holds `q`).
 fn winding_apart(pts: &[Point], q: Point, apart: &[i64; 4]) -> Option<i64> {
     let [x0, y0, x1, y1] = *apart;
     let mut w = 0i64;
@@ -143,10 +143,10 @@ fn winding_apart(pts: &[Point], q: Point, apart: &[i64; 4]) -> Option<i64> {
         let b = pts[if i + 1 == n { 0 } else { i + 1 }];
         let (lo_x, hi_x) = if a.x <= b.x { (a.x, b.x) } else { (b.x, a.x) };
         let (lo_y, hi_y) = if a.y <= b.y { (a.y, b.y) } else { (b.y, a.y) };
-        if lo_x <= x1 && hi_x >= x0 && lo_y <= y1 && hi_y >= y0 && !line_misses(a, b, apart) {
+        if lo_x <= x1 && hi_x >= x0 && lo_y <= y1 && hi_y >= y0 {
             return None;
         }
-        // `q` is strictly off every edge (each misses `apart`, which holds q).
+        // `q` is strictly off every edge (its box is apart from `apart`, which holds q).
         if a.y <= q.y {
             if b.y > q.y && orient(a, b, q) == Ordering::Greater {
                 w += 1;
@@ -156,19 +156,6 @@ fn winding_apart(pts: &[Point], q: Point, apart: &[i64; 4]) -> Option<i64> {
         }
     }
     Some(w)
-}
-
-/// Whether the box `[x0, y0, x1, y1]` lies strictly on one side of the line through
-/// `a` and `b` (all four corners on the same side, none on it): then the segment, whose
-/// box meets the box's, still misses it (a diagonal edge passing a corner).
-fn line_misses(a: Point, b: Point, apart: &[i64; 4]) -> bool {
-    let [x0, y0, x1, y1] = *apart;
-    let side = |x: i64, y: i64| orient(a, b, Point { x, y });
-    let first = side(x0, y0);
-    first != Ordering::Equal
-        && side(x1, y0) == first
-        && side(x1, y1) == first
-        && side(x0, y1) == first
 }
 
 #[cfg(test)]
@@ -208,20 +195,6 @@ mod tests {
         assert_eq!(side_of(&near, &big), None);
         let beside = operand(vec![ring(0, 0, &square(103, 10, 5))], None);
         assert_eq!(side_of(&beside, &big), Some(Side::Outside));
-    }
-
-    #[test]
-    fn a_diagonal_edge_passing_the_corner_leaves_the_square_settled() {
-        // a triangle whose long edge runs diagonally past the small square's corner:
-        // the edge's box holds the square, its line misses it
-        let triangle = operand(vec![ring(0, 0, &[(0, 0), (100, 0), (0, 100)])], None);
-        let below = operand(vec![ring(0, 0, &square(10, 10, 5))], None);
-        assert_eq!(side_of(&below, &triangle), Some(Side::Inside));
-        let beyond = operand(vec![ring(0, 0, &square(60, 60, 5))], None);
-        assert_eq!(side_of(&beyond, &triangle), Some(Side::Outside));
-        // within the margin of the diagonal: not shown
-        let touching = operand(vec![ring(0, 0, &square(47, 47, 5))], None);
-        assert_eq!(side_of(&touching, &triangle), None);
     }
 
     #[test]
