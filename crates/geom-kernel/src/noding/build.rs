@@ -1,6 +1,7 @@
 //! Monotone chains: every ring cut into maximal runs of edges that go one way in sweep
 //! order and one way in y, stored in order of their first x for the sweeps.
 
+use super::self_contact::{Owner, TrackedRings};
 use super::shared::SharedEdges;
 use super::RingInput;
 use crate::bucket::{biased, sort_spread};
@@ -72,16 +73,18 @@ struct Run {
 /// rings, and their points copied once they are sorted.
 ///
 /// With `shared`, the copies of merged identical edges are left out of their rings'
-/// runs (a run ends before a copy) and each merged edge is a segment of its own, with
-/// its copies' windings and a tag no ring has ([`super::shared`]); the chains of a
-/// ring with copies are [`DERIVED`], since its runs no longer meet end to end.
+/// runs (a run is cut before and after a copy) and each merged edge is a segment of its
+/// own, with its copies' windings and a tag no ring has ([`super::shared`]); the chains
+/// of a ring with copies are [`DERIVED`], since its runs no longer meet end to end. The
+/// chains of a ring with tracked copies, and the merged segments, get their owners
+/// ([`super::self_contact`]): returned, by chain.
 #[inline(never)]
 pub(super) fn build_chains(
     rings: &[RingInput<'_>],
     shared: Option<&SharedEdges>,
     pts: &mut Vec<Point>,
     chains: &mut Vec<Chain>,
-) {
+) -> TrackedRings {
     // Room for two chains a ring (a square's count, and the most common one among many
     // small rings) and a few more for long rings.
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
@@ -90,9 +93,23 @@ pub(super) fn build_chains(
     let mut runs: Vec<Run> = Vec::with_capacity(room);
     let mut found: Vec<Chain> = Vec::with_capacity(room);
     chains.reserve(room);
+    let tracking = shared.filter(|s| s.tracks_copies());
+    let mut tracked = TrackedRings::default();
+    // With tracked copies: per found chain its owner (if any), per ring where its
+    // unmerged chains' ends start and how many, per copy (by edge) its unmerged chain.
+    let mut owner_of: Vec<Option<Owner>> = Vec::new();
+    let mut ring_chains: Vec<(u32, u32)> = Vec::new();
+    let mut copy_pos: Vec<u32> = Vec::new();
+    if tracking.is_some() {
+        ring_chains = vec![(0, 0); rings.len()];
+        copy_pos = vec![u32::MAX; total];
+    }
+    let mut edge_base = 0usize;
     for (r, ring) in rings.iter().enumerate() {
         let p = ring.pts;
         let n = p.len();
+        let base = edge_base;
+        edge_base += n;
         if n < 2 {
             continue;
         }
@@ -108,22 +125,20 @@ pub(super) fn build_chains(
         };
         let first_chain = found.len();
         let is_copy = |i: usize| shared.is_some_and(|s| s.is_copy(r, i));
+        let tracks = tracking.is_some_and(|s| s.is_tracked(r));
+        let ends_from = tracked.ends.len() as u32;
         let mut has_copies = false;
         let mut i = first;
         let mut done = 0;
+        // The unmerged chain being cut at copies, by its number in the ring.
+        let mut unmerged = 0u32;
         while done < n {
-            if is_copy(i) {
-                has_copies = true;
-                (i, done) = (succ(i), done + 1);
-                continue;
-            }
             let dir = forward(i);
             let mut k = i;
-            let mut edges = 0;
             // Monotone in y too (horizontal edges go with either way), so the box of any
             // run of a chain's edges is the box of the run's two ends.
             let mut rising = 0i64;
-            while done < n && forward(k) == dir && !is_copy(k) {
+            while done < n && forward(k) == dir {
                 let next = succ(k);
                 debug_assert!(p[next] != p[k], "rings come without repeated points");
                 let dy = (p[next].y - p[k].y).signum();
@@ -134,29 +149,65 @@ pub(super) fn build_chains(
                 }
                 k = next;
                 done += 1;
-                edges += 1;
             }
-            let (lo, hi) = if dir { (p[i], p[k]) } else { (p[k], p[i]) };
-            let mut wind = [0; 2];
-            wind[ring.operand] = if dir { 1 } else { -1 };
-            runs.push(Run {
-                ring: r as u32,
-                start: i as u32,
-                points: edges as u32 + 1,
-                forward: dir,
-            });
-            found.push(Chain {
-                start: 0,
-                end: 0,
-                wind,
-                tag: ring.tag,
-                watch: ring.watch && !shared.is_some_and(|s| s.is_simple(r)),
-                pos: (found.len() - first_chain) as u32,
-                count: 0,
-                dirty: true,
-                bbox: bbox_of(&[lo, hi]),
-            });
+            if tracks {
+                tracked.ends.push([p[i], p[k]]);
+            }
+            // The unmerged chain `i..k` as runs between its copies.
+            let mut a = i;
+            while a != k {
+                if is_copy(a) {
+                    has_copies = true;
+                    if tracks {
+                        copy_pos[base + a] = unmerged;
+                    }
+                    a = succ(a);
+                    continue;
+                }
+                let mut b = a;
+                let mut edges = 0;
+                while b != k && !is_copy(b) {
+                    b = succ(b);
+                    edges += 1;
+                }
+                let (lo, hi) = if dir { (p[a], p[b]) } else { (p[b], p[a]) };
+                let mut wind = [0; 2];
+                wind[ring.operand] = if dir { 1 } else { -1 };
+                runs.push(Run {
+                    ring: r as u32,
+                    start: a as u32,
+                    points: edges as u32 + 1,
+                    forward: dir,
+                });
+                found.push(Chain {
+                    start: 0,
+                    end: 0,
+                    wind,
+                    tag: ring.tag,
+                    watch: ring.watch && !shared.is_some_and(|s| s.is_simple(r)),
+                    pos: (found.len() - first_chain) as u32,
+                    count: 0,
+                    dirty: true,
+                    bbox: bbox_of(&[lo, hi]),
+                });
+                if tracking.is_some() {
+                    owner_of.push(tracks.then_some(Owner {
+                        tag: ring.tag,
+                        first: ends_from,
+                        count: 0,
+                        pos: unmerged,
+                    }));
+                }
+                a = b;
+            }
+            unmerged += 1;
             i = k;
+        }
+        if tracks {
+            ring_chains[r] = (ends_from, unmerged);
+            for o in owner_of[first_chain..].iter_mut().flatten() {
+                o.count = unmerged;
+            }
         }
         let count = (found.len() - first_chain) as u32;
         for c in &mut found[first_chain..] {
@@ -185,7 +236,7 @@ pub(super) fn build_chains(
                 end: 0,
                 wind: m.wind,
                 tag: fresh.saturating_add(k as u32),
-                watch: false,
+                watch: !shared.tracked_copies(k).is_empty(),
                 pos: DERIVED,
                 count: 0,
                 dirty: true,
@@ -193,9 +244,32 @@ pub(super) fn build_chains(
             });
         }
     }
+    if tracking.is_some() {
+        tracked.owner_from.reserve(found.len() + 1);
+        tracked.owner_from.push(0);
+    }
     for at in x0_order(&found) {
         let run = runs[at as usize];
         let mut ch = found[at as usize];
+        if let Some(shared) = tracking {
+            if run.ring == MERGED {
+                let from = tracked.owners.len();
+                let copies = shared.tracked_copies(run.start as usize);
+                tracked.owners.extend(copies.iter().map(|c| {
+                    let (first, count) = ring_chains[c.ring as usize];
+                    Owner {
+                        tag: rings[c.ring as usize].tag,
+                        first,
+                        count,
+                        pos: copy_pos[shared.edge_index(c.ring as usize, c.edge as usize)],
+                    }
+                }));
+                tracked.owners[from..].sort_unstable_by_key(|o| o.tag);
+            } else {
+                tracked.owners.extend(owner_of[at as usize]);
+            }
+            tracked.owner_from.push(tracked.owners.len() as u32);
+        }
         if run.ring == MERGED {
             let m = shared.map(|s| s.merged[run.start as usize]);
             let begin = pts.len();
@@ -220,6 +294,7 @@ pub(super) fn build_chains(
         (ch.start, ch.end) = (begin as u32, pts.len() as u32);
         chains.push(ch);
     }
+    tracked
 }
 
 /// The order of the chains by `x0` (ties in their order): small keys sorted, not the

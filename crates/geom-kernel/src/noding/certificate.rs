@@ -323,7 +323,7 @@ pub(super) fn agrees_with_full_pass(
         pts,
         chains,
         all: false,
-        track: false,
+        track: None,
         stop_before: 0,
         hubs: &hubs,
         spikes: &Spikes::default(),

@@ -7,6 +7,7 @@ use super::hot_pixels::vertex_snaps;
 use super::hubs::Hubs;
 use super::near::{far_beside, many_cuts, NearPairs};
 use super::pairs::{boxes_meet, chain_pairs, edge_pairs, EdgePair, EdgeRef};
+use super::self_contact::{TrackedRings, NO_TRACKED_RINGS};
 use super::spikes::Spikes;
 use crate::arrangement::Segment;
 use crate::bits::Bits;
@@ -64,8 +65,9 @@ pub(super) struct Pass<'a> {
     pub chains: &'a [Chain],
     /// Every pair whose boxes meet (the first pass), else only pairs with a dirty chain.
     pub all: bool,
-    /// Watching rings for self-contact.
-    pub track: bool,
+    /// Watching rings for self-contact, with the watched rings the merged segments run
+    /// along ([`super::self_contact`]).
+    pub track: Option<&'a TrackedRings>,
     /// Stop once the cuts found while the sweep is at a chain before this one are many
     /// ([`many_cuts`]); `0` never stops.
     pub stop_before: usize,
@@ -159,6 +161,8 @@ pub(super) fn compare<R: NearRecord>(
     } = *pass;
     let Marks { nodes, nonsimple } = marks;
     let margin = near.margin();
+    let tracked = track.unwrap_or(&NO_TRACKED_RINGS);
+    let (track, copies) = (track.is_some(), !tracked.is_empty());
     // The pairs settled in the sweep in one list, the others in another: one closure
     // borrows each.
     let (mut settled, mut close) = (Vec::new(), Vec::new());
@@ -168,6 +172,10 @@ pub(super) fn compare<R: NearRecord>(
         let p = &pts[cc.start as usize..cc.end as usize];
         let q = &pts[dc.start as usize..dc.end as usize];
         let (pc, qc) = (cc.start as usize, dc.start as usize);
+        // Whose self-contact a contact of the two is: one watched ring's (`same`), or,
+        // for chains of different tags, that of the tracked rings both run along.
+        let same = track && cc.watch && cc.tag == dc.tag;
+        let along = copies && (cc.watch || dc.watch) && cc.tag != dc.tag;
         // The edges `p[i]..p[i + 1] = sa..sb` and `q[j]..q[j + 1] = ta..tb`, whose boxes
         // meet (the caller has their points at hand).
         let mut edge = |i: usize, j: usize, (sa, sb): (Point, Point), (ta, tb): (Point, Point)| {
@@ -199,8 +207,12 @@ pub(super) fn compare<R: NearRecord>(
             if let Some(cuts) = snapped {
                 push_cuts(found, (c, i), (d, j), cuts);
                 // A ring cut at its own vertex now visits it twice.
-                if track && cc.watch && cc.tag == dc.tag {
+                if same {
                     nonsimple.push(cc.tag);
+                } else if along && ![ta, tb].contains(&sa) && ![ta, tb].contains(&sb) {
+                    // Of the copy, off its common ends with the other edge (at a common
+                    // end, edges of one ring do not snap).
+                    tracked.report(c, d, None, nonsimple);
                 }
             }
             if one_side {
@@ -208,15 +220,20 @@ pub(super) fn compare<R: NearRecord>(
             }
             for (k, v) in [(i, sa), (i + 1, sb)] {
                 let at = if v == ta { j } else { j + 1 };
-                if (v == ta || v == tb) && !is_junction(cc, dc, v, pts) {
+                if v != ta && v != tb {
+                    continue;
+                }
+                if !is_junction(cc, dc, v, pts) {
                     // Marks on chain ends are harmless: the pieces read interior ones.
                     nodes.set(pc + k);
                     nodes.set(qc + at);
-                    // Two chains of one ring meeting at a vertex other than where the ring
-                    // turns: the ring visits that vertex twice.
-                    if track && cc.watch && cc.tag == dc.tag {
-                        nonsimple.push(cc.tag);
-                    }
+                }
+                // Two chains of one ring meeting at a vertex other than where the ring
+                // turns: the ring visits that vertex twice.
+                if same && !tracked.junction((c, cc), (d, dc), v, pts) {
+                    nonsimple.push(cc.tag);
+                } else if along {
+                    tracked.report(c, d, Some(v), nonsimple);
                 }
             }
             if snapped.is_some() {
@@ -250,8 +267,10 @@ pub(super) fn compare<R: NearRecord>(
                 }
             }
             push_cuts(found, (c, i), (d, j), (cs, ct));
-            if track && cc.watch && cc.tag == dc.tag {
+            if same {
                 nonsimple.push(cc.tag);
+            } else if along {
+                tracked.report(c, d, None, nonsimple);
             }
         };
         // Short chains (most of a rough input's: squares are two chains of two edges)
@@ -281,7 +300,7 @@ pub(super) fn compare<R: NearRecord>(
         pts,
         chains,
         all,
-        track,
+        track.then_some(tracked),
         hubs,
         R::ON.then_some(&mut settled),
         per_pair,

@@ -13,7 +13,8 @@
 //! pair of each ring that ends two chains at the hub other than where it turns is kept
 //! too: the ring visits the hub twice, which a comparison of that pair reports.
 
-use super::build::{bbox_of, is_junction, Bounds, Chain};
+use super::build::{bbox_of, Bounds, Chain};
+use super::self_contact::TrackedRings;
 use crate::grid::{gap_above, Point};
 use crate::predicates::{angle_cmp, cross};
 use std::cmp::Ordering;
@@ -110,13 +111,14 @@ impl Hubs {
         self.edge_of.get(c).copied().unwrap_or(HubEdge::NONE)
     }
 
-    /// The hubs of `chains` (sorted by `x0`, over `pts`), and with `track` the pairs
-    /// that report a watched ring visiting a hub twice.
+    /// The hubs of `chains` (sorted by `x0`, over `pts`), and tracking (`track` given,
+    /// saying which watched rings the merged segments run along) the pairs that report a
+    /// watched ring visiting a hub twice.
     ///
     /// Chain ends are counted in a table of small saturating counters first: only the
     /// ends in slots reaching [`HUB_MIN`] are sorted, so an input without hubs pays one
     /// hash per chain end.
-    pub(super) fn find(pts: &[Point], chains: &[Chain], track: bool) -> Hubs {
+    pub(super) fn find(pts: &[Point], chains: &[Chain], track: Option<&TrackedRings>) -> Hubs {
         if chains.len() < HUB_MIN {
             return Hubs::default();
         }
@@ -193,8 +195,8 @@ impl Hubs {
                 continue;
             }
             hubs.same_direction_pairs(&mut spokes);
-            if track {
-                hubs.revisit_pairs(pts, chains, at, &mut spokes.clone());
+            if let Some(tracked) = track {
+                hubs.revisit_pairs(pts, chains, tracked, at, &spokes);
             }
             let bbox = spokes.iter().fold(spokes[0].bbox, |b, s| Bounds {
                 x0: b.x0.min(s.bbox.x0),
@@ -296,23 +298,36 @@ impl Hubs {
     }
 
     /// For each watched ring with two chains ending at the hub `at` that are not the
-    /// two sides of one turn of the ring ([`is_junction`]), one such pair: comparing it
-    /// reports the ring as meeting itself, as comparing any of them would. A chain is a
+    /// two sides of one turn of the ring ([`TrackedRings::revisit`]), one such pair:
+    /// comparing it reports the ring as meeting itself, as comparing any of them would.
+    /// A merged segment ends here for every tracked ring it runs along. A chain is a
     /// junction with at most two others, so the search ends within a few pairs.
-    fn revisit_pairs(&mut self, pts: &[Point], chains: &[Chain], at: Point, spokes: &mut [Spoke]) {
-        let tag = |s: &Spoke| chains[s.chain as usize].tag;
-        spokes.sort_unstable_by_key(|s| (tag(s), s.chain));
-        for ring in spokes.chunk_by(|s, t| tag(s) == tag(t)) {
-            if !chains[ring[0].chain as usize].watch {
-                continue;
+    fn revisit_pairs(
+        &mut self,
+        pts: &[Point],
+        chains: &[Chain],
+        tracked: &TrackedRings,
+        at: Point,
+        spokes: &[Spoke],
+    ) {
+        // Each spoke under each watched ring it runs along: (tag, chain).
+        let mut visits: Vec<(u32, u32)> = Vec::with_capacity(spokes.len());
+        for s in spokes {
+            let ch = &chains[s.chain as usize];
+            match tracked.owners(s.chain as usize) {
+                [] if ch.watch => visits.push((ch.tag, s.chain)),
+                owners => visits.extend(owners.iter().map(|o| (o.tag, s.chain))),
             }
-            'ring: for (k, s) in ring.iter().enumerate() {
-                for t in &ring[k + 1..] {
-                    let (c, d) = (&chains[s.chain as usize], &chains[t.chain as usize]);
-                    if !is_junction(c, d, at, pts) {
+        }
+        visits.sort_unstable();
+        for ring in visits.chunk_by(|s, t| s.0 == t.0) {
+            'ring: for (k, &(_, s)) in ring.iter().enumerate() {
+                for &(_, t) in &ring[k + 1..] {
+                    let (c, d) = (s as usize, t as usize);
+                    if tracked.revisit((c, &chains[c]), (d, &chains[d]), at, pts) {
                         self.pairs.push(HubPair {
-                            later: s.chain.max(t.chain),
-                            earlier: s.chain.min(t.chain),
+                            later: s.max(t),
+                            earlier: s.min(t),
                         });
                         break 'ring;
                     }

@@ -36,6 +36,7 @@ mod hot_pixels;
 mod hubs;
 mod near;
 mod pairs;
+mod self_contact;
 mod settled;
 mod shared;
 mod snap;
@@ -96,11 +97,12 @@ pub(super) fn node_rings_merging(
     let mut pts: Vec<Point> = Vec::with_capacity(total + total / 4 + 16);
     let mut chains: Vec<Chain> = Vec::new();
     let shared = if merge {
-        SharedEdges::find(rings)
+        SharedEdges::find(rings, track)
     } else {
         None
     };
-    build_chains(rings, shared.as_ref(), &mut pts, &mut chains);
+    // The watched rings the first pass's merged segments run along.
+    let tracked = build_chains(rings, shared.as_ref(), &mut pts, &mut chains);
     drop(shared);
     let spikes = Spikes::find(rings);
     let mut marks = Marks::default();
@@ -119,7 +121,8 @@ pub(super) fn node_rings_merging(
         // full.
         // The pairs the sweep skips at hubs are not recorded as near pairs: with hubs the
         // first pass does not record, and a full second pass follows its cuts.
-        let hubs = Hubs::find(&pts, &chains, track && pass == 0);
+        let tracking = (track && pass == 0).then_some(&tracked);
+        let hubs = Hubs::find(&pts, &chains, tracking);
         let stop_before = if pass == 0 && hubs.is_empty() {
             (chains.len() / 8).max(chains.len().min(64))
         } else {
@@ -129,7 +132,7 @@ pub(super) fn node_rings_merging(
             pts: &pts,
             chains: &chains,
             all: pass == 0,
-            track: track && pass == 0,
+            track: tracking,
             stop_before,
             hubs: &hubs,
             spikes: &spikes,

@@ -1,8 +1,9 @@
 //! Candidate pairs: chains whose boxes meet, from a banded sweep over x, and inside a
 //! pair of chains the edges whose boxes meet, from recursive bisection.
 
-use super::build::{bbox_of, is_junction, Bounds, Chain};
+use super::build::{bbox_of, Bounds, Chain};
 use super::hubs::{HubEdge, HubPair, Hubs, NO_HUB};
+use super::self_contact::{TrackedRings, NO_TRACKED_RINGS};
 use super::settled::{column_may_snap, shared_end_snaps};
 use crate::grid::{gap_above, Point};
 use crate::pair_predicates::meet_only_at_a_shared_end;
@@ -199,6 +200,7 @@ struct Sweep<'a, 's, F> {
     pts: &'a [Point],
     chains: &'a [Chain],
     track: bool,
+    tracked: &'a TrackedRings,
     /// Per chain, the last chain it was reported with (pairs of chains in several bands).
     seen: Vec<u32>,
     settled: Option<&'s mut Vec<EdgePair>>,
@@ -206,15 +208,26 @@ struct Sweep<'a, 's, F> {
 }
 
 impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
-    /// Whether a watched ring's pair of chains must be compared though the sweep could
-    /// settle it: two chains of one ring, under tracking, but for consecutive chains at
-    /// the vertex where the ring turns.
+    /// Whether a watched ring's pair of chains (`c` and `d`) must be compared though
+    /// the sweep could settle it: two chains of one ring, under tracking, but for
+    /// consecutive chains at the vertex where the ring turns; or two chains running
+    /// along one tracked ring (a merged segment and a chain of one of its copies' rings,
+    /// or two merged segments).
     #[inline]
-    fn watched(&self, ch: &Chain, dc: &Chain, at: Option<Point>) -> bool {
-        self.track
-            && ch.watch
-            && dc.tag == ch.tag
-            && at.is_none_or(|p| !is_junction(ch, dc, p, self.pts))
+    fn watched(
+        &self,
+        (c, ch): (usize, &Chain),
+        (d, dc): (usize, &Chain),
+        at: Option<Point>,
+    ) -> bool {
+        if !(self.track && (ch.watch || dc.watch)) {
+            return false;
+        }
+        if dc.tag == ch.tag {
+            ch.watch && at.is_none_or(|p| !self.tracked.junction((c, ch), (d, dc), p, self.pts))
+        } else {
+            self.tracked.share_a_ring(c, d)
+        }
     }
 
     /// For two chains one after the other in sweep order (the last point of one at or
@@ -277,7 +290,7 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
                 let c_first = e.last <= d0;
                 let at = if c_first { e.last } else { e.first };
                 if (c_first || d1 <= e.first)
-                    && !self.watched(ch, dc, Some(at))
+                    && !self.watched((c, ch), (d, dc), Some(at))
                     && !self.column_snaps(c, d, c_first)
                 {
                     if self.settled.is_none() {
@@ -292,7 +305,7 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
             }
             if let (Some(s), true) = (e.ends, entry.segment) {
                 let t = (self.pts[dc.start as usize], self.pts[dc.start as usize + 1]);
-                if !self.watched(ch, dc, None)
+                if !self.watched((c, ch), (d, dc), None)
                     && meet_only_at_a_shared_end(s, t)
                     && (dc.tag == ch.tag || !shared_end_snaps(s, t))
                 {
@@ -349,13 +362,15 @@ impl<F: FnMut(usize, usize) -> bool> Sweep<'_, '_, F> {
 /// sweep enters the rest of the chain (if any), and the pairs with a spoke come from the
 /// hubs' angular order instead ([`hub_pairs`]), with those of [`Hubs::pairs`], after the
 /// later chain's scans. `hubs` must be empty when `settled` is given: the pairs of
-/// spokes sharing their hub are not recorded.
+/// spokes sharing their hub are not recorded. Tracking (`track` given) watches rings
+/// for self-contact, `track` saying which watched rings the merged segments run along
+/// ([`super::self_contact`]).
 #[inline(never)]
 pub(super) fn chain_pairs(
     pts: &[Point],
     chains: &[Chain],
     all: bool,
-    track: bool,
+    track: Option<&TrackedRings>,
     hubs: &Hubs,
     settled: Option<&mut Vec<EdgePair>>,
     f: impl FnMut(usize, usize) -> bool,
@@ -376,7 +391,8 @@ pub(super) fn chain_pairs(
     let mut sweep = Sweep {
         pts,
         chains,
-        track,
+        track: track.is_some(),
+        tracked: track.unwrap_or(&NO_TRACKED_RINGS),
         seen: vec![u32::MAX; chains.len()],
         settled,
         f,

@@ -16,9 +16,11 @@
 //!
 //! A ring watched for self-contact (input whose rings are not known to be simple) would
 //! lose the contacts of its other edges with a merged copy, which the sweep reports
-//! under the merged segment's tag. Its copies are merged only when the ring is proven
-//! simple on its own ([`strictly_convex`]: every turn one way and one turn in all, as
-//! the cells of a grid or a mesh are), and it is then no longer watched.
+//! under the merged segment's tag. A watched ring proven simple on its own
+//! ([`strictly_convex`]: every turn one way and one turn in all, as the cells of a grid
+//! or a mesh are) is no longer watched; the others keep their copies' places
+//! ([`SharedEdges::tracked_copies`]), and the sweep reports their contacts with the
+//! merged segments as the ring's own ([`super::self_contact`]).
 //!
 //! Finding them: a count of edges per slot of a small table, by a hash of the edge's
 //! two ends that ignores direction, decides cheaply whether identical edges are common
@@ -61,13 +63,29 @@ pub(super) struct SharedEdges {
     copy: Vec<bool>,
     /// Per ring, whether it was watched and is proven simple (no longer watched).
     simple: Vec<bool>,
+    /// Per ring, whether it is watched, not proven simple, and has copies (tracked).
+    tracked_ring: Vec<bool>,
     pub merged: Vec<MergedEdge>,
+    /// Merged edge `k`'s copies in rings still watched (tracked):
+    /// `tracked[tracked_from[k]..tracked_from[k + 1]]`, by ring. Empty when no merged
+    /// edge has a copy in a tracked ring.
+    tracked_from: Vec<u32>,
+    tracked: Vec<TrackedCopy>,
+}
+
+/// A copy of a merged edge in a tracked ring: the ring and the edge's index in it (edge
+/// `i` runs from the ring's point `i` to the next).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct TrackedCopy {
+    pub ring: u32,
+    pub edge: u32,
 }
 
 impl SharedEdges {
     /// The identical edges of `rings` worth merging, or `None` when they are too few to
-    /// search for (module docs).
-    pub(super) fn find(rings: &[RingInput<'_>]) -> Option<SharedEdges> {
+    /// search for (module docs). With `track`, watched rings are watched for
+    /// self-contact: the copies in those not proven simple are kept as tracked copies.
+    pub(super) fn find(rings: &[RingInput<'_>], track: bool) -> Option<SharedEdges> {
         if rings.len() < MIN_RINGS {
             return None;
         }
@@ -109,52 +127,83 @@ impl SharedEdges {
         sort_spread(&mut candidates, |c| u64::from(c.slot));
         let mut copy = vec![false; edges];
         let mut merged = Vec::new();
-        // Per ring: not yet looked at, proven simple, or watched and not proven.
-        let (unknown, proven, refused) = (0u8, 1u8, 2u8);
+        let (mut tracked_from, mut tracked) = (vec![0u32], Vec::new());
+        // Per ring: not yet looked at, not watched or proven simple, or watched and not
+        // proven (tracked).
+        let (unknown, proven, watched) = (0u8, 1u8, 2u8);
         let mut state = vec![unknown; rings.len()];
-        let mut mergeable = |r: usize| {
+        let mut is_tracked = |r: usize| {
             if state[r] == unknown {
                 let ring = &rings[r];
-                state[r] = if !ring.watch || strictly_convex(ring.pts) {
+                state[r] = if !(track && ring.watch) || strictly_convex(ring.pts) {
                     proven
                 } else {
-                    refused
+                    watched
                 };
             }
-            state[r] == proven
+            state[r] == watched
         };
         for group in candidates.chunk_by(|a, b| (a.lo, a.hi) == (b.lo, b.hi)) {
             // Sorted by ring within the group: distinct rings differ from their neighbour.
-            if group.len() < 2
-                || group.windows(2).any(|w| w[0].ring == w[1].ring)
-                || !group.iter().all(|c| mergeable(c.ring as usize))
-            {
+            if group.len() < 2 || group.windows(2).any(|w| w[0].ring == w[1].ring) {
                 continue;
             }
             let mut wind = [0; 2];
             for c in group {
-                let ring = &rings[c.ring as usize];
-                let i = (c.edge - first_edge[c.ring as usize]) as usize;
-                wind[ring.operand] += if ring.pts[i] == c.lo { 1 } else { -1 };
+                let r = c.ring as usize;
+                let ring = &rings[r];
+                let i = c.edge - first_edge[r];
+                wind[ring.operand] += if ring.pts[i as usize] == c.lo { 1 } else { -1 };
                 copy[c.edge as usize] = true;
+                if is_tracked(r) {
+                    tracked.push(TrackedCopy {
+                        ring: c.ring,
+                        edge: i,
+                    });
+                }
             }
+            tracked_from.push(tracked.len() as u32);
             merged.push(MergedEdge {
                 lo: group[0].lo,
                 hi: group[0].hi,
                 wind,
             });
         }
+        if tracked.is_empty() {
+            tracked_from = Vec::new();
+        }
         let simple = rings
             .iter()
             .zip(&state)
-            .map(|(ring, &st)| ring.watch && st == proven)
+            .map(|(ring, &st)| track && ring.watch && st == proven)
             .collect();
+        // A ring is looked at only when one of its edges merges.
+        let tracked_ring = state.iter().map(|&st| st == watched).collect();
         (!merged.is_empty()).then_some(SharedEdges {
             first_edge,
             copy,
             simple,
+            tracked_ring,
             merged,
+            tracked_from,
+            tracked,
         })
+    }
+
+    /// Merged edge `k`'s copies in rings watched for self-contact and not proven simple,
+    /// by ring.
+    #[inline]
+    pub(super) fn tracked_copies(&self, k: usize) -> &[TrackedCopy] {
+        match self.tracked_from.get(k..k + 2) {
+            Some(&[from, to]) => &self.tracked[from as usize..to as usize],
+            _ => &[],
+        }
+    }
+
+    /// Whether some merged edge has a copy in a tracked ring.
+    #[inline]
+    pub(super) fn tracks_copies(&self) -> bool {
+        !self.tracked.is_empty()
     }
 
     /// Whether ring `ring`, watched in the input, is proven simple here (and so need not
@@ -162,6 +211,18 @@ impl SharedEdges {
     #[inline]
     pub(super) fn is_simple(&self, ring: usize) -> bool {
         self.simple[ring]
+    }
+
+    /// Whether ring `ring` is watched, not proven simple, and has copies: tracked.
+    #[inline]
+    pub(super) fn is_tracked(&self, ring: usize) -> bool {
+        self.tracked_ring[ring]
+    }
+
+    /// Edge `i` of ring `ring`'s index among all the rings' edges.
+    #[inline]
+    pub(super) fn edge_index(&self, ring: usize, i: usize) -> usize {
+        self.first_edge[ring] as usize + i
     }
 
     /// Whether edge `i` of ring `ring` is a copy of a merged edge.

@@ -9,6 +9,7 @@ mod shared;
 use super::build::{bbox_of, build_chains, is_junction, Chain, DERIVED};
 use super::hubs::Hubs;
 use super::pairs::chain_pairs;
+use super::self_contact::NO_TRACKED_RINGS;
 use super::{node_rings, NodedPieces, RingInput};
 use crate::arrangement::{Arrangement, Piece, Segment};
 use crate::grid::Point;
@@ -403,10 +404,19 @@ fn chain_pairs_finds_every_meeting_pair_once() {
         let all = case % 2 == 0;
         let track = case % 4 == 0;
         let mut reported = std::collections::HashMap::new();
-        chain_pairs(&pts, &chains, all, track, &Hubs::default(), None, |c, d| {
-            *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
-            true
-        });
+        let track_with = track.then_some(&NO_TRACKED_RINGS);
+        chain_pairs(
+            &pts,
+            &chains,
+            all,
+            track_with,
+            &Hubs::default(),
+            None,
+            |c, d| {
+                *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
+                true
+            },
+        );
         assert!(
             reported.values().all(|&k| k == 1),
             "case {case}: a pair twice"

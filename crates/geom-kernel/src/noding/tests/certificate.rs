@@ -44,7 +44,7 @@ fn certify(rings: &[Vec<Point>]) -> Option<(bool, bool)> {
         pts: &pts,
         chains: &chains,
         all: true,
-        track: false,
+        track: None,
         stop_before: 0,
         hubs: &Hubs::default(),
         spikes: &Spikes::default(),

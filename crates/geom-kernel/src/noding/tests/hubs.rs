@@ -6,6 +6,7 @@ use crate::noding::build::{build_chains, Chain};
 use crate::noding::contacts::{compare, Found, Marks, NoRecord, Pass};
 use crate::noding::hubs::{Hubs, HUB_MIN};
 use crate::noding::pairs::chain_pairs;
+use crate::noding::self_contact::NO_TRACKED_RINGS;
 use crate::noding::spikes::Spikes;
 use crate::noding::tests::{as_a_later_pass, assert_noded, node};
 use std::collections::HashMap;
@@ -97,7 +98,7 @@ fn pass_outcome(pts: &[Point], chains: &[Chain], all: bool, track: bool, hubs: &
         pts,
         chains,
         all,
-        track,
+        track: track.then_some(&NO_TRACKED_RINGS),
         stop_before: 0,
         hubs,
         spikes: &Spikes::default(),
@@ -153,17 +154,25 @@ fn a_pass_with_hubs_finds_what_a_pass_without_finds() {
         let later = case % 2 == 1;
         let (pts, chains) = chains_of(&rings, later, &mut next);
         let track = !later && case % 4 == 0;
-        let hubs = Hubs::find(&pts, &chains, track);
+        let hubs = Hubs::find(&pts, &chains, track.then_some(&NO_TRACKED_RINGS));
         with_hubs += usize::from(!hubs.is_empty());
         with_pairs += usize::from(!hubs.pairs.is_empty());
         let plain = pass_outcome(&pts, &chains, !later, track, &Hubs::default());
         let hubbed = pass_outcome(&pts, &chains, !later, track, &hubs);
         assert_eq!(plain, hubbed, "case {case}");
         let mut reported = HashMap::new();
-        chain_pairs(&pts, &chains, !later, track, &hubs, None, |c, d| {
-            *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
-            true
-        });
+        chain_pairs(
+            &pts,
+            &chains,
+            !later,
+            track.then_some(&NO_TRACKED_RINGS),
+            &hubs,
+            None,
+            |c, d| {
+                *reported.entry((c.min(d), c.max(d))).or_insert(0) += 1;
+                true
+            },
+        );
         assert!(
             reported.values().all(|&k| k == 1),
             "case {case}: a pair twice"

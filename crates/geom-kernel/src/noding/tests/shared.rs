@@ -38,7 +38,7 @@ fn inputs(rings: &[(Vec<Point>, usize, bool)]) -> Vec<RingInput<'_>> {
 
 /// The merged edges of `rings` left of `x = 100` (the padding's are right of it), sorted.
 fn merged(rings: &[(Vec<Point>, usize, bool)]) -> Vec<MergedEdge> {
-    let mut out = SharedEdges::find(&inputs(rings)).map_or(Vec::new(), |s| s.merged);
+    let mut out = SharedEdges::find(&inputs(rings), true).map_or(Vec::new(), |s| s.merged);
     out.retain(|m| m.lo.x < 100);
     out.sort_by_key(|m| (m.lo, m.hi));
     out
@@ -111,17 +111,29 @@ fn edges_of_three_and_four_rings_add_every_copy() {
 }
 
 #[test]
-fn copies_of_one_ring_and_watched_rings_not_proven_simple_stay() {
-    // A ring running one edge twice (there and back: a spike) is not merged, nor is a
-    // watched L-shaped ring, but a watched square is (it is convex).
+fn copies_of_one_ring_stay_and_watched_rings_not_proven_simple_are_tracked() {
+    // A ring running one edge twice (there and back: a spike) is not merged; a watched
+    // L-shaped ring is, and stays watched (tracked), a watched square is no longer
+    // watched (it is convex).
     let mut rings = padding();
     rings.push((vec![p(0, 0), p(4, 0), p(4, 4), p(4, 0), p(4, -4)], 0, false));
     let l_shape = vec![p(4, 0), p(8, 0), p(8, 2), p(6, 2), p(6, 4), p(4, 4)];
     rings.push((l_shape, 1, true));
     rings.push((square(8, 0, 2, false), 0, true));
     rings.push((square(10, 0, 2, false), 1, true));
-    // The L shares x = 4 with the spike ring and x = 8 (y in 0..2) with a square.
-    assert_eq!(merged(&rings), [edge(p(10, 0), p(10, 2), [1, -1])]);
+    // The L shares x = 4 with the spike ring (not merged: the spike runs it twice) and
+    // x = 8 (y in 0..2) with a square: watched and not convex, it merges and is tracked.
+    assert_eq!(
+        merged(&rings),
+        [
+            edge(p(8, 0), p(8, 2), [-1, 1]),
+            edge(p(10, 0), p(10, 2), [1, -1])
+        ]
+    );
+    let inputs = inputs(&rings);
+    let shared = SharedEdges::find(&inputs, true).expect("merges");
+    let tracked: Vec<bool> = (16..20).map(|r| shared.is_tracked(r)).collect();
+    assert_eq!(tracked, [false, true, false, false]);
 }
 
 #[test]
@@ -211,6 +223,147 @@ fn scene(seed: u64) -> Vec<(Vec<Point>, usize, bool)> {
     rings
 }
 
+/// A random layer of parcels on a lattice of `m` x `m` cells of side 8: every border
+/// between two cells is a polyline of up to three random points shared vertex for
+/// vertex by both (run either way), so the parcels are mostly not convex; their points
+/// reach half a cell beyond their borders, so some parcels cross or touch themselves
+/// (watched, as input is) and their neighbours. Parcels of either operand and either
+/// orientation, some cells left empty, some borders straight.
+fn parcel_scene(seed: u64) -> Vec<(Vec<Point>, usize, bool)> {
+    let mut next = crate::test_rng::uniform(seed);
+    let m = 3 + next(4);
+    let side = 8;
+    let reach = 1 + next(side / 2 + 1);
+    // The border from corner `a` to corner `b` (`a` below or left of `b`): its points
+    // between them, spread across the border by up to `reach`.
+    let mut border = |a: Point, b: Point| -> Vec<Point> {
+        let mut pts = vec![a];
+        let along = if a.x == b.x { (0, 1) } else { (1, 0) };
+        for _ in 0..next(4) {
+            let t = 1 + next(side - 1);
+            let off = next(2 * reach + 1) - reach;
+            let q = p(
+                a.x + along.0 * t + along.1 * off,
+                a.y + along.1 * t + along.0 * off,
+            );
+            if !pts.contains(&q) && q != b {
+                pts.push(q);
+            }
+        }
+        pts.push(b);
+        pts
+    };
+    let corner = |i: i64, j: i64| p(i * side, j * side);
+    let horizontal: Vec<Vec<Vec<Point>>> = (0..=m)
+        .map(|j| {
+            (0..m)
+                .map(|i| border(corner(i, j), corner(i + 1, j)))
+                .collect()
+        })
+        .collect();
+    let vertical: Vec<Vec<Vec<Point>>> = (0..=m)
+        .map(|i| {
+            (0..m)
+                .map(|j| border(corner(i, j), corner(i, j + 1)))
+                .collect()
+        })
+        .collect();
+    let mut rings = Vec::new();
+    for j in 0..m as usize {
+        for i in 0..m as usize {
+            let kind = next(10);
+            if kind == 0 {
+                continue;
+            }
+            // Bottom left to right, right side up, top right to left, left side down.
+            let mut ring: Vec<Point> = Vec::new();
+            let mut add = |pts: &[Point], reversed: bool| {
+                let mut run: Vec<Point> = pts.to_vec();
+                if reversed {
+                    run.reverse();
+                }
+                ring.extend_from_slice(&run[..run.len() - 1]);
+            };
+            add(&horizontal[j][i], false);
+            add(&vertical[i + 1][j], false);
+            add(&horizontal[j + 1][i], true);
+            add(&vertical[i][j], true);
+            if kind == 1 {
+                ring.reverse();
+            }
+            // No point twice in a row (a border point may land on a corner's neighbour).
+            ring.dedup();
+            while ring.len() > 1 && ring[0] == ring[ring.len() - 1] {
+                ring.pop();
+            }
+            if ring.len() >= 3 {
+                rings.push((ring, next(2) as usize, next(6) != 0));
+            }
+        }
+    }
+    rings
+}
+
+/// A fan of wedges around a hub (more chain ends there than [`super::super::hubs`]
+/// leaves to the sweep), each spoke shared by two neighbouring wedges, some bent (a
+/// point on the spoke off its line), and rings that visit the hub twice (two wedges as
+/// one ring), watched or not.
+fn fan_scene(seed: u64) -> Vec<(Vec<Point>, usize, bool)> {
+    let mut next = crate::test_rng::uniform(seed);
+    let hub = p(0, 0);
+    let wedges = 20 + next(12) as usize;
+    // Spoke ends on a square of half-side 40 around the hub, counter-clockwise.
+    let rim: Vec<Point> = (0..wedges)
+        .map(|k| {
+            let t = (k as i64 * 320) / wedges as i64;
+            match t / 80 {
+                0 => p(40, -40 + t),
+                1 => p(40 - (t - 80), 40),
+                2 => p(-40, 40 - (t - 160)),
+                _ => p(-40 + (t - 240), -40),
+            }
+        })
+        .collect();
+    let spokes: Vec<Vec<Point>> = rim
+        .iter()
+        .map(|&r| {
+            let mut s = vec![hub];
+            if next(3) == 0 {
+                let (mx, my) = (r.x / 2, r.y / 2);
+                let bend = p(mx + next(5) - 2, my + next(5) - 2);
+                if bend != hub && bend != r {
+                    s.push(bend);
+                }
+            }
+            s.push(r);
+            s
+        })
+        .collect();
+    let mut rings = Vec::new();
+    let mut k = 0;
+    while k < wedges {
+        // Wedge k: out along spoke k, across the rim, back along spoke k + 1.
+        let wedge = |k: usize| -> Vec<Point> {
+            let mut w = spokes[k].clone();
+            let back = &spokes[(k + 1) % wedges];
+            w.extend(back.iter().rev().take(back.len() - 1));
+            w
+        };
+        let mut ring = wedge(k);
+        let mut step = 1;
+        if next(4) == 0 && k + 2 < wedges {
+            // Wedges k and k + 2 as one ring: it visits the hub twice.
+            ring.extend(wedge(k + 2));
+            step = 3;
+        }
+        if next(3) != 0 {
+            rings.push((ring, next(2) as usize, next(5) != 0));
+        }
+        k += step;
+    }
+    rings
+}
+
 /// The pieces as their points and windings, in order.
 fn pieces(arr: &Arrangement) -> Vec<(Vec<Point>, [i32; 2])> {
     arr.pieces
@@ -223,23 +376,26 @@ fn noded(rings: &[RingInput<'_>], track: bool, merge: bool) -> NodedPieces {
     node_rings_merging(rings, track, merge).expect("the scenes node")
 }
 
-/// Merging changes nothing the steps after the noder read: the same pieces in the same
-/// order with the same windings, the same rings found meeting themselves, and the same
-/// classes under every fill rule.
-#[test]
-fn merged_and_unmerged_scenes_node_alike() {
-    let mut scenes_with_merges = 0;
-    for seed in 0..300 {
-        let rings = scene(seed);
+/// Merging changes nothing the steps after the noder read, for the scenes of `make`:
+/// the same pieces in the same order with the same windings, the same rings found
+/// meeting themselves, and the same classes under every fill rule. Returns how many
+/// scenes had tracked copies and how many watched rings were found meeting themselves
+/// in those.
+fn node_alike(make: impl Fn(u64) -> Vec<(Vec<Point>, usize, bool)>, seeds: u64) -> (usize, usize) {
+    let (mut scenes_tracked, mut nonsimple) = (0, 0);
+    for seed in 0..seeds {
+        let rings = make(seed);
         let inputs = inputs(&rings);
-        if SharedEdges::find(&inputs).is_some() {
-            scenes_with_merges += 1;
-        }
+        let tracked = SharedEdges::find(&inputs, true).is_some_and(|s| s.tracks_copies());
+        scenes_tracked += usize::from(tracked);
         for track in [false, true] {
             let (with, without) = (noded(&inputs, track, true), noded(&inputs, track, false));
             let (a, b) = (&with.arrangement, &without.arrangement);
             assert_eq!(pieces(a), pieces(b), "seed {seed}, track {track}");
             assert_eq!(with.nonsimple_rings, without.nonsimple_rings, "seed {seed}");
+            if track && tracked {
+                nonsimple += with.nonsimple_rings.len();
+            }
             for fill in [
                 None,
                 Some(FillRule::EvenOdd),
@@ -252,6 +408,29 @@ fn merged_and_unmerged_scenes_node_alike() {
             }
         }
     }
-    // Most scenes are mostly shared edges: the search must have fired on most.
-    assert!(scenes_with_merges > 200, "{scenes_with_merges} of 300");
+    (scenes_tracked, nonsimple)
+}
+
+#[test]
+fn merged_and_unmerged_scenes_node_alike() {
+    let (tracked, _) = node_alike(scene, 300);
+    // The L shapes are watched and not convex: most scenes track copies.
+    assert!(tracked > 150, "{tracked} of 300");
+}
+
+#[test]
+fn merged_and_unmerged_parcel_layers_node_alike() {
+    // Parcels whose borders are shared polylines: rings that cross and touch themselves
+    // and their neighbours, watched; the self-contacts found are the same either way.
+    let (tracked, nonsimple) = node_alike(parcel_scene, 400);
+    assert!(tracked > 350, "{tracked} of 400");
+    assert!(nonsimple > 200, "{nonsimple} self-contacts");
+}
+
+#[test]
+fn merged_and_unmerged_fans_node_alike() {
+    // Wedges sharing their spokes at a hub, some rings visiting it twice.
+    let (tracked, nonsimple) = node_alike(fan_scene, 150);
+    assert!(tracked > 60, "{tracked} of 150");
+    assert!(nonsimple > 20, "{nonsimple} self-contacts");
 }
