@@ -74,21 +74,54 @@ def parse_case(text: str) -> tuple[str, int, str]:
     ('rotated', 10000, 'union')
     """
     family, size, op = text.split(":")
-    if family not in families.FAMILIES:
-        raise ValueError(f"unknown family {family!r}: one of {', '.join(families.FAMILIES)}")
+    if family not in families.FAMILIES and family != "parcels":
+        known = ", ".join([*families.FAMILIES, "parcels"])
+        raise ValueError(f"unknown family {family!r}: one of {known}")
     return family, int(size), op
+
+
+def parcel_operands(size: int) -> tuple[families.Polygons, families.Polygons]:
+    """The layer family's parcels (:func:`benchmarks.layers.parcels`, about ``size``
+    features) as two operands, the features of even and of odd number: their union is
+    the layer's dissolve, and neighbours share their borders vertex for vertex within
+    each operand and across the two.
+
+    >>> a, b = parcel_operands(100)
+    >>> len(a.polygon_offsets) + len(b.polygon_offsets) - 2 >= 100
+    True
+    """
+    from benchmarks.layers import parcels
+
+    layer = parcels(size)
+    offsets = (layer.part_offsets, layer.polygon_offsets, layer.ring_offsets)
+
+    def polygon(q: int) -> list[np.ndarray]:
+        rings = range(int(offsets[1][q]), int(offsets[1][q + 1]))
+        return [layer.coords[int(offsets[2][r]) : int(offsets[2][r + 1])] for r in rings]
+
+    def half(parity: int) -> families.Polygons:
+        features = range(parity, layer.features, 2)
+        polygons = [range(int(offsets[0][k]), int(offsets[0][k + 1])) for k in features]
+        return families.Polygons.from_rings([polygon(q) for qs in polygons for q in qs])
+
+    return half(0), half(1)
 
 
 def kernel_inputs(family: str, size: int) -> tuple[tuple[Any, ...], tuple[Any, ...]]:
     """A family's case as the kernel's ``boolean`` takes its operands: each the
-    coordinates, ring offsets and polygon offsets.
+    coordinates, ring offsets and polygon offsets. ``parcels`` is the layer family's
+    parcels split in two (:func:`parcel_operands`).
 
     >>> a, b = kernel_inputs("stars", 100)
     >>> len(a), a[0].shape, a[1].tolist(), a[2].tolist()
     (3, (100, 2), [0, 100], [0, 1])
     """
-    case = families.FAMILIES[family].make(size)
-    a, b = ((p.coords, p.ring_offsets, p.polygon_offsets) for p in (case.a, case.b))
+    if family == "parcels":
+        pair = parcel_operands(size)
+    else:
+        case = families.FAMILIES[family].make(size)
+        pair = (case.a, case.b)
+    a, b = ((p.coords, p.ring_offsets, p.polygon_offsets) for p in pair)
     return a, b
 
 

@@ -16,6 +16,8 @@ from fractions import Fraction
 from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import geom
 from benchmarks import checks, oracle
@@ -154,3 +156,89 @@ def test_a_layer_against_itself_is_itself() -> None:
     assert truth["xor"] == 0
     for op in OPS:
         check(op, a, a, None, truth[op])
+
+
+def bordered_parcels(
+    rng: random.Random, m: int, side: int = 8, empty: float = 0.1
+) -> list[list[Ring]]:
+    """An ``m`` x ``m`` layer of parcels whose borders are polylines shared vertex for
+    vertex by both neighbours (each walks it the other way): up to three points a
+    border, a quarter cell off its line at most, so the parcels are mostly not convex
+    and never meet themselves. A cell is left empty with probability ``empty``."""
+
+    def border(a: tuple[int, int], b: tuple[int, int]) -> list[tuple[int, int]]:
+        along = (0, 1) if a[0] == b[0] else (1, 0)
+        steps = sorted(rng.sample(range(side // 4 + 1, 3 * side // 4), rng.randint(0, 3)))
+        reach = side // 4 - 1
+        inner = []
+        for t in steps:
+            off = rng.randint(-reach, reach)
+            inner.append(
+                (a[0] + along[0] * t + along[1] * off, a[1] + along[1] * t + along[0] * off)
+            )
+        return [a, *inner, b]
+
+    corner = lambda i, j: (i * side, j * side)  # noqa: E731
+    bottom = {
+        (i, j): border(corner(i, j), corner(i + 1, j)) for i in range(m) for j in range(m + 1)
+    }
+    left = {(i, j): border(corner(i, j), corner(i, j + 1)) for i in range(m + 1) for j in range(m)}
+    parcels: list[list[Ring]] = []
+    for j in range(m):
+        for i in range(m):
+            if rng.random() < empty:
+                continue
+            ring = (
+                bottom[i, j][:-1]
+                + left[i + 1, j][:-1]
+                + bottom[i, j + 1][::-1][:-1]
+                + left[i, j][::-1][:-1]
+            )
+            parcels.append([[[float(x), float(y)] for x, y in ring]])
+    return parcels
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_parcels_with_bent_shared_borders_match_the_exact_areas(seed: int) -> None:
+    # Non-convex parcels (input, so watched for self-contact) merge their shared borders
+    # and are tracked: the even parcels against the odd ones, and on every third seed
+    # the whole layer against itself (every border shared across too).
+    rng = random.Random(seed)
+    parcels = bordered_parcels(rng, rng.randint(3, 5))
+    a = _multipolygon(parcels[0::2])
+    b = _multipolygon(parcels[1::2])
+    if seed % 3 == 0:
+        a = b = _multipolygon(parcels)
+    truth = oracle.boolean_areas(a, b)
+    for op in OPS:
+        check(op, a, b, None, truth[op])
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_dissolve_of_bent_parcels_is_one_ring_of_their_area(seed: int) -> None:
+    # Every cell a parcel: the union of all is one ring (the lattice's square with its
+    # outer borders bent), of the parcels' summed area (they tile it).
+    rng = random.Random(100 + seed)
+    m = rng.randint(3, 6)
+    parcels = bordered_parcels(rng, m, empty=0.0)
+    result = geom.union_all([_multipolygon([p]) for p in parcels])
+    assert checks.problems(result) == []
+    assert [len(polygon) for polygon in result.polygons] == [1]
+    total = sum((oracle.exact_area_of_output([p]) for p in parcels), Fraction(0))
+    assert oracle.exact_area_of_output(result.polygons) == total
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    m=st.integers(2, 4),
+    empty=st.sampled_from([0.0, 0.25]),
+    op=st.sampled_from(OPS),
+)
+def test_bent_parcel_layers_under_hypothesis(seed: int, m: int, empty: float, op: str) -> None:
+    # Two halves of a layer of bent parcels, or the layer against itself.
+    rng = random.Random(seed)
+    parcels = bordered_parcels(rng, m, empty=empty) or [[_square(0, 0, 1)]]
+    a = _multipolygon(parcels[0::2])
+    b = _multipolygon(parcels[1::2] or parcels)
+    check(op, a, b, None, oracle.boolean_areas(a, b)[op])
