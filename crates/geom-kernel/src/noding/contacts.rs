@@ -223,14 +223,23 @@ pub(super) fn compare<R: NearRecord>(
                 if v != ta && v != tb {
                     continue;
                 }
-                if !is_junction(cc, dc, v, pts) {
+                let junction = is_junction(cc, dc, v, pts);
+                if !junction {
                     // Marks on chain ends are harmless: the pieces read interior ones.
                     nodes.set(pc + k);
                     nodes.set(qc + at);
                 }
                 // Two chains of one ring meeting at a vertex other than where the ring
-                // turns: the ring visits that vertex twice.
-                if same && !tracked.junction((c, cc), (d, dc), v, pts) {
+                // turns: the ring visits that vertex twice (a ring with tracked copies
+                // reads its turns through its owners).
+                let turn = || {
+                    if copies {
+                        tracked.junction((c, cc), (d, dc), v, pts)
+                    } else {
+                        junction
+                    }
+                };
+                if same && !turn() {
                     nonsimple.push(cc.tag);
                 } else if along {
                     tracked.report(c, d, Some(v), nonsimple);
