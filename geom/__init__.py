@@ -196,6 +196,7 @@ def boolean(
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
     threads: int | None = None,
+    chords: str = "on_curve",
 ) -> Shape:
     """Apply the boolean operation named ``op`` to ``a`` and ``b``.
 
@@ -233,6 +234,10 @@ def boolean(
         one. By default the ``GEOM_THREADS`` environment setting (read only by
         operations that large), else every core. The answer is the same, bit
         for bit, on any number of threads. Curved operands run on one thread.
+    chords : {"on_curve", "balanced"}
+        For curved operands: vertices on the curves, or moved off them (still
+        within ``tolerance``) so that the chords' area errors cancel (see
+        :func:`geom.curves.boolean`).
 
     Returns
     -------
@@ -274,7 +279,7 @@ def boolean(
     ...
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
-    return _boolean(op, a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
+    return _boolean(op, a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
 
 
 def boolean_each(
@@ -392,6 +397,7 @@ def boolean_outcome(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     tolerance: float | None = None,
+    chords: str = "on_curve",
 ) -> Outcome:
     """:func:`boolean` with the dropped input rings reported instead of warned about.
 
@@ -409,7 +415,7 @@ def boolean_outcome(
     >>> outcome.shape.area, outcome.degenerate_rings()[0].location()
     (1.0, 'operand b, polygon 0, ring 0 (coordinates[0])')
     """
-    return _boolean(op, a, b, fill_rule, grid_size, "ignore", tolerance)
+    return _boolean(op, a, b, fill_rule, grid_size, "ignore", tolerance, chords=chords)
 
 
 def union_all_outcome(
@@ -476,6 +482,7 @@ def _boolean(
     on_degenerate: OnDegenerate,
     tolerance: float | None,
     threads: int | None = None,
+    chords: str = "on_curve",
 ) -> Outcome:
     """The operation, with curved operands flattened first when there are any (their
     operation runs on one thread)."""
@@ -488,6 +495,7 @@ def _boolean(
             fill_rule=fill_rule,
             grid_size=grid_size,
             on_degenerate=on_degenerate,
+            chords=chords,
         ).outcome
     return operations.boolean(op, a, b, fill_rule, grid_size, on_degenerate, threads)
 
@@ -515,6 +523,7 @@ def union(
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
     threads: int | None = None,
+    chords: str = "on_curve",
 ) -> Shape:
     """The region covered by ``a`` or ``b``.
 
@@ -529,7 +538,7 @@ def union(
     >>> u.area, u.bounds, len(u)
     (1.5, (0.0, 0.0, 1.5, 1.0), 1)
     """
-    return _boolean("union", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
+    return _boolean("union", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
 
 
 def intersection(
@@ -541,6 +550,7 @@ def intersection(
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
     threads: int | None = None,
+    chords: str = "on_curve",
 ) -> Shape:
     """The region covered by both ``a`` and ``b``.
 
@@ -556,7 +566,7 @@ def intersection(
     (0.5, (0.5, 0.0, 1.0, 1.0))
     """
     return _boolean(
-        "intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads
+        "intersection", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords
     ).result()
 
 
@@ -569,6 +579,7 @@ def difference(
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
     threads: int | None = None,
+    chords: str = "on_curve",
 ) -> Shape:
     """The region covered by ``a`` but not by ``b``.
 
@@ -584,7 +595,7 @@ def difference(
     (0.5, (0.0, 0.0, 0.5, 1.0))
     """
     return _boolean(
-        "difference", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads
+        "difference", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords
     ).result()
 
 
@@ -597,6 +608,7 @@ def xor(
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
     threads: int | None = None,
+    chords: str = "on_curve",
 ) -> Shape:
     """The region covered by exactly one of ``a`` and ``b``.
 
@@ -612,7 +624,7 @@ def xor(
     >>> x.area, len(x)
     (1.0, 2)
     """
-    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
 
 
 def symmetric_difference(
@@ -624,6 +636,7 @@ def symmetric_difference(
     on_degenerate: OnDegenerate = "warn",
     tolerance: float | None = None,
     threads: int | None = None,
+    chords: str = "on_curve",
 ) -> Shape:
     """Alias of :func:`xor`.
 
@@ -634,7 +647,7 @@ def symmetric_difference(
     >>> geom.symmetric_difference(a, a).is_empty
     True
     """
-    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads).result()
+    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
 
 
 def union_all(

@@ -89,6 +89,7 @@ def flatten(
     ring_offsets: NDArray[np.int64],
     tolerance: float,
     region: tuple[float, float, float, float] | None = None,
+    chords: str = "on_curve",
 ) -> tuple[
     NDArray[np.float64],  # coords (n, 2), open rings
     NDArray[np.int64],  # ring_offsets
@@ -117,4 +118,5 @@ def flatten_pair(
     fill_b: str,
     flatten_b: bool,
     tolerance: float,
+    chords: str = "on_curve",
 ) -> tuple[tuple[Any, ...], tuple[Any, ...]]: ...  # flatten's tuple, then coarse

@@ -200,8 +200,9 @@ def _binary(
     index: int | None = None,
 ) -> Reply:
     tolerance = getattr(options, "tolerance", None)
+    chords = getattr(options, "chords", "on_curve")
     a, b = (_read_path(operand, [*prefix, name]) for name, operand in (("a", a), ("b", b)))
-    vertices = _check_vertices([a, b], max_vertices, tolerance)
+    vertices = _check_vertices([a, b], max_vertices, tolerance, chords)
     curved = getattr(options, "keep_curves", False) and any(map(geom.curves.is_curved, (a, b)))
     path = None
     try:
@@ -211,6 +212,7 @@ def _binary(
                 a,
                 b,
                 tolerance=tolerance,
+                chords=chords,
                 keep_curves=True,
                 fill_rule=options.fill_rule,
                 grid_size=options.grid_size,
@@ -226,6 +228,7 @@ def _binary(
                 fill_rule=options.fill_rule,
                 grid_size=options.grid_size,
                 tolerance=tolerance,
+                chords=chords,
             )
     except (GeoJSONError, InvalidGeometryError, KernelError) as error:
         raise _operation_error(error, prefix) from None
@@ -233,13 +236,18 @@ def _binary(
     return _feature(outcome, name, options, prefix, vertices, index=index, path=path)
 
 
-def _check_vertices(operands: Sequence[Any], limit: int, tolerance: float | None = None) -> int:
+def _check_vertices(
+    operands: Sequence[Any], limit: int, tolerance: float | None = None, chords: str = "on_curve"
+) -> int:
     """Input vertices of the operands; 413 over the limit, before they are even read.
 
     A curved operand counts the chords its flattening at ``tolerance`` can make (an
-    estimate from its control points), so a fine tolerance cannot make unbounded work.
+    estimate from its control points; balanced chords cut to a share of it), so a fine
+    tolerance cannot make unbounded work.
     """
     chord_tolerance = geom.curves.DEFAULT_TOLERANCE if tolerance is None else tolerance
+    if chords == "balanced":
+        chord_tolerance *= geom.curves.CUT_SHARE
     total = sum(
         obj.segment_bound(chord_tolerance)
         if isinstance(obj, geom.curves.CurvedShape)

@@ -331,6 +331,11 @@ class BooleanRequest(Options):
         description="With a Path operand: also return the answer as SVG path data "
         "(properties.path), its edges that lie on one input curve fitted back onto it.",
     )
+    chords: Literal["on_curve", "balanced"] = Field(
+        default="on_curve",
+        description="For Path operands: the chords' vertices on the curves, or 'balanced': "
+        "moved off them, within the tolerance, so that the chords' area errors cancel.",
+    )
 
 
 class UnionAllRequest(Options):

@@ -78,6 +78,14 @@ def binary_command(op: str) -> click.Command:
         f"(default {geom.curves.DEFAULT_TOLERANCE:g}).",
     )
     @click.option(
+        "--chords",
+        type=click.Choice(geom.curves.CHORDS),
+        default="on_curve",
+        show_default=True,
+        help="Where the chords of curves (SVG inputs) go: vertices on the curves, or "
+        "'balanced', moved off them within the tolerance so that the area errors cancel.",
+    )
+    @click.option(
         "--keep-empty",
         is_flag=True,
         help="With --each, keep the features whose result is empty (dropped by default, "
@@ -85,14 +93,20 @@ def binary_command(op: str) -> click.Command:
     )
     @shared_options()
     def command(
-        a: str, b: str, each: bool, tolerance: float | None, keep_empty: bool, options: Options
+        a: str,
+        b: str,
+        each: bool,
+        tolerance: float | None,
+        chords: str,
+        keep_empty: bool,
+        options: Options,
     ) -> None:
         if keep_empty and not each:
             raise click.UsageError("--keep-empty applies to --each only")
         if each:
             _each(op, a, b, keep_empty, options)
         else:
-            _single(op, [a, b], options, tolerance)
+            _single(op, [a, b], options, tolerance, chords)
 
     return command
 
@@ -106,7 +120,11 @@ def union_all_command(sources: tuple[str, ...], options: Options) -> None:
 
 
 def _single(
-    op: str, sources: Sequence[str], options: Options, tolerance: float | None = None
+    op: str,
+    sources: Sequence[str],
+    options: Options,
+    tolerance: float | None = None,
+    chords: str = "on_curve",
 ) -> None:
     inputs = Inputs()
     files = [WholeFile(s, [] if _is_svg(s) else inputs.records(s)) for s in sources]
@@ -129,6 +147,7 @@ def _single(
                 fill_rule=fill_rule,
                 grid_size=grid_size,
                 tolerance=tolerance,
+                chords=chords,
             ),
         )
     result = outcome.shape

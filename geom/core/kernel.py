@@ -314,12 +314,15 @@ def flatten_curve_pair(
     fill_b: str,
     flatten_b: bool,
     tolerance: float,
+    chords: str = "on_curve",
 ) -> tuple[CurveFlattening, CurveFlattening]:
     """Both operands of ``op`` flattened to ``tolerance`` in one kernel call, each finely
     only where the answer's boundary can run (pieces on the side the answer drops are
     drawn as their chords; ``coarse`` counts them). An operand is its curves (as
     :func:`flatten_curves` takes them), its fill rule and whether its flattening is
     wanted (``False``: a polygon's edges as lines, read for the other's decisions only).
+    ``chords`` places the vertices (``"on_curve"`` or ``"balanced"``, as in
+    :func:`flatten_curves`).
 
     Examples
     --------
@@ -343,7 +346,7 @@ def flatten_curve_pair(
         )
 
     found = _kernel.flatten_pair(
-        op, buffers(a), fill_a, flatten_a, buffers(b), fill_b, flatten_b, tolerance
+        op, buffers(a), fill_a, flatten_a, buffers(b), fill_b, flatten_b, tolerance, chords
     )
     return (
         _curve_flattening(found[0]),
@@ -374,6 +377,7 @@ def flatten_curves(
     ring_offsets: NDArray[np.int64],
     tolerance: float,
     region: tuple[float, float, float, float] | None,
+    chords: str = "on_curve",
 ) -> CurveFlattening:
     """Every curve of some closed paths flattened to ``tolerance`` in one kernel call.
 
@@ -382,7 +386,8 @@ def flatten_curves(
     end points there, and its row ``[cx, cy, rx, ry, rotation, start, sweep]`` of
     ``arcs``); ring ``r`` is curves ``ring_offsets[r]:ring_offsets[r + 1]``. With a
     ``region`` box ``(xmin, ymin, xmax, ymax)``, curves whose boxes miss it are one
-    chord and rings whose boxes miss it are left out.
+    chord and rings whose boxes miss it are left out. ``chords="balanced"`` moves the
+    vertices off the curve (within the tolerance) so that the chords' area errors cancel.
 
     Examples
     --------
@@ -400,5 +405,6 @@ def flatten_curves(
         np.require(ring_offsets, np.int64, ["C", "A"]),
         tolerance,
         region,
+        chords,
     )
     return _curve_flattening(found)

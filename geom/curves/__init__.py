@@ -47,6 +47,7 @@ from geom.curves.bspline import BSpline
 from geom.curves.catmull_rom import CatmullRom
 from geom.curves.continuity import Continuity, join, joins
 from geom.curves.document import element_paths, read_svg, svg_document
+from geom.curves.flatten import CHORDS, CUT_SHARE
 from geom.curves.hermite import Hermite
 from geom.curves.lagrange import lagrange
 from geom.curves.natural import natural_spline
@@ -60,6 +61,8 @@ __all__ = [
     "BSPLINE",
     "BSPLINE2",
     "CATMULL_ROM",
+    "CHORDS",
+    "CUT_SHARE",
     "DEFAULT_TOLERANCE",
     "HERMITE",
     "Arc",

@@ -105,9 +105,12 @@ def pack(rings: Sequence[Sequence[Bezier | Arc]]) -> PackedCurves:
     )
 
 
-def flatten_packed(packed: PackedCurves, tolerance: float, region: Box | None) -> CurveFlattening:
+def flatten_packed(
+    packed: PackedCurves, tolerance: float, region: Box | None, chords: str = "on_curve"
+) -> CurveFlattening:
     """The kernel's flattening of ``packed`` to ``tolerance``; curves whose boxes miss
-    ``region`` (when given) are single chords, rings whose boxes miss it left out.
+    ``region`` (when given) are single chords, rings whose boxes miss it left out;
+    ``chords`` as in :data:`geom.curves.flatten.CHORDS`.
 
     Examples
     --------
@@ -128,6 +131,7 @@ def flatten_packed(packed: PackedCurves, tolerance: float, region: Box | None) -
         packed.ring_offsets,
         tolerance,
         box,
+        chords,
     )
 
 
@@ -200,10 +204,11 @@ def _buffers(
 
 
 def flatten_pair(
-    op: str, a: PairSide, b: PairSide, tolerance: float
+    op: str, a: PairSide, b: PairSide, tolerance: float, chords: str = "on_curve"
 ) -> tuple[CurveFlattening, CurveFlattening]:
     """Both operands of ``op`` flattened together in one kernel call, each finely only
-    where the answer's boundary can run (``geom_kernel::flatten::flatten_pair``).
+    where the answer's boundary can run (``geom_kernel::flatten::flatten_pair``);
+    ``chords`` as in :data:`geom.curves.flatten.CHORDS`.
 
     Examples
     --------
@@ -225,4 +230,5 @@ def flatten_pair(
         b.fill_rule,
         b.flatten,
         tolerance,
+        chords,
     )

@@ -30,6 +30,31 @@ answer does not depend on them and add nothing) and ``n`` the chords made
 (:attr:`FlatteningReport.area_bound`). Every vertex of the answer is within
 ``tolerance`` of the exact boundary, plus the kernel's grid unit at crossings.
 
+Balanced chords
+---------------
+With ``chords="on_curve"`` (the default) every vertex lies on its curve, so each
+chord of a convex piece lies inside it and the area error is one-sided, about
+``2/3 · tolerance · L``. With ``chords="balanced"`` the curves are cut to
+``CUT_SHARE = 3/5`` of the tolerance and each vertex is moved off the curve, by at
+most the other ``2/5``, along the normal of its two neighbours' chord, so that it adds
+half of the area each of its two chords cuts off its piece of curve (the exact signed
+area between piece and chord: Green's integral of the Bézier piece, ``rx ry (Δ − sin
+Δ) / 2`` for an arc piece). Moving a vertex ``v_i`` by ``w`` changes the polygon's
+area by exactly ``w × (v_{i+1} − v_{i−1}) / 2``, so the slivers are given back up to
+the products of neighbouring moves, which a second pass takes off (what is left is
+smaller by the fourth power of the chords' angle). Inflections (the sliver changes sign), cusps, loops and straight pieces (no
+sliver, no move) need no case of their own; coarse chords keep their ends on the curve.
+
+*The Hausdorff bound, both ways, is still* ``tolerance``: a moved chord ``a' b'`` with
+``|a' − a|, |b' − b| <= d`` is within ``d`` of the chord ``a b``, which is within its
+proven bound ``e`` of the piece, and the piece within ``e`` of the chord, so within
+``e + d <= 3/5 tol + 2/5 tol``. So the proven area bound above holds unchanged. What
+changes is the error itself: along a run of the answer's boundary on one curve the
+slivers cancel chord by chord, and what is left is the partial chords where the
+answer's boundary leaves one curve for the other (at most one chord's sliver,
+``~2/3 tol |chord|``, at each crossing) and the second-order products; tests measure it
+far below the one-sided ``2/3 tol L``.
+
 Examples
 --------
 >>> import math
@@ -123,6 +148,7 @@ def curved_operand(obj: Any, operand: OperandName | None = None) -> CurvedShape:
 class FlatteningReport:
     """How the operands were flattened.
 
+    ``chords`` is where the vertices were placed (:data:`~geom.curves.flatten.CHORDS`),
     ``segments`` counts the chords made for both operands, ``curves`` the
     curved (non-line) segments met, ``unsplit`` those drawn as a single chord (or
     left out with their ring) because their boxes do not meet the other operand and
@@ -142,6 +168,7 @@ class FlatteningReport:
     unsplit: int
     area_bound: float
     coarse: int = 0
+    chords: str = "on_curve"
 
 
 @dataclass(frozen=True)
@@ -211,6 +238,7 @@ def boolean(
     fill_rule: str | None = None,
     grid_size: float | None = None,
     on_degenerate: str = "warn",
+    chords: str = "on_curve",
 ) -> CurvedOutcome:
     """``op(a, b)`` where either operand may be curved, flattened to ``tolerance``.
 
@@ -224,10 +252,15 @@ def boolean(
     keep_curves : bool
         Also fit the answer's edges that lie on one input curve back onto that
         curve's sub-segment (``outcome.curved``, writable with
-        :meth:`CurvedShape.to_svg_path`).
+        :meth:`CurvedShape.to_svg_path`). With balanced chords the answer's
+        vertices lie off the curves; its edges are mapped to the curves by the
+        parameters of the flattened vertices they run from.
     fill_rule, grid_size, on_degenerate
         As in :func:`geom.boolean`; ``fill_rule`` applies to polygonal operands
         (curved ones carry their own).
+    chords : {"on_curve", "balanced"}
+        Where the flattening's vertices go (see *Balanced chords* in the module
+        docs): on the curves, or moved off them so that the area errors cancel.
 
     Examples
     --------
@@ -243,6 +276,7 @@ def boolean(
     """
     name = check_operation(op)
     tol = flattening.check_tolerance(DEFAULT_TOLERANCE if tolerance is None else tolerance)
+    chords = flattening.check_chords(chords)
     checks_fill = fill_rule
     operands: list[_Operand] = []
     for position, obj in enumerate((a, b)):
@@ -255,7 +289,7 @@ def boolean(
     made = curves = unsplit = coarse = 0
     lengths = 0.0
     if any(operand.curved is not None for operand in operands):
-        found = batch.flatten_pair(name, _side(operands[0]), _side(operands[1]), tol)
+        found = batch.flatten_pair(name, _side(operands[0]), _side(operands[1]), tol, chords)
         for operand, out in zip(operands, found, strict=True):
             if operand.curved is None:
                 continue
@@ -271,7 +305,7 @@ def boolean(
         name, operands[0].shape, operands[1].shape, fill_rule, grid_size, on_degenerate
     )
     bound = 2 * tol * lengths + math.pi * tol * tol * made
-    report = FlatteningReport(tol, made, curves, unsplit, bound, coarse)
+    report = FlatteningReport(tol, made, curves, unsplit, bound, coarse, chords)
     fitted = _fit(outcome.shape, operands) if keep_curves else None
     return CurvedOutcome(outcome, report, fitted)
 

@@ -37,8 +37,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "CHORDS",
+    "CUT_SHARE",
     "arc_steps",
     "bezier_parameters",
+    "check_chords",
     "check_tolerance",
     "chord_errors",
     "cubic_parameters",
@@ -51,6 +54,35 @@ _MAX_HALVINGS = 60
 """Pieces narrower than ``2^-60`` in t are accepted as they are: their chords are
 below float64 resolution of any curve (a curve that still fails there is made of
 coordinates too large for the tolerance)."""
+
+
+CHORDS = ("on_curve", "balanced")
+"""Where a flattening's vertices go: ``"on_curve"``, every vertex on the curve (each
+chord on one side of its piece, so the area error is one-sided, about
+``2/3 · tolerance · length``); ``"balanced"``, vertices moved off the curve so that each
+chord gives back the area it cuts off, still within ``tolerance`` of the curve both ways
+(see :mod:`geom.curves.booleans`)."""
+
+CUT_SHARE = 0.6
+"""With ``chords="balanced"`` the curves are cut to this share of the tolerance and each
+vertex moved off the curve by at most the rest (the kernel's ``flatten::CUT_SHARE``)."""
+
+
+def check_chords(chords: str) -> str:
+    """``chords`` if it is one of :data:`CHORDS`, or ``ValueError``.
+
+    Examples
+    --------
+    >>> check_chords("balanced")
+    'balanced'
+    >>> check_chords("inside")
+    Traceback (most recent call last):
+    ...
+    ValueError: chords must be 'on_curve' or 'balanced', got 'inside'
+    """
+    if chords not in CHORDS:
+        raise ValueError(f"chords must be 'on_curve' or 'balanced', got {chords!r}")
+    return chords
 
 
 def check_tolerance(tolerance: float) -> float:

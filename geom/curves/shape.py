@@ -278,9 +278,13 @@ class CurvedShape:
             total += 2 * max(math.ceil(steps), 1) if math.isfinite(steps) else 2**62
         return total
 
-    def flattened(self, tolerance: float, region: Box | None = None) -> Flattened:
+    def flattened(
+        self, tolerance: float, region: Box | None = None, chords: str = "on_curve"
+    ) -> Flattened:
         """Rings within ``tolerance`` of the boundary; curves whose boxes miss
-        ``region`` (when given) become single chords.
+        ``region`` (when given) become single chords. ``chords="balanced"`` moves the
+        vertices off the curves (still within ``tolerance``, both ways) so that each
+        chord gives back the area it cuts off (:data:`~geom.curves.flatten.CHORDS`).
 
         Replacing a curve by its chord changes the filled region only inside
         the curve's convex hull, which its box holds; so where the box misses
@@ -295,9 +299,13 @@ class CurvedShape:
         >>> flat = disc.flattened(1e-3)
         >>> flat.segments, len(flat.rings[0]), flat.curves, round(flat.length, 9)
         (73, 73, 2, 6.283185307)
+        >>> on_curve, balanced = disc.flatten(1e-3), disc.flatten(1e-3, chords="balanced")
+        >>> bool(math.pi - on_curve.area > 1e-3), bool(abs(balanced.area - math.pi) < 1e-8)
+        (True, True)
         """
         tolerance = flattening.check_tolerance(tolerance)
-        return Flattened.of(batch.flatten_packed(self.packed(), tolerance, region))
+        chords = flattening.check_chords(chords)
+        return Flattened.of(batch.flatten_packed(self.packed(), tolerance, region, chords))
 
     def reference_flattened(self, tolerance: float, region: Box | None = None) -> Flattened:
         """:meth:`flattened` in numpy, curve by curve (each curve's
@@ -345,13 +353,14 @@ class CurvedShape:
         length = float(sum(s.length(1e-6) for s in curved))
         return Flattened(rings, owners, parameters, made, unsplit, len(curved), length)
 
-    def flatten(self, tolerance: float) -> Shape:
-        """The shape as a polygonal :class:`~geom.Shape` within ``tolerance`` of it.
+    def flatten(self, tolerance: float, chords: str = "on_curve") -> Shape:
+        """The shape as a polygonal :class:`~geom.Shape` within ``tolerance`` of it
+        (``chords`` as in :meth:`flattened`).
 
         The rings keep this shape's fill rule, so the Shape is the region the
         paths fill, for any winding or overlap.
         """
-        return polygon_shape(self.flattened(tolerance).rings, self.fill_rule)
+        return polygon_shape(self.flattened(tolerance, chords=chords).rings, self.fill_rule)
 
     def to_svg_path(self, precision: int | None = None) -> str:
         """SVG path data of the shape (see :func:`geom.curves.svg.write`)."""

@@ -59,6 +59,15 @@ pub(crate) fn curve_buffers<'a>(
     Ok((buffers, rings))
 }
 
+/// The chord placement named `on_curve` or `balanced`.
+pub(crate) fn parse_chords(name: &str) -> PyResult<curves::Chords> {
+    curves::Chords::parse(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "chords must be 'on_curve' or 'balanced', got {name:?}"
+        ))
+    })
+}
+
 /// A flattening as (coords, ring_offsets, curve, parameter, chords, curves, unsplit,
 /// length_bound), then `extra` more of its counts (`coarse`).
 pub(crate) fn flattening_tuple(
@@ -91,9 +100,9 @@ pub(crate) fn flattening_tuple(
 /// boundary can run; see docs/kernel-ffi.md. An operand is its curves, its fill rule and
 /// whether its flattening is wanted (a polygon's edges, as lines, are read for the other
 /// operand's decisions only). Returns a flattening tuple per operand, each with
-/// `coarse` last.
+/// `coarse` last. `chords` is `"on_curve"` or `"balanced"`.
 #[pyfunction]
-#[pyo3(signature = (op, a, fill_a, flatten_a, b, fill_b, flatten_b, tolerance))]
+#[pyo3(signature = (op, a, fill_a, flatten_a, b, fill_b, flatten_b, tolerance, chords="on_curve"))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn flatten_pair<'py>(
     py: Python<'py>,
@@ -105,8 +114,10 @@ pub(crate) fn flatten_pair<'py>(
     fill_b: &str,
     flatten_b: bool,
     tolerance: f64,
+    chords: &str,
 ) -> PyResult<(PyResultTuple<'py>, PyResultTuple<'py>)> {
     let op = parse(op)?;
+    let chords = parse_chords(chords)?;
     let (fill_a, fill_b) = (parse(fill_a)?, parse(fill_b)?);
     let (buffers_a, rings_a) = curve_buffers(&a)?;
     let (buffers_b, rings_b) = curve_buffers(&b)?;
@@ -122,7 +133,7 @@ pub(crate) fn flatten_pair<'py>(
         };
         let pa = operand(&curves_a[..], rings_a, fill_a, flatten_a);
         let pb = operand(&curves_b[..], rings_b, fill_b, flatten_b);
-        curves::flatten_pair(op, [&pa, &pb], tolerance)
+        curves::flatten_pair_with(op, [&pa, &pb], tolerance, chords)
     });
     let [fa, fb] = result.map_err(|e| to_py_err(py, e))?;
     Ok((

@@ -400,9 +400,9 @@ fn validate<'py>(
 
 /// Every curve of some closed paths flattened in one call; see docs/kernel-ffi.md.
 /// Returns (coords, ring_offsets, curve, parameter, chords, curves, unsplit,
-/// length_bound).
+/// length_bound). `chords` is `"on_curve"` or `"balanced"`.
 #[pyfunction]
-#[pyo3(signature = (kinds, points, point_offsets, arcs, ring_offsets, tolerance, region=None))]
+#[pyo3(signature = (kinds, points, point_offsets, arcs, ring_offsets, tolerance, region=None, chords="on_curve"))]
 #[allow(clippy::too_many_arguments)]
 fn flatten<'py>(
     py: Python<'py>,
@@ -413,7 +413,9 @@ fn flatten<'py>(
     ring_offsets: PyReadonlyArray1<'py, i64>,
     tolerance: f64,
     region: Option<(f64, f64, f64, f64)>,
+    chords: &str,
 ) -> PyResult<PyResultTuple<'py>> {
+    let chords = curves_glue::parse_chords(chords)?;
     let buffers = (kinds, points, point_offsets, arcs, ring_offsets);
     let (buffers, rings) = curve_buffers(&buffers)?;
     let region = region.map(|(xmin, ymin, xmax, ymax)| curves::Region {
@@ -428,7 +430,7 @@ fn flatten<'py>(
             curves: &curves,
             ring_offsets: rings,
         };
-        curves::flatten(&paths, tolerance, region)
+        curves::flatten_with(&paths, tolerance, region, chords)
     });
     flattening_tuple(py, result.map_err(|e| to_py_err(py, e))?, false)
 }

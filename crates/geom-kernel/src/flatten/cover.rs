@@ -126,7 +126,7 @@ fn extent(b: &Region) -> f64 {
 
 /// For each piece of `a`, and of `b`, the largest [`extent`] of the other's pieces its
 /// box meets (closed boxes), or `None` when it meets none: a sweep over the boxes' `xmin`.
-fn meetings(a: &[Piece], b: &[Piece]) -> [Vec<Option<f64>>; 2] {
+fn meetings(a: &[Piece], b: &[Piece], gap: f64) -> [Vec<Option<f64>>; 2] {
     let mut near = [vec![None; a.len()], vec![None; b.len()]];
     let sets = [a, b];
     let mut order: Vec<(f64, u8, u32)> = Vec::with_capacity(a.len() + b.len());
@@ -146,10 +146,10 @@ fn meetings(a: &[Piece], b: &[Piece]) -> [Vec<Option<f64>>; 2] {
         let (k, i) = (k as usize, i as usize);
         let other = 1 - k;
         let here = sets[k][i].bounds;
-        open[other].retain(|&j| sets[other][j as usize].bounds.xmax >= xmin);
+        open[other].retain(|&j| sets[other][j as usize].bounds.xmax + gap >= xmin);
         for &j in &open[other] {
             let there = sets[other][j as usize].bounds;
-            if here.ymin <= there.ymax && there.ymin <= here.ymax {
+            if here.ymin <= there.ymax + gap && there.ymin <= here.ymax + gap {
                 grow(&mut near[k][i], extent(&there));
                 grow(&mut near[other][j as usize], extent(&here));
             }
@@ -161,8 +161,9 @@ fn meetings(a: &[Piece], b: &[Piece]) -> [Vec<Option<f64>>; 2] {
 
 /// Both operands' boundaries cut into pieces, halving the pieces whose boxes meet the
 /// other operand's until they are flat within `tolerance`, the levels or the piece
-/// budget run out, or they no longer meet (see the module docs).
-pub(crate) fn subdivide(curves: [&[Curve<'_>]; 2], tolerance: f64) -> [Cover; 2] {
+/// budget run out, or they no longer meet (see the module docs). Boxes count as meeting
+/// when they are at most `gap` apart (in `x` and in `y`).
+pub(crate) fn subdivide(curves: [&[Curve<'_>]; 2], tolerance: f64, gap: f64) -> [Cover; 2] {
     let mut scratch = Scratch::default();
     let mut active: [Vec<Piece>; 2] = [0, 1].map(|k| {
         (0..curves[k].len())
@@ -172,7 +173,7 @@ pub(crate) fn subdivide(curves: [&[Curve<'_>]; 2], tolerance: f64) -> [Cover; 2]
     let budget = PIECE_BUDGET + 8 * (curves[0].len() + curves[1].len());
     let mut covers = [Cover::default(), Cover::default()];
     for level in 0..=MAX_LEVELS {
-        let near = meetings(&active[0], &active[1]);
+        let near = meetings(&active[0], &active[1], gap);
         let last = level == MAX_LEVELS || active[0].len() + active[1].len() > budget;
         let mut halved = false;
         let mut next: [Vec<Piece>; 2] = [Vec::new(), Vec::new()];
@@ -280,7 +281,7 @@ mod tests {
     #[test]
     fn pieces_near_the_crossings_are_small_and_the_rest_clear() {
         let (a, b) = (disc([0.0, 0.0], 1.0), disc([1.0, 0.0], 1.0));
-        let [ca, cb] = subdivide([&a, &b], 1e-6);
+        let [ca, cb] = subdivide([&a, &b], 1e-6, 0.0);
         for cover in [&ca, &cb] {
             assert!(cover
                 .pieces
@@ -320,7 +321,7 @@ mod tests {
         let (p, q, r) = ([5.0, -50.0], [5.0, 50.0], [-50.0, 50.0]);
         let (l0, l1, l2) = ([p, q], [q, r], [r, p]);
         let b = [Curve::Bezier(&l0), Curve::Bezier(&l1), Curve::Bezier(&l2)];
-        let [ca, cb] = subdivide([&a, &b], 1e-4);
+        let [ca, cb] = subdivide([&a, &b], 1e-4, 0.0);
         assert!(
             ca.pieces.len() + cb.pieces.len() < 400,
             "{}",
@@ -331,7 +332,7 @@ mod tests {
     #[test]
     fn an_operand_against_itself_stops_at_the_budget() {
         let a = disc([0.0, 0.0], 1.0);
-        let [ca, _] = subdivide([&a, &a], 1e-12);
+        let [ca, _] = subdivide([&a, &a], 1e-12, 0.0);
         assert!(ca.near.iter().all(|&n| n));
         assert!(ca.pieces.len() <= 2 * (PIECE_BUDGET + 32));
     }

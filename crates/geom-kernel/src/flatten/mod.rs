@@ -37,6 +37,7 @@
 //! ```
 
 mod arc;
+mod balance;
 mod chord;
 mod cover;
 mod guess;
@@ -44,10 +45,12 @@ mod pair;
 mod table;
 
 pub use arc::EllipseArc;
-pub use pair::{flatten_pair, PairOperand};
+pub use balance::{sliver, Chords, CUT_SHARE};
+pub use pair::{flatten_pair, flatten_pair_with, PairOperand};
 pub use table::{CurveBuffers, KIND_ARC, KIND_BEZIER};
 
 use crate::error::{ErrorKind, GeomError, Location, Result};
+use balance::{balance_ring, RingVertices};
 use chord::{point_at, polygon_length, refine, Scratch};
 
 /// At most this many chords in one call: a tolerance that needs more is far below the
@@ -162,6 +165,16 @@ impl Region {
             ymin: p[1],
             xmax: p[0],
             ymax: p[1],
+        }
+    }
+
+    /// The box grown by `m` on every side.
+    pub(crate) fn padded(&self, m: f64) -> Region {
+        Region {
+            xmin: self.xmin - m,
+            ymin: self.ymin - m,
+            xmax: self.xmax + m,
+            ymax: self.ymax + m,
         }
     }
 
@@ -364,13 +377,53 @@ pub fn flatten(
     tolerance: f64,
     region: Option<Region>,
 ) -> Result<Flattening> {
-    if !(tolerance.is_finite() && tolerance > 0.0) {
-        return Err(invalid(
-            ErrorKind::Tolerance,
-            Location::operand(0),
-            format!("tolerance must be a positive finite number, got {tolerance}"),
-        ));
+    flatten_with(paths, tolerance, region, Chords::OnCurve)
+}
+
+/// The tolerance, checked: positive and finite.
+fn check_tolerance(tolerance: f64) -> Result<()> {
+    if tolerance.is_finite() && tolerance > 0.0 {
+        return Ok(());
     }
+    Err(invalid(
+        ErrorKind::Tolerance,
+        Location::operand(0),
+        format!("tolerance must be a positive finite number, got {tolerance}"),
+    ))
+}
+
+/// [`flatten`] with its vertices placed as `chords` says: [`Chords::Balanced`] cuts to
+/// [`CUT_SHARE`] of the tolerance and moves the vertices off the curve so that every
+/// chord gives back the area it cuts off (the polyline still within `tolerance` of the
+/// curve, both ways; see [`Chords`]). The curves drawn as one chord because their boxes
+/// miss the region keep their ends on the curve.
+///
+/// # Examples
+/// ```
+/// use geom_kernel::flatten::{flatten_with, Chords, Curve, CurvePaths, EllipseArc};
+/// use std::f64::consts::PI;
+/// let disc = [Curve::Arc(EllipseArc::circle([0.0, 0.0], 1.0, 0.0, 2.0 * PI))];
+/// let paths = CurvePaths { curves: &disc, ring_offsets: &[0, 1] };
+/// let area = |c: &[[f64; 2]]| {
+///     (0..c.len()).map(|i| {
+///         let (p, q) = (c[i], c[(i + 1) % c.len()]);
+///         p[0] * q[1] - q[0] * p[1]
+///     }).sum::<f64>() / 2.0
+/// };
+/// let on_curve = flatten_with(&paths, 1e-3, None, Chords::OnCurve).unwrap();
+/// let balanced = flatten_with(&paths, 1e-3, None, Chords::Balanced).unwrap();
+/// assert!(PI - area(&on_curve.coords) > 1e-3);
+/// assert!((PI - area(&balanced.coords)).abs() < 1e-8);
+/// ```
+pub fn flatten_with(
+    paths: &CurvePaths<'_>,
+    tolerance: f64,
+    region: Option<Region>,
+    chords: Chords,
+) -> Result<Flattening> {
+    check_tolerance(tolerance)?;
+    let largest_move = chords.largest_move(tolerance);
+    let tolerance = chords.cut_tolerance(tolerance);
     check_curves(paths, tolerance)?;
     let mut out = Flattening {
         ring_offsets: vec![0],
@@ -397,6 +450,8 @@ pub fn flatten(
                 continue;
             }
         }
+        let ring_start = out.coords.len();
+        let mut coarse = Vec::new();
         for (k, curve) in ring.iter().enumerate() {
             let whole = region
                 .as_ref()
@@ -415,6 +470,16 @@ pub fn flatten(
             out.curve
                 .extend(std::iter::repeat_n((first + k) as i64, starts.len()));
             out.parameter.extend_from_slice(&starts);
+            coarse.extend(std::iter::repeat_n(whole, starts.len()));
+        }
+        if chords == Chords::Balanced {
+            let ring_vertices = RingVertices {
+                coords: &mut out.coords[ring_start..],
+                curve: &out.curve[ring_start..],
+                parameter: &out.parameter[ring_start..],
+                coarse: &coarse,
+            };
+            balance_ring(paths.curves, ring_vertices, largest_move, &mut scratch);
         }
         out.ring_offsets.push(out.coords.len() as i64);
     }

@@ -16,13 +16,14 @@
 //! A piece's side is "kept" when the operation's answer differs on its two sides with the
 //! other operand's side fixed: `keeps(true, x) != keeps(false, x)`.
 
+use super::balance::{balance_ring, RingVertices};
 use super::chord::{last_piece, piece, refine_span, Scratch};
 use super::cover::{inside, sub_arc, subdivide, Cover, Piece};
 use super::{
-    check_curves, cuts, flatten, guess, invalid, too_many, Curve, CurvePaths, Flattening, Region,
-    MAX_CHORDS,
+    check_curves, check_tolerance, cuts, flatten_with, guess, too_many, Chords, Curve, CurvePaths,
+    Flattening, Region, MAX_CHORDS,
 };
-use crate::error::{ErrorKind, GeomError, Location, Result};
+use crate::error::{GeomError, Location, Result};
 use crate::{BoolOp, FillRule};
 
 /// One operand of a boolean on curved paths.
@@ -121,12 +122,14 @@ fn span_cuts(
     }
 }
 
-/// One ring's chords: per vertex its point, curve and parameter.
+/// One ring's chords: per vertex its point, curve and parameter, and whether the chord
+/// starting there is coarse.
 #[derive(Debug, Default)]
 struct RingChords {
     coords: Vec<[f64; 2]>,
     curve: Vec<i64>,
     parameter: Vec<f64>,
+    coarse_chord: Vec<bool>,
     coarse: usize,
     unsplit: usize,
     length_bound: f64,
@@ -172,17 +175,21 @@ fn ring_chords(
         }
         let curve = &curves[c];
         let mut starts: Vec<f64> = Vec::new();
+        let first_chord = out.coarse_chord.len();
         if curve.is_line() {
             starts.push(0.0);
+            out.coarse_chord.push(false);
         } else if j == i + 1 && !fine[i] {
             out.unsplit += 1;
             out.coarse += 1;
             starts.push(0.0);
+            out.coarse_chord.push(true);
         } else {
             let mut s = i;
             while s < j {
                 if !fine[s] {
                     starts.push(pieces[s].t0);
+                    out.coarse_chord.push(true);
                     out.coarse += 1;
                     s += 1;
                     continue;
@@ -195,6 +202,7 @@ fn ring_chords(
                 let left = budget.saturating_sub(out.coords.len() + starts.len());
                 let (cut, length) = span_cuts(curve, span, tolerance, left, scratch)?;
                 starts.extend_from_slice(&cut);
+                out.coarse_chord.resize(first_chord + starts.len(), false);
                 out.length_bound += length;
                 s = e;
             }
@@ -218,8 +226,9 @@ fn flatten_one(
     k: usize,
     operands: [&PairOperand<'_>; 2],
     covers: &[Cover; 2],
-    tolerance: f64,
+    precision: Precision,
 ) -> Result<Flattening> {
+    let tolerance = precision.cut;
     let (me, other) = (operands[k], operands[1 - k]);
     let (cover, other_cover) = (&covers[k], &covers[1 - k]);
     let curves = me.paths.curves;
@@ -261,7 +270,7 @@ fn flatten_one(
             // a ring on the dropped side whose box meets no piece of the other operand
             // holds none of it: the ring changes its operand only where the answer does
             // not depend on it, so it is left out
-            let ring_box = box_of(cover, ring.clone());
+            let ring_box = box_of(cover, ring.clone()).padded(precision.gap);
             if !other_cover
                 .pieces
                 .iter()
@@ -276,6 +285,15 @@ fn flatten_one(
         if chords.coarse > 0 && chords.is_degenerate() {
             fine.fill(true);
             chords = ring_chords(curves, pieces, &fine, tolerance, budget, &mut scratch)?;
+        }
+        if let Some(largest_move) = precision.balance {
+            let ring_vertices = RingVertices {
+                coords: &mut chords.coords,
+                curve: &chords.curve,
+                parameter: &chords.parameter,
+                coarse: &chords.coarse_chord,
+            };
+            balance_ring(curves, ring_vertices, largest_move, &mut scratch);
         }
         out.chords += chords.coords.len();
         out.coarse += chords.coarse;
@@ -325,16 +343,65 @@ pub fn flatten_pair(
     operands: [&PairOperand<'_>; 2],
     tolerance: f64,
 ) -> Result<[Flattening; 2]> {
-    if !(tolerance.is_finite() && tolerance > 0.0) {
-        return Err(invalid(
-            ErrorKind::Tolerance,
-            Location::operand(0),
-            format!("tolerance must be a positive finite number, got {tolerance}"),
-        ));
-    }
+    flatten_pair_with(op, operands, tolerance, Chords::OnCurve)
+}
+
+/// What a tolerance asks of a pair's flattening.
+#[derive(Debug, Clone, Copy)]
+struct Precision {
+    /// The tolerance the cuts are made to.
+    cut: f64,
+    /// The largest move of a vertex off its curve (balanced chords), or `None`.
+    balance: Option<f64>,
+    /// How far apart two pieces' boxes must be to count as clear of each other.
+    gap: f64,
+}
+
+/// [`flatten_pair`] with its vertices placed as `chords` says (see [`Chords`]). With
+/// [`Chords::Balanced`] the cuts are made to [`CUT_SHARE`](super::CUT_SHARE) of the
+/// tolerance and the fine chords' vertices moved off the curve by at most the rest (the
+/// coarse chords' ends stay on it); pieces count as clear of each other only when their
+/// boxes are more than `2 tolerance` apart, so that no flattening within the tolerance of
+/// its curve (whose pieces lie in their boxes) reaches the other operand's clear pieces.
+///
+/// # Examples
+/// ```
+/// use geom_kernel::flatten::{flatten_pair_with, Chords, Curve, CurvePaths, EllipseArc, PairOperand};
+/// use geom_kernel::{BoolOp, FillRule};
+/// use std::f64::consts::PI;
+/// let disc = |x: f64| [Curve::Arc(EllipseArc::circle([x, 0.0], 1.0, 0.0, 2.0 * PI))];
+/// let (a, b) = (disc(0.0), disc(1.0));
+/// let operand = |curves| PairOperand {
+///     paths: CurvePaths { curves, ring_offsets: &[0, 1] },
+///     fill: FillRule::NonZero,
+///     flatten: true,
+/// };
+/// let pair = [&operand(&a), &operand(&b)];
+/// let [fa, _] = flatten_pair_with(BoolOp::Intersection, pair, 1e-6, Chords::Balanced).unwrap();
+/// // the fine vertices lie off the circle, by at most 2/5 of the tolerance
+/// let off = |p: &[f64; 2]| (p[0].hypot(p[1]) - 1.0).abs();
+/// assert!(fa.coords.iter().any(|p| off(p) > 1e-7));
+/// assert!(fa.coords.iter().all(|p| off(p) <= 0.4e-6 * (1.0 + 1e-9)));
+/// ```
+pub fn flatten_pair_with(
+    op: BoolOp,
+    operands: [&PairOperand<'_>; 2],
+    tolerance: f64,
+    chords: Chords,
+) -> Result<[Flattening; 2]> {
+    check_tolerance(tolerance)?;
+    let precision = Precision {
+        cut: chords.cut_tolerance(tolerance),
+        balance: (chords == Chords::Balanced).then(|| chords.largest_move(tolerance)),
+        gap: if chords == Chords::Balanced {
+            2.0 * tolerance
+        } else {
+            0.0
+        },
+    };
     for (k, operand) in operands.iter().enumerate() {
         if operand.flatten {
-            check_curves(&operand.paths, tolerance).map_err(|e| in_operand(e, k))?;
+            check_curves(&operand.paths, precision.cut).map_err(|e| in_operand(e, k))?;
         } else {
             crate::layout::check_offsets(
                 operand.paths.ring_offsets,
@@ -348,7 +415,7 @@ pub fn flatten_pair(
     if op == BoolOp::Xor {
         return Ok([0, 1].map(|k| {
             if operands[k].flatten {
-                flatten(&operands[k].paths, tolerance, None)
+                flatten_with(&operands[k].paths, tolerance, None, chords)
             } else {
                 Ok(Flattening::default())
             }
@@ -357,12 +424,13 @@ pub fn flatten_pair(
     }
     let covers = subdivide(
         [operands[0].paths.curves, operands[1].paths.curves],
-        tolerance,
+        precision.cut,
+        precision.gap,
     );
     let mut out = [Flattening::default(), Flattening::default()];
     for k in 0..2 {
         if operands[k].flatten {
-            out[k] = flatten_one(op, k, operands, &covers, tolerance)?;
+            out[k] = flatten_one(op, k, operands, &covers, precision)?;
         }
     }
     Ok(out)
