@@ -5,6 +5,10 @@ process (median of rounds), so load on a shared machine moves both alike.
 
     .venv/bin/python -m benchmarks.curves_equal_error --rounds 7 --chords on_curve,balanced
 
+``--clock cpu`` times the process's CPU time instead of the wall clock: on a shared,
+loaded machine a call of a millisecond waits ten for a core, and the wall clock counts
+the wait (both calls are single-threaded, so CPU time is their work).
+
 The error is as in :mod:`benchmarks.curves_bench` (the closed-form lens for two discs;
 geom at ``1e-12`` of the size elsewhere).
 """
@@ -21,7 +25,9 @@ from benchmarks.curves_bench import case_size, skia_area, skia_path
 from benchmarks.curves_cases import cases
 
 
-def equal_error(rounds: int, modes: tuple[str, ...] = ("on_curve",)) -> list[dict[str, Any]]:
+def equal_error(
+    rounds: int, modes: tuple[str, ...] = ("on_curve",), clock: str = "wall"
+) -> list[dict[str, Any]]:
     """Per case and chord mode: skia-pathops' time and error, and geom's at the coarsest
     tolerance that reaches that error (none when no tolerance from ``1e-2`` (balanced) or
     ``1e-6`` (on the curves) of the size down to ``1e-11`` does)."""
@@ -53,7 +59,7 @@ def equal_error(rounds: int, modes: tuple[str, ...] = ("on_curve",)) -> list[dic
                     found = (tolerance, outcome)
                     break
             if found is not None:
-                row.update(_timed(case, chords, found, skia, rounds))
+                row.update(_timed(case, chords, found, skia, rounds, clock))
                 row["tolerance"] /= size
                 row["error"] = abs(found[1].shape.area - exact)
             out.append(row)
@@ -61,10 +67,11 @@ def equal_error(rounds: int, modes: tuple[str, ...] = ("on_curve",)) -> list[dic
 
 
 def _timed(
-    case: Any, chords: str, found: tuple[float, Any], skia: Any, rounds: int
+    case: Any, chords: str, found: tuple[float, Any], skia: Any, rounds: int, clock: str
 ) -> dict[str, Any]:
     """Both calls timed in turn, alternating which goes first."""
     tolerance, outcome = found
+    now = time.process_time if clock == "cpu" else time.perf_counter
 
     def ours() -> Any:
         return geom.curves.boolean(
@@ -78,9 +85,9 @@ def _timed(
     times: dict[str, list[float]] = {"skia": [], "geom": []}
     for k in range(rounds):
         for name in ("skia", "geom") if k % 2 == 0 else ("geom", "skia"):
-            start = time.perf_counter()
+            start = now()
             (skia if name == "skia" else ours)()
-            times[name].append(time.perf_counter() - start)
+            times[name].append(now() - start)
     return {
         "tolerance": tolerance,
         "chords_made": outcome.report.segments,
@@ -122,11 +129,14 @@ def main(argv: list[str] | None = None) -> None:
         default="on_curve,balanced",
         help="chord modes to run, comma-separated (on_curve, balanced)",
     )
+    parser.add_argument(
+        "--clock", choices=("wall", "cpu"), default="wall", help="what a call's time is"
+    )
     args = parser.parse_args(argv)
     modes = tuple(m for m in args.chords.split(",") if m)
     for mode in modes:
         geom.curves.flatten.check_chords(mode)
-    print(table(equal_error(args.rounds, modes)))
+    print(table(equal_error(args.rounds, modes, args.clock)))
 
 
 if __name__ == "__main__":

@@ -279,7 +279,9 @@ def boolean(
     ...
     geom.errors.InvalidGeometryError: operand b, polygon 0, ring 0 (coordinates[0]): degenerate ...
     """
-    return _boolean(op, a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
+    return _boolean(
+        op, a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords
+    ).result()
 
 
 def boolean_each(
@@ -538,7 +540,9 @@ def union(
     >>> u.area, u.bounds, len(u)
     (1.5, (0.0, 0.0, 1.5, 1.0), 1)
     """
-    return _boolean("union", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
+    return _boolean(
+        "union", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords
+    ).result()
 
 
 def intersection(
@@ -624,7 +628,9 @@ def xor(
     >>> x.area, len(x)
     (1.0, 2)
     """
-    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
+    return _boolean(
+        "xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords
+    ).result()
 
 
 def symmetric_difference(
@@ -647,7 +653,9 @@ def symmetric_difference(
     >>> geom.symmetric_difference(a, a).is_empty
     True
     """
-    return _boolean("xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords).result()
+    return _boolean(
+        "xor", a, b, fill_rule, grid_size, on_degenerate, tolerance, threads, chords
+    ).result()
 
 
 def union_all(

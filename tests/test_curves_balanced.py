@@ -15,6 +15,8 @@ import math
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import geom
 from benchmarks.curves_cases import cases, disc
@@ -23,7 +25,7 @@ from geom.cli import cli
 from geom.curves import Arc, CurvedShape, Line
 from tests.curve_checks import distances_to_segments
 from tests.test_curves_adaptive import OPS, Segments, assert_valid, edge_samples, reference
-from tests.test_curves_kernel_flatten import CORPUS, size_of
+from tests.test_curves_kernel_flatten import CORPUS, closed, segment, size_of
 
 CASES = {case.name: case for case in cases()}
 
@@ -93,6 +95,32 @@ def test_balanced_chords_stay_within_the_tolerance_both_ways(name: str, relative
     for curve, t0, t1, a, b in chord_pieces(shape, tolerance):
         worst = max(worst, moved_chord_distance(curve, t0, t1, a, b, samples=60))
     assert worst <= tolerance * (1 + 1e-6), (name, worst / tolerance)
+
+
+@settings(max_examples=25, deadline=None)
+@given(segment, st.sampled_from([1e-1, 1e-3]))
+def test_random_curves_stay_within_the_tolerance(curve, tolerance: float) -> None:
+    # one curve closed by a line: a chain (the flattening reads a ring's curves as one)
+    shape = closed([curve])
+    worst = 0.0
+    for curve, t0, t1, a, b in chord_pieces(shape, tolerance):
+        worst = max(worst, moved_chord_distance(curve, t0, t1, a, b, samples=40))
+    assert worst <= tolerance * (1 + 1e-6)
+
+
+def test_curves_outside_the_region_keep_their_vertices_on_the_curve() -> None:
+    shape = geom.path(disc(0, 0, 1))
+    # the region meets the upper half circle's box only
+    region = curves.Box(-2, 0.5, 2, 2)
+    flat = shape.flattened(1e-4, region, chords="balanced")
+    ring, owners = flat.rings[0], flat.segment[0]
+    assert flat.unsplit == 1
+    lower = ring[owners == 1]
+    assert len(lower) == 1
+    # the lower half is one chord, whose ends stay where the circle has them
+    np.testing.assert_array_equal(lower[0], [-1.0, 0.0])
+    np.testing.assert_array_equal(ring[0], [1.0, 0.0])
+    assert (np.abs(np.hypot(*ring[1:-1].T) - 1) > 0).any()
 
 
 @pytest.mark.parametrize("name", ["circle", "rotated ellipse", "cubic loop", "lagrange"])
@@ -185,7 +213,9 @@ def test_the_lens_is_far_closer_to_its_closed_form(op: str) -> None:
 
 def test_keep_curves_fits_balanced_edges_back_by_parameter() -> None:
     a, b = geom.path(disc(0, 0, 1)), geom.path(disc(1, 0, 1))
-    outcome = curves.boolean("intersection", a, b, tolerance=1e-4, keep_curves=True, chords="balanced")
+    outcome = curves.boolean(
+        "intersection", a, b, tolerance=1e-4, keep_curves=True, chords="balanced"
+    )
     fitted = outcome.curved
     assert fitted is not None
     segments = fitted.all_segments()

@@ -34,19 +34,21 @@ Balanced chords
 ---------------
 With ``chords="on_curve"`` (the default) every vertex lies on its curve, so each
 chord of a convex piece lies inside it and the area error is one-sided, about
-``2/3 · tolerance · L``. With ``chords="balanced"`` the curves are cut to
+``2/3 tolerance L``. With ``chords="balanced"`` the curves are cut to
 ``CUT_SHARE = 3/5`` of the tolerance and each vertex is moved off the curve, by at
 most the other ``2/5``, along the normal of its two neighbours' chord, so that it adds
 half of the area each of its two chords cuts off its piece of curve (the exact signed
-area between piece and chord: Green's integral of the Bézier piece, ``rx ry (Δ − sin
-Δ) / 2`` for an arc piece). Moving a vertex ``v_i`` by ``w`` changes the polygon's
-area by exactly ``w × (v_{i+1} − v_{i−1}) / 2``, so the slivers are given back up to
-the products of neighbouring moves, which a second pass takes off (what is left is
-smaller by the fourth power of the chords' angle). Inflections (the sliver changes sign), cusps, loops and straight pieces (no
-sliver, no move) need no case of their own; coarse chords keep their ends on the curve.
+area between piece and chord: Green's integral of the Bézier piece,
+``rx ry (D - sin D) / 2`` for an arc piece of parametric angle ``D``). Moving a vertex
+``v_i`` by ``w`` changes the polygon's area by exactly
+``cross(w, v_{i+1} - v_{i-1}) / 2``, so the slivers are given back up to the products
+of neighbouring moves, which a second pass takes off (what is left is smaller by the
+fourth power of the chords' angle). Inflections (the sliver changes sign), cusps, loops
+and straight pieces (no sliver, no move) need no case of their own; coarse chords keep
+their ends on the curve.
 
 *The Hausdorff bound, both ways, is still* ``tolerance``: a moved chord ``a' b'`` with
-``|a' − a|, |b' − b| <= d`` is within ``d`` of the chord ``a b``, which is within its
+``|a' - a|, |b' - b| <= d`` is within ``d`` of the chord ``a b``, which is within its
 proven bound ``e`` of the piece, and the piece within ``e`` of the chord, so within
 ``e + d <= 3/5 tol + 2/5 tol``. So the proven area bound above holds unchanged. What
 changes is the error itself: along a run of the answer's boundary on one curve the
