@@ -20,6 +20,7 @@ geom.curves.svg.PathDataError: path data at offset 10 ('x'): expected a number
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -39,7 +40,7 @@ ARITY = {"M": 2, "L": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "T": 2, "A": 7,
 """How many numbers each command takes (its implicit repeats take as many again)."""
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_SEPARATORS = " \t\n\r\f,"
+_SEPARATORS = re.compile(r"[ \t\n\r\f,]*")
 _NO_MOVETO = "path data must start with a moveto (M or m)"
 
 
@@ -86,9 +87,7 @@ class Command:
 
 
 def _skip(text: str, i: int) -> int:
-    while i < len(text) and text[i] in _SEPARATORS:
-        i += 1
-    return i
+    return _SEPARATORS.match(text, i).end()  # type: ignore[union-attr]  # matches always
 
 
 def _near(text: str, i: int) -> str:
@@ -134,7 +133,7 @@ def commands(text: str) -> Iterator[Command]:
             if match is None:
                 raise PathDataError("expected a number", offset=i, text=_near(text, i))
             value = float(match.group())
-            if not np.isfinite(value):
+            if not math.isfinite(value):
                 raise PathDataError("numbers must be finite", offset=i, text=_near(text, i))
             numbers.append(value)
             i = match.end()

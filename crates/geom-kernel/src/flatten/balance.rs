@@ -98,10 +98,29 @@ fn binomial(n: usize, k: usize) -> f64 {
 /// `B' = n Σ_j (q_{j+1} − q_j) b_j^(n−1)`.
 pub(crate) fn bezier_sliver(q: &[[f64; 2]]) -> f64 {
     let n = q.len() - 1;
-    if n < 2 {
-        return 0.0;
-    }
     let at = |i: usize| [q[i][0] - q[0][0], q[i][1] - q[0][1]];
+    match n {
+        0 | 1 => return 0.0,
+        // the weights below, worked out: `(1/3) q1 × q2`, two thirds of the control
+        // triangle
+        2 => return cross(at(1), at(2)) / 3.0,
+        3 => {
+            let (p1, p2, p3) = (at(1), at(2), at(3));
+            let d = |a: [f64; 2], b: [f64; 2]| [b[0] - a[0], b[1] - a[1]];
+            let (s0, s1, s2) = (p1, d(p1, p2), d(p2, p3));
+            let twice = 0.3 * cross(p1, s0)
+                + 0.3 * cross(p1, s1)
+                + 0.15 * cross(p1, s2)
+                + 0.15 * cross(p2, s0)
+                + 0.3 * cross(p2, s1)
+                + 0.3 * cross(p2, s2)
+                + 0.05 * cross(p3, s0)
+                + 0.2 * cross(p3, s1)
+                + 0.5 * cross(p3, s2);
+            return 0.5 * twice;
+        }
+        _ => {}
+    }
     let mut twice = 0.0;
     for i in 1..=n {
         let p = at(i);
@@ -254,6 +273,30 @@ mod tests {
         0.5 * (0..n)
             .map(|i| cross(points[i], points[(i + 1) % n]))
             .sum::<f64>()
+    }
+
+    /// The Bernstein-basis sum for any degree, as `bezier_sliver` makes it for degree 4
+    /// and up (degree-raising a curve keeps it, so this checks the closed forms).
+    fn raised(q: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        let n = q.len();
+        (0..=n)
+            .map(|i| {
+                let u = i as f64 / n as f64;
+                let lo = if i > 0 { q[i - 1] } else { q[0] };
+                let hi = if i < n { q[i] } else { q[n - 1] };
+                [u * lo[0] + (1.0 - u) * hi[0], u * lo[1] + (1.0 - u) * hi[1]]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_closed_forms_agree_with_the_general_sum() {
+        let quadratic = [[0.0, 0.0], [1.0, 2.0], [2.0, 0.5]];
+        let cubic = [[0.5, 0.0], [0.0, 1.0], [1.5, 1.2], [1.0, -0.3]];
+        for q in [&quadratic[..], &cubic[..]] {
+            let twice_raised = raised(&raised(q));
+            assert!((bezier_sliver(q) - bezier_sliver(&twice_raised)).abs() < 1e-14);
+        }
     }
 
     #[test]
