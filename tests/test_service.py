@@ -825,6 +825,7 @@ def test_openapi_schema(client: TestClient) -> None:
         "precision",
         "tolerance",
         "keep_curves",
+        "chords",
     }
     assert "application/geo+json" in paths["/v1/boolean"]["post"]["responses"]["200"]["content"]
     assert client.get("/docs").status_code == 200
