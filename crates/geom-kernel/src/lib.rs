@@ -364,12 +364,23 @@ pub fn boolean_many(
             return focused_intersection(ops, &operands, &d);
         }
     }
-    let grid = match &extent {
-        Some(e) => e.grid(),
-        None => grid_for(&operands, options)?,
+    let ordinary = || {
+        let grid = match &extent {
+            Some(e) => e.grid(),
+            None => grid_for(&operands, options)?,
+        };
+        let (grid_ops, degenerate, originals) = on_grid(&operands, &grid, options)?;
+        overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
     };
-    let (grid_ops, degenerate, originals) = on_grid(&operands, &grid, options)?;
-    overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
+    if let Some(e) = &extent {
+        let inside = |parts: &[Operand<'_>]| {
+            boolean_many(ops, &parts[0], &parts[1], &Options::default())
+        };
+        if let Some(outs) = window::detail_windowed(ops, &operands, e, ordinary, inside)? {
+            return Ok(outs);
+        }
+    }
+    ordinary()
 }
 
 /// Each group's polygons (see [`focus::groups`]) as operands of their own, given to
@@ -536,15 +547,31 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
             return Ok(out);
         }
     }
-    let grid = match &extent {
-        Some(e) => e.grid(),
-        None => grid_for(operands, options)?,
+    let ordinary = || {
+        let grid = match &extent {
+            Some(e) => e.grid(),
+            None => grid_for(operands, options)?,
+        };
+        let (ops, degenerate, originals) = on_grid(operands, &grid, options)?;
+        let polys = union_all_grid(ops)?;
+        Ok(Output {
+            polygons: originals.restore(&polys, &grid)?,
+            grid_unit: grid.unit(),
+            degenerate,
+        })
     };
-    let (ops, degenerate, originals) = on_grid(operands, &grid, options)?;
-    let polys = union_all_grid(ops)?;
-    Ok(Output {
-        polygons: originals.restore(&polys, &grid)?,
-        grid_unit: grid.unit(),
-        degenerate,
-    })
+    if let Some(e) = &extent {
+        let inside = |parts: &[Operand<'_>]| -> Result<Vec<Output>> {
+            Ok(vec![union_all(parts, &Options::default())?])
+        };
+        let coarse = || -> Result<Vec<Output>> { Ok(vec![ordinary()?]) };
+        if let Some(mut outs) =
+            window::detail_windowed(&[BoolOp::Union], operands, e, coarse, inside)?
+        {
+            return outs
+                .pop()
+                .ok_or_else(|| GeomError::Internal("one result expected".into()));
+        }
+    }
+    ordinary()
 }

@@ -55,6 +55,7 @@
 //! the largest coordinate (a unit square beside `1e300`: `8.7e281`).
 
 mod cut;
+mod detail;
 mod exact_sum;
 mod splice;
 mod union_all;
@@ -65,6 +66,7 @@ use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
 use crate::{BoolOp, Operand, Output};
 use cut::{Refusal, RingPlace};
+pub(crate) use detail::detail_windowed;
 pub(crate) use union_all::union_all_windowed;
 
 /// How many times `D` may double to keep the large operand's vertices off its lines.
