@@ -6,9 +6,9 @@
 //! everything (unit `2^-60` of the largest coordinate) the feature collapses. The steps:
 //!
 //! 1. *Clusters* ([`windows`]): the edges of any operand that the grid fitted to
-//!    everything leaves fewer than `2^20` steps long on both axes (a zero-length edge
-//!    aside), near an axis where `f64` is finer than that grid (see [`BAND_BITS`]), are
-//!    split into groups whose boxes are apart ([`crate::focus::apart`]); each group's box
+//!    everything collapses (two different ends on one grid point), which happens only
+//!    near an axis where `f64` is finer than that grid (see [`BAND_BITS`]), are split
+//!    into groups whose boxes are apart ([`crate::focus::apart`]); each group's box
 //!    gets the window `D` the pairwise window would put around it (a square [`GROWTH`]
 //!    times its larger side), used only where `D`'s grid is finer than the whole grid by
 //!    more than `2^7` ([`crate::focus::pays`]). Windows that meet are merged, and past
@@ -20,6 +20,12 @@
 //!    operands' parts inside `D` (the rings clipped to `D`, fill rule and polygon
 //!    structure as given), on `D`'s grid; that inside answer is spliced with `R`'s runs
 //!    outside `D` at the cut points, which are dropped ([`splice`]).
+//!
+//! Why edges the one grid collapses, and not every edge it leaves a few steps long: an
+//! answer `R` of the one grid has short edges wherever rounded crossings fall close, and
+//! `union(R, A)` must give `R` back (hot pixels, see `noding`); recomputing such edges on
+//! a finer grid would move them. An edge whose ends are one grid point is a feature the
+//! one grid loses outright, and no answer of the one grid has one.
 //!
 //! A polygon given alone to `union_all` (a normalization) that is already valid polygon
 //! structure, checked exactly, needs no union: its rings come back as given, shells
@@ -65,7 +71,7 @@
 
 use super::cut::{self, Cut, RingPlace};
 use super::exact_sum::area_sign;
-use super::{splice, valid_or_too_wide, view, window_around, ATTEMPTS, GROWTH, STEPS_BITS};
+use super::{splice, valid_or_too_wide, view, window_around, ATTEMPTS, GROWTH};
 use crate::focus::{self, apart, box_of, Bounds, Extent, Part};
 use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
@@ -84,8 +90,8 @@ const MOST_WINDOWS: usize = 16;
 /// The thresholds the gate reads, from the grid fitted to everything.
 struct Scale {
     whole: Grid,
-    /// `2^20` units of the whole grid per axis: shorter edges are detail.
-    short: [f64; 2],
+    /// A unit of the whole grid per axis: the ends of a collapsing edge are closer.
+    unit: [f64; 2],
     /// The band per axis: coordinates under it are near that axis.
     band: [f64; 2],
 }
@@ -94,11 +100,10 @@ impl Scale {
     fn of(whole_box: &Bounds) -> Scale {
         let whole = whole_box.grid();
         let (ux, uy) = whole.units();
-        let steps = 2f64.powi(STEPS_BITS);
         let share = 2f64.powi(-BAND_BITS);
         Scale {
             whole,
-            short: [ux * steps, uy * steps],
+            unit: [ux, uy],
             band: [
                 whole_box.x0.abs().max(whole_box.x1.abs()) * share,
                 whole_box.y0.abs().max(whole_box.y1.abs()) * share,
@@ -112,12 +117,18 @@ impl Scale {
             || (b.y0 < self.band[1] && b.y1 > -self.band[1])
     }
 
-    /// Whether the edge `a → b` is detail: short on both axes, not of zero length, and
-    /// near an axis.
-    fn is_detail(&self, a: [f64; 2], b: [f64; 2]) -> bool {
+    /// Whether the edge `a → b` may collapse: within a unit on both axes, not of zero
+    /// length, near an axis (the one pass over a polygon's edges reads only this).
+    fn may_collapse(&self, a: [f64; 2], b: [f64; 2]) -> bool {
         let (dx, dy) = ((b[0] - a[0]).abs(), (b[1] - a[1]).abs());
         let near = a[0].abs() < self.band[0] || a[1].abs() < self.band[1];
-        dx < self.short[0] && dy < self.short[1] && (dx > 0.0 || dy > 0.0) && near
+        dx <= self.unit[0] && dy <= self.unit[1] && (dx > 0.0 || dy > 0.0) && near
+    }
+
+    /// Whether the edge `a → b` is detail: its two different ends are one point of the
+    /// whole grid.
+    fn is_detail(&self, a: [f64; 2], b: [f64; 2]) -> bool {
+        self.may_collapse(a, b) && self.whole.to_grid(a[0], a[1]) == self.whole.to_grid(b[0], b[1])
     }
 }
 
@@ -136,7 +147,7 @@ fn windows(operands: &[Operand<'_>], extent: &Extent) -> Vec<Bounds> {
         };
         for ring in rings {
             let any = (0..ring.len()).fold(false, |any, i| {
-                any | scale.is_detail(ring[i], ring[(i + 1) % ring.len()])
+                any | scale.may_collapse(ring[i], ring[(i + 1) % ring.len()])
             });
             if !any {
                 continue;
@@ -521,5 +532,8 @@ mod tests {
             [1.5e300 - 1e285, 1.5e300],
         ];
         assert!(windows(&far).is_empty());
+        // an edge two units of the grid long keeps its ends apart: the one grid answers
+        let two_units = [[0.0, 0.0], [1.0, 0.0], [1.0, 2f64.powi(-58)], [0.0, 1.0]];
+        assert!(windows(&two_units).is_empty());
     }
 }
