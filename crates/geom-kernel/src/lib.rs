@@ -364,23 +364,22 @@ pub fn boolean_many(
             return focused_intersection(ops, &operands, &d);
         }
     }
-    let ordinary = || {
-        let grid = match &extent {
-            Some(e) => e.grid(),
-            None => grid_for(&operands, options)?,
-        };
-        let (grid_ops, degenerate, originals) = on_grid(&operands, &grid, options)?;
-        overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
+    let grid = match &extent {
+        Some(e) => e.grid(),
+        None => grid_for(&operands, options)?,
     };
-    if let Some(e) = &extent {
+    let (grid_ops, degenerate, originals) = on_grid(&operands, &grid, options)?;
+    if let Some(e) = extent
+        .as_ref()
+        .filter(|_| window::lost_vertices(&operands, &grid_ops, &degenerate))
+    {
+        let coarse = || overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals);
         let inside = |parts: &[Operand<'_>]| {
             boolean_many(ops, &parts[0], &parts[1], &Options::default())
         };
-        if let Some(outs) = window::detail_windowed(ops, &operands, e, ordinary, inside)? {
-            return Ok(outs);
-        }
+        return window::detail_windowed(ops, &operands, e, coarse, inside);
     }
-    ordinary()
+    overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
 }
 
 /// Each group's polygons (see [`focus::groups`]) as operands of their own, given to
@@ -547,12 +546,13 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
             return Ok(out);
         }
     }
-    let ordinary = || {
-        let grid = match &extent {
-            Some(e) => e.grid(),
-            None => grid_for(operands, options)?,
-        };
-        let (ops, degenerate, originals) = on_grid(operands, &grid, options)?;
+    let grid = match &extent {
+        Some(e) => e.grid(),
+        None => grid_for(operands, options)?,
+    };
+    let (ops, degenerate, originals) = on_grid(operands, &grid, options)?;
+    let lost = window::lost_vertices(operands, &ops, &degenerate);
+    let coarse = || {
         let polys = union_all_grid(ops)?;
         Ok(Output {
             polygons: originals.restore(&polys, &grid)?,
@@ -560,18 +560,14 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
             degenerate,
         })
     };
-    if let Some(e) = &extent {
-        let inside = |parts: &[Operand<'_>]| -> Result<Vec<Output>> {
-            Ok(vec![union_all(parts, &Options::default())?])
-        };
-        let coarse = || -> Result<Vec<Output>> { Ok(vec![ordinary()?]) };
-        if let Some(mut outs) =
+    match extent.as_ref().filter(|_| lost) {
+        Some(e) => {
+            let coarse = || Ok(vec![coarse()?]);
+            let inside = |parts: &[Operand<'_>]| Ok(vec![union_all(parts, &Options::default())?]);
             window::detail_windowed(&[BoolOp::Union], operands, e, coarse, inside)?
-        {
-            return outs
                 .pop()
-                .ok_or_else(|| GeomError::Internal("one result expected".into()));
+                .ok_or_else(|| GeomError::Internal("one result expected".into()))
         }
+        None => coarse(),
     }
-    ordinary()
 }

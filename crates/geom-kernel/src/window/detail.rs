@@ -75,6 +75,7 @@ use super::{splice, valid_or_too_wide, view, window_around, ATTEMPTS, GROWTH};
 use crate::focus::{self, apart, box_of, Bounds, Extent, Part};
 use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
+use crate::overlay::GridOperand;
 use crate::{BoolOp, Location, Operand, Output, Result};
 use std::cmp::Ordering;
 use std::collections::HashSet;
@@ -117,18 +118,31 @@ impl Scale {
             || (b.y0 < self.band[1] && b.y1 > -self.band[1])
     }
 
-    /// Whether the edge `a → b` may collapse: within a unit on both axes, not of zero
-    /// length, near an axis (the one pass over a polygon's edges reads only this).
-    fn may_collapse(&self, a: [f64; 2], b: [f64; 2]) -> bool {
-        let (dx, dy) = ((b[0] - a[0]).abs(), (b[1] - a[1]).abs());
-        let near = a[0].abs() < self.band[0] || a[1].abs() < self.band[1];
-        dx <= self.unit[0] && dy <= self.unit[1] && (dx > 0.0 || dy > 0.0) && near
+    /// Whether the edge `a → b` is within a unit on both axes (what a collapsing edge
+    /// is; a repeated vertex too), without a branch.
+    #[inline(always)]
+    fn short(&self, a: &[f64; 2], b: &[f64; 2]) -> bool {
+        ((b[0] - a[0]).abs() <= self.unit[0]) & ((b[1] - a[1]).abs() <= self.unit[1])
+    }
+
+    /// Whether an edge of the closed ring `ring` is [`Scale::short`]: one pass without
+    /// branches, the only one over a ring where nothing collapses.
+    fn any_short(&self, ring: &[[f64; 2]]) -> bool {
+        let along = ring
+            .iter()
+            .zip(ring.iter().skip(1))
+            .fold(false, |any, (a, b)| any | self.short(a, b));
+        along | matches!(ring, [first, .., last] if self.short(last, first))
     }
 
     /// Whether the edge `a → b` is detail: its two different ends are one point of the
-    /// whole grid.
+    /// whole grid (which only happens near an axis).
     fn is_detail(&self, a: [f64; 2], b: [f64; 2]) -> bool {
-        self.may_collapse(a, b) && self.whole.to_grid(a[0], a[1]) == self.whole.to_grid(b[0], b[1])
+        let near = a[0].abs() < self.band[0] || a[1].abs() < self.band[1];
+        a != b
+            && near
+            && self.short(&a, &b)
+            && self.whole.to_grid(a[0], a[1]) == self.whole.to_grid(b[0], b[1])
     }
 }
 
@@ -146,10 +160,7 @@ fn windows(operands: &[Operand<'_>], extent: &Extent) -> Vec<Bounds> {
             continue;
         };
         for ring in rings {
-            let any = (0..ring.len()).fold(false, |any, i| {
-                any | scale.may_collapse(ring[i], ring[(i + 1) % ring.len()])
-            });
-            if !any {
+            if !scale.any_short(ring) {
                 continue;
             }
             for i in 0..ring.len() {
@@ -235,33 +246,80 @@ fn polygon_rings<'a>(view: &RingsView<'a>, p: usize) -> Option<Vec<&'a [[f64; 2]
         .collect()
 }
 
-/// The operations on `operands` through detail windows (see the module documentation),
-/// or `None` when there is no cluster or a window does not go through. `coarse` is the
-/// ordinary path on the grid fitted to everything; `inside` the operations on the
-/// operands clipped to a window (any path). `extent` holds the operands' boxes, their
-/// offsets checked.
+/// Whether grid conversion lost a vertex: a ring dropped, or one with fewer grid points
+/// than it has vertices (a closing repeat aside). Only then can an edge have collapsed
+/// (a repeated vertex also counts, and [`windows`] then finds nothing), so the ordinary
+/// path pays one comparison per ring.
+pub(crate) fn lost_vertices(
+    operands: &[Operand<'_>],
+    converted: &[GridOperand],
+    degenerate: &[Location],
+) -> bool {
+    if !degenerate.is_empty() {
+        return true;
+    }
+    operands.iter().zip(converted).any(|(o, g)| {
+        let rings = &o.rings;
+        let given = rings.ring_offsets.len().saturating_sub(1);
+        g.rings.len() != given
+            || g.rings.iter().any(|r| {
+                let at = rings.polygon_offsets.get(r.polygon).map(|&k| k as usize + r.ring);
+                let ring = at.and_then(|k| {
+                    let s = *rings.ring_offsets.get(k)? as usize;
+                    rings.coords.get(s..*rings.ring_offsets.get(k + 1)? as usize)
+                });
+                match ring {
+                    Some(c @ [first, .., last]) => {
+                        r.pts.len() < c.len() - usize::from(first == last)
+                    }
+                    _ => true,
+                }
+            })
+    })
+}
+
+/// The operations on `operands` through detail windows (see the module documentation);
+/// the ordinary answer `coarse` when there is no cluster or a window does not go
+/// through. `coarse` computes the operations on the grid fitted to everything; `inside`
+/// the operations on the operands clipped to a window (any path). `extent` holds the
+/// operands' boxes, their offsets checked.
 pub(crate) fn detail_windowed(
     ops: &[BoolOp],
     operands: &[Operand<'_>],
     extent: &Extent,
     coarse: impl FnOnce() -> Result<Vec<Output>>,
     inside: impl Fn(&[Operand<'_>]) -> Result<Vec<Output>>,
-) -> Result<Option<Vec<Output>>> {
+) -> Result<Vec<Output>> {
     let windows = windows(operands, extent);
     if windows.is_empty() {
-        return Ok(None);
+        return coarse();
     }
     if let [op] = operands {
         if ops == [BoolOp::Union] {
             if let Some(out) = as_given(op, extent) {
-                return Ok(Some(vec![out]));
+                return Ok(vec![out]);
             }
         }
     }
+    let ordinary = coarse()?;
+    Ok(through_windows(ops, operands, extent, &windows, &inside, &ordinary)?.unwrap_or(ordinary))
+}
+
+/// Step 3 for every window in turn, from the ordinary answers; `None` when a window does
+/// not go through.
+fn through_windows(
+    ops: &[BoolOp],
+    operands: &[Operand<'_>],
+    extent: &Extent,
+    windows: &[Bounds],
+    inside: &impl Fn(&[Operand<'_>]) -> Result<Vec<Output>>,
+    ordinary: &[Output],
+) -> Result<Option<Vec<Output>>> {
+    debug_assert_eq!(ops.len(), ordinary.len());
     let whole = extent.grid();
-    let mut outs = coarse()?;
+    let mut outs = ordinary.to_vec();
     let mut used: Vec<Bounds> = Vec::new();
-    for cluster in &windows {
+    for cluster in windows {
         let Some((d, cuts, answer_cuts)) = cut_all(cluster, operands, &outs) else {
             return Ok(None);
         };

@@ -66,7 +66,7 @@ use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
 use crate::{BoolOp, Operand, Output};
 use cut::{Refusal, RingPlace};
-pub(crate) use detail::detail_windowed;
+pub(crate) use detail::{detail_windowed, lost_vertices};
 pub(crate) use union_all::union_all_windowed;
 
 /// How many times `D` may double to keep the large operand's vertices off its lines.
