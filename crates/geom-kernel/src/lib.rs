@@ -374,9 +374,8 @@ pub fn boolean_many(
         .filter(|_| window::lost_vertices(&operands, &grid_ops, &degenerate))
     {
         let coarse = || overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals);
-        let inside = |parts: &[Operand<'_>]| {
-            boolean_many(ops, &parts[0], &parts[1], &Options::default())
-        };
+        let inside =
+            |parts: &[Operand<'_>]| boolean_many(ops, &parts[0], &parts[1], &Options::default());
         return window::detail_windowed(ops, &operands, e, coarse, inside);
     }
     overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)

@@ -155,7 +155,11 @@ fn windows(operands: &[Operand<'_>], extent: &Extent) -> Vec<Bounds> {
     };
     let scale = Scale::of(&whole_box);
     let mut edges = Vec::new();
-    for part in extent.parts.iter().filter(|p| scale.box_near_axis(&p.bounds)) {
+    for part in extent
+        .parts
+        .iter()
+        .filter(|p| scale.box_near_axis(&p.bounds))
+    {
         let Some(rings) = polygon_rings(&operands[part.operand].rings, part.polygon) else {
             continue;
         };
@@ -180,7 +184,11 @@ fn windows(operands: &[Operand<'_>], extent: &Extent) -> Vec<Bounds> {
     }
     let mut clusters: Vec<Bounds> = apart(edges).iter().map(|g| box_of(g)).collect();
     if clusters.len() > MOST_WINDOWS {
-        clusters = clusters.into_iter().reduce(|a, b| a.union(&b)).into_iter().collect();
+        clusters = clusters
+            .into_iter()
+            .reduce(|a, b| a.union(&b))
+            .into_iter()
+            .collect();
     }
     // Clusters whose windows meet are one cluster, until the windows are apart.
     loop {
@@ -205,9 +213,7 @@ fn windows(operands: &[Operand<'_>], extent: &Extent) -> Vec<Bounds> {
     }
     clusters
         .into_iter()
-        .filter(|c| {
-            window_around(c, GROWTH).is_some_and(|d| focus::pays(&d.grid(), &scale.whole))
-        })
+        .filter(|c| window_around(c, GROWTH).is_some_and(|d| focus::pays(&d.grid(), &scale.whole)))
         .collect()
 }
 
@@ -263,10 +269,15 @@ pub(crate) fn lost_vertices(
         let given = rings.ring_offsets.len().saturating_sub(1);
         g.rings.len() != given
             || g.rings.iter().any(|r| {
-                let at = rings.polygon_offsets.get(r.polygon).map(|&k| k as usize + r.ring);
+                let at = rings
+                    .polygon_offsets
+                    .get(r.polygon)
+                    .map(|&k| k as usize + r.ring);
                 let ring = at.and_then(|k| {
                     let s = *rings.ring_offsets.get(k)? as usize;
-                    rings.coords.get(s..*rings.ring_offsets.get(k + 1)? as usize)
+                    rings
+                        .coords
+                        .get(s..*rings.ring_offsets.get(k + 1)? as usize)
                 });
                 match ring {
                     Some(c @ [first, .., last]) => {
@@ -382,7 +393,12 @@ fn cut_all(
                 let answers = all.split_off(operands.len());
                 return Some((d, all, answers));
             }
-            all if all.iter().any(|c| matches!(c, Err(cut::Refusal::Degenerate))) => return None,
+            all if all
+                .iter()
+                .any(|c| matches!(c, Err(cut::Refusal::Degenerate))) =>
+            {
+                return None
+            }
             _ => {}
         }
     }
@@ -566,7 +582,13 @@ mod tests {
         let out = boolean(BoolOp::Union, &ring(&p), &ring(&q), &Options::default()).unwrap();
         let got = one_ring(&out.polygons);
         assert_eq!(&got[..5], &p[..5]);
-        let out = boolean(BoolOp::Difference, &ring(&p), &ring(&q), &Options::default()).unwrap();
+        let out = boolean(
+            BoolOp::Difference,
+            &ring(&p),
+            &ring(&q),
+            &Options::default(),
+        )
+        .unwrap();
         let got = one_ring(&out.polygons);
         assert_eq!(&got[..5], &p[..5]);
     }
