@@ -70,14 +70,13 @@
 //! computed on the one grid.
 
 use super::cut::{self, Cut, RingPlace};
-use super::exact_sum::area_sign;
+use super::exact_sum::to_right_hand;
 use super::{splice, valid_or_too_wide, view, window_around, ATTEMPTS, GROWTH};
 use crate::focus::{self, apart, box_of, Bounds, Extent, Part};
 use crate::grid::Grid;
 use crate::layout::{MultiPolygon, RingsView};
 use crate::overlay::GridOperand;
 use crate::{BoolOp, Location, Operand, Output, Result};
-use std::cmp::Ordering;
 use std::collections::HashSet;
 
 /// A vertex is near an axis when its coordinate on it is under `2^-BAND_BITS` of the
@@ -509,16 +508,7 @@ fn as_given(operand: &Operand<'_>, extent: &Extent) -> Option<Output> {
             while points.len() > 1 && points.first() == points.last() {
                 points.pop();
             }
-            let want = if k == 0 {
-                Ordering::Greater
-            } else {
-                Ordering::Less
-            };
-            match area_sign(&points) {
-                Ordering::Equal => return None,
-                s if s != want => points.reverse(),
-                _ => {}
-            }
+            to_right_hand(&mut points, k == 0)?;
             out.coords.extend_from_slice(&points);
             out.ring_offsets.push(out.coords.len() as i64);
         }

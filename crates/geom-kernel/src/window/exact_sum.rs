@@ -130,6 +130,22 @@ pub(crate) fn area_sign(ring: &[[f64; 2]]) -> Ordering {
     s.sign()
 }
 
+/// `ring` turned to the right-hand rule, counter-clockwise for a shell and clockwise for
+/// a hole (exactly); `None` when it encloses no area.
+pub(crate) fn to_right_hand(ring: &mut [[f64; 2]], shell: bool) -> Option<()> {
+    let want = if shell {
+        Ordering::Greater
+    } else {
+        Ordering::Less
+    };
+    match area_sign(ring) {
+        Ordering::Equal => return None,
+        s if s != want => ring.reverse(),
+        _ => {}
+    }
+    Some(())
+}
+
 /// Whether `p` is strictly inside the closed ring (crossing number, exact); `None` when
 /// `p` is on it.
 pub(crate) fn inside_ring(ring: &[[f64; 2]], p: [f64; 2]) -> Option<bool> {

@@ -21,7 +21,7 @@
 //! computes the operation the ordinary way.
 
 use super::cut::{Cut, RingPlace};
-use super::exact_sum::{area_sign, inside_ring};
+use super::exact_sum::{area_sign, inside_ring, to_right_hand};
 use crate::focus::Bounds;
 use crate::layout::MultiPolygon;
 use std::cmp::Ordering;
@@ -216,16 +216,7 @@ pub(crate) fn splice(inside: &MultiPolygon, cut: &Cut, d: &Bounds) -> Option<Mul
     for r in cut.rings.iter().filter(|r| r.place == RingPlace::Outside) {
         let role = if r.ring == 0 { Role::Shell } else { Role::Hole };
         let mut points = r.points.clone();
-        let want = if role == Role::Shell {
-            Ordering::Greater
-        } else {
-            Ordering::Less
-        };
-        match area_sign(&points) {
-            Ordering::Equal => return None,
-            s if s != want => points.reverse(),
-            _ => {}
-        }
+        to_right_hand(&mut points, role == Role::Shell)?;
         rings.push((n_inside + r.polygon, points, Some(role)));
     }
     // One polygon per component: its one shell, then its holes.
