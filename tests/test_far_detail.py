@@ -143,9 +143,7 @@ def test_shape_normalizes_without_losing_the_feature(name: str, big: float, how:
 
 def test_the_notch_comes_back_as_its_ring() -> None:
     big = 1e300
-    want = [
-        [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (2.0, 1.0), (2.0, 0.0), (big, 0.0), (0.0, big)]
-    ]
+    want = [[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (2.0, 1.0), (2.0, 0.0), (big, 0.0), (0.0, big)]]
     assert rings(geom.shape(_reversed(notched_triangle(big)))) == [want]
     assert rings(geom.union_all([notched_triangle(big)])) == [want]
 
@@ -171,7 +169,7 @@ def test_a_huge_operand_around_the_feature(name: str, big: float, op: str) -> No
 def test_scales_alike_keep_the_one_grid() -> None:
     # a unit notch in a triangle reaching 1e3: the grid leaves it 2^50 steps across
     result = geom.union_all([notched_triangle(1e3)])
-    assert result.grid_unit is not None
+    assert result.grid_unit == 2.0**-50  # the grid fitted to 1e3 < 2^10
     _exact(result, "union", notched_triangle(1e3), None)
 
 
