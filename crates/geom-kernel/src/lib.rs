@@ -369,6 +369,15 @@ pub fn boolean_many(
         None => grid_for(&operands, options)?,
     };
     let (grid_ops, degenerate, originals) = on_grid(&operands, &grid, options)?;
+    if let Some(e) = extent
+        .as_ref()
+        .filter(|_| window::lost_vertices(&operands, &grid_ops, &degenerate))
+    {
+        let coarse = || overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals);
+        let inside =
+            |parts: &[Operand<'_>]| boolean_many(ops, &parts[0], &parts[1], &Options::default());
+        return window::detail_windowed(ops, &operands, e, coarse, inside);
+    }
     overlay_outputs(ops, grid_ops, &grid, &degenerate, &originals)
 }
 
@@ -541,10 +550,23 @@ pub fn union_all(operands: &[Operand<'_>], options: &Options) -> Result<Output> 
         None => grid_for(operands, options)?,
     };
     let (ops, degenerate, originals) = on_grid(operands, &grid, options)?;
-    let polys = union_all_grid(ops)?;
-    Ok(Output {
-        polygons: originals.restore(&polys, &grid)?,
-        grid_unit: grid.unit(),
-        degenerate,
-    })
+    let lost = window::lost_vertices(operands, &ops, &degenerate);
+    let coarse = || {
+        let polys = union_all_grid(ops)?;
+        Ok(Output {
+            polygons: originals.restore(&polys, &grid)?,
+            grid_unit: grid.unit(),
+            degenerate,
+        })
+    };
+    match extent.as_ref().filter(|_| lost) {
+        Some(e) => {
+            let coarse = || Ok(vec![coarse()?]);
+            let inside = |parts: &[Operand<'_>]| Ok(vec![union_all(parts, &Options::default())?]);
+            window::detail_windowed(&[BoolOp::Union], operands, e, coarse, inside)?
+                .pop()
+                .ok_or_else(|| GeomError::Internal("one result expected".into()))
+        }
+        None => coarse(),
+    }
 }
