@@ -18,7 +18,7 @@ use super::build::Bounds;
 use crate::grid::{gap_above, gap_below, Point};
 use crate::pair_predicates::Cuts;
 use crate::predicates::{line_cross, orient};
-use std::cmp::Ordering::Equal;
+use std::cmp::Ordering::{self, Equal, Greater, Less};
 
 /// Hot points in vertical columns, each sorted by y, so a segment finds the hot points
 /// near it by walking the columns it spans and searching each for the y-range the
@@ -120,34 +120,62 @@ impl HotColumns {
     }
 }
 
-/// Whether the segment's line passes through the closed cell of `h` (the boxes are
-/// known to overlap): not all four corners strictly on one side. Exact, on doubled
-/// coordinates.
+/// Whether the segment's line passes through the cell of `h` (the boxes are known to
+/// overlap): the points that round to `h`. Exact, on doubled coordinates.
 ///
-/// The cell is the set of points that round to `h`: half-way to the neighbouring
-/// representable coordinates on each side ([`gap_above`], [`gap_below`]), so the unit
-/// cell centred on `h` up to 2^53 units, wider beyond (128 units just below 2^60; the
-/// doubled corners stay below 2^62 and their cross products inside `i128`).
+/// Rounding (the grid conversion's and the crossings', [`crate::predicates::crossing_point`])
+/// goes to the nearest representable coordinate, halves away from zero, so on each axis
+/// the cell reaches half-way to the neighbouring representable coordinates
+/// ([`gap_above`], [`gap_below`]) and holds the side that rounds to `h`: the lower side
+/// for `h > 0`, the upper for `h < 0`, neither for `h = 0` (the unit cell around `h` up
+/// to 2^53 units, wider beyond: 128 units just below 2^60; the doubled corners stay below
+/// 2^62 and their cross products inside `i128`). The cells partition the plane, so no
+/// point of a segment is in two cells, and both rounded crossings and vertices are hot
+/// pixels by this one cell (Hobby's and Guibas and Marimont's half-open pixels):
+///
+/// - A crossing `x` of `e` and `f` that lies on a cell's side or corner rounds to the
+///   point `x'` whose cell holds it, so `e` and `f` pass through the cell of `x'` and are
+///   cut there; overlaying the answer, whose vertex `x'` is, with `e` or `f` again cuts
+///   them at `x'` once more, and their fragments are the answer's edges. (Were a
+///   crossing's cell closed and a vertex's open, `f` through a corner of the cell of `x'`
+///   would be cut at `x'` the first time and not the second, and would cross the
+///   answer's edges one step on.)
+/// - Two diagonals through the common corner of four cells pass through the cell of one
+///   of them only (closed cells would cut each diagonal at the two vertices beside it,
+///   at one distance along it, and its middle fragment, the other diagonal, at two more,
+///   without end). Two cells a segment meets at one distance along it would both hold
+///   points of the segment at that distance: a side or corner they share, which only one
+///   of them holds.
+///
+/// A line meeting the closed cell but not its inside touches it at a corner or runs along
+/// a side; a side is never on the line of a segment between grid points (it lies half a
+/// gap off the representable coordinates, and a slanted line holds no side), so a corner
+/// decides, held when both its coordinates round to `h`.
 pub(super) fn passes_through_cell(s: (Point, Point), h: Point) -> bool {
-    let [left, right, on] = corner_sides(s, h);
-    on || (left && right)
+    let sides = corner_sides(s, h);
+    if sides.contains(&Greater) && sides.contains(&Less) {
+        return true;
+    }
+    // Corners in the order of `corner_sides`: (low x, low y), (high x, low y),
+    // (high x, high y), (low x, high y).
+    let low_held = |v: i64| v > 0;
+    let high_held = |v: i64| v < 0;
+    let held = [
+        low_held(h.x) && low_held(h.y),
+        high_held(h.x) && low_held(h.y),
+        high_held(h.x) && high_held(h.y),
+        low_held(h.x) && high_held(h.y),
+    ];
+    sides
+        .iter()
+        .zip(held)
+        .any(|(&side, held)| side == Equal && held)
 }
 
-/// Whether the segment's line passes through the open cell of `h` (the closed cell of
-/// [`passes_through_cell`] without its boundary): corners strictly on both sides.
-///
-/// Vertices are hot pixels by their open cells. A diagonal through the common corner of
-/// two closed cells on either side of it would be cut at both vertices, which lie at
-/// one distance along it; its middle fragment, the other diagonal, passes through the
-/// common corner of the cells of its ends, and so on without end. No segment between
-/// grid points passes through the open cells of two points at one distance along it.
-pub(super) fn passes_through_open_cell(s: (Point, Point), h: Point) -> bool {
-    let [left, right, _] = corner_sides(s, h);
-    left && right
-}
-
-/// Whether corners of the cell of `h` lie left of, right of, or on the segment's line.
-fn corner_sides((a, b): (Point, Point), h: Point) -> [bool; 3] {
+/// The orientation of each corner of the closed cell of `h` (half-way to the
+/// neighbouring representable coordinates) against the segment's line: (low x, low y),
+/// (high x, low y), (high x, high y), (low x, high y).
+fn corner_sides((a, b): (Point, Point), h: Point) -> [Ordering; 4] {
     let double = |p: Point| Point {
         x: 2 * p.x,
         y: 2 * p.y,
@@ -155,17 +183,7 @@ fn corner_sides((a, b): (Point, Point), h: Point) -> [bool; 3] {
     let (a, b) = (double(a), double(b));
     let (x0, x1) = (2 * h.x - gap_below(h.x), 2 * h.x + gap_above(h.x));
     let (y0, y1) = (2 * h.y - gap_below(h.y), 2 * h.y + gap_above(h.y));
-    let mut sides = [false; 3];
-    for (x, y) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
-        let corner = Point { x, y };
-        let side = match orient(a, b, corner) {
-            std::cmp::Ordering::Greater => 0,
-            std::cmp::Ordering::Less => 1,
-            Equal => 2,
-        };
-        sides[side] = true;
-    }
-    sides
+    [(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| orient(a, b, Point { x, y }))
 }
 
 /// Whether hot point `h` is in the box of the edge `a..b` (in sweep order) and not one
@@ -177,8 +195,8 @@ pub(super) fn in_box_off_ends((a, b): (Point, Point), h: Point) -> bool {
     h.x >= a.x && h.x <= b.x && h.y >= y0 && h.y <= y1 && h != a && h != b
 }
 
-/// Whether edge `s` (in sweep order) passes through the open cell of vertex `v`
-/// ([`passes_through_open_cell`]), not one of
+/// Whether edge `s` (in sweep order) passes through the cell of vertex `v`
+/// ([`passes_through_cell`]), not one of
 /// its ends, given `cross = line_cross(s.0, s.1, v)` (or a closure computing it, called
 /// only once `v` is in `s`'s box).
 ///
@@ -192,7 +210,7 @@ pub(super) fn snaps_onto(s: (Point, Point), v: Point, cross: impl FnOnce() -> i1
     }
     let gap = gap_above(v.x.abs().max(v.y.abs())) as u128;
     let spread = (s.1.x - s.0.x).unsigned_abs() as u128 + (s.1.y - s.0.y).unsigned_abs() as u128;
-    2 * cross().unsigned_abs() <= gap * spread && passes_through_open_cell(s, v)
+    2 * cross().unsigned_abs() <= gap * spread && passes_through_cell(s, v)
 }
 
 /// Where two edges of different chains (in sweep order) are cut because one passes
@@ -383,14 +401,42 @@ mod tests {
         assert_eq!(vertex_snaps(s, t, cross, false), None);
     }
 
-    /// Cells are open: two diagonals through the common corner of four cells cut neither
-    /// (with closed cells each would be cut at both ends of the other, without end).
+    /// A cell holds the corner that rounds to it (here, at positive coordinates, its
+    /// lower left one): of two diagonals through the common corner of four cells, the one
+    /// that passes by the corner's own point is cut there, and the other, ending at it,
+    /// is not (with closed cells each would be cut at both ends of the other, without
+    /// end).
     #[test]
-    fn a_line_through_a_cell_corner_does_not_snap() {
+    fn a_cell_corner_belongs_to_the_cell_it_rounds_to() {
         let (s, t) = ((p(5, 19), p(6, 20)), (p(5, 20), p(6, 19)));
-        assert!(passes_through_cell(s, t.0) && !passes_through_open_cell(s, t.0));
+        // The corner (5.5, 19.5) rounds to (6, 20).
+        assert!(!passes_through_cell(s, t.0) && !passes_through_cell(s, t.1));
+        assert!(passes_through_cell(t, s.1) && !passes_through_cell(t, s.0));
         let cross = (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1));
-        assert_eq!(vertex_snaps(s, t, cross, false), None);
+        assert_eq!(
+            vertex_snaps(s, t, cross, false),
+            Some(([None, None], [None, Some(s.1)]))
+        );
+        // Its fragments end at the corner's point or run along the cells' lines: no
+        // further cut.
+        for f in [(t.0, s.1), (s.1, t.1)] {
+            let f = if f.0 < f.1 { f } else { (f.1, f.0) };
+            let cross = (line_cross(s.0, s.1, f.0), line_cross(s.0, s.1, f.1));
+            assert_eq!(vertex_snaps(s, f, cross, false), None, "{f:?}");
+        }
+        // Below zero halves round down, and the cell holds its upper right corner. Beside
+        // zero the corner goes to the point away from it: the cell of zero holds no side.
+        let m = |q: Point| p(-q.x, -q.y);
+        let (s, t) = ((m(s.1), m(s.0)), (m(t.1), m(t.0)));
+        assert!(passes_through_cell(t, s.0) && !passes_through_cell(t, s.1));
+        for (s, t) in [
+            ((p(0, 0), p(1, 1)), (p(0, 1), p(1, 0))),
+            ((p(-1, -1), p(0, 0)), (p(-1, 0), p(0, -1))),
+        ] {
+            let away = if s.0 == p(0, 0) { s.1 } else { s.0 };
+            assert!(passes_through_cell(t, away) && !passes_through_cell(t, p(0, 0)));
+            assert!(!passes_through_cell(s, t.0) && !passes_through_cell(s, t.1));
+        }
     }
 
     /// Not between a ring's own neighbours (a spike narrower than a cell stays), nor
@@ -410,12 +456,19 @@ mod tests {
 
     /// Beyond 2^53 the cell of `v` is the points that round to it: half the gap below
     /// (32 units just above 2^59) and half the gap above (64 units) on each axis; a
-    /// diagonal `y - x = d` from `v` meets its open cell for `|d| < 96`.
+    /// diagonal `y - x = d` from `v` meets its cell for `|d| < 96` (at `|d| = 96` only
+    /// corners the cell does not hold: the upper ones in x or y).
     #[test]
     fn wide_cells_reach_half_a_gap_each_way() {
         let v = p(1 << 59, 1 << 59);
         let t = (v, p(v.x + 4096, v.y - 8192));
-        for (d, snaps) in [(64, true), (-64, true), (128, false), (-128, false)] {
+        for (d, snaps) in [
+            (64, true),
+            (-64, true),
+            (96, false),
+            (-96, false),
+            (128, false),
+        ] {
             let s = (p(v.x - 1024, v.y - 1024 + d), p(v.x + 1024, v.y + 1024 + d));
             let cross = (line_cross(s.0, s.1, t.0), line_cross(s.0, s.1, t.1));
             let found = vertex_snaps(s, t, cross, false).map(|(on_s, _)| on_s[0]);

@@ -19,6 +19,7 @@ mod operand;
 mod originals;
 mod output;
 mod pipeline;
+mod unfold;
 
 pub(crate) use operand::{max_abs, show, to_grid, to_grid_noting, GridOperand};
 pub(crate) use originals::{Originals, Rounding};

@@ -109,11 +109,27 @@ pub(crate) fn to_grid_noting(
 pub(crate) trait NoteSnaps {
     /// `(x, y)` snapped to `snapped` on `grid`.
     fn note(&mut self, x: f64, y: f64, snapped: Snapped, grid: &Grid);
+
+    /// How many rounded vertices are noted so far (a ring's start, for [`Self::ring`]).
+    fn noted(&self) -> usize;
+
+    /// A ring's coordinates and grid points, all noted since `from`: the spikes its
+    /// rounding folded are unfolded in `pts` (where the originals are kept:
+    /// [`super::unfold`]).
+    fn ring(&mut self, coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid, from: usize);
 }
 
 impl NoteSnaps for () {
     #[inline(always)]
     fn note(&mut self, _: f64, _: f64, _: Snapped, _: &Grid) {}
+
+    #[inline(always)]
+    fn noted(&self) -> usize {
+        0
+    }
+
+    #[inline(always)]
+    fn ring(&mut self, _: &[[f64; 2]], _: &mut [Point], _: &Grid, _: usize) {}
 }
 
 fn convert<N: NoteSnaps>(
@@ -132,6 +148,7 @@ fn convert<N: NoteSnaps>(
         // consecutive repeats dropped; only a ring with a bad coordinate is read again,
         // to say which vertex.
         let mut ok = true;
+        let from = notes.noted();
         let mut pts: Vec<Point> = coords
             .iter()
             .map(|&[x, y]| {
@@ -144,6 +161,7 @@ fn convert<N: NoteSnaps>(
         if !ok {
             return Err(bad_coordinate(coords, here, grid));
         }
+        notes.ring(coords, &mut pts, grid, from);
         pts.dedup();
         while pts.len() > 1 && pts.first() == pts.last() {
             pts.pop();

@@ -33,6 +33,7 @@ use super::clearance::clear;
 use super::nearby::{reverted_points, Verdict};
 use super::operand::NoteSnaps;
 use super::output::to_valid_multipolygon;
+use super::unfold::unfold_spikes;
 use crate::assemble::GridPolygons;
 use crate::error::Result;
 use crate::grid::{Grid, Point, Snapped};
@@ -120,6 +121,9 @@ pub(crate) struct Rounding {
     exact: Vec<Point>,
     /// More exact vertices near an axis than [`FEW_EXACT`] were seen.
     many_exact: bool,
+    /// A rounded vertex was taken off its nearest grid point to unfold a spike
+    /// ([`super::unfold`]): it may come back from up to a unit away.
+    unfolded: bool,
 }
 
 impl Rounding {
@@ -158,6 +162,29 @@ impl NoteSnaps for Rounding {
             self.many_exact = true;
         }
     }
+
+    fn noted(&self) -> usize {
+        self.rounded.len()
+    }
+
+    /// Unfolds the ring's folded spikes when any of its vertices was rounded, and notes
+    /// the unfolded vertices at their new grid points (every occurrence of the vertex in
+    /// the ring, its closing point too).
+    fn ring(&mut self, coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid, from: usize) {
+        if self.rounded.len() == from {
+            return;
+        }
+        let bits = |xy: [f64; 2]| (xy[0].to_bits(), xy[1].to_bits());
+        for moved in unfold_spikes(coords, pts, grid) {
+            let (xy, now) = (coords[moved.vertex], pts[moved.vertex]);
+            for o in &mut self.rounded[from..] {
+                if o.point == moved.was && bits(o.xy) == bits(xy) {
+                    o.point = now;
+                }
+            }
+            self.unfolded = true;
+        }
+    }
 }
 
 /// The original `f64` points of the input vertices the grid rounded.
@@ -170,6 +197,9 @@ pub(crate) struct Originals {
     by_point: Vec<(Point, u32)>,
     /// The box of the rounded vertices' grid points.
     around: Option<PointBox>,
+    /// Some vertex comes back from up to a unit away ([`Rounding::unfolded`]): only the
+    /// whole-answer validator can judge the restored answer.
+    unfolded: bool,
 }
 
 /// Input vertices per chunk of the exact-vertex lookup, the unit of its parallel loop.
@@ -185,6 +215,7 @@ impl Originals {
     /// points rounded onto it, or one did and an exact input vertex is there.
     pub(crate) fn of(roundings: Vec<Rounding>, operands: &[Operand<'_>], grid: &Grid) -> Originals {
         let many_exact = roundings.iter().any(|r| r.many_exact);
+        let unfolded = roundings.iter().any(|r| r.unfolded);
         let mut exact = Vec::new();
         let mut in_order = Vec::new();
         for r in roundings {
@@ -210,6 +241,7 @@ impl Originals {
             around: PointBox::around(by_point.iter().map(|&(p, _)| p)),
             in_order,
             by_point,
+            unfolded,
         };
         let mut from = 0;
         while from < originals.by_point.len() {
@@ -347,6 +379,11 @@ impl Originals {
         if moved.is_empty() {
             return Ok(image);
         }
+        // A vertex unfolded off its nearest grid point moved farther than the local check
+        // and the clearance test assume ([`super::unfold`]).
+        if self.unfolded {
+            return Ok(restored_if_valid(image, &moved, &originals));
+        }
         // Most vertices restored (most coordinates finer than the unit, as lon/lat data
         // beside 180): where the answer's edges keep clear of each other no sign of the
         // local check can change (see `super::clearance`), and with the points the check
@@ -376,26 +413,32 @@ impl Originals {
                 Ok(image)
             }
             Verdict::AllBack => Ok(image),
-            Verdict::Crowded => {
-                // The exact validator on the whole answer, in `O(n log n)` whatever its
-                // edges: the restored answer if it passes, else the grid answer.
-                let mut restored = image.clone();
-                for (&i, &xy) in moved.iter().zip(&originals) {
-                    restored.coords[i] = xy;
-                }
-                let options = ValidateOptions {
-                    rfc7946: true,
-                    ..ValidateOptions::default()
-                };
-                let view = RingsView {
-                    coords: &restored.coords,
-                    ring_offsets: &restored.ring_offsets,
-                    polygon_offsets: &restored.polygon_offsets,
-                };
-                let valid = validate_with(&view, &options).is_ok_and(|r| r.problems.is_empty());
-                Ok(if valid { restored } else { image })
-            }
+            Verdict::Crowded => Ok(restored_if_valid(image, &moved, &originals)),
         }
+    }
+}
+
+/// The answer with the vertices `moved` at `originals`, if the exact validator passes it
+/// whole (in `O(n log n)`, whatever its edges), else `image`, the grid answer's image.
+fn restored_if_valid(image: MultiPolygon, moved: &[usize], originals: &[[f64; 2]]) -> MultiPolygon {
+    let mut restored = image.clone();
+    for (&i, &xy) in moved.iter().zip(originals) {
+        restored.coords[i] = xy;
+    }
+    let options = ValidateOptions {
+        rfc7946: true,
+        ..ValidateOptions::default()
+    };
+    let view = RingsView {
+        coords: &restored.coords,
+        ring_offsets: &restored.ring_offsets,
+        polygon_offsets: &restored.polygon_offsets,
+    };
+    let valid = validate_with(&view, &options).is_ok_and(|r| r.problems.is_empty());
+    if valid {
+        restored
+    } else {
+        image
     }
 }
 

@@ -7,7 +7,7 @@ use super::{assert_noded, has_segment, node, p, ring};
 use crate::arrangement::Arrangement;
 use crate::grid::Point;
 use crate::noding::build::bbox_of;
-use crate::noding::hot_pixels::{in_box_off_ends, passes_through_open_cell};
+use crate::noding::hot_pixels::{in_box_off_ends, passes_through_cell};
 use crate::noding::pairs::band_box;
 use crate::noding::settled;
 use crate::predicates::line_cross;
@@ -21,7 +21,7 @@ fn unsnapped(arr: &Arrangement, rings: &[(Vec<Point>, usize)]) -> Vec<(Point, Po
         for w in arr.points(q).windows(2) {
             let e = (w[0], w[1]);
             for v in rings.iter().flat_map(|(r, _)| r.iter().copied()) {
-                if in_box_off_ends(e, v) && passes_through_open_cell(e, v) {
+                if in_box_off_ends(e, v) && passes_through_cell(e, v) {
                     missed.push((e.0, e.1, v));
                 }
             }
@@ -166,7 +166,7 @@ fn a_band_part_holds_the_vertices_whose_cells_its_edge_passes() {
             } else {
                 p(a.x + (z.x - a.x) * next(100) / 100, a.y)
             };
-            if !(in_box_off_ends(e, v) && passes_through_open_cell(e, v)) {
+            if !(in_box_off_ends(e, v) && passes_through_cell(e, v)) {
                 continue;
             }
             let b = bbox_of(&[a, z]);
