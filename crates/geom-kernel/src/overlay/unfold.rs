@@ -66,20 +66,24 @@ pub(super) fn unfold_spikes(coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid)
         return moved;
     }
     // The originals in units: a power-of-two unit divides exactly.
-    let exact: Vec<[f64; 2]> = coords[..n].iter().map(|&[x, y]| [x / ux, y / uy]).collect();
-    let rounded =
-        |i: usize, pts: &[Point]| pts[i].x as f64 != exact[i][0] || pts[i].y as f64 != exact[i][1];
+    let exact = |i: usize| [coords[i][0] / ux, coords[i][1] / uy];
+    let rounded = |i: usize, pts: &[Point]| {
+        let e = exact(i);
+        pts[i].x as f64 != e[0] || pts[i].y as f64 != e[1]
+    };
+    let input_turn = |[u, v, w]: [usize; 3]| input_turn([exact(u), exact(v), exact(w)]);
     let prev = |i: usize| (i + n - 1) % n;
     let next = |i: usize| (i + 1) % n;
     for v in 0..n {
         let (u, w) = (prev(v), next(v));
-        if ![u, v, w].iter().any(|&k| rounded(k, pts)) {
+        // Cheap tests first: a turn with a rounded vertex, sharp on the grid.
+        if !is_sharp(pts[u], pts[v], pts[w]) || ![u, v, w].iter().any(|&k| rounded(k, pts)) {
             continue;
         }
-        let Some(want) = input_turn(&exact, [u, v, w]) else {
+        let Some(want) = input_turn([u, v, w]) else {
             continue;
         };
-        if !is_sharp(pts[u], pts[v], pts[w]) || orient(pts[u], pts[v], pts[w]) == want {
+        if want == Ordering::Equal || orient(pts[u], pts[v], pts[w]) == want {
             continue;
         }
         // The turns each vertex belongs to, with the input's sign of each.
@@ -95,8 +99,8 @@ pub(super) fn unfold_spikes(coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid)
             if !rounded(k, pts) {
                 continue;
             }
-            let wants = turns(k).map(|t| input_turn(&exact, t));
-            for c in around(exact[k]) {
+            let wants = turns(k).map(input_turn);
+            for c in around(exact(k)) {
                 if c == pts[k] {
                     continue;
                 }
@@ -115,7 +119,8 @@ pub(super) fn unfold_spikes(coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid)
                         None => !here,
                     }
                 });
-                let far = (c.x as f64 - exact[k][0]).abs() + (c.y as f64 - exact[k][1]).abs();
+                let e = exact(k);
+                let far = (c.x as f64 - e[0]).abs() + (c.y as f64 - e[1]).abs();
                 if keeps && best.is_none_or(|(d, _, _)| far < d) {
                     best = Some((far, k, c));
                 }
@@ -136,10 +141,9 @@ pub(super) fn unfold_spikes(coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid)
     moved
 }
 
-/// The input's sign of the turn `u, v, w` (exact, on the original points in units),
-/// or `None` where their magnitudes lie beyond the exact predicates' span.
-fn input_turn(exact: &[[f64; 2]], [u, v, w]: [usize; 3]) -> Option<Ordering> {
-    let points = [exact[u], exact[v], exact[w]];
+/// The input's sign of a turn (exact, on its original points in units), or `None`
+/// where their magnitudes lie beyond the exact predicates' span.
+fn input_turn(points: [[f64; 2]; 3]) -> Option<Ordering> {
     let magnitudes = points
         .iter()
         .flatten()
@@ -191,16 +195,20 @@ mod tests {
         Point { x, y }
     }
 
+    fn on_grid(coords: &[[f64; 2]], grid: &Grid) -> Vec<Point> {
+        coords
+            .iter()
+            .map(|&[x, y]| grid.to_grid(x, y).unwrap())
+            .collect()
+    }
+
     /// The function's example: `u` rounds to (0, 0), which folds the spike flat; it goes
     /// to (0, -1), and the turn at the tip has the input's sign again.
     #[test]
     fn a_folded_spike_is_unfolded() {
         let grid = Grid::with_size(1.0).unwrap();
         let coords = [[0.0, -0.3], [100.0, 30.0], [30.0, 9.0], [0.0, 100.0]];
-        let mut pts: Vec<Point> = coords
-            .iter()
-            .map(|&[x, y]| grid.to_grid(x, y).unwrap())
-            .collect();
+        let mut pts = on_grid(&coords, &grid);
         assert_eq!(pts[0], p(0, 0));
         assert_eq!(orient(pts[0], pts[1], pts[2]), Ordering::Equal);
         let moved = unfold_spikes(&coords, &mut pts, &grid);
@@ -215,10 +223,7 @@ mod tests {
         assert_eq!(orient(pts[0], pts[1], pts[2]), Ordering::Greater);
         // The closing point makes no difference.
         let closed = [coords[0], coords[1], coords[2], coords[3], coords[0]];
-        let mut pts: Vec<Point> = closed
-            .iter()
-            .map(|&[x, y]| grid.to_grid(x, y).unwrap())
-            .collect();
+        let mut pts = on_grid(&closed, &grid);
         assert_eq!(unfold_spikes(&closed, &mut pts, &grid).len(), 1);
         assert_eq!((pts[0], pts[4]), (p(0, -1), p(0, -1)));
     }
@@ -229,16 +234,10 @@ mod tests {
     fn a_flat_turn_and_an_exact_ring_stay() {
         let grid = Grid::with_size(1.0).unwrap();
         let coords = [[0.0, 0.0], [50.0, 0.3], [100.0, 0.0], [50.0, 50.0]];
-        let mut pts: Vec<Point> = coords
-            .iter()
-            .map(|&[x, y]| grid.to_grid(x, y).unwrap())
-            .collect();
+        let mut pts = on_grid(&coords, &grid);
         assert!(unfold_spikes(&coords, &mut pts, &grid).is_empty());
         let coords = [[0.0, 0.0], [100.0, 30.0], [33.0, 10.0], [0.0, 100.0]];
-        let mut pts: Vec<Point> = coords
-            .iter()
-            .map(|&[x, y]| grid.to_grid(x, y).unwrap())
-            .collect();
+        let mut pts = on_grid(&coords, &grid);
         assert!(unfold_spikes(&coords, &mut pts, &grid).is_empty());
     }
 }
