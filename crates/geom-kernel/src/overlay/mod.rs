@@ -24,6 +24,8 @@ mod output;
 mod pipeline;
 mod simple_ring;
 
+mod unfold;
+
 pub(crate) use operand::{max_abs, show, to_grid, to_grid_noting, GridOperand};
 pub(crate) use originals::{Originals, Rounding};
 pub(crate) use pipeline::{overlay_grid_many, union_all_grid};
