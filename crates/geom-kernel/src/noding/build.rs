@@ -65,11 +65,26 @@ struct Run {
     forward: bool,
 }
 
+/// What the chains of one ring share: the index of its first run and how many it has,
+/// and whether copies of merged edges were left out of it (its chains then [`DERIVED`]).
+#[derive(Clone, Copy)]
+struct RingRuns {
+    first: u32,
+    count: u32,
+    has_copies: bool,
+}
+
 /// Cuts every ring into monotone chains, sorted by `x0` for the sweeps, appending their
 /// points to `pts` in that order: the sweep compares each chain with chains that started
 /// just before it, whose points are then near its own in memory (in ring order, a grid's
 /// neighbours in x are a row apart). The chains are found first, as runs of their
 /// rings, and their points copied once they are sorted.
+///
+/// Only the runs (16 bytes) are kept while the rings are read; a chain record (64) is
+/// made from its run once, in sorted order, into `chains` and `pts` sized exactly then
+/// (`pts` with room for the first pass's fragments): grown by doubling they held twice
+/// their size at their peak, and the peak of a call on many short chains (a coastline)
+/// is here and in the first cuts.
 ///
 /// With `shared`, the copies of merged identical edges are left out of their rings'
 /// runs (a run ends before a copy) and each merged edge is a segment of its own, with
@@ -85,151 +100,186 @@ pub(super) fn build_chains(
     // Room for two chains a ring (a square's count, and the most common one among many
     // small rings) and a few more for long rings.
     let total: usize = rings.iter().map(|r| r.pts.len()).sum();
-    let room = 2 * rings.len() + total / 16;
-    // The chain's own `start` and `end` are set once its points are copied.
-    let mut runs: Vec<Run> = Vec::with_capacity(room);
-    let mut found: Vec<Chain> = Vec::with_capacity(room);
-    chains.reserve(room);
+    let mut runs: Vec<Run> = Vec::with_capacity(2 * rings.len() + total / 16);
+    let mut of_ring: Vec<RingRuns> = Vec::with_capacity(rings.len());
     for (r, ring) in rings.iter().enumerate() {
         let p = ring.pts;
         let n = p.len();
-        if n < 2 {
-            continue;
-        }
-        // The successor's index by a comparison: this runs once per vertex, where a `%`
-        // (a division) would dominate.
-        let succ = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-        let forward = |i: usize| p[i] < p[succ(i)];
-        // Start at a change of direction, so no chain wraps around the ring's start.
-        let Some(first) =
-            (0..n).find(|&i| forward(i) != forward(if i == 0 { n - 1 } else { i - 1 }))
-        else {
-            continue;
-        };
-        let first_chain = found.len();
-        let is_copy = |i: usize| shared.is_some_and(|s| s.is_copy(r, i));
+        let first_chain = runs.len() as u32;
         let mut has_copies = false;
-        let mut i = first;
-        let mut done = 0;
-        while done < n {
-            if is_copy(i) {
-                has_copies = true;
-                (i, done) = (succ(i), done + 1);
-                continue;
-            }
-            let dir = forward(i);
-            let mut k = i;
-            let mut edges = 0;
-            // Monotone in y too (horizontal edges go with either way), so the box of any
-            // run of a chain's edges is the box of the run's two ends.
-            let mut rising = 0i64;
-            while done < n && forward(k) == dir && !is_copy(k) {
-                let next = succ(k);
-                debug_assert!(p[next] != p[k], "rings come without repeated points");
-                let dy = (p[next].y - p[k].y).signum();
-                if rising == 0 {
-                    rising = dy;
-                } else if dy != 0 && dy != rising {
-                    break;
-                }
-                k = next;
-                done += 1;
-                edges += 1;
-            }
-            let (lo, hi) = if dir { (p[i], p[k]) } else { (p[k], p[i]) };
-            let mut wind = [0; 2];
-            wind[ring.operand] = if dir { 1 } else { -1 };
-            runs.push(Run {
-                ring: r as u32,
-                start: i as u32,
-                points: edges as u32 + 1,
-                forward: dir,
-            });
-            found.push(Chain {
-                start: 0,
-                end: 0,
-                wind,
-                tag: ring.tag,
-                watch: ring.watch && !shared.is_some_and(|s| s.is_simple(r)),
-                pos: (found.len() - first_chain) as u32,
-                count: 0,
-                dirty: true,
-                bbox: bbox_of(&[lo, hi]),
-            });
-            i = k;
+        if n >= 2 {
+            has_copies = ring_runs(r, p, shared, &mut runs);
         }
-        let count = (found.len() - first_chain) as u32;
-        for c in &mut found[first_chain..] {
-            c.count = count;
-            if has_copies {
-                c.pos = DERIVED;
-            }
-        }
+        of_ring.push(RingRuns {
+            first: first_chain,
+            count: runs.len() as u32 - first_chain,
+            has_copies,
+        });
     }
-    if let Some(shared) = shared {
-        let fresh = rings
-            .iter()
-            .map(|r| r.tag)
-            .max()
-            .unwrap_or(0)
-            .saturating_add(1);
-        for (k, m) in shared.merged.iter().enumerate() {
-            runs.push(Run {
-                ring: MERGED,
-                start: k as u32,
-                points: 2,
-                forward: true,
-            });
-            found.push(Chain {
+    let merged = shared.map_or(&[][..], |s| &s.merged[..]);
+    for k in 0..merged.len() {
+        runs.push(Run {
+            ring: MERGED,
+            start: k as u32,
+            points: 2,
+            forward: true,
+        });
+    }
+    let fresh = rings
+        .iter()
+        .map(|r| r.tag)
+        .max()
+        .unwrap_or(0)
+        .saturating_add(1);
+    // The chain of run `at`, its points not placed yet.
+    let chain_of = |at: usize| -> Chain {
+        let run = runs[at];
+        if run.ring == MERGED {
+            let m = merged[run.start as usize];
+            return Chain {
                 start: 0,
                 end: 0,
                 wind: m.wind,
-                tag: fresh.saturating_add(k as u32),
+                tag: fresh.saturating_add(run.start),
                 watch: false,
                 pos: DERIVED,
                 count: 0,
                 dirty: true,
                 bbox: bbox_of(&[m.lo, m.hi]),
-            });
+            };
         }
-    }
-    for at in x0_order(&found) {
-        let run = runs[at as usize];
-        let mut ch = found[at as usize];
-        if run.ring == MERGED {
-            let m = shared.map(|s| s.merged[run.start as usize]);
-            let begin = pts.len();
-            pts.extend(m.map(|m| [m.lo, m.hi]).into_iter().flatten());
-            (ch.start, ch.end) = (begin as u32, pts.len() as u32);
-            chains.push(ch);
-            continue;
-        }
-        let p = rings[run.ring as usize].pts;
-        let (i, points) = (run.start as usize, run.points as usize);
-        // Ring points i ..= i + edges (cyclically), copied as one or two slices.
-        let begin = pts.len();
-        if i + points <= p.len() {
-            pts.extend_from_slice(&p[i..i + points]);
+        let r = run.ring as usize;
+        let (ring, p) = (&rings[r], rings[r].pts);
+        let i = run.start as usize;
+        let k = (i + run.points as usize - 1) % p.len();
+        let (lo, hi) = if run.forward {
+            (p[i], p[k])
         } else {
-            pts.extend_from_slice(&p[i..]);
-            pts.extend_from_slice(&p[..i + points - p.len()]);
+            (p[k], p[i])
+        };
+        let mut wind = [0; 2];
+        wind[ring.operand] = if run.forward { 1 } else { -1 };
+        let RingRuns {
+            first,
+            count,
+            has_copies,
+        } = of_ring[r];
+        Chain {
+            start: 0,
+            end: 0,
+            wind,
+            tag: ring.tag,
+            watch: ring.watch && !shared.is_some_and(|s| s.is_simple(r)),
+            pos: if has_copies {
+                DERIVED
+            } else {
+                at as u32 - first
+            },
+            count,
+            dirty: true,
+            bbox: bbox_of(&[lo, hi]),
         }
-        if !run.forward {
-            pts[begin..].reverse();
+    };
+    let keys: Vec<(i64, u32)> = (0..runs.len())
+        .map(|at| (chain_of(at).bbox.x0, at as u32))
+        .collect();
+    let points: usize = runs.iter().map(|r| r.points as usize).sum();
+    pts.reserve_exact(points + total / 4 + 16);
+    chains.reserve_exact(runs.len());
+    for at in sorted_by_x0(keys) {
+        let at = at as usize;
+        let run = runs[at];
+        let mut ch = chain_of(at);
+        let begin = pts.len();
+        if run.ring == MERGED {
+            let m = merged[run.start as usize];
+            pts.extend([m.lo, m.hi]);
+        } else {
+            let p = rings[run.ring as usize].pts;
+            let (i, points) = (run.start as usize, run.points as usize);
+            // Ring points i ..= i + edges (cyclically), copied as one or two slices.
+            if i + points <= p.len() {
+                pts.extend_from_slice(&p[i..i + points]);
+            } else {
+                pts.extend_from_slice(&p[i..]);
+                pts.extend_from_slice(&p[..i + points - p.len()]);
+            }
+            if !run.forward {
+                pts[begin..].reverse();
+            }
         }
         (ch.start, ch.end) = (begin as u32, pts.len() as u32);
         chains.push(ch);
     }
 }
 
+/// The runs of ring `r` (points `p`, at least two) pushed onto `runs`, starting at a
+/// change of direction; whether copies of merged edges were left out of them.
+fn ring_runs(r: usize, p: &[Point], shared: Option<&SharedEdges>, runs: &mut Vec<Run>) -> bool {
+    let n = p.len();
+    // The successor's index by a comparison: this runs once per vertex, where a `%`
+    // (a division) would dominate.
+    let succ = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+    let forward = |i: usize| p[i] < p[succ(i)];
+    // Start at a change of direction, so no chain wraps around the ring's start.
+    let Some(first) = (0..n).find(|&i| forward(i) != forward(if i == 0 { n - 1 } else { i - 1 }))
+    else {
+        return false;
+    };
+    let is_copy = |i: usize| shared.is_some_and(|s| s.is_copy(r, i));
+    let mut has_copies = false;
+    let mut i = first;
+    let mut done = 0;
+    while done < n {
+        if is_copy(i) {
+            has_copies = true;
+            (i, done) = (succ(i), done + 1);
+            continue;
+        }
+        let dir = forward(i);
+        let mut k = i;
+        let mut edges = 0;
+        // Monotone in y too (horizontal edges go with either way), so the box of any
+        // run of a chain's edges is the box of the run's two ends.
+        let mut rising = 0i64;
+        while done < n && forward(k) == dir && !is_copy(k) {
+            let next = succ(k);
+            debug_assert!(p[next] != p[k], "rings come without repeated points");
+            let dy = (p[next].y - p[k].y).signum();
+            if rising == 0 {
+                rising = dy;
+            } else if dy != 0 && dy != rising {
+                break;
+            }
+            k = next;
+            done += 1;
+            edges += 1;
+        }
+        runs.push(Run {
+            ring: r as u32,
+            start: i as u32,
+            points: edges as u32 + 1,
+            forward: dir,
+        });
+        i = k;
+    }
+    has_copies
+}
+
 /// The order of the chains by `x0` (ties in their order): small keys sorted, not the
 /// chains themselves, which a sort would move at every level.
 pub(super) fn x0_order(chains: &[Chain]) -> impl Iterator<Item = u32> + '_ {
-    let mut keys: Vec<(i64, u32)> = chains
-        .iter()
-        .enumerate()
-        .map(|(i, c)| (c.bbox.x0, i as u32))
-        .collect();
+    sorted_by_x0(
+        chains
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.bbox.x0, i as u32))
+            .collect(),
+    )
+}
+
+/// The indices of `(x0, index)` keys in order of `x0`, ties in index order.
+fn sorted_by_x0(mut keys: Vec<(i64, u32)>) -> impl Iterator<Item = u32> {
     sort_spread(&mut keys, |&(x, _)| biased(x));
     keys.into_iter().map(|(_, i)| i)
 }

@@ -151,24 +151,21 @@ impl CutChains {
     }
 
     /// All of them in no particular order, where no pass follows (the pieces are
-    /// sorted on their own).
-    pub(super) fn unordered(self) -> Vec<Chain> {
-        let CutChains {
-            mut firsts,
-            mut rest,
-        } = self;
-        firsts.append(&mut rest);
-        firsts
+    /// sorted on their own): the two lists as they are, not appended into one (which
+    /// held both and a copy of the first at the noder's peak).
+    pub(super) fn parts(&self) -> [&[Chain]; 2] {
+        [&self.firsts, &self.rest]
     }
 }
 
-/// Cuts the noded chains into pieces at the vertices marked in `nodes` (see
-/// [`super::contacts::compare`]), in sweep order, coincident pieces merged (windings
-/// added, cancelled ones dropped).
+/// Cuts the noded chains (in one or more lists) into pieces at the vertices marked in
+/// `nodes` (see [`super::contacts::compare`]), in sweep order, coincident pieces merged
+/// (windings added, cancelled ones dropped).
 #[inline(never)]
-pub(super) fn pieces(pts: Vec<Point>, chains: &[Chain], nodes: &Bits) -> Arrangement {
-    let mut pieces: Vec<Piece> = Vec::with_capacity(chains.len() + chains.len() / 2);
-    for ch in chains {
+pub(super) fn pieces(pts: Vec<Point>, chains: &[&[Chain]], nodes: &Bits) -> Arrangement {
+    let count: usize = chains.iter().map(|c| c.len()).sum();
+    let mut pieces: Vec<Piece> = Vec::with_capacity(count + count / 2);
+    for ch in chains.iter().copied().flatten() {
         let (start, end) = (ch.start as usize, ch.end as usize);
         let mut from = start;
         while let Some(at) = nodes.next(from + 1, end - 1) {

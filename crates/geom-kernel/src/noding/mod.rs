@@ -92,8 +92,8 @@ pub(super) fn node_rings_merging(
     track: bool,
     merge: bool,
 ) -> Result<NodedPieces> {
-    let total: usize = rings.iter().map(|r| r.pts.len()).sum();
-    let mut pts: Vec<Point> = Vec::with_capacity(total + total / 4 + 16);
+    // Sized by the chains, once they are found (see [`build_chains`]).
+    let mut pts: Vec<Point> = Vec::new();
     let mut chains: Vec<Chain> = Vec::new();
     let shared = if merge {
         SharedEdges::find(rings)
@@ -157,7 +157,7 @@ pub(super) fn node_rings_merging(
         // fragments are made.
         (found.hot, found.crossings) = (Vec::new(), Vec::new());
         if found.cuts.is_empty() {
-            return Ok(noded(pts, &chains, marks));
+            return Ok(noded(pts, &[&chains], marks));
         }
         let mut cut_edges = Vec::new();
         let cut = apply_cuts(
@@ -180,7 +180,7 @@ pub(super) fn node_rings_merging(
                 // Only the pieces are left to make: the first pass's chains and records
                 // are freed first, so the peak holds one set of chains.
                 drop((cut_edges, chains, near));
-                return Ok(noded(pts, &cut.unordered(), marks));
+                return Ok(noded(pts, &cut.parts(), marks));
             }
         }
         chains = cut.in_x0_order();
@@ -191,7 +191,7 @@ pub(super) fn node_rings_merging(
 }
 
 /// The noded chains as pieces, and the watched rings that met themselves (each once).
-fn noded(pts: Vec<Point>, chains: &[Chain], marks: Marks) -> NodedPieces {
+fn noded(pts: Vec<Point>, chains: &[&[Chain]], marks: Marks) -> NodedPieces {
     let Marks {
         nodes,
         mut nonsimple,
