@@ -5,7 +5,7 @@
 use super::build::{bbox_of, x0_order, Chain, DERIVED};
 use super::contacts::EdgeCut;
 use super::pairs::EdgeRef;
-use crate::arrangement::{Arrangement, Piece};
+use crate::arrangement::Piece;
 use crate::bits::Bits;
 use crate::bucket::sort_spread;
 use crate::grid::Point;
@@ -44,6 +44,11 @@ pub(super) fn apply_cuts(
     let mut cuts = cuts;
     sort_spread(&mut cuts, |cut| u64::from(cut.edge.chain));
     cuts.dedup();
+    // Each cut edge adds at most two points a fragment, one fragment more than its cuts:
+    // room made once, where growing by doubling would hold the old points and twice
+    // their number at once.
+    let cut_edges_count = cuts.chunk_by(|c, d| c.edge == d.edge).count();
+    pts.reserve_exact(2 * (cuts.len() + cut_edges_count));
     let mut firsts = Vec::with_capacity(chains.len());
     let mut rest = Vec::with_capacity(2 * cuts.len());
     let mut k = 0;
@@ -137,8 +142,17 @@ impl CutChains {
     /// All of them sorted by `x0`, for another pass: only the other parts are sorted (by
     /// small keys, [`x0_order`]) and merged into the first parts, which are in order.
     pub(super) fn in_x0_order(self) -> Vec<Chain> {
+        let mut out = Vec::new();
+        self.into_x0_order(&mut out);
+        out
+    }
+
+    /// [`CutChains::in_x0_order`] into `out`, cleared first: the pass's own chains, whose
+    /// buffer is then reused rather than held beside a new one at the noder's peak.
+    pub(super) fn into_x0_order(self, out: &mut Vec<Chain>) {
         let CutChains { firsts, rest } = self;
-        let mut out = Vec::with_capacity(firsts.len() + rest.len());
+        out.clear();
+        out.reserve_exact(firsts.len() + rest.len());
         let mut later = x0_order(&rest).map(|i| rest[i as usize]).peekable();
         for ch in firsts {
             while let Some(r) = later.next_if(|r| r.bbox.x0 < ch.bbox.x0) {
@@ -147,7 +161,6 @@ impl CutChains {
             out.push(ch);
         }
         out.extend(later);
-        out
     }
 
     /// All of them in no particular order, where no pass follows (the pieces are
@@ -159,10 +172,11 @@ impl CutChains {
 }
 
 /// Cuts the noded chains (in one or more lists) into pieces at the vertices marked in
-/// `nodes` (see [`super::contacts::compare`]), in sweep order, coincident pieces merged
-/// (windings added, cancelled ones dropped).
+/// `nodes` (see [`super::contacts::compare`]); [`Arrangement::sweep_order`] then puts
+/// them in sweep order, coincident pieces merged (windings added, cancelled ones
+/// dropped), once the caller has freed the chains.
 #[inline(never)]
-pub(super) fn pieces(pts: Vec<Point>, chains: &[&[Chain]], nodes: &Bits) -> Arrangement {
+pub(super) fn pieces(chains: &[&[Chain]], nodes: &Bits) -> Vec<Piece> {
     let count: usize = chains.iter().map(|c| c.len()).sum();
     let mut pieces: Vec<Piece> = Vec::with_capacity(count + count / 2);
     for ch in chains.iter().copied().flatten() {
@@ -182,5 +196,5 @@ pub(super) fn pieces(pts: Vec<Point>, chains: &[&[Chain]], nodes: &Bits) -> Arra
             wind: ch.wind,
         });
     }
-    Arrangement::sweep_order(pts, pieces)
+    pieces
 }

@@ -43,7 +43,7 @@ mod spikes;
 #[cfg(test)]
 mod tests;
 
-use crate::arrangement::Arrangement;
+use crate::arrangement::{Arrangement, Piece};
 use crate::error::{GeomError, Result};
 use crate::grid::Point;
 use build::{build_chains, Chain};
@@ -157,7 +157,9 @@ pub(super) fn node_rings_merging(
         // fragments are made.
         (found.hot, found.crossings) = (Vec::new(), Vec::new());
         if found.cuts.is_empty() {
-            return Ok(noded(pts, &[&chains], marks));
+            let pieces = pieces(&[&chains], &marks.nodes);
+            drop(chains);
+            return Ok(noded(pts, pieces, marks));
         }
         let mut cut_edges = Vec::new();
         let cut = apply_cuts(
@@ -180,26 +182,29 @@ pub(super) fn node_rings_merging(
                 // Only the pieces are left to make: the first pass's chains and records
                 // are freed first, so the peak holds one set of chains.
                 drop((cut_edges, chains, near));
-                return Ok(noded(pts, &cut.parts(), marks));
+                let pieces = pieces(&cut.parts(), &marks.nodes);
+                drop(cut);
+                return Ok(noded(pts, pieces, marks));
             }
         }
-        chains = cut.in_x0_order();
+        cut.into_x0_order(&mut chains);
     }
     Err(GeomError::Internal(format!(
         "noding did not settle after {MAX_PASSES} passes"
     )))
 }
 
-/// The noded chains as pieces, and the watched rings that met themselves (each once).
-fn noded(pts: Vec<Point>, chains: &[&[Chain]], marks: Marks) -> NodedPieces {
+/// The noded chains' pieces in sweep order, and the watched rings that met themselves
+/// (each once).
+fn noded(pts: Vec<Point>, pieces: Vec<Piece>, marks: Marks) -> NodedPieces {
     let Marks {
-        nodes,
+        nodes: _,
         mut nonsimple,
     } = marks;
     nonsimple.sort_unstable();
     nonsimple.dedup();
     NodedPieces {
-        arrangement: pieces(pts, chains, &nodes),
+        arrangement: Arrangement::sweep_order(pts, pieces),
         nonsimple_rings: nonsimple,
     }
 }
