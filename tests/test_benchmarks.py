@@ -127,6 +127,7 @@ def test_cross_section_reads_the_fill_rule(rule: str) -> None:
         "benchmarks.small_calls",
         "benchmarks.report_sections",
         "benchmarks.batch_service",
+        "benchmarks.peak_memory",
     ],
 )
 def test_doctests(name: str) -> None:
