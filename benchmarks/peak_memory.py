@@ -61,18 +61,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     print("|---|---:|---|---:|---:|---:|")
     for family in args.families:
         size = args.size or SIZES[family]
-        geom = fresh_peak_memory("geom", family, size, args.ops)
-        shapely = fresh_peak_memory("shapely", family, size, args.ops)
+        peaks = {e: fresh_peak_memory(e, family, size, args.ops) for e in ("geom", "shapely")}
         for op in args.ops:
-            if op not in geom or op not in shapely:
-                print(f"| {family} | {size} | {op} | - | - | not measured |")
-                continue
-            print(
-                f"| {family} | {size} | {op} | {geom[op] / 2**20:.1f} | "
-                f"{shapely[op] / 2**20:.1f} | {ratio(geom[op], shapely[op]):.2f} |",
-                flush=True,
-            )
+            print(_row(family, size, op, peaks["geom"].get(op), peaks["shapely"].get(op)))
     return 0
+
+
+def _row(family: str, size: int, op: str, geom: int | None, shapely: int | None) -> str:
+    """One line of the table (a dash where a peak could not be measured)."""
+    if geom is None or shapely is None:
+        return f"| {family} | {size} | {op} | - | - | not measured |"
+    mib = f"{geom / 2**20:.1f} | {shapely / 2**20:.1f}"
+    return f"| {family} | {size} | {op} | {mib} | {ratio(geom, shapely):.2f} |"
 
 
 if __name__ == "__main__":
