@@ -128,6 +128,8 @@ def test_cross_section_reads_the_fill_rule(rule: str) -> None:
         "benchmarks.report_sections",
         "benchmarks.batch_service",
         "benchmarks.union_all_builds",
+
+        "benchmarks.peak_memory",
     ],
 )
 def test_doctests(name: str) -> None:

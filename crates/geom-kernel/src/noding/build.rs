@@ -92,7 +92,6 @@ pub(super) fn build_chains(
     // The chain's own `start` and `end` are set once its points are copied.
     let mut runs: Vec<Run> = Vec::with_capacity(room);
     let mut found: Vec<Chain> = Vec::with_capacity(room);
-    chains.reserve(room);
     let tracking = shared.filter(|s| s.tracks_copies());
     let mut tracked = TrackedRings::default();
     // With tracked copies: per found chain its owner (if any), per ring where its
@@ -248,6 +247,11 @@ pub(super) fn build_chains(
         tracked.owner_from.reserve(found.len() + 1);
         tracked.owner_from.push(0);
     }
+    // Sized exactly once the chains are known (`pts` with room for the first pass's
+    // fragments): grown by doubling they held twice their size at their peak.
+    let points: usize = runs.iter().map(|r| r.points as usize).sum();
+    pts.reserve_exact(points + total / 4 + 16);
+    chains.reserve_exact(found.len());
     for at in x0_order(&found) {
         let run = runs[at as usize];
         let mut ch = found[at as usize];

@@ -23,7 +23,6 @@ mod originals;
 mod output;
 mod pipeline;
 mod simple_ring;
-
 mod unfold;
 
 pub(crate) use operand::{max_abs, show, to_grid, to_grid_noting, GridOperand};
