@@ -135,14 +135,25 @@ def projected(
 
 def problems(result: geom.Shape) -> list[str]:
     """Every reason the result is not valid: shapely's, then geom's (RFC 7946 winding),
-    then :func:`structure_errors`."""
+    then :func:`structure_errors`.
+
+    An answer whose nonzero magnitudes span more than 2^930 (an input vertex such as
+    ``(1e-300, -1)`` given back bit for bit beside unit coordinates) is refused by
+    geom's exact validator as ``too_wide``; it is then judged by shapely and the
+    structural re-read alone, and never without shapely's verdict.
+    """
     found = []
     polygons = plane_polygons(result)
+    flat = None
     if polygons:
         flat = shapely.MultiPolygon([shapely.Polygon(poly[0], poly[1:]) for poly in polygons])
         if not shapely.is_valid(flat):
             found.append(f"shapely: {shapely.is_valid_reason(flat)}")
-    found.extend(f"geom: {p}" for p in geom.validate(result, rfc7946=True))
+    try:
+        found.extend(f"geom: {p}" for p in geom.validate(result, rfc7946=True))
+    except geom.InvalidGeometryError as refused:
+        if refused.kind != "too_wide" or flat is None:
+            raise
     found.extend(structure_errors(result))
     return found
 

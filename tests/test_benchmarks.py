@@ -128,7 +128,6 @@ def test_cross_section_reads_the_fill_rule(rule: str) -> None:
         "benchmarks.report_sections",
         "benchmarks.batch_service",
         "benchmarks.union_all_builds",
-
         "benchmarks.peak_memory",
     ],
 )
