@@ -75,7 +75,10 @@ pub(super) fn unfold_spikes(coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid)
     let prev = |i: usize| (i + n - 1) % n;
     let next = |i: usize| (i + 1) % n;
     for v in 0..n {
-        let (u, w) = (prev(v), next(v));
+        // Neighbours by comparison, not `%`: this runs once per vertex of every ring with
+        // a rounded vertex, where two divisions a vertex were most of its cost.
+        let u = if v == 0 { n - 1 } else { v - 1 };
+        let w = if v + 1 == n { 0 } else { v + 1 };
         // Cheap tests first: a turn with a rounded vertex, sharp on the grid.
         if !is_sharp(pts[u], pts[v], pts[w]) || ![u, v, w].iter().any(|&k| rounded(k, pts)) {
             continue;
