@@ -74,9 +74,23 @@ pub(super) fn unfold_spikes(coords: &[[f64; 2]], pts: &mut [Point], grid: &Grid)
     let input_turn = |[u, v, w]: [usize; 3]| input_turn([exact(u), exact(v), exact(w)]);
     let prev = |i: usize| (i + n - 1) % n;
     let next = |i: usize| (i + 1) % n;
-    for v in 0..n {
-        // Neighbours by comparison, not `%`: this runs once per vertex of every ring with
-        // a rounded vertex, where two divisions a vertex were most of its cost.
+    // Nothing changes before the first vertex with a sharp grid turn: found by a
+    // read-only pass over consecutive triples (no index arithmetic or bounds checks a
+    // vertex), since this runs on every ring with a rounded vertex and almost none has a
+    // sharp turn. The triple at position `v` turns at vertex `v`.
+    let ring = &pts[..n];
+    let first = [[ring[n - 1], ring[0], ring[1]]];
+    let last = [[ring[n - 2], ring[n - 1], ring[0]]];
+    let first_sharp = first
+        .into_iter()
+        .chain(ring.windows(3).map(|t| [t[0], t[1], t[2]]))
+        .chain(last)
+        .position(|[u, v, w]| is_sharp(u, v, w));
+    let Some(first_sharp) = first_sharp else {
+        return moved;
+    };
+    for v in first_sharp..n {
+        // Neighbours by comparison, not `%`: a division a vertex would dominate.
         let u = if v == 0 { n - 1 } else { v - 1 };
         let w = if v + 1 == n { 0 } else { v + 1 };
         // Cheap tests first: a turn with a rounded vertex, sharp on the grid.
